@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(aic VERSION 0.1.0 DESCRIPTION "Adaptive impedance control batch simulator" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(AIC_BUILD_TESTS "Build the test suite" ON)
+option(AIC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(AIC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS CXX)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+
+# Source revision recorded in every output file.
+execute_process(
+  COMMAND git describe --always --dirty --abbrev=12
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE AIC_SOURCE_REVISION
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT AIC_SOURCE_REVISION)
+  set(AIC_SOURCE_REVISION "unknown")
+endif()
+
+# Warnings (as errors) for the project's own code only.
+add_library(aic_warnings INTERFACE)
+target_compile_options(aic_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual
+  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Werror)
+
+add_library(aic_sanitizers INTERFACE)
+if(AIC_SANITIZE)
+  target_compile_options(aic_sanitizers INTERFACE
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(aic_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(lib)
+add_subdirectory(apps)
+
+if(AIC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(AIC_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

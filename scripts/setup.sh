@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs, from Debian 12's own packages, everything aic needs to build, test and plot.
+# Run as root (or with sudo). Packages already present are left as they are.
+set -euo pipefail
+
+packages=(
+  g++ cmake make git pkg-config
+  libeigen3-dev libyaml-cpp-dev libhdf5-dev hdf5-tools libboost-program-options-dev
+  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  python3 python3-h5py python3-numpy python3-matplotlib python3-yaml
+)
+if [[ "${AIC_WITH_SLURM:-1}" == 1 ]]; then
+  packages+=(slurm-wlm munge)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "setup: all packages present"
+  exit 0
+fi
+
+SUDO=""
+if [[ $(id -u) != 0 ]]; then SUDO=sudo; fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,6 @@
+include(GoogleTest)
+foreach(suite core io compare e2e scripts golden)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()
