@@ -1,0 +1,15 @@
+# Scenario loading (YAML) and the HDF5 trace writer/reader. Pure data and files: knows nothing of
+# the physics; the only component that links yaml-cpp and HDF5.
+add_library(aic_io
+  src/scenario.cpp
+  src/trace_writer.cpp
+  src/trace_reader.cpp)
+add_library(aic::io ALIAS aic_io)
+target_include_directories(aic_io
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(aic_io PUBLIC cxx_std_20)
+target_include_directories(aic_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(aic_io
+  PRIVATE yaml-cpp ${HDF5_CXX_LIBRARIES} aic_warnings
+  PUBLIC aic_sanitizers)

@@ -1,0 +1,216 @@
+// The scenario of one simulation run: arm, environment, desired path, controller gains,
+// integration settings and output settings. Plain values only; the physics code converts them.
+// The keys, defaults, units and checks of every field are declared once, in scenario_schema.hpp
+// (library-internal), from which the loader, the YAML writer and docs/scenario.md follow.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace aic::io {
+
+// Every problem found in a scenario, one line per problem:
+// "FILE:LINE:COL: dotted.key: what is wrong" (or "--set key=value: dotted.key: ...").
+class ConfigError : public std::runtime_error {
+ public:
+  explicit ConfigError(std::vector<std::string> problems);
+  // The individual problems, in the order found (what() joins them with '\n').
+  const std::vector<std::string>& problems() const noexcept { return problems_; }
+
+ private:
+  std::vector<std::string> problems_;
+};
+
+// A planar coordinate pair (m), e.g. a point of the task space.
+using Vector2 = std::array<double, 2>;
+
+enum class ArmModel { planar2r };
+
+// Vector lengths of an arm model: n joints, m task coordinates, r kinematic and p dynamic
+// parameters.
+struct ModelDimensions {
+  std::size_t joints = 0;     // n
+  std::size_t task = 0;       // m
+  std::size_t kinematic = 0;  // r
+  std::size_t dynamic = 0;    // p
+};
+ModelDimensions dimensions(ArmModel model);
+
+// Friction of the plant only (unmodelled by the controller). When disabled, the coefficients
+// are zeros.
+struct Friction {
+  bool enabled = false;
+  std::vector<double> viscous;           // f_v [n] (N m s/rad)
+  std::vector<double> coulomb_positive;  // f_c for q̇ > 0 [n] (N m)
+  std::vector<double> coulomb_negative;  // f_c for q̇ < 0 [n] (N m)
+  bool operator==(const Friction&) const = default;
+};
+
+enum class Elbow { positive, negative };  // sign of q2 in the inverse kinematics
+
+// Exactly one of task_position (with elbow) or joint_position is set.
+struct InitialState {
+  std::optional<std::vector<double>> task_position;   // x(0) [m] (m)
+  std::optional<Elbow> elbow;                         // set iff task_position is set
+  std::optional<std::vector<double>> joint_position;  // q(0) [n] (rad)
+  std::vector<double> joint_velocity;                 // q̇(0) [n] (rad/s), default zeros
+  bool operator==(const InitialState&) const = default;
+};
+
+struct Arm {
+  ArmModel model = ArmModel::planar2r;
+  std::vector<double> kinematic_parameters;  // θk [r] (m)
+  std::vector<double> dynamic_parameters;    // θd [p]
+  Friction friction;
+  std::vector<double> torque_limits;  // T [n] (N m)
+  bool saturate_torque = false;       // clip τ to ±T before the plant
+  InitialState initial;
+  bool operator==(const Arm&) const = default;
+};
+
+enum class ContactLaw { unilateral, bilateral };  // eqs. (42)-(43): max(0, ·) or as printed
+
+struct FreeSpace {
+  bool operator==(const FreeSpace&) const = default;
+};
+
+// Ring surface of eqs. (42)-(43).
+struct Ring {
+  Vector2 center{};        // x_o (m)
+  double radius = 0.0;     // ρ_e (m)
+  double stiffness = 0.0;  // k_e (N/m)
+  double damping = 0.0;    // (N s/m)
+  ContactLaw law = ContactLaw::unilateral;
+  bool operator==(const Ring&) const = default;
+};
+
+// Flat wall: the half plane (x - point)·normal > 0 is inside the wall.
+struct Wall {
+  Vector2 point{};         // a point on the surface (m)
+  Vector2 normal{};        // unit normal from free space into the wall (normalised by the loader)
+  double stiffness = 0.0;  // (N/m)
+  double damping = 0.0;    // (N s/m)
+  ContactLaw law = ContactLaw::unilateral;
+  bool operator==(const Wall&) const = default;
+};
+
+using Environment = std::variant<FreeSpace, Ring, Wall>;
+
+// Lissajous curve of eq. (39).
+struct LissajousPath {
+  Vector2 center{};        // x_o (m)
+  double amplitude = 0.0;  // ρ (m)
+  Vector2 frequencies{};   // ω_a, ω_b (rad/s)
+  bool operator==(const LissajousPath&) const = default;
+};
+
+// Circle of eq. (41): x_d = x_o + ρ [cos ωt, -sin ωt].
+struct CirclePath {
+  Vector2 center{};               // x_o (m)
+  double radius = 0.0;            // ρ (m)
+  double angular_velocity = 0.0;  // ω (rad/s)
+  bool operator==(const CirclePath&) const = default;
+};
+
+// Constant desired position.
+struct SetpointPath {
+  Vector2 position{};  // x_d (m)
+  bool operator==(const SetpointPath&) const = default;
+};
+
+using Path = std::variant<LissajousPath, CirclePath, SetpointPath>;
+
+enum class Potential { pd, tanh_pd };  // U_P of Remark 1
+
+// Desired impedance M_d ẍ_fe + B_d ẋ_fe + K_d x_fe = f_e (diagonal matrices).
+struct Impedance {
+  std::vector<double> inertia;                   // M_d [m] (kg)
+  std::optional<std::vector<double>> damping;    // B_d [m] (N s/m); set unless free space
+  std::optional<std::vector<double>> stiffness;  // K_d [m] (N/m); set iff damping is set
+  bool operator==(const Impedance&) const = default;
+};
+
+struct Adaptation {
+  std::vector<double> dynamic_gain;             // Γ_d [p]
+  std::vector<double> kinematic_gain;           // Γ_k [r]
+  std::vector<double> kinematic_filter_weight;  // Λ_k [m]
+  bool operator==(const Adaptation&) const = default;
+};
+
+enum class AccelerationSource { filtered, exact };
+
+struct InitialEstimates {
+  std::vector<double> kinematic;  // θ̂k(0) [r] (m)
+  std::vector<double> dynamic;    // θ̂d(0) [p]
+  bool operator==(const InitialEstimates&) const = default;
+};
+
+struct Controller {
+  Potential potential = Potential::pd;
+  std::vector<double> proportional_gain;  // K_P [m]
+  std::vector<double> derivative_gain;    // K_D [m]
+  Impedance impedance;
+  Adaptation adaptation;
+  double kinematic_filter_cutoff = 0.0;  // λ (rad/s), eq. (5)
+  AccelerationSource acceleration_source = AccelerationSource::filtered;
+  // λ_a (s) of α = s/(λ_a s + 1) q̇; set iff acceleration_source is filtered.
+  std::optional<double> acceleration_filter_time_constant;
+  InitialEstimates initial_estimates;
+  bool operator==(const Controller&) const = default;
+};
+
+struct Simulation {
+  double duration = 0.0;   // s
+  double time_step = 0.0;  // RK4 step h (s)
+  bool operator==(const Simulation&) const = default;
+};
+
+struct Output {
+  int decimation = 10;  // log every decimation-th step
+  int compression = 4;  // deflate level 0..9 (0: none)
+  bool operator==(const Output&) const = default;
+};
+
+struct Scenario {
+  Arm arm;
+  Environment environment;
+  Path path;
+  Controller controller;
+  Simulation simulation;
+  Output output;
+  bool operator==(const Scenario&) const = default;
+};
+
+// Reads, applies the overrides to, and validates a scenario file. Overrides are
+// "dotted.key=VALUE" with VALUE parsed as YAML; they may add keys the file lacks.
+// Throws ConfigError listing every problem found.
+Scenario load_scenario(const std::filesystem::path& file,
+                       const std::vector<std::string>& overrides = {});
+
+// The same from YAML text; source_name is used in place of the file name in messages.
+Scenario parse_scenario(std::string_view yaml_text, std::string_view source_name,
+                        const std::vector<std::string>& overrides = {});
+
+// The fully resolved scenario as YAML, every key explicit (defaults filled in), doubles written
+// so that they read back exactly: parse_scenario(to_yaml(s), ...) == s.
+std::string to_yaml(const Scenario& scenario);
+
+// The Markdown reference of every key (type, default, unit, paper symbol, rule), generated from
+// the same declarations as the loader; docs/scenario.md embeds it.
+std::string scenario_reference_markdown();
+
+// Names as written in the scenario files.
+std::string_view to_string(ArmModel value);
+std::string_view to_string(Elbow value);
+std::string_view to_string(ContactLaw value);
+std::string_view to_string(Potential value);
+std::string_view to_string(AccelerationSource value);
+
+}  // namespace aic::io

@@ -1,0 +1,145 @@
+// Writing and reading `aic-trace` HDF5 files (docs/hdf5-format.md). The writer knows nothing of
+// physics: it writes the channels declared up front, one row per logged sample.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace aic::io {
+
+// A file-system or HDF5 failure; the message names the file (and dataset) and the reason.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One dataset of the trace, e.g. {"/joint/position", 2, true, "rad", "joint position q"}.
+struct ChannelSpec {
+  std::string path;           // absolute dataset path; intermediate groups are created
+  std::size_t columns = 1;    // values per row
+  bool vector_valued = true;  // true: N×columns dataset; false: 1-D dataset of N (columns == 1)
+  std::string units;
+  std::string description;
+};
+
+struct WriterOptions {
+  std::size_t chunk_rows = 1024;  // rows per HDF5 chunk and per buffered write (≥ 1)
+  int compression_level = 4;      // deflate level 0..9; 0 writes uncompressed
+};
+
+// One dataset of the /summary group: shape () when scalar (values.size() == 1), else (k).
+struct SummaryEntry {
+  std::string name;
+  std::vector<double> values;
+  bool scalar = true;
+  std::string units;
+  std::string description;
+};
+
+// Writes to `<final>.tmp-<pid>` and renames it to `<final>` on close(). Not copyable.
+// A row is the values of all channels concatenated in declaration order; appending a row never
+// allocates (one buffer of chunk_rows rows, written one hyperslab per dataset when full).
+class TraceWriter {
+ public:
+  // Checks that the folder exists and is writable (before creating anything), creates the
+  // temporary file and every dataset. Throws IoError.
+  TraceWriter(std::filesystem::path final_path, std::vector<ChannelSpec> channels,
+              WriterOptions options = {});
+  TraceWriter(const TraceWriter&) = delete;
+  TraceWriter& operator=(const TraceWriter&) = delete;
+  // Not closed (e.g. an exception unwinds the run): closes and deletes the temporary file;
+  // nothing is left under the final name.
+  ~TraceWriter();
+
+  // Root attributes; setting a name again replaces the value.
+  void set_attribute(const std::string& name, const std::string& value);
+  void set_attribute(const std::string& name, std::int64_t value);
+
+  // The next row to fill (row_size() values, every one must be written by the caller). Valid
+  // until the next call of next_row(), append() or close().
+  std::span<double> next_row();
+  // The same, copying a whole row; throws IoError if values.size() != row_size().
+  void append(std::span<const double> values);
+
+  std::size_t row_size() const noexcept { return row_size_; }
+  std::size_t rows() const noexcept { return rows_written_ + buffered_; }
+  const std::filesystem::path& temporary_path() const noexcept { return temporary_path_; }
+  const std::filesystem::path& final_path() const noexcept { return final_path_; }
+
+  // Writes the /summary datasets (names must be new and contain no '/').
+  void write_summary(const std::vector<SummaryEntry>& entries);
+
+  // Flushes, sets the root attributes `status` and `status_message`, closes the file and renames
+  // it to the final path (replacing a file of that name). Throws IoError; after a failure the
+  // temporary file is removed.
+  void close(std::string_view status, std::string_view message);
+  bool closed() const noexcept { return closed_; }
+
+ private:
+  struct Hdf5;  // the HDF5 objects, kept out of this header
+  void flush();
+  void discard() noexcept;
+
+  std::filesystem::path final_path_;
+  std::filesystem::path temporary_path_;
+  std::vector<ChannelSpec> channels_;
+  std::vector<std::size_t> offsets_;  // first column of each channel in a row
+  WriterOptions options_;
+  std::size_t row_size_ = 0;
+  std::vector<double> buffer_;  // chunk_rows × row_size, row-major
+  std::size_t buffered_ = 0;
+  std::size_t rows_written_ = 0;
+  bool closed_ = false;
+  std::unique_ptr<Hdf5> hdf5_;
+};
+
+// A dataset read back: values in row-major order and the dataset's shape ({} for a scalar).
+struct DatasetData {
+  std::vector<double> values;
+  std::vector<std::size_t> shape;
+  std::string units;        // the `units` attribute, empty if absent
+  std::string description;  // the `description` attribute, empty if absent
+};
+
+// A trace file opened for reading. Throws IoError naming the file and dataset on failure.
+class TraceFile {
+ public:
+  explicit TraceFile(const std::filesystem::path& path);
+  TraceFile(TraceFile&&) noexcept;
+  TraceFile& operator=(TraceFile&&) noexcept;
+  ~TraceFile();
+
+  const std::filesystem::path& path() const noexcept { return path_; }
+  // Root attributes: strings and integers.
+  const std::map<std::string, std::string>& string_attributes() const noexcept { return strings_; }
+  const std::map<std::string, std::int64_t>& integer_attributes() const noexcept {
+    return integers_;
+  }
+  // A string root attribute; throws IoError if it is absent.
+  std::string attribute(const std::string& name) const;
+
+  bool has_dataset(const std::string& path) const;
+  // Absolute paths of every dataset in the file, sorted.
+  std::vector<std::string> datasets() const;
+  // Any float dataset as float64, with its shape and units/description attributes.
+  DatasetData read(const std::string& path) const;
+
+ private:
+  struct Hdf5;
+  std::filesystem::path path_;
+  std::map<std::string, std::string> strings_;
+  std::map<std::string, std::int64_t> integers_;
+  std::unique_ptr<Hdf5> hdf5_;
+};
+
+TraceFile open_trace(const std::filesystem::path& path);
+
+}  // namespace aic::io

@@ -1,0 +1,55 @@
+// Small helpers over the HDF5 C++ API shared by the trace writer and reader.
+#pragma once
+
+#include <H5Cpp.h>
+
+#include <string>
+
+namespace aic::io::hdf5 {
+
+// The library prints its error stack by default; aic reports errors through exceptions.
+inline void silence_errors() {
+  H5::Exception::dontPrint();
+}
+
+inline std::string message(const H5::Exception& e) {
+  std::string detail = e.getDetailMsg();
+  const std::string function = e.getFuncName();
+  if (!function.empty()) detail += " (in " + function + ")";
+  return detail;
+}
+
+// Whether an object exists at an absolute path (every parent must exist for a true answer).
+inline bool exists(const H5::H5File& file, const std::string& path) {
+  std::size_t slash = path.find('/', 1);
+  while (true) {
+    const std::string prefix = path.substr(0, slash);
+    if (H5Lexists(file.getId(), prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (slash == std::string::npos) return true;
+    slash = path.find('/', slash + 1);
+  }
+}
+
+inline H5::StrType utf8_string_type() {
+  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  type.setCset(H5T_CSET_UTF8);
+  return type;
+}
+
+// A variable-length UTF-8 string attribute, replacing one of the same name.
+inline void write_string_attribute(H5::H5Object& object, const std::string& name,
+                                   const std::string& value) {
+  if (object.attrExists(name)) object.removeAttr(name);
+  const H5::StrType type = utf8_string_type();
+  H5::Attribute attribute = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  attribute.write(type, value);
+}
+
+inline std::string read_string_attribute(const H5::H5Object& object, const std::string& name) {
+  H5::Attribute attribute = object.openAttribute(name);
+  std::string value;
+  attribute.read(attribute.getStrType(), value);
+  return value;
+}
+
+}  // namespace aic::io::hdf5

@@ -1,0 +1,310 @@
+// The one place that declares the scenario's keys: for every field its key, type, default,
+// paper symbol, unit and per-value check. The loader (ScenarioReader), the YAML writer
+// (ScenarioWriter) and the Markdown reference (ScenarioDocumenter) all walk these functions.
+// Checks that relate several fields (conditions (12) and (20), "exactly one of", "required when")
+// are the semantic step in scenario.cpp; their rules are stated here in `rule` for the reference.
+#pragma once
+
+#include <array>
+#include <string_view>
+
+#include "aic/io/scenario.hpp"
+
+namespace aic::io::schema {
+
+// Whether a key must be written. `conditional`: the semantic step decides (see `rule`).
+enum class Presence { required, optional, conditional };
+
+// Per-value check, applied to a number or to every element of a list.
+enum class Check { none, positive, nonnegative, nonzero, nonzero_vector, at_least_one, level_0_9 };
+
+// Length of a list, in terms of the arm model's dimensions.
+enum class Dim { joints, task, kinematic, dynamic };
+
+struct Spec {
+  std::string_view symbol;  // paper symbol, e.g. "K_P"
+  std::string_view unit;    // SI unit, empty if none
+  std::string_view doc;     // what it is
+  Check check = Check::none;
+  Presence presence = Presence::required;
+  std::string_view default_text = {};  // for optional keys: the default, as the reference says it
+  std::string_view rule = {};          // cross-field rule, for the reference
+};
+
+template <class Enum>
+struct Choice {
+  std::string_view name;
+  Enum value;
+  std::string_view doc;
+};
+
+struct Alternative {
+  std::string_view name;
+  std::string_view doc;
+};
+
+inline constexpr std::array<Choice<ArmModel>, 1> kArmModels{{
+    {"planar2r", ArmModel::planar2r, "2-DOF direct-drive planar arm of Table 1 (q = 0 hangs down)"},
+}};
+inline constexpr std::array<Choice<Elbow>, 2> kElbows{{
+    {"positive", Elbow::positive, "q2 > 0"},
+    {"negative", Elbow::negative, "q2 < 0"},
+}};
+inline constexpr std::array<Choice<ContactLaw>, 2> kContactLaws{{
+    {"unilateral", ContactLaw::unilateral, "the surface only pushes: f_e = max(0, k_e δ + b_e δ̇)"},
+    {"bilateral", ContactLaw::bilateral, "eq. (42) as printed, also pulls when not in contact"},
+}};
+inline constexpr std::array<Choice<Potential>, 2> kPotentials{{
+    {"pd", Potential::pd, "U_P = ½ ξ̃ᵀ K_P ξ̃ (eq. 34)"},
+    {"tanh_pd", Potential::tanh_pd, "∇U_P = K_P tanh(ξ̃) (Remark 1)"},
+}};
+inline constexpr std::array<Choice<AccelerationSource>, 2> kAccelerationSources{{
+    {"filtered", AccelerationSource::filtered, "α = s/(λ_a s + 1) q̇ (Section 5.1)"},
+    {"exact", AccelerationSource::exact, "the plant's q̈ (the stability proof's assumption)"},
+}};
+inline constexpr std::array<Alternative, 3> kEnvironments{{
+    {"free", "no contact: f_e ≡ 0"},
+    {"ring", "ring surface of eqs. (42)-(43); the arm presses outward against it"},
+    {"wall", "flat wall (half plane)"},
+}};
+inline constexpr std::array<Alternative, 3> kPaths{{
+    {"lissajous", "Lissajous curve, eq. (39)"},
+    {"circle", "circle x_d = x_o + ρ [cos ωt, -sin ωt], eq. (41)"},
+    {"setpoint", "constant desired position"},
+}};
+
+// ---- the declarations -------------------------------------------------------------------------
+
+template <class A>
+void describe(A& a, Friction& f) {
+  a.value("enabled", f.enabled,
+          Spec{"", "", "friction acts on the plant (never modelled by the controller)"});
+  constexpr std::string_view when = "required when enabled is true";
+  a.vector("viscous", f.viscous, Dim::joints,
+           Spec{"f_v", "N m s/rad", "viscous coefficients", Check::nonnegative,
+                Presence::conditional, "zeros", when});
+  a.vector("coulomb_positive", f.coulomb_positive, Dim::joints,
+           Spec{"f_c+", "N m", "Coulomb friction for q̇ > 0", Check::nonnegative,
+                Presence::conditional, "zeros", when});
+  a.vector("coulomb_negative", f.coulomb_negative, Dim::joints,
+           Spec{"f_c-", "N m", "Coulomb friction for q̇ < 0", Check::nonnegative,
+                Presence::conditional, "zeros", when});
+}
+
+template <class A>
+void describe(A& a, InitialState& s) {
+  a.vector("task_position", s.task_position, Dim::task,
+           Spec{"x(0)",
+                "m",
+                "initial end-effector position; q(0) by inverse kinematics",
+                Check::none,
+                Presence::conditional,
+                {},
+                "exactly one of task_position and joint_position"});
+  a.choice("elbow", s.elbow, kElbows,
+           Spec{"",
+                "",
+                "inverse-kinematics branch: sign of q2",
+                Check::none,
+                Presence::conditional,
+                {},
+                "required with task_position, must be absent with joint_position"});
+  a.vector("joint_position", s.joint_position, Dim::joints,
+           Spec{"q(0)",
+                "rad",
+                "initial joint position",
+                Check::none,
+                Presence::conditional,
+                {},
+                "exactly one of task_position and joint_position"});
+  a.vector(
+      "joint_velocity", s.joint_velocity, Dim::joints,
+      Spec{"q̇(0)", "rad/s", "initial joint velocity", Check::none, Presence::optional, "zeros"});
+}
+
+template <class A>
+void describe(A& a, Arm& arm) {
+  a.choice("model", arm.model, kArmModels,
+           Spec{"", "", "arm model; fixes the lengths n, m, r, p of the lists", Check::none,
+                Presence::optional, "planar2r"});
+  a.vector("kinematic_parameters", arm.kinematic_parameters, Dim::kinematic,
+           Spec{"θk", "m", "true kinematic parameters (link lengths l1, l2)", Check::positive});
+  a.vector("dynamic_parameters", arm.dynamic_parameters, Dim::dynamic,
+           Spec{"θd", "N m s²/rad ×3, N m ×2", "true dynamic parameters (Table 1)"});
+  a.section("friction", Presence::optional, "plant friction; absent: disabled",
+            [&] { describe(a, arm.friction); });
+  a.vector("torque_limits", arm.torque_limits, Dim::joints,
+           Spec{"T", "N m", "actuator torque limits", Check::positive});
+  a.value("saturate_torque", arm.saturate_torque, Spec{"", "", "clip τ to ±T before the plant"});
+  a.section("initial", Presence::required, "initial state of the arm",
+            [&] { describe(a, arm.initial); });
+}
+
+inline constexpr std::string_view kLawDoc = "contact law";
+
+template <class A>
+void describe(A&, FreeSpace&) {}
+
+template <class A>
+void describe(A& a, Ring& r) {
+  a.vector("center", r.center, Spec{"x_o", "m", "ring center"});
+  a.value("radius", r.radius, Spec{"ρ_e", "m", "radius of the ring surface", Check::positive});
+  a.value("stiffness", r.stiffness, Spec{"k_e", "N/m", "surface stiffness", Check::positive});
+  a.value("damping", r.damping,
+          Spec{"b_e", "N s/m", "surface damping", Check::nonnegative, Presence::optional, "0"});
+  a.choice("law", r.law, kContactLaws, Spec{"", "", kLawDoc});
+}
+
+template <class A>
+void describe(A& a, Wall& w) {
+  a.vector("point", w.point, Spec{"", "m", "a point on the wall surface"});
+  a.vector("normal", w.normal,
+           Spec{"n", "", "normal pointing from free space into the wall; normalised on loading",
+                Check::nonzero_vector});
+  a.value("stiffness", w.stiffness, Spec{"k_e", "N/m", "surface stiffness", Check::positive});
+  a.value("damping", w.damping,
+          Spec{"b_e", "N s/m", "surface damping", Check::nonnegative, Presence::optional, "0"});
+  a.choice("law", w.law, kContactLaws, Spec{"", "", kLawDoc});
+}
+
+template <class A>
+void describe(A& a, LissajousPath& p) {
+  a.vector("center", p.center, Spec{"x_o", "m", "center of the curve"});
+  a.value("amplitude", p.amplitude, Spec{"ρ", "m", "amplitude", Check::positive});
+  a.vector("frequencies", p.frequencies,
+           Spec{"ω_a, ω_b", "rad/s", "frequencies of the two coordinates", Check::positive});
+}
+
+template <class A>
+void describe(A& a, CirclePath& p) {
+  a.vector("center", p.center, Spec{"x_o", "m", "center of the circle"});
+  a.value("radius", p.radius, Spec{"ρ", "m", "radius", Check::positive});
+  a.value("angular_velocity", p.angular_velocity,
+          Spec{"ω", "rad/s", "angular velocity (sign: direction)", Check::nonzero});
+}
+
+template <class A>
+void describe(A& a, SetpointPath& p) {
+  a.vector("position", p.position, Spec{"x_d", "m", "desired position"});
+}
+
+template <class A>
+void describe(A& a, Impedance& i) {
+  a.vector("inertia", i.inertia, Dim::task,
+           Spec{"M_d", "kg", "desired inertia (diagonal)", Check::positive});
+  constexpr std::string_view rule =
+      "required unless environment.type is free; damping and stiffness go together; "
+      "condition (12): b_d,i ≥ sqrt(4 k_d,i m_d,i)";
+  a.vector("damping", i.damping, Dim::task,
+           Spec{"B_d",
+                "N s/m",
+                "desired damping (diagonal)",
+                Check::positive,
+                Presence::conditional,
+                {},
+                rule});
+  a.vector("stiffness", i.stiffness, Dim::task,
+           Spec{"K_d",
+                "N/m",
+                "desired stiffness (diagonal)",
+                Check::positive,
+                Presence::conditional,
+                {},
+                rule});
+}
+
+template <class A>
+void describe(A& a, Adaptation& ad) {
+  a.vector(
+      "dynamic_gain", ad.dynamic_gain, Dim::dynamic,
+      Spec{"Γ_d", "", "adaptation gain of θ̂d, eq. (17) (diagonal; 0 freezes)", Check::nonnegative});
+  a.vector(
+      "kinematic_gain", ad.kinematic_gain, Dim::kinematic,
+      Spec{"Γ_k", "", "adaptation gain of θ̂k, eq. (18) (diagonal; 0 freezes)", Check::nonnegative});
+  a.vector("kinematic_filter_weight", ad.kinematic_filter_weight, Dim::task,
+           Spec{"Λ_k", "", "weight of the filtered kinematic error, eq. (18) (diagonal)",
+                Check::nonnegative});
+}
+
+template <class A>
+void describe(A& a, InitialEstimates& e) {
+  a.vector("kinematic", e.kinematic, Dim::kinematic,
+           Spec{"θ̂k(0)", "m", "initial kinematic estimate", Check::positive});
+  a.vector("dynamic", e.dynamic, Dim::dynamic, Spec{"θ̂d(0)", "", "initial dynamic estimate"});
+}
+
+template <class A>
+void describe(A& a, Controller& c) {
+  a.choice("potential", c.potential, kPotentials, Spec{"U_P", "", "potential of the P term"});
+  a.vector("proportional_gain", c.proportional_gain, Dim::task,
+           Spec{"K_P", "", "proportional gain (diagonal)", Check::positive});
+  a.vector("derivative_gain", c.derivative_gain, Dim::task,
+           Spec{"K_D",
+                "",
+                "derivative gain (diagonal)",
+                Check::positive,
+                Presence::required,
+                {},
+                "condition (20): min K_D > max M_d"});
+  a.section("impedance", Presence::required, "desired impedance F(s)",
+            [&] { describe(a, c.impedance); });
+  a.section("adaptation", Presence::required, "adaptation laws (17), (18)",
+            [&] { describe(a, c.adaptation); });
+  a.value("kinematic_filter_cutoff", c.kinematic_filter_cutoff,
+          Spec{"λ", "rad/s", "cutoff of the filters z and W_k, eq. (5)", Check::positive});
+  a.choice("acceleration_source", c.acceleration_source, kAccelerationSources,
+           Spec{"α", "", "the joint acceleration used by the controller"});
+  a.value("acceleration_filter_time_constant", c.acceleration_filter_time_constant,
+          Spec{"λ_a",
+               "s",
+               "time constant of the acceleration filter",
+               Check::positive,
+               Presence::conditional,
+               {},
+               "required when acceleration_source is filtered, absent when exact"});
+  a.section("initial_estimates", Presence::required, "initial parameter estimates",
+            [&] { describe(a, c.initial_estimates); });
+}
+
+template <class A>
+void describe(A& a, Simulation& s) {
+  a.value("duration", s.duration, Spec{"", "s", "simulated time", Check::positive});
+  a.value("time_step", s.time_step,
+          Spec{"h",
+               "s",
+               "fixed RK4 step",
+               Check::positive,
+               Presence::required,
+               {},
+               "time_step ≤ duration"});
+}
+
+template <class A>
+void describe(A& a, Output& o) {
+  a.value("decimation", o.decimation,
+          Spec{"", "", "log every decimation-th step (integer)", Check::at_least_one,
+               Presence::optional, "10"});
+  a.value("compression", o.compression,
+          Spec{"", "", "deflate level of the trace datasets, 0: none (integer)", Check::level_0_9,
+               Presence::optional, "4"});
+}
+
+template <class A>
+void describe(A& a, Scenario& s) {
+  a.section("arm", Presence::required, "the robot arm", [&] { describe(a, s.arm); });
+  a.section("environment", Presence::required, "what the end effector touches", [&] {
+    a.variant("type", s.environment, kEnvironments, Spec{"", "", "kind of environment"},
+              [&](auto& alternative) { describe(a, alternative); });
+  });
+  a.section("path", Presence::required, "desired path x_d(t)", [&] {
+    a.variant("type", s.path, kPaths, Spec{"", "", "kind of path"},
+              [&](auto& alternative) { describe(a, alternative); });
+  });
+  a.section("controller", Presence::required, "adaptive impedance controller, eq. (16)",
+            [&] { describe(a, s.controller); });
+  a.section("simulation", Presence::required, "integration", [&] { describe(a, s.simulation); });
+  a.section("output", Presence::optional, "trace file settings; absent: defaults",
+            [&] { describe(a, s.output); });
+}
+
+}  // namespace aic::io::schema
