@@ -1,0 +1,617 @@
+"""The sweep folder: its plan, its run folders, running aic-sim, and the results table.
+
+Layout of a sweep folder OUT:
+
+    OUT/plan.json                 every run: index, folder, swept values, --set arguments, hash
+    OUT/sweep.yaml                the sweep definition with every value listed
+    OUT/runs/0007-<hash>/         one folder per run, <hash> = start of the scenario's SHA-256
+        scenario.yaml             `aic-sim --print-config` output (the resolved scenario)
+        trace.h5                  the HDF5 trace (docs/hdf5-format.md)
+        log.txt                   aic-sim's command line, stdout and stderr
+        result.json               written last: status, exit code, hash of scenario.yaml
+    OUT/results.csv               one row per run (written atomically)
+"""
+
+import csv
+import datetime
+import glob
+import hashlib
+import io
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import yaml
+
+from . import yamlio
+
+PLAN_FORMAT = "aic-sweep-plan"
+PLAN_VERSION = 1
+FINAL_STATUSES = ("completed", "diverged")  # a rerun would give the same result
+STATUSES = ("completed", "diverged", "interrupted", "config_error", "failed", "not_run")
+INTERRUPT_GRACE = 10.0  # s between forwarding Ctrl-C to aic-sim and killing it
+
+
+class SweepError(Exception):
+    """An error that stops the sweep before any run starts; the message says what and where."""
+
+
+# ---------------------------------------------------------------------------------------------
+# Files
+
+
+def atomic_write(path, text):
+    """Writes `text` to `path` through a temporary file in the same folder and a rename."""
+    tmp = f"{path}.tmp-{os.getpid()}"
+    try:
+        with open(tmp, "w", encoding="utf-8", newline="") as stream:
+            stream.write(text)
+            stream.flush()
+            os.fsync(stream.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def read_json(path):
+    try:
+        with open(path, encoding="utf-8") as stream:
+            return json.load(stream)
+    except (OSError, ValueError):
+        return None
+
+
+def utc_now():
+    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+
+
+# ---------------------------------------------------------------------------------------------
+# aic-sim
+
+
+def find_aic_sim(option=None):
+    """The aic-sim binary: --aic-sim, else $AIC_SIM, else `aic-sim` on PATH."""
+    candidate = option or os.environ.get("AIC_SIM") or shutil.which("aic-sim")
+    if not candidate:
+        raise SweepError("cannot find aic-sim: pass --aic-sim PATH or set AIC_SIM (or put "
+                         "aic-sim on PATH)")
+    source = "--aic-sim" if option else ("AIC_SIM" if os.environ.get("AIC_SIM") else "PATH")
+    path = shutil.which(candidate) if os.sep not in candidate else candidate
+    if not path or not os.path.isfile(path) or not os.access(path, os.X_OK):
+        raise SweepError(f"aic-sim given by {source} is not an executable file: {candidate}")
+    return os.path.abspath(path)
+
+
+def set_arguments(pairs):
+    """[(dotted key, value)] -> ["--set", "key=VALUE", ...] with the value as YAML flow text."""
+    arguments = []
+    for key, value in pairs:
+        arguments += ["--set", f"{key}={yamlio.flow(value)}"]
+    return arguments
+
+
+def print_config(aic_sim, base, pairs):
+    """Runs `aic-sim BASE --set ... --print-config`; returns (exit code, stdout, stderr)."""
+    command = [aic_sim, base, *set_arguments(pairs), "--print-config"]
+    try:
+        done = subprocess.run(command, stdin=subprocess.DEVNULL, capture_output=True,
+                              text=True, timeout=120, start_new_session=True)
+    except subprocess.TimeoutExpired:
+        return -1, "", "aic-sim --print-config did not answer within 120 s"
+    return done.returncode, done.stdout, done.stderr
+
+
+def scenario_hash(text):
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+# ---------------------------------------------------------------------------------------------
+# Plan
+
+
+def swept_columns(sweep):
+    """Column names of the swept values: `key`, or `key[0]`, `key[1]`, ... for list values."""
+    columns = []
+    for parameter in sweep.parameters:
+        width = max((len(v) for v in parameter.values if isinstance(v, list)), default=0)
+        if width == 0:
+            columns.append(parameter.key)
+        else:
+            columns += [f"{parameter.key}[{i}]" for i in range(width)]
+    return columns
+
+
+def check_base(sweep, aic_sim):
+    """Resolves the base scenario with the fixed settings and checks every swept key exists.
+
+    Returns {key: length of the base value} for parameters with `broadcast: true`.
+    """
+    code, text, error = print_config(aic_sim, sweep.base, sweep.fixed)
+    if code != 0:
+        raise SweepError(f"{sweep.source}: aic-sim does not accept the base scenario {sweep.base}"
+                         f" with the fixed settings (exit code {code}):\n{error.strip()}")
+    try:
+        base_tree = yamlio.loads(text, "aic-sim --print-config")
+    except yamlio.YamlError as e:
+        raise SweepError(f"cannot read the resolved base scenario: {e}") from None
+    lengths = {}
+    for parameter in sweep.parameters:
+        try:
+            value = yamlio.lookup(base_tree, parameter.key)
+        except KeyError as e:
+            raise SweepError(f"{sweep.source}: parameters.{parameter.key}: {e.args[0]} in the "
+                             f"scenario {sweep.base}") from None
+        if isinstance(value, dict):
+            raise SweepError(f"{sweep.source}: parameters.{parameter.key}: is a whole section "
+                             f"of the scenario, not a value")
+        if parameter.broadcast is True:
+            if not isinstance(value, list):
+                raise SweepError(f"{sweep.source}: parameters.{parameter.key}.broadcast: true "
+                                 f"needs a list in the base scenario, but it holds {value!r}")
+            lengths[parameter.key] = len(value)
+    return lengths
+
+
+def point_pairs(sweep, point, lengths):
+    """The (key, value) overrides of one run: the fixed ones, then the swept ones."""
+    pairs = list(sweep.fixed)
+    for parameter in sweep.parameters:
+        pairs.append((parameter.key, parameter.scenario_value(point[parameter.key],
+                                                              lengths.get(parameter.key))))
+    return pairs
+
+
+def run_name(index, digest, count):
+    width = max(4, len(str(count - 1)))
+    return f"{index:0{width}d}-{digest[:10]}"
+
+
+def make_plan(sweep, aic_sim, out_dir, jobs, stop=None):
+    """Resolves every point with aic-sim --print-config and writes plan.json and the
+    scenario.yaml of each run folder. A point aic-sim rejects becomes a config_error run."""
+    lengths = check_base(sweep, aic_sim)
+    points = sweep.points()
+    pairs = [point_pairs(sweep, point, lengths) for point in points]
+
+    def resolve(i):
+        if stop is not None and stop.requested:
+            return None
+        return print_config(aic_sim, sweep.base, pairs[i])
+
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        answers = list(pool.map(resolve, range(len(points))))
+    if stop is not None and stop.requested:
+        raise KeyboardInterrupt
+
+    os.makedirs(os.path.join(out_dir, "runs"), exist_ok=True)
+    runs = []
+    for i, (point, run_pairs, (code, text, error)) in enumerate(zip(points, pairs, answers)):
+        set_text = [[key, yamlio.flow(value)] for key, value in run_pairs]
+        if code == 0:
+            digest = scenario_hash(text)
+            problem = None
+        else:
+            unresolved = "\n".join([sweep.base] + [f"{k}={v}" for k, v in set_text])
+            digest = scenario_hash("unresolved\n" + unresolved)
+            problem = error.strip() or f"aic-sim --print-config exited with code {code}"
+        name = run_name(i, digest, len(points))
+        folder = os.path.join(out_dir, "runs", name)
+        os.makedirs(folder, exist_ok=True)
+        if problem is None:
+            scenario_file = os.path.join(folder, "scenario.yaml")
+            if not os.path.exists(scenario_file) or open(scenario_file).read() != text:
+                atomic_write(scenario_file, text)
+        else:
+            record_config_error(folder, digest, code, problem, pairs=set_text)
+        runs.append({"index": i, "name": name, "values": point, "set": set_text,
+                     "hash": digest, "config_error": problem})
+
+    plan = {"format": PLAN_FORMAT, "version": PLAN_VERSION, "created_utc": utc_now(),
+            "aic_sim": aic_sim, "base": sweep.base, "combine": sweep.combine,
+            "parameters": [p.key for p in sweep.parameters], "columns": swept_columns(sweep),
+            "runs": runs}
+    atomic_write(os.path.join(out_dir, "plan.json"), json.dumps(plan, indent=1) + "\n")
+    atomic_write(os.path.join(out_dir, "sweep.yaml"),
+                 yaml.safe_dump(sweep.to_yaml_dict(), sort_keys=False, width=100))
+    return plan
+
+
+def load_plan(out_dir):
+    path = os.path.join(out_dir, "plan.json")
+    plan = read_json(path)
+    if plan is None:
+        if not os.path.exists(path):
+            raise SweepError(f"{out_dir}: not a sweep folder (no plan.json)")
+        raise SweepError(f"{path}: unreadable or not JSON")
+    if plan.get("format") != PLAN_FORMAT or plan.get("version") != PLAN_VERSION:
+        raise SweepError(f"{path}: not an {PLAN_FORMAT} version {PLAN_VERSION} file")
+    return plan
+
+
+# ---------------------------------------------------------------------------------------------
+# One run
+
+
+def run_folder(out_dir, run):
+    return os.path.join(out_dir, "runs", run["name"])
+
+
+def read_result(out_dir, run):
+    """The result.json of a run if it belongs to the run's current scenario, else None."""
+    result = read_json(os.path.join(run_folder(out_dir, run), "result.json"))
+    if not isinstance(result, dict) or result.get("hash") != run["hash"]:
+        return None
+    if result.get("status") not in STATUSES:
+        return None
+    return result
+
+
+def is_done(out_dir, run):
+    """True if the run finished with a final status for exactly this scenario."""
+    result = read_result(out_dir, run)
+    return (result is not None and result["status"] in FINAL_STATUSES
+            and os.path.isfile(os.path.join(run_folder(out_dir, run), "trace.h5")))
+
+
+def record_config_error(folder, digest, code, message, pairs):
+    with open(os.path.join(folder, "log.txt"), "w", encoding="utf-8") as log:
+        log.write("# aic-sim --print-config with\n")
+        for key, value in pairs:
+            log.write(f"#   --set {key}={value}\n")
+        log.write(message + "\n")
+    write_result(folder, {"status": "config_error", "exit_code": code, "hash": digest,
+                          "status_message": message.splitlines()[-1] if message else "",
+                          "started_utc": utc_now(), "elapsed": 0.0})
+
+
+def write_result(folder, result):
+    atomic_write(os.path.join(folder, "result.json"), json.dumps(result, indent=1) + "\n")
+
+
+def trace_status(path):
+    """(status, status_message) from a trace's root attributes, or (None, why not)."""
+    try:
+        import h5py
+        with h5py.File(path, "r") as trace:
+            status = trace.attrs.get("status")
+            message = trace.attrs.get("status_message", "")
+    except (OSError, ValueError) as error:
+        return None, f"cannot read {os.path.basename(path)}: {error}"
+    if isinstance(status, bytes):
+        status = status.decode()
+    if isinstance(message, bytes):
+        message = message.decode()
+    return (str(status) if status is not None else None), str(message)
+
+
+class Running:
+    """An aic-sim process of one run."""
+
+    def __init__(self, out_dir, plan, run):
+        self.run = run
+        self.folder = run_folder(out_dir, run)
+        os.makedirs(self.folder, exist_ok=True)
+        for stale in ["result.json", "trace.h5"] + [os.path.basename(p) for p in glob.glob(
+                os.path.join(glob.escape(self.folder), "trace.h5.tmp*"))]:
+            path = os.path.join(self.folder, stale)
+            if os.path.exists(path):
+                os.unlink(path)
+        command = [plan["aic_sim"], plan["base"]]
+        for key, value in run["set"]:
+            command += ["--set", f"{key}={value}"]
+        command += ["-o", "trace.h5", "--quiet"]
+        self.log = open(os.path.join(self.folder, "log.txt"), "w", encoding="utf-8")
+        self.log.write("# " + " ".join(_quote(c) for c in command) + "\n")
+        self.log.write(f"# started {utc_now()} on {os.uname().nodename}\n")
+        self.log.flush()
+        self.started_utc = utc_now()
+        self.started = time.monotonic()
+        self.signalled = False
+        self.process = subprocess.Popen(command, cwd=self.folder, stdin=subprocess.DEVNULL,
+                                        stdout=self.log, stderr=subprocess.STDOUT,
+                                        start_new_session=True)
+
+    def interrupt(self):
+        self.signalled = True
+        _signal_group(self.process, signal.SIGINT)
+
+    def kill(self):
+        self.signalled = True
+        _signal_group(self.process, signal.SIGKILL)
+
+    def finish(self, code):
+        """Records the outcome of the finished process in result.json; returns the result."""
+        elapsed = time.monotonic() - self.started
+        self.log.close()
+        trace = os.path.join(self.folder, "trace.h5")
+        status, message = (trace_status(trace) if os.path.exists(trace)
+                           else (None, "no trace written"))
+        if code == 0 and status == "completed":
+            outcome = "completed"
+        elif code == 1 and status in ("diverged", "interrupted"):
+            outcome = status
+        elif code == 2:
+            outcome, message = "config_error", _last_log_line(self.folder)
+        elif self.signalled:
+            outcome = "interrupted"
+            message = message or "stopped by aic-sweep"
+        else:
+            outcome = "failed"
+            how = f"killed by signal {-code}" if code < 0 else f"exit code {code}"
+            found = f"trace status {status!r}" if status else message
+            message = f"aic-sim {how}, {found}; {_last_log_line(self.folder)}".rstrip("; ")
+        result = {"status": outcome, "exit_code": code, "hash": self.run["hash"],
+                  "status_message": message or "", "started_utc": self.started_utc,
+                  "elapsed": round(elapsed, 6)}
+        write_result(self.folder, result)
+        return result
+
+
+def _quote(word):
+    if word and all(c.isalnum() or c in "-_./=,:+[]" for c in word):
+        return word
+    return "'" + word.replace("'", "'\\''") + "'"
+
+
+def _signal_group(process, signum):
+    try:
+        os.killpg(process.pid, signum)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+def _last_log_line(folder):
+    try:
+        with open(os.path.join(folder, "log.txt"), encoding="utf-8", errors="replace") as log:
+            lines = [line.strip() for line in log if line.strip() and not line.startswith("# ")]
+    except OSError:
+        return ""
+    return lines[-1] if lines else ""
+
+
+# ---------------------------------------------------------------------------------------------
+# Running many
+
+
+class StopRequest:
+    """Turns SIGINT and SIGTERM into a request the scheduler acts on."""
+
+    def __init__(self):
+        self.count = 0
+        self.first = None
+        self._previous = {}
+
+    @property
+    def requested(self):
+        return self.count > 0
+
+    def _handler(self, signum, frame):
+        self.count += 1
+        if self.first is None:
+            self.first = time.monotonic()
+
+    def __enter__(self):
+        for signum in (signal.SIGINT, signal.SIGTERM):
+            self._previous[signum] = signal.signal(signum, self._handler)
+        return self
+
+    def __exit__(self, *exc):
+        for signum, handler in self._previous.items():
+            signal.signal(signum, handler)
+        return False
+
+
+class Progress:
+    """One status line on stderr: animated on a terminal, one line per change otherwise."""
+
+    def __init__(self, total, skipped, quiet=False, stream=None):
+        self.stream = stream or sys.stderr
+        self.total = total
+        self.done = skipped
+        self.failed = 0
+        self.running = 0
+        self.quiet = quiet
+        self.tty = self.stream.isatty()
+        self.shown = False
+
+    def line(self):
+        left = self.total - self.done - self.running
+        return (f"aic-sweep: {self.done}/{self.total} done, {self.failed} failed, "
+                f"{self.running} running, {left} left")
+
+    def update(self, note=None, finished=False):
+        """Redraws the line; off a terminal, prints it only when a run has finished."""
+        if self.quiet:
+            return
+        if self.tty:
+            if note:
+                self.stream.write("\r\033[K" + note + "\n")
+            self.stream.write("\r\033[K" + self.line())
+            self.shown = True
+        elif finished:
+            self.stream.write((note + "\n") if note else "")
+            self.stream.write(self.line() + "\n")
+        self.stream.flush()
+
+    def close(self):
+        if self.shown and self.tty and not self.quiet:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def execute(out_dir, plan, indices, jobs, stop, quiet=False):
+    """Runs the given runs of the plan, `jobs` at a time; skips runs already done.
+
+    Returns (number run now, number skipped, interrupted?).
+    """
+    runs = [plan["runs"][i] for i in indices]
+    todo = [run for run in runs if run["config_error"] is None and not is_done(out_dir, run)]
+    skipped = len(runs) - len(todo)
+    progress = Progress(len(runs), skipped, quiet)
+    progress.failed = sum(1 for run in runs if run["config_error"] is not None)
+    if skipped and not quiet:
+        sys.stderr.write(f"aic-sweep: {skipped} of {len(runs)} runs already have a result "
+                         f"for the same scenario; not running them again\n")
+    progress.update(finished=True)
+    running = []
+    forwarded = False
+    started = 0
+    try:
+        while todo or running:
+            if stop.requested and not forwarded:
+                forwarded = True
+                todo.clear()
+                for r in running:
+                    r.interrupt()
+                if running and not quiet:
+                    progress.update(f"aic-sweep: stopping; waiting for {len(running)} "
+                                    f"runs to stop")
+            if forwarded and running and (stop.count > 1 or
+                                          time.monotonic() - stop.first > INTERRUPT_GRACE):
+                for r in running:
+                    r.kill()
+            while todo and len(running) < jobs and not stop.requested:
+                running.append(Running(out_dir, plan, todo.pop(0)))
+                started += 1
+                progress.running = len(running)
+                progress.update()
+            for r in list(running):
+                code = r.process.poll()
+                if code is None:
+                    continue
+                running.remove(r)
+                result = r.finish(code)
+                progress.running = len(running)
+                progress.done += 1
+                note = None
+                if result["status"] != "completed":
+                    progress.failed += 1
+                    note = (f"aic-sweep: run {r.run['name']}: {result['status']}: "
+                            f"{result['status_message']}")
+                progress.update(note, finished=True)
+            time.sleep(0.02)
+    finally:
+        for r in running:  # only reached on an unexpected exception
+            r.kill()
+            r.finish(r.process.wait())
+        progress.close()
+    return started, skipped, stop.requested
+
+
+# ---------------------------------------------------------------------------------------------
+# Results table
+
+
+def read_summary(path):
+    """[(column, value)] of the /summary group of a trace; vectors become name[i]."""
+    import h5py
+    import numpy
+    columns = []
+    with h5py.File(path, "r") as trace:
+        if "summary" not in trace:
+            return columns
+        for name, dataset in trace["summary"].items():
+            if not isinstance(dataset, h5py.Dataset):
+                continue
+            value = dataset[()]
+            array = numpy.asarray(value)
+            if array.ndim == 0:
+                columns.append((name, _scalar(array.item())))
+            else:
+                for i, item in enumerate(array.reshape(-1).tolist()):
+                    columns.append((f"{name}[{i}]", _scalar(item)))
+    return columns
+
+
+def _scalar(value):
+    if isinstance(value, bytes):
+        return value.decode()
+    return value
+
+
+def format_cell(value):
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, (list, dict)):
+        return yamlio.flow(value)
+    return str(value)
+
+
+def swept_cells(plan, run):
+    cells = {}
+    for key in plan["parameters"]:
+        value = run["values"][key]
+        if isinstance(value, list):
+            for i, item in enumerate(value):
+                cells[f"{key}[{i}]"] = item
+        else:
+            cells[key] = value
+    return cells
+
+
+def build_table(out_dir, plan):
+    """(header, rows, status counts) of the results table; rows are lists of cells."""
+    fixed_columns = ["run", "run_dir"] + plan["columns"] + ["status", "exit_code",
+                                                            "status_message"]
+    metric_columns = []
+    records = []
+    counts = {status: 0 for status in STATUSES}
+    for run in plan["runs"]:
+        record = {"run": run["index"], "run_dir": f"runs/{run['name']}"}
+        record.update(swept_cells(plan, run))
+        result = read_result(out_dir, run)
+        metrics = []
+        if result is None:
+            record.update(status="not_run", exit_code=None, status_message="")
+        else:
+            record.update(status=result["status"], exit_code=result["exit_code"],
+                          status_message=result.get("status_message", ""))
+            trace = os.path.join(run_folder(out_dir, run), "trace.h5")
+            if os.path.exists(trace):
+                try:
+                    metrics = read_summary(trace)
+                except (OSError, ValueError, KeyError) as error:
+                    if record["status"] in FINAL_STATUSES:
+                        record["status"] = "failed"
+                    record["status_message"] = f"cannot read the summary of trace.h5: {error}"
+        for column, value in metrics:
+            if column not in metric_columns:
+                metric_columns.append(column)
+            record[column] = value
+        counts[record["status"]] += 1
+        records.append(record)
+    header = fixed_columns + metric_columns
+    rows = [[record.get(column) for column in header] for record in records]
+    return header, rows, counts
+
+
+def write_table(out_dir, plan):
+    """Writes OUT/results.csv atomically; returns the status counts."""
+    header, rows, counts = build_table(out_dir, plan)
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(header)
+    for row in rows:
+        writer.writerow([format_cell(cell) for cell in row])
+    atomic_write(os.path.join(out_dir, "results.csv"), buffer.getvalue())
+    return counts
+
+
+def describe_counts(counts):
+    return ", ".join(f"{n} {status}" for status, n in counts.items() if n)

@@ -1,0 +1,265 @@
+"""Command line of aic-sweep. See `aic-sweep --help` and docs/sweeps.md."""
+
+import argparse
+import os
+import sys
+import time
+
+from . import runs as runsmod
+from . import slurm as slurmmod
+from . import spec as specmod
+from . import yamlio
+
+EXIT_OK, EXIT_NOT_ALL_COMPLETED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+DESCRIPTION = """\
+Runs aic-sim over a grid, a zip or random samples of scenario settings, locally or as a Slurm
+job array, and gathers the /summary metrics of every trace into OUT/results.csv.
+
+exit codes: 0 every run completed; 1 the sweep finished but some runs did not complete
+(diverged, failed, config_error, not_run); 2 bad usage or sweep definition (nothing run);
+130 interrupted (state left resumable: rerun the same command)."""
+
+
+def _key_value(text, option):
+    if "=" not in text:
+        raise specmod.SpecError(f"{option} {text!r}: expected KEY=VALUE")
+    key, value = text.split("=", 1)
+    return key.strip(), yamlio.loads(value, f"{option} {key.strip()}")
+
+
+def _add_definition(parser):
+    group = parser.add_argument_group("sweep definition (a file, the command line, or both)")
+    group.add_argument("sweep", nargs="?", metavar="SWEEP.yaml",
+                       help="sweep file (keys: base, set, combine, parameters)")
+    group.add_argument("--base", metavar="SCENARIO.yaml", help="base scenario (replaces the "
+                       "file's base)")
+    group.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                       help="fixed setting for every run, VALUE as YAML (repeatable)")
+    group.add_argument("--param", action="append", default=[], metavar="KEY=SPEC",
+                       help="swept key; SPEC is YAML: a list of values, or {values: [...]}, "
+                       "{range: {start, stop, num|step}}, {random: {...}}, with optional "
+                       "broadcast (repeatable)")
+    group.add_argument("--combine", choices=("product", "zip"),
+                       help="how parameters combine (default: the file's, else product)")
+    parser.add_argument("-o", "--output", required=True, metavar="OUT",
+                        help="sweep folder (created; reused to resume)")
+    parser.add_argument("--aic-sim", metavar="PATH",
+                        help="aic-sim binary (default: $AIC_SIM, else aic-sim on PATH)")
+    parser.add_argument("--dry-run", action="store_true",
+                        help="list the runs and exit without running or writing anything")
+    parser.add_argument("-q", "--quiet", action="store_true", help="no progress line")
+
+
+def _default_jobs():
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
+
+
+def _positive(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
+    return value
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(
+        prog="aic-sweep", description=DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    run = commands.add_parser("run", help="run the sweep on this machine",
+                              description="Run every point with aic-sim, -j at a time, into "
+                              "OUT/runs/, and write OUT/results.csv.")
+    _add_definition(run)
+    run.add_argument("-j", "--jobs", type=_positive, default=_default_jobs(),
+                     help="runs at a time (default: all cores, %(default)s here)")
+
+    submit = commands.add_parser("slurm", help="submit the sweep as a Slurm job array",
+                                 description="Plan the sweep here, write the batch scripts into "
+                                 "OUT/slurm/ and submit them with sbatch: a job array for the "
+                                 "runs and a job that writes OUT/results.csv after it.")
+    _add_definition(submit)
+    submit.add_argument("--tasks", type=_positive,
+                        help="array tasks (default: one per run, at most "
+                        f"{slurmmod.MAX_ARRAY_TASKS}); runs are split in contiguous chunks")
+    submit.add_argument("--limit", type=_positive, default=16,
+                        help="array tasks running at a time (sbatch --array=...%%LIMIT, "
+                        "default %(default)s)")
+    submit.add_argument("--cpus-per-task", type=_positive, default=1,
+                        help="CPUs per task; a task runs that many aic-sim at a time")
+    submit.add_argument("--job-name", default="aic-sweep")
+    submit.add_argument("--partition")
+    submit.add_argument("--account")
+    submit.add_argument("--qos")
+    submit.add_argument("--time", help="time limit per task, as sbatch --time")
+    submit.add_argument("--mem", help="memory per task, as sbatch --mem")
+    submit.add_argument("--sbatch-arg", action="append", metavar="ARG",
+                        help="extra sbatch option for both jobs, e.g. --sbatch-arg=--exclusive")
+    submit.add_argument("--no-submit", action="store_true",
+                        help="plan and write the batch scripts, but do not call sbatch")
+    submit.add_argument("--no-collect-job", action="store_true",
+                        help="do not submit the job that writes results.csv after the array")
+    submit.add_argument("--wait", action="store_true",
+                        help="wait for the jobs to end (Ctrl-C cancels them), then write "
+                        "results.csv here")
+
+    collect = commands.add_parser("collect", help="write OUT/results.csv from the run folders")
+    collect.add_argument("output", metavar="OUT", help="sweep folder")
+    collect.add_argument("-q", "--quiet", action="store_true")
+
+    task = commands.add_parser("task", help="run one array task's share (used by the batch "
+                               "script)")
+    task.add_argument("output", metavar="OUT", help="sweep folder")
+    task.add_argument("--runs-file", required=True, help="the array's .runs file")
+    task.add_argument("--task", type=int, required=True, help="task index, 0-based")
+    task.add_argument("-j", "--jobs", type=_positive, default=1)
+    task.add_argument("-q", "--quiet", action="store_true")
+    return parser
+
+
+def load_sweep(args):
+    cli = {
+        "cli_base": args.base,
+        "cli_set": [_key_value(text, "--set") for text in args.set],
+        "cli_params": [_key_value(text, "--param") for text in args.param],
+        "cli_combine": args.combine,
+    }
+    if args.sweep:
+        if not os.path.isfile(args.sweep):
+            raise specmod.SpecError(f"{args.sweep}: no such sweep file")
+        return specmod.load(args.sweep, **cli)
+    if not args.base:
+        raise specmod.SpecError("give a sweep file, or --base with --param")
+    return specmod.parse(None, "command line", os.getcwd(), **cli)
+
+
+def print_dry_run(sweep, lengths):
+    points = sweep.points()
+    print(f"base: {sweep.base}")
+    for key, value in sweep.fixed:
+        print(f"set:  {key}={yamlio.flow(value)}")
+    print(f"{len(points)} runs ({sweep.combine} of {', '.join(p.key for p in sweep.parameters)})")
+    for i, point in enumerate(points):
+        swept = runsmod.point_pairs(sweep, point, lengths)[len(sweep.fixed):]
+        print(f"{i:4d}  " + "  ".join(f"{k}={yamlio.flow(v)}" for k, v in swept))
+
+
+def _exit_code(counts):
+    return EXIT_OK if counts["completed"] == sum(counts.values()) else EXIT_NOT_ALL_COMPLETED
+
+
+def _report(out_dir, counts, quiet):
+    if not quiet:
+        sys.stderr.write(f"aic-sweep: {os.path.join(out_dir, 'results.csv')}: "
+                         f"{runsmod.describe_counts(counts)}\n")
+
+
+def command_run(args, stop):
+    sweep = load_sweep(args)
+    aic_sim = runsmod.find_aic_sim(args.aic_sim)
+    if args.dry_run:
+        print_dry_run(sweep, runsmod.check_base(sweep, aic_sim))
+        return EXIT_OK
+    out_dir = args.output
+    plan = runsmod.make_plan(sweep, aic_sim, out_dir, args.jobs, stop)
+    _, _, interrupted = runsmod.execute(out_dir, plan, range(len(plan["runs"])), args.jobs,
+                                        stop, args.quiet)
+    counts = runsmod.write_table(out_dir, plan)
+    _report(out_dir, counts, args.quiet)
+    if interrupted:
+        sys.stderr.write("aic-sweep: interrupted; run the same command again to finish the "
+                         "sweep (finished runs are kept)\n")
+        return EXIT_INTERRUPTED
+    return _exit_code(counts)
+
+
+def command_slurm(args, stop):
+    sweep = load_sweep(args)
+    aic_sim = runsmod.find_aic_sim(args.aic_sim)
+    if args.dry_run:
+        print_dry_run(sweep, runsmod.check_base(sweep, aic_sim))
+        return EXIT_OK
+    out_dir = args.output
+    plan = runsmod.make_plan(sweep, aic_sim, out_dir, _default_jobs(), stop)
+    pending = [run["index"] for run in plan["runs"]
+               if run["config_error"] is None and not runsmod.is_done(out_dir, run)]
+    if not pending:
+        counts = runsmod.write_table(out_dir, plan)
+        sys.stderr.write("aic-sweep: every run already has a result; nothing to submit\n")
+        _report(out_dir, counts, args.quiet)
+        return _exit_code(counts)
+    number, array_script, tasks = slurmmod.write_scripts(out_dir, plan, pending, args)
+    if args.no_submit:
+        print(array_script)
+        return EXIT_OK
+    since = time.time()
+    array_job = slurmmod.sbatch(array_script)
+    job_ids = [array_job]
+    entry = {"submission": number, "array_job": array_job, "tasks": tasks,
+             "runs": len(pending), "submitted_utc": runsmod.utc_now()}
+    if not args.no_collect_job:
+        collect_script = slurmmod.write_collect_script(out_dir, number, array_job, args)
+        entry["collect_job"] = slurmmod.sbatch(collect_script)
+        job_ids.append(entry["collect_job"])
+    slurmmod.record_jobs(out_dir, entry)
+    print(f"submitted {len(pending)} runs as job array {array_job} ({tasks} tasks, at most "
+          f"{min(args.limit, tasks)} at a time)"
+          + (f"; results.csv by job {entry['collect_job']}" if "collect_job" in entry else ""))
+    if not args.wait:
+        return EXIT_OK
+    if not slurmmod.wait(out_dir, plan, job_ids, pending, since, stop, args.quiet):
+        return EXIT_INTERRUPTED
+    counts = runsmod.write_table(out_dir, plan)
+    _report(out_dir, counts, args.quiet)
+    return _exit_code(counts)
+
+
+def command_collect(args, stop):
+    plan = runsmod.load_plan(args.output)
+    counts = runsmod.write_table(args.output, plan)
+    _report(args.output, counts, args.quiet)
+    return _exit_code(counts)
+
+
+def command_task(args, stop):
+    plan = runsmod.load_plan(args.output)
+    listing = runsmod.read_json(args.runs_file)
+    if not isinstance(listing, dict) or "runs" not in listing or "tasks" not in listing:
+        raise runsmod.SweepError(f"{args.runs_file}: not a runs file of aic-sweep")
+    if not 0 <= args.task < listing["tasks"]:
+        raise runsmod.SweepError(f"--task {args.task}: outside 0..{listing['tasks'] - 1}")
+    mine = slurmmod.chunk(listing["runs"], listing["tasks"], args.task)
+    names = ", ".join(plan["runs"][i]["name"] for i in mine)
+    print(f"task {args.task} of {listing['tasks']} on {os.uname().nodename}: runs {names}",
+          flush=True)
+    _, _, interrupted = runsmod.execute(args.output, plan, mine, args.jobs, stop, quiet=True)
+    for i in mine:
+        run = plan["runs"][i]
+        result = runsmod.read_result(args.output, run)
+        print(f"{run['name']}: {result['status'] if result else 'not_run'}", flush=True)
+    return EXIT_INTERRUPTED if interrupted else EXIT_OK
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    handlers = {"run": command_run, "slurm": command_slurm, "collect": command_collect,
+                "task": command_task}
+    with runsmod.StopRequest() as stop:
+        try:
+            return handlers[args.command](args, stop)
+        except (specmod.SpecError, runsmod.SweepError, yamlio.YamlError) as error:
+            sys.stderr.write(f"aic-sweep: error: {error}\n")
+            return EXIT_USAGE
+        except KeyboardInterrupt:
+            sys.stderr.write("aic-sweep: interrupted before any run started\n")
+            return EXIT_INTERRUPTED
+        except BrokenPipeError:
+            return EXIT_OK
