@@ -1,0 +1,15 @@
+# Regression comparison of two aic-trace HDF5 files: reading, tolerances, the comparison on the
+# reference's time grid and the text/JSON reports. HDF5 and yaml-cpp stay private.
+add_library(aic_compare
+  src/compare.cpp
+  src/report.cpp
+  src/scenario.cpp
+  src/tolerance.cpp
+  src/trace.cpp)
+add_library(aic::compare ALIAS aic_compare)
+target_include_directories(aic_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(aic_compare SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(aic_compare PRIVATE ${HDF5_CXX_DEFINITIONS})
+target_link_libraries(aic_compare PRIVATE ${HDF5_CXX_LIBRARIES} yaml-cpp aic_warnings
+  PUBLIC aic_sanitizers)
+target_compile_features(aic_compare PUBLIC cxx_std_20)

@@ -1,0 +1,18 @@
+#pragma once
+
+#include <iosfwd>
+
+#include "aic/compare/compare.hpp"
+
+namespace aic::compare {
+
+/// Writes the report as aligned text: the two files, what differs between their attributes and
+/// stored scenarios, one table row per dataset, the file-level problems and a final verdict line
+/// starting with "PASS" or "FAIL".
+void write_text(std::ostream& out, const Report& report);
+
+/// Writes the report as one JSON object (schema in docs/compare.md). Non-finite numbers, which
+/// JSON cannot hold, are written as the strings "NaN", "Infinity" and "-Infinity".
+void write_json(std::ostream& out, const Report& report);
+
+}  // namespace aic::compare

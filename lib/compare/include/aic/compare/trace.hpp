@@ -1,0 +1,57 @@
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aic::compare {
+
+/// One trace dataset of an aic-trace file (see docs/hdf5-format.md): `rows` samples along time,
+/// `columns` values per sample (1 for an N-vector), stored row-major.
+struct TraceDataset {
+  std::string path;  ///< absolute HDF5 path, e.g. "/joint/position"
+  std::size_t rows = 0;
+  std::size_t columns = 0;
+  std::vector<double> values;  ///< rows * columns, value (i, j) at values[i * columns + j]
+
+  [[nodiscard]] double at(std::size_t row, std::size_t column) const {
+    return values[row * columns + column];
+  }
+};
+
+/// The root attributes of an aic-trace file; the optional ones are nullopt when absent.
+struct TraceAttributes {
+  std::string format;  ///< always "aic-trace"
+  long long format_version = 0;
+  std::optional<std::string> software_version;
+  std::optional<std::string> source_revision;
+  std::optional<std::string> scenario;  ///< resolved scenario as YAML text
+  std::optional<std::string> status;    ///< completed, diverged or interrupted
+  std::optional<std::string> status_message;
+  std::optional<std::string> created_utc;
+};
+
+/// An aic-trace file in memory: its attributes, the time grid and every trace dataset (all
+/// datasets except /time and those under /summary), sorted by path.
+struct TraceFile {
+  std::string file;  ///< the name it was read from, for messages
+  TraceAttributes attributes;
+  std::vector<double> time;  ///< /time, s, finite and strictly increasing
+  std::vector<TraceDataset> datasets;
+
+  /// The dataset at `path`, or nullptr.
+  [[nodiscard]] const TraceDataset* find(const std::string& path) const;
+};
+
+/// The format_version this reader understands.
+inline constexpr long long kSupportedFormatVersion = 1;
+
+/// Reads an aic-trace file. Throws Error, naming the file and the reason, when the file is
+/// missing or unreadable, is not HDF5, has no `format` attribute equal to "aic-trace", has an
+/// unsupported format_version, has no /time or a /time that is empty, not finite or not strictly
+/// increasing, or has a trace dataset that is not numeric, not 1-D or 2-D, or whose row count is
+/// not the length of /time.
+[[nodiscard]] TraceFile read_trace(const std::string& file);
+
+}  // namespace aic::compare

@@ -1,0 +1,284 @@
+#include "aic/compare/report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace aic::compare {
+
+namespace {
+
+std::string number(double value, int digits = 6) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  return buffer;
+}
+
+std::string or_absent(const std::optional<std::string>& text) {
+  return text ? *text : std::string("(absent)");
+}
+
+// Left-aligned columns separated by two spaces; trailing spaces trimmed.
+void write_table(std::ostream& out, const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> width;
+  for (const auto& row : rows) {
+    if (width.size() < row.size()) width.resize(row.size(), 0);
+    for (std::size_t j = 0; j < row.size(); ++j) width[j] = std::max(width[j], row[j].size());
+  }
+  for (const auto& row : rows) {
+    std::string line;
+    for (std::size_t j = 0; j < row.size(); ++j) {
+      line += row[j];
+      if (j + 1 < row.size()) line += std::string(width[j] - row[j].size() + 2, ' ');
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out << line << '\n';
+  }
+}
+
+std::string dataset_note(const DatasetResult& d) {
+  if (!d.problem.empty()) return d.problem;
+  std::string note;
+  auto add = [&note](const std::string& part) { note += (note.empty() ? "" : "; ") + part; };
+  if (d.nonfinite_mismatches > 0) {
+    add(std::to_string(d.nonfinite_mismatches) + " NaN/inf mismatch" +
+        (d.nonfinite_mismatches == 1 ? "" : "es"));
+  }
+  if (d.uncovered_samples > 0) {
+    add(std::to_string(d.uncovered_samples) + " sample" + (d.uncovered_samples == 1 ? "" : "s") +
+        " beyond the candidate's span");
+  }
+  return note;
+}
+
+void describe_file(std::vector<std::vector<std::string>>& rows, const char* role,
+                   const std::string& file, const std::optional<std::string>& status,
+                   const std::optional<std::string>& version,
+                   const std::optional<std::string>& revision, double start, double end,
+                   std::size_t samples) {
+  rows.push_back({role, file, "status " + or_absent(status), "version " + or_absent(version),
+                  "revision " + or_absent(revision),
+                  "t = [" + number(start, 10) + ", " + number(end, 10) + "] s",
+                  std::to_string(samples) + " samples"});
+}
+
+// JSON -----------------------------------------------------------------------------------------
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    const auto u = static_cast<unsigned char>(ch);
+    switch (ch) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (u < 0x20) {
+          char buffer[8];
+          std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(u));
+          out += buffer;
+        } else {
+          out += ch;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string json_string(const std::optional<std::string>& text) {
+  return text ? json_string(*text) : std::string("null");
+}
+
+std::string json_number(double value) {
+  if (std::isnan(value)) return "\"NaN\"";
+  if (std::isinf(value)) return value > 0 ? "\"Infinity\"" : "\"-Infinity\"";
+  return number(value, 17);
+}
+
+std::string json_bool(bool value) {
+  return value ? "true" : "false";
+}
+
+template <typename T, typename Write>
+void json_array(std::ostream& out, const std::vector<T>& items, const char* indent, Write write) {
+  if (items.empty()) {
+    out << "[]";
+    return;
+  }
+  out << "[\n";
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    out << indent << "  ";
+    write(items[i]);
+    out << (i + 1 < items.size() ? ",\n" : "\n");
+  }
+  out << indent << "]";
+}
+
+void json_file(std::ostream& out, const std::string& file, const std::optional<std::string>& status,
+               const std::optional<std::string>& message, const std::optional<std::string>& version,
+               const std::optional<std::string>& revision, double start, double end,
+               std::size_t samples) {
+  out << "{\"file\": " << json_string(file) << ", \"status\": " << json_string(status)
+      << ", \"status_message\": " << json_string(message)
+      << ", \"software_version\": " << json_string(version)
+      << ", \"source_revision\": " << json_string(revision)
+      << ", \"time_start\": " << json_number(start) << ", \"time_end\": " << json_number(end)
+      << ", \"samples\": " << samples << "}";
+}
+
+}  // namespace
+
+void write_text(std::ostream& out, const Report& report) {
+  std::vector<std::vector<std::string>> files;
+  describe_file(files, "reference", report.reference_file, report.status.reference,
+                report.software_version.reference, report.source_revision.reference,
+                report.reference_start, report.reference_end, report.reference_samples);
+  describe_file(files, "candidate", report.candidate_file, report.status.candidate,
+                report.software_version.candidate, report.source_revision.candidate,
+                report.candidate_start, report.candidate_end, report.candidate_samples);
+  write_table(out, files);
+  if (report.software_version.differs()) {
+    out << "software_version differs: " << or_absent(report.software_version.reference) << " -> "
+        << or_absent(report.software_version.candidate) << '\n';
+  }
+  if (report.source_revision.differs()) {
+    out << "source_revision differs: " << or_absent(report.source_revision.reference) << " -> "
+        << or_absent(report.source_revision.candidate) << '\n';
+  }
+  for (const std::string& note : report.scenario_notes) out << note << '\n';
+  if (report.scenario_differences.empty()) {
+    if (report.scenario_notes.empty()) out << "scenarios: identical\n";
+  } else {
+    out << "scenario differences (" << report.scenario_differences.size() << "):\n";
+    for (const ScenarioDifference& d : report.scenario_differences) {
+      out << "  " << d.key << ": " << or_absent(d.reference) << " -> " << or_absent(d.candidate)
+          << '\n';
+    }
+  }
+  out << '\n';
+
+  std::vector<std::vector<std::string>> rows;
+  rows.push_back({"dataset", "result", "failing", "worst excess", "at t [s]", "col", "reference",
+                  "candidate", "first fail [s]", "atol", "rtol", "dt [s]", "tolerance from",
+                  "note"});
+  for (const DatasetResult& d : report.datasets) {
+    std::vector<std::string> row{d.path, d.passed ? "pass" : "FAIL"};
+    if (d.problem.empty()) {
+      row.push_back(std::to_string(d.failing_samples) + "/" + std::to_string(d.samples));
+    } else {
+      row.push_back("-");
+    }
+    if (d.worst) {
+      row.insert(row.end(), {number(d.worst->excess), number(d.worst->time, 10),
+                             std::to_string(d.worst->column), number(d.worst->reference, 10),
+                             number(d.worst->candidate, 10)});
+    } else {
+      row.insert(row.end(), {"-", "-", "-", "-", "-"});
+    }
+    row.push_back(d.first_failure_time ? number(*d.first_failure_time, 10) : "-");
+    row.insert(row.end(), {number(d.tolerance.absolute), number(d.tolerance.relative),
+                           number(d.tolerance.time), d.tolerance_from, dataset_note(d)});
+    rows.push_back(std::move(row));
+  }
+  write_table(out, rows);
+
+  if (!report.candidate_only.empty()) {
+    out << "\nonly in the candidate (not compared):";
+    for (const std::string& path : report.candidate_only) out << ' ' << path;
+    out << '\n';
+  }
+  if (!report.unused_rules.empty()) {
+    out << "\ntolerance rules that decide no dataset:\n";
+    for (const UnusedRule& rule : report.unused_rules) {
+      out << "  " << rule.pattern << " (" << rule.origin << ")\n";
+    }
+  }
+  if (!report.problems.empty()) {
+    out << "\nproblems:\n";
+    for (const std::string& problem : report.problems) out << "  " << problem << '\n';
+  }
+  const std::size_t failed = report.failed_datasets();
+  out << '\n'
+      << (report.passed ? "PASS" : "FAIL") << ": " << failed << " of " << report.datasets.size()
+      << " datasets outside tolerance";
+  if (!report.problems.empty()) {
+    out << ", " << report.problems.size() << " file-level problem"
+        << (report.problems.size() == 1 ? "" : "s");
+  }
+  out << '\n';
+}
+
+void write_json(std::ostream& out, const Report& report) {
+  out << "{\n  \"passed\": " << json_bool(report.passed) << ",\n";
+  out << "  \"reference\": ";
+  json_file(out, report.reference_file, report.status.reference, report.status_message.reference,
+            report.software_version.reference, report.source_revision.reference,
+            report.reference_start, report.reference_end, report.reference_samples);
+  out << ",\n  \"candidate\": ";
+  json_file(out, report.candidate_file, report.status.candidate, report.status_message.candidate,
+            report.software_version.candidate, report.source_revision.candidate,
+            report.candidate_start, report.candidate_end, report.candidate_samples);
+  out << ",\n  \"software_version_differs\": " << json_bool(report.software_version.differs())
+      << ",\n  \"source_revision_differs\": " << json_bool(report.source_revision.differs())
+      << ",\n  \"problems\": ";
+  json_array(out, report.problems, "  ", [&out](const std::string& p) { out << json_string(p); });
+  out << ",\n  \"scenario_differences\": ";
+  json_array(out, report.scenario_differences, "  ", [&out](const ScenarioDifference& d) {
+    out << "{\"key\": " << json_string(d.key) << ", \"reference\": " << json_string(d.reference)
+        << ", \"candidate\": " << json_string(d.candidate) << "}";
+  });
+  out << ",\n  \"scenario_notes\": ";
+  json_array(out, report.scenario_notes, "  ",
+             [&out](const std::string& n) { out << json_string(n); });
+  out << ",\n  \"failed_datasets\": " << report.failed_datasets() << ",\n  \"datasets\": ";
+  json_array(out, report.datasets, "  ", [&out](const DatasetResult& d) {
+    out << "{\"path\": " << json_string(d.path) << ", \"passed\": " << json_bool(d.passed)
+        << ", \"problem\": " << (d.problem.empty() ? std::string("null") : json_string(d.problem))
+        << ", \"columns\": " << d.columns << ", \"samples\": " << d.samples
+        << ", \"failing_samples\": " << d.failing_samples
+        << ", \"nonfinite_mismatches\": " << d.nonfinite_mismatches
+        << ", \"uncovered_samples\": " << d.uncovered_samples << ", \"first_failure_time\": "
+        << (d.first_failure_time ? json_number(*d.first_failure_time) : std::string("null"))
+        << ", \"worst\": ";
+    if (d.worst) {
+      out << "{\"excess\": " << json_number(d.worst->excess)
+          << ", \"reference\": " << json_number(d.worst->reference)
+          << ", \"candidate\": " << json_number(d.worst->candidate)
+          << ", \"time\": " << json_number(d.worst->time) << ", \"row\": " << d.worst->row
+          << ", \"column\": " << d.worst->column << "}";
+    } else {
+      out << "null";
+    }
+    out << ", \"tolerance\": {\"atol\": " << json_number(d.tolerance.absolute)
+        << ", \"rtol\": " << json_number(d.tolerance.relative)
+        << ", \"time_tolerance\": " << json_number(d.tolerance.time)
+        << ", \"from\": " << json_string(d.tolerance_from) << "}}";
+  });
+  out << ",\n  \"candidate_only\": ";
+  json_array(out, report.candidate_only, "  ",
+             [&out](const std::string& p) { out << json_string(p); });
+  out << ",\n  \"unused_rules\": ";
+  json_array(out, report.unused_rules, "  ", [&out](const UnusedRule& r) {
+    out << "{\"pattern\": " << json_string(r.pattern) << ", \"origin\": " << json_string(r.origin)
+        << "}";
+  });
+  out << "\n}\n";
+}
+
+}  // namespace aic::compare

@@ -1,0 +1,187 @@
+#include "aic/compare/trace.hpp"
+
+#include <H5Cpp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "aic/compare/error.hpp"
+
+namespace aic::compare {
+
+const TraceDataset* TraceFile::find(const std::string& path) const {
+  const auto it = std::lower_bound(
+      datasets.begin(), datasets.end(), path,
+      [](const TraceDataset& dataset, const std::string& key) { return dataset.path < key; });
+  return it != datasets.end() && it->path == path ? &*it : nullptr;
+}
+
+namespace {
+
+std::string format_time(double t) {
+  std::ostringstream out;
+  out.precision(17);
+  out << t;
+  return out.str();
+}
+
+std::optional<std::string> string_attribute(const H5::H5File& h5, const std::string& file,
+                                            const char* name) {
+  if (!h5.attrExists(name)) return std::nullopt;
+  const H5::Attribute attribute = h5.openAttribute(name);
+  if (attribute.getTypeClass() != H5T_STRING) {
+    throw Error(file + ": root attribute '" + name + "' is not a string");
+  }
+  std::string value;
+  attribute.read(attribute.getStrType(), value);
+  // Fixed-length strings may carry trailing NULs.
+  while (!value.empty() && value.back() == '\0') value.pop_back();
+  return value;
+}
+
+TraceAttributes read_attributes(const H5::H5File& h5, const std::string& file) {
+  TraceAttributes attributes;
+  const auto format = string_attribute(h5, file, "format");
+  if (!format) {
+    throw Error(file + ": not an aic-trace file (the root attribute 'format' is missing)");
+  }
+  if (*format != "aic-trace") {
+    throw Error(file + ": not an aic-trace file (format is '" + *format +
+                "', expected 'aic-trace')");
+  }
+  attributes.format = *format;
+  if (!h5.attrExists("format_version")) {
+    throw Error(file + ": the root attribute 'format_version' is missing");
+  }
+  const H5::Attribute version = h5.openAttribute("format_version");
+  if (version.getTypeClass() != H5T_INTEGER || version.getSpace().getSimpleExtentNpoints() != 1) {
+    throw Error(file + ": the root attribute 'format_version' is not an integer");
+  }
+  long long version_value = 0;
+  version.read(H5::PredType::NATIVE_LLONG, &version_value);
+  if (version_value != kSupportedFormatVersion) {
+    throw Error(file + ": unsupported format_version " + std::to_string(version_value) +
+                " (this aic-compare reads version " + std::to_string(kSupportedFormatVersion) +
+                ")");
+  }
+  attributes.format_version = version_value;
+  attributes.software_version = string_attribute(h5, file, "software_version");
+  attributes.source_revision = string_attribute(h5, file, "source_revision");
+  attributes.scenario = string_attribute(h5, file, "scenario");
+  attributes.status = string_attribute(h5, file, "status");
+  attributes.status_message = string_attribute(h5, file, "status_message");
+  attributes.created_utc = string_attribute(h5, file, "created_utc");
+  return attributes;
+}
+
+TraceDataset read_dataset(const H5::DataSet& dataset, const std::string& path,
+                          const std::string& file) {
+  const H5T_class_t type_class = dataset.getTypeClass();
+  if (type_class != H5T_FLOAT && type_class != H5T_INTEGER) {
+    throw Error(file + ": dataset " + path + " is not numeric");
+  }
+  const H5::DataSpace space = dataset.getSpace();
+  const int rank = space.getSimpleExtentNdims();
+  if (rank != 1 && rank != 2) {
+    throw Error(file + ": dataset " + path + " has rank " + std::to_string(rank) +
+                " (a trace is N or N x k, time along the first axis)");
+  }
+  hsize_t dims[2] = {0, 1};
+  space.getSimpleExtentDims(dims);
+  TraceDataset result;
+  result.path = path;
+  result.rows = static_cast<std::size_t>(dims[0]);
+  result.columns = static_cast<std::size_t>(dims[1]);
+  result.values.resize(result.rows * result.columns);
+  if (!result.values.empty()) dataset.read(result.values.data(), H5::PredType::NATIVE_DOUBLE);
+  return result;
+}
+
+// Collects every dataset below `group` except those under /summary, depth first.
+void collect(const H5::Group& group, const std::string& prefix, const std::string& file,
+             std::vector<TraceDataset>& out) {
+  const hsize_t count = group.getNumObjs();
+  for (hsize_t i = 0; i < count; ++i) {
+    const std::string name = group.getObjnameByIdx(i);
+    const std::string path = prefix + "/" + name;
+    const H5O_type_t type = group.childObjType(name);
+    if (type == H5O_TYPE_GROUP) {
+      if (path == "/summary") continue;
+      collect(group.openGroup(name), path, file, out);
+    } else if (type == H5O_TYPE_DATASET) {
+      out.push_back(read_dataset(group.openDataSet(name), path, file));
+    }
+  }
+}
+
+void check_time(const TraceDataset& time, const std::string& file) {
+  if (time.columns != 1) {
+    throw Error(file + ": /time has " + std::to_string(time.columns) +
+                " columns, expected a vector");
+  }
+  if (time.rows == 0) throw Error(file + ": /time has no samples");
+  for (std::size_t i = 0; i < time.rows; ++i) {
+    const double t = time.values[i];
+    if (!std::isfinite(t)) {
+      throw Error(file + ": /time is not finite at row " + std::to_string(i));
+    }
+    if (i > 0 && !(t > time.values[i - 1])) {
+      throw Error(file + ": /time is not strictly increasing at row " + std::to_string(i) +
+                  " (t = " + format_time(t) + " after " + format_time(time.values[i - 1]) + ")");
+    }
+  }
+}
+
+}  // namespace
+
+TraceFile read_trace(const std::string& file) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(file, ec);
+  if (!fs::exists(status)) throw Error(file + ": no such file");
+  if (fs::is_directory(status)) throw Error(file + ": is a directory, not a trace file");
+  if (!std::ifstream(file, std::ios::binary)) throw Error(file + ": cannot open for reading");
+
+  H5::Exception::dontPrint();
+  bool is_hdf5 = false;
+  try {
+    is_hdf5 = H5::H5File::isHdf5(file);
+  } catch (const H5::Exception&) {
+    is_hdf5 = false;
+  }
+  if (!is_hdf5) throw Error(file + ": not an HDF5 file");
+
+  TraceFile trace;
+  trace.file = file;
+  try {
+    const H5::H5File h5(file, H5F_ACC_RDONLY);
+    trace.attributes = read_attributes(h5, file);
+    if (!h5.nameExists("time") || h5.childObjType("time") != H5O_TYPE_DATASET) {
+      throw Error(file + ": the dataset /time is missing");
+    }
+    std::vector<TraceDataset> datasets;
+    collect(h5, "", file, datasets);
+    const auto time = std::find_if(datasets.begin(), datasets.end(),
+                                   [](const TraceDataset& d) { return d.path == "/time"; });
+    check_time(*time, file);
+    trace.time = std::move(time->values);
+    datasets.erase(time);
+    for (const TraceDataset& dataset : datasets) {
+      if (dataset.rows != trace.time.size()) {
+        throw Error(file + ": dataset " + dataset.path + " has " + std::to_string(dataset.rows) +
+                    " rows but /time has " + std::to_string(trace.time.size()));
+      }
+    }
+    std::sort(datasets.begin(), datasets.end(),
+              [](const TraceDataset& a, const TraceDataset& b) { return a.path < b.path; });
+    trace.datasets = std::move(datasets);
+  } catch (const H5::Exception& e) {
+    throw Error(file + ": cannot read the HDF5 file: " + e.getDetailMsg());
+  }
+  return trace;
+}
+
+}  // namespace aic::compare
