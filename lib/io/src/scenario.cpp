@@ -287,7 +287,7 @@ class ScenarioReader {
                           describe_node(root));
       return;
     }
-    frames_.push_back(Frame{root, "", false, {}});
+    frames_.push_back(Frame{root, "", false, {}, true, root.Mark()});
     locations_[""] = provenance_.where("", root.Mark());
     schema::describe(*this, scenario);
     finish_frame();
@@ -307,10 +307,11 @@ class ScenarioReader {
       missing(path);
       failed_.insert(path);
     }
-    frames_.push_back(Frame{node.value_or(YAML::Node()), path, !node.has_value(), {}});
+    frames_.push_back(
+        Frame{node.value_or(YAML::Node()), path, !node.has_value(), {}, true, last_key_mark_});
     if (node) {
       present_.insert(path);
-      locations_[path] = provenance_.where(path, node->Mark());
+      locations_[path] = provenance_.where(path, last_key_mark_);
     }
     body();
     finish_frame();
@@ -424,6 +425,7 @@ class ScenarioReader {
     bool absent = false;  // section not given: read nothing, report nothing missing
     std::vector<std::string_view> declared;
     bool check_keys = true;
+    YAML::Mark key_mark;  // where the section's key is written (for "missing" messages)
   };
 
   template <class V, std::size_t... I>
@@ -439,7 +441,10 @@ class ScenarioReader {
     frame.declared.push_back(key);
     if (frame.absent) return std::nullopt;
     for (auto it = frame.node.begin(); it != frame.node.end(); ++it) {
-      if (it->first.IsScalar() && it->first.Scalar() == key) return it->second;
+      if (it->first.IsScalar() && it->first.Scalar() == key) {
+        last_key_mark_ = it->first.Mark();
+        return it->second;
+      }
     }
     return std::nullopt;
   }
@@ -452,7 +457,7 @@ class ScenarioReader {
   void missing(const std::string& path) {
     const Frame& parent = frames_.back();
     if (parent.absent) return;
-    problems_.push_back(provenance_.where(parent.path, parent.node.Mark()) + ": " + path +
+    problems_.push_back(provenance_.where(parent.path, parent.key_mark) + ": " + path +
                         ": missing required key");
   }
 
@@ -600,6 +605,7 @@ class ScenarioReader {
   const Provenance& provenance_;
   ModelDimensions dims_ = dimensions(ArmModel::planar2r);
   std::vector<Frame> frames_;
+  YAML::Mark last_key_mark_ = YAML::Mark::null_mark();
   std::vector<std::string> problems_;
   std::set<std::string> present_;
   std::set<std::string> failed_;
