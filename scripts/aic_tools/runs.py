@@ -453,10 +453,15 @@ def execute(out_dir, plan, indices, jobs, stop, quiet=False):
     Returns (number run now, number skipped, interrupted?).
     """
     runs = [plan["runs"][i] for i in indices]
+    rejected = [run for run in runs if run["config_error"] is not None]
     todo = [run for run in runs if run["config_error"] is None and not is_done(out_dir, run)]
-    skipped = len(runs) - len(todo)
-    progress = Progress(len(runs), skipped, quiet)
-    progress.failed = sum(1 for run in runs if run["config_error"] is not None)
+    skipped = len(runs) - len(todo) - len(rejected)
+    progress = Progress(len(runs), skipped + len(rejected), quiet)
+    progress.failed = len(rejected)
+    if rejected and not quiet:
+        sys.stderr.write(f"aic-sweep: aic-sim rejects the scenario of {len(rejected)} runs "
+                         f"(config_error), e.g. {rejected[0]['name']}: "
+                         f"{rejected[0]['config_error'].splitlines()[-1]}\n")
     if skipped and not quiet:
         sys.stderr.write(f"aic-sweep: {skipped} of {len(runs)} runs already have a result "
                          f"for the same scenario; not running them again\n")
