@@ -1,0 +1,79 @@
+"""Command line of aic-plot. See `aic-plot --help` and docs/sweeps.md."""
+
+import argparse
+import os
+import sys
+
+from . import plot_sweep, plot_trace, yamlio
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(
+        prog="aic-plot",
+        description="Figures as PNG files: the paper's figures from one aic-sim trace, or a "
+        "metric of a sweep's results.csv against one or two swept parameters.")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    trace = commands.add_parser(
+        "trace", help="the paper's figures from one trace",
+        description="Writes into DIR: " + ", ".join(f"{n}.png" for n in plot_trace.FIGURES) +
+        ". The desired path, the ring or wall, the true parameters and the torque limits are "
+        "read from the scenario stored in the trace.")
+    trace.add_argument("trace", metavar="TRACE.h5")
+    trace.add_argument("-o", "--output", required=True, metavar="DIR", help="folder for the PNGs")
+    trace.add_argument("--prefix", default="", help="prefix of the file names")
+    trace.add_argument("--only", metavar="NAME[,NAME...]",
+                       help="only these figures (" + ", ".join(plot_trace.FIGURES) + ")")
+    trace.add_argument("--dpi", type=int, default=120)
+
+    sweep = commands.add_parser(
+        "sweep", help="a metric against swept parameters",
+        description="One parameter (--x): a line per combination of the other swept columns. "
+        "Two (--x, --y): a heat map; the other swept columns must be fixed with --where. Runs "
+        "that did not complete are left out (grey cells in a heat map).")
+    sweep.add_argument("table", metavar="results.csv")
+    sweep.add_argument("--metric", required=True, help="column to show, e.g. "
+                       "rms_tracking_error_last_quarter")
+    sweep.add_argument("--x", required=True, metavar="COLUMN", help="swept column on the x axis")
+    sweep.add_argument("--y", metavar="COLUMN", help="second swept column: heat map")
+    sweep.add_argument("--where", action="append", default=[], metavar="COLUMN=VALUE",
+                       help="keep only runs with this value (repeatable)")
+    sweep.add_argument("--log-x", action="store_true", help="logarithmic x axis (line plot)")
+    sweep.add_argument("--log-metric", action="store_true", help="logarithmic metric axis or "
+                       "colour scale")
+    sweep.add_argument("-o", "--output", required=True, metavar="FILE.png")
+    sweep.add_argument("--dpi", type=int, default=120)
+    return parser
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command == "trace":
+            figures = plot_trace.FIGURES
+            if args.only:
+                figures = [name.strip() for name in args.only.split(",") if name.strip()]
+                unknown = [name for name in figures if name not in plot_trace.FIGURES]
+                if unknown:
+                    raise plot_trace.TraceError(
+                        f"--only: unknown figure {unknown[0]!r} (expected "
+                        f"{', '.join(plot_trace.FIGURES)})")
+            if not os.path.isfile(args.trace):
+                raise plot_trace.TraceError(f"{args.trace}: no such file")
+            for path in plot_trace.plot_trace(args.trace, args.output, args.prefix, figures,
+                                              args.dpi):
+                print(path)
+        else:
+            conditions = []
+            for text in args.where:
+                if "=" not in text:
+                    raise plot_sweep.TableError(f"--where {text!r}: expected COLUMN=VALUE")
+                conditions.append(tuple(text.split("=", 1)))
+            if not args.output.endswith(".png"):
+                raise plot_sweep.TableError(f"-o {args.output}: the file name must end in .png")
+            print(plot_sweep.plot_table(args.table, args.output, args.metric, args.x, args.y,
+                                        conditions, args.log_x, args.log_metric, args.dpi))
+    except (plot_trace.TraceError, plot_sweep.TableError, yamlio.YamlError) as error:
+        sys.stderr.write(f"aic-plot: error: {error}\n")
+        return 2
+    return 0
