@@ -202,17 +202,21 @@ def make_plan(sweep, aic_sim, out_dir, jobs, stop=None):
             unresolved = "\n".join([sweep.base] + [f"{k}={v}" for k, v in set_text])
             digest = scenario_hash("unresolved\n" + unresolved)
             problem = error.strip() or f"aic-sim --print-config exited with code {code}"
-        name = run_name(i, digest, len(points))
-        folder = os.path.join(out_dir, "runs", name)
+        runs.append({"index": i, "name": run_name(i, digest, len(points)), "values": point,
+                     "set": set_text, "hash": digest, "config_error": problem})
+    names = {run["name"] for run in runs}
+    for run, (_, text, _) in zip(runs, answers):
+        folder = os.path.join(out_dir, "runs", run["name"])
+        if not os.path.exists(folder):
+            _adopt_moved_run(out_dir, run["name"], run["hash"], names)
         os.makedirs(folder, exist_ok=True)
-        if problem is None:
+        if run["config_error"] is None:
             scenario_file = os.path.join(folder, "scenario.yaml")
-            if not os.path.exists(scenario_file) or open(scenario_file).read() != text:
+            if not os.path.exists(scenario_file) or _read_text(scenario_file) != text:
                 atomic_write(scenario_file, text)
         else:
-            record_config_error(folder, digest, code, problem, pairs=set_text)
-        runs.append({"index": i, "name": name, "values": point, "set": set_text,
-                     "hash": digest, "config_error": problem})
+            record_config_error(folder, run["hash"], answers[run["index"]][0],
+                                run["config_error"], pairs=run["set"])
 
     plan = {"format": PLAN_FORMAT, "version": PLAN_VERSION, "created_utc": utc_now(),
             "aic_sim": aic_sim, "base": sweep.base, "combine": sweep.combine,
@@ -222,6 +226,25 @@ def make_plan(sweep, aic_sim, out_dir, jobs, stop=None):
     atomic_write(os.path.join(out_dir, "sweep.yaml"),
                  yaml.safe_dump(sweep.to_yaml_dict(), sort_keys=False, width=100))
     return plan
+
+
+def _read_text(path):
+    with open(path, encoding="utf-8") as stream:
+        return stream.read()
+
+
+def _adopt_moved_run(out_dir, name, digest, names):
+    """Renames the folder of an earlier run of the same scenario under another index (the
+    sweep grew or was reordered), so that it is not run again. Folders that are themselves
+    runs of the new plan are left alone."""
+    runs_dir = os.path.join(out_dir, "runs")
+    for old in sorted(glob.glob(os.path.join(glob.escape(runs_dir), f"*-{digest[:10]}"))):
+        if os.path.basename(old) in names:
+            continue
+        result = read_json(os.path.join(old, "result.json"))
+        if isinstance(result, dict) and result.get("hash") == digest:
+            os.rename(old, os.path.join(runs_dir, name))
+            return
 
 
 def load_plan(out_dir):
