@@ -1,0 +1,40 @@
+# Tests of the sweep and figure scripts (scripts/aic-sweep, scripts/aic-plot), run with the
+# system Python and Debian's h5py, numpy, matplotlib and yaml. Label: scripts; the one that
+# starts a local Slurm cluster also: slurm.
+set(AIC_PYTHON /usr/bin/python3)
+set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch)
+set(common_env
+    "AIC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "AIC_TEST_SCRATCH=${scratch}"
+    "PYTHONDONTWRITEBYTECODE=1" "MPLBACKEND=Agg")
+
+function(aic_script_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "COMMAND;LABELS" ${ARGN})
+  add_test(NAME ${name} COMMAND ${ARG_COMMAND} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set(env ${common_env})
+  if(TARGET aic-sim)
+    list(APPEND env "AIC_SIM=$<TARGET_FILE:aic-sim>")
+  endif()
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${env}" LABELS "scripts;${ARG_LABELS}"
+                                          TIMEOUT ${ARG_TIMEOUT} SKIP_RETURN_CODE 77)
+endfunction()
+
+aic_script_test(scripts.sweep_definition_is_strict_and_expands_values_ranges_and_samples
+  COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_definition TIMEOUT 60)
+
+if(TARGET aic-sim)
+  aic_script_test(scripts.sweep_2x2_gives_four_rows_and_resume_reruns_nothing
+    COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.LocalGridAndResume TIMEOUT 180)
+  aic_script_test(scripts.sweep_records_diverged_point_and_completes_the_others
+    COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.DivergingPoint TIMEOUT 120)
+  aic_script_test(scripts.sweep_ctrl_c_leaves_complete_table_and_resumes
+    COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.Interrupt TIMEOUT 180)
+  aic_script_test(scripts.sweep_slurm_array_table_equals_local_table
+    COMMAND ${AIC_PYTHON} test_sweep_slurm.py -v TIMEOUT 300 LABELS slurm)
+  aic_script_test(scripts.plot_trace_writes_the_paper_figures
+    COMMAND ${AIC_PYTHON} -m unittest -v test_plot.TraceFigures TIMEOUT 180)
+  aic_script_test(scripts.plot_sweep_table_line_and_heat_map
+    COMMAND ${AIC_PYTHON} -m unittest -v test_plot.SweepTablePlots TIMEOUT 120)
+  # Runs the sweeps of configs/sweeps/ as dry runs: they parse and every key exists.
+  aic_script_test(scripts.shipped_sweep_files_are_valid
+    COMMAND ${AIC_PYTHON} -m unittest -v test_shipped_sweeps TIMEOUT 60)
+endif()

@@ -1,0 +1,208 @@
+"""Local sweeps with the real aic-sim: a 2x2 grid, resuming, a diverging point, Ctrl-C."""
+
+import glob
+import math
+import os
+import signal
+import subprocess
+import time
+import unittest
+
+import common
+from aic_tools import yamlio
+
+KP, KD = "controller.proportional_gain", "controller.derivative_gain"
+
+
+def grid_sweep(folder, kd_values=(1500.0, 2500.0), duration=0.5):
+    return common.write(os.path.join(folder, "grid.yaml"), f"""\
+base: {common.TEST1}
+set:
+  simulation.duration: {duration}
+parameters:
+  {KP}: {{values: [10000.0, 15000.0], broadcast: 2}}
+  {KD}: {{values: {yamlio.flow(list(kd_values))}, broadcast: true}}
+""")
+
+
+def mtimes(out):
+    return {os.path.relpath(p, out): os.stat(p).st_mtime_ns
+            for p in glob.glob(os.path.join(out, "runs", "*", "trace.h5"))}
+
+
+def leftovers(out):
+    return [p for p in glob.glob(os.path.join(out, "**", "*.tmp*"), recursive=True)]
+
+
+class LocalGridAndResume(unittest.TestCase):
+    """A 2x2 K_P x K_D sweep of Test 1 gives four completed rows; a rerun runs nothing."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = common.scratch("grid")
+        cls.out = os.path.join(cls.folder, "out")
+        cls.env = {"AIC_SIM": common.aic_sim(), "PATH": common.decoy_python_path(cls.folder)}
+
+    def sweep(self, sweep_file, *extra):
+        return common.run([common.AIC_SWEEP, "run", sweep_file, "-o", self.out, "-j", "2",
+                           *extra], env=self.env)
+
+    def test_grid_rows_then_resume_and_growth(self):
+        sweep_file = grid_sweep(self.folder)
+        first = self.sweep(sweep_file)
+        self.assertEqual(first.returncode, 0, first.stderr)
+        header, rows = common.read_table(os.path.join(self.out, "results.csv"))
+        self.assertEqual(header[:4], ["run", "run_dir", KP, KD])
+        for column in ("status", "exit_code", "rms_tracking_error",
+                       "rms_impedance_error_last_quarter", "final_kinematic_estimate[0]",
+                       "final_kinematic_estimate[1]", "wall_time"):
+            self.assertIn(column, header)
+        self.assertEqual([(float(r[KP]), float(r[KD])) for r in rows],
+                         [(1e4, 1500.0), (1e4, 2500.0), (1.5e4, 1500.0), (1.5e4, 2500.0)])
+        self.assertEqual([r["status"] for r in rows], ["completed"] * 4)
+        self.assertEqual([r["exit_code"] for r in rows], ["0"] * 4)
+
+        import h5py
+        for row in rows:
+            folder = os.path.join(self.out, row["run_dir"])
+            self.assertRegex(os.path.basename(folder), r"^\d{4}-[0-9a-f]{10}$")
+            scenario = yamlio.load_file(os.path.join(folder, "scenario.yaml"))
+            self.assertEqual(scenario["controller"]["proportional_gain"], [float(row[KP])] * 2)
+            self.assertEqual(scenario["controller"]["derivative_gain"], [float(row[KD])] * 2)
+            self.assertEqual(scenario["simulation"]["duration"], 0.5)
+            with h5py.File(os.path.join(folder, "trace.h5"), "r") as trace:
+                self.assertEqual(trace.attrs["status"], "completed")
+                stored = trace["summary/rms_tracking_error"][()]
+                estimate = trace["summary/final_kinematic_estimate"][()]
+            self.assertEqual(float(row["rms_tracking_error"]), float(stored))
+            self.assertEqual(float(row["final_kinematic_estimate[1]"]), float(estimate[1]))
+            self.assertTrue(math.isfinite(float(row["rms_tracking_error"])))
+            self.assertTrue(os.path.getsize(os.path.join(folder, "log.txt")) > 0)
+        # A stiffer K_D lowers the tracking error of this short run at both K_P.
+        self.assertNotEqual(rows[0]["rms_tracking_error"], rows[1]["rms_tracking_error"])
+
+        before = mtimes(self.out)
+        time.sleep(0.05)
+        again = self.sweep(sweep_file)
+        self.assertEqual(again.returncode, 0, again.stderr)
+        self.assertIn("4 of 4 runs already have a result for the same scenario", again.stderr)
+        self.assertEqual(mtimes(self.out), before, "resume must not rerun completed runs")
+        self.assertEqual(common.read_table(os.path.join(self.out, "results.csv"))[1], rows)
+
+        # Growing the grid runs only the new points, although the old ones change index.
+        grown = self.sweep(grid_sweep(self.folder, kd_values=(1500.0, 2000.0, 2500.0)))
+        self.assertEqual(grown.returncode, 0, grown.stderr)
+        _, grown_rows = common.read_table(os.path.join(self.out, "results.csv"))
+        self.assertEqual(len(grown_rows), 6)
+        after = mtimes(self.out)
+        kept = {r["run_dir"]: r for r in grown_rows if float(r[KD]) != 2000.0}
+        old_by_values = {(r[KP], r[KD]): r for r in rows}
+        for row in kept.values():
+            old = old_by_values[(row[KP], row[KD])]
+            self.assertEqual(row["rms_tracking_error"], old["rms_tracking_error"])
+            self.assertEqual(after[os.path.join(row["run_dir"], "trace.h5")],
+                             before[os.path.join(old["run_dir"], "trace.h5")])
+        self.assertEqual(len(after), 6)
+        self.assertEqual(leftovers(self.out), [])
+
+    def test_dry_run_lists_runs_and_writes_nothing(self):
+        out = os.path.join(self.folder, "dry")
+        done = common.run([common.AIC_SWEEP, "run", grid_sweep(self.folder), "-o", out,
+                           "--dry-run"], env=self.env)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertIn("4 runs (product of controller.proportional_gain, "
+                      "controller.derivative_gain)", done.stdout)
+        self.assertIn(f"   3  {KP}=[15000.0, 15000.0]  {KD}=[2500.0, 2500.0]", done.stdout)
+        self.assertFalse(os.path.exists(out))
+
+    def test_unknown_scenario_key_is_an_error_before_any_run(self):
+        bad = common.write(os.path.join(self.folder, "bad.yaml"),
+                           f"base: {common.TEST1}\nparameters:\n  controller.proportional_gian:"
+                           f" [1.0]\n")
+        out = os.path.join(self.folder, "bad-out")
+        done = common.run([common.AIC_SWEEP, "run", bad, "-o", out], env=self.env)
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("parameters.controller.proportional_gian: 'proportional_gian' is not a "
+                      "key of controller", done.stderr)
+        self.assertFalse(os.path.exists(os.path.join(out, "results.csv")))
+
+
+class DivergingPoint(unittest.TestCase):
+    """An absurd gain without torque saturation diverges; the sweep records it and goes on."""
+
+    def test_diverged_run_is_recorded_and_others_complete(self):
+        folder = common.scratch("diverge")
+        out = os.path.join(folder, "out")
+        sweep_file = common.write(os.path.join(folder, "diverge.yaml"), f"""\
+base: {common.TEST1}
+set:
+  simulation.duration: 0.5
+  arm.saturate_torque: false
+parameters:
+  {KP}: {{values: [10000.0, 1.0e12, 15000.0], broadcast: 2}}
+""")
+        done = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out, "-j", "2"],
+                          env={"AIC_SIM": common.aic_sim()})
+        self.assertEqual(done.returncode, 1, done.stderr)  # finished, not every run completed
+        _, rows = common.read_table(os.path.join(out, "results.csv"))
+        self.assertEqual([r["status"] for r in rows], ["completed", "diverged", "completed"])
+        self.assertEqual([r["exit_code"] for r in rows], ["0", "1", "0"])
+        self.assertNotEqual(rows[1]["status_message"], "")
+        self.assertIn("diverged", done.stderr)
+        # Diverged is a final outcome: a rerun does not repeat it.
+        before = mtimes(out)
+        again = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out],
+                           env={"AIC_SIM": common.aic_sim()})
+        self.assertEqual(again.returncode, 1, again.stderr)
+        self.assertEqual(mtimes(out), before)
+
+
+class Interrupt(unittest.TestCase):
+    """Ctrl-C stops the runs, writes a complete table, leaves no temporary files; a rerun
+    finishes the sweep without repeating the finished run."""
+
+    def test_sigint_then_resume(self):
+        folder = common.scratch("interrupt")
+        out = os.path.join(folder, "out")
+        sweep_file = common.write(os.path.join(folder, "long.yaml"), f"""\
+base: {common.TEST1}
+set:
+  simulation.duration: {INTERRUPT_DURATION}
+parameters:
+  {KD}: {{values: [1500.0, 2000.0, 2500.0], broadcast: 2}}
+""")
+        env = dict(os.environ, AIC_SIM=common.aic_sim())
+        process = subprocess.Popen([common.AIC_SWEEP, "run", sweep_file, "-o", out, "-j", "1"],
+                                   env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                   stderr=subprocess.PIPE, text=True)
+        first_result = os.path.join(out, "runs", "0000-*", "result.json")
+        deadline = time.monotonic() + 120
+        while not glob.glob(first_result) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        self.assertTrue(glob.glob(first_result), "the first run did not finish in 120 s")
+        time.sleep(0.3)  # the second run is under way
+        process.send_signal(signal.SIGINT)
+        _, stderr = process.communicate(timeout=60)
+        self.assertEqual(process.returncode, 130, stderr)
+        self.assertIn("interrupted; run the same command again", stderr)
+        _, rows = common.read_table(os.path.join(out, "results.csv"))
+        self.assertEqual(len(rows), 3)
+        self.assertEqual(rows[0]["status"], "completed")
+        self.assertEqual(rows[1]["status"], "interrupted")
+        self.assertEqual(rows[2]["status"], "not_run")
+        self.assertEqual(leftovers(out), [])
+        before = mtimes(out)
+        finished = os.path.join(rows[0]["run_dir"], "trace.h5")
+
+        again = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out, "-j", "2"],
+                           env={"AIC_SIM": common.aic_sim()})
+        self.assertEqual(again.returncode, 0, again.stderr)
+        _, rows = common.read_table(os.path.join(out, "results.csv"))
+        self.assertEqual([r["status"] for r in rows], ["completed"] * 3)
+        self.assertEqual(mtimes(out)[finished], before[finished])
+
+
+INTERRUPT_DURATION = float(os.environ.get("AIC_TEST_INTERRUPT_DURATION", "3.0"))
+
+if __name__ == "__main__":
+    unittest.main()
