@@ -13,7 +13,7 @@ arm:
   saturate_torque: true                 # clip τ to ±T before the plant (the paper does not say)
   initial:
     task_position: [0.45, -0.45]        # x(0) (m)
-    elbow: positive                     # sign of q2 in the inverse kinematics (paper: open)
+    elbow: negative                     # sign of q2 in the inverse kinematics (paper: open; see README)
     joint_velocity: [0.0, 0.0]          # q̇(0) (rad/s)
 
 environment:
@@ -27,8 +27,8 @@ path:
 
 controller:
   potential: pd                         # U_P = ½ ξ̃ᵀ K_P ξ̃ (Remark 1, eq. 34)
-  proportional_gain: [15000.0, 15000.0] # K_P (N/m per kg... 1/s² scaled by M_d), diagonal
-  derivative_gain: [2000.0, 2000.0]     # K_D, diagonal; condition (20): min K_D > max M_d
+  proportional_gain: [15000.0, 15000.0] # K_P (N/m), diagonal
+  derivative_gain: [2000.0, 2000.0]     # K_D (N s/m), diagonal; condition (20): min K_D > max M_d
   impedance:
     inertia: [2.0, 2.0]                 # M_d (kg), diagonal
   adaptation:

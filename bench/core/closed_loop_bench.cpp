@@ -1,0 +1,58 @@
+// Closed-loop RK4 steps per second for the paper's tests at h = 1e-4 s.
+//   cmake --build build --target bench_core && build/bench/core/bench_core
+#include <benchmark/benchmark.h>
+
+#include "aic/simulation/paper_tests.hpp"
+#include "aic/simulation/rk4.hpp"
+
+namespace {
+
+using namespace aic;
+using Loop = simulation::ClosedLoop<model::Planar2R>;
+
+void run_steps(benchmark::State& state, const Loop& loop, const Loop::State& start) {
+  Loop::State s = start;
+  simulation::Rk4<Loop::State> rk4;
+  auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
+  const double h = 1e-4;
+  std::int64_t k = 0;
+  for (auto _ : state) {
+    rk4.step(f, static_cast<double>(k) * h, s, h);
+    ++k;
+    if (k == 200000) {  // restart every 20 s of simulated time so the state stays realistic
+      k = 0;
+      s = start;
+    }
+    benchmark::DoNotOptimize(s.data());
+  }
+  state.counters["steps_per_second"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_Test1Rk4Step(benchmark::State& state) {
+  const Loop loop = simulation::paper::test1();
+  run_steps(state, loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}));
+}
+BENCHMARK(BM_Test1Rk4Step);
+
+void BM_Test2Rk4Step(benchmark::State& state) {
+  const Loop loop = simulation::paper::test2();
+  run_steps(state, loop, loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
+}
+BENCHMARK(BM_Test2Rk4Step);
+
+void BM_Test1DerivativeEvaluation(benchmark::State& state) {
+  const Loop loop = simulation::paper::test1();
+  const Loop::State s = loop.initial_state(simulation::paper::test1_initial_joints(), {0.1, -0.2});
+  Loop::State ds;
+  double t = 0.0;
+  for (auto _ : state) {
+    loop.derivative(t, s, ds);
+    t += 1e-4;
+    benchmark::DoNotOptimize(ds.data());
+  }
+}
+BENCHMARK(BM_Test1DerivativeEvaluation);
+
+}  // namespace
+
+BENCHMARK_MAIN();

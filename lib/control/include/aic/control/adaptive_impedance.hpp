@@ -1,0 +1,267 @@
+#pragma once
+// The adaptive impedance controller of Bonilla et al., eqs. (5), (10)-(19) and (25).
+//
+// The controller is a pure function of its parameters, the measurements and its own state (the
+// parameter estimates and every filter state); it keeps no mutable state, so one integrator
+// advances the plant and the controller together. Its state is a contiguous block of the
+// closed-loop state vector, laid out by ControllerLayout.
+//
+// The law is affine in the joint acceleration that it is given (through δ_M, eq. 25, and Y_d in
+// eq. 17), so it is evaluated in two phases: `torque` returns τ = τ_0 + D q̈ with D = M̂ − M̂0,
+// and `rates` returns the estimate and filter derivatives once the acceleration the controller
+// uses is known (the filtered estimate α, or the exact q̈ solved with the plant).
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include "aic/control/potential.hpp"
+#include "aic/model/arm_model.hpp"
+
+namespace aic::control {
+
+enum class AccelerationSource {
+  kFiltered,  // α = s/(λ_a s + 1) q̇ replaces q̈ (Section 5.1)
+  kExact,     // the true q̈, solving the algebraic loop τ ↔ q̈ (what the proof assumes)
+};
+
+template <model::ArmModel Arm>
+struct ControllerParameters {
+  using TaskVector = typename Arm::TaskVector;
+  using KinematicParameters = typename Arm::KinematicParameters;
+  using DynamicParameters = typename Arm::DynamicParameters;
+
+  Potential potential = Potential::kPd;
+  TaskVector proportional_gain = TaskVector::Zero();  // K_P (diagonal)
+  TaskVector derivative_gain = TaskVector::Zero();    // K_D (diagonal), condition (20)
+  TaskVector impedance_inertia = TaskVector::Ones();  // M_d (diagonal)
+  TaskVector impedance_damping = TaskVector::Zero();  // B_d (diagonal), condition (12)
+  TaskVector impedance_stiffness = TaskVector::Zero();  // K_d (diagonal)
+  DynamicParameters dynamic_adaptation_gain = DynamicParameters::Zero();      // Γ_d (diagonal)
+  KinematicParameters kinematic_adaptation_gain = KinematicParameters::Zero();  // Γ_k (diagonal)
+  TaskVector kinematic_filter_weight = TaskVector::Zero();  // Λ_k (diagonal)
+  double kinematic_filter_cutoff = 1.0;                      // λ (rad/s), eq. (5)
+  AccelerationSource acceleration_source = AccelerationSource::kFiltered;
+  double acceleration_filter_time_constant = 1.0 / 60.0;  // λ_a (s)
+  KinematicParameters initial_kinematic_estimate = KinematicParameters::Zero();  // θ̂k(0)
+  DynamicParameters initial_dynamic_estimate = DynamicParameters::Zero();        // θ̂d(0)
+};
+
+// Offsets of the controller's state inside its block.
+template <model::ArmModel Arm>
+struct ControllerLayout {
+  static constexpr int n = Arm::kJoints;
+  static constexpr int m = Arm::kTask;
+  static constexpr int r = Arm::kKinematicParameters;
+  static constexpr int p = Arm::kDynamicParameters;
+
+  static constexpr int kKinematicEstimate = 0;                        // θ̂k (r)
+  static constexpr int kDynamicEstimate = kKinematicEstimate + r;     // θ̂d (p)
+  static constexpr int kImpedanceOffset = kDynamicEstimate + p;       // x_fe (m), eq. (11)
+  static constexpr int kImpedanceOffsetRate = kImpedanceOffset + m;   // ẋ_fe (m)
+  static constexpr int kPositionLowPass = kImpedanceOffsetRate + m;   // λ/(s+λ) x (m), for z
+  static constexpr int kRegressorFilter = kPositionLowPass + m;       // W_k (m×r, column-major)
+  static constexpr int kVelocityLowPass = kRegressorFilter + m * r;   // 1/(λ_a s+1) q̇ (n), for α
+  static constexpr int kSize = kVelocityLowPass + n;
+};
+
+template <model::ArmModel Arm>
+class AdaptiveImpedanceController {
+ public:
+  static constexpr int n = Arm::kJoints;
+  static constexpr int m = Arm::kTask;
+  static constexpr int r = Arm::kKinematicParameters;
+  static constexpr int p = Arm::kDynamicParameters;
+  static_assert(n == m, "the inverse-dynamics law (16) needs a square, invertible Ĵ (Assumption 1)");
+
+  using Layout = ControllerLayout<Arm>;
+  using Parameters = ControllerParameters<Arm>;
+  using JointVector = typename Arm::JointVector;
+  using TaskVector = typename Arm::TaskVector;
+  using JointMatrix = typename Arm::JointMatrix;
+  using Jacobian = typename Arm::Jacobian;
+  using KinematicParameters = typename Arm::KinematicParameters;
+  using DynamicParameters = typename Arm::DynamicParameters;
+  using RegressorFilter = Eigen::Matrix<double, m, r>;
+  using StateBlock = Eigen::Matrix<double, Layout::kSize, 1>;
+  using StateView = Eigen::Map<const StateBlock>;  // the controller's block of a state vector
+  using RateView = Eigen::Map<StateBlock>;         // the same block of its derivative
+
+  // What the controller measures: joint position and velocity, the task position x (used only by
+  // the filtered kinematics z, eq. 5), the contact force f_e and the desired path at time t.
+  struct Measurement {
+    JointVector q;
+    JointVector qd;
+    TaskVector x;
+    TaskVector contact_force;
+    TaskVector desired_position;
+    TaskVector desired_velocity;
+    TaskVector desired_acceleration;
+  };
+
+  // Everything phase one computes; phase two and the logs read it.
+  struct Law {
+    typename Arm::Configuration configuration;
+    TaskVector impedance_error;       // ξ̃ = x_d − x − x_fe, eq. (10)
+    TaskVector impedance_error_rate;  // ζ̂ = ẋ_d − Ĵ q̇ − ẋ_fe
+    TaskVector impedance_offset_acceleration;  // ẍ_fe, eq. (11)
+    TaskVector potential_gradient;    // ∇U_P(ξ̃)
+    TaskVector command_acceleration;  // a, eq. (19)
+    JointVector torque_base;          // τ_0: eq. (16) without δ_M
+    JointMatrix acceleration_gain;    // D = M̂ − M̂0, so that δ_M = D q̈ (eq. 25)
+    JointMatrix initial_inertia;      // M̂0 = M(q; θ̂d(0))
+    Jacobian estimated_jacobian;      // Ĵ = J(q; θ̂k)
+    JointVector filtered_acceleration;  // α = (q̇ − low-pass q̇)/λ_a
+  };
+
+  explicit AdaptiveImpedanceController(const Parameters& params) : params_(params) {
+    inv_inertia_ = params_.impedance_inertia.cwiseInverse();
+  }
+
+  const Parameters& parameters() const { return params_; }
+
+  // Initial controller state: θ̂(0) from the parameters, zero impedance filter and W_k, z(0) = 0
+  // (the position low-pass starts at x(0)), α(0) = 0 (the velocity low-pass starts at q̇(0)).
+  StateBlock initial_state(const TaskVector& x0, const JointVector& qd0) const {
+    StateBlock s = StateBlock::Zero();
+    s.template segment<r>(Layout::kKinematicEstimate) = params_.initial_kinematic_estimate;
+    s.template segment<p>(Layout::kDynamicEstimate) = params_.initial_dynamic_estimate;
+    s.template segment<m>(Layout::kPositionLowPass) = x0;
+    s.template segment<n>(Layout::kVelocityLowPass) = qd0;
+    return s;
+  }
+
+  // Phase one: τ = τ_0 + D q̈, eq. (16) with (19) and (25).
+  void torque(const Measurement& y, const StateView& s, Law& law) const {
+    const KinematicParameters theta_k = s.template segment<r>(Layout::kKinematicEstimate);
+    const DynamicParameters theta_d = s.template segment<p>(Layout::kDynamicEstimate);
+    const TaskVector x_fe = s.template segment<m>(Layout::kImpedanceOffset);
+    const TaskVector xd_fe = s.template segment<m>(Layout::kImpedanceOffsetRate);
+
+    const auto& k = law.configuration = Arm::configure(y.q);
+
+    // Impedance filter F(s) = [s² M_d + s B_d + K_d]⁻¹ acting on f_e, eq. (11).
+    law.impedance_offset_acceleration =
+        inv_inertia_.cwiseProduct(y.contact_force - params_.impedance_damping.cwiseProduct(xd_fe) -
+                                  params_.impedance_stiffness.cwiseProduct(x_fe));
+
+    law.estimated_jacobian = Arm::jacobian(k, theta_k);
+    // Impedance error, eq. (10), and its estimated rate ζ̂ (text after eq. 18).
+    law.impedance_error = y.desired_position - y.x - x_fe;
+    law.impedance_error_rate = y.desired_velocity - law.estimated_jacobian * y.qd - xd_fe;
+
+    law.potential_gradient =
+        potential_gradient<m>(params_.potential, params_.proportional_gain, law.impedance_error);
+    // Eq. (19).
+    law.command_acceleration =
+        y.desired_acceleration - law.impedance_offset_acceleration +
+        inv_inertia_.cwiseProduct(law.potential_gradient +
+                                  params_.derivative_gain.cwiseProduct(law.impedance_error_rate));
+
+    // Ĵ̇ q̇ along q̇ with θ̂k held (the θ̂k-rate part is not included; Wang and Xie 2009).
+    const TaskVector jdot_qd = Arm::jacobian_derivative_times_velocity(k, y.qd, theta_k);
+    law.initial_inertia = Arm::inertia(k, params_.initial_dynamic_estimate);
+    const JointMatrix inertia_estimate = Arm::inertia(k, theta_d);
+    law.acceleration_gain = inertia_estimate - law.initial_inertia;
+
+    // Eq. (16) without δ_M: M̂0 Ĵ⁻¹ [a − Ĵ̇ q̇] + Ĉ q̇ + ĝ + Ĵᵀ f_e.
+    const JointVector joint_acceleration =
+        law.estimated_jacobian.inverse() * (law.command_acceleration - jdot_qd);
+    law.torque_base = law.initial_inertia * joint_acceleration +
+                      Arm::coriolis_times_velocity(k, y.qd, theta_d) + Arm::gravity(k, theta_d) +
+                      law.estimated_jacobian.transpose() * y.contact_force;
+
+    law.filtered_acceleration =
+        (y.qd - s.template segment<n>(Layout::kVelocityLowPass)) /
+        params_.acceleration_filter_time_constant;
+  }
+
+  // Phase two: the derivative of the controller's state, given the acceleration `qdd` that the
+  // controller uses in Y_d (eq. 17): α, or the exact q̈.
+  void rates(const Measurement& y, const StateView& s, const Law& law, const JointVector& qdd,
+             RateView ds) const {
+    const auto& k = law.configuration;
+    const KinematicParameters theta_k = s.template segment<r>(Layout::kKinematicEstimate);
+    const Eigen::Map<const RegressorFilter> w_k(s.data() + Layout::kRegressorFilter);
+
+    // Φ = Ĵ M̂0⁻¹ Y: only Φᵀ M_d [ξ̃ + ζ̂] is needed, so form ω = (Ĵ M̂0⁻¹)ᵀ M_d [ξ̃ + ζ̂] once.
+    const TaskVector weighted_error =
+        params_.impedance_inertia.cwiseProduct(law.impedance_error + law.impedance_error_rate);
+    const JointVector omega = law.initial_inertia.inverse().transpose() *
+                              (law.estimated_jacobian.transpose() * weighted_error);
+
+    // Eq. (17): θ̂d' = Γ_d Φ_dᵀ M_d [ξ̃ + ζ̂].
+    const typename Arm::DynamicRegressor y_d = Arm::dynamic_regressor(k, y.qd, qdd);
+    ds.template segment<p>(Layout::kDynamicEstimate) =
+        params_.dynamic_adaptation_gain.cwiseProduct(y_d.transpose() * omega);
+
+    // Filtered kinematics, eq. (5): z = λ s/(λ + s) x = λ (x − low-pass x), W_k = λ/(λ + s) Y_k.
+    const double lambda = params_.kinematic_filter_cutoff;
+    const TaskVector position_lowpass = s.template segment<m>(Layout::kPositionLowPass);
+    const TaskVector z = lambda * (y.x - position_lowpass);
+
+    // Eq. (18): θ̂k' = Γ_k [Φ_eᵀ M_d [ξ̃ + ζ̂] − W_kᵀ Λ_k (W_k θ̂k − z)].
+    const typename Arm::ContactRegressor y_e = Arm::contact_regressor(k, y.contact_force);
+    const TaskVector prediction_error = w_k * theta_k - z;
+    ds.template segment<r>(Layout::kKinematicEstimate) =
+        params_.kinematic_adaptation_gain.cwiseProduct(
+            y_e.transpose() * omega -
+            w_k.transpose() * params_.kinematic_filter_weight.cwiseProduct(prediction_error));
+
+    // Impedance filter states.
+    ds.template segment<m>(Layout::kImpedanceOffset) =
+        s.template segment<m>(Layout::kImpedanceOffsetRate);
+    ds.template segment<m>(Layout::kImpedanceOffsetRate) = law.impedance_offset_acceleration;
+
+    // Filter states of z, W_k and α.
+    ds.template segment<m>(Layout::kPositionLowPass) = lambda * (y.x - position_lowpass);
+    Eigen::Map<RegressorFilter> dw_k(ds.data() + Layout::kRegressorFilter);
+    dw_k = lambda * (Arm::kinematic_regressor(k, y.qd) - w_k);
+    ds.template segment<n>(Layout::kVelocityLowPass) = law.filtered_acceleration;
+  }
+
+  // The Lyapunov function V of eq. (31) at the current state, given the true parameters:
+  // V = ½ [εᵀ X ε + θ̃dᵀ Γ_d⁻¹ θ̃d + θ̃kᵀ Γ_k⁻¹ θ̃k] + U_P(ξ̃), ε = [ξ̃; ζ̂],
+  // X = [[K_D, M_d], [M_d, M_d]]. A parameter with zero adaptation gain is frozen; its term is
+  // left out (it is constant, and zero when the estimate is exact).
+  double lyapunov(const Law& law, const StateView& s,
+                  const KinematicParameters& true_kinematics,
+                  const DynamicParameters& true_dynamics) const {
+    const TaskVector& xi = law.impedance_error;
+    const TaskVector& zeta = law.impedance_error_rate;
+    const TaskVector& kd = params_.derivative_gain;
+    const TaskVector& md = params_.impedance_inertia;
+    double v = 0.5 * (xi.dot(kd.cwiseProduct(xi)) + 2.0 * xi.dot(md.cwiseProduct(zeta)) +
+                      zeta.dot(md.cwiseProduct(zeta)));
+    const DynamicParameters ed = true_dynamics - s.template segment<p>(Layout::kDynamicEstimate);
+    for (int i = 0; i < p; ++i) {
+      if (params_.dynamic_adaptation_gain[i] > 0.0)
+        v += 0.5 * ed[i] * ed[i] / params_.dynamic_adaptation_gain[i];
+    }
+    const KinematicParameters ek =
+        true_kinematics - s.template segment<r>(Layout::kKinematicEstimate);
+    for (int i = 0; i < r; ++i) {
+      if (params_.kinematic_adaptation_gain[i] > 0.0)
+        v += 0.5 * ek[i] * ek[i] / params_.kinematic_adaptation_gain[i];
+    }
+    return v + potential_value<m>(params_.potential, params_.proportional_gain, xi);
+  }
+
+  // The right-hand side of eq. (32): −ξ̃ᵀ∇U_P − ζ̂ᵀ(K_D − M_d)ζ̂ − θ̃kᵀ W_kᵀ Λ_k W_k θ̃k, which the
+  // proof claims equals dV/dt under its assumptions.
+  double lyapunov_rate_claimed(const Law& law, const StateView& s,
+                               const KinematicParameters& true_kinematics) const {
+    const TaskVector& zeta = law.impedance_error_rate;
+    const Eigen::Map<const RegressorFilter> w_k(s.data() + Layout::kRegressorFilter);
+    const TaskVector wk_err =
+        w_k * (true_kinematics - s.template segment<r>(Layout::kKinematicEstimate));
+    return -law.impedance_error.dot(law.potential_gradient) -
+           zeta.dot((params_.derivative_gain - params_.impedance_inertia).cwiseProduct(zeta)) -
+           wk_err.dot(params_.kinematic_filter_weight.cwiseProduct(wk_err));
+  }
+
+ private:
+  Parameters params_;
+  TaskVector inv_inertia_;  // M_d⁻¹
+};
+
+}  // namespace aic::control

@@ -1,0 +1,153 @@
+#pragma once
+// The 2-DOF direct-drive arm of Section 5 (Reyes and Kelly 1997; Table 1 of the paper).
+//
+// q = 0 is the arm hanging straight down; the forward kinematics implied by the printed J(q)
+// and g(q) is  x = [l1 sin q1 + l2 sin(q1+q2),  -l1 cos q1 - l2 cos(q1+q2)].
+//
+// An arm model is a stateless type with the dimensions and the functions below; the controller
+// and the closed loop are templates over it (see aic/model/arm_model.hpp for the contract).
+
+#include <Eigen/Core>
+#include <cmath>
+#include <optional>
+
+#include "aic/model/arm_model.hpp"
+
+namespace aic::model {
+
+struct Planar2R {
+  static constexpr int kJoints = 2;               // n
+  static constexpr int kTask = 2;                 // m
+  static constexpr int kKinematicParameters = 2;  // r: θk = [l1, l2] (m)
+  static constexpr int kDynamicParameters = 5;    // p: θd of Table 1
+  static constexpr const char* kName = "planar2r";
+
+  using JointVector = Eigen::Matrix<double, kJoints, 1>;
+  using TaskVector = Eigen::Matrix<double, kTask, 1>;
+  using JointMatrix = Eigen::Matrix<double, kJoints, kJoints>;
+  using Jacobian = Eigen::Matrix<double, kTask, kJoints>;
+  using KinematicParameters = Eigen::Matrix<double, kKinematicParameters, 1>;
+  using DynamicParameters = Eigen::Matrix<double, kDynamicParameters, 1>;
+  using DynamicRegressor = Eigen::Matrix<double, kJoints, kDynamicParameters>;
+  using ContactRegressor = Eigen::Matrix<double, kJoints, kKinematicParameters>;
+  using KinematicRegressor = Eigen::Matrix<double, kTask, kKinematicParameters>;
+
+  // The trigonometric terms of one joint configuration. Computed once per evaluation and shared
+  // by every function below, since the plant and the controller use the same q many times.
+  struct Configuration {
+    double s1, c1;    // sin q1, cos q1
+    double s2, c2;    // sin q2, cos q2
+    double s12, c12;  // sin(q1+q2), cos(q1+q2)
+  };
+
+  static Configuration configure(const JointVector& q) {
+    Configuration k{};
+    k.s1 = std::sin(q[0]);
+    k.c1 = std::cos(q[0]);
+    k.s2 = std::sin(q[1]);
+    k.c2 = std::cos(q[1]);
+    // Angle addition instead of two more trigonometric calls.
+    k.s12 = k.s1 * k.c2 + k.c1 * k.s2;
+    k.c12 = k.c1 * k.c2 - k.s1 * k.s2;
+    return k;
+  }
+
+  // x = K(q; θk), eq. (1).
+  static TaskVector forward_kinematics(const Configuration& k, const KinematicParameters& th) {
+    return {th[0] * k.s1 + th[1] * k.s12, -th[0] * k.c1 - th[1] * k.c12};
+  }
+
+  // J(q; θk) = ∂K/∂q, as printed in Section 5.
+  static Jacobian jacobian(const Configuration& k, const KinematicParameters& th) {
+    Jacobian j;
+    j << th[0] * k.c1 + th[1] * k.c12, th[1] * k.c12,  //
+        th[0] * k.s1 + th[1] * k.s12, th[1] * k.s12;
+    return j;
+  }
+
+  // J̇(q, q̇; θk) q̇: the time derivative of J along q̇ with θk held constant, eq. (3).
+  static TaskVector jacobian_derivative_times_velocity(const Configuration& k, const JointVector& qd,
+                                                       const KinematicParameters& th) {
+    const double w1 = qd[0] * qd[0];
+    const double w12 = (qd[0] + qd[1]) * (qd[0] + qd[1]);
+    return {-th[0] * k.s1 * w1 - th[1] * k.s12 * w12, th[0] * k.c1 * w1 + th[1] * k.c12 * w12};
+  }
+
+  // M(q; θd), Section 5.
+  static JointMatrix inertia(const Configuration& k, const DynamicParameters& th) {
+    JointMatrix m;
+    const double off = th[2] + th[1] * k.c2;
+    m << th[0] + 2.0 * th[1] * k.c2, off,  //
+        off, th[2];
+    return m;
+  }
+
+  // C(q, q̇; θd) q̇, Section 5.
+  static JointVector coriolis_times_velocity(const Configuration& k, const JointVector& qd,
+                                             const DynamicParameters& th) {
+    return {-th[1] * k.s2 * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]), th[1] * k.s2 * qd[0] * qd[0]};
+  }
+
+  // g(q; θd), Section 5.
+  static JointVector gravity(const Configuration& k, const DynamicParameters& th) {
+    return {th[3] * k.s1 + th[4] * k.s12, th[4] * k.s12};
+  }
+
+  // Y_d(q, q̇, q̈) with Y_d θd = M q̈ + C q̇ + g, Property 3 / eq. (8). The paper prints the (1,1)
+  // entry as q̇1; the identity requires q̈1 (a misprint).
+  static DynamicRegressor dynamic_regressor(const Configuration& k, const JointVector& qd,
+                                            const JointVector& qdd) {
+    DynamicRegressor y;
+    const double y12 = (2.0 * qdd[0] + qdd[1]) * k.c2 - (2.0 * qd[0] + qd[1]) * qd[1] * k.s2;
+    const double y22 = qdd[0] * k.c2 + qd[0] * qd[0] * k.s2;
+    y << qdd[0], y12, qdd[1], k.s1, k.s12,  //
+        0.0, y22, qdd[0] + qdd[1], 0.0, k.s12;
+    return y;
+  }
+
+  // Y_e(q, f) with Y_e θk = Jᵀ f, Property 4 / eq. (9).
+  static ContactRegressor contact_regressor(const Configuration& k, const TaskVector& f) {
+    ContactRegressor y;
+    const double e1 = f[0] * k.c1 + f[1] * k.s1;
+    const double e12 = f[0] * k.c12 + f[1] * k.s12;
+    y << e1, e12,  //
+        0.0, e12;
+    return y;
+  }
+
+  // Y_k(q, q̇) with Y_k θk = J q̇ = ẋ, Property 1 / eq. (4).
+  static KinematicRegressor kinematic_regressor(const Configuration& k, const JointVector& qd) {
+    KinematicRegressor y;
+    const double w12 = qd[0] + qd[1];
+    y << qd[0] * k.c1, w12 * k.c12,  //
+        qd[0] * k.s1, w12 * k.s12;
+    return y;
+  }
+
+  // The joint configuration reaching x with the given elbow sign (sign of q2), or nothing when x
+  // is out of reach. At the boundary of the workspace both elbows give q2 = 0 (or π).
+  static std::optional<JointVector> inverse_kinematics(const TaskVector& x,
+                                                       const KinematicParameters& th, Elbow elbow) {
+    const double l1 = th[0];
+    const double l2 = th[1];
+    // In the frame (u, v) = (x1, -x2) the arm is a standard 2R arm with angles measured from v.
+    const double u = x[0];
+    const double v = -x[1];
+    const double c2 = (u * u + v * v - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+    constexpr double kSlack = 1e-12;
+    if (!(c2 <= 1.0 + kSlack && c2 >= -1.0 - kSlack)) return std::nullopt;
+    const double c2c = std::fmin(1.0, std::fmax(-1.0, c2));
+    double s2 = std::sqrt(1.0 - c2c * c2c);
+    if (elbow == Elbow::kNegative) s2 = -s2;
+    const double q2 = std::atan2(s2, c2c);
+    const double q1 = std::atan2(u, v) - std::atan2(l2 * s2, l1 + l2 * c2c);
+    return JointVector{q1, q2};
+  }
+
+  // det J = l1 l2 sin q2: the arm is singular (Assumption 1 fails) at q2 = 0 or π.
+  static double jacobian_determinant(const Configuration& k, const KinematicParameters& th) {
+    return th[0] * th[1] * k.s2;
+  }
+};
+
+}  // namespace aic::model

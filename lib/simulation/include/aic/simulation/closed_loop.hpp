@@ -1,0 +1,187 @@
+#pragma once
+// The closed loop: plant (7) with friction and contact, torque saturation, and the adaptive
+// impedance controller. Its state is one fixed-size vector [q; q̇; controller block] that a
+// single integrator advances; `evaluate` is a pure function of (time, state).
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <array>
+#include <string>
+
+#include "aic/control/adaptive_impedance.hpp"
+#include "aic/environment/contact.hpp"
+#include "aic/model/arm_model.hpp"
+#include "aic/path/desired_path.hpp"
+
+namespace aic::simulation {
+
+template <model::ArmModel Arm>
+class ClosedLoop {
+ public:
+  static constexpr int n = Arm::kJoints;
+  static constexpr int m = Arm::kTask;
+  static constexpr int r = Arm::kKinematicParameters;
+  static constexpr int p = Arm::kDynamicParameters;
+  static_assert(m == 2, "the environments and paths are planar: the task space is (x1, x2)");
+
+  using Controller = control::AdaptiveImpedanceController<Arm>;
+  using ControllerLayout = typename Controller::Layout;
+  static constexpr int kJointPosition = 0;
+  static constexpr int kJointVelocity = n;
+  static constexpr int kController = 2 * n;
+  static constexpr int kStateSize = kController + ControllerLayout::kSize;
+  using State = Eigen::Matrix<double, kStateSize, 1>;
+
+  using JointVector = typename Arm::JointVector;
+  using TaskVector = typename Arm::TaskVector;
+  using JointMatrix = typename Arm::JointMatrix;
+
+  // Everything worth logging at one instant.
+  struct Signals {
+    double time = 0.0;
+    JointVector q, qd;
+    JointVector acceleration_used;  // α (filtered source) or q̈ (exact source)
+    JointVector acceleration;       // the plant's q̈
+    TaskVector x, xd;               // true task position and velocity
+    path::PathSample desired;
+    environment::ContactForce contact;
+    JointVector torque_command;     // τ of eq. (16)
+    JointVector torque;             // τ applied to the plant
+    bool saturated = false;
+    typename Controller::Law law;
+  };
+
+  ClosedLoop(model::Plant<Arm> plant, control::ControllerParameters<Arm> controller,
+             environment::Environment environment, path::DesiredPath desired_path)
+      : plant_(std::move(plant)),
+        controller_(controller),
+        environment_(std::move(environment)),
+        path_(std::move(desired_path)) {}
+
+  const model::Plant<Arm>& plant() const { return plant_; }
+  const Controller& controller() const { return controller_; }
+  const environment::Environment& environment() const { return environment_; }
+  const path::DesiredPath& desired_path() const { return path_; }
+
+  State initial_state(const JointVector& q0, const JointVector& qd0) const {
+    State s;
+    s.template segment<n>(kJointPosition) = q0;
+    s.template segment<n>(kJointVelocity) = qd0;
+    const auto k = Arm::configure(q0);
+    s.template segment<ControllerLayout::kSize>(kController) =
+        controller_.initial_state(Arm::forward_kinematics(k, plant_.kinematic_parameters), qd0);
+    return s;
+  }
+
+  // ds = f(t, s); fills `sig` with the instant's signals.
+  void evaluate(double t, const State& s, State& ds, Signals& sig) const {
+    sig.time = t;
+    sig.q = s.template segment<n>(kJointPosition);
+    sig.qd = s.template segment<n>(kJointVelocity);
+    const typename Controller::StateView cs(s.data() + kController);
+
+    const auto k = Arm::configure(sig.q);
+    const auto& th_k = plant_.kinematic_parameters;
+    const auto& th_d = plant_.dynamic_parameters;
+    const typename Arm::Jacobian jac = Arm::jacobian(k, th_k);
+    sig.x = Arm::forward_kinematics(k, th_k);
+    sig.xd = jac * sig.qd;
+    sig.contact = environment::contact_force(environment_, sig.x, sig.xd);
+    sig.desired = path::sample(path_, t);
+
+    const typename Controller::Measurement y{sig.q,
+                                             sig.qd,
+                                             sig.x,
+                                             sig.contact.force,
+                                             sig.desired.position,
+                                             sig.desired.velocity,
+                                             sig.desired.acceleration};
+    auto& law = sig.law;
+    controller_.torque(y, cs, law);
+
+    // Plant, eq. (7) with friction: M q̈ = τ − C q̇ − g − f_r − Jᵀ f_e.
+    const JointMatrix inertia = Arm::inertia(k, th_d);
+    const JointVector passive = Arm::coriolis_times_velocity(k, sig.qd, th_d) +
+                                Arm::gravity(k, th_d) + plant_.friction.torque(sig.qd) +
+                                jac.transpose() * sig.contact.force;
+
+    if (controller_.parameters().acceleration_source == control::AccelerationSource::kFiltered) {
+      sig.acceleration_used = law.filtered_acceleration;
+      sig.torque_command = law.torque_base + law.acceleration_gain * sig.acceleration_used;
+      apply_saturation(sig);
+      sig.acceleration = inertia.inverse() * (sig.torque - passive);
+    } else {
+      // The algebraic loop τ = τ_0 + (M̂ − M̂0) q̈,  M q̈ = τ − passive, solved exactly:
+      // (M − M̂ + M̂0) q̈ = τ_0 − passive. When saturation clips τ, the plant's q̈ is recomputed
+      // from the clipped torque and the controller keeps using it.
+      sig.acceleration = (inertia - law.acceleration_gain).inverse() * (law.torque_base - passive);
+      sig.torque_command = law.torque_base + law.acceleration_gain * sig.acceleration;
+      apply_saturation(sig);
+      if (sig.saturated) sig.acceleration = inertia.inverse() * (sig.torque - passive);
+      sig.acceleration_used = sig.acceleration;
+    }
+
+    ds.template segment<n>(kJointPosition) = sig.qd;
+    ds.template segment<n>(kJointVelocity) = sig.acceleration;
+    controller_.rates(y, cs, law, sig.acceleration_used,
+                      typename Controller::RateView(ds.data() + kController));
+  }
+
+  void derivative(double t, const State& s, State& ds) const {
+    Signals sig;
+    evaluate(t, s, ds, sig);
+  }
+
+  // V of eq. (31) for a state whose signals were just evaluated.
+  double lyapunov(const State& s, const Signals& sig) const {
+    return controller_.lyapunov(sig.law, typename Controller::StateView(s.data() + kController),
+                                plant_.kinematic_parameters, plant_.dynamic_parameters);
+  }
+
+  // The right-hand side of eq. (32) for the same state.
+  double lyapunov_rate_claimed(const State& s, const Signals& sig) const {
+    return controller_.lyapunov_rate_claimed(
+        sig.law, typename Controller::StateView(s.data() + kController),
+        plant_.kinematic_parameters);
+  }
+
+  // A readable name of the state component i, for divergence reports.
+  static std::string state_name(int i) {
+    auto indexed = [](const char* what, int j) { return std::string(what) + "[" + std::to_string(j) + "]"; };
+    if (i < kJointVelocity) return indexed("joint position q", i);
+    if (i < kController) return indexed("joint velocity q\u0307", i - n);
+    const int c = i - kController;
+    using L = ControllerLayout;
+    if (c < L::kDynamicEstimate) return indexed("kinematic estimate \u03b8\u0302k", c);
+    if (c < L::kImpedanceOffset) return indexed("dynamic estimate \u03b8\u0302d", c - L::kDynamicEstimate);
+    if (c < L::kImpedanceOffsetRate) return indexed("impedance offset x_fe", c - L::kImpedanceOffset);
+    if (c < L::kPositionLowPass) return indexed("impedance offset rate \u1e8b_fe", c - L::kImpedanceOffsetRate);
+    if (c < L::kRegressorFilter) return indexed("position filter of z", c - L::kPositionLowPass);
+    if (c < L::kVelocityLowPass) return indexed("regressor filter W_k", c - L::kRegressorFilter);
+    return indexed("velocity filter of \u03b1", c - L::kVelocityLowPass);
+  }
+
+ private:
+  void apply_saturation(Signals& sig) const {
+    sig.torque = sig.torque_command;
+    sig.saturated = false;
+    if (!plant_.saturate_torque) return;
+    for (int i = 0; i < n; ++i) {
+      const double limit = plant_.torque_limits[i];
+      if (sig.torque[i] > limit) {
+        sig.torque[i] = limit;
+        sig.saturated = true;
+      } else if (sig.torque[i] < -limit) {
+        sig.torque[i] = -limit;
+        sig.saturated = true;
+      }
+    }
+  }
+
+  model::Plant<Arm> plant_;
+  Controller controller_;
+  environment::Environment environment_;
+  path::DesiredPath path_;
+};
+
+}  // namespace aic::simulation

@@ -1,0 +1,129 @@
+#pragma once
+// The run loop: fixed-step RK4 over the closed-loop state, a sample to the observer every
+// `decimation` steps, summary metrics at every step, a divergence check after every step and a
+// cooperative stop flag. The library never prints or exits: it returns a RunResult.
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <string>
+
+#include "aic/simulation/closed_loop.hpp"
+#include "aic/simulation/rk4.hpp"
+#include "aic/simulation/summary.hpp"
+
+namespace aic::simulation {
+
+enum class RunStatus { kCompleted, kDiverged, kInterrupted };
+
+inline const char* to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::kCompleted: return "completed";
+    case RunStatus::kDiverged: return "diverged";
+    case RunStatus::kInterrupted: return "interrupted";
+  }
+  return "unknown";
+}
+
+struct RunOptions {
+  double duration = 0.0;          // s
+  double time_step = 1e-4;        // RK4 step h (s)
+  std::int64_t decimation = 1;    // a sample every `decimation` steps (and the last one)
+  std::int64_t check_interval = 1024;  // steps between checks of the stop flag and progress
+};
+
+// Number of steps for a duration: the smallest N with N h ≥ duration (up to rounding).
+inline std::int64_t step_count(double duration, double h) {
+  return static_cast<std::int64_t>(std::ceil(duration / h - 1e-9));
+}
+
+struct RunResult {
+  RunStatus status = RunStatus::kCompleted;
+  std::string message;
+  double final_time = 0.0;
+  std::int64_t steps = 0;
+  double wall_time = 0.0;  // s
+  std::vector<Metric> summary;
+};
+
+// An observer receives `sample(state, signals)` for every logged instant and
+// `progress(time)` every `check_interval` steps.
+template <class O, class Loop>
+concept RunObserver = requires(O& o, const typename Loop::State& s,
+                               const typename Loop::Signals& sig) {
+  o.sample(s, sig);
+  o.progress(0.0);
+};
+
+template <model::ArmModel Arm, RunObserver<ClosedLoop<Arm>> Observer>
+RunResult simulate(const ClosedLoop<Arm>& loop, typename ClosedLoop<Arm>::State state,
+                   const RunOptions& options, Observer& observer,
+                   const std::atomic<bool>* stop = nullptr) {
+  using Loop = ClosedLoop<Arm>;
+  using State = typename Loop::State;
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double h = options.time_step;
+  const std::int64_t total = step_count(options.duration, h);
+  SummaryAccumulator<Arm> summary(static_cast<double>(total) * h);
+  Rk4<State> rk4;
+  State k1;
+  State previous;
+  typename Loop::Signals sig;
+  auto f = [&loop](double t, const State& y, State& dy) { loop.derivative(t, y, dy); };
+
+  RunResult result;
+  std::int64_t k = 0;
+  std::int64_t last_sampled = -1;
+  for (; k < total; ++k) {
+    const double t = static_cast<double>(k) * h;
+    loop.evaluate(t, state, k1, sig);
+    if (k % options.decimation == 0) {
+      observer.sample(state, sig);
+      last_sampled = k;
+    }
+    summary.add_step(sig, h);
+    previous = state;
+    rk4.step_from(f, t, state, h, k1);
+    if (!state.allFinite()) {
+      int bad = 0;
+      while (std::isfinite(state[bad])) ++bad;
+      if (last_sampled != k) observer.sample(previous, sig);
+      std::ostringstream msg;
+      msg << "the state became non-finite in the step from t = " << t << " s to t = " << t + h
+          << " s (step " << k + 1 << "): " << Loop::state_name(bad) << " = " << state[bad]
+          << " (it was " << previous[bad] << "); the trace ends at t = " << t << " s";
+      result.status = RunStatus::kDiverged;
+      result.message = msg.str();
+      state = previous;
+      break;
+    }
+    if ((k + 1) % options.check_interval == 0) {
+      observer.progress(static_cast<double>(k + 1) * h);
+      if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
+        ++k;
+        std::ostringstream msg;
+        msg << "interrupted at t = " << static_cast<double>(k) * h << " s";
+        result.status = RunStatus::kInterrupted;
+        result.message = msg.str();
+        break;
+      }
+    }
+  }
+  if (result.status != RunStatus::kDiverged) {
+    // The final state is logged whatever the decimation.
+    const double t = static_cast<double>(k) * h;
+    loop.evaluate(t, state, k1, sig);
+    observer.sample(state, sig);
+  }
+  result.final_time = static_cast<double>(k) * h;
+  result.steps = k;
+  result.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.summary = summary.metrics(state, loop, result.final_time, static_cast<double>(k),
+                                   result.wall_time);
+  return result;
+}
+
+}  // namespace aic::simulation

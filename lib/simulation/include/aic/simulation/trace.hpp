@@ -1,0 +1,81 @@
+#pragma once
+// The trace channels of a run (names, shapes, units: docs/hdf5-format.md) and how a row of them
+// is filled from the signals of one instant. Knows nothing of any file format: a sink writes
+// the rows.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "aic/simulation/closed_loop.hpp"
+
+namespace aic::simulation {
+
+struct Channel {
+  std::string path;
+  int columns = 1;
+  bool vector_valued = true;  // false: one value per sample (a 1-D dataset)
+  std::string units;
+  std::string description;
+};
+
+template <model::ArmModel Arm>
+std::vector<Channel> trace_channels() {
+  constexpr int n = Arm::kJoints, m = Arm::kTask, r = Arm::kKinematicParameters,
+                p = Arm::kDynamicParameters;
+  return {
+      {"/time", 1, false, "s", "simulated time t"},
+      {"/joint/position", n, true, "rad", "joint positions q"},
+      {"/joint/velocity", n, true, "rad/s", "joint velocities qdot"},
+      {"/joint/acceleration_estimate", n, true, "rad/s^2",
+       "joint acceleration used by the controller: alpha = s/(lambda_a s + 1) qdot, or the exact qddot"},
+      {"/task/position", m, true, "m", "end-effector position x = K(q; theta_k)"},
+      {"/task/desired", m, true, "m", "desired path x_d"},
+      {"/task/impedance_offset", m, true, "m", "impedance filter output x_fe = F(s) f_e, eq. (11)"},
+      {"/error/impedance", m, true, "m", "impedance error xi = x_d - x - x_fe, eq. (10)"},
+      {"/error/tracking", m, true, "m", "tracking error x_d - x"},
+      {"/estimate/kinematic", r, true, "m", "kinematic parameter estimates theta_k_hat, eq. (18)"},
+      {"/estimate/dynamic", p, true, "N m s^2/rad (1-3), N m (4-5)",
+       "dynamic parameter estimates theta_d_hat, eq. (17)"},
+      {"/contact/force", m, true, "N", "force f_e the end effector exerts on the environment"},
+      {"/control/torque_command", n, true, "N m", "commanded torque tau, eq. (16)"},
+      {"/control/torque", n, true, "N m", "torque applied to the plant (after saturation)"},
+      {"/lyapunov/V", 1, false, "J (mixed)", "Lyapunov function V, eq. (31)"},
+  };
+}
+
+template <model::ArmModel Arm>
+constexpr std::size_t trace_row_size() {
+  constexpr int n = Arm::kJoints, m = Arm::kTask, r = Arm::kKinematicParameters,
+                p = Arm::kDynamicParameters;
+  return 1 + 5 * n + 6 * m + r + p + 1;
+}
+
+// Writes one row (the channels' values concatenated in declaration order) into `row`.
+template <model::ArmModel Arm>
+void fill_trace_row(const ClosedLoop<Arm>& loop, const typename ClosedLoop<Arm>::State& s,
+                    const typename ClosedLoop<Arm>::Signals& sig, std::span<double> row) {
+  using Loop = ClosedLoop<Arm>;
+  using L = typename Loop::ControllerLayout;
+  std::size_t i = 0;
+  auto put = [&](const auto& v) {
+    for (Eigen::Index j = 0; j < v.size(); ++j) row[i++] = v[j];
+  };
+  row[i++] = sig.time;
+  put(sig.q);
+  put(sig.qd);
+  put(sig.acceleration_used);
+  put(sig.x);
+  put(sig.desired.position);
+  put(s.template segment<Loop::m>(Loop::kController + L::kImpedanceOffset));
+  put(sig.law.impedance_error);
+  put(sig.desired.position - sig.x);
+  put(s.template segment<Loop::r>(Loop::kController + L::kKinematicEstimate));
+  put(s.template segment<Loop::p>(Loop::kController + L::kDynamicEstimate));
+  put(sig.contact.force);
+  put(sig.torque_command);
+  put(sig.torque);
+  row[i++] = loop.lyapunov(s, sig);
+}
+
+}  // namespace aic::simulation

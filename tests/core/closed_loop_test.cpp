@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include "aic/simulation/paper_tests.hpp"
+#include "aic/simulation/run.hpp"
+
+namespace {
+
+using namespace aic;
+using Arm = model::Planar2R;
+using Loop = simulation::ClosedLoop<Arm>;
+
+struct Recorder {
+  std::vector<Loop::Signals> samples;
+  void sample(const Loop::State&, const Loop::Signals& s) { samples.push_back(s); }
+  void progress(double) {}
+};
+
+TEST(ClosedLoop, InitialStateStartsAtTheRequestedPostureWithZeroFilteredKinematics) {
+  const Loop loop = simulation::paper::test1();
+  const auto q0 = simulation::paper::test1_initial_joints();
+  const Loop::State s = loop.initial_state(q0, Arm::JointVector::Zero());
+  Loop::State ds;
+  Loop::Signals sig;
+  loop.evaluate(0.0, s, ds, sig);
+  EXPECT_LT((sig.x - Eigen::Vector2d(0.45, -0.45)).norm(), 1e-12);
+  EXPECT_LT(sig.q[1], 0.0);  // negative elbow
+  // z(0) = 0 and W_k(0) = 0, so the kinematic prediction error starts at zero.
+  using L = Loop::ControllerLayout;
+  EXPECT_EQ((s.segment<2>(Loop::kController + L::kPositionLowPass) - sig.x).norm(), 0.0);
+  EXPECT_EQ(s.segment<4>(Loop::kController + L::kRegressorFilter).norm(), 0.0);
+  EXPECT_EQ(sig.law.filtered_acceleration.norm(), 0.0);
+}
+
+TEST(ClosedLoop, ExactAccelerationSolvesTheAlgebraicLoopOfTorqueAndAcceleration) {
+  auto plant = simulation::paper::plant();
+  plant.saturate_torque = false;
+  auto c = simulation::paper::test2_controller();
+  c.acceleration_source = control::AccelerationSource::kExact;
+  const Loop loop(plant, c, simulation::paper::test2_ring(), simulation::paper::test2_path());
+  Loop::State s = loop.initial_state({0.2, -1.1}, {0.3, -0.5});
+  Loop::State ds;
+  Loop::Signals sig;
+  loop.evaluate(0.3, s, ds, sig);
+  // τ = τ_0 + (M̂ − M̂0) q̈ (eqs. 16, 25) and M q̈ + C q̇ + g + f_r + Jᵀ f_e = τ (eq. 7).
+  const auto k = Arm::configure(sig.q);
+  const auto& th = plant.dynamic_parameters;
+  const Arm::JointVector torque = sig.law.torque_base + sig.law.acceleration_gain * sig.acceleration;
+  EXPECT_LT((torque - sig.torque).norm(), 1e-9 * torque.norm());
+  const Arm::JointVector residual =
+      Arm::inertia(k, th) * sig.acceleration + Arm::coriolis_times_velocity(k, sig.qd, th) +
+      Arm::gravity(k, th) + plant.friction.torque(sig.qd) +
+      Arm::jacobian(k, plant.kinematic_parameters).transpose() * sig.contact.force - sig.torque;
+  EXPECT_LT(residual.norm(), 1e-9 * sig.torque.norm());
+  EXPECT_EQ(sig.acceleration_used, sig.acceleration);
+}
+
+TEST(ClosedLoop, SaturationClipsTheAppliedTorqueAndKeepsTheCommand) {
+  const Loop loop = simulation::paper::test2();
+  const Loop::State s = loop.initial_state(simulation::paper::test2_initial_joints(), Arm::JointVector::Zero());
+  Loop::State ds;
+  Loop::Signals sig;
+  loop.evaluate(0.0, s, ds, sig);  // a large initial error: the command exceeds the limits
+  ASSERT_TRUE(sig.saturated);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LE(std::fabs(sig.torque[i]), loop.plant().torque_limits[i]);
+    if (std::fabs(sig.torque_command[i]) > loop.plant().torque_limits[i]) {
+      EXPECT_EQ(std::fabs(sig.torque[i]), loop.plant().torque_limits[i]);
+    }
+  }
+}
+
+TEST(ClosedLoop, FrictionActsOnThePlantOnly) {
+  auto with = simulation::paper::plant();
+  auto without = with;
+  without.friction.enabled = false;
+  const auto c = simulation::paper::test1_controller();
+  const Loop a(with, c, environment::FreeSpace{}, simulation::paper::test1_path());
+  const Loop b(without, c, environment::FreeSpace{}, simulation::paper::test1_path());
+  const Loop::State s = a.initial_state({0.1, -1.4}, {0.5, -0.2});
+  Loop::State da, db;
+  Loop::Signals sa, sb;
+  a.evaluate(0.2, s, da, sa);
+  b.evaluate(0.2, s, db, sb);
+  EXPECT_EQ(sa.torque_command, sb.torque_command);  // the controller does not see friction
+  EXPECT_GT((sa.acceleration - sb.acceleration).norm(), 1e-3);
+}
+
+TEST(Simulate, ReportsDivergenceWithTimeAndOffendingQuantityAndKeepsTheLastFiniteSample) {
+  auto c = simulation::paper::test1_controller();
+  c.proportional_gain << 1e12, 1e12;
+  auto plant = simulation::paper::plant();
+  plant.saturate_torque = false;
+  const Loop loop(plant, c, environment::FreeSpace{}, simulation::paper::test1_path());
+  Recorder rec;
+  simulation::RunOptions opt;
+  opt.duration = 1.0;
+  opt.time_step = 1e-3;
+  opt.decimation = 1000;
+  const auto result = simulation::simulate(loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt, rec);
+  ASSERT_EQ(result.status, simulation::RunStatus::kDiverged);
+  EXPECT_NE(result.message.find("non-finite"), std::string::npos) << result.message;
+  EXPECT_NE(result.message.find("t = "), std::string::npos) << result.message;
+  EXPECT_LT(result.final_time, 1.0);
+  ASSERT_FALSE(rec.samples.empty());
+  EXPECT_NEAR(rec.samples.back().time, result.final_time, 1e-12);
+  EXPECT_TRUE(rec.samples.back().q.allFinite());
+}
+
+TEST(Simulate, StopsWhenTheStopFlagIsRaisedAndSaysInterrupted) {
+  const Loop loop = simulation::paper::test1();
+  Recorder rec;
+  simulation::RunOptions opt;
+  opt.duration = 10.0;
+  opt.time_step = 1e-3;
+  opt.decimation = 10;
+  opt.check_interval = 100;
+  std::atomic<bool> stop{true};
+  const auto result = simulation::simulate(loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt, rec, &stop);
+  EXPECT_EQ(result.status, simulation::RunStatus::kInterrupted);
+  EXPECT_EQ(result.steps, 100);
+  EXPECT_NEAR(rec.samples.back().time, 0.1, 1e-12);
+}
+
+TEST(Simulate, LogsEveryDecimatedStepAndTheFinalState) {
+  const Loop loop = simulation::paper::test1();
+  Recorder rec;
+  simulation::RunOptions opt;
+  opt.duration = 0.105;
+  opt.time_step = 1e-3;
+  opt.decimation = 10;
+  const auto result = simulation::simulate(loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt, rec);
+  EXPECT_EQ(result.status, simulation::RunStatus::kCompleted);
+  EXPECT_EQ(result.steps, 105);
+  ASSERT_EQ(rec.samples.size(), 12u);  // t = 0, 0.01, ..., 0.10 and the final 0.105
+  EXPECT_NEAR(rec.samples[1].time, 0.01, 1e-15);
+  EXPECT_NEAR(rec.samples.back().time, 0.105, 1e-12);
+}
+
+}  // namespace

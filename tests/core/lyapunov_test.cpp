@@ -1,0 +1,113 @@
+// The stability theorem where its assumptions hold: exact acceleration, exact kinematics
+// (θ̂k(0) = θk, Γ_k = 0), no friction, no saturation, free space, and adaptation gains small
+// enough that M − M̂ + M̂0 stays positive definite. Then V of eq. (31) never increases and
+// dV/dt equals −ξ̃ᵀ∇U_P(ξ̃) − ζ̂ᵀ(K_D − M_d)ζ̂ (eq. 32).
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <vector>
+
+#include "aic/simulation/paper_tests.hpp"
+#include "aic/simulation/rk4.hpp"
+
+namespace {
+
+using namespace aic;
+using Arm = model::Planar2R;
+using Loop = simulation::ClosedLoop<Arm>;
+
+Loop ideal_loop(control::Potential potential) {
+  auto plant = simulation::paper::plant();
+  plant.friction.enabled = false;
+  plant.saturate_torque = false;
+  auto c = simulation::paper::test1_controller();
+  c.potential = potential;
+  c.acceleration_source = control::AccelerationSource::kExact;
+  c.initial_kinematic_estimate = plant.kinematic_parameters;
+  c.kinematic_adaptation_gain.setZero();
+  // Test 1's Γ_d divided by 100 (θd1 by 1000). With the paper's gains the initial transient drives
+  // θ̂d to where M − M̂ + M̂0 is indefinite, and the exact algebraic loop has no solution.
+  c.dynamic_adaptation_gain << 2.0, 0.00007, 0.008, 2.0, 0.015;
+  return {plant, c, environment::FreeSpace{}, simulation::paper::test1_path()};
+}
+
+struct Trajectory {
+  std::vector<double> v, claimed;
+  double min_loop_eigenvalue = 1e300;
+  double final_impedance_error = 0.0;
+};
+
+Trajectory run(const Loop& loop, double duration, double h) {
+  Trajectory out;
+  Loop::State s = loop.initial_state(simulation::paper::test1_initial_joints(), Arm::JointVector::Zero());
+  simulation::Rk4<Loop::State> rk4;
+  Loop::State ds;
+  Loop::Signals sig;
+  auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
+  const int steps = static_cast<int>(std::lround(duration / h));
+  for (int k = 0; k <= steps; ++k) {
+    const double t = k * h;
+    loop.evaluate(t, s, ds, sig);
+    out.v.push_back(loop.lyapunov(s, sig));
+    out.claimed.push_back(loop.lyapunov_rate_claimed(s, sig));
+    const auto cfg = Arm::configure(sig.q);
+    const Arm::JointMatrix m = Arm::inertia(cfg, loop.plant().dynamic_parameters) - sig.law.acceleration_gain;
+    out.min_loop_eigenvalue = std::min(
+        out.min_loop_eigenvalue, Eigen::SelfAdjointEigenSolver<Arm::JointMatrix>(m).eigenvalues().minCoeff());
+    if (k < steps) rk4.step_from(f, t, s, h, ds);
+  }
+  out.final_impedance_error = sig.law.impedance_error.norm();
+  return out;
+}
+
+class IdealCaseLyapunov : public ::testing::TestWithParam<control::Potential> {};
+
+TEST_P(IdealCaseLyapunov, VNeverIncreasesAndItsRateMatchesEquation32) {
+  const double h = 1e-4;
+  const Trajectory tr = run(ideal_loop(GetParam()), 4.0, h);
+  ASSERT_GT(tr.min_loop_eigenvalue, 0.0) << "M - M_hat + M_hat0 lost positive definiteness";
+  const double v0 = tr.v.front();
+  ASSERT_GT(v0, 0.0);
+  double worst_increase = 0.0, worst_rate_error = 0.0, rate_scale = 0.0, integral = 0.0;
+  for (std::size_t k = 0; k + 1 < tr.v.size(); ++k) integral += 0.5 * h * (tr.claimed[k] + tr.claimed[k + 1]);
+  for (std::size_t k = 1; k + 1 < tr.v.size(); ++k) {
+    worst_increase = std::max(worst_increase, tr.v[k + 1] - tr.v[k]);
+    const double numeric = (tr.v[k + 1] - tr.v[k - 1]) / (2 * h);
+    worst_rate_error = std::max(worst_rate_error, std::fabs(numeric - tr.claimed[k]));
+    rate_scale = std::max(rate_scale, std::fabs(tr.claimed[k]));
+    EXPECT_LE(tr.claimed[k], 0.0);
+  }
+  // Integration error only: far below the decrease that V actually shows.
+  EXPECT_LT(worst_increase, 1e-9 * v0);
+  // Pointwise, a central difference of V is only second-order accurate against poles near
+  // 1000 rad/s; over the run, V(T) − V(0) equals the integral of eq. (32) to trapezoid accuracy.
+  EXPECT_LT(worst_rate_error, 5e-3 * rate_scale);
+  EXPECT_NEAR(tr.v.back() - v0, integral, 1e-4 * v0);
+  // The error part of V decays; the parameter part settles where Φ_d θ̃d = 0, not at zero.
+  EXPECT_LT(tr.v.back(), 0.5 * v0);
+  EXPECT_LT(tr.final_impedance_error, 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Potentials, IdealCaseLyapunov,
+                         ::testing::Values(control::Potential::kPd, control::Potential::kTanhPd),
+                         [](const ::testing::TestParamInfo<control::Potential>& p) {
+                           return p.param == control::Potential::kPd ? "Pd" : "TanhPd";
+                         });
+
+TEST(Lyapunov, IsPositiveAwayFromTheEquilibriumAndZeroAtIt) {
+  const Loop loop = ideal_loop(control::Potential::kPd);
+  Loop::State s = loop.initial_state(simulation::paper::test1_initial_joints(), Arm::JointVector::Zero());
+  Loop::State ds;
+  Loop::Signals sig;
+  loop.evaluate(0.0, s, ds, sig);
+  EXPECT_GT(loop.lyapunov(s, sig), 0.0);
+  // Start exactly on the path with matching velocity and exact estimates: V = 0.
+  auto c = loop.controller().parameters();
+  c.initial_dynamic_estimate = loop.plant().dynamic_parameters;
+  const Loop exact(loop.plant(), c, environment::FreeSpace{}, path::SetPoint{Eigen::Vector2d{0.45, -0.45}});
+  s = exact.initial_state(simulation::paper::test1_initial_joints(), Arm::JointVector::Zero());
+  exact.evaluate(0.0, s, ds, sig);
+  EXPECT_NEAR(exact.lyapunov(s, sig), 0.0, 1e-20);
+}
+
+}  // namespace
