@@ -157,8 +157,19 @@ struct Tracker {
   std::vector<char>& row_failed;
   const std::vector<double>& ref_time;
 
+  // `distance` = |candidate - reference|, `allowed` the tolerance there; a NaN/inf mismatch is
+  // recorded with an infinite excess.
   void record(std::size_t row, std::size_t column, double reference, double candidate,
-              double excess) {
+              double distance, double allowed) {
+    result.max_difference = std::max(result.max_difference, distance);
+    record_excess(row, column, reference, candidate, distance - allowed);
+  }
+  void mismatch(std::size_t row, std::size_t column, double reference, double candidate) {
+    ++result.nonfinite_mismatches;
+    record_excess(row, column, reference, candidate, kInfinity);
+  }
+  void record_excess(std::size_t row, std::size_t column, double reference, double candidate,
+                     double excess) {
     if (!result.worst || excess > result.worst->excess) {
       result.worst = Violation{excess, reference, candidate, ref_time[row], row, column};
     }
@@ -191,20 +202,16 @@ void compare_values(const TraceDataset& ref, const TraceDataset& cand,
         // NaN matches NaN, an infinity the same infinity, at the same time.
         const double c = value_at(cand, col, alignment.at[i]);
         const bool same = std::isnan(r) ? std::isnan(c) : c == r;
-        if (!same) {
-          ++result.nonfinite_mismatches;
-          tracker.record(i, col, r, c, kInfinity);
-        }
+        if (!same) tracker.mismatch(i, col, r, c);
         continue;
       }
       const double allowed = tol.absolute + tol.relative * std::abs(r);
       if (!tube) {
         const double c = value_at(cand, col, alignment.at[i]);
         if (!std::isfinite(c)) {
-          ++result.nonfinite_mismatches;
-          tracker.record(i, col, r, c, kInfinity);
+          tracker.mismatch(i, col, r, c);
         } else {
-          tracker.record(i, col, r, c, std::abs(c - r) - allowed);
+          tracker.record(i, col, r, c, std::abs(c - r), allowed);
         }
         continue;
       }
@@ -223,10 +230,9 @@ void compare_values(const TraceDataset& ref, const TraceDataset& cand,
       const double high_end = value_at(cand, col, tube->high[i]);
       const std::size_t bad = work.bad_prefix[end] - work.bad_prefix[std::min(begin, end)];
       if (bad > 0 || !std::isfinite(low_end) || !std::isfinite(high_end)) {
-        ++result.nonfinite_mismatches;
         double c = std::isfinite(low_end) ? high_end : low_end;
         for (std::size_t k = begin; std::isfinite(c) && k < end; ++k) c = work.column[k];
-        tracker.record(i, col, r, c, kInfinity);  // c: a non-finite value inside the tube
+        tracker.mismatch(i, col, r, c);  // c: a non-finite value inside the tube
         continue;
       }
       double lowest = std::min(low_end, high_end);
@@ -234,7 +240,7 @@ void compare_values(const TraceDataset& ref, const TraceDataset& cand,
       if (!work.minimum.empty()) lowest = std::min(lowest, work.column[work.minimum.front()]);
       if (!work.maximum.empty()) highest = std::max(highest, work.column[work.maximum.front()]);
       const double closest = std::clamp(r, lowest, highest);
-      tracker.record(i, col, r, closest, std::abs(closest - r) - allowed);
+      tracker.record(i, col, r, closest, std::abs(closest - r), allowed);
     }
   }
 }

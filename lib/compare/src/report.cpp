@@ -174,15 +174,16 @@ void write_text(std::ostream& out, const Report& report) {
   out << '\n';
 
   std::vector<std::vector<std::string>> rows;
-  rows.push_back({"dataset", "result", "failing", "worst excess", "at t [s]", "col", "reference",
-                  "candidate", "first fail [s]", "atol", "rtol", "dt [s]", "tolerance from",
-                  "note"});
+  rows.push_back({"dataset", "result", "failing", "max |c-r|", "worst excess", "at t [s]", "col",
+                  "reference", "candidate", "first fail [s]", "atol", "rtol", "dt [s]",
+                  "tolerance from", "note"});
   for (const DatasetResult& d : report.datasets) {
     std::vector<std::string> row{d.path, d.passed ? "pass" : "FAIL"};
     if (d.problem.empty()) {
       row.push_back(std::to_string(d.failing_samples) + "/" + std::to_string(d.samples));
+      row.push_back(number(d.max_difference));
     } else {
-      row.push_back("-");
+      row.insert(row.end(), {"-", "-"});
     }
     if (d.worst) {
       row.insert(row.end(), {number(d.worst->excess), number(d.worst->time, 10),
@@ -253,7 +254,8 @@ void write_json(std::ostream& out, const Report& report) {
         << ", \"columns\": " << d.columns << ", \"samples\": " << d.samples
         << ", \"failing_samples\": " << d.failing_samples
         << ", \"nonfinite_mismatches\": " << d.nonfinite_mismatches
-        << ", \"uncovered_samples\": " << d.uncovered_samples << ", \"first_failure_time\": "
+        << ", \"uncovered_samples\": " << d.uncovered_samples
+        << ", \"max_difference\": " << json_number(d.max_difference) << ", \"first_failure_time\": "
         << (d.first_failure_time ? json_number(*d.first_failure_time) : std::string("null"))
         << ", \"worst\": ";
     if (d.worst) {

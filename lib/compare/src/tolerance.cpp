@@ -92,7 +92,10 @@ std::string where_of(const std::string& name, const YAML::Node& node) {
   throw Error(where_of(name, node) + ": " + key + ": " + what);
 }
 
-double tolerance_number(const std::string& name, const YAML::Node& node, const std::string& key) {
+double tolerance_number(const std::string& name, const YAML::Node& key_node, const YAML::Node& node,
+                        const std::string& key) {
+  // A missing value has no position of its own; point at its key.
+  if (node.IsNull()) fail_at(name, key_node, key, "expected a number, found nothing");
   if (!node.IsScalar()) {
     fail_at(name, node, key,
             node.IsNull() ? "expected a number, found nothing"
@@ -139,11 +142,11 @@ void read_fields(const std::string& name, const YAML::Node& map, const std::stri
                  [&](const std::string& key, const YAML::Node& key_node, const YAML::Node& value) {
                    const std::string path = joined(context, key);
                    if (key == "atol") {
-                     patch.absolute = tolerance_number(name, value, path);
+                     patch.absolute = tolerance_number(name, key_node, value, path);
                    } else if (key == "rtol") {
-                     patch.relative = tolerance_number(name, value, path);
+                     patch.relative = tolerance_number(name, key_node, value, path);
                    } else if (key == "time_tolerance") {
-                     patch.time = tolerance_number(name, value, path);
+                     patch.time = tolerance_number(name, key_node, value, path);
                    } else if (with_pattern && key == "pattern") {
                      if (!value.IsScalar())
                        fail_at(name, value, path, "expected a glob pattern string");

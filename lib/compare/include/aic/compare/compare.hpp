@@ -35,7 +35,10 @@ struct DatasetResult {
   std::size_t nonfinite_mismatches = 0;      ///< values that are NaN/inf in one file only
   std::size_t uncovered_samples = 0;         ///< rows beyond the candidate's time span (failing)
   std::optional<double> first_failure_time;  ///< s
-  std::optional<Violation> worst;            ///< max excess over all compared values
+  /// Largest |c - r| over the values that are finite in both (in the tube: the distance from r to
+  /// the closest candidate value in the window); 0 when none were compared.
+  double max_difference = 0.0;
+  std::optional<Violation> worst;  ///< max excess over all compared values
 };
 
 /// A scenario key whose value differs between the two files; nullopt when the key is absent.

@@ -1,0 +1,219 @@
+// End-to-end checks of the aic-compare executable: exit status and messages.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "trace_writer.hpp"
+
+namespace aic::compare {
+namespace {
+
+using testing::make_trace;
+using testing::TraceSpec;
+
+struct Outcome {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string quoted(const std::string& text) {
+  std::string q = "'";
+  for (const char ch : text) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+std::string slurp(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    reference_ = dir_.file("reference.h5").string();
+    testing::write_trace(reference_, make_trace());
+  }
+
+  std::string write(const TraceSpec& spec, const std::string& name) {
+    const auto file = dir_.file(name);
+    testing::write_trace(file, spec);
+    return file.string();
+  }
+
+  Outcome run(const std::vector<std::string>& args) {
+    std::string command = quoted(AIC_COMPARE_EXE);
+    for (const std::string& arg : args) command += " " + quoted(arg);
+    const auto out = dir_.file("stdout.txt");
+    const auto err = dir_.file("stderr.txt");
+    command += " >" + quoted(out.string()) + " 2>" + quoted(err.string());
+    const int raw = std::system(command.c_str());
+    Outcome outcome;
+    outcome.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    outcome.out = slurp(out);
+    outcome.err = slurp(err);
+    return outcome;
+  }
+
+  std::string perturbed() {
+    TraceSpec spec = make_trace();
+    spec.dataset("/error/tracking").values[2 * 42] += 0.5;
+    return write(spec, "perturbed.h5");
+  }
+
+  testing::TempDir dir_;
+  std::string reference_;
+};
+
+TEST_F(CliTest, IdenticalFilesExitZeroAndSayPass) {
+  const Outcome o = run({reference_, reference_});
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(o.out.find("\nPASS: 0 of 3 datasets outside tolerance\n"), std::string::npos) << o.out;
+  EXPECT_EQ(o.err, "");
+}
+
+TEST_F(CliTest, PerturbedCandidateExitsOneNamingDatasetAndTime) {
+  const Outcome o = run({reference_, perturbed()});
+  EXPECT_EQ(o.status, 1) << o.err;
+  std::istringstream lines(o.out);
+  std::string line, row;
+  while (std::getline(lines, line)) {
+    if (line.rfind("/error/tracking ", 0) == 0) row = line;
+  }
+  EXPECT_NE(row.find("FAIL"), std::string::npos) << o.out;
+  EXPECT_NE(row.find("1/101"), std::string::npos) << row;
+  EXPECT_NE(row.find("0.42"), std::string::npos) << row;
+  EXPECT_NE(o.out.find("\nFAIL: 1 of 3 datasets outside tolerance\n"), std::string::npos);
+}
+
+TEST_F(CliTest, LooseToleranceOnTheCommandLinePasses) {
+  EXPECT_EQ(run({reference_, perturbed(), "--atol", "0.6"}).status, 0);
+  EXPECT_EQ(run({reference_, perturbed(), "--tol", "/error/*=0.6,0"}).status, 0);
+  // The first matching --tol wins.
+  EXPECT_EQ(
+      run({reference_, perturbed(), "--tol", "/error/tracking=0,0", "--tol", "/error/*=0.6,0"})
+          .status,
+      1);
+}
+
+TEST_F(CliTest, ToleranceFileRulesApply) {
+  const auto tolerances = dir_.file("tol.yaml");
+  std::ofstream(tolerances) << "datasets:\n  - pattern: /error/*\n    atol: 0.6\n";
+  EXPECT_EQ(run({reference_, perturbed(), "--tolerances", tolerances.string()}).status, 0);
+  // A --tol rule comes before the file's rules.
+  EXPECT_EQ(run({reference_, perturbed(), "--tolerances", tolerances.string(), "--tol",
+                 "/error/tracking=1e-9,0"})
+                .status,
+            1);
+}
+
+TEST_F(CliTest, QuietPrintsNothing) {
+  const Outcome fail = run({reference_, perturbed(), "--quiet"});
+  EXPECT_EQ(fail.status, 1);
+  EXPECT_EQ(fail.out, "");
+  EXPECT_EQ(fail.err, "");
+  const Outcome pass = run({reference_, reference_, "-q"});
+  EXPECT_EQ(pass.status, 0);
+  EXPECT_EQ(pass.out, "");
+}
+
+TEST_F(CliTest, JsonReportIsValidJson) {
+  const Outcome o = run({reference_, perturbed(), "--json"});
+  EXPECT_EQ(o.status, 1);
+  const auto json = dir_.file("report.json");
+  std::ofstream(json) << o.out;
+  const std::string check =
+      "/usr/bin/python3 -c \"import json,sys; d=json.load(open(sys.argv[1])); "
+      "f=[x for x in d['datasets'] if not x['passed']]; "
+      "assert d['passed'] is False and len(f)==1 and f[0]['path']=='/error/tracking' "
+      "and abs(f[0]['first_failure_time']-0.42)<1e-12, d\" " +
+      quoted(json.string());
+  EXPECT_EQ(std::system(check.c_str()), 0) << o.out;
+}
+
+TEST_F(CliTest, ShorterCandidateExitsOne) {
+  const Outcome o = run({reference_, write(make_trace(60), "short.h5")});
+  EXPECT_EQ(o.status, 1);
+  EXPECT_NE(o.out.find("does not cover the reference span"), std::string::npos) << o.out;
+}
+
+TEST_F(CliTest, DivergedCandidateExitsOne) {
+  TraceSpec spec = make_trace();
+  spec.status = "diverged";
+  const Outcome o = run({reference_, write(spec, "diverged.h5")});
+  EXPECT_EQ(o.status, 1);
+  EXPECT_NE(o.out.find("status is 'diverged'"), std::string::npos) << o.out;
+}
+
+TEST_F(CliTest, MissingFileExitsTwoNamingIt) {
+  const std::string missing = dir_.file("nope.h5").string();
+  const Outcome o = run({reference_, missing});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "aic-compare: error: " + missing + ": no such file\n");
+  EXPECT_EQ(o.out, "");
+}
+
+TEST_F(CliTest, NonHdf5FileExitsTwo) {
+  const auto text = dir_.file("text.h5");
+  std::ofstream(text) << "hello\n";
+  const Outcome o = run({text.string(), reference_});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "aic-compare: error: " + text.string() + ": not an HDF5 file\n");
+}
+
+TEST_F(CliTest, Hdf5FileThatIsNotATraceExitsTwo) {
+  TraceSpec spec = make_trace();
+  spec.format.reset();
+  const std::string file = write(spec, "plain.h5");
+  const Outcome o = run({reference_, file});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find(file + ": not an aic-trace file"), std::string::npos) << o.err;
+}
+
+TEST_F(CliTest, BadToleranceFileExitsTwoWithLineAndColumn) {
+  const auto tolerances = dir_.file("bad.yaml");
+  std::ofstream(tolerances) << "default:\n  atol: 1e-6\n  rtoll: 1e-3\n";
+  const Outcome o = run({reference_, reference_, "--tolerances", tolerances.string()});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "aic-compare: error: " + tolerances.string() +
+                       ":3:3: default: unknown key 'rtoll' (expected one of: atol, rtol, "
+                       "time_tolerance)\n");
+}
+
+TEST_F(CliTest, BadOptionValuesExitTwo) {
+  EXPECT_EQ(run({reference_, reference_, "--atol", "-1"}).status, 2);
+  EXPECT_EQ(run({reference_, reference_, "--rtol", "abc"}).status, 2);
+  EXPECT_EQ(run({reference_, reference_, "--tol", "/x"}).status, 2);
+  const Outcome o = run({reference_, reference_, "--time-tol", "1s"});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "aic-compare: error: --time-tol: '1s' is not a finite number >= 0\n");
+}
+
+TEST_F(CliTest, AbbreviatedOptionsAreNotGuessed) {
+  const Outcome o = run({reference_, reference_, "--qui"});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("unrecognised option '--qui'"), std::string::npos) << o.err;
+}
+
+TEST_F(CliTest, WrongNumberOfFilesExitsTwo) {
+  const Outcome o = run({reference_});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("expected two files"), std::string::npos) << o.err;
+  EXPECT_EQ(run({reference_, reference_, reference_}).status, 2);
+}
+
+TEST_F(CliTest, HelpNamesTheDefaultsAndExitsZero) {
+  const Outcome o = run({"--help"});
+  EXPECT_EQ(o.status, 0);
+  EXPECT_NE(o.out.find("built-in: 1e-9"), std::string::npos);
+  EXPECT_NE(o.out.find("built-in: 1e-6"), std::string::npos);
+  EXPECT_NE(o.out.find("Exit status: 0 within tolerance, 1 outside tolerance"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace aic::compare

@@ -1,0 +1,153 @@
+#include <gtest/gtest.h>
+
+#include <H5Cpp.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "aic/compare/error.hpp"
+#include "aic/compare/trace.hpp"
+#include "trace_writer.hpp"
+
+namespace aic::compare {
+namespace {
+
+using testing::make_trace;
+using testing::TraceSpec;
+
+class ReadTraceTest : public ::testing::Test {
+ protected:
+  std::string write(const TraceSpec& spec, const std::string& name = "t.h5") {
+    const auto file = dir_.file(name);
+    testing::write_trace(file, spec);
+    return file.string();
+  }
+  static std::string error_of(const std::string& file) {
+    try {
+      (void)read_trace(file);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+  testing::TempDir dir_;
+};
+
+TEST_F(ReadTraceTest, ReadsAttributesTimeAndTraceDatasetsSortedByPath) {
+  TraceSpec spec = make_trace(11);
+  spec.status = "diverged";
+  spec.status_message = "q not finite";
+  const TraceFile trace = read_trace(write(spec));
+  EXPECT_EQ(trace.attributes.format, "aic-trace");
+  EXPECT_EQ(trace.attributes.format_version, 1);
+  EXPECT_EQ(trace.attributes.status, "diverged");
+  EXPECT_EQ(trace.attributes.status_message, "q not finite");
+  EXPECT_EQ(trace.attributes.software_version, "0.1.0");
+  EXPECT_EQ(trace.attributes.source_revision, "abc123");
+  EXPECT_EQ(trace.attributes.scenario, spec.scenario);
+  ASSERT_EQ(trace.time.size(), 11u);
+  EXPECT_DOUBLE_EQ(trace.time[10], spec.time[10]);
+  ASSERT_EQ(trace.datasets.size(), 3u);
+  EXPECT_EQ(trace.datasets[0].path, "/error/tracking");
+  EXPECT_EQ(trace.datasets[1].path, "/joint/position");
+  EXPECT_EQ(trace.datasets[2].path, "/lyapunov/V");
+  const TraceDataset* position = trace.find("/joint/position");
+  ASSERT_NE(position, nullptr);
+  EXPECT_EQ(position->rows, 11u);
+  EXPECT_EQ(position->columns, 2u);
+  EXPECT_DOUBLE_EQ(position->at(7, 1), std::cos(spec.time[7]));
+  EXPECT_EQ(trace.find("/summary/rms_tracking_error"), nullptr);
+  EXPECT_EQ(trace.find("/time"), nullptr);
+}
+
+TEST_F(ReadTraceTest, MissingFileIsAnError) {
+  const std::string file = dir_.file("absent.h5").string();
+  EXPECT_EQ(error_of(file), file + ": no such file");
+}
+
+TEST_F(ReadTraceTest, DirectoryIsAnError) {
+  EXPECT_EQ(error_of(dir_.path().string()),
+            dir_.path().string() + ": is a directory, not a trace file");
+}
+
+TEST_F(ReadTraceTest, TextFileIsNotHdf5) {
+  const auto file = dir_.file("notes.h5");
+  std::ofstream(file) << "format: aic-trace\n";
+  EXPECT_EQ(error_of(file.string()), file.string() + ": not an HDF5 file");
+}
+
+TEST_F(ReadTraceTest, Hdf5WithoutFormatAttributeIsNotATrace) {
+  TraceSpec spec = make_trace(5);
+  spec.format.reset();
+  const std::string file = write(spec);
+  EXPECT_EQ(error_of(file),
+            file + ": not an aic-trace file (the root attribute 'format' is missing)");
+}
+
+TEST_F(ReadTraceTest, OtherFormatIsNotATrace) {
+  TraceSpec spec = make_trace(5);
+  spec.format = "something-else";
+  const std::string file = write(spec);
+  EXPECT_EQ(error_of(file),
+            file + ": not an aic-trace file (format is 'something-else', expected 'aic-trace')");
+}
+
+TEST_F(ReadTraceTest, UnsupportedFormatVersionIsAnError) {
+  TraceSpec spec = make_trace(5);
+  spec.format_version = 2;
+  const std::string file = write(spec);
+  EXPECT_EQ(error_of(file), file +
+                                ": unsupported format_version 2 (this aic-compare reads "
+                                "version 1)");
+}
+
+TEST_F(ReadTraceTest, TimeNotStrictlyIncreasingIsAnError) {
+  TraceSpec spec = make_trace(5);
+  spec.time[3] = spec.time[2];
+  const std::string file = write(spec);
+  EXPECT_EQ(error_of(file),
+            file + ": /time is not strictly increasing at row 3 (t = 0.02 after 0.02)");
+}
+
+TEST_F(ReadTraceTest, TimeNotFiniteIsAnError) {
+  TraceSpec spec = make_trace(5);
+  spec.time[4] = std::nan("");
+  const std::string file = write(spec);
+  EXPECT_EQ(error_of(file), file + ": /time is not finite at row 4");
+}
+
+TEST_F(ReadTraceTest, EmptyTimeIsAnError) {
+  TraceSpec spec = make_trace(0);
+  const std::string file = write(spec);
+  EXPECT_EQ(error_of(file), file + ": /time has no samples");
+}
+
+TEST_F(ReadTraceTest, DatasetWithOtherRowCountThanTimeIsAnError) {
+  TraceSpec spec = make_trace(5);
+  spec.dataset("/lyapunov/V").values.push_back(1.0);
+  const std::string file = write(spec);
+  EXPECT_EQ(error_of(file), file + ": dataset /lyapunov/V has 6 rows but /time has 5");
+}
+
+TEST_F(ReadTraceTest, MissingTimeIsAnError) {
+  const std::string file = write(make_trace(5));
+  {
+    H5::H5File h5(file, H5F_ACC_RDWR);
+    h5.unlink("time");
+  }
+  EXPECT_EQ(error_of(file), file + ": the dataset /time is missing");
+}
+
+TEST_F(ReadTraceTest, ThreeDimensionalDatasetIsAnError) {
+  const std::string file = write(make_trace(5));
+  {
+    H5::H5File h5(file, H5F_ACC_RDWR);
+    const hsize_t dims[3] = {5, 2, 2};
+    h5.createDataSet("cube", H5::PredType::IEEE_F64LE, H5::DataSpace(3, dims));
+  }
+  EXPECT_EQ(error_of(file),
+            file + ": dataset /cube has rank 3 (a trace is N or N x k, time along the first axis)");
+}
+
+}  // namespace
+}  // namespace aic::compare
