@@ -301,7 +301,7 @@ class ScenarioReader {
     const std::string path = child_path(key);
     std::optional<YAML::Node> node = find(key);
     if (node && !node->IsMap()) {
-      fail(path, node->Mark(), "expected a map, got " + describe_node(*node));
+      fail(path, mark_of(*node), "expected a map, got " + describe_node(*node));
       node.reset();
     } else if (!node && presence == Presence::required) {
       missing(path);
@@ -473,8 +473,13 @@ class ScenarioReader {
       return std::nullopt;
     }
     present_.insert(path);
-    locations_[path] = provenance_.where(path, node->Mark());
+    locations_[path] = provenance_.where(path, mark_of(*node));
     return node;
+  }
+
+  // An empty value has no position of its own (yaml-cpp gives the next token's): cite its key.
+  YAML::Mark mark_of(const YAML::Node& node) const {
+    return node.IsNull() ? last_key_mark_ : node.Mark();
   }
 
   std::optional<std::string> parse(const YAML::Node& node, double& out) {
@@ -493,12 +498,12 @@ class ScenarioReader {
     const std::optional<YAML::Node> node = lookup(key, spec);
     if (!node) return false;
     if (auto error = parse(*node, out)) {
-      fail(path, node->Mark(), *error);
+      fail(path, mark_of(*node), *error);
       return false;
     }
     if constexpr (!std::is_same_v<T, bool>) {
       if (auto error = check_value(spec.check, static_cast<double>(out))) {
-        fail(path, node->Mark(), *error);
+        fail(path, mark_of(*node), *error);
         return false;
       }
     }
@@ -512,11 +517,11 @@ class ScenarioReader {
     if (!node) return false;
     const std::string expected = "expected a list of " + std::to_string(length) + " numbers, got ";
     if (!node->IsSequence()) {
-      fail(path, node->Mark(), expected + describe_node(*node));
+      fail(path, mark_of(*node), expected + describe_node(*node));
       return false;
     }
     if (node->size() != length) {
-      fail(path, node->Mark(), expected + std::to_string(node->size()) + " values");
+      fail(path, mark_of(*node), expected + std::to_string(node->size()) + " values");
       return false;
     }
     bool ok = true;
@@ -534,7 +539,7 @@ class ScenarioReader {
     }
     if (ok && spec.check == Check::nonzero_vector &&
         std::all_of(out.begin(), out.end(), [](double v) { return v == 0.0; })) {
-      fail(path, node->Mark(), "must be a non-zero vector, got " + text::list(out));
+      fail(path, mark_of(*node), "must be a non-zero vector, got " + text::list(out));
       ok = false;
     }
     if (!ok) failed_.insert(path);
@@ -563,7 +568,7 @@ class ScenarioReader {
         message += " (did you mean '" + std::string(*near) + "'?)";
       }
     }
-    fail(path, node->Mark(), message);
+    fail(path, mark_of(*node), message);
     return std::nullopt;
   }
 
@@ -918,7 +923,7 @@ class ScenarioWriter {
   }
 
   void value(std::string_view key, double v, const Spec& spec) {
-    line(std::string(key) + ": " + text::number(v), comment(spec));
+    line(std::string(key) + ": " + text::yaml_number(v), comment(spec));
   }
   void value(std::string_view key, int v, const Spec& spec) {
     line(std::string(key) + ": " + std::to_string(v), comment(spec));
@@ -932,14 +937,14 @@ class ScenarioWriter {
   }
 
   void vector(std::string_view key, const std::vector<double>& v, Dim, const Spec& spec) {
-    line(std::string(key) + ": " + text::list(v), comment(spec));
+    line(std::string(key) + ": " + text::list(v, true), comment(spec));
   }
   void vector(std::string_view key, const std::optional<std::vector<double>>& v, Dim dim,
               const Spec& spec) {
     if (v) vector(key, *v, dim, spec);
   }
   void vector(std::string_view key, const Vector2& v, const Spec& spec) {
-    line(std::string(key) + ": " + text::list(std::vector<double>(v.begin(), v.end())),
+    line(std::string(key) + ": " + text::list(std::vector<double>(v.begin(), v.end()), true),
          comment(spec));
   }
 
@@ -1004,16 +1009,37 @@ std::string to_yaml(const Scenario& scenario) {
 
 namespace {
 
+// Concatenation without temporaries (GCC 12 warns falsely about `"literal" + std::string`).
+std::string cat(std::initializer_list<std::string_view> parts) {
+  std::string out;
+  for (std::string_view p : parts) out.append(p);
+  return out;
+}
+
 class ScenarioDocumenter {
  public:
-  std::string text() const { return out_.str(); }
+  // One heading and table per section (and per alternative of a variant), in declaration order.
+  std::string text() const {
+    std::ostringstream out;
+    for (const Table& t : tables_) {
+      out << "\n### `" << t.path << "`" << t.when << "\n\n";
+      if (!t.doc.empty()) out << t.doc << "\n\n";
+      out << "| key | type | presence | unit | symbol | check | meaning |\n"
+          << "|---|---|---|---|---|---|---|\n";
+      for (const std::string& r : t.rows) out << r;
+      if (t.rows.empty()) out << "| (no other keys) | | | | | | |\n";
+    }
+    return out.str();
+  }
 
   void section(std::string_view key, Presence presence, std::string_view doc, const auto& body) {
     path_.push_back(std::string(key));
-    heading(presence == Presence::required ? "required" : "optional", doc);
+    const std::string kind =
+        presence == Presence::required ? "Required section" : "Optional section";
+    open_table(cat({kind, ": ", doc, "."}));
     body();
     path_.pop_back();
-    if (!path_.empty()) heading("", {});  // back in the parent: continue its table
+    current_ = find_table(dotted(), "");
   }
 
   template <class T>
@@ -1025,14 +1051,13 @@ class ScenarioDocumenter {
         spec);
   }
   template <class T>
-  void value(std::string_view key, std::optional<T>& v, const Spec& spec) {
+  void value(std::string_view key, std::optional<T>&, const Spec& spec) {
     T unused{};
     value(key, unused, spec);
-    (void)v;
   }
   template <class V>
   void vector(std::string_view key, V&, Dim dim, const Spec& spec) {
-    row(key, "list of " + std::string(dim_symbol(dim)) + " numbers", spec);
+    row(key, cat({"list of ", dim_symbol(dim), " numbers"}), spec);
   }
   void vector(std::string_view key, Vector2&, const Spec& spec) {
     row(key, "list of 2 numbers", spec);
@@ -1054,71 +1079,79 @@ class ScenarioDocumenter {
     std::string list;
     std::string doc;
     for (const auto& a : alternatives) {
-      list += (list.empty() ? "" : " \\| ") + ("`" + std::string(a.name) + "`");
-      doc += (doc.empty() ? "" : "; ") + ("`" + std::string(a.name) + "`: " + std::string(a.doc));
+      list += cat({list.empty() ? "" : " \\| ", "`", a.name, "`"});
+      doc += cat({doc.empty() ? "" : "; ", "`", a.name, "`: ", a.doc});
     }
-    row(key, list, spec, doc);
+    row(key, list, spec, doc + "; the other keys of this section depend on it");
+    const std::size_t parent = current_;
     std::size_t i = 0;
     (alternative<Ts>(key, alternatives[i++], body), ...);
+    current_ = parent;
   }
 
  private:
+  struct Table {
+    std::string path;
+    std::string when;
+    std::string doc;
+    std::vector<std::string> rows;
+  };
+
   template <class T>
   void alternative(std::string_view key, const schema::Alternative& a, const auto& body) {
     T instance{};
-    when_ = std::string(key) + ": " + std::string(a.name);
-    heading("", {});
-    const std::size_t rows_before = rows_;
+    tables_.push_back(
+        Table{dotted(), cat({" when `", key, ": ", a.name, "`"}), cat({a.doc, "."}), {}});
+    current_ = tables_.size() - 1;
     body(instance);
-    if (rows_ == rows_before) out_ << "| (no other keys) | | | | | | |\n";
-    when_.clear();
+  }
+
+  std::size_t find_table(const std::string& path, const std::string& when) const {
+    for (std::size_t i = 0; i < tables_.size(); ++i) {
+      if (tables_[i].path == path && tables_[i].when == when) return i;
+    }
+    return tables_.size();
+  }
+
+  void open_table(const std::string& doc) {
+    tables_.push_back(Table{dotted(), "", doc, {}});
+    current_ = tables_.size() - 1;
   }
 
   template <class E, std::size_t N>
   static std::string names(const std::array<schema::Choice<E>, N>& table) {
     std::string s;
-    for (const auto& c : table) s += (s.empty() ? "" : " \\| ") + ("`" + std::string(c.name) + "`");
+    for (const auto& c : table) s += cat({s.empty() ? "" : " \\| ", "`", c.name, "`"});
     return s;
   }
   template <class E, std::size_t N>
   static std::string docs(const std::array<schema::Choice<E>, N>& table) {
     std::string s;
     for (const auto& c : table) {
-      s += (s.empty() ? "" : "; ") + ("`" + std::string(c.name) + "`: " + std::string(c.doc));
+      s += cat({s.empty() ? "" : "; ", "`", c.name, "`: ", c.doc});
     }
     return s;
   }
 
   std::string dotted() const {
     std::string p;
-    for (const auto& s : path_) p += (p.empty() ? "" : ".") + s;
+    for (const auto& s : path_) p += cat({p.empty() ? "" : ".", s});
     return p;
-  }
-
-  void heading(std::string_view presence, std::string_view doc) {
-    out_ << "\n### `" << dotted() << "`";
-    if (!when_.empty()) out_ << " when `" << when_ << "`";
-    out_ << "\n\n";
-    if (!doc.empty()) out_ << doc << " (" << presence << " section).\n\n";
-    out_ << "| key | type | presence | unit | symbol | check | meaning |\n"
-         << "|---|---|---|---|---|---|---|\n";
   }
 
   void row(std::string_view key, const std::string& type, const Spec& spec,
            const std::string& extra = {}) {
-    ++rows_;
     std::string presence;
     switch (spec.presence) {
       case Presence::required:
         presence = "required";
         break;
       case Presence::optional:
-        presence = "optional, default " + std::string(spec.default_text);
+        presence = cat({"optional, default ", spec.default_text});
         break;
       case Presence::conditional:
-        presence = "conditional" + (spec.default_text.empty()
-                                        ? std::string()
-                                        : ", default " + std::string(spec.default_text));
+        presence =
+            cat({"conditional", spec.default_text.empty() ? "" : ", default ", spec.default_text});
         break;
     }
     std::string check;
@@ -1144,17 +1177,17 @@ class ScenarioDocumenter {
         check = "0 to 9";
         break;
     }
-    if (!spec.rule.empty()) check += (check.empty() ? "" : "; ") + std::string(spec.rule);
+    if (!spec.rule.empty()) check += cat({check.empty() ? "" : "; ", spec.rule});
     std::string meaning(spec.doc);
-    if (!extra.empty()) meaning += " (" + extra + ")";
-    out_ << "| `" << join_path(dotted(), key) << "` | " << type << " | " << presence << " | "
-         << spec.unit << " | " << spec.symbol << " | " << check << " | " << meaning << " |\n";
+    if (!extra.empty()) meaning += cat({" (", extra, ")"});
+    tables_.at(current_).rows.push_back(
+        cat({"| `", join_path(dotted(), key), "` | ", type, " | ", presence, " | ", spec.unit,
+             " | ", spec.symbol, " | ", check, " | ", meaning, " |\n"}));
   }
 
-  std::ostringstream out_;
+  std::vector<Table> tables_;
+  std::size_t current_ = 0;
   std::vector<std::string> path_;
-  std::string when_;
-  std::size_t rows_ = 0;
 };
 
 }  // namespace

@@ -51,8 +51,9 @@ inline constexpr std::array<Choice<Elbow>, 2> kElbows{{
     {"negative", Elbow::negative, "q2 < 0"},
 }};
 inline constexpr std::array<Choice<ContactLaw>, 2> kContactLaws{{
-    {"unilateral", ContactLaw::unilateral, "the surface only pushes: f_e = max(0, k_e δ + b_e δ̇)"},
-    {"bilateral", ContactLaw::bilateral, "eq. (42) as printed, also pulls when not in contact"},
+    {"unilateral", ContactLaw::unilateral, "the surface only pushes; no force off the surface"},
+    {"bilateral", ContactLaw::bilateral,
+     "eq. (42) as printed; the force changes sign off the surface"},
 }};
 inline constexpr std::array<Choice<Potential>, 2> kPotentials{{
     {"pd", Potential::pd, "U_P = ½ ξ̃ᵀ K_P ξ̃ (eq. 34)"},
@@ -237,10 +238,10 @@ template <class A>
 void describe(A& a, Controller& c) {
   a.choice("potential", c.potential, kPotentials, Spec{"U_P", "", "potential of the P term"});
   a.vector("proportional_gain", c.proportional_gain, Dim::task,
-           Spec{"K_P", "", "proportional gain (diagonal)", Check::positive});
+           Spec{"K_P", "N/m", "proportional gain (diagonal)", Check::positive});
   a.vector("derivative_gain", c.derivative_gain, Dim::task,
            Spec{"K_D",
-                "",
+                "N s/m",
                 "derivative gain (diagonal)",
                 Check::positive,
                 Presence::required,

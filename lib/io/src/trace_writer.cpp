@@ -79,9 +79,12 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
   }
   const std::filesystem::path folder = folder_of(final_path_);
   std::error_code ec;
-  if (!std::filesystem::is_directory(folder, ec)) {
+  if (!std::filesystem::exists(folder, ec)) {
     throw IoError("cannot write trace '" + name + "': folder '" + folder.string() +
                   "' does not exist");
+  }
+  if (!std::filesystem::is_directory(folder, ec)) {
+    throw IoError("cannot write trace '" + name + "': '" + folder.string() + "' is not a folder");
   }
   if (::access(folder.c_str(), W_OK | X_OK) != 0) {
     throw IoError("cannot write trace '" + name + "': folder '" + folder.string() +

@@ -1,0 +1,13 @@
+# Tests of the io component: scenario loading (messages compared exactly), the reference in
+# docs/scenario.md, and the HDF5 trace writer/reader (read back with the HDF5 C++ API).
+add_executable(io_tests
+  scenario_test.cpp
+  scenario_reference_test.cpp
+  trace_test.cpp)
+target_link_libraries(io_tests PRIVATE aic::io GTest::gtest_main aic_warnings aic_sanitizers
+  ${HDF5_CXX_LIBRARIES})
+target_include_directories(io_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(io_tests PRIVATE
+  AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AIC_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+gtest_discover_tests(io_tests)

@@ -1,0 +1,500 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "aic/io/scenario.hpp"
+
+namespace aic::io {
+namespace {
+
+// Every YAML file under configs/ is a scenario, except the sweep definitions in configs/sweeps/.
+bool is_scenario_file(const std::filesystem::directory_entry& entry) {
+  return entry.is_regular_file() && entry.path().extension() == ".yaml" &&
+         entry.path().parent_path().filename() != "sweeps";
+}
+
+// A valid free-space scenario; the tests edit single lines, so line numbers are fixed here.
+const std::vector<std::string> kBase = {
+    "arm:",                                                        // 1
+    "  kinematic_parameters: [0.45, 0.45]",                        // 2
+    "  dynamic_parameters: [2.351, 0.084, 0.102, 38.465, 1.825]",  // 3
+    "  torque_limits: [150.0, 15.0]",                              // 4
+    "  saturate_torque: true",                                     // 5
+    "  initial:",                                                  // 6
+    "    task_position: [0.45, -0.45]",                            // 7
+    "    elbow: positive",                                         // 8
+    "environment:",                                                // 9
+    "  type: free",                                                // 10
+    "path:",                                                       // 11
+    "  type: lissajous",                                           // 12
+    "  center: [0.35, -0.4]",                                      // 13
+    "  amplitude: 0.25",                                           // 14
+    "  frequencies: [3.0, 2.0]",                                   // 15
+    "controller:",                                                 // 16
+    "  potential: pd",                                             // 17
+    "  proportional_gain: [15000.0, 15000.0]",                     // 18
+    "  derivative_gain: [2000.0, 2000.0]",                         // 19
+    "  impedance:",                                                // 20
+    "    inertia: [2.0, 2.0]",                                     // 21
+    "  adaptation:",                                               // 22
+    "    dynamic_gain: [2000.0, 0.007, 0.8, 200.0, 1.5]",          // 23
+    "    kinematic_gain: [1.2, 1.2]",                              // 24
+    "    kinematic_filter_weight: [50.0, 50.0]",                   // 25
+    "  kinematic_filter_cutoff: 10.0",                             // 26
+    "  acceleration_source: filtered",                             // 27
+    "  acceleration_filter_time_constant: 0.016666666666666666",   // 28
+    "  initial_estimates:",                                        // 29
+    "    kinematic: [0.5, 0.6]",                                   // 30
+    "    dynamic: [2.0, 0.15, 0.15, 30.0, 1.0]",                   // 31
+    "simulation:",                                                 // 32
+    "  duration: 20.0",                                            // 33
+    "  time_step: 1.0e-4",                                         // 34
+};
+
+// Edits of kBase: replace line n (1-based), insert after line n, or remove line n.
+struct Text {
+  std::vector<std::string> lines = kBase;
+  Text& replace(std::size_t n, std::string line) {
+    lines.at(n - 1) = std::move(line);
+    return *this;
+  }
+  Text& insert_after(std::size_t n, std::string line) {
+    lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(n), std::move(line));
+    return *this;
+  }
+  Text& remove(std::size_t n) {
+    lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(n - 1));
+    return *this;
+  }
+  std::string str() const {
+    std::string s;
+    for (const auto& l : lines) s += l + "\n";
+    return s;
+  }
+};
+
+std::vector<std::string> problems_of(const std::string& yaml,
+                                     const std::vector<std::string>& overrides = {}) {
+  try {
+    parse_scenario(yaml, "s.yaml", overrides);
+  } catch (const ConfigError& e) {
+    return e.problems();
+  }
+  return {};
+}
+
+void expect_problems(const Text& text, const std::vector<std::string>& expected,
+                     const std::vector<std::string>& overrides = {}) {
+  EXPECT_EQ(problems_of(text.str(), overrides), expected) << text.str();
+}
+
+TEST(ScenarioLoading, BaseScenarioIsValidAndDefaultsAreFilledIn) {
+  const Scenario s = parse_scenario(Text{}.str(), "s.yaml");
+  EXPECT_EQ(s.arm.model, ArmModel::planar2r);
+  EXPECT_FALSE(s.arm.friction.enabled);
+  EXPECT_EQ(s.arm.friction.viscous, (std::vector<double>{0.0, 0.0}));
+  EXPECT_EQ(s.arm.friction.coulomb_positive, (std::vector<double>{0.0, 0.0}));
+  EXPECT_EQ(s.arm.initial.joint_velocity, (std::vector<double>{0.0, 0.0}));
+  EXPECT_EQ(s.arm.initial.elbow, Elbow::positive);
+  EXPECT_FALSE(s.arm.initial.joint_position.has_value());
+  EXPECT_TRUE(std::holds_alternative<FreeSpace>(s.environment));
+  ASSERT_TRUE(std::holds_alternative<LissajousPath>(s.path));
+  EXPECT_EQ(std::get<LissajousPath>(s.path).frequencies, (Vector2{3.0, 2.0}));
+  EXPECT_FALSE(s.controller.impedance.damping.has_value());
+  EXPECT_EQ(s.controller.acceleration_filter_time_constant, 1.0 / 60.0);
+  EXPECT_EQ(s.simulation.time_step, 1.0e-4);
+  EXPECT_EQ(s.output.decimation, 10);
+  EXPECT_EQ(s.output.compression, 4);
+}
+
+TEST(ScenarioLoading, WrongListLengthSaysExpectedAndGivenCount) {
+  expect_problems(Text{}.replace(19, "  derivative_gain: [2000.0, 2000.0, 1.0]"),
+                  {"s.yaml:19:20: controller.derivative_gain: expected a list of 2 numbers, got 3 "
+                   "values"});
+}
+
+TEST(ScenarioLoading, ScalarWhereListExpectedIsAnError) {
+  expect_problems(Text{}.replace(4, "  torque_limits: 150"),
+                  {"s.yaml:4:18: arm.torque_limits: expected a list of 2 numbers, got '150'"});
+}
+
+TEST(ScenarioLoading, UnknownKeySuggestsNearestValidKey) {
+  expect_problems(
+      Text{}.replace(19, "  derivitive_gain: [2000.0, 2000.0]"),
+      {"s.yaml:16:1: controller.derivative_gain: missing required key",
+       "s.yaml:19:3: controller.derivitive_gain: unknown key (did you mean 'derivative_gain'?)"});
+}
+
+TEST(ScenarioLoading, UnknownKeyFarFromEveryValidKeyHasNoSuggestion) {
+  expect_problems(Text{}.insert_after(17, "  colour: red"),
+                  {"s.yaml:18:3: controller.colour: unknown key"});
+}
+
+TEST(ScenarioLoading, UnknownTopLevelSectionIsReported) {
+  expect_problems(Text{}.insert_after(34, "simulations: {}"),
+                  {"s.yaml:35:1: simulations: unknown key (did you mean 'simulation'?)"});
+}
+
+TEST(ScenarioLoading, MissingRequiredKeyCitesTheParentKey) {
+  expect_problems(Text{}.remove(4), {"s.yaml:1:1: arm.torque_limits: missing required key"});
+  expect_problems(Text{}.remove(26),
+                  {"s.yaml:16:1: controller.kinematic_filter_cutoff: missing required key"});
+}
+
+TEST(ScenarioLoading, MissingSectionIsReportedOnceWithoutItsKeys) {
+  expect_problems(Text{}.remove(34).remove(33).remove(32),
+                  {"s.yaml:1:1: simulation: missing required key"});
+}
+
+TEST(ScenarioLoading, DuplicateKeyNamesBothOccurrences) {
+  expect_problems(
+      Text{}.insert_after(17, "  potential: tanh_pd"),
+      {"s.yaml:18:3: controller.potential: duplicate key (first given at s.yaml:17:3)"});
+}
+
+TEST(ScenarioLoading, EmptySectionIsAnError) {
+  expect_problems(Text{}.remove(8).remove(7),
+                  {"s.yaml:6:3: arm.initial: expected a map, got nothing (null)"});
+}
+
+TEST(ScenarioLoading, NonNumberIsAnError) {
+  expect_problems(Text{}.replace(14, "  amplitude: abc"),
+                  {"s.yaml:14:14: path.amplitude: expected a number, got 'abc'"});
+  expect_problems(Text{}.replace(14, "  amplitude: \"0.25\""),
+                  {"s.yaml:14:14: path.amplitude: expected a number, got '0.25'"});
+  expect_problems(Text{}.replace(14, "  amplitude:"),
+                  {"s.yaml:14:3: path.amplitude: expected a number, got nothing (null)"});
+}
+
+TEST(ScenarioLoading, NanAndInfinityAreRejected) {
+  expect_problems(Text{}.replace(30, "    kinematic: [0.5, .nan]"),
+                  {"s.yaml:30:22: controller.initial_estimates.kinematic[1]: expected a finite "
+                   "number, got '.nan'"});
+  expect_problems(Text{}.replace(33, "  duration: .inf"),
+                  {"s.yaml:33:13: simulation.duration: expected a finite number, got '.inf'"});
+  expect_problems(Text{}.replace(33, "  duration: 1e999"),
+                  {"s.yaml:33:13: simulation.duration: expected a finite number, got '1e999'"});
+}
+
+TEST(ScenarioLoading, NonPositiveGainNamesTheComponent) {
+  expect_problems(Text{}.replace(18, "  proportional_gain: [15000.0, 0.0]"),
+                  {"s.yaml:18:32: controller.proportional_gain[1]: must be > 0, got 0"});
+  expect_problems(Text{}.replace(24, "    kinematic_gain: [-1.2, 1.2]"),
+                  {"s.yaml:24:22: controller.adaptation.kinematic_gain[0]: must be ≥ 0, got -1.2"});
+}
+
+TEST(ScenarioLoading, WrongTypesAreErrors) {
+  expect_problems(Text{}.replace(20, "  impedance: 5").remove(21),
+                  {"s.yaml:20:14: controller.impedance: expected a map, got '5'"});
+  expect_problems(Text{}.replace(5, "  saturate_torque: yes"),
+                  {"s.yaml:5:20: arm.saturate_torque: expected true or false, got 'yes'"});
+  expect_problems(
+      Text{}.replace(17, "  potential: pid"),
+      {"s.yaml:17:14: controller.potential: expected pd or tanh_pd, got 'pid' (did you mean "
+       "'pd'?)"});
+  expect_problems(Text{}.replace(10, "  type: space"),
+                  {"s.yaml:10:9: environment.type: expected free, ring or wall, got 'space'"});
+}
+
+TEST(ScenarioLoading, IntegerSettingsRejectFractionsAndOutOfRange) {
+  expect_problems(Text{}.insert_after(34, "output:").insert_after(35, "  decimation: 2.5"),
+                  {"s.yaml:36:15: output.decimation: expected an integer, got '2.5'"});
+  expect_problems(Text{}.insert_after(34, "output: {compression: 12, decimation: 0}"),
+                  {"s.yaml:35:39: output.decimation: must be ≥ 1, got 0",
+                   "s.yaml:35:23: output.compression: must be from 0 to 9, got 12"});
+}
+
+TEST(ScenarioLoading, KeysOfAnotherEnvironmentTypeAreUnknown) {
+  expect_problems(Text{}.insert_after(10, "  radius: 0.24"),
+                  {"s.yaml:11:3: environment.radius: unknown key"});
+}
+
+TEST(ScenarioLoading, EveryProblemIsCollected) {
+  const auto problems = problems_of(Text{}
+                                        .replace(14, "  amplitude: -1")
+                                        .replace(24, "    kinematic_gain: [1.2]")
+                                        .replace(33, "  duration: x")
+                                        .str());
+  EXPECT_EQ(problems.size(), 3u);
+}
+
+TEST(ScenarioLoading, MissingFileSaysWhichAndWhy) {
+  const std::string path = std::string(AIC_TEST_OUTPUT_DIR) + "/no/such/scenario.yaml";
+  try {
+    load_scenario(path);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "cannot open scenario file '" + path + "': No such file or directory");
+  }
+}
+
+TEST(ScenarioLoading, YamlSyntaxErrorHasLineAndColumn) {
+  EXPECT_EQ(problems_of("arm: [1, 2\nx: 1\n"),
+            (std::vector<std::string>{"s.yaml:2:2: YAML syntax error: end of sequence flow not "
+                                      "found"}));
+}
+
+TEST(ScenarioLoading, DocumentThatIsNotAMapIsAnError) {
+  EXPECT_EQ(problems_of("- 1\n"),
+            (std::vector<std::string>{"s.yaml:1:1: expected a map of sections (arm, environment, "
+                                      "path, controller, simulation, output), got a list of 1 "
+                                      "values"}));
+}
+
+TEST(ScenarioLoading, FileErrorsCiteTheFileName) {
+  const std::filesystem::path path = std::string(AIC_TEST_OUTPUT_DIR) + "/bad_scenario.yaml";
+  std::ofstream(path) << Text{}.replace(14, "  amplitude: 0").str();
+  try {
+    load_scenario(path);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), path.string() + ":14:14: path.amplitude: must be > 0, got 0");
+  }
+  std::filesystem::remove(path);
+}
+
+// ---- semantic conditions ----
+
+Text ring_scenario() {
+  return Text{}
+      .replace(10, "  type: ring")
+      .insert_after(10, "  center: [0.5, -0.4]")
+      .insert_after(11, "  radius: 0.24")
+      .insert_after(12, "  stiffness: 5000")
+      .insert_after(13, "  law: unilateral");
+  // controller now starts at line 20, impedance at 24, inertia at 25
+}
+
+TEST(ScenarioConditions, ContactEnvironmentNeedsImpedanceDampingAndStiffness) {
+  expect_problems(ring_scenario(),
+                  {"s.yaml:24:3: controller.impedance.damping: missing required key (required "
+                   "when environment.type is ring)",
+                   "s.yaml:24:3: controller.impedance.stiffness: missing required key (required "
+                   "when environment.type is ring)"});
+}
+
+TEST(ScenarioConditions, DampingWithoutStiffnessIsAnErrorInFreeSpace) {
+  expect_problems(Text{}.insert_after(21, "    damping: [50, 50]"),
+                  {"s.yaml:20:3: controller.impedance.stiffness: missing required key (required "
+                   "together with controller.impedance.damping)"});
+}
+
+TEST(ScenarioConditions, Condition12NamesTheComponentsAndValues) {
+  expect_problems(
+      ring_scenario()
+          .insert_after(25, "    damping: [10, 50]")
+          .insert_after(26, "    stiffness: [150, 150]"),
+      {"s.yaml:26:14: controller.impedance.damping: condition (12) b_d,i ≥ sqrt(4 k_d,i m_d,i) "
+       "does not hold: b_d[0] = 10 < sqrt(4 k_d[0] m_d[0]) = sqrt(4 · 150 · 2) = "
+       "34.64101615137755"});
+  const Scenario ok = parse_scenario(ring_scenario()
+                                         .insert_after(25, "    damping: [50, 50]")
+                                         .insert_after(26, "    stiffness: [150, 150]")
+                                         .str(),
+                                     "s.yaml");
+  EXPECT_EQ(ok.controller.impedance.damping, (std::vector<double>{50.0, 50.0}));
+  ASSERT_TRUE(std::holds_alternative<Ring>(ok.environment));
+  EXPECT_EQ(std::get<Ring>(ok.environment).damping, 0.0);
+}
+
+TEST(ScenarioConditions, Condition20NamesTheOffendingGains) {
+  expect_problems(Text{}.replace(19, "  derivative_gain: [1.5, 2000.0]"),
+                  {"s.yaml:19:20: controller.derivative_gain: condition (20) min K_D > max M_d "
+                   "does not hold: min K_D = derivative_gain[0] = 1.5 ≤ max M_d = "
+                   "impedance.inertia[1] = 3"},
+                  {"controller.impedance.inertia=[2, 3]"});
+}
+
+TEST(ScenarioConditions, AccelerationFilterTimeConstantFollowsTheSource) {
+  expect_problems(Text{}.remove(28),
+                  {"s.yaml:16:1: controller.acceleration_filter_time_constant: missing required "
+                   "key (required when controller.acceleration_source is filtered)"});
+  expect_problems(Text{}.replace(27, "  acceleration_source: exact"),
+                  {"s.yaml:28:38: controller.acceleration_filter_time_constant: must be absent "
+                   "when controller.acceleration_source is exact"});
+  EXPECT_FALSE(
+      parse_scenario(Text{}.replace(27, "  acceleration_source: exact").remove(28).str(), "s.yaml")
+          .controller.acceleration_filter_time_constant.has_value());
+}
+
+TEST(ScenarioConditions, InitialStateNeedsExactlyOneOfTaskAndJointPosition) {
+  expect_problems(Text{}.replace(7, "    joint_velocity: [0, 0]").remove(8),
+                  {"s.yaml:6:3: arm.initial: exactly one of task_position and joint_position is "
+                   "required, got neither"});
+  expect_problems(Text{}.insert_after(8, "    joint_position: [0.1, 0.2]"),
+                  {"s.yaml:9:21: arm.initial.joint_position: not allowed together with "
+                   "arm.initial.task_position (give exactly one of them)"});
+  expect_problems(Text{}.remove(8), {"s.yaml:6:3: arm.initial.elbow: missing required key "
+                                     "(required with arm.initial.task_position)"});
+  expect_problems(Text{}.replace(7, "    joint_position: [0.1, 0.2]"),
+                  {"s.yaml:8:12: arm.initial.elbow: must be absent when "
+                   "arm.initial.joint_position is given"});
+  const Scenario s =
+      parse_scenario(Text{}.replace(7, "    joint_position: [0.1, 0.2]").remove(8).str(), "s.yaml");
+  EXPECT_EQ(s.arm.initial.joint_position, (std::vector<double>{0.1, 0.2}));
+  EXPECT_FALSE(s.arm.initial.elbow.has_value());
+}
+
+TEST(ScenarioConditions, EnabledFrictionNeedsItsCoefficients) {
+  expect_problems(Text{}
+                      .insert_after(5, "  friction:")
+                      .insert_after(6, "    enabled: true")
+                      .insert_after(7, "    viscous: [2.288, 0.175]"),
+                  {"s.yaml:6:3: arm.friction.coulomb_positive: missing required key (required when "
+                   "arm.friction.enabled is true)",
+                   "s.yaml:6:3: arm.friction.coulomb_negative: missing required key (required when "
+                   "arm.friction.enabled is true)"});
+  expect_problems(Text{}.insert_after(5, "  friction: {viscous: [1, 1]}"),
+                  {"s.yaml:6:3: arm.friction.enabled: missing required key"});
+}
+
+TEST(ScenarioConditions, TimeStepMustNotExceedDuration) {
+  expect_problems(Text{}.replace(34, "  time_step: 30"),
+                  {"s.yaml:34:14: simulation.time_step: must be ≤ simulation.duration = 20, got "
+                   "30"});
+}
+
+TEST(ScenarioConditions, WallNormalIsNormalisedAndMustBeNonZero) {
+  const std::vector<std::string> wall = {"environment.type=wall",
+                                         "environment.point=[0.6, -0.4]",
+                                         "environment.normal=[3, 4]",
+                                         "environment.stiffness=5000",
+                                         "environment.law=bilateral",
+                                         "controller.impedance.damping=[50, 50]",
+                                         "controller.impedance.stiffness=[150, 150]"};
+  const Scenario s = parse_scenario(Text{}.str(), "s.yaml", wall);
+  ASSERT_TRUE(std::holds_alternative<Wall>(s.environment));
+  const Wall& w = std::get<Wall>(s.environment);
+  EXPECT_DOUBLE_EQ(w.normal[0], 0.6);
+  EXPECT_DOUBLE_EQ(w.normal[1], 0.8);
+  EXPECT_EQ(w.law, ContactLaw::bilateral);
+  EXPECT_EQ(parse_scenario(to_yaml(s), "written"), s);
+
+  std::vector<std::string> zero = wall;
+  zero[2] = "environment.normal=[0, 0]";
+  EXPECT_EQ(problems_of(Text{}.str(), zero),
+            (std::vector<std::string>{"--set environment.normal=[0, 0]: environment.normal: must "
+                                      "be a non-zero vector, got [0, 0]"}));
+}
+
+// ---- overrides ----
+
+TEST(ScenarioOverrides, OverrideReplacesAFileValue) {
+  const Scenario s = parse_scenario(Text{}.str(), "s.yaml",
+                                    {"controller.proportional_gain=[1000, 2000.5]",
+                                     "simulation.duration=3.5", "arm.saturate_torque=false"});
+  EXPECT_EQ(s.controller.proportional_gain, (std::vector<double>{1000.0, 2000.5}));
+  EXPECT_EQ(s.simulation.duration, 3.5);
+  EXPECT_FALSE(s.arm.saturate_torque);
+}
+
+TEST(ScenarioOverrides, LaterOverrideOfTheSameKeyWins) {
+  const Scenario s =
+      parse_scenario(Text{}.str(), "s.yaml", {"simulation.duration=3", "simulation.duration=4"});
+  EXPECT_EQ(s.simulation.duration, 4.0);
+}
+
+TEST(ScenarioOverrides, OverridesCanSwitchTheEnvironmentAndAddItsKeys) {
+  const Scenario s =
+      parse_scenario(Text{}.str(), "s.yaml",
+                     {"environment.type=ring", "environment.center=[0.5,-0.4]",
+                      "environment.radius=0.24", "environment.stiffness=5000",
+                      "environment.law=bilateral", "controller.impedance.damping=[50,50]",
+                      "controller.impedance.stiffness=[150,150]", "output.decimation=5"});
+  ASSERT_TRUE(std::holds_alternative<Ring>(s.environment));
+  const Ring& ring = std::get<Ring>(s.environment);
+  EXPECT_EQ(ring.center, (Vector2{0.5, -0.4}));
+  EXPECT_EQ(ring.radius, 0.24);
+  EXPECT_EQ(ring.law, ContactLaw::bilateral);
+  EXPECT_EQ(s.output.decimation, 5);
+  EXPECT_EQ(s.output.compression, 4);
+}
+
+TEST(ScenarioOverrides, ErrorsInOverriddenValuesCiteTheOverride) {
+  expect_problems(Text{},
+                  {"--set controller.proportional_gain=[1, -2]: "
+                   "controller.proportional_gain[1]: must be > 0, got -2"},
+                  {"controller.proportional_gain=[1, -2]"});
+  expect_problems(Text{},
+                  {"--set controller.derivitive_gain=3: controller.derivitive_gain: "
+                   "unknown key (did you mean 'derivative_gain'?)"},
+                  {"controller.derivitive_gain=3"});
+  expect_problems(Text{}, {"--set extra.value=1: extra: unknown key"}, {"extra.value=1"});
+}
+
+TEST(ScenarioOverrides, MissingKeysAfterSwitchingTypeCiteTheFile) {
+  expect_problems(Text{},
+                  {"s.yaml:9:1: environment.center: missing required key",
+                   "s.yaml:9:1: environment.radius: missing required key",
+                   "s.yaml:9:1: environment.stiffness: missing required key",
+                   "s.yaml:9:1: environment.law: missing required key",
+                   "s.yaml:20:3: controller.impedance.damping: missing required key (required "
+                   "when environment.type is ring)",
+                   "s.yaml:20:3: controller.impedance.stiffness: missing required key (required "
+                   "when environment.type is ring)"},
+                  {"environment.type=ring"});
+}
+
+TEST(ScenarioOverrides, MalformedOverridesAreErrors) {
+  expect_problems(Text{}, {"--set simulation.duration: expected dotted.key=VALUE, found no '='"},
+                  {"simulation.duration"});
+  expect_problems(Text{}, {"--set =3: expected dotted.key=VALUE, got an empty or malformed key ''"},
+                  {"=3"});
+  expect_problems(
+      Text{},
+      {"--set simulation..duration=3: expected dotted.key=VALUE, got an empty or malformed key "
+       "'simulation..duration'"},
+      {"simulation..duration=3"});
+  expect_problems(Text{},
+                  {"--set path.center=[1,: VALUE is not valid YAML: end of sequence flow not "
+                   "found"},
+                  {"path.center=[1,"});
+  expect_problems(Text{}, {"--set path.type.x=1: path.type is not a map, cannot set path.type.x"},
+                  {"path.type.x=1"});
+}
+
+// ---- the YAML writer ----
+
+TEST(ScenarioYaml, EveryShippedScenarioRoundTripsExactly) {
+  const std::filesystem::path configs = std::filesystem::path(AIC_SOURCE_DIR) / "configs";
+  std::size_t count = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(configs)) {
+    if (!is_scenario_file(entry)) continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scenario original = load_scenario(entry.path());
+    const std::string written = to_yaml(original);
+    const Scenario again = parse_scenario(written, "written");
+    EXPECT_EQ(again, original) << written;
+    EXPECT_EQ(to_yaml(again), written);
+    ++count;
+  }
+  EXPECT_GE(count, 6u);
+}
+
+TEST(ScenarioYaml, WrittenScenarioHasEveryKeyExplicit) {
+  const std::string written = to_yaml(parse_scenario(Text{}.str(), "s.yaml"));
+  for (const char* key :
+       {"  model: planar2r", "  friction:", "    enabled: false", "    viscous: [0.0, 0.0]",
+        "    joint_velocity: [0.0, 0.0]", "output:", "  decimation: 10", "  compression: 4",
+        "  time_step: 1.0e-04", "  duration: 20.0"}) {
+    EXPECT_NE(written.find(std::string(key)), std::string::npos) << key << "\n" << written;
+  }
+}
+
+TEST(ScenarioYaml, DoublesRoundTripBitForBit) {
+  const Scenario s =
+      parse_scenario(Text{}.str(), "s.yaml",
+                     {"path.amplitude=0.1", "simulation.duration=0.30000000000000004",
+                      "path.center=[1e-300, -2.2250738585072014e-308]"});
+  const Scenario again = parse_scenario(to_yaml(s), "written");
+  EXPECT_EQ(again, s);
+  EXPECT_EQ(again.simulation.duration, 0.1 + 0.2);
+}
+
+}  // namespace
+}  // namespace aic::io

@@ -1,0 +1,342 @@
+#include <H5Cpp.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "aic/io/trace.hpp"
+
+namespace aic::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh folder per test under the build tree.
+fs::path fresh_folder(const std::string& name) {
+  const fs::path folder = fs::path(AIC_TEST_OUTPUT_DIR) / "trace_test" / name;
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  return folder;
+}
+
+std::vector<ChannelSpec> test_channels() {
+  return {{"/time", 1, false, "s", "time t"},
+          {"/joint/position", 2, true, "rad", "joint position q"},
+          {"/estimate/dynamic", 5, true, "(mixed)", "dynamic estimate"}};
+}
+
+// Row i of the test trace: time i/10, then recognisable values per channel.
+std::vector<double> test_row(std::size_t i) {
+  const double t = static_cast<double>(i) / 10.0;
+  return {t, 100.0 + t, 200.0 + t, 1.0 * t, 2.0 * t, 3.0 * t, 4.0 * t, 5.0 * t};
+}
+
+std::string string_attribute(const H5::H5Object& object, const std::string& name) {
+  H5::Attribute a = object.openAttribute(name);
+  std::string value;
+  a.read(a.getStrType(), value);
+  return value;
+}
+
+std::vector<hsize_t> shape_of(const H5::DataSet& d) {
+  H5::DataSpace space = d.getSpace();
+  std::vector<hsize_t> dims(static_cast<std::size_t>(space.getSimpleExtentNdims()));
+  if (!dims.empty()) space.getSimpleExtentDims(dims.data());
+  return dims;
+}
+
+std::vector<double> values_of(const H5::DataSet& d) {
+  std::vector<double> v(static_cast<std::size_t>(d.getSpace().getSimpleExtentNpoints()));
+  if (!v.empty()) d.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+  return v;
+}
+
+void write_rows(TraceWriter& writer, std::size_t rows) {
+  for (std::size_t i = 0; i < rows; ++i) {
+    const std::vector<double> row = test_row(i);
+    if (i % 2 == 0) {
+      writer.append(row);
+    } else {
+      std::span<double> slot = writer.next_row();
+      std::copy(row.begin(), row.end(), slot.begin());
+    }
+  }
+}
+
+void check_rows(const fs::path& file, std::size_t rows) {
+  H5::H5File f(file.string(), H5F_ACC_RDONLY);
+  H5::DataSet time = f.openDataSet("/time");
+  H5::DataSet position = f.openDataSet("/joint/position");
+  H5::DataSet dynamic = f.openDataSet("/estimate/dynamic");
+  ASSERT_EQ(shape_of(time), (std::vector<hsize_t>{rows}));
+  ASSERT_EQ(shape_of(position), (std::vector<hsize_t>{rows, 2}));
+  ASSERT_EQ(shape_of(dynamic), (std::vector<hsize_t>{rows, 5}));
+  const auto t = values_of(time);
+  const auto q = values_of(position);
+  const auto d = values_of(dynamic);
+  for (std::size_t i = 0; i < rows; ++i) {
+    const std::vector<double> row = test_row(i);
+    EXPECT_EQ(t[i], row[0]) << i;
+    EXPECT_EQ(q[2 * i], row[1]) << i;
+    EXPECT_EQ(q[2 * i + 1], row[2]) << i;
+    for (std::size_t k = 0; k < 5; ++k) EXPECT_EQ(d[5 * i + k], row[3 + k]) << i << " " << k;
+  }
+}
+
+TEST(TraceWriter, WritesEveryDatasetWithShapeValuesAndAttributes) {
+  const fs::path file = fresh_folder("basic") / "run.h5";
+  {
+    TraceWriter writer(file, test_channels(), WriterOptions{16, 4});
+    EXPECT_EQ(writer.row_size(), 8u);
+    write_rows(writer, 5);
+    EXPECT_EQ(writer.rows(), 5u);
+    writer.close("completed", "");
+  }
+  check_rows(file, 5);
+  H5::H5File f(file.string(), H5F_ACC_RDONLY);
+  H5::DataSet position = f.openDataSet("/joint/position");
+  EXPECT_EQ(string_attribute(position, "units"), "rad");
+  EXPECT_EQ(string_attribute(position, "description"), "joint position q");
+  EXPECT_EQ(string_attribute(f.openDataSet("/time"), "units"), "s");
+  // Chunked along time, extendible, deflate-compressed.
+  H5::DSetCreatPropList properties = position.getCreatePlist();
+  ASSERT_EQ(properties.getLayout(), H5D_CHUNKED);
+  hsize_t chunk[2] = {0, 0};
+  properties.getChunk(2, chunk);
+  EXPECT_EQ(chunk[0], 16u);
+  EXPECT_EQ(chunk[1], 2u);
+  EXPECT_EQ(properties.getNfilters(), 1);
+  hsize_t max_dims[2] = {0, 0};
+  hsize_t dims[2] = {0, 0};
+  position.getSpace().getSimpleExtentDims(dims, max_dims);
+  EXPECT_EQ(max_dims[0], H5S_UNLIMITED);
+  EXPECT_EQ(position.getDataType(), H5::PredType::IEEE_F64LE);
+}
+
+TEST(TraceWriter, CompressionZeroWritesWithoutFilters) {
+  const fs::path file = fresh_folder("uncompressed") / "run.h5";
+  TraceWriter writer(file, test_channels(), WriterOptions{8, 0});
+  write_rows(writer, 3);
+  writer.close("completed", "");
+  H5::H5File f(file.string(), H5F_ACC_RDONLY);
+  EXPECT_EQ(f.openDataSet("/joint/position").getCreatePlist().getNfilters(), 0);
+  check_rows(file, 3);
+}
+
+TEST(TraceWriter, RootAttributesAndStatusAreWritten) {
+  const fs::path file = fresh_folder("attributes") / "run.h5";
+  TraceWriter writer(file, test_channels(), {});
+  writer.set_attribute("format", std::string("aic-trace"));
+  writer.set_attribute("format_version", std::int64_t{1});
+  writer.set_attribute("scenario", std::string("arm:\n  model: planar2r\n"));
+  writer.set_attribute("scenario", std::string("replaced: ü"));
+  write_rows(writer, 2);
+  writer.close("diverged", "q̇ not finite at t = 0.1 s");
+  H5::H5File f(file.string(), H5F_ACC_RDONLY);
+  EXPECT_EQ(string_attribute(f, "format"), "aic-trace");
+  EXPECT_EQ(string_attribute(f, "scenario"), "replaced: ü");
+  EXPECT_EQ(string_attribute(f, "status"), "diverged");
+  EXPECT_EQ(string_attribute(f, "status_message"), "q̇ not finite at t = 0.1 s");
+  H5::Attribute version = f.openAttribute("format_version");
+  EXPECT_EQ(version.getTypeClass(), H5T_INTEGER);
+  std::int64_t v = 0;
+  version.read(H5::PredType::NATIVE_INT64, &v);
+  EXPECT_EQ(v, 1);
+}
+
+TEST(TraceWriter, SummaryEntriesHaveScalarOrVectorShape) {
+  const fs::path file = fresh_folder("summary") / "run.h5";
+  TraceWriter writer(file, test_channels(), {});
+  write_rows(writer, 1);
+  writer.write_summary({{"rms_tracking_error", {0.25}, true, "m", "sqrt(mean |x~|^2)"},
+                        {"final_kinematic_estimate", {0.45, 0.46}, false, "m", "theta_k"},
+                        {"max_contact_force", {std::nan("")}, true, "N", "not in contact"}});
+  writer.close("completed", "");
+  H5::H5File f(file.string(), H5F_ACC_RDONLY);
+  H5::DataSet rms = f.openDataSet("/summary/rms_tracking_error");
+  EXPECT_EQ(rms.getSpace().getSimpleExtentNdims(), 0);
+  EXPECT_EQ(values_of(rms), (std::vector<double>{0.25}));
+  EXPECT_EQ(string_attribute(rms, "units"), "m");
+  EXPECT_EQ(string_attribute(rms, "description"), "sqrt(mean |x~|^2)");
+  H5::DataSet estimate = f.openDataSet("/summary/final_kinematic_estimate");
+  EXPECT_EQ(shape_of(estimate), (std::vector<hsize_t>{2}));
+  EXPECT_EQ(values_of(estimate), (std::vector<double>{0.45, 0.46}));
+  EXPECT_TRUE(std::isnan(values_of(f.openDataSet("/summary/max_contact_force"))[0]));
+}
+
+TEST(TraceWriter, BadSummaryEntriesAreRejected) {
+  const fs::path file = fresh_folder("bad_summary") / "run.h5";
+  TraceWriter writer(file, test_channels(), {});
+  EXPECT_THROW(writer.write_summary({{"x", {1.0, 2.0}, true, "", ""}}), IoError);
+  EXPECT_THROW(writer.write_summary({{"a/b", {1.0}, true, "", ""}}), IoError);
+  writer.write_summary({{"x", {1.0}, true, "", ""}});
+  EXPECT_THROW(writer.write_summary({{"x", {1.0}, true, "", ""}}), IoError);
+}
+
+TEST(TraceWriter, TemporaryFileIsRenamedOnClose) {
+  const fs::path file = fresh_folder("rename") / "run.h5";
+  TraceWriter writer(file, test_channels(), {});
+  const fs::path temporary = writer.temporary_path();
+  EXPECT_EQ(temporary.string(), file.string() + ".tmp-" + std::to_string(::getpid()));
+  EXPECT_TRUE(fs::exists(temporary));
+  EXPECT_FALSE(fs::exists(file));
+  write_rows(writer, 3);
+  writer.close("completed", "");
+  EXPECT_FALSE(fs::exists(temporary));
+  EXPECT_TRUE(fs::exists(file));
+  EXPECT_THROW(writer.next_row(), IoError);
+}
+
+TEST(TraceWriter, DestructorWithoutCloseLeavesNoFileBehind) {
+  const fs::path folder = fresh_folder("abandoned");
+  const fs::path file = folder / "run.h5";
+  {
+    TraceWriter writer(file, test_channels(), WriterOptions{4, 4});
+    write_rows(writer, 10);
+  }
+  EXPECT_FALSE(fs::exists(file));
+  EXPECT_TRUE(fs::is_empty(folder));
+}
+
+TEST(TraceWriter, MissingFolderIsAnErrorAndCreatesNothing) {
+  const fs::path folder = fresh_folder("missing");
+  const fs::path file = folder / "absent" / "run.h5";
+  try {
+    TraceWriter writer(file, test_channels(), {});
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write trace '" + file.string() + "': folder '" +
+                                         (folder / "absent").string() + "' does not exist");
+  }
+  EXPECT_TRUE(fs::is_empty(folder));
+}
+
+TEST(TraceWriter, ParentThatIsAFileIsAnError) {
+  const fs::path folder = fresh_folder("not_a_folder");
+  std::ofstream(folder / "plain") << "x";
+  const fs::path file = folder / "plain" / "run.h5";
+  try {
+    TraceWriter writer(file, test_channels(), {});
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write trace '" + file.string() + "': '" +
+                                         (folder / "plain").string() + "' is not a folder");
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
+}
+
+TEST(TraceWriter, UnwritableFolderIsAnErrorAndCreatesNothing) {
+  if (::geteuid() == 0) GTEST_SKIP() << "permissions do not bind the super-user";
+  const fs::path folder = fresh_folder("read_only");
+  fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec);
+  const fs::path file = folder / "run.h5";
+  try {
+    TraceWriter writer(file, test_channels(), {});
+    ADD_FAILURE() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write trace '" + file.string() + "': folder '" +
+                                         folder.string() + "' is not writable: Permission denied");
+  }
+  fs::permissions(folder, fs::perms::owner_all);
+  EXPECT_TRUE(fs::is_empty(folder));
+}
+
+TEST(TraceWriter, RowsAcrossSeveralChunksAreAllWritten) {
+  for (int level : {0, 4}) {
+    const fs::path file = fresh_folder("chunks" + std::to_string(level)) / "run.h5";
+    TraceWriter writer(file, test_channels(), WriterOptions{4, level});
+    write_rows(writer, 11);  // two full chunks and a partial one
+    writer.close("interrupted", "signal 2 at t = 1 s");
+    check_rows(file, 11);
+  }
+}
+
+TEST(TraceWriter, RowBufferIsAllocatedOnce) {
+  const fs::path file = fresh_folder("buffer") / "run.h5";
+  TraceWriter writer(file, test_channels(), WriterOptions{3, 0});
+  const double* first = writer.next_row().data();
+  writer.next_row();
+  writer.next_row();
+  EXPECT_EQ(writer.next_row().data(), first);  // after a flush the same memory is reused
+  writer.close("completed", "");
+}
+
+TEST(TraceWriter, RowOfTheWrongSizeIsRejected) {
+  const fs::path file = fresh_folder("row_size") / "run.h5";
+  TraceWriter writer(file, test_channels(), {});
+  const std::vector<double> short_row(7, 0.0);
+  try {
+    writer.append(short_row);
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()), "trace '" + file.string() + "': a row has 8 values, got 7");
+  }
+}
+
+TEST(TraceWriter, InvalidChannelDeclarationsAreRejectedBeforeAnyFileExists) {
+  const fs::path folder = fresh_folder("channels");
+  const fs::path file = folder / "run.h5";
+  auto expect_rejected = [&](std::vector<ChannelSpec> channels, const std::string& message) {
+    try {
+      TraceWriter writer(file, std::move(channels), {});
+      ADD_FAILURE() << "no error for " << message;
+    } catch (const IoError& e) {
+      EXPECT_EQ(std::string(e.what()), "trace '" + file.string() + "': " + message);
+    }
+  };
+  expect_rejected({{"/a", 1, false, "", ""}, {"/a", 1, false, "", ""}},
+                  "channel '/a': declared twice");
+  expect_rejected({{"a", 1, false, "", ""}},
+                  "channel 'a': path must be absolute, like /group/name");
+  expect_rejected({{"/a", 2, false, "", ""}},
+                  "channel '/a': a 1-D channel has exactly one column, got 2");
+  expect_rejected({{"/a", 0, true, "", ""}}, "channel '/a': needs at least one column");
+  expect_rejected({{"/a", 1, true, "", ""}, {"/a/b", 1, true, "", ""}},
+                  "channel '/a' is also a group of channel '/a/b'");
+  expect_rejected({}, "no channels declared");
+  EXPECT_TRUE(fs::is_empty(folder));
+}
+
+TEST(TraceReader, ReadsAttributesDatasetsAndShapes) {
+  const fs::path file = fresh_folder("reader") / "run.h5";
+  {
+    TraceWriter writer(file, test_channels(), WriterOptions{2, 4});
+    writer.set_attribute("format", std::string("aic-trace"));
+    writer.set_attribute("format_version", std::int64_t{1});
+    write_rows(writer, 5);
+    writer.write_summary({{"steps", {50.0}, true, "", "RK4 steps"}});
+    writer.close("completed", "");
+  }
+  const TraceFile trace = open_trace(file);
+  EXPECT_EQ(trace.attribute("format"), "aic-trace");
+  EXPECT_EQ(trace.attribute("status"), "completed");
+  EXPECT_EQ(trace.attribute("status_message"), "");
+  EXPECT_EQ(trace.integer_attributes().at("format_version"), 1);
+  EXPECT_THROW(trace.attribute("missing"), IoError);
+  EXPECT_EQ(trace.datasets(), (std::vector<std::string>{"/estimate/dynamic", "/joint/position",
+                                                        "/summary/steps", "/time"}));
+  const DatasetData q = trace.read("/joint/position");
+  EXPECT_EQ(q.shape, (std::vector<std::size_t>{5, 2}));
+  EXPECT_EQ(q.units, "rad");
+  EXPECT_EQ(q.values[2 * 4 + 1], test_row(4)[2]);
+  const DatasetData steps = trace.read("/summary/steps");
+  EXPECT_TRUE(steps.shape.empty());
+  EXPECT_EQ(steps.values, (std::vector<double>{50.0}));
+  EXPECT_FALSE(trace.has_dataset("/joint"));
+  try {
+    trace.read("/nothing");
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()), "trace '" + file.string() + "': no dataset '/nothing'");
+  }
+  EXPECT_THROW(open_trace(file.string() + ".absent"), IoError);
+}
+
+}  // namespace
+}  // namespace aic::io
