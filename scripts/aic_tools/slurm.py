@@ -124,7 +124,7 @@ def sbatch(script):
     """Submits a batch script; returns the job id."""
     try:
         done = subprocess.run(["sbatch", "--parsable", script], capture_output=True, text=True,
-                              stdin=subprocess.DEVNULL, timeout=120)
+                              stdin=subprocess.DEVNULL, timeout=120, start_new_session=True)
     except FileNotFoundError:
         raise runsmod.SweepError("sbatch not found: Slurm's client commands must be on PATH") \
             from None
@@ -142,7 +142,8 @@ def sbatch(script):
 def jobs_alive(job_ids):
     """True while squeue still lists any task of the given jobs."""
     done = subprocess.run(["squeue", "-h", "-j", ",".join(job_ids), "-o", "%i"],
-                          capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=120)
+                          capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=120,
+                          start_new_session=True)
     if done.returncode != 0:
         if "Invalid job id" in done.stderr:
             return False  # purged from the controller: finished long ago
@@ -177,7 +178,10 @@ def finished_since(out_dir, plan, indices, since):
 def wait(out_dir, plan, job_ids, pending, since, stop, quiet):
     """Polls squeue until the jobs end; Ctrl-C cancels them. Returns False if cancelled."""
     last = None
-    while jobs_alive(job_ids):
+    while True:
+        alive = stop.requested or jobs_alive(job_ids)
+        if not alive:
+            break
         if stop.requested:
             scancel(job_ids)
             sys.stderr.write(f"\naic-sweep: cancelled jobs {' '.join(job_ids)}; resubmit "
