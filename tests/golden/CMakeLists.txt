@@ -1,0 +1,41 @@
+# Regression of the paper scenarios against the golden traces of this folder: each line of
+# manifest.txt becomes a test golden.NAME that reruns the scenario with aic-sim and compares the
+# output with NAME.h5 under tolerances.yaml. See docs/compare.md for when and how to regenerate.
+if(TARGET aic-sim AND TARGET aic-compare)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+               ${CMAKE_CURRENT_SOURCE_DIR}/manifest.txt)
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/manifest.txt manifest_lines)
+  set(line_number 0)
+  foreach(line IN LISTS manifest_lines)
+    math(EXPR line_number "${line_number} + 1")
+    string(STRIP "${line}" line)
+    if(line STREQUAL "" OR line MATCHES "^#")
+      continue()
+    endif()
+    string(REGEX REPLACE "[ \t]+" ";" fields "${line}")
+    list(LENGTH fields field_count)
+    if(field_count LESS 2)
+      message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}/manifest.txt:${line_number}: expected "
+                          "NAME SCENARIO [KEY=VALUE]..., got '${line}'")
+    endif()
+    list(POP_FRONT fields name scenario)
+    foreach(override IN LISTS fields)
+      if(NOT override MATCHES "^[^=]+=")
+        message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}/manifest.txt:${line_number}: override "
+                            "'${override}' is not KEY=VALUE")
+      endif()
+    endforeach()
+    list(JOIN fields "|" overrides)  # a ';' would split the test's command line
+    add_test(NAME golden.${name}
+      COMMAND ${CMAKE_COMMAND}
+        -DSIM=$<TARGET_FILE:aic-sim>
+        -DCOMPARE=$<TARGET_FILE:aic-compare>
+        -DSCENARIO=${PROJECT_SOURCE_DIR}/${scenario}
+        -DOVERRIDES=${overrides}
+        -DGOLDEN=${CMAKE_CURRENT_SOURCE_DIR}/${name}.h5
+        -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/${name}.h5
+        -DTOLERANCES=${CMAKE_CURRENT_SOURCE_DIR}/tolerances.yaml
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/run_golden.cmake)
+    set_tests_properties(golden.${name} PROPERTIES LABELS golden TIMEOUT 600)
+  endforeach()
+endif()
