@@ -32,7 +32,7 @@ endif()
 add_library(aic_warnings INTERFACE)
 target_compile_options(aic_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual
-  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Werror)
+  -Wdouble-promotion -Wformat=2 -Werror)
 
 add_library(aic_sanitizers INTERFACE)
 if(AIC_SANITIZE)

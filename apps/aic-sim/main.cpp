@@ -1,0 +1,113 @@
+// aic-sim: run one scenario YAML and write its traces to HDF5.
+// Exit codes: 0 completed; 1 the run failed (diverged or interrupted); 2 usage or config error.
+#include <unistd.h>
+
+#include <atomic>
+#include <boost/program_options.hpp>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+
+#include "aic/io/trace.hpp"
+#include "aic/runner/runner.hpp"
+
+namespace po = boost::program_options;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+constexpr int kCompleted = 0, kRunFailed = 1, kUsage = 2;
+
+void draw_progress(double t, double duration) {
+  const double f = duration > 0 ? std::min(1.0, t / duration) : 1.0;
+  const int width = 40, filled = static_cast<int>(f * width);
+  std::fprintf(stderr, "\r[%.*s%*s] %5.1f%%  t = %.3f s", filled,
+               "########################################", width - filled, "", 100.0 * f, t);
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  po::options_description visible(
+      "Usage: aic-sim SCENARIO.yaml -o OUT.h5 [options]\n"
+      "Runs the adaptive impedance control scenario and writes its traces to OUT.h5.\n"
+      "Exit codes: 0 completed, 1 run failed (diverged or interrupted), 2 usage or config error.\n\n"
+      "Options");
+  visible.add_options()
+      ("output,o", po::value<std::string>(), "HDF5 trace file to write")
+      ("set", po::value<std::vector<std::string>>()->composing(),
+       "override a scenario key: --set dotted.key=VALUE (VALUE is YAML; repeatable)")
+      ("print-config", "print the fully resolved scenario as YAML and exit")
+      ("quiet,q", "print nothing but errors")
+      ("help,h", "show this help")
+      ("version", "show the version");
+  po::options_description hidden;
+  hidden.add_options()("scenario", po::value<std::vector<std::string>>(), "scenario file");
+  po::options_description all;
+  all.add(visible).add(hidden);
+  po::positional_options_description positional;
+  positional.add("scenario", -1);
+
+  po::variables_map vm;
+  try {
+    const int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
+    po::store(po::command_line_parser(argc, argv).options(all).positional(positional).style(style).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "aic-sim: " << e.what() << " (see aic-sim --help)\n";
+    return kUsage;
+  }
+  if (vm.count("help")) {
+    std::cout << visible << "\n";
+    return kCompleted;
+  }
+  if (vm.count("version")) {
+    std::cout << "aic-sim " << aic::runner::software_version() << " (" << aic::runner::source_revision() << ")\n";
+    return kCompleted;
+  }
+  const auto scenarios = vm.count("scenario") ? vm["scenario"].as<std::vector<std::string>>() : std::vector<std::string>{};
+  if (scenarios.size() != 1) {
+    std::cerr << "aic-sim: expected exactly one scenario file, got " << scenarios.size() << " (see aic-sim --help)\n";
+    return kUsage;
+  }
+  const bool print_config = vm.count("print-config") > 0;
+  if (!print_config && !vm.count("output")) {
+    std::cerr << "aic-sim: the option '--output' (-o OUT.h5) is required (see aic-sim --help)\n";
+    return kUsage;
+  }
+  const bool quiet = vm.count("quiet") > 0;
+  const auto overrides = vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
+
+  try {
+    const aic::io::Scenario scenario = aic::io::load_scenario(scenarios.front(), overrides);
+    if (print_config) {
+      // Building the loop also checks what only the physics can tell (reachability).
+      (void)aic::runner::build_closed_loop(scenario);
+      (void)aic::runner::initial_joint_position(scenario);
+      std::cout << aic::io::to_yaml(scenario);
+      return kCompleted;
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    const bool bar = !quiet && isatty(STDERR_FILENO);
+    const auto report = aic::runner::run_scenario(scenario, vm["output"].as<std::string>(), &g_stop,
+                                                  bar ? aic::runner::ProgressCallback(draw_progress) : nullptr);
+    if (bar) std::fprintf(stderr, "\n");
+    if (!quiet) std::cout << aic::runner::format_summary(report);
+    if (report.result.status != aic::simulation::RunStatus::kCompleted) {
+      std::cerr << "aic-sim: run " << aic::simulation::to_string(report.result.status) << ": "
+                << report.result.message << "; partial trace written to " << report.output.string() << "\n";
+      return kRunFailed;
+    }
+    return kCompleted;
+  } catch (const aic::io::ConfigError& e) {
+    std::cerr << "aic-sim: invalid scenario:\n" << e.what() << "\n";
+    return kUsage;
+  } catch (const aic::io::IoError& e) {
+    std::cerr << "aic-sim: " << e.what() << "\n";
+    return kUsage;
+  }
+}

@@ -1,0 +1,52 @@
+#pragma once
+// From a validated scenario to a finished trace file.
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "aic/io/scenario.hpp"
+#include "aic/model/planar2r.hpp"
+#include "aic/simulation/closed_loop.hpp"
+#include "aic/simulation/run.hpp"
+
+namespace aic::runner {
+
+using Arm = model::Planar2R;
+using Loop = simulation::ClosedLoop<Arm>;
+
+std::string software_version();
+std::string source_revision();
+
+// The closed loop a scenario describes. Throws io::ConfigError for what only the physics can
+// tell (an initial task position out of reach).
+Loop build_closed_loop(const io::Scenario& scenario);
+
+// q(0) of the scenario: its joint position, or the inverse kinematics of its task position with
+// its elbow choice. Throws io::ConfigError when out of reach.
+Arm::JointVector initial_joint_position(const io::Scenario& scenario);
+
+struct RunReport {
+  simulation::RunResult result;
+  std::filesystem::path output;
+};
+
+// Called about every 1024 steps with the simulated time reached.
+using ProgressCallback = std::function<void(double time, double duration)>;
+
+// Runs the scenario and writes its trace to `output` (through a temporary file beside it).
+// Throws io::ConfigError before creating any file when the scenario cannot be built, and
+// io::IoError when the output cannot be written.
+RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path& output,
+                       const std::atomic<bool>* stop, const ProgressCallback& progress);
+
+}  // namespace aic::runner
+
+namespace aic::runner {
+
+// A few lines for the terminal: status, final estimates, RMS errors, force range, wall time and
+// steps per second.
+std::string format_summary(const RunReport& report);
+
+}  // namespace aic::runner

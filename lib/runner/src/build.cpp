@@ -1,0 +1,109 @@
+#include <cmath>
+#include <sstream>
+
+#include "aic/runner/runner.hpp"
+
+namespace aic::runner {
+namespace {
+
+template <int N>
+Eigen::Matrix<double, N, 1> fixed(const std::vector<double>& v) {
+  // The loader has already checked every length against the model's dimensions.
+  Eigen::Matrix<double, N, 1> out;
+  for (int i = 0; i < N; ++i) out[i] = v.at(static_cast<std::size_t>(i));
+  return out;
+}
+
+Eigen::Vector2d vec2(const io::Vector2& v) { return {v[0], v[1]}; }
+
+environment::ContactLaw law(io::ContactLaw l) {
+  return l == io::ContactLaw::unilateral ? environment::ContactLaw::kUnilateral
+                                         : environment::ContactLaw::kBilateral;
+}
+
+struct EnvironmentBuilder {
+  environment::Environment operator()(const io::FreeSpace&) const { return environment::FreeSpace{}; }
+  environment::Environment operator()(const io::Ring& r) const {
+    return environment::Ring{vec2(r.center), r.radius, r.stiffness, r.damping, law(r.law)};
+  }
+  environment::Environment operator()(const io::Wall& w) const {
+    return environment::Wall{vec2(w.point), vec2(w.normal).normalized(), w.stiffness, w.damping,
+                             law(w.law)};
+  }
+};
+
+struct PathBuilder {
+  path::DesiredPath operator()(const io::LissajousPath& p) const {
+    return path::Lissajous{vec2(p.center), p.amplitude, vec2(p.frequencies)};
+  }
+  path::DesiredPath operator()(const io::CirclePath& p) const {
+    return path::Circle{vec2(p.center), p.radius, p.angular_velocity};
+  }
+  path::DesiredPath operator()(const io::SetpointPath& p) const {
+    return path::SetPoint{vec2(p.position)};
+  }
+};
+
+}  // namespace
+
+std::string software_version() { return AIC_VERSION; }
+std::string source_revision() { return AIC_SOURCE_REVISION; }
+
+Arm::JointVector initial_joint_position(const io::Scenario& s) {
+  const auto& init = s.arm.initial;
+  if (init.joint_position) return fixed<Arm::kJoints>(*init.joint_position);
+  const auto lengths = fixed<Arm::kKinematicParameters>(s.arm.kinematic_parameters);
+  const Arm::TaskVector x = fixed<Arm::kTask>(init.task_position.value());
+  const auto elbow = init.elbow.value_or(io::Elbow::positive) == io::Elbow::positive
+                         ? model::Elbow::kPositive
+                         : model::Elbow::kNegative;
+  const auto q = Arm::inverse_kinematics(x, lengths, elbow);
+  if (!q) {
+    std::ostringstream msg;
+    msg << "arm.initial.task_position: [" << x[0] << ", " << x[1] << "] is out of reach of the arm ("
+        << "distance " << x.norm() << " m from the base; reachable: " << std::fabs(lengths[0] - lengths[1])
+        << " to " << lengths.sum() << " m)";
+    throw io::ConfigError({msg.str()});
+  }
+  return *q;
+}
+
+Loop build_closed_loop(const io::Scenario& s) {
+  model::Plant<Arm> plant;
+  plant.kinematic_parameters = fixed<Arm::kKinematicParameters>(s.arm.kinematic_parameters);
+  plant.dynamic_parameters = fixed<Arm::kDynamicParameters>(s.arm.dynamic_parameters);
+  plant.friction.enabled = s.arm.friction.enabled;
+  if (s.arm.friction.enabled) {
+    plant.friction.viscous = fixed<Arm::kJoints>(s.arm.friction.viscous);
+    plant.friction.coulomb_positive = fixed<Arm::kJoints>(s.arm.friction.coulomb_positive);
+    plant.friction.coulomb_negative = fixed<Arm::kJoints>(s.arm.friction.coulomb_negative);
+  }
+  plant.torque_limits = fixed<Arm::kJoints>(s.arm.torque_limits);
+  plant.saturate_torque = s.arm.saturate_torque;
+
+  const auto& c = s.controller;
+  control::ControllerParameters<Arm> p;
+  p.potential = c.potential == io::Potential::pd ? control::Potential::kPd : control::Potential::kTanhPd;
+  p.proportional_gain = fixed<Arm::kTask>(c.proportional_gain);
+  p.derivative_gain = fixed<Arm::kTask>(c.derivative_gain);
+  p.impedance_inertia = fixed<Arm::kTask>(c.impedance.inertia);
+  // In free space B_d and K_d may be left out: f_e ≡ 0 keeps the filter at rest whatever they are.
+  p.impedance_damping = c.impedance.damping ? fixed<Arm::kTask>(*c.impedance.damping) : Arm::TaskVector::Zero();
+  p.impedance_stiffness = c.impedance.stiffness ? fixed<Arm::kTask>(*c.impedance.stiffness) : Arm::TaskVector::Zero();
+  p.dynamic_adaptation_gain = fixed<Arm::kDynamicParameters>(c.adaptation.dynamic_gain);
+  p.kinematic_adaptation_gain = fixed<Arm::kKinematicParameters>(c.adaptation.kinematic_gain);
+  p.kinematic_filter_weight = fixed<Arm::kTask>(c.adaptation.kinematic_filter_weight);
+  p.kinematic_filter_cutoff = c.kinematic_filter_cutoff;
+  p.acceleration_source = c.acceleration_source == io::AccelerationSource::filtered
+                              ? control::AccelerationSource::kFiltered
+                              : control::AccelerationSource::kExact;
+  // With the exact source the velocity filter is still integrated (its rate must be finite).
+  p.acceleration_filter_time_constant = c.acceleration_filter_time_constant.value_or(1.0);
+  p.initial_kinematic_estimate = fixed<Arm::kKinematicParameters>(c.initial_estimates.kinematic);
+  p.initial_dynamic_estimate = fixed<Arm::kDynamicParameters>(c.initial_estimates.dynamic);
+
+  return Loop(plant, p, std::visit(EnvironmentBuilder{}, s.environment),
+              std::visit(PathBuilder{}, s.path));
+}
+
+}  // namespace aic::runner

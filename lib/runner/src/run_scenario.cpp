@@ -1,0 +1,140 @@
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+
+#include "aic/io/trace.hpp"
+#include "aic/runner/runner.hpp"
+#include "aic/simulation/trace.hpp"
+
+namespace aic::runner {
+namespace {
+
+std::string utc_now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::vector<io::ChannelSpec> channel_specs() {
+  std::vector<io::ChannelSpec> specs;
+  for (const auto& c : simulation::trace_channels<Arm>())
+    specs.push_back({c.path, static_cast<std::size_t>(c.columns), c.vector_valued, c.units, c.description});
+  return specs;
+}
+
+// Streams every logged sample into the trace file.
+class TraceObserver {
+ public:
+  TraceObserver(const Loop& loop, io::TraceWriter& writer, const ProgressCallback& progress, double duration)
+      : loop_(loop), writer_(writer), progress_(progress), duration_(duration) {}
+  void sample(const Loop::State& s, const Loop::Signals& sig) {
+    simulation::fill_trace_row<Arm>(loop_, s, sig, writer_.next_row());
+  }
+  void progress(double t) {
+    if (progress_) progress_(t, duration_);
+  }
+
+ private:
+  const Loop& loop_;
+  io::TraceWriter& writer_;
+  const ProgressCallback& progress_;
+  double duration_;
+};
+
+}  // namespace
+
+RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path& output,
+                       const std::atomic<bool>* stop, const ProgressCallback& progress) {
+  // Everything that can reject the scenario happens before the output file exists.
+  const Loop loop = build_closed_loop(scenario);
+  const Arm::JointVector q0 = initial_joint_position(scenario);
+  Arm::JointVector qd0 = Arm::JointVector::Zero();
+  for (int i = 0; i < Arm::kJoints; ++i)
+    qd0[i] = scenario.arm.initial.joint_velocity.at(static_cast<std::size_t>(i));
+
+  io::WriterOptions options;
+  options.compression_level = scenario.output.compression;
+  io::TraceWriter writer(output, channel_specs(), options);
+  if (writer.row_size() != simulation::trace_row_size<Arm>())
+    throw io::IoError("internal error: trace row size mismatch");
+  writer.set_attribute("format", std::string("aic-trace"));
+  writer.set_attribute("format_version", std::int64_t{1});
+  writer.set_attribute("software_version", software_version());
+  writer.set_attribute("source_revision", source_revision());
+  writer.set_attribute("scenario", io::to_yaml(scenario));
+  writer.set_attribute("created_utc", utc_now());
+
+  simulation::RunOptions run;
+  run.duration = scenario.simulation.duration;
+  run.time_step = scenario.simulation.time_step;
+  run.decimation = scenario.output.decimation;
+  TraceObserver observer(loop, writer, progress, run.duration);
+  RunReport report;
+  report.result = simulation::simulate(loop, loop.initial_state(q0, qd0), run, observer, stop);
+
+  std::vector<io::SummaryEntry> summary;
+  for (const auto& m : report.result.summary)
+    summary.push_back({m.name, m.values, m.scalar, m.units, m.description});
+  writer.write_summary(summary);
+  writer.close(simulation::to_string(report.result.status), report.result.message);
+  report.output = writer.final_path();
+  return report;
+}
+
+}  // namespace aic::runner
+
+namespace aic::runner {
+
+std::string format_summary(const RunReport& report) {
+  const auto& r = report.result;
+  auto find = [&r](const std::string& name) -> const std::vector<double>* {
+    for (const auto& m : r.summary)
+      if (m.name == name) return &m.values;
+    return nullptr;
+  };
+  auto vec = [&](const std::string& name) {
+    std::string out = "[";
+    if (const auto* v = find(name)) {
+      for (std::size_t i = 0; i < v->size(); ++i) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%s%.6g", i ? ", " : "", (*v)[i]);
+        out += buf;
+      }
+    }
+    return out + "]";
+  };
+  auto num = [&](const std::string& name) {
+    const auto* v = find(name);
+    return v && !v->empty() ? (*v)[0] : std::nan("");
+  };
+  char buf[1024];
+  std::string s;
+  std::snprintf(buf, sizeof buf, "status: %s%s%s\n", simulation::to_string(r.status),
+                r.message.empty() ? "" : ": ", r.message.c_str());
+  s += buf;
+  std::snprintf(buf, sizeof buf, "output: %s\n", report.output.string().c_str());
+  s += buf;
+  std::snprintf(buf, sizeof buf, "simulated: %.6g s in %lld RK4 steps; wall time %.3f s (%.3g steps/s)\n",
+                r.final_time, static_cast<long long>(r.steps), r.wall_time, num("steps_per_second"));
+  s += buf;
+  std::snprintf(buf, sizeof buf,
+                "RMS impedance error: %.4g m (last quarter %.4g m); RMS tracking error: %.4g m (last quarter %.4g m)\n",
+                num("rms_impedance_error"), num("rms_impedance_error_last_quarter"),
+                num("rms_tracking_error"), num("rms_tracking_error_last_quarter"));
+  s += buf;
+  s += "final kinematic estimate: " + vec("final_kinematic_estimate") +
+       " m; |error| " + vec("kinematic_estimate_error") + " m\n";
+  s += "final dynamic estimate: " + vec("final_dynamic_estimate") + "\n";
+  std::snprintf(buf, sizeof buf,
+                "contact force after first contact: %.4g to %.4g N; in contact %.1f%% of the time; torque saturated %.1f%% of the time\n",
+                num("min_contact_force"), num("max_contact_force"), 100.0 * num("contact_fraction"),
+                100.0 * num("saturation_fraction"));
+  s += buf;
+  return s;
+}
+
+}  // namespace aic::runner
