@@ -1,6 +1,6 @@
 # Example: regulation to a setpoint 2 cm inside a flat wall. The wall x1 ≥ 0.6 m stops the arm;
 # at rest the desired impedance gives a contact force f_e = K_d x_fe with x_fe = x_d - x.
-# Not from the paper: the gains are those of its Test 2.
+# Not from the paper: the gains are those of its Test 2, the adaptation gains those of Test 1.
 arm:
   model: planar2r                       # 2-DOF direct-drive arm of Table 1 (q = 0 hangs down)
   kinematic_parameters: [0.45, 0.45]    # θk = [l1, l2] (m), Table 1
@@ -14,7 +14,7 @@ arm:
   saturate_torque: true                 # clip τ to ±T before the plant
   initial:
     task_position: [0.5, -0.45]         # x(0) (m)
-    elbow: positive                     # sign of q2 in the inverse kinematics
+    elbow: negative                     # sign of q2 in the inverse kinematics (as the paper configs)
     joint_velocity: [0.0, 0.0]          # q̇(0) (rad/s)
 
 environment:
@@ -38,8 +38,8 @@ controller:
     damping: [50.0, 50.0]               # B_d (N s/m), diagonal; condition (12): b ≥ sqrt(4 k m)
     stiffness: [150.0, 150.0]           # K_d (N/m), diagonal
   adaptation:
-    dynamic_gain: [30000.0, 0.1, 5.0, 500.0, 2.5]    # Γ_d, diagonal (Test 2)
-    kinematic_gain: [5.0, 5.0]                       # Γ_k, diagonal (Test 2)
+    dynamic_gain: [2000.0, 0.007, 0.8, 200.0, 1.5]   # Γ_d, diagonal (Test 1; Test 2's diverge here)
+    kinematic_gain: [1.2, 1.2]                       # Γ_k, diagonal (Test 1)
     kinematic_filter_weight: [50.0, 50.0]            # Λ_k, diagonal
   kinematic_filter_cutoff: 10.0         # λ (rad/s) of z and W_k, eq. (5)
   acceleration_source: filtered         # α = s/(λ_a s + 1) q̇ (Section 5.1); or: exact
@@ -54,4 +54,4 @@ simulation:
 
 output:
   decimation: 10                        # log every 10th step
-  compression: 4                        # deflate level 0-9 (0: none)
+  compression: 0                        # deflate level 0-9 (0: none, the fastest; see README)

@@ -31,7 +31,7 @@ controller:
   impedance:
     inertia: [2.0, 2.0]                 # M_d (kg), diagonal
   adaptation:
-    dynamic_gain: [20.0, 0.0007, 0.08, 20.0, 0.15]   # Γ_d, diagonal (a hundredth of Test 1's)
+    dynamic_gain: [2.0, 0.00007, 0.008, 2.0, 0.015]  # Γ_d: Test 1's /100 (θd1 /1000), so M − M̂ + M̂0 stays PD
     kinematic_gain: [0.0, 0.0]                       # Γ_k = 0: θ̂k stays at the true θk
     kinematic_filter_weight: [50.0, 50.0]            # Λ_k, diagonal
   kinematic_filter_cutoff: 10.0         # λ (rad/s) of z and W_k, eq. (5)
@@ -46,4 +46,4 @@ simulation:
 
 output:
   decimation: 10                        # log every 10th step
-  compression: 4                        # deflate level 0-9 (0: none)
+  compression: 0                        # deflate level 0-9 (0: none, the fastest; see README)

@@ -48,4 +48,4 @@ simulation:
 
 output:
   decimation: 10                        # log every 10th step
-  compression: 4                        # deflate level 0-9 (0: none)
+  compression: 0                        # deflate level 0-9 (0: none, the fastest; see README)

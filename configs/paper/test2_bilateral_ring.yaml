@@ -16,7 +16,7 @@ arm:
   saturate_torque: true                 # clip τ to ±T before the plant (the paper does not say)
   initial:
     task_position: [0.5, -0.64]         # x(0) (m), Section 5.2
-    elbow: positive                     # sign of q2 in the inverse kinematics (paper: open)
+    elbow: negative                     # sign of q2 in the inverse kinematics (paper: open; see README)
     joint_velocity: [0.0, 0.0]          # q̇(0) (rad/s)
 
 environment:
@@ -58,4 +58,4 @@ simulation:
 
 output:
   decimation: 10                        # log every 10th step
-  compression: 4                        # deflate level 0-9 (0: none)
+  compression: 0                        # deflate level 0-9 (0: none, the fastest; see README)
