@@ -111,7 +111,21 @@ TEST(TraceWriter, WritesEveryDatasetWithShapeValuesAndAttributes) {
   properties.getChunk(2, chunk);
   EXPECT_EQ(chunk[0], 16u);
   EXPECT_EQ(chunk[1], 2u);
-  EXPECT_EQ(properties.getNfilters(), 1);
+  // Byte shuffle, then deflate at the requested level.
+  std::vector<H5Z_filter_t> filters;
+  unsigned deflate_level = 0;
+  for (int k = 0; k < properties.getNfilters(); ++k) {
+    unsigned flags = 0;
+    std::size_t elements = 4;
+    unsigned values[4] = {0, 0, 0, 0};
+    char filter_name[64];
+    unsigned config = 0;
+    filters.push_back(
+        properties.getFilter(k, flags, elements, values, sizeof filter_name, filter_name, config));
+    if (filters.back() == H5Z_FILTER_DEFLATE) deflate_level = values[0];
+  }
+  EXPECT_EQ(filters, (std::vector<H5Z_filter_t>{H5Z_FILTER_SHUFFLE, H5Z_FILTER_DEFLATE}));
+  EXPECT_EQ(deflate_level, 4u);
   hsize_t max_dims[2] = {0, 0};
   hsize_t dims[2] = {0, 0};
   position.getSpace().getSimpleExtentDims(dims, max_dims);

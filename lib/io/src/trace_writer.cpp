@@ -98,6 +98,9 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
     row_size_ += c.columns;
   }
   buffer_.assign(options_.chunk_rows * row_size_, 0.0);
+  std::size_t widest = 0;
+  for (const ChannelSpec& c : channels_) widest = std::max(widest, c.columns);
+  gather_.assign(options_.chunk_rows * widest, 0.0);
 
   hdf5::silence_errors();
   hdf5_ = std::make_unique<Hdf5>();
@@ -114,7 +117,10 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
       H5::DataSpace space(rank, dims, max_dims);
       H5::DSetCreatPropList properties;
       properties.setChunk(rank, chunk);
-      if (options_.compression_level > 0) properties.setDeflate(options_.compression_level);
+      if (options_.compression_level > 0) {
+        properties.setShuffle();  // byte-shuffling float64 helps deflate (ratio and speed)
+        properties.setDeflate(options_.compression_level);
+      }
       H5::DataSet dataset =
           hdf5_->file.createDataSet(c.path, H5::PredType::IEEE_F64LE, space, properties);
       hdf5::write_string_attribute(dataset, "units", c.units);
@@ -202,12 +208,15 @@ void TraceWriter::flush() {
       const hsize_t file_start[2] = {rows_written_, 0};
       const hsize_t count[2] = {rows, c.columns};
       file_space.selectHyperslab(H5S_SELECT_SET, count, file_start);
-      // The buffer holds whole rows; this channel's columns are a strided block of it.
-      const hsize_t memory_dims[2] = {options_.chunk_rows, row_size_};
-      H5::DataSpace memory_space(2, memory_dims);
-      const hsize_t memory_start[2] = {0, offsets_[i]};
-      memory_space.selectHyperslab(H5S_SELECT_SET, count, memory_start);
-      dataset.write(buffer_.data(), H5::PredType::NATIVE_DOUBLE, memory_space, file_space);
+      // Gather this channel's columns from the row buffer into a contiguous block: much faster
+      // than letting HDF5 walk a strided memory selection.
+      double* block = gather_.data();
+      for (std::size_t r = 0; r < buffered_; ++r) {
+        const double* row = buffer_.data() + r * row_size_ + offsets_[i];
+        std::copy(row, row + c.columns, block + r * c.columns);
+      }
+      H5::DataSpace memory_space(2, count);
+      dataset.write(block, H5::PredType::NATIVE_DOUBLE, memory_space, file_space);
     } catch (const H5::Exception& e) {
       throw IoError("trace '" + temporary_path_.string() + "': cannot write dataset '" + c.path +
                     "': " + hdf5::message(e));

@@ -46,7 +46,8 @@ struct SummaryEntry {
 
 // Writes to `<final>.tmp-<pid>` and renames it to `<final>` on close(). Not copyable.
 // A row is the values of all channels concatenated in declaration order; appending a row never
-// allocates (one buffer of chunk_rows rows, written one hyperslab per dataset when full).
+// allocates (one buffer of chunk_rows rows, written one hyperslab per dataset when full; both
+// buffers are allocated by the constructor).
 class TraceWriter {
  public:
   // Checks that the folder exists and is writable (before creating anything), creates the
@@ -95,6 +96,7 @@ class TraceWriter {
   WriterOptions options_;
   std::size_t row_size_ = 0;
   std::vector<double> buffer_;  // chunk_rows × row_size, row-major
+  std::vector<double> gather_;  // one channel's columns of the buffered rows, contiguous
   std::size_t buffered_ = 0;
   std::size_t rows_written_ = 0;
   bool closed_ = false;
