@@ -136,7 +136,7 @@ def plot_path(trace):
         desired = _columns(trace.data["task/desired"])
         ax.plot(desired[:, 0], desired[:, 1], "--", color="tab:orange", lw=1.2,
                 label="desired $x_d$")
-    ax.plot(x[:, 0], x[:, 1], color="tab:blue", lw=1.0, label="end effector $x$")
+    ax.plot(x[:, 0], x[:, 1], color="tab:blue", lw=1.0, zorder=3, label="end effector $x$")
     ax.plot(x[0, 0], x[0, 1], "o", color="tab:blue", ms=5, label="$x(0)$")
     _draw_environment(ax, trace, x)
     units = trace.units["task/position"]
@@ -159,7 +159,8 @@ def _draw_environment(ax, trace, x):
                              f"radius is missing")
         angle = numpy.linspace(0.0, 2.0 * math.pi, 721)
         ax.plot(center[0] + radius * numpy.cos(angle), center[1] + radius * numpy.sin(angle),
-                color="0.25", lw=2.0, alpha=0.7, label=f"ring surface ($\\rho_e$ = {radius} m)")
+                color="0.25", lw=2.0, alpha=0.5, zorder=1,
+                label=f"ring surface ($\\rho_e$ = {radius} m)")
     elif kind == "wall":
         point = numpy.asarray(trace.setting("environment.point"), dtype=float)
         normal = numpy.asarray(trace.setting("environment.normal"), dtype=float)
@@ -171,7 +172,8 @@ def _draw_environment(ax, trace, x):
         span = max(float(numpy.ptp(x[:, 0])), float(numpy.ptp(x[:, 1])), 0.1)
         along = numpy.array([-1.0, 1.0]) * span
         ends = point[None, :] + along[:, None] * tangent[None, :]
-        ax.plot(ends[:, 0], ends[:, 1], color="0.25", lw=2.0, alpha=0.7, label="wall surface")
+        ax.plot(ends[:, 0], ends[:, 1], color="0.25", lw=2.0, alpha=0.5, zorder=1,
+                label="wall surface")
         inside = point + 0.05 * span * normal
         ax.annotate("wall", xy=inside, fontsize=8, color="0.25", ha="center")
 
@@ -182,7 +184,8 @@ def plot_kinematic_estimates(trace):
     units = trace.units["estimate/kinematic"]
     figure, ax = pyplot.subplots(figsize=(8, 4.2))
     for i in range(estimate.shape[1]):
-        line, = ax.plot(trace.time, estimate[:, i], lw=1.2, label=f"$\\hat{{\\theta}}_{{k{i + 1}}}$")
+        line, = ax.plot(trace.time, estimate[:, i], lw=1.2,
+                        label=f"$\\hat{{\\theta}}_{{k{i + 1}}}$")
         if true is not None and i < len(true):
             ax.axhline(true[i], ls="--", lw=1.0, color=line.get_color(),
                        label=f"true $\\theta_{{k{i + 1}}}$ = {true[i]}")
@@ -205,7 +208,8 @@ def plot_dynamic_estimates(trace):
         ax = axes[i][0]
         ax.plot(trace.time, estimate[:, i], lw=1.2, label=f"$\\hat{{\\theta}}_{{d{i + 1}}}$")
         if true is not None and i < len(true):
-            ax.axhline(true[i], ls="--", lw=1.0, color="0.4", label=f"true $\\theta_{{d{i + 1}}}$ = {true[i]}")
+            ax.axhline(true[i], ls="--", lw=1.0, color="0.4",
+                       label=f"true $\\theta_{{d{i + 1}}}$ = {true[i]}")
         ax.set_ylabel(f"$\\hat{{\\theta}}_{{d{i + 1}}}$\n({units[i]})", fontsize=8)
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize=7)
@@ -249,6 +253,16 @@ def plot_torques(trace):
             for sign in (1.0, -1.0):
                 ax.axhline(sign * limits[i], ls=":", color="0.3", lw=0.9,
                            label=f"$\\pm T_{i + 1}$ = {limits[i]}" if sign > 0 else None)
+        # Commanded peaks far beyond the limit would flatten the applied torque: clip the axis
+        # and say so.
+        applied_peak = float(numpy.nanmax(numpy.abs(applied[:, i]), initial=0.0))
+        command_peak = float(numpy.nanmax(numpy.abs(command[:, i]), initial=0.0))
+        scale = max(applied_peak, limits[i] if limits is not None and i < len(limits) else 0.0)
+        if scale > 0 and command_peak > 3.0 * scale:
+            ax.set_ylim(-1.5 * scale, 1.5 * scale)
+            ax.text(0.01, 0.04, f"axis clipped: commanded peak |τ| = {command_peak:.4g} "
+                    f"{trace.units['control/torque']}",
+                    transform=ax.transAxes, fontsize=7, color="tab:orange")
         ax.set_ylabel(f"$\\tau_{i + 1}$ ({trace.units['control/torque']})")
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper right", fontsize=7)

@@ -168,6 +168,7 @@ class Interrupt(unittest.TestCase):
 base: {common.TEST1}
 set:
   simulation.duration: {INTERRUPT_DURATION}
+  output.decimation: 1000
 parameters:
   {KD}: {{values: [1500.0, 2000.0, 2500.0], broadcast: 2}}
 """)
@@ -202,7 +203,7 @@ parameters:
         self.assertEqual(mtimes(out)[finished], before[finished])
 
 
-INTERRUPT_DURATION = float(os.environ.get("AIC_TEST_INTERRUPT_DURATION", "3.0"))
+INTERRUPT_DURATION = float(os.environ.get("AIC_TEST_INTERRUPT_DURATION", "250.0"))
 
 if __name__ == "__main__":
     unittest.main()
