@@ -54,8 +54,8 @@ controller:
 
 simulation:
   duration: 24.0                        # s: three revolutions of 8 s (paper: open)
-  time_step: 1.0e-4                     # RK4 step h (s) (paper: open; see README)
+  time_step: 5.0e-5                     # RK4 step h (s) (paper: open; halving it moves no metric by 0.1%, see README)
 
 output:
-  decimation: 10                        # log every 10th step
+  decimation: 20                        # log every 20th step (1 ms)
   compression: 0                        # deflate level 0-9 (0: none, the fastest; see README)

@@ -2,7 +2,7 @@
 # is given once and broadcast to both task coordinates. The paper's gains are 15000 and 2000.
 base: ../paper/test1_unconstrained.yaml
 set:
-  simulation.duration: 10.0             # s: the transient and a full Lissajous period (2π s)
+  simulation.duration: 20.0             # s: the paper's Test 1 run (about three Lissajous periods)
 parameters:
   controller.proportional_gain:         # K_P (1/s² scaled by M_d)
     values: [5000.0, 10000.0, 15000.0, 20000.0]

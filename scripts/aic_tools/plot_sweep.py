@@ -76,6 +76,27 @@ def _label(column):
     return column
 
 
+def metric_label(table, metric):
+    """The metric's name with its units, read from the /summary group of a run's trace."""
+    import os
+    import re
+    name = re.sub(r"\[\d+\]$", "", metric)
+    for row in table.rows:
+        trace = os.path.join(os.path.dirname(os.path.abspath(table.path)), row["run_dir"],
+                             "trace.h5")
+        if row["status"] != "completed" or not os.path.exists(trace):
+            continue
+        try:
+            import h5py
+            with h5py.File(trace, "r") as f:
+                units = f[f"summary/{name}"].attrs.get("units", "")
+        except (OSError, KeyError):
+            return metric
+        units = units.decode() if isinstance(units, bytes) else str(units)
+        return f"{metric} ({units})" if units else metric
+    return metric
+
+
 def plot_line(table, metric, x, conditions=(), log_x=False, log_metric=False):
     rows = table.filter(conditions)
     table.column(metric, "--metric")
@@ -100,7 +121,7 @@ def plot_line(table, metric, x, conditions=(), log_x=False, log_metric=False):
     if log_metric:
         ax.set_yscale("log")
     ax.set_xlabel(_label(x))
-    ax.set_ylabel(metric)
+    ax.set_ylabel(metric_label(table, metric))
     title = ", ".join(f"{n} = {v}" for n, v in conditions)
     if skipped:
         title = (title + "; " if title else "") + f"{skipped} runs not completed (not drawn)"
@@ -148,7 +169,7 @@ def plot_heatmap(table, metric, x, y, conditions=(), log_metric=False):
             norm = LogNorm(vmin=positive.min(), vmax=positive.max())
     mesh = ax.pcolormesh(numpy.arange(len(xs) + 1) - 0.5, numpy.arange(len(ys) + 1) - 0.5,
                          shown, cmap="viridis", norm=norm, shading="flat")
-    figure.colorbar(mesh, ax=ax, label=metric)
+    figure.colorbar(mesh, ax=ax, label=metric_label(table, metric))
     if len(xs) * len(ys) <= 144:
         for i in range(len(ys)):
             for j in range(len(xs)):
@@ -156,8 +177,9 @@ def plot_heatmap(table, metric, x, y, conditions=(), log_metric=False):
                     text = f"{grid[i, j]:.3g}"
                 else:
                     text = status[i, j] or "no run"
+                bright = status[i, j] == "completed" and mesh.norm(grid[i, j]) > 0.6
                 ax.text(j, i, text, ha="center", va="center", fontsize=7,
-                        color="white" if status[i, j] == "completed" else "black")
+                        color="white" if status[i, j] == "completed" and not bright else "black")
     ax.set_xticks(range(len(xs)), [f"{v:g}" for v in xs], rotation=45 if len(xs) > 6 else 0)
     ax.set_yticks(range(len(ys)), [f"{v:g}" for v in ys])
     ax.set_xlabel(_label(x))
