@@ -440,6 +440,21 @@ TEST(ScenarioOverrides, MissingKeysAfterSwitchingTypeCiteTheFile) {
                   {"environment.type=ring"});
 }
 
+TEST(ScenarioOverrides, NullValueRemovesTheKey) {
+  const Scenario s = parse_scenario(
+      Text{}.str(), "s.yaml",
+      {"controller.acceleration_source=exact", "controller.acceleration_filter_time_constant=null",
+       "arm.initial.task_position=~", "arm.initial.elbow=", "arm.initial.joint_position=[0.1, 0.2]",
+       "no.such.key=null"});
+  EXPECT_EQ(s.controller.acceleration_source, AccelerationSource::exact);
+  EXPECT_FALSE(s.controller.acceleration_filter_time_constant.has_value());
+  EXPECT_EQ(s.arm.initial.joint_position, (std::vector<double>{0.1, 0.2}));
+  EXPECT_FALSE(s.arm.initial.task_position.has_value());
+  expect_problems(Text{},
+                  {"--set simulation.time_step=null: simulation.time_step: missing required key"},
+                  {"simulation.time_step=null"});
+}
+
 TEST(ScenarioOverrides, MalformedOverridesAreErrors) {
   expect_problems(Text{}, {"--set simulation.duration: expected dotted.key=VALUE, found no '='"},
                   {"simulation.duration"});

@@ -457,8 +457,11 @@ class ScenarioReader {
   void missing(const std::string& path) {
     const Frame& parent = frames_.back();
     if (parent.absent) return;
-    problems_.push_back(provenance_.where(parent.path, parent.key_mark) + ": " + path +
-                        ": missing required key");
+    // A key removed by an override is cited there; otherwise at its parent's key.
+    const std::string* removed = provenance_.override_of(path);
+    problems_.push_back(
+        (removed ? "--set " + *removed : provenance_.where(parent.path, parent.key_mark)) + ": " +
+        path + ": missing required key");
   }
 
   // Finds the key; returns the node when present. Reports it missing when required.
@@ -815,7 +818,16 @@ void apply_override(YAML::Node& root, const std::string& text, Provenance& prove
     problems.push_back(where + ": VALUE is not valid YAML: " + e.msg);
     return;
   }
-  if (!root.IsMap()) root = YAML::Node(YAML::NodeType::Map);
+  // A null VALUE ("key=null", "key=~" or "key=") removes the key.
+  const bool remove = value.IsNull();
+  if (root.IsNull() || !root.IsDefined()) {
+    if (remove) return;
+    root = YAML::Node(YAML::NodeType::Map);
+  }
+  if (!root.IsMap()) {
+    problems.push_back(where + ": the document is not a map, cannot set " + key);
+    return;
+  }
   YAML::Node current;
   current.reset(root);
   std::string path;
@@ -830,6 +842,7 @@ void apply_override(YAML::Node& root, const std::string& text, Provenance& prove
         break;
       }
     }
+    if (remove && (!found || !child.IsMap())) return;  // nothing there to remove
     if (!found || child.IsNull()) {
       current[segments[i]] = YAML::Node(YAML::NodeType::Map);
       provenance.overridden.emplace_back(path, text);
@@ -840,7 +853,13 @@ void apply_override(YAML::Node& root, const std::string& text, Provenance& prove
     }
     current.reset(child);
   }
-  current[segments.back()] = value;
+  if (remove) {
+    while (current.remove(segments.back())) {
+      // removes every occurrence, duplicates included
+    }
+  } else {
+    current[segments.back()] = value;
+  }
   provenance.overridden.emplace_back(key, text);
 }
 
