@@ -185,6 +185,19 @@ TEST_F(CliTest, BadToleranceFileExitsTwoWithLineAndColumn) {
                        "time_tolerance)\n");
 }
 
+TEST_F(CliTest, MissingToleranceFileExitsTwoNamingIt) {
+  const std::string missing = dir_.file("absent.yaml").string();
+  const Outcome o = run({reference_, reference_, "--tolerances", missing});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "aic-compare: error: " + missing + ": cannot open the tolerance file\n");
+}
+
+TEST_F(CliTest, JsonAndQuietTogetherExitTwo) {
+  const Outcome o = run({reference_, reference_, "--json", "--quiet"});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "aic-compare: error: --json and --quiet cannot be combined\n");
+}
+
 TEST_F(CliTest, BadOptionValuesExitTwo) {
   EXPECT_EQ(run({reference_, reference_, "--atol", "-1"}).status, 2);
   EXPECT_EQ(run({reference_, reference_, "--rtol", "abc"}).status, 2);
