@@ -30,6 +30,9 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.Interrupt TIMEOUT 180)
   aic_script_test(scripts.sweep_slurm_array_table_equals_local_table
     COMMAND ${AIC_PYTHON} test_sweep_slurm.py -v TIMEOUT 300 LABELS slurm)
+  # One local cluster per machine: never two of these at once within a ctest run.
+  set_tests_properties(scripts.sweep_slurm_array_table_equals_local_table
+    PROPERTIES RESOURCE_LOCK aic_local_slurm)
   aic_script_test(scripts.plot_trace_writes_the_paper_figures
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.TraceFigures TIMEOUT 180)
   aic_script_test(scripts.plot_sweep_table_line_and_heat_map

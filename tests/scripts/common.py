@@ -4,7 +4,9 @@ Environment (set by CMakeLists.txt): AIC_SOURCE_DIR (the source tree), AIC_SIM (
 binary; tests that run it fail without it), AIC_TEST_SCRATCH (a folder for outputs).
 """
 
+import glob
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -29,10 +31,20 @@ def aic_sim():
 
 
 def scratch(name):
-    """A fresh folder for one test's outputs."""
+    """A fresh folder for one test's outputs, kept for inspection until the same test runs
+    again (then the folders of its earlier runs are removed)."""
     base = os.environ.get("AIC_TEST_SCRATCH") or tempfile.gettempdir()
     os.makedirs(base, exist_ok=True)
-    return tempfile.mkdtemp(prefix=name + "-", dir=base)
+    if os.environ.get("AIC_TEST_SCRATCH"):
+        for old in glob.glob(os.path.join(glob.escape(base), f"{name}-*")):
+            if old not in _CREATED:
+                shutil.rmtree(old, ignore_errors=True)
+    folder = tempfile.mkdtemp(prefix=name + "-", dir=base)
+    _CREATED.add(folder)
+    return folder
+
+
+_CREATED = set()
 
 
 def decoy_python_path(folder):
