@@ -581,7 +581,7 @@ class ScenarioReader {
     if (frame.absent) return;
     std::map<std::string, YAML::Mark> seen;
     for (auto it = frame.node.begin(); it != frame.node.end(); ++it) {
-      const YAML::Node& key_node = it->first;
+      const YAML::Node key_node = it->first;  // a copy: `it->` yields a temporary
       if (!key_node.IsScalar()) {
         problems_.push_back(provenance_.where(frame.path, key_node.Mark()) + ": " +
                             (frame.path.empty() ? std::string("(top level)") : frame.path) +
