@@ -83,10 +83,16 @@ int main(int argc, char** argv) {
 
   try {
     const aic::io::Scenario scenario = aic::io::load_scenario(scenarios.front(), overrides);
-    if (print_config) {
-      // Building the loop also checks what only the physics can tell (reachability).
+    try {
+      // What only the physics can tell (reachability of x(0)), before any file is created.
       (void)aic::runner::build_closed_loop(scenario);
       (void)aic::runner::initial_joint_position(scenario);
+    } catch (const aic::io::ConfigError& e) {
+      std::vector<std::string> problems;
+      for (const auto& p : e.problems()) problems.push_back(scenarios.front() + ": " + p);
+      throw aic::io::ConfigError(problems);
+    }
+    if (print_config) {
       std::cout << aic::io::to_yaml(scenario);
       return kCompleted;
     }

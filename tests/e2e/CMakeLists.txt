@@ -1,0 +1,11 @@
+# End-to-end tests through the built aic-sim binary.
+add_executable(e2e_tests aic_sim_cli_test.cpp paper_claims_test.cpp step_size_test.cpp)
+target_link_libraries(e2e_tests PRIVATE aic::io GTest::gtest_main aic_warnings aic_sanitizers)
+target_compile_definitions(e2e_tests PRIVATE
+  AIC_SIM="$<TARGET_FILE:aic-sim>"
+  AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AIC_BAD_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/bad")
+# GCC 12 reports a false -Wrestrict inside std::string concatenation at -O3 (GCC bug 105651).
+target_compile_options(e2e_tests PRIVATE -Wno-restrict)
+add_dependencies(e2e_tests aic-sim)
+gtest_discover_tests(e2e_tests PROPERTIES LABELS e2e TIMEOUT 600 DISCOVERY_TIMEOUT 60)

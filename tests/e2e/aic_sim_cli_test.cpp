@@ -1,0 +1,223 @@
+// aic-sim's command line, its HDF5 file and its handling of bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <csignal>
+#include <map>
+
+#include "e2e_support.hpp"
+
+namespace {
+
+using namespace e2e;
+
+const char* kTest1 = "configs/paper/test1_unconstrained.yaml";
+
+TEST(AicSimFile, HoldsEveryDatasetOfTheFormatWithItsShapeUnitsAndDescription) {
+  const auto dir = temp_dir("layout");
+  const auto out = (dir / "t1.h5").string();
+  const auto r = run({config(kTest1), "-o", out, "--set", "simulation.duration=0.5", "-q"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "");  // --quiet
+  const aic::io::TraceFile f(out);
+  // 0.5 s at h = 1e-4 with decimation 10: samples at t = 0, 1 ms, ..., 0.5 s.
+  const std::size_t n = 501;
+  const std::map<std::string, std::vector<std::size_t>> shapes = {
+      {"/time", {n}},
+      {"/joint/position", {n, 2}},
+      {"/joint/velocity", {n, 2}},
+      {"/joint/acceleration_estimate", {n, 2}},
+      {"/task/position", {n, 2}},
+      {"/task/desired", {n, 2}},
+      {"/task/impedance_offset", {n, 2}},
+      {"/error/impedance", {n, 2}},
+      {"/error/tracking", {n, 2}},
+      {"/estimate/kinematic", {n, 2}},
+      {"/estimate/dynamic", {n, 5}},
+      {"/contact/force", {n, 2}},
+      {"/control/torque_command", {n, 2}},
+      {"/control/torque", {n, 2}},
+      {"/lyapunov/V", {n}},
+  };
+  for (const auto& [path, shape] : shapes) {
+    ASSERT_TRUE(f.has_dataset(path)) << path;
+    const auto d = f.read(path);
+    EXPECT_EQ(d.shape, shape) << path;
+    EXPECT_FALSE(d.units.empty()) << path;
+    EXPECT_FALSE(d.description.empty()) << path;
+  }
+  const auto t = f.read("/time").values;
+  EXPECT_DOUBLE_EQ(t.front(), 0.0);
+  EXPECT_NEAR(t.back(), 0.5, 1e-12);
+  EXPECT_EQ(f.attribute("format"), "aic-trace");
+  EXPECT_EQ(f.integer_attributes().at("format_version"), 1);
+  EXPECT_EQ(f.attribute("status"), "completed");
+  EXPECT_EQ(f.attribute("status_message"), "");
+  EXPECT_FALSE(f.attribute("software_version").empty());
+  EXPECT_FALSE(f.attribute("source_revision").empty());
+  EXPECT_NE(f.attribute("scenario").find("proportional_gain"), std::string::npos);
+  for (const char* m : {"rms_impedance_error", "rms_impedance_error_last_quarter", "rms_tracking_error",
+                        "rms_tracking_error_last_quarter", "kinematic_estimate_error_norm", "max_contact_force",
+                        "min_contact_force", "contact_fraction", "saturation_fraction", "wall_time"}) {
+    EXPECT_EQ(f.read(std::string("/summary/") + m).shape, std::vector<std::size_t>{}) << m;
+  }
+  EXPECT_EQ(f.read("/summary/final_kinematic_estimate").shape, std::vector<std::size_t>{2});
+  EXPECT_EQ(f.read("/summary/final_dynamic_estimate").shape, std::vector<std::size_t>{5});
+  // The logged estimate at the end is the summary's final estimate.
+  const auto est = f.read("/estimate/kinematic").values;
+  EXPECT_EQ(est[est.size() - 2], summary(f, "final_kinematic_estimate", 0));
+  EXPECT_EQ(produced_files(dir), std::vector<std::string>{"t1.h5"});  // no temporary left
+}
+
+TEST(AicSimFile, StoredScenarioRerunsToTheSameTrace) {
+  const auto dir = temp_dir("rerun");
+  const auto a = (dir / "a.h5").string(), b = (dir / "b.h5").string();
+  ASSERT_EQ(run({config(kTest1), "-o", a, "-q", "--set", "simulation.duration=0.2"}, dir).exit_code, 0);
+  {
+    std::ofstream(dir / "stored.yaml") << aic::io::TraceFile(a).attribute("scenario");
+  }
+  ASSERT_EQ(run({(dir / "stored.yaml").string(), "-o", b, "-q"}, dir).exit_code, 0);
+  EXPECT_EQ(aic::io::TraceFile(a).read("/task/position").values,
+            aic::io::TraceFile(b).read("/task/position").values);
+}
+
+TEST(AicSimCli, PrintConfigShowsTheResolvedScenarioWithOverridesAndWritesNothing) {
+  const auto dir = temp_dir("print");
+  const auto r = run({config(kTest1), "--print-config", "--set", "controller.proportional_gain=[123, 456]"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("proportional_gain: [123.0, 456.0]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("decimation"), std::string::npos);
+  EXPECT_TRUE(produced_files(dir).empty());
+}
+
+TEST(AicSimCli, VersionAndHelpExitZero) {
+  const auto dir = temp_dir("version");
+  const auto v = run({"--version"}, dir);
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_EQ(v.out.rfind("aic-sim ", 0), 0u) << v.out;
+  const auto h = run({"--help"}, dir);
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.out.find("--set"), std::string::npos);
+}
+
+TEST(AicSimCli, AbbreviatedOptionNamesAreNotGuessed) {
+  const auto dir = temp_dir("abbrev");
+  const auto r = run({config(kTest1), "--out", (dir / "x.h5").string()}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("out"), std::string::npos) << r.err;
+  EXPECT_TRUE(produced_files(dir).empty());
+}
+
+TEST(AicSimCli, MissingOutputOptionIsAUsageError) {
+  const auto dir = temp_dir("noout");
+  const auto r = run({config(kTest1)}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--output"), std::string::npos) << r.err;
+}
+
+struct BadCase {
+  std::string name;       // file under tests/e2e/bad, or a description
+  std::vector<std::string> args;  // scenario and extra arguments (output added by the test)
+  std::vector<std::string> expected;  // substrings of stderr
+};
+
+std::vector<BadCase> bad_cases() {
+  const std::string bad = AIC_BAD_SCENARIOS;
+  auto file = [&](const std::string& n) { return bad + "/" + n + ".yaml"; };
+  return {
+      {"typo_key", {file("typo_key")},
+       {"typo_key.yaml:32:3: controller.derivitive_gain: unknown key (did you mean 'derivative_gain'?)",
+        "controller.derivative_gain: missing required key"}},
+      {"duplicate_key", {file("duplicate_key")},
+       {"duplicate_key.yaml:27:3: path.amplitude: duplicate key (first given at ", "duplicate_key.yaml:26:3)"}},
+      {"wrong_type", {file("wrong_type")}, {"wrong_type.yaml:47:13: simulation.duration: expected a number, got 'twenty'"}},
+      {"wrong_length", {file("wrong_length")},
+       {"wrong_length.yaml:31:22: controller.proportional_gain: expected a list of 2 numbers, got 3 values"}},
+      {"negative_gain", {file("negative_gain")}, {"negative_gain.yaml:32:29: controller.derivative_gain[1]: must be > 0, got -2000"}},
+      {"broken_condition_20", {file("broken_condition_20")},
+       {"broken_condition_20.yaml:32:20: controller.derivative_gain: condition (20) min K_D > max M_d does not hold"}},
+      {"broken_condition_12", {file("broken_condition_12")},
+       {"controller.impedance.damping: condition (12)", "b_d[0] = 10 < sqrt(4 k_d[0] m_d[0])"}},
+      {"unreachable_start", {file("unreachable_start")},
+       {"unreachable_start.yaml: arm.initial.task_position: [0.9, -0.9] is out of reach of the arm"}},
+      {"missing_file", {bad + "/no_such_scenario.yaml"}, {"cannot open scenario file", "no_such_scenario.yaml"}},
+      {"typo_in_override", {config(kTest1), "--set", "controller.proportional_gian=[1,2]"},
+       {"--set controller.proportional_gian=[1,2]: controller.proportional_gian: unknown key (did you mean 'proportional_gain'?)"}},
+      {"override_of_wrong_type", {config(kTest1), "--set", "simulation.time_step=fast"},
+       {"--set simulation.time_step=fast: simulation.time_step: expected a number, got 'fast'"}},
+  };
+}
+
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
+class BadScenario : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadScenario, ExitsWithTwoNamesTheProblemAndCreatesNoFile) {
+  const auto& c = GetParam();
+  const auto dir = temp_dir("bad-" + c.name);
+  auto args = c.args;
+  args.insert(args.end(), {"-o", (dir / "out.h5").string()});
+  const auto r = run(args, dir);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  for (const auto& e : c.expected) EXPECT_NE(r.err.find(e), std::string::npos) << "expected: " << e << "\nstderr:\n" << r.err;
+  EXPECT_TRUE(produced_files(dir).empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, BadScenario, ::testing::ValuesIn(bad_cases()),
+                         [](const ::testing::TestParamInfo<BadCase>& p) { return p.param.name; });
+
+TEST(AicSimErrors, UnwritableOutputFolderExitsTwoAndCreatesNothing) {
+  const auto dir = temp_dir("nofolder");
+  const auto r = run({config(kTest1), "-o", (dir / "missing" / "out.h5").string()}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("missing"), std::string::npos) << r.err;
+  EXPECT_TRUE(produced_files(dir).empty());
+}
+
+TEST(AicSimErrors, DivergingGainsExitOneAndLeaveAReadableTraceSayingDiverged) {
+  const auto dir = temp_dir("diverge");
+  const auto out = (dir / "out.h5").string();
+  const auto r = run({std::string(AIC_BAD_SCENARIOS) + "/diverging_gains.yaml", "-o", out}, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("non-finite"), std::string::npos) << r.err;
+  EXPECT_EQ(produced_files(dir), std::vector<std::string>{"out.h5"});
+  const aic::io::TraceFile f(out);
+  EXPECT_EQ(f.attribute("status"), "diverged");
+  EXPECT_NE(f.attribute("status_message").find("joint"), std::string::npos);
+  const auto q = f.read("/joint/position");
+  ASSERT_GE(q.shape.at(0), 1u);
+  for (double v : q.values) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(AicSimErrors, InterruptLeavesAReadableTraceSayingInterrupted) {
+  const auto dir = temp_dir("interrupt");
+  const auto out = dir / "out.h5";
+  const std::string cmd = quote(AIC_SIM) + " " + quote(config(kTest1)) + " -o " + quote(out.string()) +
+                          " -q --set simulation.duration=100000 >/dev/null 2>" +
+                          quote((dir / "stderr.txt").string()) + " & echo $!";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  int pid = 0;
+  ASSERT_EQ(std::fscanf(p, "%d", &pid), 1);
+  pclose(p);
+  // Wait until the temporary file exists, i.e. the run has started.
+  for (int i = 0; i < 200; ++i) {
+    bool started = false;
+    for (const auto& e : fs::directory_iterator(dir)) started |= e.path().string().find(".tmp-") != std::string::npos;
+    if (started) break;
+    usleep(20000);
+  }
+  usleep(200000);
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  // The child is not ours (started by the shell): poll until it is gone.
+  for (int i = 0; i < 500 && kill(pid, 0) == 0; ++i) usleep(20000);
+  (void)status;
+  ASSERT_TRUE(fs::exists(out));
+  const aic::io::TraceFile f(out);
+  EXPECT_EQ(f.attribute("status"), "interrupted");
+  EXPECT_GT(f.read("/time").shape.at(0), 1u);
+}
+
+}  // namespace

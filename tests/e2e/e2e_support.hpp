@@ -1,0 +1,76 @@
+#pragma once
+// Running the built aic-sim and reading what it wrote.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "aic/io/trace.hpp"
+
+namespace e2e {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+inline std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+inline std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A fresh temporary folder for one test.
+inline fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("aic-e2e-" + std::to_string(getpid()) + "-" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+inline Result run(const std::vector<std::string>& args, const fs::path& dir) {
+  std::string cmd = quote(AIC_SIM);
+  for (const auto& a : args) cmd += " " + quote(a);
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+inline std::string config(const std::string& relative) {
+  return (fs::path(AIC_SOURCE_DIR) / relative).string();
+}
+
+// Files in `dir` other than the captured output.
+inline std::vector<std::string> produced_files(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const auto n = e.path().filename().string();
+    if (n != "stdout.txt" && n != "stderr.txt") names.push_back(n);
+  }
+  return names;
+}
+
+inline double summary(const aic::io::TraceFile& f, const std::string& name, std::size_t i = 0) {
+  return f.read("/summary/" + name).values.at(i);
+}
+
+}  // namespace e2e
