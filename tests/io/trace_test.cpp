@@ -245,6 +245,24 @@ TEST(TraceWriter, ParentThatIsAFileIsAnError) {
   EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
 }
 
+TEST(TraceWriter, HdfFailureIsAnIoErrorNamingTheFileAndLeavesOtherFilesAlone) {
+  const fs::path folder = fresh_folder("hdf5_failure");
+  const fs::path file = folder / "run.h5";
+  // Something else already occupies the temporary name: the library cannot create the file.
+  const fs::path temporary = file.string() + ".tmp-" + std::to_string(::getpid());
+  fs::create_directory(temporary);
+  try {
+    TraceWriter writer(file, test_channels(), {});
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    const std::string prefix =
+        "cannot create trace '" + temporary.string() + "', dataset '(file)': ";
+    EXPECT_EQ(std::string(e.what()).substr(0, prefix.size()), prefix) << e.what();
+  }
+  EXPECT_TRUE(fs::is_directory(temporary));
+  EXPECT_FALSE(fs::exists(file));
+}
+
 TEST(TraceWriter, UnwritableFolderIsAnErrorAndCreatesNothing) {
   if (::geteuid() == 0) GTEST_SKIP() << "permissions do not bind the super-user";
   const fs::path folder = fresh_folder("read_only");

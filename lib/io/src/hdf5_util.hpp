@@ -12,10 +12,19 @@ inline void silence_errors() {
   H5::Exception::dontPrint();
 }
 
+// The innermost entry of the library's error stack says why (e.g. "errno = 21, error message =
+// 'Is a directory'"); the exception itself only names the failing call.
+inline herr_t collect_error(unsigned, const H5E_error2_t* entry, void* data) {
+  if (entry->desc != nullptr) *static_cast<std::string*>(data) = entry->desc;
+  return 0;
+}
+
 inline std::string message(const H5::Exception& e) {
   std::string detail = e.getDetailMsg();
-  const std::string function = e.getFuncName();
-  if (!function.empty()) detail += " (in " + function + ")";
+  std::string innermost;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &innermost);
+  H5Eclear2(H5E_DEFAULT);
+  if (!innermost.empty() && innermost != detail) detail += ": " + innermost;
   return detail;
 }
 

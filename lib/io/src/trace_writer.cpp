@@ -107,6 +107,7 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
   std::string current = "(file)";
   try {
     hdf5_->file = H5::H5File(temporary_path_.string(), H5F_ACC_TRUNC);
+    created_ = true;
     for (const ChannelSpec& c : channels_) {
       current = c.path;
       ensure_groups(hdf5_->file, c.path);
@@ -148,9 +149,10 @@ void TraceWriter::discard() noexcept {
     }
     hdf5_.reset();
   }
-  if (!temporary_path_.empty()) {
+  if (created_) {  // never delete what this writer did not create
     std::error_code ec;
     std::filesystem::remove(temporary_path_, ec);
+    created_ = false;
   }
 }
 
@@ -273,6 +275,7 @@ void TraceWriter::close(std::string_view status, std::string_view message) {
     hdf5_.reset();
     std::error_code ec;
     std::filesystem::rename(temporary_path_, final_path_, ec);
+    if (!ec) created_ = false;
     if (ec) {
       throw IoError("cannot rename trace '" + temporary_path_.string() + "' to '" +
                     final_path_.string() + "': " + ec.message());

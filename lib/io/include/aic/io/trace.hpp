@@ -100,6 +100,7 @@ class TraceWriter {
   std::size_t buffered_ = 0;
   std::size_t rows_written_ = 0;
   bool closed_ = false;
+  bool created_ = false;  // the temporary file exists and is this writer's
   std::unique_ptr<Hdf5> hdf5_;
 };
 
