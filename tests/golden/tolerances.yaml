@@ -3,10 +3,13 @@
 # has |c - r| <= atol + rtol |r|. The first rule whose pattern matches a dataset decides.
 #
 # The values admit the floating-point differences between compilers, optimisation levels and
-# sanitizer builds (which reorder arithmetic) and little more: any change of the controller, a
-# model or a default setting should break them. Events (contact onset, torque saturation, the
-# sign change of Coulomb friction) may move by an integrator step or two, hence a tube of
-# 2e-4 s (2 steps of 1e-4 s) on the signals that jump at such events.
+# instruction sets (which reorder arithmetic) and little more: any change of the controller, a
+# model or a default setting should break them. Measured when they were set: a build with
+# -march=native -ffp-contract=fast (FMA, AVX) against a plain Release build moved no dataset by
+# more than 1e-8 (torques 6e-9, dynamic estimates 1e-9, positions 1e-13), while changing one
+# kinematic adaptation gain by 1% failed 11 of the 14 datasets. Events (contact onset, torque
+# saturation, the sign change of Coulomb friction) may move by an integrator step or two, hence
+# a tube of 2e-4 s (2 steps of Test 1, 4 of Test 2) on the signals that jump at such events.
 default:
   atol: 1.0e-6
   rtol: 1.0e-5
