@@ -2,8 +2,14 @@
 //   cmake --build build --target bench_core && build/bench/core/bench_core
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+#include <unistd.h>
+
+#include "aic/io/scenario.hpp"
+#include "aic/runner/runner.hpp"
 #include "aic/simulation/paper_tests.hpp"
 #include "aic/simulation/rk4.hpp"
+#include "aic/simulation/run.hpp"
 
 namespace {
 
@@ -52,6 +58,39 @@ void BM_Test1DerivativeEvaluation(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Test1DerivativeEvaluation);
+
+// A whole 20 s Test 1 run (200 000 steps) with the summary but no trace: the bare integration.
+struct NoTrace {
+  void sample(const Loop::State&, const Loop::Signals&) {}
+  void progress(double) {}
+};
+
+void BM_Test1WholeRunBare(benchmark::State& state) {
+  const Loop loop = simulation::paper::test1();
+  simulation::RunOptions opt;
+  opt.duration = 20.0;
+  opt.time_step = 1e-4;
+  opt.decimation = 10;
+  NoTrace obs;
+  for (auto _ : state) {
+    auto r = simulation::simulate(loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt, obs);
+    benchmark::DoNotOptimize(r.steps);
+  }
+}
+BENCHMARK(BM_Test1WholeRunBare)->Unit(benchmark::kMillisecond);
+
+// The same run as aic-sim does it: from the shipped scenario file, with the trace written to
+// HDF5 at the default decimation and compression.
+void BM_Test1WholeRunWithTrace(benchmark::State& state) {
+  const auto scenario = io::load_scenario(std::filesystem::path(AIC_SOURCE_DIR) / "configs/paper/test1_unconstrained.yaml");
+  const auto out = std::filesystem::temp_directory_path() / ("aic-bench-" + std::to_string(getpid()) + ".h5");
+  for (auto _ : state) {
+    auto r = runner::run_scenario(scenario, out, nullptr, nullptr);
+    benchmark::DoNotOptimize(r.result.steps);
+  }
+  std::filesystem::remove(out);
+}
+BENCHMARK(BM_Test1WholeRunWithTrace)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
