@@ -629,7 +629,7 @@ class SemanticChecks {
 
   void run(Scenario& s) {
     friction(s.arm.friction);
-    initial_state(s.arm.initial);
+    initial_state();
     impedance(s);
     derivative_gain(s.controller);
     acceleration(s.controller);
@@ -659,7 +659,7 @@ class SemanticChecks {
     }
   }
 
-  void initial_state(const InitialState& s) {
+  void initial_state() {
     const bool task = reader_.present("arm.initial.task_position");
     const bool joint = reader_.present("arm.initial.joint_position");
     const bool elbow = reader_.present("arm.initial.elbow");
@@ -676,7 +676,6 @@ class SemanticChecks {
       add("arm.initial.elbow", "arm.initial.elbow",
           "must be absent when arm.initial.joint_position is given");
     }
-    (void)s;
   }
 
   void impedance(const Scenario& s) {
@@ -1014,10 +1013,10 @@ class ScenarioWriter {
   bool first_ = true;
 };
 
-// The writer only reads; describe() takes non-const references, so it walks a copy.
 }  // namespace
 
 std::string to_yaml(const Scenario& scenario) {
+  // The writer only reads, but describe() takes non-const references: it walks a copy.
   Scenario copy = scenario;
   ScenarioWriter writer;
   schema::describe(writer, copy);
