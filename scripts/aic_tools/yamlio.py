@@ -5,6 +5,7 @@ PyYAML follows YAML 1.1, where `1e12` is a string and `yes` is a boolean; aic-si
 duplicate keys, and remembers the line of every mapping key so that errors can say where.
 """
 
+import difflib
 import math
 import re
 
@@ -158,7 +159,10 @@ def lookup(tree, dotted):
     for part in dotted.split("."):
         if not isinstance(node, dict) or part not in node:
             where = ".".join(walked) if walked else "the top level"
-            raise KeyError(f"'{part}' is not a key of {where}")
+            close = difflib.get_close_matches(part, list(node), n=1) \
+                if isinstance(node, dict) else []
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            raise KeyError(f"'{part}' is not a key of {where}{hint}")
         node = node[part]
         walked.append(part)
     return node

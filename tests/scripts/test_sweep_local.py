@@ -123,7 +123,7 @@ class LocalGridAndResume(unittest.TestCase):
         done = common.run([common.AIC_SWEEP, "run", bad, "-o", out], env=self.env)
         self.assertEqual(done.returncode, 2)
         self.assertIn("parameters.controller.proportional_gian: 'proportional_gian' is not a "
-                      "key of controller", done.stderr)
+                      "key of controller (did you mean 'proportional_gain'?)", done.stderr)
         self.assertFalse(os.path.exists(os.path.join(out, "results.csv")))
 
 
