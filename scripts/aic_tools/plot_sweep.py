@@ -108,6 +108,15 @@ def plot_line(table, metric, x, conditions=(), log_x=False, log_metric=False):
         groups.setdefault(tuple(row[c] for c in others), []).append(row)
     figure, ax = pyplot.subplots(figsize=(7.5, 4.8))
     skipped = 0
+    scattered = len(groups) > 1 and all(len(members) == 1 for members in groups.values())
+    if scattered:
+        # A zip or random sweep: the other columns change with x, so no line holds them
+        # fixed; draw the runs as points.
+        good = [r for r in rows if r["status"] == "completed"]
+        skipped = len(rows) - len(good)
+        ax.plot([_number(r[x]) for r in good], [_number(r[metric]) for r in good], "o", ms=5,
+                label=f"runs (also varying: {', '.join(others)})")
+        groups = {}
     for key, members in sorted(groups.items(), key=lambda item: [_number(v) for v in item[0]]):
         good = [r for r in members if r["status"] == "completed"]
         skipped += len(members) - len(good)
@@ -127,7 +136,7 @@ def plot_line(table, metric, x, conditions=(), log_x=False, log_metric=False):
         title = (title + "; " if title else "") + f"{skipped} runs not completed (not drawn)"
     ax.set_title(title, fontsize=9)
     ax.grid(True, alpha=0.3, which="both")
-    if len(groups) > 1:
+    if len(groups) > 1 or scattered:
         ax.legend(fontsize=7, loc="best")
     return figure
 

@@ -108,6 +108,31 @@ parameters:
         self.assertEqual(done.returncode, 0, done.stderr)
         self.assertGreater(png_size(target)[0], 300)
 
+    def test_points_for_a_zip_sweep(self):
+        out = os.path.join(self.folder, "zip")
+        sweep_file = common.write(os.path.join(self.folder, "zip.yaml"), f"""\
+base: {common.TEST1}
+set:
+  simulation.duration: 0.2
+combine: zip
+parameters:
+  controller.adaptation.kinematic_gain:
+    random: {{distribution: log-uniform, low: 0.5, high: 5.0, samples: 3, seed: 11}}
+    broadcast: true
+  controller.adaptation.kinematic_filter_weight:
+    random: {{distribution: uniform, low: 20.0, high: 80.0, samples: 3, seed: 12}}
+    broadcast: true
+""")
+        done = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out, "-j", "2"],
+                          env={"AIC_SIM": common.aic_sim()})
+        self.assertEqual(done.returncode, 0, done.stderr)
+        target = os.path.join(self.folder, "zip.png")
+        done = common.run([common.AIC_PLOT, "sweep", os.path.join(out, "results.csv"),
+                           "--metric", "kinematic_estimate_error_norm", "--x",
+                           "controller.adaptation.kinematic_gain", "--log-x", "-o", target])
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertGreater(png_size(target)[0], 400)
+
     def test_errors_name_the_column(self):
         target = os.path.join(self.folder, "never.png")
         done = self.plot("--x", "controller.damping", "-o", target)
