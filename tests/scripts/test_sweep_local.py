@@ -164,10 +164,11 @@ class Interrupt(unittest.TestCase):
     def test_sigint_then_resume(self):
         folder = common.scratch("interrupt")
         out = os.path.join(folder, "out")
+        duration = interrupt_duration()
         sweep_file = common.write(os.path.join(folder, "long.yaml"), f"""\
 base: {common.TEST1}
 set:
-  simulation.duration: {INTERRUPT_DURATION}
+  simulation.duration: {duration}
   output.decimation: 1000
 parameters:
   {KD}: {{values: [1500.0, 2000.0, 2500.0], broadcast: 2}}
@@ -203,7 +204,21 @@ parameters:
         self.assertEqual(mtimes(out)[finished], before[finished])
 
 
-INTERRUPT_DURATION = float(os.environ.get("AIC_TEST_INTERRUPT_DURATION", "250.0"))
+def interrupt_duration():
+    """A simulated duration that takes about 3 s of wall time with this aic-sim build (a
+    sanitizer build is many times slower than a release build)."""
+    if os.environ.get("AIC_TEST_INTERRUPT_DURATION"):
+        return float(os.environ["AIC_TEST_INTERRUPT_DURATION"])
+    folder = common.scratch("calibrate")
+    started = time.monotonic()
+    done = common.run([common.aic_sim(), common.TEST1, "-o", os.path.join(folder, "c.h5"),
+                       "--quiet", "--set", "simulation.duration=10.0",
+                       "--set", "output.decimation=1000"])
+    elapsed = time.monotonic() - started
+    if done.returncode != 0:
+        raise RuntimeError(f"aic-sim failed on Test 1: {done.stderr}")
+    return round(min(5000.0, max(2.0, 3.0 * 10.0 / elapsed)), 1)
+
 
 if __name__ == "__main__":
     unittest.main()
