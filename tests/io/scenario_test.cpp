@@ -108,7 +108,7 @@ TEST(ScenarioLoading, BaseScenarioIsValidAndDefaultsAreFilledIn) {
   EXPECT_EQ(s.controller.acceleration_filter_time_constant, 1.0 / 60.0);
   EXPECT_EQ(s.simulation.time_step, 1.0e-4);
   EXPECT_EQ(s.output.decimation, 10);
-  EXPECT_EQ(s.output.compression, 4);
+  EXPECT_EQ(s.output.compression, 0);
 }
 
 TEST(ScenarioLoading, WrongListLengthSaysExpectedAndGivenCount) {
@@ -412,7 +412,7 @@ TEST(ScenarioOverrides, OverridesCanSwitchTheEnvironmentAndAddItsKeys) {
   EXPECT_EQ(ring.radius, 0.24);
   EXPECT_EQ(ring.law, ContactLaw::bilateral);
   EXPECT_EQ(s.output.decimation, 5);
-  EXPECT_EQ(s.output.compression, 4);
+  EXPECT_EQ(s.output.compression, 0);
 }
 
 TEST(ScenarioOverrides, ErrorsInOverriddenValuesCiteTheOverride) {
@@ -495,7 +495,7 @@ TEST(ScenarioYaml, WrittenScenarioHasEveryKeyExplicit) {
   const std::string written = to_yaml(parse_scenario(Text{}.str(), "s.yaml"));
   for (const char* key :
        {"  model: planar2r", "  friction:", "    enabled: false", "    viscous: [0.0, 0.0]",
-        "    joint_velocity: [0.0, 0.0]", "output:", "  decimation: 10", "  compression: 4",
+        "    joint_velocity: [0.0, 0.0]", "output:", "  decimation: 10", "  compression: 0",
         "  time_step: 1.0e-04", "  duration: 20.0"}) {
     EXPECT_NE(written.find(std::string(key)), std::string::npos) << key << "\n" << written;
   }

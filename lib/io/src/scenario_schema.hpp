@@ -286,8 +286,8 @@ void describe(A& a, Output& o) {
           Spec{"", "", "log every decimation-th step (integer)", Check::at_least_one,
                Presence::optional, "10"});
   a.value("compression", o.compression,
-          Spec{"", "", "deflate level of the trace datasets, 0: none (integer)", Check::level_0_9,
-               Presence::optional, "4"});
+          Spec{"", "", "deflate level of the trace datasets, 0: none, the fastest (integer)",
+               Check::level_0_9, Presence::optional, "0"});
 }
 
 template <class A>

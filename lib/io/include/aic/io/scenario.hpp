@@ -174,7 +174,7 @@ struct Simulation {
 
 struct Output {
   int decimation = 10;  // log every decimation-th step
-  int compression = 4;  // deflate level 0..9 (0: none)
+  int compression = 0;  // deflate level 0..9 (0: none, the fastest)
   bool operator==(const Output&) const = default;
 };
 
