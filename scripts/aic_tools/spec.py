@@ -148,8 +148,8 @@ def _range_values(spec, source, path):
             values = numpy.geomspace(start, stop, num)
         else:
             values = numpy.linspace(start, stop, num)
-        values = [float(v) for v in values]
-        if num > 1:  # exact end points, free of rounding
+        values = [_tidy(v) for v in values]
+        if num > 1:  # exact end points
             values[0], values[-1] = float(start), float(stop)
         return values
     if scale != "linear":
@@ -161,7 +161,12 @@ def _range_values(spec, source, path):
                         f"from {start} to {stop}")
     count = int(math.floor((stop - start) / step + 1e-9)) + 1
     integers = all(isinstance(v, int) for v in (start, stop, step))
-    return [start + i * step if integers else float(start + i * step) for i in range(count)]
+    return [start + i * step if integers else _tidy(start + i * step) for i in range(count)]
+
+
+def _tidy(value):
+    """Rounds to 15 significant digits, so that a range gives 5000.0, not 4999.999999999999."""
+    return float(f"{float(value):.15g}")
 
 
 def _random_values(spec, source, path):

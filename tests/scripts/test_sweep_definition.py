@@ -63,9 +63,13 @@ class SweepDefinition(unittest.TestCase):
         values = {p.key: p.values for p in sweep.parameters}
         self.assertEqual(values["a.lin"], [1000.0, 2000.0, 3000.0])
         self.assertEqual(values["a.step"], [0, 5, 10])
-        self.assertEqual(values["a.log"][0], 100.0)
-        self.assertAlmostEqual(values["a.log"][1], 1000.0, places=9)
-        self.assertEqual(values["a.log"][2], 10000.0)
+        self.assertEqual(values["a.log"], [100.0, 1000.0, 10000.0])
+        tidy = parse(BASE + "parameters:\n"
+                     "  a.x: {range: {start: 500.0, stop: 50000.0, num: 5, scale: log}}\n"
+                     "  a.y: {range: {start: 0.1, stop: 0.7, step: 0.2}}\n")
+        self.assertEqual(tidy.parameters[0].values,
+                         [500.0, 1581.13883008419, 5000.0, 15811.3883008419, 50000.0])
+        self.assertEqual(tidy.parameters[1].values, [0.1, 0.3, 0.5, 0.7])
         self.assertIn("give exactly one of 'num' and 'step'",
                       self.error(BASE + "parameters:\n  a.x: {range: {start: 0, stop: 1}}\n"))
         self.assertIn("does not lead from 0 to 1",
