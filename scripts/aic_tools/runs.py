@@ -354,6 +354,10 @@ class Running:
         """Records the outcome of the finished process in result.json; returns the result."""
         elapsed = time.monotonic() - self.started
         self.log.close()
+        # aic-sim renames its temporary file when it closes the trace; one left behind is
+        # from a process that was killed.
+        for leftover in glob.glob(os.path.join(glob.escape(self.folder), "trace.h5.tmp*")):
+            os.unlink(leftover)
         trace = os.path.join(self.folder, "trace.h5")
         status, message = (trace_status(trace) if os.path.exists(trace)
                            else (None, "no trace written"))
@@ -365,7 +369,9 @@ class Running:
             outcome, message = "config_error", _last_log_line(self.folder)
         elif self.signalled:
             outcome = "interrupted"
-            message = message or "stopped by aic-sweep"
+            how = f"killed by signal {-code}" if code < 0 else f"exit code {code}"
+            message = f"stopped by aic-sweep ({how}): {message}" if message else \
+                f"stopped by aic-sweep ({how})"
         else:
             outcome = "failed"
             how = f"killed by signal {-code}" if code < 0 else f"exit code {code}"
