@@ -1,6 +1,7 @@
 # One folder per component. The physics components are header-only templates over the arm
-# model, so the integration loop inlines; they know nothing of YAML or HDF5. Only io links
-# yaml-cpp and HDF5.
+# model, so the integration loop inlines; they know nothing of YAML or HDF5. io (scenarios,
+# traces) and compare (reading traces and tolerance files) are the only ones that link yaml-cpp
+# and HDF5; runner joins io and the physics.
 foreach(component model environment path control simulation)
   add_library(aic_${component} INTERFACE)
   add_library(aic::${component} ALIAS aic_${component})
