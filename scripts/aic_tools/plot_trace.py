@@ -134,8 +134,12 @@ def plot_path(trace):
     figure, ax = pyplot.subplots(figsize=(6.4, 6.0))
     if trace.has("task/desired"):
         desired = _columns(trace.data["task/desired"])
-        ax.plot(desired[:, 0], desired[:, 1], "--", color="tab:orange", lw=1.2,
-                label="desired $x_d$")
+        if numpy.all(numpy.ptp(desired, axis=0) < 1e-12):  # a setpoint
+            ax.plot(desired[0, 0], desired[0, 1], "x", color="tab:orange", ms=9, mew=2,
+                    label="desired $x_d$ (setpoint)")
+        else:
+            ax.plot(desired[:, 0], desired[:, 1], "--", color="tab:orange", lw=1.2,
+                    label="desired $x_d$")
     ax.plot(x[:, 0], x[:, 1], color="tab:blue", lw=1.0, zorder=3, label="end effector $x$")
     ax.plot(x[0, 0], x[0, 1], "o", color="tab:blue", ms=5, label="$x(0)$")
     _draw_environment(ax, trace, x)
@@ -174,8 +178,10 @@ def _draw_environment(ax, trace, x):
         ends = point[None, :] + along[:, None] * tangent[None, :]
         ax.plot(ends[:, 0], ends[:, 1], color="0.25", lw=2.0, alpha=0.5, zorder=1,
                 label="wall surface")
-        inside = point + 0.05 * span * normal
-        ax.annotate("wall", xy=inside, fontsize=8, color="0.25", ha="center")
+        depth = 0.15 * span * normal
+        ax.fill([ends[0, 0], ends[1, 0], ends[1, 0] + depth[0], ends[0, 0] + depth[0]],
+                [ends[0, 1], ends[1, 1], ends[1, 1] + depth[1], ends[0, 1] + depth[1]],
+                color="0.5", alpha=0.15, lw=0, zorder=0, label="inside the wall")
 
 
 def plot_kinematic_estimates(trace):

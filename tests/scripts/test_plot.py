@@ -1,4 +1,5 @@
-"""aic-plot: the paper's figures from short Test 1 and Test 2 runs, and plots of a sweep table."""
+"""aic-plot: the paper's figures from short Test 1, Test 2 and wall runs, and plots of a sweep
+table."""
 
 import os
 import unittest
@@ -8,6 +9,7 @@ import common
 FIGURES = ("errors", "path", "kinematic_estimates", "dynamic_estimates", "contact_force",
            "torques", "lyapunov")
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+WALL = os.path.join(common.SOURCE_DIR, "configs", "examples", "wall_setpoint.yaml")
 
 
 def png_size(path):
@@ -52,6 +54,10 @@ class TraceFigures(unittest.TestCase):
     def test_test2_ring_trace_gives_every_figure(self):
         trace = simulate(self.folder, common.TEST2, "test2.h5", 0.5)
         self.check_figures(trace, os.path.join(self.folder, "test2"))
+
+    def test_wall_setpoint_trace_gives_every_figure(self):
+        trace = simulate(self.folder, WALL, "wall.h5", 0.5)
+        self.check_figures(trace, os.path.join(self.folder, "wall"))
 
     def test_only_and_prefix(self):
         trace = simulate(self.folder, common.TEST1, "only.h5", 0.2)
