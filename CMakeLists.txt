@@ -36,8 +36,11 @@ target_compile_options(aic_warnings INTERFACE
 
 add_library(aic_sanitizers INTERFACE)
 if(AIC_SANITIZE)
+  # GCC 12 reports false -Wmaybe-uninitialized inside libstdc++ (std::regex, std::function)
+  # when instrumenting; keep it a warning there.
   target_compile_options(aic_sanitizers INTERFACE
-    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+    -Wno-error=maybe-uninitialized)
   target_link_options(aic_sanitizers INTERFACE -fsanitize=address,undefined)
 endif()
 

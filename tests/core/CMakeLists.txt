@@ -8,3 +8,11 @@ add_executable(core_tests
   paper_test1_test.cpp)
 target_link_libraries(core_tests PRIVATE aic::core GTest::gtest_main aic_warnings aic_sanitizers)
 gtest_discover_tests(core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+
+# Its own binary: it replaces the global allocation functions to count calls. Not built with the
+# sanitizers, which replace them too.
+if(NOT AIC_SANITIZE)
+  add_executable(core_allocation_tests no_allocation_test.cpp)
+  target_link_libraries(core_allocation_tests PRIVATE aic::core GTest::gtest_main aic_warnings)
+  gtest_discover_tests(core_allocation_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+endif()

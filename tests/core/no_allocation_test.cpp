@@ -1,0 +1,67 @@
+// Nothing allocates inside an integration step: the global allocation functions of this test
+// binary count calls, and a thousand closed-loop RK4 steps must not add to the count.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "aic/simulation/paper_tests.hpp"
+#include "aic/simulation/rk4.hpp"
+#include "aic/simulation/run.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace aic;
+using Loop = simulation::ClosedLoop<model::Planar2R>;
+
+void expect_steps_do_not_allocate(const Loop& loop, const Loop::State& start) {
+  Loop::State s = start;
+  simulation::Rk4<Loop::State> rk4;
+  Loop::State k1;
+  Loop::Signals sig;
+  auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
+  const long before = g_allocations.load();
+  for (int k = 0; k < 1000; ++k) {
+    loop.evaluate(k * 1e-4, s, k1, sig);
+    (void)loop.lyapunov(s, sig);
+    rk4.step_from(f, k * 1e-4, s, 1e-4, k1);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(s.allFinite());
+}
+
+TEST(NoAllocation, Test1ClosedLoopStepsDoNotAllocate) {
+  const Loop loop = simulation::paper::test1();
+  expect_steps_do_not_allocate(loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}));
+}
+
+TEST(NoAllocation, Test2ClosedLoopStepsWithContactDoNotAllocate) {
+  const Loop loop = simulation::paper::test2();
+  expect_steps_do_not_allocate(loop, loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
+}
+
+TEST(NoAllocation, CounterSeesAnAllocation) {
+  // The check above can fail: an allocation is counted.
+  const long before = g_allocations.load();
+  auto* v = new std::vector<double>(100);
+  EXPECT_GE(g_allocations.load() - before, 2);
+  delete v;
+}
+
+}  // namespace
