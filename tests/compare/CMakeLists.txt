@@ -12,4 +12,4 @@ target_compile_definitions(aic_compare_tests PRIVATE ${HDF5_CXX_DEFINITIONS}
 target_link_libraries(aic_compare_tests PRIVATE aic::compare ${HDF5_CXX_LIBRARIES}
   GTest::gtest_main aic_warnings aic_sanitizers)
 add_dependencies(aic_compare_tests aic-compare)
-gtest_discover_tests(aic_compare_tests TEST_PREFIX "compare." DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(aic_compare_tests TEST_PREFIX "compare." PROPERTIES LABELS compare DISCOVERY_TIMEOUT 60)

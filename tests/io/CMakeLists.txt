@@ -10,4 +10,4 @@ target_include_directories(io_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(io_tests PRIVATE
   AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   AIC_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-gtest_discover_tests(io_tests)
+gtest_discover_tests(io_tests PROPERTIES LABELS io DISCOVERY_TIMEOUT 60)
