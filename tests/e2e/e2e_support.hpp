@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -34,11 +35,23 @@ inline std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
+// Removes the test folders at exit, unless AIC_KEEP_TEST_FILES is set (to look at them).
+struct TempDirs {
+  std::vector<fs::path> dirs;
+  ~TempDirs() {
+    if (std::getenv("AIC_KEEP_TEST_FILES") != nullptr) return;
+    std::error_code ec;
+    for (const auto& d : dirs) fs::remove_all(d, ec);
+  }
+};
+
 // A fresh temporary folder for one test.
 inline fs::path temp_dir(const std::string& name) {
+  static TempDirs all;
   const fs::path d = fs::temp_directory_path() / ("aic-e2e-" + std::to_string(getpid()) + "-" + name);
   fs::remove_all(d);
   fs::create_directories(d);
+  all.dirs.push_back(d);
   return d;
 }
 
