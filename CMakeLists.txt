@@ -18,15 +18,15 @@ find_package(yaml-cpp REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS CXX)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 
-# Source revision recorded in every output file.
-execute_process(
-  COMMAND git describe --always --dirty --abbrev=12
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  OUTPUT_VARIABLE AIC_SOURCE_REVISION
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT AIC_SOURCE_REVISION)
-  set(AIC_SOURCE_REVISION "unknown")
-endif()
+# Source revision recorded in every output file: a header regenerated at every build (not only
+# at configure time), so a trace names the tree it was really built from.
+set(AIC_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
+add_custom_target(aic_source_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUTPUT=${AIC_GENERATED_DIR}/aic/source_revision.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/source_revision.cmake
+  BYPRODUCTS ${AIC_GENERATED_DIR}/aic/source_revision.hpp
+  COMMENT "Recording the source revision")
 
 # Warnings (as errors) for the project's own code only.
 add_library(aic_warnings INTERFACE)

@@ -2,6 +2,7 @@
 #include <sstream>
 
 #include "aic/runner/runner.hpp"
+#include "aic/source_revision.hpp"
 
 namespace aic::runner {
 namespace {
