@@ -85,8 +85,7 @@ int main(int argc, char** argv) {
     const aic::io::Scenario scenario = aic::io::load_scenario(scenarios.front(), overrides);
     try {
       // What only the physics can tell (reachability of x(0)), before any file is created.
-      (void)aic::runner::build_closed_loop(scenario);
-      (void)aic::runner::initial_joint_position(scenario);
+      aic::runner::check_scenario(scenario);
     } catch (const aic::io::ConfigError& e) {
       std::vector<std::string> problems;
       for (const auto& p : e.problems()) problems.push_back(scenarios.front() + ": " + p);

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "aic/model/planar2r.hpp"
+#include "aic/model/planar2r_horizontal.hpp"
 
 namespace {
 
@@ -42,7 +43,7 @@ class ArmModelTest : public ::testing::Test {
   static constexpr int kSamples = 500;
 };
 
-using ArmModels = ::testing::Types<aic::model::Planar2R>;
+using ArmModels = ::testing::Types<aic::model::Planar2R, aic::model::Planar2RHorizontal>;
 TYPED_TEST_SUITE(ArmModelTest, ArmModels);
 
 TYPED_TEST(ArmModelTest, DynamicRegressorTimesParametersEqualsInverseDynamics) {

@@ -128,3 +128,31 @@ TEST(PaperVariants, TanhPdAndIdealCaseComplete) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ExampleScenarios, WallSetpointRegulatesAgainstTheWall) {
+  const auto dir = e2e::temp_dir("wall");
+  const auto out = dir / "w.h5";
+  const auto r = e2e::run({e2e::config("configs/examples/wall_setpoint.yaml"), "-o", out.string(), "-q"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const aic::io::TraceFile f(out);
+  EXPECT_LT(e2e::summary(f, "rms_impedance_error_last_quarter"), 2e-3);  // measured 0.51 mm
+  // At rest against the wall at x1 = 0.6 m, 2 cm short of the set point.
+  EXPECT_NEAR(e2e::summary(f, "rms_tracking_error_last_quarter"), 0.02, 2e-3);  // measured 19.4 mm
+  EXPECT_GT(e2e::summary(f, "contact_fraction"), 0.8);
+}
+
+TEST(ExampleScenarios, HorizontalArmRunsTheSameControllerWithThreeDynamicParameters) {
+  const auto dir = e2e::temp_dir("horizontal");
+  const auto out = dir / "h.h5";
+  const auto r = e2e::run({e2e::config("configs/examples/horizontal_arm_ring.yaml"), "-o", out.string(), "-q"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const aic::io::TraceFile f(out);
+  EXPECT_EQ(f.read("/estimate/dynamic").shape.at(1), 3u);
+  EXPECT_EQ(f.read("/summary/final_dynamic_estimate").shape, std::vector<std::size_t>{3});
+  EXPECT_LT(e2e::summary(f, "rms_impedance_error_last_quarter"), 2e-3);  // measured 0.54 mm
+  EXPECT_NEAR(e2e::summary(f, "rms_tracking_error_last_quarter"), 0.01, 1e-3);  // held by the ring
+}
+
+}  // namespace

@@ -41,6 +41,8 @@ ModelDimensions dimensions(ArmModel model) {
   switch (model) {
     case ArmModel::planar2r:
       return ModelDimensions{2, 2, 2, 5};
+    case ArmModel::planar2r_horizontal:
+      return ModelDimensions{2, 2, 2, 3};
   }
   throw std::logic_error("dimensions: unknown arm model");
 }
@@ -1214,11 +1216,16 @@ std::string scenario_reference_markdown() {
   Scenario scratch;
   ScenarioDocumenter documenter;
   schema::describe(documenter, scratch);
-  const ModelDimensions d = dimensions(ArmModel::planar2r);
+  std::string models;
+  for (const auto& c : schema::kArmModels) {
+    const ModelDimensions d = dimensions(c.value);
+    if (!models.empty()) models += "; ";
+    models += std::string(c.name) + ": n = " + std::to_string(d.joints) + ", m = " +
+              std::to_string(d.task) + ", r = " + std::to_string(d.kinematic) + ", p = " +
+              std::to_string(d.dynamic);
+  }
   return "List lengths: n joints, m task coordinates, r kinematic and p dynamic parameters of "
-         "the arm model (planar2r: n = " +
-         std::to_string(d.joints) + ", m = " + std::to_string(d.task) +
-         ", r = " + std::to_string(d.kinematic) + ", p = " + std::to_string(d.dynamic) +
+         "the arm model (" + models +
          "). Lists of gains are the diagonals of diagonal matrices. Every number must be "
          "finite.\n" +
          documenter.text();

@@ -43,8 +43,10 @@ struct Alternative {
   std::string_view doc;
 };
 
-inline constexpr std::array<Choice<ArmModel>, 1> kArmModels{{
+inline constexpr std::array<Choice<ArmModel>, 2> kArmModels{{
     {"planar2r", ArmModel::planar2r, "2-DOF direct-drive planar arm of Table 1 (q = 0 hangs down)"},
+    {"planar2r_horizontal", ArmModel::planar2r_horizontal,
+     "the same arm moving in a horizontal plane: no gravity, θd = [θd1, θd2, θd3]"},
 }};
 inline constexpr std::array<Choice<Elbow>, 2> kElbows{{
     {"positive", Elbow::positive, "q2 > 0"},

@@ -50,11 +50,12 @@ struct PathBuilder {
 std::string software_version() { return AIC_VERSION; }
 std::string source_revision() { return AIC_SOURCE_REVISION; }
 
-Arm::JointVector initial_joint_position(const io::Scenario& s) {
+template <model::ArmModel Arm>
+typename Arm::JointVector initial_joint_position(const io::Scenario& s) {
   const auto& init = s.arm.initial;
   if (init.joint_position) return fixed<Arm::kJoints>(*init.joint_position);
   const auto lengths = fixed<Arm::kKinematicParameters>(s.arm.kinematic_parameters);
-  const Arm::TaskVector x = fixed<Arm::kTask>(init.task_position.value());
+  const typename Arm::TaskVector x = fixed<Arm::kTask>(init.task_position.value());
   const auto elbow = init.elbow.value_or(io::Elbow::positive) == io::Elbow::positive
                          ? model::Elbow::kPositive
                          : model::Elbow::kNegative;
@@ -69,7 +70,8 @@ Arm::JointVector initial_joint_position(const io::Scenario& s) {
   return *q;
 }
 
-Loop build_closed_loop(const io::Scenario& s) {
+template <model::ArmModel Arm>
+simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
   model::Plant<Arm> plant;
   plant.kinematic_parameters = fixed<Arm::kKinematicParameters>(s.arm.kinematic_parameters);
   plant.dynamic_parameters = fixed<Arm::kDynamicParameters>(s.arm.dynamic_parameters);
@@ -89,8 +91,8 @@ Loop build_closed_loop(const io::Scenario& s) {
   p.derivative_gain = fixed<Arm::kTask>(c.derivative_gain);
   p.impedance_inertia = fixed<Arm::kTask>(c.impedance.inertia);
   // In free space B_d and K_d may be left out: f_e ≡ 0 keeps the filter at rest whatever they are.
-  p.impedance_damping = c.impedance.damping ? fixed<Arm::kTask>(*c.impedance.damping) : Arm::TaskVector::Zero();
-  p.impedance_stiffness = c.impedance.stiffness ? fixed<Arm::kTask>(*c.impedance.stiffness) : Arm::TaskVector::Zero();
+  p.impedance_damping = c.impedance.damping ? fixed<Arm::kTask>(*c.impedance.damping) : Arm::TaskVector::Zero().eval();
+  p.impedance_stiffness = c.impedance.stiffness ? fixed<Arm::kTask>(*c.impedance.stiffness) : Arm::TaskVector::Zero().eval();
   p.dynamic_adaptation_gain = fixed<Arm::kDynamicParameters>(c.adaptation.dynamic_gain);
   p.kinematic_adaptation_gain = fixed<Arm::kKinematicParameters>(c.adaptation.kinematic_gain);
   p.kinematic_filter_weight = fixed<Arm::kTask>(c.adaptation.kinematic_filter_weight);
@@ -103,8 +105,22 @@ Loop build_closed_loop(const io::Scenario& s) {
   p.initial_kinematic_estimate = fixed<Arm::kKinematicParameters>(c.initial_estimates.kinematic);
   p.initial_dynamic_estimate = fixed<Arm::kDynamicParameters>(c.initial_estimates.dynamic);
 
-  return Loop(plant, p, std::visit(EnvironmentBuilder{}, s.environment),
-              std::visit(PathBuilder{}, s.path));
+  return simulation::ClosedLoop<Arm>(plant, p, std::visit(EnvironmentBuilder{}, s.environment),
+                                     std::visit(PathBuilder{}, s.path));
 }
+
+void check_scenario(const io::Scenario& s) {
+  with_arm_model(s, [&s]<class Arm>(Arm) {
+    (void)build_closed_loop<Arm>(s);
+    (void)initial_joint_position<Arm>(s);
+  });
+}
+
+template simulation::ClosedLoop<model::Planar2R> build_closed_loop<model::Planar2R>(const io::Scenario&);
+template simulation::ClosedLoop<model::Planar2RHorizontal> build_closed_loop<model::Planar2RHorizontal>(
+    const io::Scenario&);
+template model::Planar2R::JointVector initial_joint_position<model::Planar2R>(const io::Scenario&);
+template model::Planar2RHorizontal::JointVector initial_joint_position<model::Planar2RHorizontal>(
+    const io::Scenario&);
 
 }  // namespace aic::runner

@@ -19,6 +19,7 @@ std::string utc_now() {
   return buf;
 }
 
+template <model::ArmModel Arm>
 std::vector<io::ChannelSpec> channel_specs() {
   std::vector<io::ChannelSpec> specs;
   for (const auto& c : simulation::trace_channels<Arm>())
@@ -27,7 +28,10 @@ std::vector<io::ChannelSpec> channel_specs() {
 }
 
 // Streams every logged sample into the trace file.
+template <model::ArmModel Arm>
 class TraceObserver {
+  using Loop = simulation::ClosedLoop<Arm>;
+
  public:
   TraceObserver(const Loop& loop, io::TraceWriter& writer, const ProgressCallback& progress, double duration)
       : loop_(loop), writer_(writer), progress_(progress), duration_(duration) {}
@@ -45,20 +49,19 @@ class TraceObserver {
   double duration_;
 };
 
-}  // namespace
-
-RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path& output,
-                       const std::atomic<bool>* stop, const ProgressCallback& progress) {
+template <model::ArmModel Arm>
+RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& output,
+                    const std::atomic<bool>* stop, const ProgressCallback& progress) {
   // Everything that can reject the scenario happens before the output file exists.
-  const Loop loop = build_closed_loop(scenario);
-  const Arm::JointVector q0 = initial_joint_position(scenario);
-  Arm::JointVector qd0 = Arm::JointVector::Zero();
+  const simulation::ClosedLoop<Arm> loop = build_closed_loop<Arm>(scenario);
+  const typename Arm::JointVector q0 = initial_joint_position<Arm>(scenario);
+  typename Arm::JointVector qd0 = Arm::JointVector::Zero();
   for (int i = 0; i < Arm::kJoints; ++i)
     qd0[i] = scenario.arm.initial.joint_velocity.at(static_cast<std::size_t>(i));
 
   io::WriterOptions options;
   options.compression_level = scenario.output.compression;
-  io::TraceWriter writer(output, channel_specs(), options);
+  io::TraceWriter writer(output, channel_specs<Arm>(), options);
   if (writer.row_size() != simulation::trace_row_size<Arm>())
     throw io::IoError("internal error: trace row size mismatch");
   writer.set_attribute("format", std::string("aic-trace"));
@@ -72,7 +75,7 @@ RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path
   run.duration = scenario.simulation.duration;
   run.time_step = scenario.simulation.time_step;
   run.decimation = scenario.output.decimation;
-  TraceObserver observer(loop, writer, progress, run.duration);
+  TraceObserver<Arm> observer(loop, writer, progress, run.duration);
   RunReport report;
   report.result = simulation::simulate(loop, loop.initial_state(q0, qd0), run, observer, stop);
 
@@ -83,6 +86,15 @@ RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path
   writer.close(simulation::to_string(report.result.status), report.result.message);
   report.output = writer.final_path();
   return report;
+}
+
+}  // namespace
+
+RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path& output,
+                       const std::atomic<bool>* stop, const ProgressCallback& progress) {
+  return with_arm_model(scenario, [&]<class Arm>(Arm) {
+    return run_model<Arm>(scenario, output, stop, progress);
+  });
 }
 
 }  // namespace aic::runner

@@ -31,7 +31,7 @@ class ConfigError : public std::runtime_error {
 // A planar coordinate pair (m), e.g. a point of the task space.
 using Vector2 = std::array<double, 2>;
 
-enum class ArmModel { planar2r };
+enum class ArmModel { planar2r, planar2r_horizontal };
 
 // Vector lengths of an arm model: n joints, m task coordinates, r kinematic and p dynamic
 // parameters.

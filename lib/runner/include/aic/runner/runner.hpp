@@ -8,24 +8,39 @@
 
 #include "aic/io/scenario.hpp"
 #include "aic/model/planar2r.hpp"
+#include "aic/model/planar2r_horizontal.hpp"
 #include "aic/simulation/closed_loop.hpp"
 #include "aic/simulation/run.hpp"
 
 namespace aic::runner {
 
-using Arm = model::Planar2R;
-using Loop = simulation::ClosedLoop<Arm>;
-
 std::string software_version();
 std::string source_revision();
 
-// The closed loop a scenario describes. Throws io::ConfigError for what only the physics can
-// tell (an initial task position out of reach).
-Loop build_closed_loop(const io::Scenario& scenario);
+// The closed loop a scenario describes, for the arm model type that `scenario.arm.model` names
+// (instantiated for model::Planar2R and model::Planar2RHorizontal).
+template <model::ArmModel Arm>
+simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& scenario);
 
 // q(0) of the scenario: its joint position, or the inverse kinematics of its task position with
 // its elbow choice. Throws io::ConfigError when out of reach.
-Arm::JointVector initial_joint_position(const io::Scenario& scenario);
+template <model::ArmModel Arm>
+typename Arm::JointVector initial_joint_position(const io::Scenario& scenario);
+
+// Calls f(Arm{}) with the model type the scenario names: adding a model means a line here and
+// one in io's list of models.
+template <class F>
+decltype(auto) with_arm_model(const io::Scenario& scenario, F&& f) {
+  switch (scenario.arm.model) {
+    case io::ArmModel::planar2r_horizontal: return f(model::Planar2RHorizontal{});
+    case io::ArmModel::planar2r: break;
+  }
+  return f(model::Planar2R{});
+}
+
+// Everything that only the physics can reject (an initial task position out of reach), checked
+// without running. Throws io::ConfigError.
+void check_scenario(const io::Scenario& scenario);
 
 struct RunReport {
   simulation::RunResult result;

@@ -1,0 +1,75 @@
+#pragma once
+// The arm of Section 5 moving in a horizontal plane, as planar rehabilitation robots do: the same
+// kinematics and inertia, no gravity, so only the first three dynamic parameters remain
+// (p = 3). A second model of the ArmModel contract, with another p, run by the same controller.
+
+#include "aic/model/planar2r.hpp"
+
+namespace aic::model {
+
+struct Planar2RHorizontal {
+  static constexpr int kJoints = 2;
+  static constexpr int kTask = 2;
+  static constexpr int kKinematicParameters = 2;  // θk = [l1, l2] (m)
+  static constexpr int kDynamicParameters = 3;    // θd1..θd3 of Table 1 (N m s²/rad)
+  static constexpr const char* kName = "planar2r_horizontal";
+
+  using Vertical = Planar2R;
+  using JointVector = Vertical::JointVector;
+  using TaskVector = Vertical::TaskVector;
+  using JointMatrix = Vertical::JointMatrix;
+  using Jacobian = Vertical::Jacobian;
+  using KinematicParameters = Vertical::KinematicParameters;
+  using DynamicParameters = Eigen::Matrix<double, kDynamicParameters, 1>;
+  using DynamicRegressor = Eigen::Matrix<double, kJoints, kDynamicParameters>;
+  using ContactRegressor = Vertical::ContactRegressor;
+  using KinematicRegressor = Vertical::KinematicRegressor;
+  using Configuration = Vertical::Configuration;
+
+  static Configuration configure(const JointVector& q) { return Vertical::configure(q); }
+  static TaskVector forward_kinematics(const Configuration& k, const KinematicParameters& th) {
+    return Vertical::forward_kinematics(k, th);
+  }
+  static Jacobian jacobian(const Configuration& k, const KinematicParameters& th) {
+    return Vertical::jacobian(k, th);
+  }
+  static TaskVector jacobian_derivative_times_velocity(const Configuration& k, const JointVector& qd,
+                                                       const KinematicParameters& th) {
+    return Vertical::jacobian_derivative_times_velocity(k, qd, th);
+  }
+  static JointMatrix inertia(const Configuration& k, const DynamicParameters& th) {
+    return Vertical::inertia(k, vertical(th));
+  }
+  static JointVector coriolis_times_velocity(const Configuration& k, const JointVector& qd,
+                                             const DynamicParameters& th) {
+    return Vertical::coriolis_times_velocity(k, qd, vertical(th));
+  }
+  // g(q) ≡ 0: gravity is normal to the plane of motion.
+  static JointVector gravity(const Configuration&, const DynamicParameters&) {
+    return JointVector::Zero();
+  }
+  // The inertial columns of the vertical arm's Y_d (eq. 8).
+  static DynamicRegressor dynamic_regressor(const Configuration& k, const JointVector& qd,
+                                            const JointVector& qdd) {
+    return Vertical::dynamic_regressor(k, qd, qdd).leftCols<kDynamicParameters>();
+  }
+  static ContactRegressor contact_regressor(const Configuration& k, const TaskVector& f) {
+    return Vertical::contact_regressor(k, f);
+  }
+  static KinematicRegressor kinematic_regressor(const Configuration& k, const JointVector& qd) {
+    return Vertical::kinematic_regressor(k, qd);
+  }
+  static std::optional<JointVector> inverse_kinematics(const TaskVector& x,
+                                                       const KinematicParameters& th, Elbow elbow) {
+    return Vertical::inverse_kinematics(x, th, elbow);
+  }
+
+ private:
+  static Vertical::DynamicParameters vertical(const DynamicParameters& th) {
+    Vertical::DynamicParameters v;
+    v << th, 0.0, 0.0;
+    return v;
+  }
+};
+
+}  // namespace aic::model
