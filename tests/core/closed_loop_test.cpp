@@ -44,7 +44,8 @@ TEST(ClosedLoop, ExactAccelerationSolvesTheAlgebraicLoopOfTorqueAndAcceleration)
   // τ = τ_0 + (M̂ − M̂0) q̈ (eqs. 16, 25) and M q̈ + C q̇ + g + f_r + Jᵀ f_e = τ (eq. 7).
   const auto k = Arm::configure(sig.q);
   const auto& th = plant.dynamic_parameters;
-  const Arm::JointVector torque = sig.law.torque_base + sig.law.acceleration_gain * sig.acceleration;
+  const Arm::JointVector torque =
+      sig.law.torque_base + sig.law.acceleration_gain * sig.acceleration;
   EXPECT_LT((torque - sig.torque).norm(), 1e-9 * torque.norm());
   const Arm::JointVector residual =
       Arm::inertia(k, th) * sig.acceleration + Arm::coriolis_times_velocity(k, sig.qd, th) +
@@ -56,7 +57,8 @@ TEST(ClosedLoop, ExactAccelerationSolvesTheAlgebraicLoopOfTorqueAndAcceleration)
 
 TEST(ClosedLoop, SaturationClipsTheAppliedTorqueAndKeepsTheCommand) {
   const Loop loop = simulation::paper::test2();
-  const Loop::State s = loop.initial_state(simulation::paper::test2_initial_joints(), Arm::JointVector::Zero());
+  const Loop::State s =
+      loop.initial_state(simulation::paper::test2_initial_joints(), Arm::JointVector::Zero());
   Loop::State ds;
   Loop::Signals sig;
   loop.evaluate(0.0, s, ds, sig);  // a large initial error: the command exceeds the limits
@@ -85,6 +87,20 @@ TEST(ClosedLoop, FrictionActsOnThePlantOnly) {
   EXPECT_GT((sa.acceleration - sb.acceleration).norm(), 1e-3);
 }
 
+// Runs `loop` from Test 1's initial posture with h = 1 ms.
+simulation::RunResult run_from_test1_start(const Loop& loop, Recorder& rec, double duration,
+                                           std::int64_t decimation,
+                                           std::int64_t check_interval = 1024,
+                                           const std::atomic<bool>* stop = nullptr) {
+  simulation::RunOptions opt;
+  opt.duration = duration;
+  opt.time_step = 1e-3;
+  opt.decimation = decimation;
+  opt.check_interval = check_interval;
+  return simulation::simulate(
+      loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt, rec, stop);
+}
+
 TEST(Simulate, ReportsDivergenceWithTimeAndOffendingQuantityAndKeepsTheLastFiniteSample) {
   auto c = simulation::paper::test1_controller();
   c.proportional_gain << 1e12, 1e12;
@@ -92,11 +108,7 @@ TEST(Simulate, ReportsDivergenceWithTimeAndOffendingQuantityAndKeepsTheLastFinit
   plant.saturate_torque = false;
   const Loop loop(plant, c, environment::FreeSpace{}, simulation::paper::test1_path());
   Recorder rec;
-  simulation::RunOptions opt;
-  opt.duration = 1.0;
-  opt.time_step = 1e-3;
-  opt.decimation = 1000;
-  const auto result = simulation::simulate(loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt, rec);
+  const auto result = run_from_test1_start(loop, rec, 1.0, 1000);
   ASSERT_EQ(result.status, simulation::RunStatus::kDiverged);
   EXPECT_NE(result.message.find("non-finite"), std::string::npos) << result.message;
   EXPECT_NE(result.message.find("t = "), std::string::npos) << result.message;
@@ -109,13 +121,8 @@ TEST(Simulate, ReportsDivergenceWithTimeAndOffendingQuantityAndKeepsTheLastFinit
 TEST(Simulate, StopsWhenTheStopFlagIsRaisedAndSaysInterrupted) {
   const Loop loop = simulation::paper::test1();
   Recorder rec;
-  simulation::RunOptions opt;
-  opt.duration = 10.0;
-  opt.time_step = 1e-3;
-  opt.decimation = 10;
-  opt.check_interval = 100;
   std::atomic<bool> stop{true};
-  const auto result = simulation::simulate(loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt, rec, &stop);
+  const auto result = run_from_test1_start(loop, rec, 10.0, 10, 100, &stop);
   EXPECT_EQ(result.status, simulation::RunStatus::kInterrupted);
   EXPECT_EQ(result.steps, 100);
   EXPECT_NEAR(rec.samples.back().time, 0.1, 1e-12);
@@ -124,11 +131,7 @@ TEST(Simulate, StopsWhenTheStopFlagIsRaisedAndSaysInterrupted) {
 TEST(Simulate, LogsEveryDecimatedStepAndTheFinalState) {
   const Loop loop = simulation::paper::test1();
   Recorder rec;
-  simulation::RunOptions opt;
-  opt.duration = 0.105;
-  opt.time_step = 1e-3;
-  opt.decimation = 10;
-  const auto result = simulation::simulate(loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt, rec);
+  const auto result = run_from_test1_start(loop, rec, 0.105, 10);
   EXPECT_EQ(result.status, simulation::RunStatus::kCompleted);
   EXPECT_EQ(result.steps, 105);
   ASSERT_EQ(rec.samples.size(), 12u);  // t = 0, 0.01, ..., 0.10 and the final 0.105
