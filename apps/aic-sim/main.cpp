@@ -16,7 +16,9 @@ namespace po = boost::program_options;
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
+extern "C" void on_signal(int) {
+  g_stop.store(true);
+}
 
 constexpr int kCompleted = 0, kRunFailed = 1, kUsage = 2;
 
@@ -34,16 +36,15 @@ int main(int argc, char** argv) {
   po::options_description visible(
       "Usage: aic-sim SCENARIO.yaml -o OUT.h5 [options]\n"
       "Runs the adaptive impedance control scenario and writes its traces to OUT.h5.\n"
-      "Exit codes: 0 completed, 1 run failed (diverged or interrupted), 2 usage or config error.\n\n"
+      "Exit codes: 0 completed, 1 run failed (diverged or interrupted), 2 usage or config "
+      "error.\n\n"
       "Options");
-  visible.add_options()
-      ("output,o", po::value<std::string>(), "HDF5 trace file to write")
-      ("set", po::value<std::vector<std::string>>()->composing(),
-       "override a scenario key: --set dotted.key=VALUE (VALUE is YAML; repeatable)")
-      ("print-config", "print the fully resolved scenario as YAML and exit")
-      ("quiet,q", "print nothing but errors")
-      ("help,h", "show this help")
-      ("version", "show the version");
+  visible.add_options()("output,o", po::value<std::string>(), "HDF5 trace file to write")(
+      "set", po::value<std::vector<std::string>>()->composing(),
+      "override a scenario key: --set dotted.key=VALUE (VALUE is YAML; repeatable)")(
+      "print-config", "print the fully resolved scenario as YAML and exit")(
+      "quiet,q", "print nothing but errors")("help,h", "show this help")("version",
+                                                                         "show the version");
   po::options_description hidden;
   hidden.add_options()("scenario", po::value<std::vector<std::string>>(), "scenario file");
   po::options_description all;
@@ -53,8 +54,11 @@ int main(int argc, char** argv) {
 
   po::variables_map vm;
   try {
-    const int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
-    po::store(po::command_line_parser(argc, argv).options(all).positional(positional).style(style).run(), vm);
+    const int style =
+        po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
+    po::store(
+        po::command_line_parser(argc, argv).options(all).positional(positional).style(style).run(),
+        vm);
     po::notify(vm);
   } catch (const po::error& e) {
     std::cerr << "aic-sim: " << e.what() << " (see aic-sim --help)\n";
@@ -65,12 +69,15 @@ int main(int argc, char** argv) {
     return kCompleted;
   }
   if (vm.count("version")) {
-    std::cout << "aic-sim " << aic::runner::software_version() << " (" << aic::runner::source_revision() << ")\n";
+    std::cout << "aic-sim " << aic::runner::software_version() << " ("
+              << aic::runner::source_revision() << ")\n";
     return kCompleted;
   }
-  const auto scenarios = vm.count("scenario") ? vm["scenario"].as<std::vector<std::string>>() : std::vector<std::string>{};
+  const auto scenarios = vm.count("scenario") ? vm["scenario"].as<std::vector<std::string>>()
+                                              : std::vector<std::string>{};
   if (scenarios.size() != 1) {
-    std::cerr << "aic-sim: expected exactly one scenario file, got " << scenarios.size() << " (see aic-sim --help)\n";
+    std::cerr << "aic-sim: expected exactly one scenario file, got " << scenarios.size()
+              << " (see aic-sim --help)\n";
     return kUsage;
   }
   const bool print_config = vm.count("print-config") > 0;
@@ -79,7 +86,8 @@ int main(int argc, char** argv) {
     return kUsage;
   }
   const bool quiet = vm.count("quiet") > 0;
-  const auto overrides = vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
+  const auto overrides =
+      vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
 
   try {
     const aic::io::Scenario scenario = aic::io::load_scenario(scenarios.front(), overrides);
@@ -98,13 +106,15 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     const bool bar = !quiet && isatty(STDERR_FILENO);
-    const auto report = aic::runner::run_scenario(scenario, vm["output"].as<std::string>(), &g_stop,
-                                                  bar ? aic::runner::ProgressCallback(draw_progress) : nullptr);
+    const auto report =
+        aic::runner::run_scenario(scenario, vm["output"].as<std::string>(), &g_stop,
+                                  bar ? aic::runner::ProgressCallback(draw_progress) : nullptr);
     if (bar) std::fprintf(stderr, "\n");
     if (!quiet) std::cout << aic::runner::format_summary(report);
     if (report.result.status != aic::simulation::RunStatus::kCompleted) {
       std::cerr << "aic-sim: run " << aic::simulation::to_string(report.result.status) << ": "
-                << report.result.message << "; partial trace written to " << report.output.string() << "\n";
+                << report.result.message << "; partial trace written to " << report.output.string()
+                << "\n";
       return kRunFailed;
     }
     return kCompleted;

@@ -2,8 +2,8 @@
 //   cmake --build build --target bench_core && build/bench/core/bench_core
 #include <benchmark/benchmark.h>
 
-#include <filesystem>
 #include <unistd.h>
+#include <filesystem>
 
 #include "aic/io/scenario.hpp"
 #include "aic/runner/runner.hpp"
@@ -31,7 +31,8 @@ void run_steps(benchmark::State& state, const Loop& loop, const Loop::State& sta
     }
     benchmark::DoNotOptimize(s.data());
   }
-  state.counters["steps_per_second"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["steps_per_second"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_Test1Rk4Step(benchmark::State& state) {
@@ -73,7 +74,8 @@ void BM_Test1WholeRunBare(benchmark::State& state) {
   opt.decimation = 10;
   NoTrace obs;
   for (auto _ : state) {
-    auto r = simulation::simulate(loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt, obs);
+    auto r = simulation::simulate(
+        loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt, obs);
     benchmark::DoNotOptimize(r.steps);
   }
 }
@@ -82,8 +84,10 @@ BENCHMARK(BM_Test1WholeRunBare)->Unit(benchmark::kMillisecond);
 // The same run as aic-sim does it: from the shipped scenario file, with the trace written to
 // HDF5 at the default decimation and compression.
 void BM_Test1WholeRunWithTrace(benchmark::State& state) {
-  const auto scenario = io::load_scenario(std::filesystem::path(AIC_SOURCE_DIR) / "configs/paper/test1_unconstrained.yaml");
-  const auto out = std::filesystem::temp_directory_path() / ("aic-bench-" + std::to_string(getpid()) + ".h5");
+  const auto scenario = io::load_scenario(std::filesystem::path(AIC_SOURCE_DIR) /
+                                          "configs/paper/test1_unconstrained.yaml");
+  const auto out =
+      std::filesystem::temp_directory_path() / ("aic-bench-" + std::to_string(getpid()) + ".h5");
   for (auto _ : state) {
     auto r = runner::run_scenario(scenario, out, nullptr, nullptr);
     benchmark::DoNotOptimize(r.result.steps);

@@ -32,8 +32,9 @@ Controller::Parameters parameters() {
 }
 
 // Integrates the controller block from `s` over [0, duration] with the measurement y(t).
-Block integrate(const Controller& c, Block s, const std::function<Controller::Measurement(double)>& y,
-                double duration, double h = 1e-4) {
+Block integrate(const Controller& c, Block s,
+                const std::function<Controller::Measurement(double)>& y, double duration,
+                double h = 1e-4) {
   aic::simulation::Rk4<Block> rk4;
   auto f = [&](double t, const Block& x, Block& dx) {
     const auto m = y(t);
@@ -68,7 +69,8 @@ TEST(ImpedanceFilter, StepResponseMatchesTheOverdampedSecondOrderClosedForm) {
   const double disc = std::sqrt(B * B - 4 * M * K);
   const double p1 = (-B + disc) / (2 * M), p2 = (-B - disc) / (2 * M);
   for (double t : {0.01, 0.05, 0.2, 1.0}) {
-    const Block s = integrate(c, s0, [&](double) { return still(force); }, t);
+    const Block s = integrate(
+        c, s0, [&](double) { return still(force); }, t);
     const double unit = (1.0 + (p2 * std::exp(p1 * t) - p1 * std::exp(p2 * t)) / (p1 - p2)) / K;
     const double unit_rate = (p1 * p2 * (std::exp(p1 * t) - std::exp(p2 * t)) / (p1 - p2)) / K;
     for (int i = 0; i < 2; ++i) {
@@ -128,7 +130,8 @@ TEST(AccelerationFilter, AlphaIsTheFilteredDerivativeOfAVelocityRamp) {
     const Block s = integrate(c, s0, y, t);
     Controller::Law law;
     c.torque(y(t), Controller::StateView(s.data()), law);
-    EXPECT_LT((law.filtered_acceleration - a * (1 - std::exp(-t / tau))).norm(), 1e-8) << "t = " << t;
+    EXPECT_LT((law.filtered_acceleration - a * (1 - std::exp(-t / tau))).norm(), 1e-8)
+        << "t = " << t;
   }
 }
 

@@ -39,7 +39,8 @@ struct Trajectory {
 
 Trajectory run(const Loop& loop, double duration, double h) {
   Trajectory out;
-  Loop::State s = loop.initial_state(simulation::paper::test1_initial_joints(), Arm::JointVector::Zero());
+  Loop::State s =
+      loop.initial_state(simulation::paper::test1_initial_joints(), Arm::JointVector::Zero());
   simulation::Rk4<Loop::State> rk4;
   Loop::State ds;
   Loop::Signals sig;
@@ -51,9 +52,11 @@ Trajectory run(const Loop& loop, double duration, double h) {
     out.v.push_back(loop.lyapunov(s, sig));
     out.claimed.push_back(loop.lyapunov_rate_claimed(s, sig));
     const auto cfg = Arm::configure(sig.q);
-    const Arm::JointMatrix m = Arm::inertia(cfg, loop.plant().dynamic_parameters) - sig.law.acceleration_gain;
-    out.min_loop_eigenvalue = std::min(
-        out.min_loop_eigenvalue, Eigen::SelfAdjointEigenSolver<Arm::JointMatrix>(m).eigenvalues().minCoeff());
+    const Arm::JointMatrix m =
+        Arm::inertia(cfg, loop.plant().dynamic_parameters) - sig.law.acceleration_gain;
+    out.min_loop_eigenvalue =
+        std::min(out.min_loop_eigenvalue,
+                 Eigen::SelfAdjointEigenSolver<Arm::JointMatrix>(m).eigenvalues().minCoeff());
     if (k < steps) rk4.step_from(f, t, s, h, ds);
   }
   out.final_impedance_error = sig.law.impedance_error.norm();
@@ -69,7 +72,8 @@ TEST_P(IdealCaseLyapunov, VNeverIncreasesAndItsRateMatchesEquation32) {
   const double v0 = tr.v.front();
   ASSERT_GT(v0, 0.0);
   double worst_increase = 0.0, worst_rate_error = 0.0, rate_scale = 0.0, integral = 0.0;
-  for (std::size_t k = 0; k + 1 < tr.v.size(); ++k) integral += 0.5 * h * (tr.claimed[k] + tr.claimed[k + 1]);
+  for (std::size_t k = 0; k + 1 < tr.v.size(); ++k)
+    integral += 0.5 * h * (tr.claimed[k] + tr.claimed[k + 1]);
   for (std::size_t k = 1; k + 1 < tr.v.size(); ++k) {
     worst_increase = std::max(worst_increase, tr.v[k + 1] - tr.v[k]);
     const double numeric = (tr.v[k + 1] - tr.v[k - 1]) / (2 * h);
@@ -96,7 +100,8 @@ INSTANTIATE_TEST_SUITE_P(Potentials, IdealCaseLyapunov,
 
 TEST(Lyapunov, IsPositiveAwayFromTheEquilibriumAndZeroAtIt) {
   const Loop loop = ideal_loop(control::Potential::kPd);
-  Loop::State s = loop.initial_state(simulation::paper::test1_initial_joints(), Arm::JointVector::Zero());
+  Loop::State s =
+      loop.initial_state(simulation::paper::test1_initial_joints(), Arm::JointVector::Zero());
   Loop::State ds;
   Loop::Signals sig;
   loop.evaluate(0.0, s, ds, sig);
@@ -104,7 +109,8 @@ TEST(Lyapunov, IsPositiveAwayFromTheEquilibriumAndZeroAtIt) {
   // Start exactly on the path with matching velocity and exact estimates: V = 0.
   auto c = loop.controller().parameters();
   c.initial_dynamic_estimate = loop.plant().dynamic_parameters;
-  const Loop exact(loop.plant(), c, environment::FreeSpace{}, path::SetPoint{Eigen::Vector2d{0.45, -0.45}});
+  const Loop exact(loop.plant(), c, environment::FreeSpace{},
+                   path::SetPoint{Eigen::Vector2d{0.45, -0.45}});
   s = exact.initial_state(simulation::paper::test1_initial_joints(), Arm::JointVector::Zero());
   exact.evaluate(0.0, s, ds, sig);
   EXPECT_NEAR(exact.lyapunov(s, sig), 0.0, 1e-20);

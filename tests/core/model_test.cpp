@@ -19,7 +19,9 @@ class ArmModelTest : public ::testing::Test {
   using JV = typename Arm::JointVector;
   using TV = typename Arm::TaskVector;
   std::mt19937 rng{12345};
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+  double uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
   JV random_joints(double span) {
     JV v;
     for (int i = 0; i < Arm::kJoints; ++i) v[i] = uniform(-span, span);
@@ -49,7 +51,8 @@ TYPED_TEST_SUITE(ArmModelTest, ArmModels);
 TYPED_TEST(ArmModelTest, DynamicRegressorTimesParametersEqualsInverseDynamics) {
   using Arm = TypeParam;
   for (int s = 0; s < this->kSamples; ++s) {
-    const auto q = this->random_joints(3.2), qd = this->random_joints(5.0), qdd = this->random_joints(20.0);
+    const auto q = this->random_joints(3.2), qd = this->random_joints(5.0),
+               qdd = this->random_joints(20.0);
     const auto th = this->random_dynamics();
     const auto k = Arm::configure(q);
     const typename Arm::JointVector lhs = Arm::dynamic_regressor(k, qd, qdd) * th;
@@ -96,7 +99,8 @@ TYPED_TEST(ArmModelTest, JacobianMatchesCentralDifferencesOfForwardKinematics) {
       qp[j] += h;
       qm[j] -= h;
       fd.col(j) = (Arm::forward_kinematics(Arm::configure(qp), th) -
-                   Arm::forward_kinematics(Arm::configure(qm), th)) / (2 * h);
+                   Arm::forward_kinematics(Arm::configure(qm), th)) /
+                  (2 * h);
     }
     EXPECT_LT((fd - Arm::jacobian(Arm::configure(q), th)).norm(), 1e-8) << "sample " << s;
   }
@@ -111,7 +115,8 @@ TYPED_TEST(ArmModelTest, JacobianDerivativeTimesVelocityMatchesFiniteDifferenceA
     // d/dt J(q(t)) q̇ with q(t) = q + t q̇ and q̇ held.
     const typename Arm::TaskVector fd =
         (Arm::jacobian(Arm::configure(typename Arm::JointVector(q + h * qd)), th) -
-         Arm::jacobian(Arm::configure(typename Arm::JointVector(q - h * qd)), th)) * qd / (2 * h);
+         Arm::jacobian(Arm::configure(typename Arm::JointVector(q - h * qd)), th)) *
+        qd / (2 * h);
     const auto exact = Arm::jacobian_derivative_times_velocity(Arm::configure(q), qd, th);
     EXPECT_LT((fd - exact).norm(), 1e-6 * (1.0 + exact.norm())) << "sample " << s;
   }

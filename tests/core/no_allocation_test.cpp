@@ -19,11 +19,21 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace {
 
@@ -48,12 +58,14 @@ void expect_steps_do_not_allocate(const Loop& loop, const Loop::State& start) {
 
 TEST(NoAllocation, Test1ClosedLoopStepsDoNotAllocate) {
   const Loop loop = simulation::paper::test1();
-  expect_steps_do_not_allocate(loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}));
+  expect_steps_do_not_allocate(
+      loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}));
 }
 
 TEST(NoAllocation, Test2ClosedLoopStepsWithContactDoNotAllocate) {
   const Loop loop = simulation::paper::test2();
-  expect_steps_do_not_allocate(loop, loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
+  expect_steps_do_not_allocate(
+      loop, loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
 }
 
 TEST(NoAllocation, CounterSeesAnAllocation) {

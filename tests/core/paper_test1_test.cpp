@@ -14,8 +14,9 @@ struct MaxAfter {
   double max_error = 0.0, max_dynamic_estimate = 0.0;
   void sample(const Loop::State& s, const Loop::Signals& sig) {
     using L = Loop::ControllerLayout;
-    max_dynamic_estimate = std::max(
-        max_dynamic_estimate, s.segment<5>(Loop::kController + L::kDynamicEstimate).cwiseAbs().maxCoeff());
+    max_dynamic_estimate =
+        std::max(max_dynamic_estimate,
+                 s.segment<5>(Loop::kController + L::kDynamicEstimate).cwiseAbs().maxCoeff());
     if (sig.time >= from) max_error = std::max(max_error, sig.law.impedance_error.norm());
   }
   void progress(double) {}
@@ -29,7 +30,8 @@ const simulation::RunResult& test1_result(MaxAfter& obs) {
     opt.duration = 20.0;
     opt.time_step = 1e-4;
     opt.decimation = 10;
-    return simulation::simulate(loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt, saved);
+    return simulation::simulate(
+        loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt, saved);
   }();
   obs = saved;
   return result;

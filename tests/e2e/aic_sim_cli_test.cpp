@@ -56,9 +56,10 @@ TEST(AicSimFile, HoldsEveryDatasetOfTheFormatWithItsShapeUnitsAndDescription) {
   EXPECT_FALSE(f.attribute("software_version").empty());
   EXPECT_FALSE(f.attribute("source_revision").empty());
   EXPECT_NE(f.attribute("scenario").find("proportional_gain"), std::string::npos);
-  for (const char* m : {"rms_impedance_error", "rms_impedance_error_last_quarter", "rms_tracking_error",
-                        "rms_tracking_error_last_quarter", "kinematic_estimate_error_norm", "max_contact_force",
-                        "min_contact_force", "contact_fraction", "saturation_fraction", "wall_time"}) {
+  for (const char* m :
+       {"rms_impedance_error", "rms_impedance_error_last_quarter", "rms_tracking_error",
+        "rms_tracking_error_last_quarter", "kinematic_estimate_error_norm", "max_contact_force",
+        "min_contact_force", "contact_fraction", "saturation_fraction", "wall_time"}) {
     EXPECT_EQ(f.read(std::string("/summary/") + m).shape, std::vector<std::size_t>{}) << m;
   }
   EXPECT_EQ(f.read("/summary/final_kinematic_estimate").shape, std::vector<std::size_t>{2});
@@ -72,10 +73,9 @@ TEST(AicSimFile, HoldsEveryDatasetOfTheFormatWithItsShapeUnitsAndDescription) {
 TEST(AicSimFile, StoredScenarioRerunsToTheSameTrace) {
   const auto dir = temp_dir("rerun");
   const auto a = (dir / "a.h5").string(), b = (dir / "b.h5").string();
-  ASSERT_EQ(run({config(kTest1), "-o", a, "-q", "--set", "simulation.duration=0.2"}, dir).exit_code, 0);
-  {
-    std::ofstream(dir / "stored.yaml") << aic::io::TraceFile(a).attribute("scenario");
-  }
+  ASSERT_EQ(run({config(kTest1), "-o", a, "-q", "--set", "simulation.duration=0.2"}, dir).exit_code,
+            0);
+  { std::ofstream(dir / "stored.yaml") << aic::io::TraceFile(a).attribute("scenario"); }
   ASSERT_EQ(run({(dir / "stored.yaml").string(), "-o", b, "-q"}, dir).exit_code, 0);
   EXPECT_EQ(aic::io::TraceFile(a).read("/task/position").values,
             aic::io::TraceFile(b).read("/task/position").values);
@@ -83,7 +83,8 @@ TEST(AicSimFile, StoredScenarioRerunsToTheSameTrace) {
 
 TEST(AicSimCli, PrintConfigShowsTheResolvedScenarioWithOverridesAndWritesNothing) {
   const auto dir = temp_dir("print");
-  const auto r = run({config(kTest1), "--print-config", "--set", "controller.proportional_gain=[123, 456]"}, dir);
+  const auto r = run(
+      {config(kTest1), "--print-config", "--set", "controller.proportional_gain=[123, 456]"}, dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("proportional_gain: [123.0, 456.0]"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("decimation"), std::string::npos);
@@ -116,8 +117,8 @@ TEST(AicSimCli, MissingOutputOptionIsAUsageError) {
 }
 
 struct BadCase {
-  std::string name;       // file under tests/e2e/bad, or a description
-  std::vector<std::string> args;  // scenario and extra arguments (output added by the test)
+  std::string name;                   // file under tests/e2e/bad, or a description
+  std::vector<std::string> args;      // scenario and extra arguments (output added by the test)
   std::vector<std::string> expected;  // substrings of stderr
 };
 
@@ -125,30 +126,52 @@ std::vector<BadCase> bad_cases() {
   const std::string bad = AIC_BAD_SCENARIOS;
   auto file = [&](const std::string& n) { return bad + "/" + n + ".yaml"; };
   return {
-      {"typo_key", {file("typo_key")},
-       {"typo_key.yaml:32:3: controller.derivitive_gain: unknown key (did you mean 'derivative_gain'?)",
+      {"typo_key",
+       {file("typo_key")},
+       {"typo_key.yaml:32:3: controller.derivitive_gain: unknown key (did you mean "
+        "'derivative_gain'?)",
         "controller.derivative_gain: missing required key"}},
-      {"duplicate_key", {file("duplicate_key")},
-       {"duplicate_key.yaml:27:3: path.amplitude: duplicate key (first given at ", "duplicate_key.yaml:26:3)"}},
-      {"wrong_type", {file("wrong_type")}, {"wrong_type.yaml:47:13: simulation.duration: expected a number, got 'twenty'"}},
-      {"wrong_length", {file("wrong_length")},
-       {"wrong_length.yaml:31:22: controller.proportional_gain: expected a list of 2 numbers, got 3 values"}},
-      {"negative_gain", {file("negative_gain")}, {"negative_gain.yaml:32:29: controller.derivative_gain[1]: must be > 0, got -2000"}},
-      {"broken_condition_20", {file("broken_condition_20")},
-       {"broken_condition_20.yaml:32:20: controller.derivative_gain: condition (20) min K_D > max M_d does not hold"}},
-      {"broken_condition_12", {file("broken_condition_12")},
+      {"duplicate_key",
+       {file("duplicate_key")},
+       {"duplicate_key.yaml:27:3: path.amplitude: duplicate key (first given at ",
+        "duplicate_key.yaml:26:3)"}},
+      {"wrong_type",
+       {file("wrong_type")},
+       {"wrong_type.yaml:47:13: simulation.duration: expected a number, got 'twenty'"}},
+      {"wrong_length",
+       {file("wrong_length")},
+       {"wrong_length.yaml:31:22: controller.proportional_gain: expected a list of 2 numbers, got "
+        "3 values"}},
+      {"negative_gain",
+       {file("negative_gain")},
+       {"negative_gain.yaml:32:29: controller.derivative_gain[1]: must be > 0, got -2000"}},
+      {"broken_condition_20",
+       {file("broken_condition_20")},
+       {"broken_condition_20.yaml:32:20: controller.derivative_gain: condition (20) min K_D > max "
+        "M_d does not hold"}},
+      {"broken_condition_12",
+       {file("broken_condition_12")},
        {"controller.impedance.damping: condition (12)", "b_d[0] = 10 < sqrt(4 k_d[0] m_d[0])"}},
-      {"unreachable_start", {file("unreachable_start")},
-       {"unreachable_start.yaml: arm.initial.task_position: [0.9, -0.9] is out of reach of the arm"}},
-      {"missing_file", {bad + "/no_such_scenario.yaml"}, {"cannot open scenario file", "no_such_scenario.yaml"}},
-      {"typo_in_override", {config(kTest1), "--set", "controller.proportional_gian=[1,2]"},
-       {"--set controller.proportional_gian=[1,2]: controller.proportional_gian: unknown key (did you mean 'proportional_gain'?)"}},
-      {"override_of_wrong_type", {config(kTest1), "--set", "simulation.time_step=fast"},
+      {"unreachable_start",
+       {file("unreachable_start")},
+       {"unreachable_start.yaml: arm.initial.task_position: [0.9, -0.9] is out of reach of the "
+        "arm"}},
+      {"missing_file",
+       {bad + "/no_such_scenario.yaml"},
+       {"cannot open scenario file", "no_such_scenario.yaml"}},
+      {"typo_in_override",
+       {config(kTest1), "--set", "controller.proportional_gian=[1,2]"},
+       {"--set controller.proportional_gian=[1,2]: controller.proportional_gian: unknown key (did "
+        "you mean 'proportional_gain'?)"}},
+      {"override_of_wrong_type",
+       {config(kTest1), "--set", "simulation.time_step=fast"},
        {"--set simulation.time_step=fast: simulation.time_step: expected a number, got 'fast'"}},
   };
 }
 
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const BadCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class BadScenario : public ::testing::TestWithParam<BadCase> {};
 
@@ -159,7 +182,8 @@ TEST_P(BadScenario, ExitsWithTwoNamesTheProblemAndCreatesNoFile) {
   args.insert(args.end(), {"-o", (dir / "out.h5").string()});
   const auto r = run(args, dir);
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  for (const auto& e : c.expected) EXPECT_NE(r.err.find(e), std::string::npos) << "expected: " << e << "\nstderr:\n" << r.err;
+  for (const auto& e : c.expected)
+    EXPECT_NE(r.err.find(e), std::string::npos) << "expected: " << e << "\nstderr:\n" << r.err;
   EXPECT_TRUE(produced_files(dir).empty());
 }
 
@@ -193,7 +217,8 @@ TEST(AicSimErrors, DivergingGainsExitOneAndLeaveAReadableTraceSayingDiverged) {
 TEST(AicSimErrors, InterruptLeavesAReadableTraceSayingInterrupted) {
   const auto dir = temp_dir("interrupt");
   const auto out = dir / "out.h5";
-  const std::string cmd = quote(AIC_SIM) + " " + quote(config(kTest1)) + " -o " + quote(out.string()) +
+  const std::string cmd = quote(AIC_SIM) + " " + quote(config(kTest1)) + " -o " +
+                          quote(out.string()) +
                           " -q --set simulation.duration=100000 >/dev/null 2>" +
                           quote((dir / "stderr.txt").string()) + " & echo $!";
   FILE* p = popen(cmd.c_str(), "r");
@@ -204,7 +229,8 @@ TEST(AicSimErrors, InterruptLeavesAReadableTraceSayingInterrupted) {
   // Wait until the temporary file exists, i.e. the run has started.
   for (int i = 0; i < 200; ++i) {
     bool started = false;
-    for (const auto& e : fs::directory_iterator(dir)) started |= e.path().string().find(".tmp-") != std::string::npos;
+    for (const auto& e : fs::directory_iterator(dir))
+      started |= e.path().string().find(".tmp-") != std::string::npos;
     if (started) break;
     usleep(20000);
   }

@@ -48,7 +48,8 @@ struct TempDirs {
 // A fresh temporary folder for one test.
 inline fs::path temp_dir(const std::string& name) {
   static TempDirs all;
-  const fs::path d = fs::temp_directory_path() / ("aic-e2e-" + std::to_string(getpid()) + "-" + name);
+  const fs::path d =
+      fs::temp_directory_path() / ("aic-e2e-" + std::to_string(getpid()) + "-" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   all.dirs.push_back(d);

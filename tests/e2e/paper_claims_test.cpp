@@ -24,8 +24,12 @@ const aic::io::TraceFile& trace(const std::string& config_path, const std::strin
   return it->second;
 }
 
-const aic::io::TraceFile& test1() { return trace("configs/paper/test1_unconstrained.yaml", "test1"); }
-const aic::io::TraceFile& test2() { return trace("configs/paper/test2_ring_contact.yaml", "test2"); }
+const aic::io::TraceFile& test1() {
+  return trace("configs/paper/test1_unconstrained.yaml", "test1");
+}
+const aic::io::TraceFile& test2() {
+  return trace("configs/paper/test2_ring_contact.yaml", "test2");
+}
 
 // Column c of an N×k dataset.
 std::vector<double> column(const aic::io::DatasetData& d, std::size_t c) {
@@ -72,7 +76,7 @@ TEST(PaperTest2EndToEnd, Claim3TrackingErrorStaysWhileImpedanceErrorGoesToZero) 
   EXPECT_EQ(f.attribute("status"), "completed");
   // The ring at 0.24 m holds the arm 1 cm short of the 0.25 m desired circle.
   EXPECT_NEAR(summary(f, "rms_tracking_error_last_quarter"), 0.01, 1e-3);  // measured 9.89e-3 m
-  EXPECT_LT(summary(f, "rms_impedance_error_last_quarter"), 2e-3);  // measured 1.04e-3 m
+  EXPECT_LT(summary(f, "rms_impedance_error_last_quarter"), 2e-3);         // measured 1.04e-3 m
 }
 
 TEST(PaperTest2EndToEnd, Claim4EndEffectorFollowsTheRingAndTheForceIsContinuous) {
@@ -82,7 +86,8 @@ TEST(PaperTest2EndToEnd, Claim4EndEffectorFollowsTheRingAndTheForceIsContinuous)
   const auto x1 = column(x, 0), x2 = column(x, 1), f1 = column(fe, 0), f2 = column(fe, 1);
   double max_jump = 0.0;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    if (t[i] < 2.0) continue;  // the approach: the arm starts 0.35 m from x_d(0) and leaves the ring
+    if (t[i] < 2.0)
+      continue;  // the approach: the arm starts 0.35 m from x_d(0) and leaves the ring
     const double radius = std::hypot(x1[i] - 0.5, x2[i] + 0.4);
     ASSERT_GT(radius, 0.24) << "lost contact at t = " << t[i];
     ASSERT_LT(radius, 0.2405) << "t = " << t[i];
@@ -109,7 +114,8 @@ TEST(PaperVariants, BilateralRingLawAsPrintedDivergesInTheFirstTenthOfASecond) {
   // start 0.35 m from x_d(0) the transient crosses the ring's interior and the run blows up.
   const auto dir = temp_dir("bilateral");
   const auto out = dir / "b.h5";
-  const auto r = run({config("configs/paper/test2_bilateral_ring.yaml"), "-o", out.string(), "-q"}, dir);
+  const auto r =
+      run({config("configs/paper/test2_bilateral_ring.yaml"), "-o", out.string(), "-q"}, dir);
   EXPECT_EQ(r.exit_code, 1);
   const aic::io::TraceFile f(out);
   EXPECT_EQ(f.attribute("status"), "diverged");
@@ -134,7 +140,8 @@ namespace {
 TEST(ExampleScenarios, WallSetpointRegulatesAgainstTheWall) {
   const auto dir = e2e::temp_dir("wall");
   const auto out = dir / "w.h5";
-  const auto r = e2e::run({e2e::config("configs/examples/wall_setpoint.yaml"), "-o", out.string(), "-q"}, dir);
+  const auto r =
+      e2e::run({e2e::config("configs/examples/wall_setpoint.yaml"), "-o", out.string(), "-q"}, dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const aic::io::TraceFile f(out);
   EXPECT_LT(e2e::summary(f, "rms_impedance_error_last_quarter"), 2e-3);  // measured 0.51 mm
@@ -146,12 +153,13 @@ TEST(ExampleScenarios, WallSetpointRegulatesAgainstTheWall) {
 TEST(ExampleScenarios, HorizontalArmRunsTheSameControllerWithThreeDynamicParameters) {
   const auto dir = e2e::temp_dir("horizontal");
   const auto out = dir / "h.h5";
-  const auto r = e2e::run({e2e::config("configs/examples/horizontal_arm_ring.yaml"), "-o", out.string(), "-q"}, dir);
+  const auto r = e2e::run(
+      {e2e::config("configs/examples/horizontal_arm_ring.yaml"), "-o", out.string(), "-q"}, dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const aic::io::TraceFile f(out);
   EXPECT_EQ(f.read("/estimate/dynamic").shape.at(1), 3u);
   EXPECT_EQ(f.read("/summary/final_dynamic_estimate").shape, std::vector<std::size_t>{3});
-  EXPECT_LT(e2e::summary(f, "rms_impedance_error_last_quarter"), 2e-3);  // measured 0.54 mm
+  EXPECT_LT(e2e::summary(f, "rms_impedance_error_last_quarter"), 2e-3);         // measured 0.54 mm
   EXPECT_NEAR(e2e::summary(f, "rms_tracking_error_last_quarter"), 0.01, 1e-3);  // held by the ring
 }
 

@@ -16,7 +16,9 @@ void expect_step_converged(const std::string& cfg, const std::string& name, doub
   char half[64];
   std::snprintf(half, sizeof half, "simulation.time_step=%.17g", h / 2);
   ASSERT_EQ(run({config(cfg), "-o", a, "-q", "--set", "output.decimation=1000"}, dir).exit_code, 0);
-  ASSERT_EQ(run({config(cfg), "-o", b, "-q", "--set", "output.decimation=2000", "--set", half}, dir).exit_code, 0);
+  ASSERT_EQ(run({config(cfg), "-o", b, "-q", "--set", "output.decimation=2000", "--set", half}, dir)
+                .exit_code,
+            0);
   const aic::io::TraceFile fa(a), fb(b);
   ASSERT_EQ(fa.read("/summary/final_time").values, fb.read("/summary/final_time").values);
   for (const auto& path : fa.datasets()) {

@@ -1220,12 +1220,13 @@ std::string scenario_reference_markdown() {
   for (const auto& c : schema::kArmModels) {
     const ModelDimensions d = dimensions(c.value);
     if (!models.empty()) models += "; ";
-    models += std::string(c.name) + ": n = " + std::to_string(d.joints) + ", m = " +
-              std::to_string(d.task) + ", r = " + std::to_string(d.kinematic) + ", p = " +
-              std::to_string(d.dynamic);
+    models += std::string(c.name) + ": n = " + std::to_string(d.joints) +
+              ", m = " + std::to_string(d.task) + ", r = " + std::to_string(d.kinematic) +
+              ", p = " + std::to_string(d.dynamic);
   }
   return "List lengths: n joints, m task coordinates, r kinematic and p dynamic parameters of "
-         "the arm model (" + models +
+         "the arm model (" +
+         models +
          "). Lists of gains are the diagonals of diagonal matrices. Every number must be "
          "finite.\n" +
          documenter.text();

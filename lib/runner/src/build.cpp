@@ -15,7 +15,9 @@ Eigen::Matrix<double, N, 1> fixed(const std::vector<double>& v) {
   return out;
 }
 
-Eigen::Vector2d vec2(const io::Vector2& v) { return {v[0], v[1]}; }
+Eigen::Vector2d vec2(const io::Vector2& v) {
+  return {v[0], v[1]};
+}
 
 environment::ContactLaw law(io::ContactLaw l) {
   return l == io::ContactLaw::unilateral ? environment::ContactLaw::kUnilateral
@@ -23,7 +25,9 @@ environment::ContactLaw law(io::ContactLaw l) {
 }
 
 struct EnvironmentBuilder {
-  environment::Environment operator()(const io::FreeSpace&) const { return environment::FreeSpace{}; }
+  environment::Environment operator()(const io::FreeSpace&) const {
+    return environment::FreeSpace{};
+  }
   environment::Environment operator()(const io::Ring& r) const {
     return environment::Ring{vec2(r.center), r.radius, r.stiffness, r.damping, law(r.law)};
   }
@@ -47,8 +51,12 @@ struct PathBuilder {
 
 }  // namespace
 
-std::string software_version() { return AIC_VERSION; }
-std::string source_revision() { return AIC_SOURCE_REVISION; }
+std::string software_version() {
+  return AIC_VERSION;
+}
+std::string source_revision() {
+  return AIC_SOURCE_REVISION;
+}
 
 template <model::ArmModel Arm>
 typename Arm::JointVector initial_joint_position(const io::Scenario& s) {
@@ -62,9 +70,11 @@ typename Arm::JointVector initial_joint_position(const io::Scenario& s) {
   const auto q = Arm::inverse_kinematics(x, lengths, elbow);
   if (!q) {
     std::ostringstream msg;
-    msg << "arm.initial.task_position: [" << x[0] << ", " << x[1] << "] is out of reach of the arm ("
-        << "distance " << x.norm() << " m from the base; reachable: " << std::fabs(lengths[0] - lengths[1])
-        << " to " << lengths.sum() << " m)";
+    msg << "arm.initial.task_position: [" << x[0] << ", " << x[1]
+        << "] is out of reach of the arm ("
+        << "distance " << x.norm()
+        << " m from the base; reachable: " << std::fabs(lengths[0] - lengths[1]) << " to "
+        << lengths.sum() << " m)";
     throw io::ConfigError({msg.str()});
   }
   return *q;
@@ -86,13 +96,16 @@ simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
 
   const auto& c = s.controller;
   control::ControllerParameters<Arm> p;
-  p.potential = c.potential == io::Potential::pd ? control::Potential::kPd : control::Potential::kTanhPd;
+  p.potential =
+      c.potential == io::Potential::pd ? control::Potential::kPd : control::Potential::kTanhPd;
   p.proportional_gain = fixed<Arm::kTask>(c.proportional_gain);
   p.derivative_gain = fixed<Arm::kTask>(c.derivative_gain);
   p.impedance_inertia = fixed<Arm::kTask>(c.impedance.inertia);
   // In free space B_d and K_d may be left out: f_e ≡ 0 keeps the filter at rest whatever they are.
-  p.impedance_damping = c.impedance.damping ? fixed<Arm::kTask>(*c.impedance.damping) : Arm::TaskVector::Zero().eval();
-  p.impedance_stiffness = c.impedance.stiffness ? fixed<Arm::kTask>(*c.impedance.stiffness) : Arm::TaskVector::Zero().eval();
+  p.impedance_damping = c.impedance.damping ? fixed<Arm::kTask>(*c.impedance.damping)
+                                            : Arm::TaskVector::Zero().eval();
+  p.impedance_stiffness = c.impedance.stiffness ? fixed<Arm::kTask>(*c.impedance.stiffness)
+                                                : Arm::TaskVector::Zero().eval();
   p.dynamic_adaptation_gain = fixed<Arm::kDynamicParameters>(c.adaptation.dynamic_gain);
   p.kinematic_adaptation_gain = fixed<Arm::kKinematicParameters>(c.adaptation.kinematic_gain);
   p.kinematic_filter_weight = fixed<Arm::kTask>(c.adaptation.kinematic_filter_weight);
@@ -116,9 +129,10 @@ void check_scenario(const io::Scenario& s) {
   });
 }
 
-template simulation::ClosedLoop<model::Planar2R> build_closed_loop<model::Planar2R>(const io::Scenario&);
-template simulation::ClosedLoop<model::Planar2RHorizontal> build_closed_loop<model::Planar2RHorizontal>(
+template simulation::ClosedLoop<model::Planar2R> build_closed_loop<model::Planar2R>(
     const io::Scenario&);
+template simulation::ClosedLoop<model::Planar2RHorizontal>
+build_closed_loop<model::Planar2RHorizontal>(const io::Scenario&);
 template model::Planar2R::JointVector initial_joint_position<model::Planar2R>(const io::Scenario&);
 template model::Planar2RHorizontal::JointVector initial_joint_position<model::Planar2RHorizontal>(
     const io::Scenario&);

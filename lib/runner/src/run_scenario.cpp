@@ -23,7 +23,8 @@ template <model::ArmModel Arm>
 std::vector<io::ChannelSpec> channel_specs() {
   std::vector<io::ChannelSpec> specs;
   for (const auto& c : simulation::trace_channels<Arm>())
-    specs.push_back({c.path, static_cast<std::size_t>(c.columns), c.vector_valued, c.units, c.description});
+    specs.push_back(
+        {c.path, static_cast<std::size_t>(c.columns), c.vector_valued, c.units, c.description});
   return specs;
 }
 
@@ -33,7 +34,8 @@ class TraceObserver {
   using Loop = simulation::ClosedLoop<Arm>;
 
  public:
-  TraceObserver(const Loop& loop, io::TraceWriter& writer, const ProgressCallback& progress, double duration)
+  TraceObserver(const Loop& loop, io::TraceWriter& writer, const ProgressCallback& progress,
+                double duration)
       : loop_(loop), writer_(writer), progress_(progress), duration_(duration) {}
   void sample(const Loop::State& s, const Loop::Signals& sig) {
     simulation::fill_trace_row<Arm>(loop_, s, sig, writer_.next_row());
@@ -92,9 +94,8 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
 
 RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path& output,
                        const std::atomic<bool>* stop, const ProgressCallback& progress) {
-  return with_arm_model(scenario, [&]<class Arm>(Arm) {
-    return run_model<Arm>(scenario, output, stop, progress);
-  });
+  return with_arm_model(
+      scenario, [&]<class Arm>(Arm) { return run_model<Arm>(scenario, output, stop, progress); });
 }
 
 }  // namespace aic::runner
@@ -130,19 +131,22 @@ std::string format_summary(const RunReport& report) {
   s += buf;
   std::snprintf(buf, sizeof buf, "output: %s\n", report.output.string().c_str());
   s += buf;
-  std::snprintf(buf, sizeof buf, "simulated: %.6g s in %lld RK4 steps; wall time %.3f s (%.3g steps/s)\n",
-                r.final_time, static_cast<long long>(r.steps), r.wall_time, num("steps_per_second"));
+  std::snprintf(
+      buf, sizeof buf, "simulated: %.6g s in %lld RK4 steps; wall time %.3f s (%.3g steps/s)\n",
+      r.final_time, static_cast<long long>(r.steps), r.wall_time, num("steps_per_second"));
   s += buf;
   std::snprintf(buf, sizeof buf,
-                "RMS impedance error: %.4g m (last quarter %.4g m); RMS tracking error: %.4g m (last quarter %.4g m)\n",
+                "RMS impedance error: %.4g m (last quarter %.4g m); RMS tracking error: %.4g m "
+                "(last quarter %.4g m)\n",
                 num("rms_impedance_error"), num("rms_impedance_error_last_quarter"),
                 num("rms_tracking_error"), num("rms_tracking_error_last_quarter"));
   s += buf;
-  s += "final kinematic estimate: " + vec("final_kinematic_estimate") +
-       " m; |error| " + vec("kinematic_estimate_error") + " m\n";
+  s += "final kinematic estimate: " + vec("final_kinematic_estimate") + " m; |error| " +
+       vec("kinematic_estimate_error") + " m\n";
   s += "final dynamic estimate: " + vec("final_dynamic_estimate") + "\n";
   std::snprintf(buf, sizeof buf,
-                "contact force after first contact: %.4g to %.4g N; in contact %.1f%% of the time; torque saturated %.1f%% of the time\n",
+                "contact force after first contact: %.4g to %.4g N; in contact %.1f%% of the time; "
+                "torque saturated %.1f%% of the time\n",
                 num("min_contact_force"), num("max_contact_force"), 100.0 * num("contact_fraction"),
                 100.0 * num("saturation_fraction"));
   s += buf;

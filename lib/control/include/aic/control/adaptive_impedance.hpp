@@ -31,17 +31,17 @@ struct ControllerParameters {
   using DynamicParameters = typename Arm::DynamicParameters;
 
   Potential potential = Potential::kPd;
-  TaskVector proportional_gain = TaskVector::Zero();  // K_P (diagonal)
-  TaskVector derivative_gain = TaskVector::Zero();    // K_D (diagonal), condition (20)
-  TaskVector impedance_inertia = TaskVector::Ones();  // M_d (diagonal)
-  TaskVector impedance_damping = TaskVector::Zero();  // B_d (diagonal), condition (12)
+  TaskVector proportional_gain = TaskVector::Zero();    // K_P (diagonal)
+  TaskVector derivative_gain = TaskVector::Zero();      // K_D (diagonal), condition (20)
+  TaskVector impedance_inertia = TaskVector::Ones();    // M_d (diagonal)
+  TaskVector impedance_damping = TaskVector::Zero();    // B_d (diagonal), condition (12)
   TaskVector impedance_stiffness = TaskVector::Zero();  // K_d (diagonal)
-  DynamicParameters dynamic_adaptation_gain = DynamicParameters::Zero();      // Γ_d (diagonal)
+  DynamicParameters dynamic_adaptation_gain = DynamicParameters::Zero();        // Γ_d (diagonal)
   KinematicParameters kinematic_adaptation_gain = KinematicParameters::Zero();  // Γ_k (diagonal)
-  TaskVector kinematic_filter_weight = TaskVector::Zero();  // Λ_k (diagonal)
-  double kinematic_filter_cutoff = 1.0;                      // λ (rad/s), eq. (5)
+  TaskVector kinematic_filter_weight = TaskVector::Zero();                      // Λ_k (diagonal)
+  double kinematic_filter_cutoff = 1.0;  // λ (rad/s), eq. (5)
   AccelerationSource acceleration_source = AccelerationSource::kFiltered;
-  double acceleration_filter_time_constant = 1.0 / 60.0;  // λ_a (s)
+  double acceleration_filter_time_constant = 1.0 / 60.0;                         // λ_a (s)
   KinematicParameters initial_kinematic_estimate = KinematicParameters::Zero();  // θ̂k(0)
   DynamicParameters initial_dynamic_estimate = DynamicParameters::Zero();        // θ̂d(0)
 };
@@ -54,13 +54,13 @@ struct ControllerLayout {
   static constexpr int r = Arm::kKinematicParameters;
   static constexpr int p = Arm::kDynamicParameters;
 
-  static constexpr int kKinematicEstimate = 0;                        // θ̂k (r)
-  static constexpr int kDynamicEstimate = kKinematicEstimate + r;     // θ̂d (p)
-  static constexpr int kImpedanceOffset = kDynamicEstimate + p;       // x_fe (m), eq. (11)
-  static constexpr int kImpedanceOffsetRate = kImpedanceOffset + m;   // ẋ_fe (m)
-  static constexpr int kPositionLowPass = kImpedanceOffsetRate + m;   // λ/(s+λ) x (m), for z
-  static constexpr int kRegressorFilter = kPositionLowPass + m;       // W_k (m×r, column-major)
-  static constexpr int kVelocityLowPass = kRegressorFilter + m * r;   // 1/(λ_a s+1) q̇ (n), for α
+  static constexpr int kKinematicEstimate = 0;                       // θ̂k (r)
+  static constexpr int kDynamicEstimate = kKinematicEstimate + r;    // θ̂d (p)
+  static constexpr int kImpedanceOffset = kDynamicEstimate + p;      // x_fe (m), eq. (11)
+  static constexpr int kImpedanceOffsetRate = kImpedanceOffset + m;  // ẋ_fe (m)
+  static constexpr int kPositionLowPass = kImpedanceOffsetRate + m;  // λ/(s+λ) x (m), for z
+  static constexpr int kRegressorFilter = kPositionLowPass + m;      // W_k (m×r, column-major)
+  static constexpr int kVelocityLowPass = kRegressorFilter + m * r;  // 1/(λ_a s+1) q̇ (n), for α
   static constexpr int kSize = kVelocityLowPass + n;
 };
 
@@ -71,7 +71,8 @@ class AdaptiveImpedanceController {
   static constexpr int m = Arm::kTask;
   static constexpr int r = Arm::kKinematicParameters;
   static constexpr int p = Arm::kDynamicParameters;
-  static_assert(n == m, "the inverse-dynamics law (16) needs a square, invertible Ĵ (Assumption 1)");
+  static_assert(n == m,
+                "the inverse-dynamics law (16) needs a square, invertible Ĵ (Assumption 1)");
 
   using Layout = ControllerLayout<Arm>;
   using Parameters = ControllerParameters<Arm>;
@@ -101,16 +102,16 @@ class AdaptiveImpedanceController {
   // Everything phase one computes; phase two and the logs read it.
   struct Law {
     typename Arm::Configuration configuration;
-    TaskVector impedance_error;       // ξ̃ = x_d − x − x_fe, eq. (10)
-    TaskVector impedance_error_rate;  // ζ̂ = ẋ_d − Ĵ q̇ − ẋ_fe
+    TaskVector impedance_error;                // ξ̃ = x_d − x − x_fe, eq. (10)
+    TaskVector impedance_error_rate;           // ζ̂ = ẋ_d − Ĵ q̇ − ẋ_fe
     TaskVector impedance_offset_acceleration;  // ẍ_fe, eq. (11)
-    TaskVector potential_gradient;    // ∇U_P(ξ̃)
-    TaskVector command_acceleration;  // a, eq. (19)
-    JointVector torque_base;          // τ_0: eq. (16) without δ_M
-    JointMatrix acceleration_gain;    // D = M̂ − M̂0, so that δ_M = D q̈ (eq. 25)
-    JointMatrix initial_inertia;      // M̂0 = M(q; θ̂d(0))
-    Jacobian estimated_jacobian;      // Ĵ = J(q; θ̂k)
-    JointVector filtered_acceleration;  // α = (q̇ − low-pass q̇)/λ_a
+    TaskVector potential_gradient;             // ∇U_P(ξ̃)
+    TaskVector command_acceleration;           // a, eq. (19)
+    JointVector torque_base;                   // τ_0: eq. (16) without δ_M
+    JointMatrix acceleration_gain;             // D = M̂ − M̂0, so that δ_M = D q̈ (eq. 25)
+    JointMatrix initial_inertia;               // M̂0 = M(q; θ̂d(0))
+    Jacobian estimated_jacobian;               // Ĵ = J(q; θ̂k)
+    JointVector filtered_acceleration;         // α = (q̇ − low-pass q̇)/λ_a
   };
 
   explicit AdaptiveImpedanceController(const Parameters& params) : params_(params) {
@@ -170,9 +171,8 @@ class AdaptiveImpedanceController {
                       Arm::coriolis_times_velocity(k, y.qd, theta_d) + Arm::gravity(k, theta_d) +
                       law.estimated_jacobian.transpose() * y.contact_force;
 
-    law.filtered_acceleration =
-        (y.qd - s.template segment<n>(Layout::kVelocityLowPass)) /
-        params_.acceleration_filter_time_constant;
+    law.filtered_acceleration = (y.qd - s.template segment<n>(Layout::kVelocityLowPass)) /
+                                params_.acceleration_filter_time_constant;
   }
 
   // Phase two: the derivative of the controller's state, given the acceleration `qdd` that the
@@ -223,8 +223,7 @@ class AdaptiveImpedanceController {
   // V = ½ [εᵀ X ε + θ̃dᵀ Γ_d⁻¹ θ̃d + θ̃kᵀ Γ_k⁻¹ θ̃k] + U_P(ξ̃), ε = [ξ̃; ζ̂],
   // X = [[K_D, M_d], [M_d, M_d]]. A parameter with zero adaptation gain is frozen; its term is
   // left out (it is constant, and zero when the estimate is exact).
-  double lyapunov(const Law& law, const StateView& s,
-                  const KinematicParameters& true_kinematics,
+  double lyapunov(const Law& law, const StateView& s, const KinematicParameters& true_kinematics,
                   const DynamicParameters& true_dynamics) const {
     const TaskVector& xi = law.impedance_error;
     const TaskVector& zeta = law.impedance_error_rate;

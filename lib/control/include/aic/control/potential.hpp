@@ -20,7 +20,8 @@ inline double log_cosh(double y) {
 }
 
 template <int M>
-Eigen::Matrix<double, M, 1> potential_gradient(Potential type, const Eigen::Matrix<double, M, 1>& kp,
+Eigen::Matrix<double, M, 1> potential_gradient(Potential type,
+                                               const Eigen::Matrix<double, M, 1>& kp,
                                                const Eigen::Matrix<double, M, 1>& xi) {
   if (type == Potential::kPd) return kp.cwiseProduct(xi);
   Eigen::Matrix<double, M, 1> g;

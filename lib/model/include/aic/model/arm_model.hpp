@@ -33,7 +33,7 @@ concept ArmModel = requires(const typename A::Configuration& k, const typename A
   { A::kinematic_regressor(k, q) } -> std::same_as<typename A::KinematicRegressor>;
   {
     A::inverse_kinematics(f, thk, Elbow::kPositive)
-  } -> std::same_as<std::optional<typename A::JointVector>>;
+    } -> std::same_as<std::optional<typename A::JointVector>>;
 };
 
 // Joint friction of Section 5: viscous plus asymmetric Coulomb,

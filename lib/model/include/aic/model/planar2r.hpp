@@ -66,7 +66,8 @@ struct Planar2R {
   }
 
   // J̇(q, q̇; θk) q̇: the time derivative of J along q̇ with θk held constant, eq. (3).
-  static TaskVector jacobian_derivative_times_velocity(const Configuration& k, const JointVector& qd,
+  static TaskVector jacobian_derivative_times_velocity(const Configuration& k,
+                                                       const JointVector& qd,
                                                        const KinematicParameters& th) {
     const double w1 = qd[0] * qd[0];
     const double w12 = (qd[0] + qd[1]) * (qd[0] + qd[1]);

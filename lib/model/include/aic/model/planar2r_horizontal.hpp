@@ -33,7 +33,8 @@ struct Planar2RHorizontal {
   static Jacobian jacobian(const Configuration& k, const KinematicParameters& th) {
     return Vertical::jacobian(k, th);
   }
-  static TaskVector jacobian_derivative_times_velocity(const Configuration& k, const JointVector& qd,
+  static TaskVector jacobian_derivative_times_velocity(const Configuration& k,
+                                                       const JointVector& qd,
                                                        const KinematicParameters& th) {
     return Vertical::jacobian_derivative_times_velocity(k, qd, th);
   }

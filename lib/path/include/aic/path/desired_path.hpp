@@ -17,8 +17,8 @@ struct PathSample {
 
 // Lissajous curve of Test 1, eq. (39): x_d = x_o + ρ [sin ω_a t, sin ω_b t].
 struct Lissajous {
-  Vector2 center = Vector2::Zero();  // x_o (m)
-  double amplitude = 0.0;            // ρ (m)
+  Vector2 center = Vector2::Zero();       // x_o (m)
+  double amplitude = 0.0;                 // ρ (m)
   Vector2 frequencies = Vector2::Zero();  // [ω_a, ω_b] (rad/s)
 
   PathSample sample(double t) const {

@@ -32,8 +32,10 @@ typename Arm::JointVector initial_joint_position(const io::Scenario& scenario);
 template <class F>
 decltype(auto) with_arm_model(const io::Scenario& scenario, F&& f) {
   switch (scenario.arm.model) {
-    case io::ArmModel::planar2r_horizontal: return f(model::Planar2RHorizontal{});
-    case io::ArmModel::planar2r: break;
+    case io::ArmModel::planar2r_horizontal:
+      return f(model::Planar2RHorizontal{});
+    case io::ArmModel::planar2r:
+      break;
   }
   return f(model::Planar2R{});
 }

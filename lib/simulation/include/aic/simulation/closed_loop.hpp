@@ -45,8 +45,8 @@ class ClosedLoop {
     TaskVector x, xd;               // true task position and velocity
     path::PathSample desired;
     environment::ContactForce contact;
-    JointVector torque_command;     // τ of eq. (16)
-    JointVector torque;             // τ applied to the plant
+    JointVector torque_command;  // τ of eq. (16)
+    JointVector torque;          // τ applied to the plant
     bool saturated = false;
     typename Controller::Law law;
   };
@@ -140,22 +140,27 @@ class ClosedLoop {
 
   // The right-hand side of eq. (32) for the same state.
   double lyapunov_rate_claimed(const State& s, const Signals& sig) const {
-    return controller_.lyapunov_rate_claimed(
-        sig.law, typename Controller::StateView(s.data() + kController),
-        plant_.kinematic_parameters);
+    return controller_.lyapunov_rate_claimed(sig.law,
+                                             typename Controller::StateView(s.data() + kController),
+                                             plant_.kinematic_parameters);
   }
 
   // A readable name of the state component i, for divergence reports.
   static std::string state_name(int i) {
-    auto indexed = [](const char* what, int j) { return std::string(what) + "[" + std::to_string(j) + "]"; };
+    auto indexed = [](const char* what, int j) {
+      return std::string(what) + "[" + std::to_string(j) + "]";
+    };
     if (i < kJointVelocity) return indexed("joint position q", i);
     if (i < kController) return indexed("joint velocity q\u0307", i - n);
     const int c = i - kController;
     using L = ControllerLayout;
     if (c < L::kDynamicEstimate) return indexed("kinematic estimate \u03b8\u0302k", c);
-    if (c < L::kImpedanceOffset) return indexed("dynamic estimate \u03b8\u0302d", c - L::kDynamicEstimate);
-    if (c < L::kImpedanceOffsetRate) return indexed("impedance offset x_fe", c - L::kImpedanceOffset);
-    if (c < L::kPositionLowPass) return indexed("impedance offset rate \u1e8b_fe", c - L::kImpedanceOffsetRate);
+    if (c < L::kImpedanceOffset)
+      return indexed("dynamic estimate \u03b8\u0302d", c - L::kDynamicEstimate);
+    if (c < L::kImpedanceOffsetRate)
+      return indexed("impedance offset x_fe", c - L::kImpedanceOffset);
+    if (c < L::kPositionLowPass)
+      return indexed("impedance offset rate \u1e8b_fe", c - L::kImpedanceOffsetRate);
     if (c < L::kRegressorFilter) return indexed("position filter of z", c - L::kPositionLowPass);
     if (c < L::kVelocityLowPass) return indexed("regressor filter W_k", c - L::kRegressorFilter);
     return indexed("velocity filter of \u03b1", c - L::kVelocityLowPass);

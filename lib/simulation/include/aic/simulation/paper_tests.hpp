@@ -13,7 +13,7 @@ using Arm = model::Planar2R;
 
 inline model::Plant<Arm> plant() {
   model::Plant<Arm> plant;
-  plant.kinematic_parameters << 0.45, 0.45;                         // Table 1
+  plant.kinematic_parameters << 0.45, 0.45;                        // Table 1
   plant.dynamic_parameters << 2.351, 0.084, 0.102, 38.465, 1.825;  // Table 1
   plant.friction.enabled = true;                                   // Section 5
   plant.friction.viscous << 2.288, 0.175;
@@ -60,7 +60,8 @@ inline path::Circle test2_path() {
   return {Eigen::Vector2d{0.5, -0.4}, 0.25, std::numbers::pi / 4.0};  // eq. (41)
 }
 
-inline environment::Ring test2_ring(environment::ContactLaw law = environment::ContactLaw::kUnilateral) {
+inline environment::Ring test2_ring(
+    environment::ContactLaw law = environment::ContactLaw::kUnilateral) {
   return {Eigen::Vector2d{0.5, -0.4}, 0.24, 5000.0, 0.0, law};  // eqs. (42)-(43)
 }
 
@@ -68,14 +69,18 @@ inline ClosedLoop<Arm> test1() {
   return {plant(), test1_controller(), environment::FreeSpace{}, test1_path()};
 }
 
-inline ClosedLoop<Arm> test2() { return {plant(), test2_controller(), test2_ring(), test2_path()}; }
+inline ClosedLoop<Arm> test2() {
+  return {plant(), test2_controller(), test2_ring(), test2_path()};
+}
 
 // Initial postures: x(0) of each test with the negative elbow (q2 < 0; see README).
 inline Arm::JointVector test1_initial_joints() {
-  return *Arm::inverse_kinematics({0.45, -0.45}, plant().kinematic_parameters, model::Elbow::kNegative);
+  return *Arm::inverse_kinematics({0.45, -0.45}, plant().kinematic_parameters,
+                                  model::Elbow::kNegative);
 }
 inline Arm::JointVector test2_initial_joints() {
-  return *Arm::inverse_kinematics({0.5, -0.64}, plant().kinematic_parameters, model::Elbow::kNegative);
+  return *Arm::inverse_kinematics({0.5, -0.64}, plant().kinematic_parameters,
+                                  model::Elbow::kNegative);
 }
 
 }  // namespace aic::simulation::paper

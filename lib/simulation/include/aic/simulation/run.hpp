@@ -20,17 +20,20 @@ enum class RunStatus { kCompleted, kDiverged, kInterrupted };
 
 inline const char* to_string(RunStatus s) {
   switch (s) {
-    case RunStatus::kCompleted: return "completed";
-    case RunStatus::kDiverged: return "diverged";
-    case RunStatus::kInterrupted: return "interrupted";
+    case RunStatus::kCompleted:
+      return "completed";
+    case RunStatus::kDiverged:
+      return "diverged";
+    case RunStatus::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }
 
 struct RunOptions {
-  double duration = 0.0;          // s
-  double time_step = 1e-4;        // RK4 step h (s)
-  std::int64_t decimation = 1;    // a sample every `decimation` steps (and the last one)
+  double duration = 0.0;               // s
+  double time_step = 1e-4;             // RK4 step h (s)
+  std::int64_t decimation = 1;         // a sample every `decimation` steps (and the last one)
   std::int64_t check_interval = 1024;  // steps between checks of the stop flag and progress
 };
 
@@ -121,8 +124,8 @@ RunResult simulate(const ClosedLoop<Arm>& loop, typename ClosedLoop<Arm>::State 
   result.steps = k;
   result.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  result.summary = summary.metrics(state, loop, result.final_time, static_cast<double>(k),
-                                   result.wall_time);
+  result.summary =
+      summary.metrics(state, loop, result.final_time, static_cast<double>(k), result.wall_time);
   return result;
 }
 

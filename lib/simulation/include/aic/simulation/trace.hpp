@@ -28,7 +28,8 @@ std::vector<Channel> trace_channels() {
       {"/joint/position", n, true, "rad", "joint positions q"},
       {"/joint/velocity", n, true, "rad/s", "joint velocities qdot"},
       {"/joint/acceleration_estimate", n, true, "rad/s^2",
-       "joint acceleration used by the controller: alpha = s/(lambda_a s + 1) qdot, or the exact qddot"},
+       "joint acceleration used by the controller: alpha = s/(lambda_a s + 1) qdot, or the exact "
+       "qddot"},
       {"/task/position", m, true, "m", "end-effector position x = K(q; theta_k)"},
       {"/task/desired", m, true, "m", "desired path x_d"},
       {"/task/impedance_offset", m, true, "m", "impedance filter output x_fe = F(s) f_e, eq. (11)"},
