@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  g++ cmake make git pkg-config
+  g++ cmake make git pkg-config clang-format
   libeigen3-dev libyaml-cpp-dev libhdf5-dev hdf5-tools libboost-program-options-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   python3 python3-h5py python3-numpy python3-matplotlib python3-yaml
