@@ -91,24 +91,30 @@ int main(int argc, char** argv) {
 
   try {
     const aic::io::Scenario scenario = aic::io::load_scenario(scenarios.front(), overrides);
-    try {
-      // What only the physics can tell (reachability of x(0)), before any file is created.
-      aic::runner::check_scenario(scenario);
-    } catch (const aic::io::ConfigError& e) {
-      std::vector<std::string> problems;
-      for (const auto& p : e.problems()) problems.push_back(scenarios.front() + ": " + p);
-      throw aic::io::ConfigError(problems);
-    }
+    // What only the physics can reject (reachability of x(0)) is found when the closed loop is
+    // built, before any file is created; its messages carry no line, so name the file.
+    auto naming_the_file = [&scenarios](auto&& physics) {
+      try {
+        return physics();
+      } catch (const aic::io::ConfigError& e) {
+        std::vector<std::string> problems;
+        for (const auto& p : e.problems()) problems.push_back(scenarios.front() + ": " + p);
+        throw aic::io::ConfigError(problems);
+      }
+    };
     if (print_config) {
+      naming_the_file([&] { aic::runner::check_scenario(scenario); });
       std::cout << aic::io::to_yaml(scenario);
       return kCompleted;
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     const bool bar = !quiet && isatty(STDERR_FILENO);
-    const auto report =
-        aic::runner::run_scenario(scenario, vm["output"].as<std::string>(), &g_stop,
-                                  bar ? aic::runner::ProgressCallback(draw_progress) : nullptr);
+    const auto report = naming_the_file([&] {
+      return aic::runner::run_scenario(
+          scenario, vm["output"].as<std::string>(), &g_stop,
+          bar ? aic::runner::ProgressCallback(draw_progress) : nullptr);
+    });
     if (bar) std::fprintf(stderr, "\n");
     if (!quiet) std::cout << aic::runner::format_summary(report);
     if (report.result.status != aic::simulation::RunStatus::kCompleted) {

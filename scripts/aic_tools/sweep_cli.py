@@ -161,14 +161,21 @@ def _report(out_dir, counts, quiet):
                          f"{runsmod.describe_counts(counts)}\n")
 
 
-def command_run(args, stop):
+def _plan_unless_dry_run(args, jobs, stop):
+    """The plan of the sweep the arguments describe, or None after printing a dry run."""
     sweep = load_sweep(args)
     aic_sim = runsmod.find_aic_sim(args.aic_sim)
     if args.dry_run:
         print_dry_run(sweep, runsmod.check_base(sweep, aic_sim))
+        return None
+    return runsmod.make_plan(sweep, aic_sim, args.output, jobs, stop)
+
+
+def command_run(args, stop):
+    plan = _plan_unless_dry_run(args, args.jobs, stop)
+    if plan is None:
         return EXIT_OK
     out_dir = args.output
-    plan = runsmod.make_plan(sweep, aic_sim, out_dir, args.jobs, stop)
     _, _, interrupted = runsmod.execute(out_dir, plan, range(len(plan["runs"])), args.jobs,
                                         stop, args.quiet)
     counts = runsmod.write_table(out_dir, plan)
@@ -181,13 +188,10 @@ def command_run(args, stop):
 
 
 def command_slurm(args, stop):
-    sweep = load_sweep(args)
-    aic_sim = runsmod.find_aic_sim(args.aic_sim)
-    if args.dry_run:
-        print_dry_run(sweep, runsmod.check_base(sweep, aic_sim))
+    plan = _plan_unless_dry_run(args, _default_jobs(), stop)
+    if plan is None:
         return EXIT_OK
     out_dir = args.output
-    plan = runsmod.make_plan(sweep, aic_sim, out_dir, _default_jobs(), stop)
     pending = [run["index"] for run in plan["runs"]
                if run["config_error"] is None and not runsmod.is_done(out_dir, run)]
     if not pending:

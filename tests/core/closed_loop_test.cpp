@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include "aic/model/planar2r_horizontal.hpp"
 #include "aic/simulation/paper_tests.hpp"
 #include "aic/simulation/run.hpp"
+#include "aic/simulation/trace.hpp"
 
 namespace {
 
@@ -137,6 +139,45 @@ TEST(Simulate, LogsEveryDecimatedStepAndTheFinalState) {
   ASSERT_EQ(rec.samples.size(), 12u);  // t = 0, 0.01, ..., 0.10 and the final 0.105
   EXPECT_NEAR(rec.samples[1].time, 0.01, 1e-15);
   EXPECT_NEAR(rec.samples.back().time, 0.105, 1e-12);
+}
+
+}  // namespace
+
+namespace {
+
+// The trace row that fill_trace_row writes is exactly the concatenation of the declared channels,
+// for every arm model (the writer sizes its rows from the channels).
+template <class Arm>
+class TraceRow : public ::testing::Test {};
+using TraceArmModels = ::testing::Types<aic::model::Planar2R, aic::model::Planar2RHorizontal>;
+TYPED_TEST_SUITE(TraceRow, TraceArmModels);
+
+TYPED_TEST(TraceRow, FillsExactlyTheDeclaredChannelColumnsInOrder) {
+  using L = aic::simulation::ClosedLoop<TypeParam>;
+  std::size_t columns = 0, kinematic_offset = 0;
+  for (const auto& c : aic::simulation::trace_channels<TypeParam>()) {
+    if (c.path == "/estimate/kinematic") kinematic_offset = columns;
+    columns += static_cast<std::size_t>(c.columns);
+  }
+  aic::model::Plant<TypeParam> plant;
+  plant.kinematic_parameters << 0.45, 0.45;
+  plant.dynamic_parameters.setConstant(0.5);
+  plant.torque_limits << 150, 15;
+  auto c = aic::control::ControllerParameters<TypeParam>();
+  c.initial_kinematic_estimate << 0.5, 0.6;
+  c.initial_dynamic_estimate.setConstant(0.4);
+  const L loop(plant, c, aic::environment::FreeSpace{}, aic::path::SetPoint{{0.4, -0.5}});
+  const typename L::State s = loop.initial_state({0.3, -1.0}, {0.0, 0.0});
+  typename L::State ds;
+  typename L::Signals sig;
+  loop.evaluate(0.0, s, ds, sig);
+  // One sentinel past the row: it must stay untouched.
+  std::vector<double> row(columns + 1, -12345.0);
+  aic::simulation::fill_trace_row<TypeParam>(loop, s, sig, std::span<double>(row.data(), columns));
+  EXPECT_EQ(row.back(), -12345.0);
+  for (std::size_t i = 0; i < columns; ++i) EXPECT_NE(row[i], -12345.0) << "column " << i;
+  EXPECT_EQ(row[kinematic_offset], 0.5);
+  EXPECT_EQ(row[kinematic_offset + 1], 0.6);
 }
 
 }  // namespace

@@ -236,10 +236,8 @@ TEST(AicSimErrors, InterruptLeavesAReadableTraceSayingInterrupted) {
   }
   usleep(200000);
   ASSERT_EQ(kill(pid, SIGINT), 0);
-  int status = 0;
   // The child is not ours (started by the shell): poll until it is gone.
   for (int i = 0; i < 500 && kill(pid, 0) == 0; ++i) usleep(20000);
-  (void)status;
   ASSERT_TRUE(fs::exists(out));
   const aic::io::TraceFile f(out);
   EXPECT_EQ(f.attribute("status"), "interrupted");

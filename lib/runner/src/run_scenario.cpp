@@ -64,8 +64,6 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
   io::WriterOptions options;
   options.compression_level = scenario.output.compression;
   io::TraceWriter writer(output, channel_specs<Arm>(), options);
-  if (writer.row_size() != simulation::trace_row_size<Arm>())
-    throw io::IoError("internal error: trace row size mismatch");
   writer.set_attribute("format", std::string("aic-trace"));
   writer.set_attribute("format_version", std::int64_t{1});
   writer.set_attribute("software_version", software_version());

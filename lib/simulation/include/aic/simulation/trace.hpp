@@ -45,13 +45,6 @@ std::vector<Channel> trace_channels() {
   };
 }
 
-template <model::ArmModel Arm>
-constexpr std::size_t trace_row_size() {
-  constexpr int n = Arm::kJoints, m = Arm::kTask, r = Arm::kKinematicParameters,
-                p = Arm::kDynamicParameters;
-  return 1 + 5 * n + 6 * m + r + p + 1;
-}
-
 // Writes one row (the channels' values concatenated in declaration order) into `row`.
 template <model::ArmModel Arm>
 void fill_trace_row(const ClosedLoop<Arm>& loop, const typename ClosedLoop<Arm>::State& s,
