@@ -1,11 +1,13 @@
 // aic-sim: run one scenario YAML and write its traces to HDF5.
-// Exit codes: 0 completed; 1 the run failed (diverged or interrupted); 2 usage or config error.
+// Exit codes: 0 completed; 1 the run failed (diverged or interrupted) or its trace could not be
+// written; 2 usage or config error (including an output path that cannot be used).
 #include <unistd.h>
 
 #include <atomic>
 #include <boost/program_options.hpp>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "aic/io/trace.hpp"
@@ -30,14 +32,30 @@ void draw_progress(double t, double duration) {
   std::fflush(stderr);
 }
 
+// A write that failed: exit 1 with the one-line reason. If HDF5 could not release the file it
+// failed to close, the library would crash on it at exit; end without running its exit handlers.
+int write_failed(const aic::io::WriteError& e) {
+  std::cerr << "aic-sim: " << e.what() << "\n";
+  if (aic::io::hdf5_left_damaged()) {
+    std::cout.flush();
+    std::cerr.flush();
+    std::_Exit(kRunFailed);
+  }
+  return kRunFailed;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  aic::io::silence_hdf5_errors();
+  // Under a file-size limit (ulimit -f) a write then fails with EFBIG, reported like any failed
+  // write, instead of the signal killing the process with a core dump and a temporary file left.
+  std::signal(SIGXFSZ, SIG_IGN);
   po::options_description visible(
       "Usage: aic-sim SCENARIO.yaml -o OUT.h5 [options]\n"
       "Runs the adaptive impedance control scenario and writes its traces to OUT.h5.\n"
-      "Exit codes: 0 completed, 1 run failed (diverged or interrupted), 2 usage or config "
-      "error.\n\n"
+      "Exit codes: 0 completed, 1 run failed (diverged or interrupted, or the trace could not "
+      "be written), 2 usage or config error.\n\n"
       "Options");
   visible.add_options()("output,o", po::value<std::string>(), "HDF5 trace file to write")(
       "set", po::value<std::vector<std::string>>()->composing(),
@@ -127,6 +145,8 @@ int main(int argc, char** argv) {
   } catch (const aic::io::ConfigError& e) {
     std::cerr << "aic-sim: invalid scenario:\n" << e.what() << "\n";
     return kUsage;
+  } catch (const aic::io::WriteError& e) {
+    return write_failed(e);
   } catch (const aic::io::IoError& e) {
     std::cerr << "aic-sim: " << e.what() << "\n";
     return kUsage;

@@ -1,9 +1,14 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -197,7 +202,10 @@ TEST(TraceWriter, TemporaryFileIsRenamedOnClose) {
   const fs::path file = fresh_folder("rename") / "run.h5";
   TraceWriter writer(file, test_channels(), {});
   const fs::path temporary = writer.temporary_path();
-  EXPECT_EQ(temporary.string(), file.string() + ".tmp-" + std::to_string(::getpid()));
+  EXPECT_EQ(temporary, temporary_path_for(file));
+  const std::string prefix = file.string() + ".tmp-" + std::to_string(::getpid()) + "@";
+  EXPECT_EQ(temporary.string().substr(0, prefix.size()), prefix);
+  EXPECT_GT(temporary.string().size(), prefix.size());  // the host name follows
   EXPECT_TRUE(fs::exists(temporary));
   EXPECT_FALSE(fs::exists(file));
   write_rows(writer, 3);
@@ -245,22 +253,127 @@ TEST(TraceWriter, ParentThatIsAFileIsAnError) {
   EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
 }
 
-TEST(TraceWriter, HdfFailureIsAnIoErrorNamingTheFileAndLeavesOtherFilesAlone) {
+TEST(TraceWriter, HdfFailureIsAWriteErrorNamingTheFileAndLeavesOtherFilesAlone) {
   const fs::path folder = fresh_folder("hdf5_failure");
   const fs::path file = folder / "run.h5";
   // Something else already occupies the temporary name: the library cannot create the file.
-  const fs::path temporary = file.string() + ".tmp-" + std::to_string(::getpid());
+  const fs::path temporary = temporary_path_for(file);
   fs::create_directory(temporary);
   try {
     TraceWriter writer(file, test_channels(), {});
     FAIL() << "no error";
-  } catch (const IoError& e) {
-    const std::string prefix =
-        "cannot create trace '" + temporary.string() + "', dataset '(file)': ";
-    EXPECT_EQ(std::string(e.what()).substr(0, prefix.size()), prefix) << e.what();
+  } catch (const WriteError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "cannot write trace '" + file.string() + "': is a directory (creating the file)");
+    EXPECT_EQ(e.error_number(), EISDIR);
   }
   EXPECT_TRUE(fs::is_directory(temporary));
   EXPECT_FALSE(fs::exists(file));
+}
+
+TEST(TraceWriter, OutputPathThatIsAFolderIsAnErrorBeforeAnythingIsCreated) {
+  const fs::path folder = fresh_folder("output_is_folder");
+  const fs::path file = folder / "run.h5";
+  fs::create_directory(file);
+  try {
+    TraceWriter writer(file, test_channels(), {});
+    FAIL() << "no error";
+  } catch (const OutputPathError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write trace '" + file.string() + "': it is a folder");
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
+  EXPECT_TRUE(fs::is_empty(file));
+}
+
+// The pid of a process that has ended (its parent has reaped it).
+pid_t ended_process() {
+  const pid_t pid = ::fork();
+  if (pid == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return pid;
+}
+
+TEST(TraceWriter, AbandonedTemporariesOfEndedProcessesOnThisHostAreRemovedAndNoOthers) {
+  const fs::path folder = fresh_folder("abandoned_temporaries");
+  const fs::path file = folder / "run.h5";
+  const std::string own = temporary_path_for(file).filename().string();
+  const std::string host = own.substr(own.find('@') + 1);
+  const std::string dead = std::to_string(ended_process());
+  const std::string live = "1";  // init runs as long as the machine does
+  const std::vector<std::string> removed = {"run.h5.tmp-" + dead + "@" + host,
+                                            "run.h5.tmp-" + dead};
+  const std::vector<std::string> kept = {"run.h5.tmp-" + live + "@" + host,
+                                         "run.h5.tmp-" + live,
+                                         "run.h5.tmp-" + dead + "@another-host",
+                                         "other.h5.tmp-" + dead + "@" + host,
+                                         "run.h5.tmp-" + dead + "x",
+                                         "run.h5.tmp-",
+                                         "run.h5"};
+  for (const auto& name : removed) std::ofstream(folder / name) << "x";
+  for (const auto& name : kept) std::ofstream(folder / name) << "x";
+  fs::create_directory(folder / ("run.h5.tmp-" + dead + "@" + host + ".d"));
+
+  std::vector<std::string> gone;
+  for (const auto& p : remove_abandoned_temporaries(file)) gone.push_back(p.filename().string());
+  std::sort(gone.begin(), gone.end());
+  std::vector<std::string> expected = removed;
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(gone, expected);
+  for (const auto& name : kept) EXPECT_TRUE(fs::exists(folder / name)) << name;
+  for (const auto& name : removed) EXPECT_FALSE(fs::exists(folder / name)) << name;
+
+  // A writer does the same before it creates its own file.
+  std::ofstream(folder / removed[0]) << "x";
+  TraceWriter writer(file, test_channels(), {});
+  EXPECT_FALSE(fs::exists(folder / removed[0]));
+  for (const auto& name : kept) EXPECT_TRUE(fs::exists(folder / name)) << name;
+}
+
+// Lowers the file-size limit of this process for one scope, with SIGXFSZ ignored so that a
+// write past the limit fails with EFBIG.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    ::getrlimit(RLIMIT_FSIZE, &saved_);
+    previous_ = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit lowered = saved_;
+    lowered.rlim_cur = bytes;
+    ::setrlimit(RLIMIT_FSIZE, &lowered);
+  }
+  ~FileSizeLimit() {
+    ::setrlimit(RLIMIT_FSIZE, &saved_);
+    std::signal(SIGXFSZ, previous_);
+  }
+
+ private:
+  rlimit saved_{};
+  void (*previous_)(int) = nullptr;
+};
+
+TEST(TraceWriter, FailedWriteIsAWriteErrorWithTheReasonAndLeavesTheOldFileUntouched) {
+  const fs::path folder = fresh_folder("file_size_limit");
+  const fs::path file = folder / "run.h5";
+  std::ofstream(file) << "the previous trace";
+  {
+    TraceWriter writer(file, test_channels(), WriterOptions{64, 0});
+    FileSizeLimit limit(32 * 1024);
+    try {
+      write_rows(writer, 20000);
+      writer.close("completed", "");
+      FAIL() << "no error";
+    } catch (const WriteError& e) {
+      const std::string prefix = "cannot write trace '" + file.string() + "': file too large (";
+      EXPECT_EQ(std::string(e.what()).substr(0, prefix.size()), prefix) << e.what();
+      EXPECT_EQ(e.error_number(), EFBIG);
+    }
+    EXPECT_TRUE(writer.closed());
+    EXPECT_FALSE(fs::exists(writer.temporary_path()));
+  }
+  EXPECT_FALSE(hdf5_left_damaged());
+  EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
+  std::ifstream in(file);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "the previous trace");
 }
 
 TEST(TraceWriter, UnwritableFolderIsAnErrorAndCreatesNothing) {
@@ -273,7 +386,7 @@ TEST(TraceWriter, UnwritableFolderIsAnErrorAndCreatesNothing) {
     ADD_FAILURE() << "no error";
   } catch (const IoError& e) {
     EXPECT_EQ(std::string(e.what()), "cannot write trace '" + file.string() + "': folder '" +
-                                         folder.string() + "' is not writable: Permission denied");
+                                         folder.string() + "' is not writable: permission denied");
   }
   fs::permissions(folder, fs::perms::owner_all);
   EXPECT_TRUE(fs::is_empty(folder));

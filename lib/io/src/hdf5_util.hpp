@@ -3,13 +3,46 @@
 
 #include <H5Cpp.h>
 
+#include <cstdlib>
 #include <string>
 
 namespace aic::io::hdf5 {
 
 // The library prints its error stack by default; aic reports errors through exceptions.
 inline void silence_errors() {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   H5::Exception::dontPrint();
+}
+
+// Why the last HDF5 call failed, from the library's error stack (which is then cleared).
+struct Failure {
+  int error_number = 0;   // the errno the file driver reported, 0 if none
+  std::string innermost;  // the innermost entry's description, e.g. "unable to extend dataset"
+};
+
+// The file driver (sec2) records the operating system's errno in its entry's text:
+// "file write failed: time = ..., errno = 28, error message = 'No space left on device', ...".
+inline herr_t collect_failure(unsigned, const H5E_error2_t* entry, void* data) {
+  auto* failure = static_cast<Failure*>(data);
+  if (entry->desc == nullptr) return 0;
+  const std::string desc = entry->desc;
+  if (failure->error_number == 0) {
+    const std::size_t at = desc.find("errno = ");
+    if (at != std::string::npos) failure->error_number = std::atoi(desc.c_str() + at + 8);
+  }
+  if (failure->innermost.empty()) {
+    failure->innermost = desc.substr(0, desc.find_first_of(":\n"));
+    if (entry->func_name != nullptr)
+      failure->innermost = std::string(entry->func_name) + ": " + failure->innermost;
+  }
+  return 0;
+}
+
+inline Failure last_failure() {
+  Failure failure;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_failure, &failure);
+  H5Eclear2(H5E_DEFAULT);
+  return failure;
 }
 
 // The innermost entry of the library's error stack says why (e.g. "errno = 21, error message =

@@ -1,8 +1,12 @@
 #include <H5Cpp.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cctype>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <set>
 #include <system_error>
@@ -12,18 +16,199 @@
 
 namespace aic::io {
 
+// The writer uses HDF5's C API: it decides when each object is closed, and closing never prints
+// (the C++ API's destructors print to stderr when a close fails).
 struct TraceWriter::Hdf5 {
-  H5::H5File file;
-  std::vector<H5::DataSet> datasets;
+  hid_t file = H5I_INVALID_HID;
+  std::vector<hid_t> datasets;
 };
 
 namespace {
+
+std::atomic<bool> g_hdf5_damaged{false};
 
 // The folder that will hold `path`, for the writability check.
 std::filesystem::path folder_of(const std::filesystem::path& path) {
   std::filesystem::path parent = path.parent_path();
   return parent.empty() ? std::filesystem::path(".") : parent;
 }
+
+std::string host_name() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0 || name[0] == '\0') return "localhost";
+  std::string host(name);
+  for (char& c : host)
+    if (c == '/' || c == '@') c = '_';
+  return host;
+}
+
+// "No space left on device" -> "no space left on device".
+std::string reason_of(int error_number) {
+  std::string reason = std::strerror(error_number);
+  if (!reason.empty())
+    reason[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(reason[0])));
+  return reason;
+}
+
+// The reason of an HDF5 failure: the operating system's when the driver reported an errno,
+// else HDF5's innermost message.
+std::string reason_of(const hdf5::Failure& failure) {
+  if (failure.error_number != 0) return reason_of(failure.error_number);
+  if (!failure.innermost.empty()) return "HDF5: " + failure.innermost;
+  return "HDF5 reported an error without a reason";
+}
+
+// After a failed write HDF5 keeps the data it could not write and writes it again when its
+// objects are closed; if the file close fails too, HDF5 1.10 keeps a damaged file object (and
+// crashes on it when the library shuts down). A file being discarded is never read again, so its
+// descriptor is pointed at /dev/null first: every close then succeeds and frees everything.
+void detach_from_disk(hid_t file) noexcept {
+  void* handle = nullptr;
+  if (H5Fget_vfd_handle(file, H5P_DEFAULT, &handle) < 0 || handle == nullptr) {
+    H5Eclear2(H5E_DEFAULT);
+    return;
+  }
+  const int fd = *static_cast<int*>(handle);
+  const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+  if (null < 0) return;
+  if (fd >= 0 && fd != null) ::dup2(null, fd);
+  ::close(null);
+}
+
+// A variable-length UTF-8 string attribute on an HDF5 object, replacing one of the same name.
+bool write_string_attribute(hid_t object, const std::string& name, const std::string& value) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  if (type < 0) return false;
+  bool ok = H5Tset_size(type, H5T_VARIABLE) >= 0 && H5Tset_cset(type, H5T_CSET_UTF8) >= 0;
+  if (ok && H5Aexists(object, name.c_str()) > 0) ok = H5Adelete(object, name.c_str()) >= 0;
+  const hid_t space = ok ? H5Screate(H5S_SCALAR) : H5I_INVALID_HID;
+  const hid_t attribute =
+      space >= 0 ? H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT)
+                 : H5I_INVALID_HID;
+  const char* text = value.c_str();
+  ok = attribute >= 0 && H5Awrite(attribute, type, &text) >= 0;
+  if (attribute >= 0) ok = H5Aclose(attribute) >= 0 && ok;
+  if (space >= 0) H5Sclose(space);
+  H5Tclose(type);
+  return ok;
+}
+
+bool write_integer_attribute(hid_t object, const std::string& name, std::int64_t value) {
+  if (H5Aexists(object, name.c_str()) > 0 && H5Adelete(object, name.c_str()) < 0) return false;
+  const hid_t space = H5Screate(H5S_SCALAR);
+  if (space < 0) return false;
+  const hid_t attribute =
+      H5Acreate2(object, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT);
+  bool ok = attribute >= 0 && H5Awrite(attribute, H5T_NATIVE_INT64, &value) >= 0;
+  if (attribute >= 0) ok = H5Aclose(attribute) >= 0 && ok;
+  H5Sclose(space);
+  return ok;
+}
+
+bool link_exists(hid_t file, const std::string& path) {
+  std::size_t slash = path.find('/', 1);
+  while (true) {
+    if (H5Lexists(file, path.substr(0, slash).c_str(), H5P_DEFAULT) <= 0) return false;
+    if (slash == std::string::npos) return true;
+    slash = path.find('/', slash + 1);
+  }
+}
+
+bool ensure_groups(hid_t file, const std::string& path) {
+  std::size_t slash = path.find('/', 1);
+  while (slash != std::string::npos) {
+    const std::string group = path.substr(0, slash);
+    if (!link_exists(file, group)) {
+      const hid_t id = H5Gcreate2(file, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      if (id < 0 || H5Gclose(id) < 0) return false;
+    }
+    slash = path.find('/', slash + 1);
+  }
+  return true;
+}
+
+// A chunked, extendible float64 dataset of `columns` columns (rank 1 when not vector valued).
+hid_t create_channel(hid_t file, const ChannelSpec& c, const WriterOptions& options) {
+  const int rank = c.vector_valued ? 2 : 1;
+  const hsize_t dims[2] = {0, c.columns};
+  const hsize_t max_dims[2] = {H5S_UNLIMITED, c.columns};
+  const hsize_t chunk[2] = {options.chunk_rows, c.columns};
+  const hid_t space = H5Screate_simple(rank, dims, max_dims);
+  const hid_t properties = H5Pcreate(H5P_DATASET_CREATE);
+  hid_t dataset = H5I_INVALID_HID;
+  bool ok = space >= 0 && properties >= 0 && H5Pset_chunk(properties, rank, chunk) >= 0;
+  if (ok && options.compression_level > 0) {
+    // Byte-shuffling float64 helps deflate (ratio and speed).
+    ok = H5Pset_shuffle(properties) >= 0 &&
+         H5Pset_deflate(properties, static_cast<unsigned>(options.compression_level)) >= 0;
+  }
+  if (ok) {
+    dataset = H5Dcreate2(file, c.path.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, properties,
+                         H5P_DEFAULT);
+  }
+  if (properties >= 0) H5Pclose(properties);
+  if (space >= 0) H5Sclose(space);
+  if (dataset >= 0 && (!write_string_attribute(dataset, "units", c.units) ||
+                       !write_string_attribute(dataset, "description", c.description))) {
+    H5Dclose(dataset);
+    return H5I_INVALID_HID;
+  }
+  return dataset;
+}
+
+// `digits` or `digits@host` after ".tmp-": the pid, and whether the file is this host's.
+bool parse_temporary_suffix(const std::string& suffix, const std::string& host, long& pid) {
+  const std::size_t at = suffix.find('@');
+  const std::string digits = suffix.substr(0, at);
+  if (digits.empty() || digits.size() > 9 ||
+      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return false;
+  }
+  if (at != std::string::npos && suffix.substr(at + 1) != host) return false;
+  pid = std::stol(digits);
+  return pid > 0;
+}
+
+}  // namespace
+
+void silence_hdf5_errors() noexcept {
+  hdf5::silence_errors();
+}
+
+bool hdf5_left_damaged() noexcept {
+  return g_hdf5_damaged.load();
+}
+
+std::filesystem::path temporary_path_for(const std::filesystem::path& final_path) {
+  std::filesystem::path temporary = final_path;
+  temporary += ".tmp-" + std::to_string(::getpid()) + "@" + host_name();
+  return temporary;
+}
+
+std::vector<std::filesystem::path> remove_abandoned_temporaries(
+    const std::filesystem::path& final_path) {
+  std::vector<std::filesystem::path> removed;
+  const std::string prefix = final_path.filename().string() + ".tmp-";
+  const std::string host = host_name();
+  std::error_code ec;
+  std::filesystem::directory_iterator it(folder_of(final_path), ec);
+  for (; !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    long pid = 0;
+    if (!parse_temporary_suffix(name.substr(prefix.size()), host, pid)) continue;
+    std::error_code status_ec;
+    if (!std::filesystem::is_regular_file(it->symlink_status(status_ec))) continue;
+    // Only a process that does not exist is known not to write it any more; EPERM means it
+    // exists (another user's).
+    if (pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    std::error_code remove_ec;
+    if (std::filesystem::remove(it->path(), remove_ec)) removed.push_back(it->path());
+  }
+  return removed;
+}
+
+namespace {
 
 void validate_channels(const std::vector<ChannelSpec>& channels, const std::string& file) {
   std::set<std::string> seen;
@@ -55,22 +240,14 @@ void validate_channels(const std::vector<ChannelSpec>& channels, const std::stri
   }
 }
 
-void ensure_groups(H5::H5File& file, const std::string& path) {
-  std::size_t slash = path.find('/', 1);
-  while (slash != std::string::npos) {
-    const std::string group = path.substr(0, slash);
-    if (!hdf5::exists(file, group)) file.createGroup(group);
-    slash = path.find('/', slash + 1);
-  }
-}
-
 }  // namespace
 
 TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSpec> channels,
                          WriterOptions options)
     : final_path_(std::move(final_path)), channels_(std::move(channels)), options_(options) {
   const std::string name = final_path_.string();
-  if (final_path_.filename().empty()) throw IoError("trace '" + name + "': not a file name");
+  if (final_path_.filename().empty())
+    throw OutputPathError("trace '" + name + "': not a file name");
   validate_channels(channels_, name);
   if (options_.chunk_rows == 0) throw IoError("trace '" + name + "': chunk_rows must be ≥ 1");
   if (options_.compression_level < 0 || options_.compression_level > 9) {
@@ -80,18 +257,28 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
   const std::filesystem::path folder = folder_of(final_path_);
   std::error_code ec;
   if (!std::filesystem::exists(folder, ec)) {
-    throw IoError("cannot write trace '" + name + "': folder '" + folder.string() +
-                  "' does not exist");
+    throw OutputPathError("cannot write trace '" + name + "': folder '" + folder.string() +
+                          "' does not exist");
   }
   if (!std::filesystem::is_directory(folder, ec)) {
-    throw IoError("cannot write trace '" + name + "': '" + folder.string() + "' is not a folder");
+    throw OutputPathError("cannot write trace '" + name + "': '" + folder.string() +
+                          "' is not a folder");
   }
   if (::access(folder.c_str(), W_OK | X_OK) != 0) {
-    throw IoError("cannot write trace '" + name + "': folder '" + folder.string() +
-                  "' is not writable: " + std::strerror(errno));
+    throw OutputPathError("cannot write trace '" + name + "': folder '" + folder.string() +
+                          "' is not writable: " + reason_of(errno));
   }
-  temporary_path_ = final_path_;
-  temporary_path_ += ".tmp-" + std::to_string(::getpid());
+  // The rename at the end replaces a file, never a folder or a device.
+  const std::filesystem::file_status existing = std::filesystem::symlink_status(final_path_, ec);
+  if (std::filesystem::is_directory(existing)) {
+    throw OutputPathError("cannot write trace '" + name + "': it is a folder");
+  }
+  if (std::filesystem::exists(existing) && !std::filesystem::is_regular_file(existing) &&
+      !std::filesystem::is_symlink(existing)) {
+    throw OutputPathError("cannot write trace '" + name + "': it exists and is not a regular file");
+  }
+  remove_abandoned_temporaries(final_path_);
+  temporary_path_ = temporary_path_for(final_path_);
 
   for (const ChannelSpec& c : channels_) {
     offsets_.push_back(row_size_);
@@ -104,34 +291,14 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
 
   hdf5::silence_errors();
   hdf5_ = std::make_unique<Hdf5>();
-  std::string current = "(file)";
-  try {
-    hdf5_->file = H5::H5File(temporary_path_.string(), H5F_ACC_TRUNC);
-    created_ = true;
-    for (const ChannelSpec& c : channels_) {
-      current = c.path;
-      ensure_groups(hdf5_->file, c.path);
-      const int rank = c.vector_valued ? 2 : 1;
-      const hsize_t dims[2] = {0, c.columns};
-      const hsize_t max_dims[2] = {H5S_UNLIMITED, c.columns};
-      const hsize_t chunk[2] = {options_.chunk_rows, c.columns};
-      H5::DataSpace space(rank, dims, max_dims);
-      H5::DSetCreatPropList properties;
-      properties.setChunk(rank, chunk);
-      if (options_.compression_level > 0) {
-        properties.setShuffle();  // byte-shuffling float64 helps deflate (ratio and speed)
-        properties.setDeflate(options_.compression_level);
-      }
-      H5::DataSet dataset =
-          hdf5_->file.createDataSet(c.path, H5::PredType::IEEE_F64LE, space, properties);
-      hdf5::write_string_attribute(dataset, "units", c.units);
-      hdf5::write_string_attribute(dataset, "description", c.description);
-      hdf5_->datasets.push_back(dataset);
-    }
-  } catch (const H5::Exception& e) {
-    discard();
-    throw IoError("cannot create trace '" + temporary_path_.string() + "', dataset '" + current +
-                  "': " + hdf5::message(e));
+  created_ = true;  // the name holds this process's id: whatever is there is this writer's
+  hdf5_->file = H5Fcreate(temporary_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (hdf5_->file < 0) fail("creating the file");
+  for (const ChannelSpec& c : channels_) {
+    if (!ensure_groups(hdf5_->file, c.path)) fail("creating the groups of dataset " + c.path);
+    const hid_t dataset = create_channel(hdf5_->file, c, options_);
+    if (dataset < 0) fail("creating dataset " + c.path);
+    hdf5_->datasets.push_back(dataset);
   }
 }
 
@@ -141,42 +308,39 @@ TraceWriter::~TraceWriter() {
 
 void TraceWriter::discard() noexcept {
   if (hdf5_) {
-    try {
-      hdf5_->datasets.clear();
-      hdf5_->file.close();
-    } catch (...) {
-      // The file is deleted below anyway.
+    if (hdf5_->file >= 0) {
+      detach_from_disk(hdf5_->file);
+      for (hid_t dataset : hdf5_->datasets) H5Dclose(dataset);
+      if (H5Fclose(hdf5_->file) < 0) g_hdf5_damaged.store(true);
     }
+    H5Eclear2(H5E_DEFAULT);
     hdf5_.reset();
   }
   if (created_) {  // never delete what this writer did not create
     std::error_code ec;
-    std::filesystem::remove(temporary_path_, ec);
+    if (std::filesystem::is_regular_file(std::filesystem::symlink_status(temporary_path_, ec)))
+      std::filesystem::remove(temporary_path_, ec);
     created_ = false;
   }
 }
 
+void TraceWriter::fail(const std::string& doing) {
+  const hdf5::Failure failure = hdf5::last_failure();
+  discard();
+  closed_ = true;
+  throw WriteError("cannot write trace '" + final_path_.string() + "': " + reason_of(failure) +
+                       " (" + doing + ")",
+                   failure.error_number);
+}
+
 void TraceWriter::set_attribute(const std::string& name, const std::string& value) {
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
-  try {
-    hdf5::write_string_attribute(hdf5_->file, name, value);
-  } catch (const H5::Exception& e) {
-    throw IoError("trace '" + temporary_path_.string() + "': cannot set attribute '" + name +
-                  "': " + hdf5::message(e));
-  }
+  if (!write_string_attribute(hdf5_->file, name, value)) fail("writing attribute " + name);
 }
 
 void TraceWriter::set_attribute(const std::string& name, std::int64_t value) {
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
-  try {
-    if (hdf5_->file.attrExists(name)) hdf5_->file.removeAttr(name);
-    H5::Attribute attribute =
-        hdf5_->file.createAttribute(name, H5::PredType::STD_I64LE, H5::DataSpace(H5S_SCALAR));
-    attribute.write(H5::PredType::NATIVE_INT64, &value);
-  } catch (const H5::Exception& e) {
-    throw IoError("trace '" + temporary_path_.string() + "': cannot set attribute '" + name +
-                  "': " + hdf5::message(e));
-  }
+  if (!write_integer_attribute(hdf5_->file, name, value)) fail("writing attribute " + name);
 }
 
 std::span<double> TraceWriter::next_row() {
@@ -202,27 +366,28 @@ void TraceWriter::flush() {
   const hsize_t total = rows_written_ + rows;
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     const ChannelSpec& c = channels_[i];
-    try {
-      H5::DataSet& dataset = hdf5_->datasets[i];
-      const hsize_t new_dims[2] = {total, c.columns};
-      dataset.extend(new_dims);
-      H5::DataSpace file_space = dataset.getSpace();
-      const hsize_t file_start[2] = {rows_written_, 0};
-      const hsize_t count[2] = {rows, c.columns};
-      file_space.selectHyperslab(H5S_SELECT_SET, count, file_start);
-      // Gather this channel's columns from the row buffer into a contiguous block: much faster
-      // than letting HDF5 walk a strided memory selection.
-      double* block = gather_.data();
-      for (std::size_t r = 0; r < buffered_; ++r) {
-        const double* row = buffer_.data() + r * row_size_ + offsets_[i];
-        std::copy(row, row + c.columns, block + r * c.columns);
-      }
-      H5::DataSpace memory_space(2, count);
-      dataset.write(block, H5::PredType::NATIVE_DOUBLE, memory_space, file_space);
-    } catch (const H5::Exception& e) {
-      throw IoError("trace '" + temporary_path_.string() + "': cannot write dataset '" + c.path +
-                    "': " + hdf5::message(e));
+    const hid_t dataset = hdf5_->datasets[i];
+    const int rank = c.vector_valued ? 2 : 1;
+    const hsize_t new_dims[2] = {total, c.columns};
+    if (H5Dset_extent(dataset, new_dims) < 0) fail("extending dataset " + c.path);
+    // Gather this channel's columns from the row buffer into a contiguous block: much faster
+    // than letting HDF5 walk a strided memory selection.
+    double* block = gather_.data();
+    for (std::size_t r = 0; r < buffered_; ++r) {
+      const double* row = buffer_.data() + r * row_size_ + offsets_[i];
+      std::copy(row, row + c.columns, block + r * c.columns);
     }
+    const hsize_t file_start[2] = {rows_written_, 0};
+    const hsize_t count[2] = {rows, c.columns};
+    const hid_t file_space = H5Dget_space(dataset);
+    const hid_t memory_space = H5Screate_simple(rank, count, nullptr);
+    const bool ok =
+        file_space >= 0 && memory_space >= 0 &&
+        H5Sselect_hyperslab(file_space, H5S_SELECT_SET, file_start, nullptr, count, nullptr) >= 0 &&
+        H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memory_space, file_space, H5P_DEFAULT, block) >= 0;
+    if (memory_space >= 0) H5Sclose(memory_space);
+    if (file_space >= 0) H5Sclose(file_space);
+    if (!ok) fail("writing dataset " + c.path);
   }
   rows_written_ = total;
   buffered_ = 0;
@@ -230,61 +395,80 @@ void TraceWriter::flush() {
 
 void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
-  std::string current = "/summary";
-  try {
-    if (!hdf5::exists(hdf5_->file, "/summary")) hdf5_->file.createGroup("/summary");
-    for (const SummaryEntry& entry : entries) {
-      current = "/summary/" + entry.name;
-      if (entry.name.empty() || entry.name.find('/') != std::string::npos) {
-        throw IoError("trace '" + temporary_path_.string() + "': summary entry '" + entry.name +
-                      "': a name must be non-empty and contain no '/'");
-      }
-      if (hdf5::exists(hdf5_->file, current)) {
-        throw IoError("trace '" + temporary_path_.string() + "': summary entry '" + entry.name +
-                      "' written twice");
-      }
-      if (entry.scalar && entry.values.size() != 1) {
-        throw IoError("trace '" + temporary_path_.string() + "': summary entry '" + entry.name +
-                      "' is scalar but has " + std::to_string(entry.values.size()) + " values");
-      }
-      const hsize_t dims[1] = {entry.values.size()};
-      H5::DataSpace space = entry.scalar ? H5::DataSpace(H5S_SCALAR) : H5::DataSpace(1, dims);
-      H5::DataSet dataset = hdf5_->file.createDataSet(current, H5::PredType::IEEE_F64LE, space);
-      if (!entry.values.empty()) dataset.write(entry.values.data(), H5::PredType::NATIVE_DOUBLE);
-      hdf5::write_string_attribute(dataset, "units", entry.units);
-      hdf5::write_string_attribute(dataset, "description", entry.description);
+  for (const SummaryEntry& entry : entries) {
+    if (entry.name.empty() || entry.name.find('/') != std::string::npos) {
+      throw IoError("trace '" + final_path_.string() + "': summary entry '" + entry.name +
+                    "': a name must be non-empty and contain no '/'");
     }
-  } catch (const H5::Exception& e) {
-    throw IoError("trace '" + temporary_path_.string() + "': cannot write dataset '" + current +
-                  "': " + hdf5::message(e));
+    if (entry.scalar && entry.values.size() != 1) {
+      throw IoError("trace '" + final_path_.string() + "': summary entry '" + entry.name +
+                    "' is scalar but has " + std::to_string(entry.values.size()) + " values");
+    }
+  }
+  const hid_t file = hdf5_->file;
+  if (!link_exists(file, "/summary")) {
+    const hid_t group = H5Gcreate2(file, "/summary", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (group < 0 || H5Gclose(group) < 0) fail("creating group /summary");
+  }
+  for (const SummaryEntry& entry : entries) {
+    const std::string path = "/summary/" + entry.name;
+    if (link_exists(file, path)) {
+      throw IoError("trace '" + final_path_.string() + "': summary entry '" + entry.name +
+                    "' written twice");
+    }
+    const hsize_t dims[1] = {entry.values.size()};
+    const hid_t space = entry.scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, dims, nullptr);
+    const hid_t dataset = space >= 0 ? H5Dcreate2(file, path.c_str(), H5T_IEEE_F64LE, space,
+                                                  H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)
+                                     : H5I_INVALID_HID;
+    bool ok = dataset >= 0 &&
+              (entry.values.empty() || H5Dwrite(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL,
+                                                H5P_DEFAULT, entry.values.data()) >= 0) &&
+              write_string_attribute(dataset, "units", entry.units) &&
+              write_string_attribute(dataset, "description", entry.description);
+    if (dataset >= 0) ok = H5Dclose(dataset) >= 0 && ok;
+    if (space >= 0) H5Sclose(space);
+    if (!ok) fail("writing dataset " + path);
   }
 }
 
 void TraceWriter::close(std::string_view status, std::string_view message) {
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
-  try {
-    flush();
-    set_attribute("status", std::string(status));
-    set_attribute("status_message", std::string(message));
-    try {
-      hdf5_->datasets.clear();
-      hdf5_->file.close();
-    } catch (const H5::Exception& e) {
-      throw IoError("trace '" + temporary_path_.string() + "': cannot close: " + hdf5::message(e));
-    }
-    hdf5_.reset();
-    std::error_code ec;
-    std::filesystem::rename(temporary_path_, final_path_, ec);
-    if (!ec) created_ = false;
-    if (ec) {
-      throw IoError("cannot rename trace '" + temporary_path_.string() + "' to '" +
-                    final_path_.string() + "': " + ec.message());
-    }
-  } catch (...) {
+  flush();
+  set_attribute("status", std::string(status));
+  set_attribute("status_message", std::string(message));
+  // Closing a dataset writes the chunks HDF5 still caches: the place a full disk is usually
+  // found. A failed dataset close releases the dataset all the same.
+  while (!hdf5_->datasets.empty()) {
+    const hid_t dataset = hdf5_->datasets.back();
+    hdf5_->datasets.pop_back();
+    if (H5Dclose(dataset) < 0) fail("writing dataset " + channels_[hdf5_->datasets.size()].path);
+  }
+  // The file's own metadata is written last. Should that fail, HDF5 cannot be made to release
+  // the file (see detach_from_disk): it is left open and the temporary file is removed.
+  const hid_t file = hdf5_->file;
+  hdf5_->file = H5I_INVALID_HID;
+  if (H5Fclose(file) < 0) {
+    g_hdf5_damaged.store(true);
+    fail("writing the file's metadata");
+  }
+  hdf5_.reset();
+  std::error_code ec;
+  std::filesystem::rename(temporary_path_, final_path_, ec);
+  if (ec) {
+    const std::filesystem::path folder = folder_of(final_path_);
+    std::error_code exists_ec;
+    const std::string note =
+        std::filesystem::is_directory(folder, exists_ec)
+            ? "renaming the temporary file " + temporary_path_.string()
+            : "the folder '" + folder.string() + "' was removed during the run";
     discard();
     closed_ = true;
-    throw;
+    throw WriteError("cannot write trace '" + final_path_.string() + "': " + reason_of(ec.value()) +
+                         " (" + note + ")",
+                     ec.value());
   }
+  created_ = false;
   closed_ = true;
 }
 

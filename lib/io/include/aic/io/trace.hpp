@@ -21,6 +21,47 @@ class IoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The output path cannot be used: its folder is missing or not writable, or the path names a
+// folder or something other than a regular file. Found before anything is written.
+class OutputPathError : public IoError {
+ public:
+  using IoError::IoError;
+};
+
+// Writing a trace failed: no space left on the device, an I/O error, a file-size limit, the
+// folder removed during the run. The message is one line naming the file and the operating
+// system's reason (or HDF5's, when the failure is not the operating system's). By the time it is
+// thrown the temporary file is removed and a file at the final path is untouched.
+class WriteError : public IoError {
+ public:
+  WriteError(const std::string& message, int error_number)
+      : IoError(message), error_number_(error_number) {}
+  // The errno of the failure (e.g. ENOSPC), 0 when HDF5 did not say.
+  int error_number() const noexcept { return error_number_; }
+
+ private:
+  int error_number_;
+};
+
+// Turns off HDF5's automatic printing of its error stack for the whole process: aic reports
+// errors itself, in one line. Programs call it first; the writer and reader call it too.
+void silence_hdf5_errors() noexcept;
+
+// True after HDF5 failed to close a file it had open for writing (an I/O error while it wrote
+// its last metadata). HDF5 1.10 then keeps a damaged file object that it dereferences when the
+// library shuts down at exit, so a program should end with std::_Exit after reporting the error.
+bool hdf5_left_damaged() noexcept;
+
+// The temporary file a writer of `final_path` uses: `<final>.tmp-<pid>@<host>`.
+std::filesystem::path temporary_path_for(const std::filesystem::path& final_path);
+
+// Removes the temporary files of `final_path` left by writers that no longer run (killed with
+// SIGKILL, or the machine stopped): `<final>.tmp-<pid>@<host>` of this host whose process does
+// not exist (kill(pid, 0) fails with ESRCH), and the older `<final>.tmp-<pid>` form likewise.
+// A live process's file, or another host's, is never touched. Returns the files removed.
+std::vector<std::filesystem::path> remove_abandoned_temporaries(
+    const std::filesystem::path& final_path);
+
 // One dataset of the trace, e.g. {"/joint/position", 2, true, "rad", "joint position q"}.
 struct ChannelSpec {
   std::string path;           // absolute dataset path; intermediate groups are created
@@ -44,14 +85,17 @@ struct SummaryEntry {
   std::string description;
 };
 
-// Writes to `<final>.tmp-<pid>` and renames it to `<final>` on close(). Not copyable.
+// Writes to temporary_path_for(final) and renames it to `<final>` on close(). Not copyable.
+// Every failure of the file system is a WriteError, after which the temporary file is gone.
 // A row is the values of all channels concatenated in declaration order; appending a row never
 // allocates (one buffer of chunk_rows rows, written one hyperslab per dataset when full; both
 // buffers are allocated by the constructor).
 class TraceWriter {
  public:
-  // Checks that the folder exists and is writable (before creating anything), creates the
-  // temporary file and every dataset. Throws IoError.
+  // Checks that the folder exists and is writable and that the final path is not a folder
+  // (OutputPathError, before creating anything), removes abandoned temporaries of the final path,
+  // creates the temporary file and every dataset (WriteError). Throws IoError for a bad
+  // declaration of channels.
   TraceWriter(std::filesystem::path final_path, std::vector<ChannelSpec> channels,
               WriterOptions options = {});
   TraceWriter(const TraceWriter&) = delete;
@@ -79,7 +123,7 @@ class TraceWriter {
   void write_summary(const std::vector<SummaryEntry>& entries);
 
   // Flushes, sets the root attributes `status` and `status_message`, closes the file and renames
-  // it to the final path (replacing a file of that name). Throws IoError; after a failure the
+  // it to the final path (replacing a file of that name). Throws WriteError; after a failure the
   // temporary file is removed.
   void close(std::string_view status, std::string_view message);
   bool closed() const noexcept { return closed_; }
@@ -88,6 +132,8 @@ class TraceWriter {
   struct Hdf5;  // the HDF5 objects, kept out of this header
   void flush();
   void discard() noexcept;
+  // Discards the file and throws the WriteError of the HDF5 failure that just happened.
+  [[noreturn]] void fail(const std::string& doing);
 
   std::filesystem::path final_path_;
   std::filesystem::path temporary_path_;
