@@ -138,6 +138,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cmp::silence_hdf5_errors();
   try {
     return run(argc, argv);
   } catch (const po::error& e) {

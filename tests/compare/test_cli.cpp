@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -164,6 +165,19 @@ TEST_F(CliTest, NonHdf5FileExitsTwo) {
   const Outcome o = run({text.string(), reference_});
   EXPECT_EQ(o.status, 2);
   EXPECT_EQ(o.err, "aic-compare: error: " + text.string() + ": not an HDF5 file\n");
+}
+
+TEST_F(CliTest, TruncatedTraceExitsTwoWithOneLineAndNoHdf5ErrorStack) {
+  const auto truncated = dir_.file("truncated.h5");
+  std::filesystem::copy_file(reference_, truncated);
+  std::filesystem::resize_file(truncated, std::filesystem::file_size(truncated) / 2);
+  const Outcome o = run({reference_, truncated.string()});
+  EXPECT_EQ(o.status, 2);
+  const std::string prefix = "aic-compare: error: " + truncated.string() + ": ";
+  EXPECT_EQ(o.err.substr(0, prefix.size()), prefix) << o.err;
+  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+  EXPECT_EQ(o.err.find("HDF5-DIAG"), std::string::npos) << o.err;
+  EXPECT_EQ(o.err.find("#000"), std::string::npos) << o.err;
 }
 
 TEST_F(CliTest, Hdf5FileThatIsNotATraceExitsTwo) {

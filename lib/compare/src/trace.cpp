@@ -137,6 +137,34 @@ void check_time(const TraceDataset& time, const std::string& file) {
 
 }  // namespace
 
+void silence_hdf5_errors() noexcept {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  H5::Exception::dontPrint();
+}
+
+namespace {
+
+// HDF5's exceptions name only the failing call; the innermost entry of its error stack says why
+// (e.g. "truncated file: eof = 1024, ..."). Clears the stack.
+herr_t innermost_entry(unsigned, const H5E_error2_t* entry, void* data) {
+  auto* text = static_cast<std::string*>(data);
+  if (text->empty() && entry->desc != nullptr) *text = entry->desc;
+  return 0;
+}
+
+std::string hdf5_reason(const H5::Exception& e) {
+  std::string innermost;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost_entry, &innermost);
+  H5Eclear2(H5E_DEFAULT);
+  std::string reason = e.getDetailMsg();
+  if (!innermost.empty() && innermost != reason) reason += ": " + innermost;
+  for (char& c : reason)
+    if (c == '\n') c = ' ';
+  return reason;
+}
+
+}  // namespace
+
 TraceFile read_trace(const std::string& file) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -145,7 +173,7 @@ TraceFile read_trace(const std::string& file) {
   if (fs::is_directory(status)) throw Error(file + ": is a directory, not a trace file");
   if (!std::ifstream(file, std::ios::binary)) throw Error(file + ": cannot open for reading");
 
-  H5::Exception::dontPrint();
+  silence_hdf5_errors();
   bool is_hdf5 = false;
   try {
     is_hdf5 = H5::H5File::isHdf5(file);
@@ -179,7 +207,7 @@ TraceFile read_trace(const std::string& file) {
               [](const TraceDataset& a, const TraceDataset& b) { return a.path < b.path; });
     trace.datasets = std::move(datasets);
   } catch (const H5::Exception& e) {
-    throw Error(file + ": cannot read the HDF5 file: " + e.getDetailMsg());
+    throw Error(file + ": cannot read the HDF5 file: " + hdf5_reason(e));
   }
   return trace;
 }

@@ -54,4 +54,8 @@ inline constexpr long long kSupportedFormatVersion = 1;
 /// not the length of /time.
 [[nodiscard]] TraceFile read_trace(const std::string& file);
 
+/// Turns off HDF5's automatic printing of its error stack for the whole process; read_trace
+/// reports HDF5's reason in its Error instead. aic-compare calls it first.
+void silence_hdf5_errors() noexcept;
+
 }  // namespace aic::compare
