@@ -14,6 +14,7 @@ Layout of a sweep folder OUT:
 
 import csv
 import datetime
+import errno
 import glob
 import hashlib
 import io
@@ -22,6 +23,7 @@ import math
 import os
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -42,23 +44,108 @@ class SweepError(Exception):
     """An error that stops the sweep before any run starts; the message says what and where."""
 
 
+# A full disk (or quota) stops the sweep: every later run would fail the same way, each after
+# integrating for its whole duration. The operating system's words, as aic-sim reports them.
+DISK_FULL_ERRNOS = (errno.ENOSPC, errno.EDQUOT)
+DISK_FULL_REASONS = tuple(os.strerror(e)[0].lower() + os.strerror(e)[1:]
+                          for e in DISK_FULL_ERRNOS)
+
+
+def is_disk_full(error):
+    """True for an OSError of a full disk or quota, or a message that says so."""
+    if isinstance(error, OSError):
+        return error.errno in DISK_FULL_ERRNOS
+    return any(reason in str(error) for reason in DISK_FULL_REASONS)
+
+
 # ---------------------------------------------------------------------------------------------
 # Files
 
 
+def host_name():
+    """This machine's name as it appears in temporary file names (as aic-sim writes it)."""
+    return (socket.gethostname() or "localhost").replace("/", "_").replace("@", "_")
+
+
+def temporary_path(path, pid=None):
+    """`PATH.tmp-<pid>@<host>`: the temporary file a process writes before renaming it."""
+    return f"{path}.tmp-{os.getpid() if pid is None else pid}@{host_name()}"
+
+
+def _process_ended(pid):
+    """True when no process `pid` runs: it does not exist, or it is a zombie (it has exited and
+    waits for its parent to reap it)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except PermissionError:  # it exists, as another user's process
+        pass
+    try:
+        with open(f"/proc/{pid}/stat", encoding="utf-8", errors="replace") as stream:
+            return stream.read().rsplit(")", 1)[1].split()[0] == "Z"
+    except (OSError, IndexError):
+        return False
+
+
+def remove_abandoned_temporaries(path):
+    """Removes `PATH.tmp-<pid>@<host>` (and the older `PATH.tmp-<pid>`) of this host whose
+    process no longer runs: left by a process killed with SIGKILL. A live process's file, or
+    another host's, is never touched. Returns the paths removed."""
+    folder, name = os.path.split(path)
+    prefix = name + ".tmp-"
+    host = host_name()
+    removed = []
+    try:
+        entries = os.listdir(folder or ".")
+    except OSError:
+        return removed
+    for entry in entries:
+        if not entry.startswith(prefix):
+            continue
+        digits, at, entry_host = entry[len(prefix):].partition("@")
+        if not digits.isdigit() or len(digits) > 9 or (at and entry_host != host):
+            continue
+        pid = int(digits)
+        candidate = os.path.join(folder, entry)
+        if pid <= 0 or pid == os.getpid() or not _process_ended(pid):
+            continue
+        if os.path.islink(candidate) or not os.path.isfile(candidate):
+            continue
+        try:
+            os.unlink(candidate)
+            removed.append(candidate)
+        except FileNotFoundError:
+            pass
+    return removed
+
+
 def atomic_write(path, text):
-    """Writes `text` to `path` through a temporary file in the same folder and a rename."""
-    tmp = f"{path}.tmp-{os.getpid()}"
+    """Writes `text` to `path` through a temporary file in the same folder, fsync and a rename:
+    `path` holds either its previous content or all of `text`, whatever happens (a full disk,
+    SIGKILL, a power cut). Temporaries of killed writers are removed first."""
+    remove_abandoned_temporaries(path)
+    tmp = temporary_path(path)
     try:
         with open(tmp, "w", encoding="utf-8", newline="") as stream:
             stream.write(text)
             stream.flush()
             os.fsync(stream.fileno())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as error:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(error, OSError) and error.errno is not None:
+            raise OSError(error.errno, error.strerror, path) from None  # name the real file
         raise
+    try:  # the rename itself survives a power cut once the folder is synced
+        folder = os.open(os.path.dirname(path) or ".", os.O_RDONLY)
+        try:
+            os.fsync(folder)
+        finally:
+            os.close(folder)
+    except OSError:
+        pass
 
 
 def read_json(path):
@@ -299,10 +386,20 @@ def write_result(folder, result):
     atomic_write(os.path.join(folder, "result.json"), json.dumps(result, indent=1) + "\n")
 
 
+def _h5py():
+    """h5py with HDF5's automatic error printing off (h5py turns it off when imported; this says
+    so where the sweep reads traces): errors arrive as exceptions, reported in one line."""
+    import h5py
+    silence = getattr(getattr(h5py, "_errors", None), "silence_errors", None)
+    if silence is not None:
+        silence()
+    return h5py
+
+
 def trace_status(path):
     """(status, status_message) from a trace's root attributes, or (None, why not)."""
     try:
-        import h5py
+        h5py = _h5py()
         with h5py.File(path, "r") as trace:
             status = trace.attrs.get("status")
             message = trace.attrs.get("status_message", "")
@@ -322,11 +419,12 @@ class Running:
         self.run = run
         self.folder = run_folder(out_dir, run)
         os.makedirs(self.folder, exist_ok=True)
-        for stale in ["result.json", "trace.h5"] + [os.path.basename(p) for p in glob.glob(
-                os.path.join(glob.escape(self.folder), "trace.h5.tmp*"))]:
+        for stale in ("result.json", "trace.h5"):
             path = os.path.join(self.folder, stale)
             if os.path.exists(path):
                 os.unlink(path)
+        # Left by an aic-sim killed with the sweep; aic-sim would remove them too.
+        remove_abandoned_temporaries(os.path.join(self.folder, "trace.h5"))
         command = [plan["aic_sim"], plan["base"]]
         for key, value in run["set"]:
             command += ["--set", f"{key}={value}"]
@@ -353,18 +451,27 @@ class Running:
     def finish(self, code):
         """Records the outcome of the finished process in result.json; returns the result."""
         elapsed = time.monotonic() - self.started
-        self.log.close()
+        try:
+            self.log.close()
+        except OSError:
+            pass
         # aic-sim renames its temporary file when it closes the trace; one left behind is
-        # from a process that was killed.
-        for leftover in glob.glob(os.path.join(glob.escape(self.folder), "trace.h5.tmp*")):
+        # from this process killed by a signal.
+        leftover = temporary_path(os.path.join(self.folder, "trace.h5"), self.process.pid)
+        if os.path.exists(leftover):
             os.unlink(leftover)
         trace = os.path.join(self.folder, "trace.h5")
         status, message = (trace_status(trace) if os.path.exists(trace)
                            else (None, "no trace written"))
+        last = _last_log_line(self.folder)
         if code == 0 and status == "completed":
             outcome = "completed"
         elif code == 1 and status in ("diverged", "interrupted"):
             outcome = status
+        elif code == 1 and status is None and last.startswith("aic-sim: cannot write trace"):
+            # The trace could not be written (full disk, I/O error, file-size limit): aic-sim's
+            # one line names the reason. Not final: a rerun after the fault is fixed completes.
+            outcome, message = "failed", last[len("aic-sim: "):]
         elif code == 2:
             outcome, message = "config_error", _last_log_line(self.folder)
         elif self.signalled:
@@ -476,10 +583,20 @@ class Progress:
             self.stream.flush()
 
 
+class Outcome:
+    """What execute() did: runs started now, runs skipped (already done), whether it was
+    interrupted, and why it stopped early when the disk filled up (None otherwise)."""
+
+    def __init__(self, started, skipped, interrupted, disk_full):
+        self.started, self.skipped = started, skipped
+        self.interrupted, self.disk_full = interrupted, disk_full
+
+
 def execute(out_dir, plan, indices, jobs, stop, quiet=False):
     """Runs the given runs of the plan, `jobs` at a time; skips runs already done.
 
-    Returns (number run now, number skipped, interrupted?).
+    When the disk is full (a run's trace, or the sweep's own files, cannot be written for lack
+    of space) no further run starts; the runs under way finish. Returns an Outcome.
     """
     runs = [plan["runs"][i] for i in indices]
     rejected = [run for run in runs if run["config_error"] is not None]
@@ -498,6 +615,18 @@ def execute(out_dir, plan, indices, jobs, stop, quiet=False):
     running = []
     forwarded = False
     started = 0
+    disk_full = None
+
+    def stop_for_full_disk(why):
+        nonlocal disk_full
+        if disk_full is None:
+            disk_full = why
+            todo.clear()
+            if not quiet:
+                progress.update(f"aic-sweep: {why}; starting no more runs"
+                                + (f", waiting for {len(running)} under way" if running else ""),
+                                finished=True)
+
     try:
         while todo or running:
             if stop.requested and not forwarded:
@@ -513,7 +642,15 @@ def execute(out_dir, plan, indices, jobs, stop, quiet=False):
                 for r in running:
                     r.kill()
             while todo and len(running) < jobs and not stop.requested:
-                running.append(Running(out_dir, plan, todo.pop(0)))
+                run = todo.pop(0)
+                try:
+                    running.append(Running(out_dir, plan, run))
+                except OSError as error:
+                    if not is_disk_full(error):
+                        raise
+                    stop_for_full_disk(f"run {run['name']}: cannot write its files: "
+                                       f"{error.strerror.lower()}")
+                    break
                 started += 1
                 progress.running = len(running)
                 progress.update()
@@ -522,7 +659,14 @@ def execute(out_dir, plan, indices, jobs, stop, quiet=False):
                 if code is None:
                     continue
                 running.remove(r)
-                result = r.finish(code)
+                try:
+                    result = r.finish(code)
+                except OSError as error:
+                    if not is_disk_full(error):
+                        raise
+                    # No result.json: the run counts as not run and is run again on resume.
+                    result = {"status": "failed", "status_message":
+                              f"cannot record the result: {error.strerror.lower()}"}
                 progress.running = len(running)
                 progress.done += 1
                 note = None
@@ -531,13 +675,16 @@ def execute(out_dir, plan, indices, jobs, stop, quiet=False):
                     note = (f"aic-sweep: run {r.run['name']}: {result['status']}: "
                             f"{result['status_message']}")
                 progress.update(note, finished=True)
+                if result["status"] == "failed" and is_disk_full(result["status_message"]):
+                    stop_for_full_disk(f"the disk is full (run {r.run['name']}: "
+                                       f"{result['status_message']})")
             time.sleep(0.02)
     finally:
         for r in running:  # only reached on an unexpected exception
             r.kill()
             r.finish(r.process.wait())
         progress.close()
-    return started, skipped, stop.requested
+    return Outcome(started, skipped, stop.requested, disk_full)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -546,8 +693,8 @@ def execute(out_dir, plan, indices, jobs, stop, quiet=False):
 
 def read_summary(path):
     """[(column, value)] of the /summary group of a trace; vectors become name[i]."""
-    import h5py
     import numpy
+    h5py = _h5py()
     columns = []
     with h5py.File(path, "r") as trace:
         if "summary" not in trace:

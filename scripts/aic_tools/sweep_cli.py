@@ -10,7 +10,7 @@ from . import slurm as slurmmod
 from . import spec as specmod
 from . import yamlio
 
-EXIT_OK, EXIT_NOT_ALL_COMPLETED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_OK, EXIT_NOT_ALL_COMPLETED, EXIT_USAGE, EXIT_DISK_FULL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
 DESCRIPTION = """\
 Runs aic-sim over a grid, a zip or random samples of scenario settings, locally or as a Slurm
@@ -18,6 +18,8 @@ job array, and gathers the /summary metrics of every trace into OUT/results.csv.
 
 exit codes: 0 every run completed; 1 the sweep finished but some runs did not complete
 (diverged, failed, config_error, not_run); 2 bad usage or sweep definition (nothing run);
+3 stopped because the disk is full (no run starts once a trace or a file of the sweep cannot
+be written for lack of space; free space and rerun the same command to finish the sweep);
 130 interrupted (state left resumable: rerun the same command)."""
 
 
@@ -176,14 +178,18 @@ def command_run(args, stop):
     if plan is None:
         return EXIT_OK
     out_dir = args.output
-    _, _, interrupted = runsmod.execute(out_dir, plan, range(len(plan["runs"])), args.jobs,
-                                        stop, args.quiet)
+    outcome = runsmod.execute(out_dir, plan, range(len(plan["runs"])), args.jobs, stop,
+                              args.quiet)
     counts = runsmod.write_table(out_dir, plan)
     _report(out_dir, counts, args.quiet)
-    if interrupted:
+    if outcome.interrupted:
         sys.stderr.write("aic-sweep: interrupted; run the same command again to finish the "
                          "sweep (finished runs are kept)\n")
         return EXIT_INTERRUPTED
+    if outcome.disk_full:
+        sys.stderr.write(f"aic-sweep: stopped: {outcome.disk_full}; free space and run the "
+                         f"same command again to finish the sweep (finished runs are kept)\n")
+        return EXIT_DISK_FULL
     return _exit_code(counts)
 
 
@@ -243,12 +249,17 @@ def command_task(args, stop):
     names = ", ".join(plan["runs"][i]["name"] for i in mine)
     print(f"task {args.task} of {listing['tasks']} on {os.uname().nodename}: runs {names}",
           flush=True)
-    _, _, interrupted = runsmod.execute(args.output, plan, mine, args.jobs, stop, quiet=True)
+    outcome = runsmod.execute(args.output, plan, mine, args.jobs, stop, quiet=True)
     for i in mine:
         run = plan["runs"][i]
         result = runsmod.read_result(args.output, run)
         print(f"{run['name']}: {result['status'] if result else 'not_run'}", flush=True)
-    return EXIT_INTERRUPTED if interrupted else EXIT_OK
+    if outcome.interrupted:
+        return EXIT_INTERRUPTED
+    if outcome.disk_full:
+        print(f"stopped: {outcome.disk_full}", flush=True)
+        return EXIT_DISK_FULL
+    return EXIT_OK
 
 
 def main(argv=None):
@@ -265,5 +276,13 @@ def main(argv=None):
         except KeyboardInterrupt:
             sys.stderr.write("aic-sweep: interrupted before any run started\n")
             return EXIT_INTERRUPTED
+        except OSError as error:
+            if not runsmod.is_disk_full(error):
+                raise
+            # atomic_write leaves the previous file in place: results.csv is never half written.
+            sys.stderr.write(f"aic-sweep: error: cannot write {error.filename or 'a file'}: "
+                             f"{error.strerror.lower()}; the previous version of each file is "
+                             f"unchanged; free space and run the same command again\n")
+            return EXIT_DISK_FULL
         except BrokenPipeError:
             return EXIT_OK

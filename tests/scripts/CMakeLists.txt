@@ -28,6 +28,13 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.DivergingPoint TIMEOUT 120)
   aic_script_test(scripts.sweep_ctrl_c_leaves_complete_table_and_resumes
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.Interrupt TIMEOUT 180)
+  aic_script_test(scripts.sweep_file_size_limit_fails_one_point_and_resume_completes_it
+    COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_faults.FileSizeLimit TIMEOUT 180)
+  # Mounts a small tmpfs: needs root (CI runs as root); skipped (77) where it cannot.
+  aic_script_test(scripts.sweep_full_disk_stops_keeps_results_whole_and_resumes
+    COMMAND ${AIC_PYTHON} test_sweep_faults.py FullDisk -v TIMEOUT 180)
+  aic_script_test(scripts.sweep_killed_with_sigkill_resumes_to_the_same_table
+    COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_faults.KilledSweep TIMEOUT 300)
   aic_script_test(scripts.sweep_slurm_array_table_equals_local_table
     COMMAND ${AIC_PYTHON} test_sweep_slurm.py -v TIMEOUT 300 LABELS slurm)
   # One local cluster per machine: never two of these at once within a ctest run.

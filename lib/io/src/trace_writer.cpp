@@ -8,6 +8,8 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <system_error>
 
@@ -169,6 +171,16 @@ bool parse_temporary_suffix(const std::string& suffix, const std::string& host, 
   return pid > 0;
 }
 
+// True when no process `pid` runs: it does not exist (kill(pid, 0) fails with ESRCH; EPERM means
+// another user's live process), or it is a zombie that has exited and waits to be reaped.
+bool process_ended(long pid) {
+  if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) return true;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  const std::size_t end_of_name = text.rfind(')');
+  return end_of_name != std::string::npos && text.compare(end_of_name, 4, ") Z ") == 0;
+}
+
 }  // namespace
 
 void silence_hdf5_errors() noexcept {
@@ -199,9 +211,8 @@ std::vector<std::filesystem::path> remove_abandoned_temporaries(
     if (!parse_temporary_suffix(name.substr(prefix.size()), host, pid)) continue;
     std::error_code status_ec;
     if (!std::filesystem::is_regular_file(it->symlink_status(status_ec))) continue;
-    // Only a process that does not exist is known not to write it any more; EPERM means it
-    // exists (another user's).
-    if (pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    // Only a process that no longer runs is known not to write it any more.
+    if (pid == ::getpid() || !process_ended(pid)) continue;
     std::error_code remove_ec;
     if (std::filesystem::remove(it->path(), remove_ec)) removed.push_back(it->path());
   }

@@ -57,8 +57,9 @@ std::filesystem::path temporary_path_for(const std::filesystem::path& final_path
 
 // Removes the temporary files of `final_path` left by writers that no longer run (killed with
 // SIGKILL, or the machine stopped): `<final>.tmp-<pid>@<host>` of this host whose process does
-// not exist (kill(pid, 0) fails with ESRCH), and the older `<final>.tmp-<pid>` form likewise.
-// A live process's file, or another host's, is never touched. Returns the files removed.
+// not exist (kill(pid, 0) fails with ESRCH) or is a zombie, and the older `<final>.tmp-<pid>`
+// form likewise. A live process's file, or another host's, is never touched. Returns the files
+// removed.
 std::vector<std::filesystem::path> remove_abandoned_temporaries(
     const std::filesystem::path& final_path);
 
