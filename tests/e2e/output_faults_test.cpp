@@ -26,6 +26,7 @@ const std::string kTest1 = "configs/paper/test1_unconstrained.yaml";
 struct Limits {
   std::optional<rlim_t> file_size;  // RLIMIT_FSIZE soft limit, bytes
   bool ignore_sigxfsz = true;       // as a harness that wants EFBIG rather than the signal
+  std::vector<std::pair<std::string, std::string>> env = {};  // added to the environment
 };
 
 // A started aic-sim, stdout and stderr going to files of `dir`.
@@ -50,6 +51,7 @@ Process start(const std::vector<std::string>& args, const fs::path& dir, const L
     ::dup2(out_fd, 1);
     ::dup2(err_fd, 2);
     std::signal(SIGXFSZ, limits.ignore_sigxfsz ? SIG_IGN : SIG_DFL);
+    for (const auto& [name, value] : limits.env) ::setenv(name.c_str(), value.c_str(), 1);
     if (limits.file_size) {
       rlimit limit{};
       ::getrlimit(RLIMIT_FSIZE, &limit);
@@ -166,6 +168,46 @@ TEST(OutputFaults, FileSizeLimitWithSigxfszAtItsDefaultIsTheSameCleanError) {
   EXPECT_EQ(r.exit_code, 1) << r.err;
   expect_one_line_write_error(r.err, out, "file too large (");
   EXPECT_TRUE(files_in(dir).empty());
+}
+
+// aic-sim with fail_writes.cpp preloaded: writes to the temporary file of `out` fail with EIO
+// once `after` bytes have been written to it.
+Limits failing_disk(const fs::path& out, std::uintmax_t after) {
+  std::string asan = std::getenv("ASAN_OPTIONS") ? std::getenv("ASAN_OPTIONS") : "";
+  asan += std::string(asan.empty() ? "" : ":") + "verify_asan_link_order=0";
+  return {std::nullopt,
+          true,
+          {{"LD_PRELOAD", AIC_FAIL_WRITES},
+           {"ASAN_OPTIONS", asan},
+           {"AIC_FAIL_WRITES_PATH", out.filename().string() + ".tmp-"},
+           {"AIC_FAIL_WRITES_AFTER", std::to_string(after)}}};
+}
+
+TEST(OutputFaults, IoErrorExitsOneNamingTheReasonAndLeavesThePreviousTraceAlone) {
+  // A disk that fails after the first 64 kB of the new trace.
+  const auto dir = temp_dir("eio");
+  const auto out = dir / "out.h5";
+  const std::string before = previous_trace(out, dir);
+  const auto r = run_sim(five_seconds(out), dir, failing_disk(out, 65536));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  expect_one_line_write_error(r.err, out, "input/output error (");
+  EXPECT_EQ(files_in(dir), std::vector<std::string>{"out.h5"});
+  expect_intact(out, before);
+}
+
+TEST(OutputFaults, IoErrorInTheLastMetadataWriteOfTheCloseIsTheSameCleanError) {
+  // Every dataset is written, then the file's own metadata fails: HDF5 cannot release such a
+  // file, and aic-sim must still end with its one line, no crash.
+  const auto dir = temp_dir("eio_close");
+  const auto complete = dir / "complete.h5";
+  ASSERT_EQ(run_sim(five_seconds(complete), dir).exit_code, 0);
+  const auto out = dir / "out.h5";
+  const auto r =
+      run_sim(five_seconds(out), dir, failing_disk(out, fs::file_size(complete) - 20000));
+  EXPECT_EQ(r.signal, 0);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  expect_one_line_write_error(r.err, out, "input/output error (writing the file's metadata)");
+  EXPECT_EQ(files_in(dir), std::vector<std::string>{"complete.h5"});
 }
 
 // A small tmpfs mounted for one test: a real file system that fills up. Needs root.
