@@ -83,6 +83,17 @@ class FileSizeLimit(unittest.TestCase):
         self.assertEqual(table_without_wall_time(out), table_without_wall_time(reference))
         self.assertEqual(leftovers(out), [])
 
+        # A trace damaged afterwards: the sweep's reader says so in the table, and HDF5 prints
+        # nothing of its own.
+        damaged = os.path.join(out, rows[2]["run_dir"], "trace.h5")
+        os.truncate(damaged, os.path.getsize(damaged) // 2)
+        collect = common.run([common.AIC_SWEEP, "collect", out])
+        self.assertEqual(collect.returncode, 1, collect.stderr)
+        self.assertNotIn("HDF5", collect.stderr + collect.stdout)
+        _, rows = common.read_table(os.path.join(out, "results.csv"))
+        self.assertEqual(rows[2]["status"], "failed")
+        self.assertIn("cannot read the summary of trace.h5", rows[2]["status_message"])
+
 
 def mount_tmpfs(where, size):
     """Mounts a tmpfs of `size` at `where`; returns None, or why it cannot."""
