@@ -1,4 +1,4 @@
-// Small helpers over the HDF5 C++ API shared by the trace writer and reader.
+// Small helpers over HDF5 shared by the trace writer (C API) and reader (C++ API).
 #pragma once
 
 #include <H5Cpp.h>
@@ -70,21 +70,6 @@ inline bool exists(const H5::H5File& file, const std::string& path) {
     if (slash == std::string::npos) return true;
     slash = path.find('/', slash + 1);
   }
-}
-
-inline H5::StrType utf8_string_type() {
-  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
-  type.setCset(H5T_CSET_UTF8);
-  return type;
-}
-
-// A variable-length UTF-8 string attribute, replacing one of the same name.
-inline void write_string_attribute(H5::H5Object& object, const std::string& name,
-                                   const std::string& value) {
-  if (object.attrExists(name)) object.removeAttr(name);
-  const H5::StrType type = utf8_string_type();
-  H5::Attribute attribute = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
-  attribute.write(type, value);
 }
 
 inline std::string read_string_attribute(const H5::H5Object& object, const std::string& name) {
