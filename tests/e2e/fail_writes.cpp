@@ -1,12 +1,15 @@
 // A fault injector for the end-to-end tests, preloaded into aic-sim (LD_PRELOAD): pwrite() to a
 // file whose path contains $AIC_FAIL_WRITES_PATH fails with $AIC_FAIL_WRITES_ERRNO (default EIO)
-// once $AIC_FAIL_WRITES_AFTER bytes have been written to such files. It stands in for a disk that
-// starts failing: an I/O error cannot be had from a real device without special hardware.
+// once $AIC_FAIL_WRITES_AFTER bytes have been written to such files, or from its
+// $AIC_FAIL_WRITES_AFTER_CALLS-th call on (0-based); $AIC_FAIL_WRITES_COUNT_FILE receives the
+// number of such calls at exit. It stands in for a disk that starts failing: an I/O error cannot
+// be had from a real device without special hardware.
 #include <dlfcn.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -16,6 +19,21 @@ namespace {
 using PwriteFn = ssize_t (*)(int, const void*, size_t, off_t);
 
 std::atomic<long long> g_written{0};
+std::atomic<long long> g_calls{0};
+
+long long env_number(const char* name, long long otherwise) {
+  const char* text = std::getenv(name);
+  return text != nullptr && *text != '\0' ? std::atoll(text) : otherwise;
+}
+
+__attribute__((destructor)) void report_calls() {
+  const char* path = std::getenv("AIC_FAIL_WRITES_COUNT_FILE");
+  if (path == nullptr) return;
+  if (std::FILE* out = std::fopen(path, "w")) {
+    std::fprintf(out, "%lld\n", g_calls.load());
+    std::fclose(out);
+  }
+}
 
 bool matches(int fd, const char* needle) {
   char link[64];
@@ -33,9 +51,11 @@ extern "C" ssize_t pwrite(int fd, const void* buf, size_t count, off_t offset) {
   static const PwriteFn real = reinterpret_cast<PwriteFn>(::dlsym(RTLD_NEXT, "pwrite"));
   const char* needle = std::getenv("AIC_FAIL_WRITES_PATH");
   if (needle != nullptr && *needle != '\0' && matches(fd, needle)) {
-    const char* after = std::getenv("AIC_FAIL_WRITES_AFTER");
-    const long long limit = after != nullptr ? std::atoll(after) : 0;
-    if (g_written.load() + static_cast<long long>(count) > limit) {
+    const long long limit = env_number("AIC_FAIL_WRITES_AFTER", -1);
+    const long long calls = env_number("AIC_FAIL_WRITES_AFTER_CALLS", -1);
+    const long long call = g_calls++;
+    if ((limit >= 0 && g_written.load() + static_cast<long long>(count) > limit) ||
+        (calls >= 0 && call >= calls)) {
       const char* code = std::getenv("AIC_FAIL_WRITES_ERRNO");
       errno = code != nullptr ? std::atoi(code) : EIO;
       return -1;

@@ -171,8 +171,11 @@ TEST(OutputFaults, FileSizeLimitWithSigxfszAtItsDefaultIsTheSameCleanError) {
 }
 
 // aic-sim with fail_writes.cpp preloaded: writes to the temporary file of `out` fail with EIO
-// once `after` bytes have been written to it.
-Limits failing_disk(const fs::path& out, std::uintmax_t after) {
+// once `after` bytes have been written to it (or, with `setting` AIC_FAIL_WRITES_AFTER_CALLS,
+// from its after-th write on); `count_file` receives the number of writes.
+Limits failing_disk(const fs::path& out, std::uintmax_t after,
+                    const std::string& setting = "AIC_FAIL_WRITES_AFTER",
+                    const fs::path& count_file = {}) {
   std::string asan = std::getenv("ASAN_OPTIONS") ? std::getenv("ASAN_OPTIONS") : "";
   asan += std::string(asan.empty() ? "" : ":") + "verify_asan_link_order=0";
   return {std::nullopt,
@@ -180,7 +183,8 @@ Limits failing_disk(const fs::path& out, std::uintmax_t after) {
           {{"LD_PRELOAD", AIC_FAIL_WRITES},
            {"ASAN_OPTIONS", asan},
            {"AIC_FAIL_WRITES_PATH", out.filename().string() + ".tmp-"},
-           {"AIC_FAIL_WRITES_AFTER", std::to_string(after)}}};
+           {setting, std::to_string(after)},
+           {"AIC_FAIL_WRITES_COUNT_FILE", count_file.string()}}};
 }
 
 TEST(OutputFaults, IoErrorExitsOneNamingTheReasonAndLeavesThePreviousTraceAlone) {
@@ -199,15 +203,21 @@ TEST(OutputFaults, IoErrorInTheLastMetadataWriteOfTheCloseIsTheSameCleanError) {
   // Every dataset is written, then the file's own metadata fails: HDF5 cannot release such a
   // file, and aic-sim must still end with its one line, no crash.
   const auto dir = temp_dir("eio_close");
-  const auto complete = dir / "complete.h5";
-  ASSERT_EQ(run_sim(five_seconds(complete), dir).exit_code, 0);
   const auto out = dir / "out.h5";
+  const auto count = dir / "writes.txt";  // how many writes a complete trace takes
+  const auto clean = run_sim(five_seconds(out), dir,
+                             failing_disk(out, 1u << 30, "AIC_FAIL_WRITES_AFTER_CALLS", count));
+  ASSERT_EQ(clean.exit_code, 0) << clean.err;
+  fs::remove(out);
+  const std::uintmax_t writes = std::stoull(slurp(count));
+  ASSERT_GT(writes, 1u);
+  // Only the very last write fails: the file's own metadata, written by H5Fclose.
   const auto r =
-      run_sim(five_seconds(out), dir, failing_disk(out, fs::file_size(complete) - 20000));
+      run_sim(five_seconds(out), dir, failing_disk(out, writes - 1, "AIC_FAIL_WRITES_AFTER_CALLS"));
   EXPECT_EQ(r.signal, 0);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   expect_one_line_write_error(r.err, out, "input/output error (writing the file's metadata)");
-  EXPECT_EQ(files_in(dir), std::vector<std::string>{"complete.h5"});
+  EXPECT_EQ(files_in(dir), std::vector<std::string>{"writes.txt"});
 }
 
 // A small tmpfs mounted for one test: a real file system that fills up. Needs root.

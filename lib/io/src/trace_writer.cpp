@@ -336,7 +336,15 @@ void TraceWriter::discard() noexcept {
 }
 
 void TraceWriter::fail(const std::string& doing) {
-  const hdf5::Failure failure = hdf5::last_failure();
+  const int error_number = errno;
+  hdf5::Failure failure = hdf5::last_failure();
+  // Some of HDF5's failures leave its error stack empty; the errno of the write that failed is
+  // still there. Only errors no internal call makes in passing are taken from it.
+  if (failure.error_number == 0 && failure.innermost.empty() &&
+      (error_number == ENOSPC || error_number == EDQUOT || error_number == EFBIG ||
+       error_number == EIO || error_number == EROFS)) {
+    failure.error_number = error_number;
+  }
   discard();
   closed_ = true;
   throw WriteError("cannot write trace '" + final_path_.string() + "': " + reason_of(failure) +
@@ -398,7 +406,9 @@ void TraceWriter::flush() {
         H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memory_space, file_space, H5P_DEFAULT, block) >= 0;
     if (memory_space >= 0) H5Sclose(memory_space);
     if (file_space >= 0) H5Sclose(file_space);
-    if (!ok) fail("writing dataset " + c.path);
+    // Written now rather than when HDF5 evicts the chunk from its cache: a write that fails
+    // inside an eviction loses the chunk's memory (HDF5 1.10) and sometimes its reason too.
+    if (!ok || H5Dflush(dataset) < 0) fail("writing dataset " + c.path);
   }
   rows_written_ = total;
   buffered_ = 0;
@@ -448,8 +458,11 @@ void TraceWriter::close(std::string_view status, std::string_view message) {
   flush();
   set_attribute("status", std::string(status));
   set_attribute("status_message", std::string(message));
-  // Closing a dataset writes the chunks HDF5 still caches: the place a full disk is usually
-  // found. A failed dataset close releases the dataset all the same.
+  // Flushed before they are closed: a failed H5Dflush leaves the dataset open with its data,
+  // which the close after detach_from_disk() frees, while a failed H5Dclose loses (leaks) it.
+  for (std::size_t i = 0; i < hdf5_->datasets.size(); ++i) {
+    if (H5Dflush(hdf5_->datasets[i]) < 0) fail("writing dataset " + channels_[i].path);
+  }
   while (!hdf5_->datasets.empty()) {
     const hid_t dataset = hdf5_->datasets.back();
     hdf5_->datasets.pop_back();
