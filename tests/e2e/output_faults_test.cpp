@@ -160,10 +160,12 @@ TEST(OutputFaults, FileSizeLimitExitsOneNamingTheReasonAndLeavesThePreviousTrace
 }
 
 TEST(OutputFaults, FileSizeLimitWithSigxfszAtItsDefaultIsTheSameCleanError) {
-  // aic-sim ignores SIGXFSZ itself: under `ulimit -f` it is not killed with a core dump.
+  // aic-sim ignores SIGXFSZ itself: under `ulimit -f` it is not killed with a core dump. The
+  // whole Test 1 (a 5.1 MB trace) meets the limit of 3 MB late in the run, when HDF5 holds many
+  // chunks (what it must not leak, as the sanitizer build checks).
   const auto dir = temp_dir("fsize_signal");
   const auto out = dir / "out.h5";
-  const auto r = run_sim(five_seconds(out), dir, {256 * 1024, false});
+  const auto r = run_sim({config(kTest1), "-o", out.string(), "-q"}, dir, {3u << 20, false});
   EXPECT_EQ(r.signal, 0);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   expect_one_line_write_error(r.err, out, "file too large (");
