@@ -47,6 +47,16 @@ void BM_Test2Rk4Step(benchmark::State& state) {
 }
 BENCHMARK(BM_Test2Rk4Step);
 
+// The same with the total form of Ĵ̇ q̇ (the θ̂k-rate part included).
+void BM_Test2Rk4StepTotalJacobianRate(benchmark::State& state) {
+  auto c = simulation::paper::test2_controller();
+  c.jacobian_rate = control::JacobianRate::kTotal;
+  const Loop loop(simulation::paper::plant(), c, simulation::paper::test2_ring(),
+                  simulation::paper::test2_path());
+  run_steps(state, loop, loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
+}
+BENCHMARK(BM_Test2Rk4StepTotalJacobianRate);
+
 void BM_Test1DerivativeEvaluation(benchmark::State& state) {
   const Loop loop = simulation::paper::test1();
   const Loop::State s = loop.initial_state(simulation::paper::test1_initial_joints(), {0.1, -0.2});

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "aic/model/planar2r_horizontal.hpp"
 #include "aic/simulation/paper_tests.hpp"
+#include "aic/simulation/rk4.hpp"
 #include "aic/simulation/run.hpp"
 #include "aic/simulation/trace.hpp"
 
@@ -87,6 +90,61 @@ TEST(ClosedLoop, FrictionActsOnThePlantOnly) {
   b.evaluate(0.2, s, db, sb);
   EXPECT_EQ(sa.torque_command, sb.torque_command);  // the controller does not see friction
   EXPECT_GT((sa.acceleration - sb.acceleration).norm(), 1e-3);
+}
+
+// The total form of Ĵ̇ q̇ is the time derivative of Ĵ(q(t); θ̂k(t)) along a run, with q̇ held at
+// the instant: a central difference over one RK4 step on either side, on Test 2 (in contact, with
+// Γ_k = 5) through its transient. The held form misses the θ̂k-rate part, which the same
+// difference sees.
+TEST(ClosedLoop, TotalJacobianRateIsTheTimeDerivativeOfTheEstimatedJacobianAlongARun) {
+  auto c = simulation::paper::test2_controller();
+  c.jacobian_rate = control::JacobianRate::kTotal;
+  const Loop loop(simulation::paper::plant(), c, simulation::paper::test2_ring(),
+                  simulation::paper::test2_path());
+  constexpr double h = 5e-5;  // Test 2's step
+  using L = Loop::ControllerLayout;
+  auto estimated_jacobian = [](const Loop::State& s) {
+    return Arm::jacobian(Arm::configure(s.segment<2>(Loop::kJointPosition)),
+                         s.segment<2>(Loop::kController + L::kKinematicEstimate));
+  };
+  simulation::Rk4<Loop::State> rk4;
+  auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
+  Loop::State previous = loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0});
+  Loop::State current = previous;
+  rk4.step(f, 0.0, current, h);
+  double largest_rate_term = 0.0, largest_total_error = 0.0, largest_held_error = 0.0;
+  int compared = 0;
+  for (int i = 1; i < 40000; ++i) {  // 2 s
+    const double t = i * h;
+    Loop::State next = current;
+    rk4.step(f, t, next, h);
+    if (i % 200 == 0) {
+      Loop::State ds;
+      Loop::Signals sig;
+      loop.evaluate(t, current, ds, sig);
+      const Arm::TaskVector difference =
+          (estimated_jacobian(next) - estimated_jacobian(previous)) / (2.0 * h) * sig.qd;
+      const Arm::TaskVector held = Arm::jacobian_derivative_times_velocity(
+          Arm::configure(sig.q), sig.qd,
+          current.segment<2>(Loop::kController + L::kKinematicEstimate));
+      const Arm::TaskVector rate_term = Arm::kinematic_regressor(Arm::configure(sig.q), sig.qd) *
+                                        ds.segment<2>(Loop::kController + L::kKinematicEstimate);
+      EXPECT_EQ(sig.law.jacobian_rate_times_velocity, held + rate_term) << "t = " << t;
+      largest_rate_term = std::max(largest_rate_term, rate_term.norm());
+      largest_total_error =
+          std::max(largest_total_error, (sig.law.jacobian_rate_times_velocity - difference).norm());
+      largest_held_error = std::max(largest_held_error, (held - difference).norm());
+      ++compared;
+    }
+    previous = current;
+    current = next;
+  }
+  ASSERT_TRUE(current.allFinite());
+  ASSERT_EQ(compared, 199);
+  ASSERT_GT(largest_rate_term, 0.0);
+  EXPECT_LT(largest_total_error, 1e-4 * largest_rate_term)
+      << "largest |Y_k θ̂̇k| = " << largest_rate_term;
+  EXPECT_GT(largest_held_error, 0.5 * largest_rate_term);
 }
 
 // Runs `loop` from Test 1's initial posture with h = 1 ms.

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "aic/environment/contact.hpp"
 #include "aic/path/desired_path.hpp"
 
@@ -83,6 +86,34 @@ TEST(DesiredPath, CircleDerivativesMatchFiniteDifferencesAndRadiusIsConstant) {
   // Equation (41) starts at x_o + [ρ, 0] and goes clockwise.
   EXPECT_NEAR(c.sample(0.0).position[0], 0.75, 1e-15);
   EXPECT_LT(c.sample(0.1).position[1], -0.4);
+}
+
+TEST(DesiredPath, CircleStartAngleRotatesTheStartAndKeepsDirectionAndSpeed) {
+  const double w = 0.7853981633974483;
+  const aic::path::Circle printed{Vector2d{0.5, -0.4}, 0.25, w};
+  aic::path::Circle bottom = printed;
+  bottom.start_angle = -std::numbers::pi / 2.0;
+  expect_derivatives_match_finite_differences(bottom);
+  // φ_0 = −π/2: x_d(0) is directly below x_o, the point of the circle nearest x(0) = [0.5, −0.64].
+  EXPECT_NEAR((bottom.sample(0.0).position - Vector2d(0.5, -0.65)).norm(), 0.0, 1e-15);
+  // The same clockwise motion, a quarter period (2 s at ω = π/4) ahead of the printed form.
+  for (double t = 0.0; t < 8.0; t += 0.25) {
+    const auto a = bottom.sample(t), b = printed.sample(t + 2.0);
+    EXPECT_NEAR((a.position - b.position).norm(), 0.0, 1e-14) << t;
+    EXPECT_NEAR((a.velocity - b.velocity).norm(), 0.0, 1e-14) << t;
+    EXPECT_NEAR((a.acceleration - b.acceleration).norm(), 0.0, 1e-14) << t;
+  }
+  // Clockwise from the bottom: the start heads towards −x1.
+  EXPECT_LT(bottom.sample(0.0).velocity[0], 0.0);
+  // φ_0 = 0 is the printed form bit for bit.
+  aic::path::Circle zero = printed;
+  zero.start_angle = 0.0;
+  for (double t = 0.0; t < 8.0; t += 0.37) {
+    EXPECT_EQ(zero.sample(t).position, printed.sample(t).position);
+    const double c = std::cos(w * t), s = std::sin(w * t);
+    const Vector2d expected = Vector2d(0.5, -0.4) + 0.25 * Vector2d{c, -s};
+    EXPECT_EQ(printed.sample(t).position, expected);
+  }
 }
 
 TEST(DesiredPath, SetPointIsConstantWithZeroDerivatives) {

@@ -68,6 +68,15 @@ TEST(NoAllocation, Test2ClosedLoopStepsWithContactDoNotAllocate) {
       loop, loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
 }
 
+TEST(NoAllocation, Test2WithTheTotalJacobianRateDoesNotAllocate) {
+  auto c = simulation::paper::test2_controller();
+  c.jacobian_rate = control::JacobianRate::kTotal;
+  const Loop loop(simulation::paper::plant(), c, simulation::paper::test2_ring(),
+                  simulation::paper::test2_path());
+  expect_steps_do_not_allocate(
+      loop, loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
+}
+
 TEST(NoAllocation, CounterSeesAnAllocation) {
   // The check above can fail: an allocation is counted.
   const long before = g_allocations.load();

@@ -208,6 +208,36 @@ TEST(ScenarioLoading, IntegerSettingsRejectFractionsAndOutOfRange) {
                    "s.yaml:35:23: output.compression: must be from 0 to 9, got 12"});
 }
 
+TEST(ScenarioLoading, CircleStartAngleIsOptionalAndDefaultsToThePrintedForm) {
+  const std::vector<std::string> circle = {"path.type=circle",    "path.center=[0.5,-0.4]",
+                                           "path.radius=0.25",    "path.angular_velocity=0.785",
+                                           "path.amplitude=null", "path.frequencies=null"};
+  const Scenario printed = parse_scenario(Text{}.str(), "s.yaml", circle);
+  ASSERT_TRUE(std::holds_alternative<CirclePath>(printed.path));
+  EXPECT_EQ(std::get<CirclePath>(printed.path).start_angle, 0.0);
+  auto with_angle = circle;
+  with_angle.push_back("path.start_angle=-1.5707963267948966");
+  const Scenario bottom = parse_scenario(Text{}.str(), "s.yaml", with_angle);
+  EXPECT_EQ(std::get<CirclePath>(bottom.path).start_angle, -1.5707963267948966);
+  with_angle.back() = "path.start_angle=down";
+  EXPECT_EQ(problems_of(Text{}.str(), with_angle),
+            (std::vector<std::string>{
+                "--set path.start_angle=down: path.start_angle: expected a number, got 'down'"}));
+  // Only a circle has a start angle.
+  expect_problems(Text{}.insert_after(15, "  start_angle: 0.5"),
+                  {"s.yaml:16:3: path.start_angle: unknown key"});
+}
+
+TEST(ScenarioLoading, JacobianRateIsHeldUnlessTotalIsChosen) {
+  EXPECT_EQ(parse_scenario(Text{}.str(), "s.yaml").controller.jacobian_rate, JacobianRate::held);
+  EXPECT_EQ(parse_scenario(Text{}.insert_after(28, "  jacobian_rate: total").str(), "s.yaml")
+                .controller.jacobian_rate,
+            JacobianRate::total);
+  expect_problems(Text{}.insert_after(28, "  jacobian_rate: totl"),
+                  {"s.yaml:29:18: controller.jacobian_rate: expected held or total, got 'totl' "
+                   "(did you mean 'total'?)"});
+}
+
 TEST(ScenarioLoading, KeysOfAnotherEnvironmentTypeAreUnknown) {
   expect_problems(Text{}.insert_after(10, "  radius: 0.24"),
                   {"s.yaml:11:3: environment.radius: unknown key"});

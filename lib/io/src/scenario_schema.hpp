@@ -65,6 +65,12 @@ inline constexpr std::array<Choice<AccelerationSource>, 2> kAccelerationSources{
     {"filtered", AccelerationSource::filtered, "α = s/(λ_a s + 1) q̇ (Section 5.1)"},
     {"exact", AccelerationSource::exact, "the plant's q̈ (the stability proof's assumption)"},
 }};
+inline constexpr std::array<Choice<JacobianRate>, 2> kJacobianRates{{
+    {"held", JacobianRate::held, "Ĵ̇ q̇ = J̇(q, q̇; θ̂k) q̇, the derivative along q̇ with θ̂k held"},
+    {"total", JacobianRate::total,
+     "Ĵ̇ q̇ = J̇(q, q̇; θ̂k) q̇ + Y_k(q, q̇) θ̂̇k, the total time derivative of Ĵ(q; θ̂k) with θ̂̇k "
+     "of eq. (18)"},
+}};
 inline constexpr std::array<Alternative, 3> kEnvironments{{
     {"free", "no contact: f_e ≡ 0"},
     {"ring", "ring surface of eqs. (42)-(43); the arm presses outward against it"},
@@ -72,7 +78,7 @@ inline constexpr std::array<Alternative, 3> kEnvironments{{
 }};
 inline constexpr std::array<Alternative, 3> kPaths{{
     {"lissajous", "Lissajous curve, eq. (39)"},
-    {"circle", "circle x_d = x_o + ρ [cos ωt, -sin ωt], eq. (41)"},
+    {"circle", "circle x_d = x_o + ρ [cos(ωt - φ_0), -sin(ωt - φ_0)], eq. (41) for φ_0 = 0"},
     {"setpoint", "constant desired position"},
 }};
 
@@ -184,6 +190,11 @@ void describe(A& a, CirclePath& p) {
   a.value("radius", p.radius, Spec{"ρ", "m", "radius", Check::positive});
   a.value("angular_velocity", p.angular_velocity,
           Spec{"ω", "rad/s", "angular velocity (sign: direction)", Check::nonzero});
+  a.value("start_angle", p.start_angle,
+          Spec{"φ_0", "rad",
+               "polar angle of x_d(0) - x_o, counterclockwise from the x1 axis (0: eq. (41) as "
+               "printed, x_d(0) = x_o + [ρ, 0]; -π/2: the bottom of the circle)",
+               Check::none, Presence::optional, "0"});
 }
 
 template <class A>
@@ -265,6 +276,9 @@ void describe(A& a, Controller& c) {
                Presence::conditional,
                {},
                "required when acceleration_source is filtered, absent when exact"});
+  a.choice("jacobian_rate", c.jacobian_rate, kJacobianRates,
+           Spec{"Ĵ̇ q̇", "", "how Ĵ is differentiated in the term Ĵ̇ q̇ of eq. (16)", Check::none,
+                Presence::optional, "held"});
   a.section("initial_estimates", Presence::required, "initial parameter estimates",
             [&] { describe(a, c.initial_estimates); });
 }

@@ -42,7 +42,7 @@ struct PathBuilder {
     return path::Lissajous{vec2(p.center), p.amplitude, vec2(p.frequencies)};
   }
   path::DesiredPath operator()(const io::CirclePath& p) const {
-    return path::Circle{vec2(p.center), p.radius, p.angular_velocity};
+    return path::Circle{vec2(p.center), p.radius, p.angular_velocity, p.start_angle};
   }
   path::DesiredPath operator()(const io::SetpointPath& p) const {
     return path::SetPoint{vec2(p.position)};
@@ -115,6 +115,8 @@ simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
                               : control::AccelerationSource::kExact;
   // With the exact source the velocity filter is still integrated (its rate must be finite).
   p.acceleration_filter_time_constant = c.acceleration_filter_time_constant.value_or(1.0);
+  p.jacobian_rate = c.jacobian_rate == io::JacobianRate::held ? control::JacobianRate::kHeld
+                                                              : control::JacobianRate::kTotal;
   p.initial_kinematic_estimate = fixed<Arm::kKinematicParameters>(c.initial_estimates.kinematic);
   p.initial_dynamic_estimate = fixed<Arm::kDynamicParameters>(c.initial_estimates.dynamic);
 

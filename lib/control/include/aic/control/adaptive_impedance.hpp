@@ -9,7 +9,9 @@
 // The law is affine in the joint acceleration that it is given (through δ_M, eq. 25, and Y_d in
 // eq. 17), so it is evaluated in two phases: `torque` returns τ = τ_0 + D q̈ with D = M̂ − M̂0,
 // and `rates` returns the estimate and filter derivatives once the acceleration the controller
-// uses is known (the filtered estimate α, or the exact q̈ solved with the plant).
+// uses is known (the filtered estimate α, or the exact q̈ solved with the plant). θ̂̇k (eq. 18)
+// does not depend on the acceleration, so phase one computes it: the total form of Ĵ̇ q̇ needs
+// it before the torque, without an algebraic loop.
 
 #include <Eigen/Core>
 #include <Eigen/LU>
@@ -22,6 +24,13 @@ namespace aic::control {
 enum class AccelerationSource {
   kFiltered,  // α = s/(λ_a s + 1) q̇ replaces q̈ (Section 5.1)
   kExact,     // the true q̈, solving the algebraic loop τ ↔ q̈ (what the proof assumes)
+};
+
+// Ĵ̇ q̇ of eq. (16). The paper differentiates Ĵ(q; θ̂k) q̇ in time without saying whether the
+// rate of θ̂k is part of it; the proof's derivative includes it.
+enum class JacobianRate {
+  kHeld,   // Ĵ̇ q̇ = J̇(q, q̇; θ̂k) q̇: the derivative along q̇ with θ̂k held
+  kTotal,  // Ĵ̇ q̇ = J̇(q, q̇; θ̂k) q̇ + Y_k(q, q̇) θ̂̇k, with θ̂̇k of eq. (18)
 };
 
 template <model::ArmModel Arm>
@@ -42,6 +51,7 @@ struct ControllerParameters {
   double kinematic_filter_cutoff = 1.0;  // λ (rad/s), eq. (5)
   AccelerationSource acceleration_source = AccelerationSource::kFiltered;
   double acceleration_filter_time_constant = 1.0 / 60.0;                         // λ_a (s)
+  JacobianRate jacobian_rate = JacobianRate::kHeld;                              // Ĵ̇ q̇ in (16)
   KinematicParameters initial_kinematic_estimate = KinematicParameters::Zero();  // θ̂k(0)
   DynamicParameters initial_dynamic_estimate = DynamicParameters::Zero();        // θ̂d(0)
 };
@@ -111,7 +121,10 @@ class AdaptiveImpedanceController {
     JointMatrix acceleration_gain;             // D = M̂ − M̂0, so that δ_M = D q̈ (eq. 25)
     JointMatrix initial_inertia;               // M̂0 = M(q; θ̂d(0))
     Jacobian estimated_jacobian;               // Ĵ = J(q; θ̂k)
-    JointVector filtered_acceleration;         // α = (q̇ − low-pass q̇)/λ_a
+    TaskVector jacobian_rate_times_velocity;   // Ĵ̇ q̇ as eq. (16) uses it (held or total)
+    JointVector adaptation_direction;  // ω = (Ĵ M̂0⁻¹)ᵀ M_d [ξ̃ + ζ̂], shared by (17), (18)
+    KinematicParameters kinematic_estimate_rate;  // θ̂̇k, eq. (18)
+    JointVector filtered_acceleration;            // α = (q̇ − low-pass q̇)/λ_a
   };
 
   explicit AdaptiveImpedanceController(const Parameters& params) : params_(params) {
@@ -158,15 +171,23 @@ class AdaptiveImpedanceController {
         inv_inertia_.cwiseProduct(law.potential_gradient +
                                   params_.derivative_gain.cwiseProduct(law.impedance_error_rate));
 
-    // Ĵ̇ q̇ along q̇ with θ̂k held (the θ̂k-rate part is not included; Wang and Xie 2009).
-    const TaskVector jdot_qd = Arm::jacobian_derivative_times_velocity(k, y.qd, theta_k);
     law.initial_inertia = Arm::inertia(k, params_.initial_dynamic_estimate);
+    kinematic_adaptation(y, s, law);
+
+    // Ĵ̇ q̇ along q̇ with θ̂k held (Wang and Xie 2009); the total form adds the θ̂k-rate part. J is
+    // linear in θk, so ∂/∂θk [J(q; θk) q̇] θ̂̇k = J(q; θ̂̇k) q̇ = Y_k(q, q̇) θ̂̇k (eq. 4).
+    law.jacobian_rate_times_velocity = Arm::jacobian_derivative_times_velocity(k, y.qd, theta_k);
+    if (params_.jacobian_rate == JacobianRate::kTotal) {
+      law.jacobian_rate_times_velocity +=
+          Arm::kinematic_regressor(k, y.qd) * law.kinematic_estimate_rate;
+    }
     const JointMatrix inertia_estimate = Arm::inertia(k, theta_d);
     law.acceleration_gain = inertia_estimate - law.initial_inertia;
 
     // Eq. (16) without δ_M: M̂0 Ĵ⁻¹ [a − Ĵ̇ q̇] + Ĉ q̇ + ĝ + Ĵᵀ f_e.
     const JointVector joint_acceleration =
-        law.estimated_jacobian.inverse() * (law.command_acceleration - jdot_qd);
+        law.estimated_jacobian.inverse() *
+        (law.command_acceleration - law.jacobian_rate_times_velocity);
     law.torque_base = law.initial_inertia * joint_acceleration +
                       Arm::coriolis_times_velocity(k, y.qd, theta_d) + Arm::gravity(k, theta_d) +
                       law.estimated_jacobian.transpose() * y.contact_force;
@@ -180,32 +201,18 @@ class AdaptiveImpedanceController {
   void rates(const Measurement& y, const StateView& s, const Law& law, const JointVector& qdd,
              RateView ds) const {
     const auto& k = law.configuration;
-    const KinematicParameters theta_k = s.template segment<r>(Layout::kKinematicEstimate);
     const Eigen::Map<const RegressorFilter> w_k(s.data() + Layout::kRegressorFilter);
 
-    // Φ = Ĵ M̂0⁻¹ Y: only Φᵀ M_d [ξ̃ + ζ̂] is needed, so form ω = (Ĵ M̂0⁻¹)ᵀ M_d [ξ̃ + ζ̂] once.
-    const TaskVector weighted_error =
-        params_.impedance_inertia.cwiseProduct(law.impedance_error + law.impedance_error_rate);
-    const JointVector omega = law.initial_inertia.inverse().transpose() *
-                              (law.estimated_jacobian.transpose() * weighted_error);
-
-    // Eq. (17): θ̂d' = Γ_d Φ_dᵀ M_d [ξ̃ + ζ̂].
+    // Eq. (17): θ̂d' = Γ_d Φ_dᵀ M_d [ξ̃ + ζ̂] = Γ_d Y_dᵀ ω.
     const typename Arm::DynamicRegressor y_d = Arm::dynamic_regressor(k, y.qd, qdd);
     ds.template segment<p>(Layout::kDynamicEstimate) =
-        params_.dynamic_adaptation_gain.cwiseProduct(y_d.transpose() * omega);
+        params_.dynamic_adaptation_gain.cwiseProduct(y_d.transpose() * law.adaptation_direction);
 
-    // Filtered kinematics, eq. (5): z = λ s/(λ + s) x = λ (x − low-pass x), W_k = λ/(λ + s) Y_k.
+    // Eq. (18), computed in phase one.
+    ds.template segment<r>(Layout::kKinematicEstimate) = law.kinematic_estimate_rate;
+
     const double lambda = params_.kinematic_filter_cutoff;
     const TaskVector position_lowpass = s.template segment<m>(Layout::kPositionLowPass);
-    const TaskVector z = lambda * (y.x - position_lowpass);
-
-    // Eq. (18): θ̂k' = Γ_k [Φ_eᵀ M_d [ξ̃ + ζ̂] − W_kᵀ Λ_k (W_k θ̂k − z)].
-    const typename Arm::ContactRegressor y_e = Arm::contact_regressor(k, y.contact_force);
-    const TaskVector prediction_error = w_k * theta_k - z;
-    ds.template segment<r>(Layout::kKinematicEstimate) =
-        params_.kinematic_adaptation_gain.cwiseProduct(
-            y_e.transpose() * omega -
-            w_k.transpose() * params_.kinematic_filter_weight.cwiseProduct(prediction_error));
 
     // Impedance filter states.
     ds.template segment<m>(Layout::kImpedanceOffset) =
@@ -259,6 +266,31 @@ class AdaptiveImpedanceController {
   }
 
  private:
+  // ω of (17)-(18) and θ̂̇k of eq. (18); neither depends on the joint acceleration. Needs the
+  // law's impedance error and rate, Ĵ and M̂0.
+  void kinematic_adaptation(const Measurement& y, const StateView& s, Law& law) const {
+    const auto& k = law.configuration;
+    const KinematicParameters theta_k = s.template segment<r>(Layout::kKinematicEstimate);
+    const Eigen::Map<const RegressorFilter> w_k(s.data() + Layout::kRegressorFilter);
+
+    // Φ = Ĵ M̂0⁻¹ Y: only Φᵀ M_d [ξ̃ + ζ̂] is needed, so form ω = (Ĵ M̂0⁻¹)ᵀ M_d [ξ̃ + ζ̂] once.
+    const TaskVector weighted_error =
+        params_.impedance_inertia.cwiseProduct(law.impedance_error + law.impedance_error_rate);
+    law.adaptation_direction = law.initial_inertia.inverse().transpose() *
+                               (law.estimated_jacobian.transpose() * weighted_error);
+
+    // Filtered kinematics, eq. (5): z = λ s/(λ + s) x = λ (x − low-pass x), W_k = λ/(λ + s) Y_k.
+    const double lambda = params_.kinematic_filter_cutoff;
+    const TaskVector z = lambda * (y.x - s.template segment<m>(Layout::kPositionLowPass));
+
+    // Eq. (18): θ̂k' = Γ_k [Φ_eᵀ M_d [ξ̃ + ζ̂] − W_kᵀ Λ_k (W_k θ̂k − z)].
+    const typename Arm::ContactRegressor y_e = Arm::contact_regressor(k, y.contact_force);
+    const TaskVector prediction_error = w_k * theta_k - z;
+    law.kinematic_estimate_rate = params_.kinematic_adaptation_gain.cwiseProduct(
+        y_e.transpose() * law.adaptation_direction -
+        w_k.transpose() * params_.kinematic_filter_weight.cwiseProduct(prediction_error));
+  }
+
   Parameters params_;
   TaskVector inv_inertia_;  // M_d⁻¹
 };

@@ -111,11 +111,12 @@ struct LissajousPath {
   bool operator==(const LissajousPath&) const = default;
 };
 
-// Circle of eq. (41): x_d = x_o + ρ [cos ωt, -sin ωt].
+// Circle of eq. (41) with a start angle: x_d = x_o + ρ [cos(ωt - φ_0), -sin(ωt - φ_0)].
 struct CirclePath {
   Vector2 center{};               // x_o (m)
   double radius = 0.0;            // ρ (m)
   double angular_velocity = 0.0;  // ω (rad/s)
+  double start_angle = 0.0;       // φ_0 (rad): polar angle of x_d(0) - x_o; 0 is (41) as printed
   bool operator==(const CirclePath&) const = default;
 };
 
@@ -146,6 +147,9 @@ struct Adaptation {
 
 enum class AccelerationSource { filtered, exact };
 
+// Ĵ̇ q̇ in eq. (16): with θ̂k held, or the total derivative including Y_k(q, q̇) θ̂̇k.
+enum class JacobianRate { held, total };
+
 struct InitialEstimates {
   std::vector<double> kinematic;  // θ̂k(0) [r] (m)
   std::vector<double> dynamic;    // θ̂d(0) [p]
@@ -162,6 +166,7 @@ struct Controller {
   AccelerationSource acceleration_source = AccelerationSource::filtered;
   // λ_a (s) of α = s/(λ_a s + 1) q̇; set iff acceleration_source is filtered.
   std::optional<double> acceleration_filter_time_constant;
+  JacobianRate jacobian_rate = JacobianRate::held;
   InitialEstimates initial_estimates;
   bool operator==(const Controller&) const = default;
 };

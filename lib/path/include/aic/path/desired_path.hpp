@@ -30,15 +30,21 @@ struct Lissajous {
   }
 };
 
-// Circle of Test 2, eq. (41): x_d = x_o + ρ [cos ωt, −sin ωt] (clockwise for ω > 0).
+// Circle of Test 2, eq. (41), with a start angle φ_0:
+//   x_d = x_o + ρ [cos(ωt − φ_0), −sin(ωt − φ_0)] = x_o + ρ [cos(φ_0 − ωt), sin(φ_0 − ωt)],
+// clockwise for ω > 0. φ_0 is the polar angle of x_d(0) − x_o, counterclockwise from the x1
+// axis: φ_0 = 0 is (41) as printed (x_d(0) = x_o + [ρ, 0]); φ_0 = −π/2 starts at the bottom.
 struct Circle {
   Vector2 center = Vector2::Zero();  // x_o (m)
   double radius = 0.0;               // ρ (m)
   double angular_velocity = 0.0;     // ω (rad/s)
+  double start_angle = 0.0;          // φ_0 (rad)
 
   PathSample sample(double t) const {
     const double w = angular_velocity;
-    const double s = std::sin(w * t), c = std::cos(w * t);
+    // ωt − 0 is ωt exactly, so φ_0 = 0 reproduces the printed form bit for bit.
+    const double angle = w * t - start_angle;
+    const double s = std::sin(angle), c = std::cos(angle);
     return {center + radius * Vector2{c, -s}, radius * w * Vector2{-s, -c},
             radius * w * w * Vector2{-c, s}};
   }
