@@ -30,6 +30,10 @@ const aic::io::TraceFile& test1() {
 const aic::io::TraceFile& test2() {
   return trace("configs/paper/test2_ring_contact.yaml", "test2");
 }
+// Test 2 read with the probable misprint corrected: the circle starts at its bottom, next to x(0).
+const aic::io::TraceFile& test2_bottom_start() {
+  return trace("configs/paper/test2_misprint_bottom_start.yaml", "test2-bottom-start");
+}
 
 // Column c of an N×k dataset.
 std::vector<double> column(const aic::io::DatasetData& d, std::size_t c) {
@@ -107,6 +111,65 @@ TEST(PaperTest2EndToEnd, Claim5EstimatesStayBounded) {
     EXPECT_LT(largest, 3000.0) << d;  // measured 1451 (θ̂d1 in the first second, Γ_d1 = 30000)
   }
   EXPECT_LT(summary(f, "kinematic_estimate_error_norm"), 0.02);  // measured 0.0118 m
+}
+
+// The same claims for the reading of Test 2 whose circle starts below x_o, 1 cm from x(0).
+TEST(PaperTest2BottomStartEndToEnd, Claim3TrackingErrorStaysWhileImpedanceErrorGoesToZero) {
+  const auto& f = test2_bottom_start();
+  EXPECT_EQ(f.attribute("status"), "completed");
+  EXPECT_NEAR(summary(f, "rms_tracking_error_last_quarter"), 0.01, 1e-3);  // measured 9.94e-3 m
+  EXPECT_LT(summary(f, "rms_impedance_error_last_quarter"), 1.5e-3);       // measured 0.82e-3 m
+}
+
+TEST(PaperTest2BottomStartEndToEnd, Claim4InContactDuringTheWholeMovementWithAContinuousForce) {
+  const auto& f = test2_bottom_start();
+  const auto t = f.read("/time").values;
+  const auto x = f.read("/task/position"), fe = f.read("/contact/force");
+  const auto x1 = column(x, 0), x2 = column(x, 1), f1 = column(fe, 0), f2 = column(fe, 1);
+  ASSERT_EQ(t.front(), 0.0);
+  double max_jump = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i) {  // x(0) lies exactly on the surface, f_e(0) = 0
+    const double radius = std::hypot(x1[i] - 0.5, x2[i] + 0.4);
+    ASSERT_GT(radius, 0.24) << "lost contact at t = " << t[i];
+    ASSERT_LT(radius, t[i] < 0.1 ? 0.2415 : 0.2405) << "t = " << t[i];  // measured 0.24127, 0.24046
+    max_jump = std::max(max_jump, std::hypot(f1[i] - f1[i - 1], f2[i] - f2[i - 1]));
+  }
+  EXPECT_LT(max_jump, 0.5);  // N per 1 ms sample, from the start on; measured 0.29 N
+  // Every step but the first, which starts on the surface (measured 0.999998 of the time).
+  EXPECT_GT(summary(f, "contact_fraction"), 1.0 - 1e-5);
+}
+
+TEST(PaperTest2BottomStartEndToEnd, Claim5EstimatesStayBoundedWithoutATransient) {
+  const auto& f = test2_bottom_start();
+  double largest = 0.0;
+  for (double v : f.read("/estimate/dynamic").values) largest = std::max(largest, std::fabs(v));
+  EXPECT_LT(largest, 60.0);  // measured 33.1 (θ̂d4); as printed, 1451 (θ̂d1 in the first second)
+  EXPECT_LT(summary(f, "kinematic_estimate_error_norm"), 0.02);  // measured 0.0095 m
+  EXPECT_LT(summary(f, "saturation_fraction"), 1e-3);            // measured 7.9e-5
+}
+
+TEST(PaperTest2BottomStartVariants, BilateralLawAndPositiveElbowComplete) {
+  // Never inside the ring, the bilateral law (42) as printed gives the unilateral run: they differ
+  // only by the rounding of x(0) on the surface (f_e(0) = 5.6e-13 N instead of 0).
+  const auto dir = temp_dir("bottom-variants");
+  const auto bilateral = dir / "bilateral.h5", positive = dir / "positive.h5";
+  const std::string cfg = config("configs/paper/test2_misprint_bottom_start.yaml");
+  auto r = run({cfg, "-o", bilateral.string(), "-q", "--set", "environment.law=bilateral"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const aic::io::TraceFile b(bilateral);
+  EXPECT_EQ(b.attribute("status"), "completed");
+  const auto xi_b = b.read("/error/impedance").values;
+  const auto xi_u = test2_bottom_start().read("/error/impedance").values;
+  ASSERT_EQ(xi_b.size(), xi_u.size());
+  for (std::size_t i = 0; i < xi_b.size(); ++i) ASSERT_NEAR(xi_b[i], xi_u[i], 1e-12) << i;
+  // The positive elbow, which diverges at t = 1.36 s as printed, completes.
+  r = run({cfg, "-o", positive.string(), "-q", "--set", "arm.initial.elbow=positive"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const aic::io::TraceFile p(positive);
+  EXPECT_EQ(p.attribute("status"), "completed");
+  EXPECT_LT(summary(p, "rms_impedance_error_last_quarter"), 1.5e-3);  // measured 0.64e-3 m
+  EXPECT_NEAR(summary(p, "rms_tracking_error_last_quarter"), 0.01, 1e-3);
+  EXPECT_GT(summary(p, "contact_fraction"), 0.99);  // measured 0.998: off for 45 ms near t = 0.1 s
 }
 
 TEST(PaperVariants, BilateralRingLawAsPrintedDivergesInTheFirstTenthOfASecond) {
