@@ -166,6 +166,13 @@ std::vector<BadCase> bad_cases() {
       {"override_of_wrong_type",
        {config(kTest1), "--set", "simulation.time_step=fast"},
        {"--set simulation.time_step=fast: simulation.time_step: expected a number, got 'fast'"}},
+      {"misspelt_jacobian_rate",
+       {config(kTest1), "--set", "controller.jacobian_rate=totl"},
+       {"--set controller.jacobian_rate=totl: controller.jacobian_rate: expected held or total, "
+        "got 'totl' (did you mean 'total'?)"}},
+      {"start_angle_of_a_lissajous_path",
+       {config(kTest1), "--set", "path.start_angle=1"},
+       {"--set path.start_angle=1: path.start_angle: unknown key"}},
   };
 }
 
