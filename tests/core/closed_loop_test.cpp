@@ -92,10 +92,10 @@ TEST(ClosedLoop, FrictionActsOnThePlantOnly) {
   EXPECT_GT((sa.acceleration - sb.acceleration).norm(), 1e-3);
 }
 
-// The total form of Ĵ̇ q̇ is the time derivative of Ĵ(q(t); θ̂k(t)) along a run, with q̇ held at
-// the instant: a central difference over one RK4 step on either side, on Test 2 (in contact, with
-// Γ_k = 5) through its transient. The held form misses the θ̂k-rate part, which the same
-// difference sees.
+// The total form of Ĵ̇ q̇ is the time derivative of Ĵ(q(t); θ̂k(t)) along a run: central
+// differences over one RK4 step on either side, every 10 ms of Test 2's first 2 s (in contact,
+// Γ_k = 5, through the saturated transient), of Ĵ with q̇ held at the instant, and of the whole
+// product Ĵ q̇ less Ĵ q̈. The held form misses the θ̂k-rate part, which the differences see.
 TEST(ClosedLoop, TotalJacobianRateIsTheTimeDerivativeOfTheEstimatedJacobianAlongARun) {
   auto c = simulation::paper::test2_controller();
   c.jacobian_rate = control::JacobianRate::kTotal;
@@ -113,7 +113,8 @@ TEST(ClosedLoop, TotalJacobianRateIsTheTimeDerivativeOfTheEstimatedJacobianAlong
   Loop::State current = previous;
   rk4.step(f, 0.0, current, h);
   double largest_rate_term = 0.0, largest_total_error = 0.0, largest_held_error = 0.0;
-  int compared = 0;
+  double largest_product_error = 0.0;
+  int compared = 0, smooth = 0;
   for (int i = 1; i < 40000; ++i) {  // 2 s
     const double t = i * h;
     Loop::State next = current;
@@ -134,6 +135,25 @@ TEST(ClosedLoop, TotalJacobianRateIsTheTimeDerivativeOfTheEstimatedJacobianAlong
       largest_total_error =
           std::max(largest_total_error, (sig.law.jacobian_rate_times_velocity - difference).norm());
       largest_held_error = std::max(largest_held_error, (held - difference).norm());
+      // The same from the difference of the whole product Ĵ(q(t); θ̂k(t)) q̇(t), whose derivative
+      // is Ĵ̇ q̇ + Ĵ q̈ with the plant's q̈; where q̈ jumps within the two steps (torque saturation,
+      // a Coulomb friction flip, contact onset), a difference of q̇ does not give q̈.
+      Loop::State ds_side;
+      Loop::Signals before, after;
+      loop.evaluate(t - h, previous, ds_side, before);
+      loop.evaluate(t + h, next, ds_side, after);
+      if ((after.acceleration - before.acceleration).norm() < 0.5 &&
+          before.saturated == sig.saturated && sig.saturated == after.saturated) {
+        const Arm::TaskVector product_difference =
+            (estimated_jacobian(next) * next.segment<2>(Loop::kJointVelocity) -
+             estimated_jacobian(previous) * previous.segment<2>(Loop::kJointVelocity)) /
+                (2.0 * h) -
+            sig.law.estimated_jacobian * sig.acceleration;
+        largest_product_error =
+            std::max(largest_product_error,
+                     (sig.law.jacobian_rate_times_velocity - product_difference).norm());
+        ++smooth;
+      }
       ++compared;
     }
     previous = current;
@@ -145,6 +165,8 @@ TEST(ClosedLoop, TotalJacobianRateIsTheTimeDerivativeOfTheEstimatedJacobianAlong
   EXPECT_LT(largest_total_error, 1e-4 * largest_rate_term)
       << "largest |Y_k θ̂̇k| = " << largest_rate_term;
   EXPECT_GT(largest_held_error, 0.5 * largest_rate_term);
+  EXPECT_GT(smooth, 180);                                      // measured 194 of the 199 instants
+  EXPECT_LT(largest_product_error, 1e-3 * largest_rate_term);  // measured 7.4e-5 of it
 }
 
 // Runs `loop` from Test 1's initial posture with h = 1 ms.
