@@ -571,14 +571,22 @@ def _scalar(value):
     return value
 
 
-def format_cell(value):
+# Summary metrics that count things: written as integers (a float64 in the trace).
+COUNT_COLUMNS = ("steps",)
+
+
+def format_cell(value, column=None):
+    """The text of one cell. A metric without a value (NaN in the trace, e.g. the contact
+    force of a run that never touched anything) is an empty cell; counts are integers."""
     if value is None:
         return ""
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
         if math.isnan(value):
-            return "nan"
+            return ""
+        if column in COUNT_COLUMNS and value.is_integer():
+            return str(int(value))
         if math.isinf(value):
             return "inf" if value > 0 else "-inf"
         return repr(value)
@@ -642,7 +650,7 @@ def write_table(out_dir, plan):
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(header)
     for row in rows:
-        writer.writerow([format_cell(cell) for cell in row])
+        writer.writerow([format_cell(cell, column) for cell, column in zip(row, header)])
     atomic_write(os.path.join(out_dir, "results.csv"), buffer.getvalue())
     return counts
 

@@ -91,6 +91,23 @@ TEST(AicSimCli, PrintConfigShowsTheResolvedScenarioWithOverridesAndWritesNothing
   EXPECT_TRUE(produced_files(dir).empty());
 }
 
+// The summary says "no contact" in free space instead of a NaN force range, and gives the
+// range once the end effector has touched the ring.
+TEST(AicSimCli, SummarySaysNoContactInFreeSpaceAndTheForceRangeOnTheRing) {
+  const auto dir = temp_dir("summary-contact");
+  const auto free = run(
+      {config(kTest1), "-o", (dir / "free.h5").string(), "--set", "simulation.duration=0.05"}, dir);
+  ASSERT_EQ(free.exit_code, 0) << free.err;
+  EXPECT_NE(free.out.find("no contact; torque saturated"), std::string::npos) << free.out;
+  EXPECT_EQ(free.out.find("nan"), std::string::npos) << free.out;
+  const auto ring = run({config("configs/paper/test2_ring_contact.yaml"), "-o",
+                         (dir / "ring.h5").string(), "--set", "simulation.duration=0.5"},
+                        dir);
+  ASSERT_EQ(ring.exit_code, 0) << ring.err;
+  EXPECT_NE(ring.out.find("contact force after first contact: "), std::string::npos) << ring.out;
+  EXPECT_EQ(ring.out.find("no contact"), std::string::npos) << ring.out;
+}
+
 TEST(AicSimCli, VersionAndHelpExitZero) {
   const auto dir = temp_dir("version");
   const auto v = run({"--version"}, dir);

@@ -78,6 +78,11 @@ class LocalGridAndResume(unittest.TestCase):
             self.assertEqual(float(row["final_kinematic_estimate[1]"]), float(estimate[1]))
             self.assertTrue(math.isfinite(float(row["rms_tracking_error"])))
             self.assertTrue(os.path.getsize(os.path.join(folder, "log.txt")) > 0)
+            # Test 1 is in free space: no force range (NaN in the trace), an empty cell here;
+            # the step count is an integer (0.5 s at h = 1e-4 s).
+            self.assertEqual(row["min_contact_force"], "")
+            self.assertEqual(row["max_contact_force"], "")
+            self.assertEqual(row["steps"], "5000")
         # A stiffer K_D lowers the tracking error of this short run at both K_P.
         self.assertNotEqual(rows[0]["rms_tracking_error"], rows[1]["rms_tracking_error"])
 
