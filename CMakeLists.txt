@@ -15,7 +15,7 @@ option(AIC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS CXX HL)  # HL: dimension scales of the trace
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 
 # Source revision recorded in every output file: a header regenerated at every build (not only

@@ -11,5 +11,5 @@ target_include_directories(aic_io
 target_compile_features(aic_io PUBLIC cxx_std_20)
 target_include_directories(aic_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(aic_io
-  PRIVATE yaml-cpp ${HDF5_CXX_LIBRARIES} aic_warnings
+  PRIVATE yaml-cpp ${HDF5_CXX_LIBRARIES} ${HDF5_CXX_HL_LIBRARIES} aic_warnings
   PUBLIC aic_sanitizers)

@@ -78,9 +78,15 @@ def _datasets(group, prefix=""):
         if isinstance(item, h5py.Group):
             if key != "summary":
                 names += _datasets(item, prefix + key + "/")
-        else:
+        elif prefix + key == "time" or not _is_dimension_scale(item):
             names.append(prefix + key)
     return names
+
+
+def _is_dimension_scale(dataset):
+    """Column labels and the links of /time in each group (docs/hdf5-format.md)."""
+    value = dataset.attrs.get("CLASS")
+    return (value.decode() if isinstance(value, bytes) else value) == "DIMENSION_SCALE"
 
 
 def component_units(units, count):

@@ -1,4 +1,5 @@
 #include <H5Cpp.h>
+#include <H5DSpublic.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -333,6 +334,101 @@ TEST(TraceWriter, InvalidChannelDeclarationsAreRejectedBeforeAnyFileExists) {
                   "channel '/a' is also a group of channel '/a/b'");
   expect_rejected({}, "no channels declared");
   EXPECT_TRUE(fs::is_empty(folder));
+}
+
+std::vector<ColumnAxis> test_axes() {
+  return {{"/joint/position", "joint", {"q1", "q2"}},
+          {"/estimate/dynamic", "dynamic_parameter", {"d1", "d2", "d3", "d4", "d5"}}};
+}
+
+std::vector<std::string> labels_of(const H5::DataSet& d) {
+  const auto n = static_cast<std::size_t>(d.getSpace().getSimpleExtentNpoints());
+  std::vector<char*> text(n, nullptr);
+  const H5::StrType type = d.getStrType();  // variable-length UTF-8
+  d.read(text.data(), type);
+  std::vector<std::string> labels(text.begin(), text.end());
+  H5::DataSet::vlenReclaim(text.data(), type, d.getSpace());
+  return labels;
+}
+
+TEST(TraceWriter, DimensionScalesAttachTimeToAxisZeroAndLabelsToAxisOne) {
+  const fs::path file = fresh_folder("scales") / "run.h5";
+  {
+    TraceWriter writer(file, test_channels(), {4, 0});
+    writer.add_dimension_scales("/time", test_axes());
+    write_rows(writer, 10);
+    writer.close("completed", "");
+  }
+  check_rows(file, 10);  // the data are unchanged
+  H5::H5File f(file.string(), H5F_ACC_RDONLY);
+  const H5::DataSet time = f.openDataSet("/time");
+  EXPECT_GT(H5DSis_scale(time.getId()), 0);
+  char name[16] = {};
+  ASSERT_GT(H5DSget_scale_name(time.getId(), name, sizeof name), 0);
+  EXPECT_STREQ(name, "time");
+  for (const char* path : {"/joint/position", "/estimate/dynamic"}) {
+    const H5::DataSet d = f.openDataSet(path);
+    EXPECT_GT(H5DSis_attached(d.getId(), time.getId(), 0), 0) << path;
+    EXPECT_EQ(H5DSget_num_scales(d.getId(), 0), 1) << path;
+    EXPECT_EQ(H5DSget_num_scales(d.getId(), 1), 1) << path;
+  }
+  // Each group holding a channel links the same time dataset (no copy); the root keeps /time.
+  for (const char* link : {"/joint/time", "/estimate/time"}) {
+    H5O_info_t a, b;
+    ASSERT_GE(H5Oget_info_by_name(f.getId(), "/time", &a, H5P_DEFAULT), 0);
+    ASSERT_GE(H5Oget_info_by_name(f.getId(), link, &b, H5P_DEFAULT), 0);
+    EXPECT_EQ(a.addr, b.addr) << link;
+    EXPECT_EQ(values_of(f.openDataSet(link)), values_of(time)) << link;
+  }
+  const H5::DataSet joint = f.openDataSet("/joint/joint");
+  EXPECT_GT(H5DSis_scale(joint.getId()), 0);
+  EXPECT_EQ(labels_of(joint), (std::vector<std::string>{"q1", "q2"}));
+  EXPECT_GT(H5DSis_attached(f.openDataSet("/joint/position").getId(), joint.getId(), 1), 0);
+  const H5::DataSet dynamic = f.openDataSet("/estimate/dynamic_parameter");
+  EXPECT_EQ(labels_of(dynamic), (std::vector<std::string>{"d1", "d2", "d3", "d4", "d5"}));
+  EXPECT_GT(H5DSis_attached(f.openDataSet("/estimate/dynamic").getId(), dynamic.getId(), 1), 0);
+}
+
+TEST(TraceWriter, BadDimensionScalesAreRejected) {
+  const fs::path folder = fresh_folder("bad_scales");
+  const fs::path file = folder / "run.h5";
+  auto expect_rejected = [&](std::vector<ChannelSpec> channels, const std::string& time,
+                             const std::vector<ColumnAxis>& axes, std::size_t rows,
+                             const std::string& message) {
+    TraceWriter writer(file, std::move(channels), {4, 0});
+    write_rows(writer, rows);
+    try {
+      writer.add_dimension_scales(time, axes);
+      ADD_FAILURE() << "no error for " << message;
+    } catch (const IoError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                "trace '" + writer.temporary_path().string() + "': " + message);
+    }
+  };
+  const std::string prefix = "dimension '";
+  expect_rejected(test_channels(), "/clock", {}, 0, "dimension scales: no channel '/clock'");
+  expect_rejected(test_channels(), "/joint/position", {}, 0,
+                  "dimension scales: time channel '/joint/position' must be 1-D");
+  expect_rejected(test_channels(), "/time", {}, 1,
+                  "dimension scales must be added before the first row");
+  expect_rejected(test_channels(), "/time", {{"/joint/position", "joint", {"q1"}}}, 0,
+                  "dimension 'joint' of channel '/joint/position': 1 labels for 2 columns");
+  expect_rejected(test_channels(), "/time", {{"/joint/position", "a/b", {"q1", "q2"}}}, 0,
+                  "dimension 'a/b' of channel '/joint/position': not a valid name");
+  expect_rejected(test_channels(), "/time", {{"/time", "t", {"t"}}}, 0,
+                  "dimension 't' of channel '/time': 1 labels for 0 columns");
+  expect_rejected(
+      {{"/time", 1, false, "s", ""}, {"/a/x", 2, true, "", ""}, {"/a/y", 2, true, "", ""}}, "/time",
+      {{"/a/x", "axis", {"1", "2"}}, {"/a/y", "axis", {"1", "3"}}}, 0,
+      "dimension 'axis' of channel '/a/y': other labels than another channel of "
+      "the group");
+  expect_rejected(
+      {{"/time", 1, false, "s", ""}, {"/a/x", 2, true, "", ""}, {"/a/y", 2, true, "", ""}}, "/time",
+      {{"/a/x", "y", {"1", "2"}}}, 0, "dimension 'y' of channel '/a/x': '/a/y' is taken");
+  expect_rejected({{"/time", 1, false, "s", ""}, {"/a/time", 1, false, "", ""}}, "/time", {}, 0,
+                  "dimension scales: '/a/time' is already taken (the time axis is linked "
+                  "there)");
+  EXPECT_TRUE(fs::is_empty(folder));  // every writer above was discarded
 }
 
 TEST(TraceReader, ReadsAttributesDatasetsAndShapes) {

@@ -37,6 +37,8 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.TraceFigures TIMEOUT 180)
   aic_script_test(scripts.plot_sweep_table_line_and_heat_map
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.SweepTablePlots TIMEOUT 120)
+  aic_script_test(scripts.xarray_opens_every_trace_group_indexed_by_time
+    COMMAND ${AIC_PYTHON} -m unittest -v test_xarray TIMEOUT 120)
   # Runs the sweeps of configs/sweeps/ as dry runs: they parse and every key exists.
   aic_script_test(scripts.shipped_sweep_files_are_valid
     COMMAND ${AIC_PYTHON} -m unittest -v test_shipped_sweeps TIMEOUT 60)

@@ -100,7 +100,20 @@ TraceDataset read_dataset(const H5::DataSet& dataset, const std::string& path,
   return result;
 }
 
-// Collects every dataset below `group` except those under /summary, depth first.
+// An HDF5 dimension scale (CLASS = "DIMENSION_SCALE"): the column labels of a trace and the
+// links of /time in its groups (docs/hdf5-format.md), which are coordinates, not traces.
+bool is_dimension_scale(const H5::DataSet& dataset) {
+  if (!dataset.attrExists("CLASS")) return false;
+  const H5::Attribute attribute = dataset.openAttribute("CLASS");
+  if (attribute.getTypeClass() != H5T_STRING) return false;
+  std::string value;
+  attribute.read(attribute.getStrType(), value);
+  while (!value.empty() && value.back() == '\0') value.pop_back();
+  return value == "DIMENSION_SCALE";
+}
+
+// Collects every dataset below `group` except those under /summary and the dimension scales
+// other than /time, depth first.
 void collect(const H5::Group& group, const std::string& prefix, const std::string& file,
              std::vector<TraceDataset>& out) {
   const hsize_t count = group.getNumObjs();
@@ -112,7 +125,9 @@ void collect(const H5::Group& group, const std::string& prefix, const std::strin
       if (path == "/summary") continue;
       collect(group.openGroup(name), path, file, out);
     } else if (type == H5O_TYPE_DATASET) {
-      out.push_back(read_dataset(group.openDataSet(name), path, file));
+      const H5::DataSet dataset = group.openDataSet(name);
+      if (path != "/time" && is_dimension_scale(dataset)) continue;
+      out.push_back(read_dataset(dataset, path, file));
     }
   }
 }

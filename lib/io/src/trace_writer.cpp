@@ -1,9 +1,11 @@
 #include <H5Cpp.h>
+#include <H5DSpublic.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <map>
 #include <set>
 #include <system_error>
 
@@ -286,6 +288,111 @@ void TraceWriter::close(std::string_view status, std::string_view message) {
     throw;
   }
   closed_ = true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Dimension scales (H5DS, the HDF5 high-level library), for netCDF-4 readers.
+
+namespace {
+
+std::string group_of(const std::string& path) {
+  const std::size_t slash = path.rfind('/');
+  return slash == 0 ? std::string("/") : path.substr(0, slash);
+}
+
+std::string child(const std::string& group, const std::string& name) {
+  return group == "/" ? "/" + name : group + "/" + name;
+}
+
+bool valid_name(const std::string& name) {
+  return !name.empty() && name.find('/') == std::string::npos && name != "." && name != "..";
+}
+
+}  // namespace
+
+void TraceWriter::add_dimension_scales(const std::string& time_channel,
+                                       const std::vector<ColumnAxis>& axes) {
+  if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
+  const std::string file = temporary_path_.string();
+  auto index_of = [this, &file](const std::string& path) {
+    for (std::size_t i = 0; i < channels_.size(); ++i) {
+      if (channels_[i].path == path) return i;
+    }
+    throw IoError("trace '" + file + "': dimension scales: no channel '" + path + "'");
+  };
+  const std::size_t time_index = index_of(time_channel);
+  if (channels_[time_index].vector_valued) {
+    throw IoError("trace '" + file + "': dimension scales: time channel '" + time_channel +
+                  "' must be 1-D");
+  }
+  if (rows() != 0) {
+    throw IoError("trace '" + file + "': dimension scales must be added before the first row");
+  }
+  const std::string time_name = time_channel.substr(time_channel.rfind('/') + 1);
+  std::string current = time_channel;
+  try {
+    H5::DataSet& time = hdf5_->datasets[time_index];
+    if (H5DSset_scale(time.getId(), time_name.c_str()) < 0) throw H5::Exception("H5DSset_scale");
+    std::set<std::string> linked{group_of(time_channel)};
+    for (std::size_t i = 0; i < channels_.size(); ++i) {
+      if (i == time_index) continue;
+      current = channels_[i].path;
+      if (H5DSattach_scale(hdf5_->datasets[i].getId(), time.getId(), 0) < 0) {
+        throw H5::Exception("H5DSattach_scale");
+      }
+      const std::string group = group_of(channels_[i].path);
+      if (!linked.insert(group).second) continue;
+      const std::string link = child(group, time_name);
+      if (hdf5::exists(hdf5_->file, link)) {
+        throw IoError("trace '" + file + "': dimension scales: '" + link +
+                      "' is already taken (the time axis is linked there)");
+      }
+      if (H5Lcreate_hard(hdf5_->file.getId(), time_channel.c_str(), hdf5_->file.getId(),
+                         link.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0) {
+        throw H5::Exception("H5Lcreate_hard");
+      }
+    }
+    std::map<std::string, std::vector<std::string>> created;  // scale path -> labels
+    for (const ColumnAxis& axis : axes) {
+      current = axis.channel;
+      const std::size_t i = index_of(axis.channel);
+      const std::string where = "trace '" + file + "': dimension '" + axis.dimension +
+                                "' of channel '" + axis.channel + "': ";
+      if (!valid_name(axis.dimension)) throw IoError(where + "not a valid name");
+      if (!channels_[i].vector_valued || axis.labels.size() != channels_[i].columns) {
+        throw IoError(where + std::to_string(axis.labels.size()) + " labels for " +
+                      std::to_string(channels_[i].vector_valued ? channels_[i].columns : 0) +
+                      " columns");
+      }
+      const std::string path = child(group_of(axis.channel), axis.dimension);
+      current = path;
+      auto found = created.find(path);
+      if (found != created.end()) {
+        if (found->second != axis.labels) {
+          throw IoError(where + "other labels than another channel of the group");
+        }
+      } else {
+        if (hdf5::exists(hdf5_->file, path)) throw IoError(where + "'" + path + "' is taken");
+        const H5::StrType type = hdf5::utf8_string_type();
+        const hsize_t count[1] = {axis.labels.size()};
+        H5::DataSet scale = hdf5_->file.createDataSet(path, type, H5::DataSpace(1, count));
+        std::vector<const char*> text;
+        for (const std::string& label : axis.labels) text.push_back(label.c_str());
+        scale.write(text.data(), type);
+        if (H5DSset_scale(scale.getId(), axis.dimension.c_str()) < 0) {
+          throw H5::Exception("H5DSset_scale");
+        }
+        created.emplace(path, axis.labels);
+      }
+      H5::DataSet scale = hdf5_->file.openDataSet(path);
+      if (H5DSattach_scale(hdf5_->datasets[i].getId(), scale.getId(), 1) < 0) {
+        throw H5::Exception("H5DSattach_scale");
+      }
+    }
+  } catch (const H5::Exception& e) {
+    throw IoError("trace '" + file + "': cannot add dimension scales at '" + current +
+                  "': " + hdf5::message(e));
+  }
 }
 
 }  // namespace aic::io

@@ -64,6 +64,10 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
   io::WriterOptions options;
   options.compression_level = scenario.output.compression;
   io::TraceWriter writer(output, channel_specs<Arm>(), options);
+  std::vector<io::ColumnAxis> axes;
+  for (const auto& a : simulation::trace_column_axes<Arm>())
+    axes.push_back({a.channel, a.dimension, a.labels});
+  writer.add_dimension_scales("/time", axes);
   writer.set_attribute("format", std::string("aic-trace"));
   writer.set_attribute("format_version", std::int64_t{1});
   writer.set_attribute("software_version", software_version());
@@ -142,10 +146,18 @@ std::string format_summary(const RunReport& report) {
   s += "final kinematic estimate: " + vec("final_kinematic_estimate") + " m; |error| " +
        vec("kinematic_estimate_error") + " m\n";
   s += "final dynamic estimate: " + vec("final_dynamic_estimate") + "\n";
-  std::snprintf(buf, sizeof buf,
-                "contact force after first contact: %.4g to %.4g N; in contact %.1f%% of the time; "
-                "torque saturated %.1f%% of the time\n",
-                num("min_contact_force"), num("max_contact_force"), 100.0 * num("contact_fraction"),
+  // The force range is NaN when the end effector never touched anything.
+  if (std::isnan(num("min_contact_force")) || std::isnan(num("max_contact_force"))) {
+    s += "no contact; ";
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "contact force after first contact: %.4g to %.4g N; in contact %.1f%% of the "
+                  "time; ",
+                  num("min_contact_force"), num("max_contact_force"),
+                  100.0 * num("contact_fraction"));
+    s += buf;
+  }
+  std::snprintf(buf, sizeof buf, "torque saturated %.1f%% of the time\n",
                 100.0 * num("saturation_fraction"));
   s += buf;
   return s;

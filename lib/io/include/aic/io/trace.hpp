@@ -30,6 +30,16 @@ struct ChannelSpec {
   std::string description;
 };
 
+// A labelled column axis of one channel: the string dataset `<channel's group>/<dimension>`
+// holds `labels` (one per column) and is attached to the channel's axis 1 as an HDF5 dimension
+// scale, e.g. {"/error/impedance", "task_axis", {"x1", "x2"}}. Channels of one group that name
+// the same dimension share the dataset (their labels must be the same).
+struct ColumnAxis {
+  std::string channel;
+  std::string dimension;
+  std::vector<std::string> labels;
+};
+
 struct WriterOptions {
   std::size_t chunk_rows = 1024;  // rows per HDF5 chunk and per buffered write (≥ 1)
   int compression_level = 4;      // deflate level 0..9; 0 writes uncompressed
@@ -74,6 +84,15 @@ class TraceWriter {
   std::size_t rows() const noexcept { return rows_written_ + buffered_; }
   const std::filesystem::path& temporary_path() const noexcept { return temporary_path_; }
   const std::filesystem::path& final_path() const noexcept { return final_path_; }
+
+  // Dimension scales (docs/hdf5-format.md), so that netCDF readers (xarray with h5netcdf) see
+  // time-indexed variables with named columns: makes the 1-D channel `time_channel` a dimension
+  // scale named after it, attaches it to axis 0 of every other channel, hard-links it under the
+  // same name into every group holding a channel (a group opened alone then has its time
+  // coordinate; no data is copied), and creates and attaches the labelled column axes. Called
+  // once, before the first row; nothing is added per row. Throws IoError (a name already taken,
+  // labels that do not match the columns, an unknown channel).
+  void add_dimension_scales(const std::string& time_channel, const std::vector<ColumnAxis>& axes);
 
   // Writes the /summary datasets (names must be new and contain no '/').
   void write_summary(const std::vector<SummaryEntry>& entries);

@@ -45,6 +45,39 @@ std::vector<Channel> trace_channels() {
   };
 }
 
+// A labelled column axis of a channel (netCDF readers show the labels as a coordinate): joints
+// q1..qn, task axes x1..xm, parameters theta_k1..theta_kr and theta_d1..theta_dp (Table 1).
+struct ColumnAxis {
+  std::string channel;
+  std::string dimension;
+  std::vector<std::string> labels;
+};
+
+template <model::ArmModel Arm>
+std::vector<ColumnAxis> trace_column_axes() {
+  auto names = [](const std::string& stem, int count) {
+    std::vector<std::string> labels;
+    for (int i = 1; i <= count; ++i) labels.push_back(stem + std::to_string(i));
+    return labels;
+  };
+  const auto joint = names("q", Arm::kJoints), task = names("x", Arm::kTask);
+  return {
+      {"/joint/position", "joint", joint},
+      {"/joint/velocity", "joint", joint},
+      {"/joint/acceleration_estimate", "joint", joint},
+      {"/task/position", "task_axis", task},
+      {"/task/desired", "task_axis", task},
+      {"/task/impedance_offset", "task_axis", task},
+      {"/error/impedance", "task_axis", task},
+      {"/error/tracking", "task_axis", task},
+      {"/estimate/kinematic", "kinematic_parameter", names("theta_k", Arm::kKinematicParameters)},
+      {"/estimate/dynamic", "dynamic_parameter", names("theta_d", Arm::kDynamicParameters)},
+      {"/contact/force", "task_axis", task},
+      {"/control/torque_command", "joint", joint},
+      {"/control/torque", "joint", joint},
+  };
+}
+
 // Writes one row (the channels' values concatenated in declaration order) into `row`.
 template <model::ArmModel Arm>
 void fill_trace_row(const ClosedLoop<Arm>& loop, const typename ClosedLoop<Arm>::State& s,

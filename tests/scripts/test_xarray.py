@@ -1,0 +1,83 @@
+"""Traces open in xarray (Debian's python3-xarray and python3-h5netcdf): every group of a trace
+is a Dataset indexed by time, with named columns, holding the same numbers as h5py reads."""
+
+import os
+import unittest
+
+import common
+
+# group -> {variable: column dimension or None for a 1-D series}
+GROUPS = {
+    "joint": {"position": "joint", "velocity": "joint", "acceleration_estimate": "joint"},
+    "task": {"position": "task_axis", "desired": "task_axis", "impedance_offset": "task_axis"},
+    "error": {"impedance": "task_axis", "tracking": "task_axis"},
+    "estimate": {"kinematic": "kinematic_parameter", "dynamic": "dynamic_parameter"},
+    "contact": {"force": "task_axis"},
+    "control": {"torque_command": "joint", "torque": "joint"},
+    "lyapunov": {"V": None},
+}
+LABELS = {
+    "joint": ["q1", "q2"],
+    "task_axis": ["x1", "x2"],
+    "kinematic_parameter": ["theta_k1", "theta_k2"],
+    "dynamic_parameter": ["theta_d1", "theta_d2", "theta_d3", "theta_d4", "theta_d5"],
+}
+
+
+class XarrayOpensTraces(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = common.scratch("xarray")
+        cls.trace = os.path.join(cls.folder, "test2.h5")
+        done = common.run([common.aic_sim(), common.TEST2, "-o", cls.trace, "--quiet",
+                           "--set", "simulation.duration=0.3"])
+        if done.returncode != 0:
+            raise RuntimeError(f"aic-sim failed: {done.stderr}")
+
+    def test_every_group_is_a_dataset_indexed_by_time_with_named_columns(self):
+        import h5py
+        import numpy
+        import xarray
+        with h5py.File(self.trace, "r") as f:
+            time = f["/time"][()]
+            stored = {f"{g}/{v}": f[f"/{g}/{v}"][()] for g, vs in GROUPS.items() for v in vs}
+        self.assertEqual(time.shape, (301,))
+        for group, variables in GROUPS.items():
+            with xarray.open_dataset(self.trace, engine="h5netcdf", group=group) as ds:
+                self.assertEqual(sorted(ds.data_vars), sorted(variables), group)
+                self.assertIn("time", ds.indexes, group)
+                numpy.testing.assert_array_equal(ds["time"].values, time)
+                for name, column in variables.items():
+                    variable = ds[name]
+                    expected_dims = ("time",) if column is None else ("time", column)
+                    self.assertEqual(variable.dims, expected_dims, f"{group}/{name}")
+                    if column is not None:
+                        self.assertEqual(list(ds[column].values), LABELS[column], column)
+                    numpy.testing.assert_array_equal(variable.values, stored[f"{group}/{name}"])
+        # The named columns select like pandas: x̃1 at t = 0.2 s.
+        with xarray.open_dataset(self.trace, engine="h5netcdf", group="error") as ds:
+            value = float(ds["tracking"].sel(task_axis="x1").sel(time=0.2, method="nearest"))
+        index = int(numpy.argmin(abs(time - 0.2)))
+        self.assertEqual(value, stored["error/tracking"][index, 0])
+        # The root group holds the time coordinate itself.
+        with xarray.open_dataset(self.trace, engine="h5netcdf") as root:
+            numpy.testing.assert_array_equal(root["time"].values, time)
+
+    def test_h5py_still_reads_the_documented_layout(self):
+        import h5py
+        with h5py.File(self.trace, "r") as f:
+            self.assertEqual(f["/error/impedance"].shape, (301, 2))
+            self.assertEqual(f["/error/impedance"].attrs["units"], "m")
+            # Axis 0 carries the time scale (HDF5 names it by any of its links, /time or
+            # /GROUP/time: they are one dataset).
+            scale = f["/error/impedance"].dims[0][0]
+            self.assertEqual(scale.attrs["NAME"], b"time")
+            self.assertEqual(h5py.h5o.get_info(scale.id).addr,
+                             h5py.h5o.get_info(f["/time"].id).addr)
+            self.assertEqual([s.decode() if isinstance(s, bytes) else s
+                              for s in f["/estimate/kinematic_parameter"][()]],
+                             LABELS["kinematic_parameter"])
+
+
+if __name__ == "__main__":
+    unittest.main()
