@@ -44,8 +44,10 @@ if(AIC_SANITIZE)
   target_link_options(aic_sanitizers INTERFACE -fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 add_subdirectory(lib)
 add_subdirectory(apps)
+include(cmake/install.cmake)
 
 if(AIC_BUILD_TESTS)
   enable_testing()

@@ -5,7 +5,9 @@
 foreach(component model environment path control simulation)
   add_library(aic_${component} INTERFACE)
   add_library(aic::${component} ALIAS aic_${component})
-  target_include_directories(aic_${component} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/${component}/include)
+  target_include_directories(aic_${component} INTERFACE
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${component}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_features(aic_${component} INTERFACE cxx_std_20)
 endforeach()
 target_link_libraries(aic_model INTERFACE Eigen3::Eigen)
@@ -23,4 +25,24 @@ foreach(component io runner compare)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
+endforeach()
+
+# Installed as the CMake package `aic` (cmake/aicConfig.cmake.in): aic::model, aic::environment,
+# aic::path, aic::control, aic::simulation, aic::core (header-only physics), aic::io,
+# aic::runner and aic::compare (static libraries). See README, "Installing".
+set(AIC_EXPORTED aic_model aic_environment aic_path aic_control aic_simulation aic_core)
+foreach(component io runner compare)
+  if(TARGET aic_${component})
+    list(APPEND AIC_EXPORTED aic_${component})
+  endif()
+endforeach()
+foreach(target IN LISTS AIC_EXPORTED)
+  string(REPLACE "aic_" "" export_name ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
+endforeach()
+install(TARGETS ${AIC_EXPORTED} EXPORT aicTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+foreach(component model environment path control simulation io runner compare)
+  install(DIRECTORY ${component}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()

@@ -7,9 +7,10 @@ add_library(aic_compare
   src/tolerance.cpp
   src/trace.cpp)
 add_library(aic::compare ALIAS aic_compare)
-target_include_directories(aic_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(aic_compare PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(aic_compare SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(aic_compare PRIVATE ${HDF5_CXX_DEFINITIONS})
-target_link_libraries(aic_compare PRIVATE ${HDF5_CXX_LIBRARIES} yaml-cpp aic_warnings
-  PUBLIC aic_sanitizers)
+target_link_libraries(aic_compare PRIVATE ${HDF5_CXX_LIBRARIES} yaml-cpp $<BUILD_INTERFACE:aic_warnings>
+  PUBLIC $<BUILD_INTERFACE:aic_sanitizers>)
 target_compile_features(aic_compare PUBLIC cxx_std_20)

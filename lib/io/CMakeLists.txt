@@ -6,10 +6,11 @@ add_library(aic_io
   src/trace_reader.cpp)
 add_library(aic::io ALIAS aic_io)
 target_include_directories(aic_io
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(aic_io PUBLIC cxx_std_20)
 target_include_directories(aic_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(aic_io
-  PRIVATE yaml-cpp ${HDF5_CXX_LIBRARIES} ${HDF5_CXX_HL_LIBRARIES} aic_warnings
-  PUBLIC aic_sanitizers)
+  PRIVATE yaml-cpp ${HDF5_CXX_LIBRARIES} ${HDF5_CXX_HL_LIBRARIES} $<BUILD_INTERFACE:aic_warnings>
+  PUBLIC $<BUILD_INTERFACE:aic_sanitizers>)

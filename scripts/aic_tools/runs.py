@@ -77,13 +77,28 @@ def utc_now():
 # aic-sim
 
 
+def bundled_aic_sim():
+    """The aic-sim that belongs to the running aic-sweep: beside it when installed
+    (PREFIX/bin), or in the checkout's build folder (build/apps/aic-sim) when it is
+    scripts/aic-sweep of a source tree. None if there is none."""
+    here = os.path.dirname(os.path.realpath(sys.argv[0] or ""))
+    for candidate in (os.path.join(here, "aic-sim"),
+                      os.path.join(here, os.pardir, "build", "apps", "aic-sim", "aic-sim")):
+        if os.path.isfile(candidate) and os.access(candidate, os.X_OK):
+            return os.path.normpath(candidate)
+    return None
+
+
 def find_aic_sim(option=None):
-    """The aic-sim binary: --aic-sim, else $AIC_SIM, else `aic-sim` on PATH."""
-    candidate = option or os.environ.get("AIC_SIM") or shutil.which("aic-sim")
+    """The aic-sim binary: --aic-sim, else $AIC_SIM, else the one that belongs to this
+    aic-sweep (bundled_aic_sim), else `aic-sim` on PATH."""
+    bundled = None if option or os.environ.get("AIC_SIM") else bundled_aic_sim()
+    candidate = option or os.environ.get("AIC_SIM") or bundled or shutil.which("aic-sim")
     if not candidate:
         raise SweepError("cannot find aic-sim: pass --aic-sim PATH or set AIC_SIM (or put "
                          "aic-sim on PATH)")
-    source = "--aic-sim" if option else ("AIC_SIM" if os.environ.get("AIC_SIM") else "PATH")
+    source = ("--aic-sim" if option else "AIC_SIM" if os.environ.get("AIC_SIM")
+              else "the aic-sweep folder" if bundled else "PATH")
     path = shutil.which(candidate) if os.sep not in candidate else candidate
     if not path or not os.path.isfile(path) or not os.access(path, os.X_OK):
         raise SweepError(f"aic-sim given by {source} is not an executable file: {candidate}")

@@ -45,7 +45,8 @@ def _add_definition(parser):
     parser.add_argument("-o", "--output", required=True, metavar="OUT",
                         help="sweep folder (created; reused to resume)")
     parser.add_argument("--aic-sim", metavar="PATH",
-                        help="aic-sim binary (default: $AIC_SIM, else aic-sim on PATH)")
+                        help="aic-sim binary (default: $AIC_SIM, else the one beside this "
+                        "script or in its checkout's build/, else aic-sim on PATH)")
     parser.add_argument("--dry-run", action="store_true",
                         help="list the runs and exit without running or writing anything")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress line")

@@ -1,0 +1,263 @@
+"""Installing and packaging aic: `cmake --install` into a temporary prefix and a consumer
+project built against its CMake package; the Debian package of `cpack -G DEB`, its contents and
+Depends, unpacked into a throwaway root and run; and, as root, installed on this machine with
+dpkg, run and removed.
+
+Environment (set by CMakeLists.txt): AIC_SOURCE_DIR, AIC_BUILD_DIR (the build tree),
+AIC_TEST_SCRATCH, AIC_VERSION, AIC_CMAKE, AIC_CPACK, AIC_CONSUMER_FLAGS.
+Run as `python3 test_install.py CLASS`: exit code 77 when every test of it was skipped.
+"""
+
+import csv
+import glob
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+SOURCE_DIR = os.environ["AIC_SOURCE_DIR"]
+BUILD_DIR = os.environ["AIC_BUILD_DIR"]
+VERSION = os.environ["AIC_VERSION"]
+CMAKE = os.environ.get("AIC_CMAKE", "cmake")
+CPACK = os.environ.get("AIC_CPACK", "cpack")
+PROGRAMS = ("aic-sim", "aic-compare", "aic-sweep", "aic-plot")
+PYTHON_DEPENDS = ("python3", "python3-h5py", "python3-numpy", "python3-matplotlib",
+                  "python3-yaml")
+# Shared libraries the binaries link, as dpkg-shlibdeps names their Debian 12 packages.
+LIBRARY_DEPENDS = ("libc6", "libstdc++6", "libhdf5-103-1", "libhdf5-cpp-103-1",
+                   "libyaml-cpp0.7", "libboost-program-options1.74.0")
+
+
+def scratch(name):
+    base = os.environ.get("AIC_TEST_SCRATCH") or tempfile.gettempdir()
+    os.makedirs(base, exist_ok=True)
+    for old in glob.glob(os.path.join(glob.escape(base), f"{name}-*")):
+        shutil.rmtree(old, ignore_errors=True)
+    return tempfile.mkdtemp(prefix=name + "-", dir=base)
+
+
+def run(command, env=None, timeout=300, check=True, **kwargs):
+    full_env = dict(os.environ)
+    full_env.update(env or {})
+    done = subprocess.run(command, env=full_env, capture_output=True, text=True,
+                          timeout=timeout, stdin=subprocess.DEVNULL, **kwargs)
+    if check and done.returncode != 0:
+        raise AssertionError(f"{' '.join(command)} exited with {done.returncode}:\n"
+                             f"{done.stdout}\n{done.stderr}")
+    return done
+
+
+def clean_env(folder):
+    """No AIC_SIM, and a PATH without any aic program whose python3 fails: the installed
+    scripts must find their aic-sim and use the system Python by themselves."""
+    bin_dir = os.path.join(folder, "decoy-bin")
+    os.makedirs(bin_dir, exist_ok=True)
+    decoy = os.path.join(bin_dir, "python3")
+    with open(decoy, "w") as stream:
+        stream.write("#!/bin/sh\necho 'decoy python3 on PATH was used' >&2\nexit 97\n")
+    os.chmod(decoy, 0o755)
+    env = {k: v for k, v in os.environ.items() if k != "AIC_SIM"}
+    env["PATH"] = bin_dir + os.pathsep + "/usr/sbin:/usr/bin:/sbin:/bin"
+    return env
+
+
+def run_clean(command, env, **kwargs):
+    done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=300,
+                          stdin=subprocess.DEVNULL, **kwargs)
+    if done.returncode != 0:
+        raise AssertionError(f"{' '.join(command)} exited with {done.returncode}:\n"
+                             f"{done.stdout}\n{done.stderr}")
+    return done
+
+
+def check_programs_work(test, prefix, folder):
+    """Runs the four programs of an installed tree at `prefix` (PREFIX/bin, PREFIX/share/aic)
+    with a clean environment."""
+    env = clean_env(folder)
+    bin_dir = os.path.join(prefix, "bin")
+    configs = os.path.join(prefix, "share", "aic", "configs")
+    trace = os.path.join(folder, "ring.h5")
+    run_clean([os.path.join(bin_dir, "aic-sim"),
+               os.path.join(configs, "paper", "test2_ring_contact.yaml"), "-o", trace, "-q",
+               "--set", "simulation.duration=0.1"], env)
+    same = run_clean([os.path.join(bin_dir, "aic-compare"), trace, trace], env)
+    test.assertIn("PASS", same.stdout)
+    # A two-point sweep of an installed config, with no AIC_SIM: the installed aic-sim runs it.
+    sweep = os.path.join(folder, "sweep.yaml")
+    with open(sweep, "w") as stream:
+        stream.write(f"base: {os.path.join(configs, 'paper', 'test1_unconstrained.yaml')}\n"
+                     "set:\n  simulation.duration: 0.05\n"
+                     "parameters:\n  controller.proportional_gain:\n"
+                     "    values: [10000.0, 15000.0]\n    broadcast: true\n")
+    out = os.path.join(folder, "sweep")
+    run_clean([os.path.join(bin_dir, "aic-sweep"), "run", sweep, "-o", out, "-j", "2"], env)
+    with open(os.path.join(out, "plan.json")) as stream:
+        plan = json.load(stream)
+    test.assertEqual(os.path.realpath(plan["aic_sim"]),
+                     os.path.realpath(os.path.join(bin_dir, "aic-sim")))
+    with open(os.path.join(out, "results.csv"), newline="") as stream:
+        rows = list(csv.DictReader(stream))
+    test.assertEqual([r["status"] for r in rows], ["completed", "completed"])
+    figures = os.path.join(folder, "figures")
+    drawn = run_clean([os.path.join(bin_dir, "aic-plot"), "trace", trace, "-o", figures,
+                       "--only", "path,contact_force"], env)
+    test.assertEqual(sorted(os.path.basename(p) for p in drawn.stdout.split()),
+                     ["contact_force.png", "path.png"])
+
+
+class InstallTree(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = scratch("install-tree")
+        cls.prefix = os.path.join(cls.folder, "prefix")
+        run([CMAKE, "--install", BUILD_DIR, "--prefix", cls.prefix])
+
+    def test_tree_holds_programs_headers_libraries_configs_docs_and_cmake_package(self):
+        for relative in (
+                *(os.path.join("bin", p) for p in PROGRAMS),
+                "include/aic/runner/runner.hpp", "include/aic/io/trace.hpp",
+                "include/aic/model/planar2r.hpp", "include/aic/compare/compare.hpp",
+                "lib/libaic_io.a", "lib/libaic_runner.a", "lib/libaic_compare.a",
+                "lib/cmake/aic/aicConfig.cmake", "lib/cmake/aic/aicConfigVersion.cmake",
+                "lib/cmake/aic/aicTargets.cmake",
+                "share/aic/configs/paper/test1_unconstrained.yaml",
+                "share/aic/configs/sweeps/test1_kp_kd.yaml",
+                "share/aic/python/aic_tools/runs.py", "share/aic/python/aic_tools/plot_cli.py",
+                "share/doc/aic/README.md", "share/doc/aic/docs/hdf5-format.md"):
+            self.assertTrue(os.path.isfile(os.path.join(self.prefix, relative)), relative)
+        for program in PROGRAMS:
+            self.assertTrue(os.access(os.path.join(self.prefix, "bin", program), os.X_OK))
+        # Private headers of io stay private.
+        self.assertFalse(os.path.exists(os.path.join(self.prefix, "include", "aic", "io",
+                                                     "hdf5_util.hpp")))
+
+    def test_consumer_project_finds_the_package_builds_and_runs(self):
+        build = os.path.join(self.folder, "consumer-build")
+        flags = os.environ.get("AIC_CONSUMER_FLAGS", "")
+        run([CMAKE, "-S", os.path.join(SOURCE_DIR, "tests", "install", "consumer"), "-B", build,
+             f"-DCMAKE_PREFIX_PATH={self.prefix}", "-DCMAKE_BUILD_TYPE=Release",
+             f"-DCMAKE_CXX_FLAGS={flags}", f"-DCMAKE_EXE_LINKER_FLAGS={flags}"])
+        run([CMAKE, "--build", build])
+        trace = os.path.join(self.folder, "consumer.h5")
+        done = run([os.path.join(build, "consumer"),
+                    os.path.join(self.prefix, "share", "aic", "configs", "paper",
+                                 "test1_unconstrained.yaml"), trace])
+        self.assertIn("status: completed", done.stdout)
+        self.assertIn("simulated: 0.05 s in 500 RK4 steps", done.stdout)
+        self.assertIn("x(q = 0) = [0.000, -0.900] m", done.stdout)
+        self.assertTrue(os.path.isfile(trace))
+
+    def test_installed_programs_run_and_scripts_use_the_installed_aic_sim(self):
+        check_programs_work(self, self.prefix, os.path.join(self.folder, "programs"))
+
+
+def make_package(folder):
+    out = os.path.join(folder, "package")
+    run([CPACK, "-G", "DEB", "--config", os.path.join(BUILD_DIR, "CPackConfig.cmake"), "-B",
+         out], cwd=BUILD_DIR)
+    package = os.path.join(out, f"aic_{VERSION}_amd64.deb")
+    if not os.path.isfile(package):
+        raise AssertionError(f"cpack wrote no {os.path.basename(package)}: "
+                             f"{os.listdir(out)}")
+    return package
+
+
+def depends(package):
+    field = run(["dpkg-deb", "-f", package, "Depends"]).stdout.strip()
+    return [entry.strip().split(" ")[0] for entry in field.split(",") if entry.strip()]
+
+
+class DebianPackage(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = scratch("deb")
+        cls.package = make_package(cls.folder)
+
+    def test_control_fields_and_depends_from_the_binaries_and_the_scripts(self):
+        self.assertEqual(run(["dpkg-deb", "-f", self.package, "Package"]).stdout.strip(), "aic")
+        self.assertEqual(run(["dpkg-deb", "-f", self.package, "Version"]).stdout.strip(),
+                         VERSION)
+        self.assertEqual(run(["dpkg-deb", "-f", self.package,
+                              "Architecture"]).stdout.strip(), "amd64")
+        names = depends(self.package)
+        for name in PYTHON_DEPENDS + LIBRARY_DEPENDS:
+            self.assertIn(name, names)
+        self.assertEqual(len(names), len(set(names)), names)
+
+    def test_contents_under_usr(self):
+        listing = run(["dpkg-deb", "-c", self.package]).stdout
+        paths = {line.split()[-1].lstrip(".") for line in listing.splitlines() if line.strip()}
+        for path in (*(f"/usr/bin/{p}" for p in PROGRAMS),
+                     "/usr/share/aic/configs/paper/test1_unconstrained.yaml",
+                     "/usr/share/aic/configs/paper/test2_ring_contact.yaml",
+                     "/usr/share/aic/python/aic_tools/sweep_cli.py",
+                     "/usr/lib/cmake/aic/aicConfig.cmake", "/usr/include/aic/runner/runner.hpp",
+                     "/usr/share/doc/aic/README.md"):
+            self.assertIn(path, paths)
+        self.assertFalse([p for p in paths if "__pycache__" in p or p.endswith(".pyc")])
+
+    def test_unpacked_into_a_throwaway_root_the_programs_run(self):
+        root = os.path.join(self.folder, "root")
+        run(["dpkg-deb", "-x", self.package, root])
+        check_programs_work(self, os.path.join(root, "usr"), os.path.join(self.folder, "run"))
+
+
+class DebianPackageOnThisMachine(unittest.TestCase):
+    """dpkg -i, run the programs from /usr/bin, dpkg -r. Only as root, and only if no package
+    named aic is installed already (it is not this test's to replace)."""
+
+    def setUp(self):
+        if os.geteuid() != 0:
+            self.skipTest("not root: installing a package on this machine needs root")
+        status = run(["dpkg-query", "-W", "-f=${Status}", "aic"], check=False).stdout
+        if "installed" in status and "not-installed" not in status:
+            self.skipTest("a package named aic is already installed here; left alone")
+        missing = [p for p in PYTHON_DEPENDS + LIBRARY_DEPENDS
+                   if "install ok installed" not in run(["dpkg-query", "-W", "-f=${Status}", p],
+                                                        check=False).stdout]
+        if missing:
+            self.skipTest(f"dependencies not installed ({', '.join(missing)}): dpkg -i would "
+                          f"leave the package unconfigured; scripts/setup.sh installs them")
+        self.folder = scratch("deb-machine")
+        self.package = make_package(self.folder)
+
+    def dpkg(self, *arguments):
+        # Another dpkg or apt on the machine holds the lock for a while: wait for it.
+        for _ in range(60):
+            done = run(["dpkg", *arguments], check=False)
+            if done.returncode == 0 or "lock" not in done.stderr:
+                return done
+            time.sleep(2)
+        return done
+
+    def test_install_run_and_remove(self):
+        installed = self.dpkg("-i", self.package)
+        try:
+            self.assertEqual(installed.returncode, 0, installed.stderr)
+            for program in PROGRAMS:
+                self.assertTrue(os.access(f"/usr/bin/{program}", os.X_OK), program)
+            version = run(["/usr/bin/aic-sim", "--version"]).stdout
+            self.assertTrue(version.startswith(f"aic-sim {VERSION}"), version)
+            check_programs_work(self, "/usr", os.path.join(self.folder, "run"))
+        finally:
+            removed = self.dpkg("--purge", "aic")
+        self.assertEqual(removed.returncode, 0, removed.stderr)
+        for program in PROGRAMS:
+            self.assertFalse(os.path.exists(f"/usr/bin/{program}"), program)
+        self.assertFalse(os.path.exists("/usr/share/aic"))
+
+
+if __name__ == "__main__":
+    suite = unittest.defaultTestLoader.loadTestsFromNames(sys.argv[1:] or ["__main__"],
+                                                         sys.modules[__name__])
+    result = unittest.TextTestRunner(verbosity=2).run(suite)
+    if not result.wasSuccessful():
+        sys.exit(1)
+    if result.testsRun and len(result.skipped) == result.testsRun:
+        for _, reason in result.skipped:
+            print(f"skipped: {reason}")
+        sys.exit(77)
