@@ -4,14 +4,15 @@ import argparse
 import os
 import sys
 
-from . import plot_sweep, plot_trace, yamlio
+from . import plot_compare, plot_sweep, plot_trace, yamlio
 
 
 def build_parser():
     parser = argparse.ArgumentParser(
         prog="aic-plot",
-        description="Figures as PNG files: the paper's figures from one aic-sim trace, or a "
-        "metric of a sweep's results.csv against one or two swept parameters.")
+        description="Figures as PNG files: the paper's figures from one aic-sim trace, several "
+        "traces overlaid, or a metric of a sweep's results.csv against one or two swept "
+        "parameters.")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
     trace = commands.add_parser(
@@ -25,6 +26,22 @@ def build_parser():
     trace.add_argument("--only", metavar="NAME[,NAME...]",
                        help="only these figures (" + ", ".join(plot_trace.FIGURES) + ")")
     trace.add_argument("--dpi", type=int, default=120)
+
+    compare = commands.add_parser(
+        "compare", help="several traces of one arm overlaid in the paper's figures",
+        description="Writes into DIR: " + ", ".join(f"{n}.png" for n in plot_compare.FIGURES) +
+        ", one colour and legend entry per trace. The traces must be of the same arm (model "
+        "and dimensions); the desired path, environment, true parameters and torque limits "
+        "are those of the first.")
+    compare.add_argument("traces", nargs="+", metavar="TRACE.h5")
+    compare.add_argument("--label", action="append", metavar="NAME",
+                         help="legend entry of the next trace, in order (repeat once per "
+                         "trace; default: the file names)")
+    compare.add_argument("-o", "--output", required=True, metavar="DIR", help="folder for the PNGs")
+    compare.add_argument("--prefix", default="", help="prefix of the file names")
+    compare.add_argument("--only", metavar="NAME[,NAME...]",
+                         help="only these figures (" + ", ".join(plot_compare.FIGURES) + ")")
+    compare.add_argument("--dpi", type=int, default=120)
 
     sweep = commands.add_parser(
         "sweep", help="a metric against swept parameters",
@@ -49,7 +66,19 @@ def build_parser():
 def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
-        if args.command == "trace":
+        if args.command == "compare":
+            names = plot_compare.FIGURES
+            if args.only:
+                names = [name.strip() for name in args.only.split(",") if name.strip()]
+                unknown = [name for name in names if name not in plot_compare.FIGURES]
+                if unknown:
+                    raise plot_trace.TraceError(
+                        f"--only: unknown figure {unknown[0]!r} (expected "
+                        f"{', '.join(plot_compare.FIGURES)})")
+            for path in plot_compare.plot_compare(args.traces, args.output, args.label,
+                                                  args.prefix, names, args.dpi):
+                print(path)
+        elif args.command == "trace":
             figures = plot_trace.FIGURES
             if args.only:
                 figures = [name.strip() for name in args.only.split(",") if name.strip()]

@@ -10,6 +10,7 @@ FIGURES = ("errors", "path", "kinematic_estimates", "dynamic_estimates", "contac
            "torques", "lyapunov")
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 WALL = os.path.join(common.SOURCE_DIR, "configs", "examples", "wall_setpoint.yaml")
+HORIZONTAL = os.path.join(common.SOURCE_DIR, "configs", "examples", "horizontal_arm_ring.yaml")
 
 
 def png_size(path):
@@ -76,6 +77,113 @@ class TraceFigures(unittest.TestCase):
                            "--only", "paths"], env=self.env)
         self.assertEqual(done.returncode, 2)
         self.assertIn("--only: unknown figure 'paths'", done.stderr)
+
+
+class CompareFigures(unittest.TestCase):
+    """aic-plot compare: what is drawn (lines, labels, legend entries), then the command."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = common.scratch("plot-compare")
+        cls.env = {"PATH": common.decoy_python_path(cls.folder)}
+        cls.paper = simulate(cls.folder, common.TEST2, "paper.h5", 0.3)
+        cls.soft = os.path.join(cls.folder, "soft.h5")
+        done = common.run([common.aic_sim(), common.TEST2, "-o", cls.soft, "--quiet", "--set",
+                           "simulation.duration=0.2", "--set",
+                           "controller.proportional_gain=[5000, 5000]"])
+        if done.returncode != 0:
+            raise RuntimeError(done.stderr)
+        cls.frozen = os.path.join(cls.folder, "frozen.h5")
+        done = common.run([common.aic_sim(), common.TEST2, "-o", cls.frozen, "--quiet", "--set",
+                           "simulation.duration=0.3", "--set",
+                           "controller.adaptation.dynamic_gain=[1, 1, 1, 1, 1]"])
+        if done.returncode != 0:
+            raise RuntimeError(done.stderr)
+        cls.horizontal = simulate(cls.folder, HORIZONTAL, "horizontal.h5", 0.1)
+
+    def figures(self, paths, labels=None):
+        from aic_tools import plot_compare
+        drawn = plot_compare.figures(paths, labels)
+        self.addCleanup(lambda: [plot_compare.pyplot.close(f) for f in drawn.values()])
+        return drawn
+
+    @staticmethod
+    def legend(ax):
+        legend = ax.get_legend()
+        return [t.get_text() for t in legend.get_texts()] if legend else []
+
+    def test_every_figure_has_one_line_per_trace_with_its_label_and_colour(self):
+        import numpy
+        paths = [self.paper, self.soft, self.frozen]
+        labels = ["paper", "K_P = 5000", "small Γ_d"]
+        drawn = self.figures(paths, labels)
+        self.assertEqual(list(drawn), ["path", "errors", "kinematic_estimates",
+                                       "dynamic_estimates", "contact_force", "torques"])
+        import h5py
+        with h5py.File(self.soft, "r") as f:
+            soft_x = f["/task/position"][()]
+            soft_xi2 = f["/error/impedance"][:, 1]
+            soft_t = f["/time"][()]
+        for name, figure in drawn.items():
+            for ax in figure.axes:
+                traced = [line for line in ax.get_lines() if line.get_label() in labels]
+                self.assertEqual([line.get_label() for line in traced], labels,
+                                 f"{name}: {ax.get_ylabel()}")
+                colours = [line.get_color() for line in traced]
+                self.assertEqual(len(set(colours)), 3, name)
+            self.assertEqual([t for t in self.legend(figure.axes[0]) if t in labels], labels,
+                             name)
+        # The path holds the desired circle and the ring once, and each trace's own x.
+        path_ax = drawn["path"].axes[0]
+        names = [line.get_label() for line in path_ax.get_lines()]
+        self.assertEqual(names.count("desired $x_d$"), 1)
+        self.assertEqual(len([n for n in names if n.startswith("ring surface")]), 1)
+        soft_line = [line for line in path_ax.get_lines() if line.get_label() == labels[1]][0]
+        numpy.testing.assert_array_equal(soft_line.get_xdata(), soft_x[:, 0])
+        numpy.testing.assert_array_equal(soft_line.get_ydata(), soft_x[:, 1])
+        # ξ̃ and x̃: m rows, two columns; the shorter trace keeps its own time axis.
+        errors = drawn["errors"].axes
+        self.assertEqual(len(errors), 4)
+        line = [ln for ln in errors[2].get_lines() if ln.get_label() == labels[1]][0]
+        numpy.testing.assert_array_equal(line.get_xdata(), soft_t)
+        numpy.testing.assert_array_equal(line.get_ydata(), soft_xi2)
+        self.assertEqual([ax.get_title() for ax in errors[:2]],
+                         ["impedance error", "tracking error"])
+        # Estimates: one axis per parameter with the true value; torques: the limits.
+        self.assertEqual(len(drawn["dynamic_estimates"].axes), 5)
+        self.assertIn("true $\\theta_{d1}$ = 2.351",
+                      self.legend(drawn["dynamic_estimates"].axes[0]))
+        self.assertEqual(len(drawn["kinematic_estimates"].axes), 2)
+        self.assertIn("$\\pm T_1$ = 150.0", self.legend(drawn["torques"].axes[0]))
+
+    def test_default_labels_are_the_file_names(self):
+        drawn = self.figures([self.paper, self.soft])
+        self.assertEqual(self.legend(drawn["contact_force"].axes[0]), ["paper", "soft"])
+
+    def test_command_writes_the_figures_and_refuses_other_arms_and_wrong_label_counts(self):
+        out = os.path.join(self.folder, "cmp")
+        done = common.run([common.AIC_PLOT, "compare", self.paper, self.soft, "--label", "a",
+                           "--label", "b", "-o", out, "--prefix", "t2_"], env=self.env)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        names = ("path", "errors", "kinematic_estimates", "dynamic_estimates", "contact_force",
+                 "torques")
+        self.assertEqual([os.path.basename(p) for p in done.stdout.split()],
+                         [f"t2_{n}.png" for n in names])
+        for name in names:
+            self.assertGreater(png_size(os.path.join(out, f"t2_{name}.png"))[0], 400)
+        done = common.run([common.AIC_PLOT, "compare", self.paper, self.horizontal, "-o", out],
+                          env=self.env)
+        self.assertEqual(done.returncode, 2)
+        self.assertIn(f"compare: {self.horizontal} is of another arm than {self.paper} "
+                      f"(arm.model planar2r_horizontal", done.stderr)
+        done = common.run([common.AIC_PLOT, "compare", self.paper, self.soft, "--label", "a",
+                           "-o", out], env=self.env)
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("compare: 1 --label for 2 traces", done.stderr)
+        done = common.run([common.AIC_PLOT, "compare", self.paper, "-o", out, "--only", "lyap"],
+                          env=self.env)
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("--only: unknown figure 'lyap'", done.stderr)
 
 
 class SweepTablePlots(unittest.TestCase):

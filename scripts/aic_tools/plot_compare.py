@@ -1,0 +1,228 @@
+"""Several aic-sim traces of the same arm overlaid in the paper's figures, one colour and one
+legend entry per trace (`aic-plot compare`)."""
+
+import math
+import os
+
+import numpy
+
+from . import plot_trace
+from .plot_trace import Trace, TraceError, component_units
+from .plotting import pyplot, save
+
+FIGURES = ("path", "errors", "kinematic_estimates", "dynamic_estimates", "contact_force",
+           "torques")
+
+
+def default_labels(paths):
+    """The file names without .h5; the folder is added where two names are the same."""
+    names = [os.path.splitext(os.path.basename(p))[0] for p in paths]
+    if len(set(names)) == len(names):
+        return names
+    return [os.path.join(os.path.basename(os.path.dirname(os.path.abspath(p))), n)
+            for p, n in zip(paths, names)]
+
+
+def load(paths, labels=None):
+    """The traces and their labels; checks they are of one arm (model and dimensions)."""
+    if len(paths) < 1:
+        raise TraceError("compare: give at least one trace")
+    if labels is not None and len(labels) != len(paths):
+        raise TraceError(f"compare: {len(labels)} --label for {len(paths)} traces (give one "
+                         f"per trace, in the same order, or none)")
+    traces = []
+    for path in paths:
+        if not os.path.isfile(path):
+            raise TraceError(f"{path}: no such file")
+        trace = Trace(path)
+        if trace.time.size == 0:
+            raise TraceError(f"{path}: the trace holds no samples")
+        traces.append(trace)
+    first = traces[0]
+    for trace in traces[1:]:
+        a, b = _arm(first), _arm(trace)
+        if a != b:
+            raise TraceError(f"compare: {trace.path} is of another arm than {first.path} "
+                             f"({_describe(b)} against {_describe(a)}): overlay traces of one "
+                             f"arm")
+    return traces, list(labels) if labels is not None else default_labels(paths)
+
+
+def _arm(trace):
+    """(model name, n, m, r, p) of a trace."""
+    def width(name):
+        return (trace.data[name].reshape(trace.data[name].shape[0], -1).shape[1]
+                if name in trace.data else None)
+    return (trace.setting("arm.model", "planar2r"), width("joint/position"),
+            width("task/position"), width("estimate/kinematic"), width("estimate/dynamic"))
+
+
+def _describe(arm):
+    return f"arm.model {arm[0]}, n = {arm[1]}, m = {arm[2]}, r = {arm[3]}, p = {arm[4]}"
+
+
+def _colors(count):
+    cycle = pyplot.rcParams["axes.prop_cycle"].by_key().get("color", ["C0"])
+    return [cycle[i % len(cycle)] for i in range(count)]
+
+
+def _title(figure, what, traces):
+    figure.suptitle(f"{what}: {len(traces)} traces", fontsize=9)
+
+
+def _columns(array):
+    return array.reshape(array.shape[0], -1)
+
+
+def plot_path(traces, labels):
+    figure, ax = pyplot.subplots(figsize=(6.4, 6.0))
+    first = traces[0]
+    if first.has("task/desired"):
+        desired = _columns(first.data["task/desired"])
+        if numpy.all(numpy.ptp(desired, axis=0) < 1e-12):
+            ax.plot(desired[0, 0], desired[0, 1], "x", color="0.2", ms=9, mew=2,
+                    label="desired $x_d$ (setpoint)")
+        else:
+            ax.plot(desired[:, 0], desired[:, 1], "--", color="0.2", lw=1.0,
+                    label="desired $x_d$")
+    every = []
+    for trace, label, color in zip(traces, labels, _colors(len(traces))):
+        x = _columns(trace.need("task/position"))
+        every.append(x)
+        ax.plot(x[:, 0], x[:, 1], color=color, lw=1.0, zorder=3, label=label)
+    plot_trace._draw_environment(ax, first, numpy.vstack(every))
+    units = first.units["task/position"]
+    ax.set_xlabel(f"$x_1$ ({units})")
+    ax.set_ylabel(f"$x_2$ ({units})")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    _title(figure, "end-effector path", traces)
+    return figure
+
+
+def plot_errors(traces, labels):
+    m = _columns(traces[0].need("error/impedance")).shape[1]
+    figure, axes = pyplot.subplots(m, 2, sharex=True, figsize=(10, 2.4 * m + 0.8),
+                                   squeeze=False)
+    colors = _colors(len(traces))
+    for column, (name, symbol, title) in enumerate(
+            (("error/impedance", r"\tilde{\xi}", "impedance error"),
+             ("error/tracking", r"\tilde{x}", "tracking error"))):
+        units = traces[0].units[name]
+        for i in range(m):
+            ax = axes[i][column]
+            for trace, label, color in zip(traces, labels, colors):
+                ax.plot(trace.time, _columns(trace.need(name))[:, i], lw=1.0, color=color,
+                        label=label)
+            ax.axhline(0.0, color="0.6", lw=0.6)
+            ax.set_ylabel(f"${symbol}_{{{i + 1}}}$ ({units})")
+            if i == 0:
+                ax.set_title(title)
+            ax.grid(True, alpha=0.3)
+        axes[-1][column].set_xlabel("time t (s)")
+    axes[0][0].legend(loc="best", fontsize=8)
+    _title(figure, "errors", traces)
+    return figure
+
+
+def _plot_estimates(traces, labels, name, true_key, symbol, what):
+    count = _columns(traces[0].need(name)).shape[1]
+    units = component_units(traces[0].units[name], count)
+    figure, axes = pyplot.subplots(count, 1, sharex=True, figsize=(8, 1.7 * count + 0.8),
+                                   squeeze=False)
+    true = traces[0].setting(true_key)
+    colors = _colors(len(traces))
+    for i in range(count):
+        ax = axes[i][0]
+        for trace, label, color in zip(traces, labels, colors):
+            ax.plot(trace.time, _columns(trace.need(name))[:, i], lw=1.1, color=color,
+                    label=label)
+        if true is not None and i < len(true):
+            ax.axhline(true[i], ls="--", lw=1.0, color="0.4",
+                       label=f"true $\\theta_{{{symbol}{i + 1}}}$ = {true[i]}")
+        ax.set_ylabel(f"$\\hat{{\\theta}}_{{{symbol}{i + 1}}}$\n({units[i]})", fontsize=8)
+        ax.grid(True, alpha=0.3)
+        if i == 0:
+            ax.legend(loc="best", fontsize=7)
+    axes[-1][0].set_xlabel("time t (s)")
+    _title(figure, what, traces)
+    return figure
+
+
+def plot_kinematic_estimates(traces, labels):
+    return _plot_estimates(traces, labels, "estimate/kinematic", "arm.kinematic_parameters",
+                           "k", "kinematic estimates")
+
+
+def plot_dynamic_estimates(traces, labels):
+    return _plot_estimates(traces, labels, "estimate/dynamic", "arm.dynamic_parameters", "d",
+                           "dynamic estimates")
+
+
+def plot_contact_force(traces, labels):
+    figure, ax = pyplot.subplots(figsize=(8, 4.2))
+    for trace, label, color in zip(traces, labels, _colors(len(traces))):
+        force = _columns(trace.need("contact/force"))
+        ax.plot(trace.time, numpy.linalg.norm(force, axis=1), lw=1.0, color=color, label=label)
+    if all(t.setting("environment.type", "free") == "free" for t in traces):
+        ax.text(0.5, 0.9, "free space: no contact", transform=ax.transAxes, ha="center",
+                fontsize=9, color="0.4")
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel(f"contact force $\\|f_e\\|$ ({traces[0].units['contact/force']})")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    _title(figure, "contact force", traces)
+    return figure
+
+
+def plot_torques(traces, labels):
+    n = _columns(traces[0].need("control/torque")).shape[1]
+    limits = traces[0].setting("arm.torque_limits")
+    units = traces[0].units["control/torque"]
+    figure, axes = pyplot.subplots(n, 1, sharex=True, figsize=(8, 2.4 * n + 0.8), squeeze=False)
+    colors = _colors(len(traces))
+    for i in range(n):
+        ax = axes[i][0]
+        for trace, label, color in zip(traces, labels, colors):
+            ax.plot(trace.time, _columns(trace.need("control/torque"))[:, i], lw=0.9,
+                    color=color, label=label)
+        if limits is not None and i < len(limits) and math.isfinite(limits[i]):
+            for sign in (1.0, -1.0):
+                ax.axhline(sign * limits[i], ls=":", color="0.3", lw=0.9,
+                           label=f"$\\pm T_{i + 1}$ = {limits[i]}" if sign > 0 else None)
+        ax.set_ylabel(f"applied $\\tau_{i + 1}$ ({units})")
+        ax.grid(True, alpha=0.3)
+        if i == 0:
+            ax.legend(loc="upper right", fontsize=7)
+    axes[-1][0].set_xlabel("time t (s)")
+    _title(figure, "applied torque", traces)
+    return figure
+
+
+PLOTTERS = {
+    "path": plot_path,
+    "errors": plot_errors,
+    "kinematic_estimates": plot_kinematic_estimates,
+    "dynamic_estimates": plot_dynamic_estimates,
+    "contact_force": plot_contact_force,
+    "torques": plot_torques,
+}
+
+
+def figures(paths, labels=None, names=FIGURES):
+    """{figure name: matplotlib Figure} of the overlaid traces (the caller closes them)."""
+    traces, labels = load(paths, labels)
+    return {name: PLOTTERS[name](traces, labels) for name in names}
+
+
+def plot_compare(paths, out_dir, labels=None, prefix="", names=FIGURES, dpi=120):
+    """Writes one PNG per figure into out_dir; returns the files written."""
+    drawn = figures(paths, labels, names)
+    os.makedirs(out_dir, exist_ok=True)
+    written = []
+    for name, figure in drawn.items():
+        target = os.path.join(out_dir, f"{prefix}{name}.png")
+        save(figure, target, dpi)
+        written.append(target)
+    return written
