@@ -41,6 +41,11 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.SweepTablePlots TIMEOUT 120)
   aic_script_test(scripts.xarray_opens_every_trace_group_indexed_by_time
     COMMAND ${AIC_PYTHON} -m unittest -v test_xarray TIMEOUT 120)
+  aic_script_test(scripts.baselines_hold_their_estimates_and_table_metrics_are_right
+    COMMAND ${AIC_PYTHON} -m unittest -v test_baselines.FrozenEstimates
+            test_baselines.TableMetrics TIMEOUT 120)
+  aic_script_test(scripts.run_baselines_writes_the_table_and_overlays
+    COMMAND ${AIC_PYTHON} -m unittest -v test_baselines.RunBaselines TIMEOUT 300)
   # Runs the sweeps of configs/sweeps/ as dry runs: they parse and every key exists.
   aic_script_test(scripts.shipped_sweep_files_are_valid
     COMMAND ${AIC_PYTHON} -m unittest -v test_shipped_sweeps TIMEOUT 60)

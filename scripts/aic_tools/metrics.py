@@ -1,0 +1,91 @@
+"""Metrics of a trace for side-by-side tables of controllers (scripts/run-baselines.sh):
+the /summary values a sweep tabulates, and the ones that need the samples (contact after a
+time, peak torque)."""
+
+import math
+
+import numpy
+
+from . import yamlio
+
+COLUMNS = (
+    ("rms_xi_last_quarter_mm", "RMS ξ̃, last quarter (mm)"),
+    ("rms_x_last_quarter_mm", "RMS x̃, last quarter (mm)"),
+    ("contact_after_2s", "in contact after 2 s (%)"),
+    ("peak_torque", "peak applied \\|τ1\\|, \\|τ2\\| (N m)"),
+    ("peak_command", "peak commanded \\|τ1\\|, \\|τ2\\| (N m)"),
+    ("saturation", "torque saturated (% of time)"),
+    ("status", "status"),
+)
+
+
+def trace_metrics(path, contact_from=2.0):
+    """{column: value} of one trace. The contact fraction counts the logged samples with
+    ‖f_e‖ > 0 among those at t ≥ contact_from (NaN if the run ends before); the peaks are over
+    the logged samples; the RMS values and the saturation fraction are the /summary ones
+    (accumulated at every RK4 step)."""
+    import h5py
+    with h5py.File(path, "r") as f:
+        status = f.attrs.get("status", "")
+        status = status.decode() if isinstance(status, bytes) else str(status)
+        time = f["/time"][()]
+        force = numpy.linalg.norm(f["/contact/force"][()], axis=1)
+        applied = numpy.abs(f["/control/torque"][()])
+        command = numpy.abs(f["/control/torque_command"][()])
+        scenario = f.attrs.get("scenario", "")
+        summary = {name: f["/summary"][name][()] for name in
+                   ("rms_impedance_error_last_quarter", "rms_tracking_error_last_quarter",
+                    "saturation_fraction")}
+    after = time >= contact_from
+    contact = float(numpy.mean(force[after] > 0.0)) if numpy.any(after) else math.nan
+    tree = yamlio.loads(scenario.decode() if isinstance(scenario, bytes) else scenario, path)
+    free = isinstance(tree, dict) and (tree.get("environment") or {}).get("type") == "free"
+    return {
+        "rms_xi_last_quarter_mm": 1e3 * float(summary["rms_impedance_error_last_quarter"]),
+        "rms_x_last_quarter_mm": 1e3 * float(summary["rms_tracking_error_last_quarter"]),
+        "contact_after_2s": "free space" if free else 100.0 * contact,
+        "peak_torque": [float(v) for v in numpy.max(applied, axis=0)],
+        "peak_command": [float(v) for v in numpy.max(command, axis=0)],
+        "saturation": 100.0 * float(summary["saturation_fraction"]),
+        "status": status,
+    }
+
+
+def _cell(value):
+    if isinstance(value, str):
+        return value
+    if isinstance(value, list):
+        return ", ".join(_cell(v) for v in value)
+    if math.isnan(value):
+        return "–"
+    if abs(value) >= 1e4:
+        return f"{value:.3g}"
+    return f"{value:.3g}" if abs(value) < 100 else f"{value:.0f}"
+
+
+def markdown_table(rows):
+    """rows: [(controller name, metrics)] -> a Markdown table."""
+    header = "| controller | " + " | ".join(title for _, title in COLUMNS) + " |"
+    rule = "|---|" + "---|" * len(COLUMNS)
+    lines = [header, rule]
+    for name, metrics in rows:
+        lines.append(f"| {name} | " + " | ".join(_cell(metrics[key]) for key, _ in COLUMNS) +
+                     " |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv):
+    """python3 -m aic_tools.metrics NAME=TRACE.h5 ... : prints the Markdown table."""
+    rows = []
+    for argument in argv:
+        name, _, path = argument.partition("=")
+        if not path:
+            raise SystemExit(f"metrics: expected NAME=TRACE.h5, got {argument!r}")
+        rows.append((name, trace_metrics(path)))
+    print(markdown_table(rows), end="")
+    return 0
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main(sys.argv[1:]))
