@@ -15,14 +15,18 @@ COLUMNS = (
     ("peak_torque", "peak applied \\|τ1\\|, \\|τ2\\| (N m)"),
     ("peak_command", "peak commanded \\|τ1\\|, \\|τ2\\| (N m)"),
     ("saturation", "torque saturated (% of time)"),
+    ("max_xi_transient_mm", "max ‖ξ̃‖, 0.5-2 s (mm)"),
+    ("max_xi_after_2s_mm", "max ‖ξ̃‖ after 2 s (mm)"),
+    ("rms_torque_after_2s", "RMS applied τ1, τ2 after 2 s (N m)"),
     ("status", "status"),
 )
 
 
 def trace_metrics(path, contact_from=2.0):
     """{column: value} of one trace. The contact fraction counts the logged samples with
-    ‖f_e‖ > 0 among those at t ≥ contact_from (NaN if the run ends before); the peaks are over
-    the logged samples; the RMS values and the saturation fraction are the /summary ones
+    ‖f_e‖ > 0 among those at t ≥ contact_from (NaN if the run ends before); the peaks, the
+    largest ‖ξ̃‖ (0.5 s ≤ t ≤ contact_from, and after) and the RMS torque after contact_from are
+    over the logged samples; the RMS values and the saturation fraction are the /summary ones
     (accumulated at every RK4 step)."""
     import h5py
     with h5py.File(path, "r") as f:
@@ -30,6 +34,9 @@ def trace_metrics(path, contact_from=2.0):
         status = status.decode() if isinstance(status, bytes) else str(status)
         time = f["/time"][()]
         force = numpy.linalg.norm(f["/contact/force"][()], axis=1)
+        xi = (numpy.linalg.norm(f["/error/impedance"][()], axis=1) if "/error/impedance" in f
+              else numpy.full(time.shape, math.nan))
+        torque = f["/control/torque"][()]
         applied = numpy.abs(f["/control/torque"][()])
         command = numpy.abs(f["/control/torque_command"][()])
         scenario = f.attrs.get("scenario", "")
@@ -40,7 +47,17 @@ def trace_metrics(path, contact_from=2.0):
     contact = float(numpy.mean(force[after] > 0.0)) if numpy.any(after) else math.nan
     tree = yamlio.loads(scenario.decode() if isinstance(scenario, bytes) else scenario, path)
     free = isinstance(tree, dict) and (tree.get("environment") or {}).get("type") == "free"
+    transient = (time >= 0.5) & (time <= contact_from)
+
+    def largest(values):
+        return 1e3 * float(numpy.max(values)) if values.size else math.nan
+
     return {
+        "max_xi_transient_mm": largest(xi[transient]),
+        "max_xi_after_2s_mm": largest(xi[after]),
+        "rms_torque_after_2s": ([float(v) for v in numpy.sqrt(numpy.mean(torque[after] ** 2,
+                                                                       axis=0))]
+                                if numpy.any(after) else [math.nan] * torque.shape[1]),
         "rms_xi_last_quarter_mm": 1e3 * float(summary["rms_impedance_error_last_quarter"]),
         "rms_x_last_quarter_mm": 1e3 * float(summary["rms_tracking_error_last_quarter"]),
         "contact_after_2s": "free space" if free else 100.0 * contact,
@@ -58,9 +75,7 @@ def _cell(value):
         return ", ".join(_cell(v) for v in value)
     if math.isnan(value):
         return "–"
-    if abs(value) >= 1e4:
-        return f"{value:.3g}"
-    return f"{value:.3g}" if abs(value) < 100 else f"{value:.0f}"
+    return f"{value:.4g}"
 
 
 def markdown_table(rows):

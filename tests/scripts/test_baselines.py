@@ -78,6 +78,7 @@ class TableMetrics(unittest.TestCase):
             f.attrs["scenario"] = f"environment:\n  type: {environment}\n"
             f["/time"] = time
             f["/contact/force"] = force
+            f["/error/impedance"] = numpy.column_stack([time * 1e-3, numpy.zeros_like(time)])
             f["/control/torque"] = numpy.column_stack([numpy.sin(time) * 150.0, -time])
             f["/control/torque_command"] = numpy.column_stack([time * 1000.0, -time])
             f["/summary/rms_impedance_error_last_quarter"] = 0.00125
@@ -103,11 +104,16 @@ class TableMetrics(unittest.TestCase):
         self.assertEqual(values["peak_command"], [4000.0, 4.0])
         self.assertAlmostEqual(values["peak_torque"][0], 150.0 * numpy.sin(1.5), places=1)
         self.assertEqual(values["status"], "completed")
+        self.assertAlmostEqual(values["max_xi_transient_mm"], 2.0)  # at t = 2 s, included
+        self.assertAlmostEqual(values["max_xi_after_2s_mm"], 4.0)
+        tail = time >= 2.0
+        self.assertAlmostEqual(values["rms_torque_after_2s"][1],
+                               float(numpy.sqrt(numpy.mean(time[tail] ** 2))))
         free = os.path.join(folder, "free.h5")
         self.write_trace(free, time, numpy.zeros((9, 2)), environment="free")
         self.assertEqual(metrics.trace_metrics(free)["contact_after_2s"], "free space")
         table = metrics.markdown_table([("a", values)])
-        self.assertIn("| a | 1.25 | 10.5 | 40 | ", table)
+        self.assertIn("| a | 1.25 | 10.5 | 40 | 149.6, 4 | 4000, 4 | 0.2 | 2 | 4 | ", table)
 
 
 class RunBaselines(unittest.TestCase):
