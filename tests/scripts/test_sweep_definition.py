@@ -122,5 +122,51 @@ class SweepDefinition(unittest.TestCase):
         self.assertEqual(yamlio.flow("true"), '"true"')
 
 
+
+class WhichAicSim(unittest.TestCase):
+    """--aic-sim, else AIC_SIM, else the aic-sim beside aic-sweep (an install), else the
+    checkout's build/apps/aic-sim/aic-sim (scripts/aic-sweep), else PATH."""
+
+    def setUp(self):
+        import sys
+        import tempfile
+        from aic_tools import runs
+        self.runs = runs
+        self.folder = tempfile.mkdtemp(prefix="which-aic-sim-",
+                                       dir=os.environ.get("AIC_TEST_SCRATCH"))
+        saved_argv, saved_env = list(sys.argv), os.environ.get("AIC_SIM")
+        os.environ.pop("AIC_SIM", None)
+
+        def restore():
+            sys.argv[:] = saved_argv
+            if saved_env is not None:
+                os.environ["AIC_SIM"] = saved_env
+        self.addCleanup(restore)
+
+    def executable(self, *parts):
+        path = os.path.join(self.folder, *parts)
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        common.write(path, "#!/bin/sh\n")
+        os.chmod(path, 0o755)
+        return path
+
+    def test_installed_script_runs_the_aic_sim_beside_it(self):
+        import sys
+        sys.argv[0] = self.executable("prefix", "bin", "aic-sweep")
+        beside = self.executable("prefix", "bin", "aic-sim")
+        self.assertEqual(self.runs.find_aic_sim(), beside)
+        other = self.executable("elsewhere", "aic-sim")
+        os.environ["AIC_SIM"] = other
+        self.assertEqual(self.runs.find_aic_sim(), other)  # AIC_SIM wins
+        self.assertEqual(self.runs.find_aic_sim(beside), beside)  # --aic-sim wins over it
+
+    def test_checkout_script_runs_the_build_tree_aic_sim(self):
+        import sys
+        sys.argv[0] = self.executable("checkout", "scripts", "aic-sweep")
+        self.assertIsNone(self.runs.bundled_aic_sim())
+        built = self.executable("checkout", "build", "apps", "aic-sim", "aic-sim")
+        self.assertEqual(self.runs.find_aic_sim(), built)
+
+
 if __name__ == "__main__":
     unittest.main()
