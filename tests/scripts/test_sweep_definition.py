@@ -134,6 +134,8 @@ class WhichAicSim(unittest.TestCase):
         self.runs = runs
         self.folder = tempfile.mkdtemp(prefix="which-aic-sim-",
                                        dir=os.environ.get("AIC_TEST_SCRATCH"))
+        import shutil
+        self.addCleanup(shutil.rmtree, self.folder, True)
         saved_argv, saved_env = list(sys.argv), os.environ.get("AIC_SIM")
         os.environ.pop("AIC_SIM", None)
 
