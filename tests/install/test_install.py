@@ -174,7 +174,7 @@ def depends(package):
 class DebianPackage(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.folder = scratch("deb")
+        cls.folder = scratch("package")
         cls.package = make_package(cls.folder)
 
     def test_control_fields_and_depends_from_the_binaries_and_the_scripts(self):
@@ -222,7 +222,7 @@ class DebianPackageOnThisMachine(unittest.TestCase):
         if missing:
             self.skipTest(f"dependencies not installed ({', '.join(missing)}): dpkg -i would "
                           f"leave the package unconfigured; scripts/setup.sh installs them")
-        self.folder = scratch("deb-machine")
+        self.folder = scratch("machine")
         self.package = make_package(self.folder)
 
     def dpkg(self, *arguments):
