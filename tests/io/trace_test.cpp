@@ -387,6 +387,9 @@ TEST(TraceWriter, DimensionScalesAttachTimeToAxisZeroAndLabelsToAxisOne) {
   const H5::DataSet dynamic = f.openDataSet("/estimate/dynamic_parameter");
   EXPECT_EQ(labels_of(dynamic), (std::vector<std::string>{"d1", "d2", "d3", "d4", "d5"}));
   EXPECT_GT(H5DSis_attached(f.openDataSet("/estimate/dynamic").getId(), dynamic.getId(), 1), 0);
+  // The reader lists the traces and /time, not the scales or the links of /time.
+  EXPECT_EQ(TraceFile(file).datasets(),
+            (std::vector<std::string>{"/estimate/dynamic", "/joint/position", "/time"}));
 }
 
 TEST(TraceWriter, BadDimensionScalesAreRejected) {

@@ -1,4 +1,5 @@
 #include <H5Cpp.h>
+#include <H5DSpublic.h>
 
 #include <algorithm>
 
@@ -13,8 +14,12 @@ struct TraceFile::Hdf5 {
 
 namespace {
 
-herr_t collect_dataset(hid_t, const char* name, const H5O_info_t* info, void* data) {
-  if (info->type == H5O_TYPE_DATASET) {
+// Every path (link) that names a dataset: a dataset linked twice is listed twice.
+herr_t collect_dataset(hid_t group, const char* name, const H5L_info_t* link, void* data) {
+  if (link->type != H5L_TYPE_HARD) return 0;
+  H5O_info_t info;
+  if (H5Oget_info_by_name(group, name, &info, H5P_DEFAULT) < 0) return -1;
+  if (info.type == H5O_TYPE_DATASET) {
     std::string path(1, '/');
     path.append(name);
     static_cast<std::vector<std::string>*>(data)->push_back(std::move(path));
@@ -79,11 +84,20 @@ bool TraceFile::has_dataset(const std::string& path) const {
 
 std::vector<std::string> TraceFile::datasets() const {
   std::vector<std::string> names;
-  if (H5Ovisit(hdf5_->file.getId(), H5_INDEX_NAME, H5_ITER_INC, collect_dataset, &names) < 0) {
+  if (H5Lvisit(hdf5_->file.getId(), H5_INDEX_NAME, H5_ITER_INC, collect_dataset, &names) < 0) {
     throw IoError("trace '" + path_.string() + "': cannot list datasets");
   }
-  std::sort(names.begin(), names.end());
-  return names;
+  // The dimension scales other than /time are coordinates, not traces (docs/hdf5-format.md).
+  std::vector<std::string> traces;
+  for (const std::string& name : names) {
+    if (name != "/time") {
+      const H5::DataSet dataset = hdf5_->file.openDataSet(name);
+      if (H5DSis_scale(dataset.getId()) > 0) continue;
+    }
+    traces.push_back(name);
+  }
+  std::sort(traces.begin(), traces.end());
+  return traces;
 }
 
 DatasetData TraceFile::read(const std::string& path) const {

@@ -149,7 +149,9 @@ class TraceFile {
   std::string attribute(const std::string& name) const;
 
   bool has_dataset(const std::string& path) const;
-  // Absolute paths of every dataset in the file, sorted.
+  // Absolute paths of the datasets in the file, sorted: the traces, /time and /summary/*. The
+  // dimension scales other than /time (column labels, the links of /time in each group) are
+  // left out, as aic-compare leaves them out.
   std::vector<std::string> datasets() const;
   // Any float dataset as float64, with its shape and units/description attributes.
   DatasetData read(const std::string& path) const;
