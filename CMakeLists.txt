@@ -15,7 +15,7 @@ option(AIC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS CXX HL)  # HL: dimension scales of the trace
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 
 # Source revision recorded in every output file: a header regenerated at every build (not only
@@ -44,8 +44,10 @@ if(AIC_SANITIZE)
   target_link_options(aic_sanitizers INTERFACE -fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 add_subdirectory(lib)
 add_subdirectory(apps)
+include(cmake/install.cmake)
 
 if(AIC_BUILD_TESTS)
   enable_testing()

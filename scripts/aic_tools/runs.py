@@ -77,13 +77,28 @@ def utc_now():
 # aic-sim
 
 
+def bundled_aic_sim():
+    """The aic-sim that belongs to the running aic-sweep: beside it when installed
+    (PREFIX/bin), or in the checkout's build folder (build/apps/aic-sim) when it is
+    scripts/aic-sweep of a source tree. None if there is none."""
+    here = os.path.dirname(os.path.realpath(sys.argv[0] or ""))
+    for candidate in (os.path.join(here, "aic-sim"),
+                      os.path.join(here, os.pardir, "build", "apps", "aic-sim", "aic-sim")):
+        if os.path.isfile(candidate) and os.access(candidate, os.X_OK):
+            return os.path.normpath(candidate)
+    return None
+
+
 def find_aic_sim(option=None):
-    """The aic-sim binary: --aic-sim, else $AIC_SIM, else `aic-sim` on PATH."""
-    candidate = option or os.environ.get("AIC_SIM") or shutil.which("aic-sim")
+    """The aic-sim binary: --aic-sim, else $AIC_SIM, else the one that belongs to this
+    aic-sweep (bundled_aic_sim), else `aic-sim` on PATH."""
+    bundled = None if option or os.environ.get("AIC_SIM") else bundled_aic_sim()
+    candidate = option or os.environ.get("AIC_SIM") or bundled or shutil.which("aic-sim")
     if not candidate:
         raise SweepError("cannot find aic-sim: pass --aic-sim PATH or set AIC_SIM (or put "
                          "aic-sim on PATH)")
-    source = "--aic-sim" if option else ("AIC_SIM" if os.environ.get("AIC_SIM") else "PATH")
+    source = ("--aic-sim" if option else "AIC_SIM" if os.environ.get("AIC_SIM")
+              else "the aic-sweep folder" if bundled else "PATH")
     path = shutil.which(candidate) if os.sep not in candidate else candidate
     if not path or not os.path.isfile(path) or not os.access(path, os.X_OK):
         raise SweepError(f"aic-sim given by {source} is not an executable file: {candidate}")
@@ -571,14 +586,22 @@ def _scalar(value):
     return value
 
 
-def format_cell(value):
+# Summary metrics that count things: written as integers (a float64 in the trace).
+COUNT_COLUMNS = ("steps",)
+
+
+def format_cell(value, column=None):
+    """The text of one cell. A metric without a value (NaN in the trace, e.g. the contact
+    force of a run that never touched anything) is an empty cell; counts are integers."""
     if value is None:
         return ""
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
         if math.isnan(value):
-            return "nan"
+            return ""
+        if column in COUNT_COLUMNS and value.is_integer():
+            return str(int(value))
         if math.isinf(value):
             return "inf" if value > 0 else "-inf"
         return repr(value)
@@ -642,7 +665,7 @@ def write_table(out_dir, plan):
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(header)
     for row in rows:
-        writer.writerow([format_cell(cell) for cell in row])
+        writer.writerow([format_cell(cell, column) for cell, column in zip(row, header)])
     atomic_write(os.path.join(out_dir, "results.csv"), buffer.getvalue())
     return counts
 

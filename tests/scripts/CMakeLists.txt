@@ -35,8 +35,17 @@ if(TARGET aic-sim)
     PROPERTIES RESOURCE_LOCK aic_local_slurm)
   aic_script_test(scripts.plot_trace_writes_the_paper_figures
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.TraceFigures TIMEOUT 180)
+  aic_script_test(scripts.plot_compare_overlays_traces_with_one_legend_entry_each
+    COMMAND ${AIC_PYTHON} -m unittest -v test_plot.CompareFigures TIMEOUT 180)
   aic_script_test(scripts.plot_sweep_table_line_and_heat_map
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.SweepTablePlots TIMEOUT 120)
+  aic_script_test(scripts.xarray_opens_every_trace_group_indexed_by_time
+    COMMAND ${AIC_PYTHON} -m unittest -v test_xarray TIMEOUT 120)
+  aic_script_test(scripts.baselines_hold_their_estimates_and_table_metrics_are_right
+    COMMAND ${AIC_PYTHON} -m unittest -v test_baselines.FrozenEstimates
+            test_baselines.TableMetrics TIMEOUT 120)
+  aic_script_test(scripts.run_baselines_writes_the_table_and_overlays
+    COMMAND ${AIC_PYTHON} -m unittest -v test_baselines.RunBaselines TIMEOUT 300)
   # Runs the sweeps of configs/sweeps/ as dry runs: they parse and every key exists.
   aic_script_test(scripts.shipped_sweep_files_are_valid
     COMMAND ${AIC_PYTHON} -m unittest -v test_shipped_sweeps TIMEOUT 60)
