@@ -1,4 +1,5 @@
 #include <H5Cpp.h>
+#include <H5DSpublic.h>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <set>
 #include <system_error>
 
@@ -494,6 +496,119 @@ void TraceWriter::close(std::string_view status, std::string_view message) {
   }
   created_ = false;
   closed_ = true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Dimension scales (H5DS, the HDF5 high-level library), for netCDF-4 readers.
+
+namespace {
+
+std::string group_of(const std::string& path) {
+  const std::size_t slash = path.rfind('/');
+  return slash == 0 ? std::string("/") : path.substr(0, slash);
+}
+
+std::string child(const std::string& group, const std::string& name) {
+  return group == "/" ? "/" + name : group + "/" + name;
+}
+
+bool valid_name(const std::string& name) {
+  return !name.empty() && name.find('/') == std::string::npos && name != "." && name != "..";
+}
+
+// A 1-D dataset of UTF-8 labels at `path`, made a dimension scale named `dimension`.
+bool write_label_scale(hid_t file, const std::string& path, const std::string& dimension,
+                       const std::vector<std::string>& labels) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  if (type < 0) return false;
+  const hsize_t count[1] = {labels.size()};
+  bool ok = H5Tset_size(type, H5T_VARIABLE) >= 0 && H5Tset_cset(type, H5T_CSET_UTF8) >= 0;
+  const hid_t space = ok ? H5Screate_simple(1, count, nullptr) : H5I_INVALID_HID;
+  const hid_t scale = space >= 0 ? H5Dcreate2(file, path.c_str(), type, space, H5P_DEFAULT,
+                                              H5P_DEFAULT, H5P_DEFAULT)
+                                 : H5I_INVALID_HID;
+  std::vector<const char*> text;
+  for (const std::string& label : labels) text.push_back(label.c_str());
+  ok = scale >= 0 && H5Dwrite(scale, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.data()) >= 0 &&
+       H5DSset_scale(scale, dimension.c_str()) >= 0;
+  if (scale >= 0) ok = H5Dclose(scale) >= 0 && ok;
+  if (space >= 0) H5Sclose(space);
+  H5Tclose(type);
+  return ok;
+}
+
+}  // namespace
+
+void TraceWriter::add_dimension_scales(const std::string& time_channel,
+                                       const std::vector<ColumnAxis>& axes) {
+  if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
+  const std::string file = temporary_path_.string();
+  auto index_of = [this, &file](const std::string& path) {
+    for (std::size_t i = 0; i < channels_.size(); ++i) {
+      if (channels_[i].path == path) return i;
+    }
+    throw IoError("trace '" + file + "': dimension scales: no channel '" + path + "'");
+  };
+  const std::size_t time_index = index_of(time_channel);
+  if (channels_[time_index].vector_valued) {
+    throw IoError("trace '" + file + "': dimension scales: time channel '" + time_channel +
+                  "' must be 1-D");
+  }
+  if (rows() != 0) {
+    throw IoError("trace '" + file + "': dimension scales must be added before the first row");
+  }
+  const std::string time_name = time_channel.substr(time_channel.rfind('/') + 1);
+  const hid_t time = hdf5_->datasets[time_index];
+  if (H5DSset_scale(time, time_name.c_str()) < 0) {
+    fail("adding dimension scales at " + time_channel);
+  }
+  std::set<std::string> linked{group_of(time_channel)};
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    if (i == time_index) continue;
+    if (H5DSattach_scale(hdf5_->datasets[i], time, 0) < 0) {
+      fail("adding dimension scales at " + channels_[i].path);
+    }
+    const std::string group = group_of(channels_[i].path);
+    if (!linked.insert(group).second) continue;
+    const std::string link = child(group, time_name);
+    if (link_exists(hdf5_->file, link)) {
+      throw IoError("trace '" + file + "': dimension scales: '" + link +
+                    "' is already taken (the time axis is linked there)");
+    }
+    if (H5Lcreate_hard(hdf5_->file, time_channel.c_str(), hdf5_->file, link.c_str(), H5P_DEFAULT,
+                       H5P_DEFAULT) < 0) {
+      fail("adding dimension scales at " + link);
+    }
+  }
+  std::map<std::string, std::vector<std::string>> created;  // scale path -> labels
+  for (const ColumnAxis& axis : axes) {
+    const std::size_t i = index_of(axis.channel);
+    const std::string where = "trace '" + file + "': dimension '" + axis.dimension +
+                              "' of channel '" + axis.channel + "': ";
+    if (!valid_name(axis.dimension)) throw IoError(where + "not a valid name");
+    if (!channels_[i].vector_valued || axis.labels.size() != channels_[i].columns) {
+      throw IoError(where + std::to_string(axis.labels.size()) + " labels for " +
+                    std::to_string(channels_[i].vector_valued ? channels_[i].columns : 0) +
+                    " columns");
+    }
+    const std::string path = child(group_of(axis.channel), axis.dimension);
+    auto found = created.find(path);
+    if (found != created.end()) {
+      if (found->second != axis.labels) {
+        throw IoError(where + "other labels than another channel of the group");
+      }
+    } else {
+      if (link_exists(hdf5_->file, path)) throw IoError(where + "'" + path + "' is taken");
+      if (!write_label_scale(hdf5_->file, path, axis.dimension, axis.labels)) {
+        fail("adding dimension scales at " + path);
+      }
+      created.emplace(path, axis.labels);
+    }
+    const hid_t scale = H5Dopen2(hdf5_->file, path.c_str(), H5P_DEFAULT);
+    const bool ok = scale >= 0 && H5DSattach_scale(hdf5_->datasets[i], scale, 1) >= 0;
+    if (scale >= 0) H5Dclose(scale);
+    if (!ok) fail("adding dimension scales at " + path);
+  }
 }
 
 }  // namespace aic::io
