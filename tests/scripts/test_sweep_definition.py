@@ -129,11 +129,9 @@ class WhichAicSim(unittest.TestCase):
 
     def setUp(self):
         import sys
-        import tempfile
         from aic_tools import runs
         self.runs = runs
-        self.folder = tempfile.mkdtemp(prefix="which-aic-sim-",
-                                       dir=os.environ.get("AIC_TEST_SCRATCH"))
+        self.folder = common.scratch("which-aic-sim")
         import shutil
         self.addCleanup(shutil.rmtree, self.folder, True)
         saved_argv, saved_env = list(sys.argv), os.environ.get("AIC_SIM")
