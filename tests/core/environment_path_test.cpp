@@ -54,6 +54,32 @@ TEST(RingContact, UnilateralDampingNeverPullsTheSurface) {
   EXPECT_NEAR(d.force[1], -(5000.0 * 0.001 + 100.0 * 0.1), 1e-9);
 }
 
+// Contact for the summary is penetration δ > 0, for either law: just short of the surface, on
+// it and just beyond it; the bilateral law's force is non-zero on both sides.
+TEST(RingContact, InsideMeansPenetrationForBothLaws) {
+  for (const auto law : {ContactLaw::kUnilateral, ContactLaw::kBilateral}) {
+    const Wall wall{Vector2d{0.6, 0.0}, Vector2d{1.0, 0.0}, 2000.0, 0.0, law};
+    EXPECT_FALSE(wall.force({0.6 - 1e-9, 0.3}, Vector2d::Zero()).inside);
+    EXPECT_FALSE(wall.force({0.6, 0.3}, Vector2d::Zero()).inside);
+    EXPECT_TRUE(wall.force({0.6 + 1e-9, 0.3}, Vector2d::Zero()).inside);
+    Ring ring = kRing;
+    ring.law = law;
+    EXPECT_FALSE(ring.force({0.5, -0.64 + 1e-9}, Vector2d::Zero()).inside);
+    EXPECT_TRUE(ring.force({0.5, -0.64 - 1e-9}, Vector2d::Zero()).inside);
+  }
+  Ring bilateral = kRing;
+  bilateral.law = ContactLaw::kBilateral;
+  const auto c = bilateral.force({0.5, -0.6}, Vector2d::Zero());
+  EXPECT_TRUE(c.in_contact);
+  EXPECT_FALSE(c.inside);
+  // Unilateral with damping clipping the force to zero: penetrated, no force.
+  Ring damped = kRing;
+  damped.damping = 100.0;
+  const auto d = damped.force({0.5, -0.641}, Vector2d{0.0, 1.0});
+  EXPECT_FALSE(d.in_contact);
+  EXPECT_TRUE(d.inside);
+}
+
 TEST(WallContact, PushesBackAlongItsNormalOnlyWhenPenetrated) {
   const Wall wall{Vector2d{0.6, 0.0}, Vector2d{1.0, 0.0}, 2000.0, 0.0, ContactLaw::kUnilateral};
   EXPECT_FALSE(wall.force({0.59, 0.3}, Vector2d::Zero()).in_contact);

@@ -222,6 +222,10 @@ TEST(ExampleScenarios, HorizontalArmRunsTheSameControllerWithThreeDynamicParamet
   const aic::io::TraceFile f(out);
   EXPECT_EQ(f.read("/estimate/dynamic").shape.at(1), 3u);
   EXPECT_EQ(f.read("/summary/final_dynamic_estimate").shape, std::vector<std::size_t>{3});
+  // Units of the arm's own θd (no N m gravity terms for p = 3).
+  EXPECT_EQ(f.read("/estimate/dynamic").units, "N m s^2/rad");
+  EXPECT_EQ(f.read("/summary/final_dynamic_estimate").units, "N m s^2/rad");
+  EXPECT_EQ(f.read("/summary/max_abs_dynamic_estimate").shape, std::vector<std::size_t>{3});
   EXPECT_LT(e2e::summary(f, "rms_impedance_error_last_quarter"), 2e-3);         // measured 0.54 mm
   EXPECT_NEAR(e2e::summary(f, "rms_tracking_error_last_quarter"), 0.01, 1e-3);  // held by the ring
 }

@@ -18,6 +18,7 @@ enum class ContactLaw { kUnilateral, kBilateral };
 struct ContactForce {
   Vector2 force = Vector2::Zero();  // f_e (N)
   bool in_contact = false;          // f_e ≠ 0
+  bool inside = false;              // penetration δ > 0: inside the surface, for either law
 };
 
 // f = k δ + c δ̇ along the normal n, with δ the penetration; unilateral: zero when δ ≤ 0, and
@@ -25,9 +26,10 @@ struct ContactForce {
 inline ContactForce normal_force(double penetration, double penetration_rate, double stiffness,
                                  double damping, ContactLaw law, const Vector2& normal) {
   if (law == ContactLaw::kUnilateral && penetration <= 0.0) return {};
+  ContactForce c;
+  c.inside = penetration > 0.0;
   double magnitude = stiffness * penetration + damping * penetration_rate;
   if (law == ContactLaw::kUnilateral && magnitude < 0.0) magnitude = 0.0;
-  ContactForce c;
   c.force = magnitude * normal;
   c.in_contact = magnitude != 0.0;
   return c;

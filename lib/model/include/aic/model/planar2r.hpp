@@ -21,6 +21,7 @@ struct Planar2R {
   static constexpr int kKinematicParameters = 2;  // r: θk = [l1, l2] (m)
   static constexpr int kDynamicParameters = 5;    // p: θd of Table 1
   static constexpr const char* kName = "planar2r";
+  static constexpr const char* kDynamicParameterUnits = "N m s^2/rad (1-3), N m (4-5)";
 
   using JointVector = Eigen::Matrix<double, kJoints, 1>;
   using TaskVector = Eigen::Matrix<double, kTask, 1>;

@@ -13,6 +13,7 @@ struct Planar2RHorizontal {
   static constexpr int kKinematicParameters = 2;  // θk = [l1, l2] (m)
   static constexpr int kDynamicParameters = 3;    // θd1..θd3 of Table 1 (N m s²/rad)
   static constexpr const char* kName = "planar2r_horizontal";
+  static constexpr const char* kDynamicParameterUnits = "N m s^2/rad";
 
   using Vertical = Planar2R;
   using JointVector = Vertical::JointVector;

@@ -69,7 +69,8 @@ RunResult simulate(const ClosedLoop<Arm>& loop, typename ClosedLoop<Arm>::State 
   const auto wall_start = std::chrono::steady_clock::now();
   const double h = options.time_step;
   const std::int64_t total = step_count(options.duration, h);
-  SummaryAccumulator<Arm> summary(static_cast<double>(total) * h);
+  SummaryAccumulator<Arm> summary(static_cast<double>(total) * h,
+                                  loop.plant().kinematic_parameters);
   Rk4<State> rk4;
   State k1;
   State previous;
@@ -86,7 +87,7 @@ RunResult simulate(const ClosedLoop<Arm>& loop, typename ClosedLoop<Arm>::State 
       observer.sample(state, sig);
       last_sampled = k;
     }
-    summary.add_step(sig, h);
+    summary.add_step(state, sig, h);
     previous = state;
     rk4.step_from(f, t, state, h, k1);
     if (!state.allFinite()) {

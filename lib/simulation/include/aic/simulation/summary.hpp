@@ -28,10 +28,13 @@ class SummaryAccumulator {
   static constexpr int p = Arm::kDynamicParameters;
 
   // `duration` is the run's planned end time: the last quarter starts at 0.75 · duration.
-  explicit SummaryAccumulator(double duration) : last_quarter_start_(0.75 * duration) {}
+  // `kinematic_parameters` are the true θk that ‖θ̂k − θk‖ is measured against.
+  SummaryAccumulator(double duration, const Eigen::Matrix<double, r, 1>& kinematic_parameters)
+      : last_quarter_start_(0.75 * duration), kinematic_parameters_(kinematic_parameters) {}
 
-  // Account for the step [t, t + h] with the signals at its start (left Riemann sum).
-  void add_step(const typename Loop::Signals& sig, double h) {
+  // Account for the step [t, t + h] with the state and signals at its start (left Riemann sum).
+  // Contact means penetration (inside the surface), for the unilateral and the bilateral law.
+  void add_step(const typename Loop::State& s, const typename Loop::Signals& sig, double h) {
     const double xi2 = sig.law.impedance_error.squaredNorm();
     const double xt2 = (sig.desired.position - sig.x).squaredNorm();
     time_ += h;
@@ -44,15 +47,39 @@ class SummaryAccumulator {
       max_xi_quarter_ = std::fmax(max_xi_quarter_, std::sqrt(xi2));
     }
     const double f = sig.contact.force.norm();
-    if (sig.contact.in_contact) {
+    if (sig.contact.inside) {
       contact_time_ += h;
+      if (!inside_) interval_start_ = sig.time;
+      inside_ = true;
       touched_ = true;
+      longest_contact_ = std::fmax(longest_contact_, sig.time + h - interval_start_);
+    } else if (inside_) {
+      inside_ = false;
+      last_lost_ = sig.time;
     }
     if (touched_) {
       max_force_ = std::fmax(max_force_, f);
       min_force_ = std::fmin(min_force_, f);
     }
     if (sig.saturated) saturated_time_ += h;
+
+    using L = typename Loop::ControllerLayout;
+    const auto c = Loop::kController;
+    const double ek =
+        (s.template segment<r>(c + L::kKinematicEstimate) - kinematic_parameters_).norm();
+    if (ek > max_kinematic_error_) {
+      max_kinematic_error_ = ek;
+      max_kinematic_error_time_ = sig.time;
+    }
+    for (int i = 0; i < p; ++i) {
+      const double d = std::fabs(s[c + L::kDynamicEstimate + i]);
+      if (d > max_dynamic_[i]) {
+        max_dynamic_[i] = d;
+        max_dynamic_time_[i] = sig.time;
+      }
+    }
+    max_torque_command_ = max_torque_command_.cwiseMax(sig.torque_command.cwiseAbs());
+    max_torque_ = max_torque_.cwiseMax(sig.torque.cwiseAbs());
   }
 
   std::vector<Metric> metrics(const typename Loop::State& final_state, const Loop& loop,
@@ -97,7 +124,7 @@ class SummaryAccumulator {
                    "max |xi| over the last quarter"});
     out.push_back({"final_kinematic_estimate", vec(th_k), false, "m",
                    "kinematic estimate theta_k_hat at the end"});
-    out.push_back({"final_dynamic_estimate", vec(th_d), false, "mixed",
+    out.push_back({"final_dynamic_estimate", vec(th_d), false, Arm::kDynamicParameterUnits,
                    "dynamic estimate theta_d_hat at the end"});
     out.push_back({"kinematic_estimate_error", vec(err_k), false, "m",
                    "abs(theta_k_hat - theta_k) at the end"});
@@ -106,6 +133,30 @@ class SummaryAccumulator {
                    true,
                    "m",
                    "|theta_k_hat - theta_k| at the end"});
+    out.push_back({"max_kinematic_estimate_error_norm",
+                   {time_ > 0 ? max_kinematic_error_ : nan},
+                   true,
+                   "m",
+                   "max |theta_k_hat - theta_k| over the run"});
+    out.push_back({"max_kinematic_estimate_error_time",
+                   {time_ > 0 ? max_kinematic_error_time_ : nan},
+                   true,
+                   "s",
+                   "first time of max |theta_k_hat - theta_k|"});
+    const bool stepped = time_ > 0;
+    auto or_nan = [&](const auto& v) {
+      std::vector<double> out_values = vec(v);
+      if (!stepped) out_values.assign(out_values.size(), nan);
+      return out_values;
+    };
+    out.push_back({"max_abs_dynamic_estimate", or_nan(max_dynamic_), false,
+                   Arm::kDynamicParameterUnits, "max abs(theta_d_hat_i) over the run, per i"});
+    out.push_back({"max_abs_dynamic_estimate_time", or_nan(max_dynamic_time_), false, "s",
+                   "first time of max abs(theta_d_hat_i), per i"});
+    out.push_back({"max_torque_command", or_nan(max_torque_command_), false, "N m",
+                   "max abs(tau_i) commanded, eq. (16), per joint"});
+    out.push_back({"max_torque", or_nan(max_torque_), false, "N m",
+                   "max abs(tau_i) applied (after saturation), per joint"});
     out.push_back({"max_contact_force",
                    {touched_ ? max_force_ : nan},
                    true,
@@ -120,7 +171,17 @@ class SummaryAccumulator {
                    {time_ > 0 ? contact_time_ / time_ : nan},
                    true,
                    "1",
-                   "fraction of the run's time in contact"});
+                   "fraction of the run's time in contact (penetration > 0)"});
+    out.push_back({"contact_last_lost_time",
+                   {touched_ && last_lost_ >= 0 ? last_lost_ : nan},
+                   true,
+                   "s",
+                   "last time contact was lost (NaN if never touched or never lost)"});
+    out.push_back({"longest_contact_interval",
+                   {touched_ ? longest_contact_ : nan},
+                   true,
+                   "s",
+                   "longest unbroken time in contact (penetration > 0)"});
     out.push_back({"saturation_fraction",
                    {time_ > 0 ? saturated_time_ / time_ : nan},
                    true,
@@ -144,6 +205,14 @@ class SummaryAccumulator {
   double contact_time_ = 0, saturated_time_ = 0;
   bool touched_ = false;
   double max_force_ = 0, min_force_ = std::numeric_limits<double>::infinity();
+  bool inside_ = false;
+  double interval_start_ = 0, longest_contact_ = 0, last_lost_ = -1;
+  Eigen::Matrix<double, r, 1> kinematic_parameters_;
+  double max_kinematic_error_ = -1, max_kinematic_error_time_ = 0;
+  Eigen::Matrix<double, p, 1> max_dynamic_ = Eigen::Matrix<double, p, 1>::Constant(-1);
+  Eigen::Matrix<double, p, 1> max_dynamic_time_ = Eigen::Matrix<double, p, 1>::Zero();
+  using JointVector = typename Arm::JointVector;
+  JointVector max_torque_command_ = JointVector::Zero(), max_torque_ = JointVector::Zero();
 };
 
 }  // namespace aic::simulation

@@ -36,7 +36,7 @@ std::vector<Channel> trace_channels() {
       {"/error/impedance", m, true, "m", "impedance error xi = x_d - x - x_fe, eq. (10)"},
       {"/error/tracking", m, true, "m", "tracking error x_d - x"},
       {"/estimate/kinematic", r, true, "m", "kinematic parameter estimates theta_k_hat, eq. (18)"},
-      {"/estimate/dynamic", p, true, "N m s^2/rad (1-3), N m (4-5)",
+      {"/estimate/dynamic", p, true, Arm::kDynamicParameterUnits,
        "dynamic parameter estimates theta_d_hat, eq. (17)"},
       {"/contact/force", m, true, "N", "force f_e the end effector exerts on the environment"},
       {"/control/torque_command", n, true, "N m", "commanded torque tau, eq. (16)"},
