@@ -10,6 +10,7 @@
 
 #include <exception>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +47,9 @@ po::options_description visible_options() {
     ("tol", po::value<std::vector<std::string>>()->value_name("PATTERN=ATOL,RTOL[,DT]"),
      "tolerance for the datasets matching a glob, repeatable; the first matching --tol wins, "
      "before the file's rules")
+    ("summary", "also list both runs' /summary metrics side by side with their change")
+    ("from", po::value<std::string>()->value_name("T"),
+     "judge only the reference samples at t >= T s (the transient apart)")
     ("json", "write the report as JSON to stdout")
     ("quiet,q", "write no report; the exit status says the result (errors still go to stderr)");
   // clang-format on
@@ -124,11 +128,19 @@ int run(int argc, char** argv) {
 
   const cmp::TraceFile reference = cmp::read_trace(files[0]);
   const cmp::TraceFile candidate = cmp::read_trace(files[1]);
-  const cmp::Report report = cmp::compare(reference, candidate, tolerances);
+  double from = -std::numeric_limits<double>::infinity();
+  if (vm.count("from")) {
+    from = cmp::parse_tolerance_value(vm["from"].as<std::string>(), "--from");
+  }
+  const cmp::Report report = cmp::compare(reference, candidate, tolerances, from);
   if (json) {
     cmp::write_json(std::cout, report);
   } else if (!quiet) {
     cmp::write_text(std::cout, report);
+    if (vm.count("summary")) {
+      std::cout << '\n';
+      cmp::write_summary_text(std::cout, cmp::summary_rows(reference, candidate));
+    }
   }
   std::cout.flush();
   if (!std::cout) throw cmp::Error("cannot write the report to stdout");

@@ -228,5 +228,49 @@ TEST_F(CliTest, HelpNamesTheDefaultsAndExitsZero) {
   EXPECT_NE(o.out.find("Exit status: 0 within tolerance, 1 outside tolerance"), std::string::npos);
 }
 
+// --from judges the samples from T on: the perturbation at t = 0.42 s fails from 0.42 on and
+// is not judged from 0.43 on.
+TEST_F(CliTest, FromLeavesEarlierSamplesUnjudged) {
+  const std::string candidate = perturbed();
+  const Outcome at = run({reference_, candidate, "--from", "0.42"});
+  EXPECT_EQ(at.status, 1) << at.out;
+  const Outcome after = run({reference_, candidate, "--from", "0.43"});
+  EXPECT_EQ(after.status, 0) << after.out;
+  EXPECT_NE(after.out.find("\njudged from t = 0.43 s: earlier reference samples are not "
+                           "compared\n"),
+            std::string::npos)
+      << after.out;
+  EXPECT_EQ(run({reference_, candidate}).out.find("judged from"), std::string::npos);
+  EXPECT_EQ(run({reference_, candidate, "--from", "-1"}).status, 2);
+}
+
+// --summary lists both runs' metrics with the change; vector columns are named; lines fit 100.
+TEST_F(CliTest, SummaryListsBothRunsMetricsSideBySide) {
+  TraceSpec spec = make_trace();
+  spec.summary = {{"/summary/rms_tracking_error", 1, {0.00127}, false},
+                  {"/summary/final_dynamic_estimate", 1, {2.0, -1450.0}, false}};
+  const std::string candidate = write(spec, "candidate.h5");
+  const Outcome o = run({reference_, candidate, "--summary"});
+  EXPECT_EQ(o.status, 0) << o.err;
+  const std::string expected =
+      "summary metrics (not judged by the tolerances):\n"
+      "metric [units]                                   reference     candidate      change  "
+      "relative\n"
+      "final_dynamic_estimate \u03b8d1                               -             2           -   "
+      "      -\n"
+      "final_dynamic_estimate \u03b8d2                               -         -1450           -   "
+      "      -\n"
+      "rms_tracking_error                                     0.5       0.00127     -0.4987    "
+      "-99.7%\n";
+  EXPECT_NE(o.out.find(expected), std::string::npos) << o.out;
+  std::istringstream lines(o.out.substr(o.out.find("summary metrics")));
+  for (std::string line; std::getline(lines, line);) {
+    std::size_t width = 0;
+    for (const char ch : line) width += (static_cast<unsigned char>(ch) & 0xC0) != 0x80;
+    EXPECT_LE(width, 100u) << line;
+  }
+  EXPECT_EQ(run({reference_, candidate}).out.find("summary metrics"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace aic::compare

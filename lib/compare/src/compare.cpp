@@ -156,15 +156,18 @@ struct Tracker {
   DatasetResult& result;
   std::vector<char>& row_failed;
   const std::vector<double>& ref_time;
+  double from;
 
   // `distance` = |candidate - reference|, `allowed` the tolerance there; a NaN/inf mismatch is
   // recorded with an infinite excess.
   void record(std::size_t row, std::size_t column, double reference, double candidate,
               double distance, double allowed) {
+    if (ref_time[row] < from) return;
     result.max_difference = std::max(result.max_difference, distance);
     record_excess(row, column, reference, candidate, distance - allowed);
   }
   void mismatch(std::size_t row, std::size_t column, double reference, double candidate) {
+    if (ref_time[row] < from) return;
     ++result.nonfinite_mismatches;
     record_excess(row, column, reference, candidate, kInfinity);
   }
@@ -179,10 +182,10 @@ struct Tracker {
 
 void compare_values(const TraceDataset& ref, const TraceDataset& cand,
                     const std::vector<double>& ref_time, const Alignment& alignment,
-                    const Tube* tube, const Tolerance& tol, Workspace& work,
+                    const Tube* tube, const Tolerance& tol, double from, Workspace& work,
                     DatasetResult& result) {
   const std::size_t m = cand.rows;
-  Tracker tracker{result, work.row_failed, ref_time};
+  Tracker tracker{result, work.row_failed, ref_time, from};
   for (std::size_t col = 0; col < ref.columns; ++col) {
     if (tube) {
       work.column.resize(m);
@@ -264,8 +267,9 @@ void check_status(const TraceFile& trace, const char* role, std::vector<std::str
 }  // namespace
 
 Report compare(const TraceFile& reference, const TraceFile& candidate,
-               const ToleranceSet& tolerances) {
+               const ToleranceSet& tolerances, double from) {
   Report report;
+  report.from = from;
   report.reference_file = reference.file;
   report.candidate_file = candidate.file;
   const auto& ra = reference.attributes;
@@ -348,7 +352,8 @@ Report compare(const TraceFile& reference, const TraceFile& candidate,
         }
         tube = &it->second;
       }
-      compare_values(ref, *cand, reference.time, alignment, tube, result.tolerance, work, result);
+      compare_values(ref, *cand, reference.time, alignment, tube, result.tolerance, from, work,
+                     result);
       for (std::size_t i = 0; i < n; ++i) {
         if (!work.row_failed[i]) continue;
         if (!result.first_failure_time) result.first_failure_time = reference.time[i];
@@ -369,6 +374,48 @@ Report compare(const TraceFile& reference, const TraceFile& candidate,
   }
   report.passed = report.problems.empty() && report.failed_datasets() == 0;
   return report;
+}
+
+namespace {
+
+std::string column_label(const std::string& name, std::size_t i) {
+  std::string label;
+  if (name.find("kinematic") != std::string::npos) {
+    label = "\u03b8k";
+  } else if (name.find("dynamic") != std::string::npos) {
+    label = "\u03b8d";
+  } else if (name.find("torque") != std::string::npos) {
+    label = "\u03c4";
+  } else {
+    label.append(1, '[').append(std::to_string(i)).append(1, ']');
+    return label;
+  }
+  label.append(std::to_string(i + 1));
+  return label;
+}
+
+}  // namespace
+
+std::vector<SummaryRow> summary_rows(const TraceFile& reference, const TraceFile& candidate) {
+  std::map<std::string, std::pair<const SummaryMetric*, const SummaryMetric*>> names;
+  for (const auto& m : reference.summary) names[m.name].first = &m;
+  for (const auto& m : candidate.summary) names[m.name].second = &m;
+  std::vector<SummaryRow> rows;
+  for (const auto& [name, pair] : names) {
+    const auto [r, c] = pair;
+    const std::size_t width = std::max(r ? r->values.size() : 0, c ? c->values.size() : 0);
+    const bool scalar = (!r || r->values.size() == 1) && (!c || c->values.size() == 1);
+    for (std::size_t i = 0; i < width; ++i) {
+      SummaryRow row;
+      row.label = name;
+      if (!scalar) row.label.append(1, ' ').append(column_label(name, i));
+      row.units = r ? r->units : c->units;
+      if (r && i < r->values.size()) row.reference = r->values[i];
+      if (c && i < c->values.size()) row.candidate = c->values[i];
+      rows.push_back(std::move(row));
+    }
+  }
+  return rows;
 }
 
 }  // namespace aic::compare

@@ -171,6 +171,10 @@ void write_text(std::ostream& out, const Report& report) {
           << '\n';
     }
   }
+  if (std::isfinite(report.from)) {
+    out << "judged from t = " << number(report.from, 10)
+        << " s: earlier reference samples are not compared\n";
+  }
   out << '\n';
 
   std::vector<std::vector<std::string>> rows;
@@ -281,6 +285,59 @@ void write_json(std::ostream& out, const Report& report) {
         << "}";
   });
   out << "\n}\n";
+}
+
+namespace {
+
+// Display width of UTF-8 text (code points; the labels hold Greek letters only).
+std::size_t display_width(const std::string& text) {
+  std::size_t n = 0;
+  for (const char ch : text) n += (static_cast<unsigned char>(ch) & 0xC0) != 0x80 ? 1 : 0;
+  return n;
+}
+
+std::string pad(std::string text, std::size_t width, bool right) {
+  const std::size_t w = display_width(text);
+  if (w >= width) return text;
+  const std::string fill(width - w, ' ');
+  return right ? fill + text : text + fill;
+}
+
+}  // namespace
+
+void write_summary_text(std::ostream& out, const std::vector<SummaryRow>& rows) {
+  constexpr std::size_t kLabel = 44, kValue = 13, kChange = 11, kRelative = 9;
+  auto line = [&](const std::string& label, const std::string& r, const std::string& c,
+                  const std::string& d, const std::string& rel) {
+    std::string text = pad(label, kLabel, false) + " " + pad(r, kValue, true) + " " +
+                       pad(c, kValue, true) + " " + pad(d, kChange, true) + " " +
+                       pad(rel, kRelative, true);
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    out << text << '\n';
+  };
+  out << "summary metrics (not judged by the tolerances):\n";
+  line("metric [units]", "reference", "candidate", "change", "relative");
+  for (const SummaryRow& row : rows) {
+    std::string label = row.label;
+    // Units that fit: the mixed θd units of the paper's arm are in docs/hdf5-format.md.
+    if (!row.units.empty() && row.units != "1" &&
+        display_width(label) + row.units.size() + 3 <= kLabel) {
+      label += " [" + row.units + "]";
+    }
+    const std::string r = row.reference ? number(*row.reference) : "-";
+    const std::string c = row.candidate ? number(*row.candidate) : "-";
+    std::string d = "-", rel = "-";
+    if (row.reference && row.candidate) {
+      const double change = *row.candidate - *row.reference;
+      d = number(change, 4);
+      if (std::isfinite(change) && *row.reference != 0.0 && std::isfinite(*row.reference)) {
+        char buffer[32];
+        std::snprintf(buffer, sizeof buffer, "%+.3g%%", 100.0 * change / std::abs(*row.reference));
+        rel = buffer;
+      }
+    }
+    line(label, r, c, d, rel);
+  }
 }
 
 }  // namespace aic::compare

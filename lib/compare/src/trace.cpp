@@ -132,6 +132,40 @@ void collect(const H5::Group& group, const std::string& prefix, const std::strin
   }
 }
 
+// The /summary group's numeric datasets of rank 0 or 1; anything else there is skipped.
+std::vector<SummaryMetric> read_summary(const H5::H5File& h5) {
+  std::vector<SummaryMetric> out;
+  if (!h5.nameExists("summary") || h5.childObjType("summary") != H5O_TYPE_GROUP) return out;
+  const H5::Group group = h5.openGroup("summary");
+  for (hsize_t i = 0; i < group.getNumObjs(); ++i) {
+    const std::string name = group.getObjnameByIdx(i);
+    if (group.childObjType(name) != H5O_TYPE_DATASET) continue;
+    const H5::DataSet dataset = group.openDataSet(name);
+    const H5T_class_t type_class = dataset.getTypeClass();
+    if (type_class != H5T_FLOAT && type_class != H5T_INTEGER) continue;
+    const H5::DataSpace space = dataset.getSpace();
+    const int rank = space.getSimpleExtentNdims();
+    if (rank > 1) continue;
+    hsize_t size = 1;
+    if (rank == 1) space.getSimpleExtentDims(&size);
+    SummaryMetric metric;
+    metric.name = name;
+    metric.values.resize(static_cast<std::size_t>(size));
+    if (size > 0) dataset.read(metric.values.data(), H5::PredType::NATIVE_DOUBLE);
+    if (dataset.attrExists("units")) {
+      const H5::Attribute attribute = dataset.openAttribute("units");
+      if (attribute.getTypeClass() == H5T_STRING) {
+        attribute.read(attribute.getStrType(), metric.units);
+        while (!metric.units.empty() && metric.units.back() == '\0') metric.units.pop_back();
+      }
+    }
+    out.push_back(std::move(metric));
+  }
+  std::sort(out.begin(), out.end(),
+            [](const SummaryMetric& a, const SummaryMetric& b) { return a.name < b.name; });
+  return out;
+}
+
 void check_time(const TraceDataset& time, const std::string& file) {
   if (time.columns != 1) {
     throw Error(file + ": /time has " + std::to_string(time.columns) +
@@ -193,6 +227,7 @@ TraceFile read_trace(const std::string& file) {
     std::sort(datasets.begin(), datasets.end(),
               [](const TraceDataset& a, const TraceDataset& b) { return a.path < b.path; });
     trace.datasets = std::move(datasets);
+    trace.summary = read_summary(h5);
   } catch (const H5::Exception& e) {
     throw Error(file + ": cannot read the HDF5 file: " + e.getDetailMsg());
   }

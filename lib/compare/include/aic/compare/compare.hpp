@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -81,6 +82,8 @@ struct Report {
   double reference_start = 0.0, reference_end = 0.0;  ///< reference time span, s
   double candidate_start = 0.0, candidate_end = 0.0;  ///< candidate time span, s
   std::size_t reference_samples = 0, candidate_samples = 0;
+  /// Samples before this reference time are not judged (--from); -inf: all are.
+  double from = -std::numeric_limits<double>::infinity();
 
   [[nodiscard]] std::size_t failed_datasets() const;
 };
@@ -91,8 +94,22 @@ inline constexpr double kRelativeTimeEpsilon = 1e-9;
 
 /// Compares `candidate` with `reference` on the reference's time grid (linear interpolation of
 /// the candidate), dataset by dataset with the tolerance `tolerances` resolves for each path.
+/// Reference samples before `from` (s) are not judged: the transient can be judged apart.
 [[nodiscard]] Report compare(const TraceFile& reference, const TraceFile& candidate,
-                             const ToleranceSet& tolerances);
+                             const ToleranceSet& tolerances,
+                             double from = -std::numeric_limits<double>::infinity());
+
+/// One summary metric (or one column of a vector metric) of both runs.
+struct SummaryRow {
+  std::string label;  ///< e.g. "rms_tracking_error", "final_dynamic_estimate θd2"
+  std::string units;
+  std::optional<double> reference, candidate;  ///< nullopt: absent from that file
+};
+
+/// The /summary metrics of both files side by side, by name, vector metrics one row per column
+/// named after its axis (θk1.., θd1.., τ1.., else [i]).
+[[nodiscard]] std::vector<SummaryRow> summary_rows(const TraceFile& reference,
+                                                   const TraceFile& candidate);
 
 /// Lists the scenario keys whose values differ between two YAML texts. Both are flattened to
 /// dotted keys (a sequence of scalars is one value, written in flow style; other sequences give

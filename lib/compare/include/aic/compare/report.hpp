@@ -15,4 +15,9 @@ void write_text(std::ostream& out, const Report& report);
 /// JSON cannot hold, are written as the strings "NaN", "Infinity" and "-Infinity".
 void write_json(std::ostream& out, const Report& report);
 
+/// Writes the two runs' summary metrics side by side with the absolute change (candidate −
+/// reference) and the relative one (over |reference|), one metric (or vector column) a line,
+/// every line at most 100 characters.
+void write_summary_text(std::ostream& out, const std::vector<SummaryRow>& rows);
+
 }  // namespace aic::compare

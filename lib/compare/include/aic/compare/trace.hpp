@@ -32,6 +32,13 @@ struct TraceAttributes {
   std::optional<std::string> created_utc;
 };
 
+/// One dataset of the /summary group: a scalar (one value) or a vector metric.
+struct SummaryMetric {
+  std::string name;  ///< e.g. "rms_tracking_error"
+  std::vector<double> values;
+  std::string units;  ///< the `units` attribute, empty if absent
+};
+
 /// An aic-trace file in memory: its attributes, the time grid and every trace dataset (all
 /// datasets except /time and those under /summary), sorted by path.
 struct TraceFile {
@@ -39,6 +46,7 @@ struct TraceFile {
   TraceAttributes attributes;
   std::vector<double> time;  ///< /time, s, finite and strictly increasing
   std::vector<TraceDataset> datasets;
+  std::vector<SummaryMetric> summary;  ///< the /summary group, sorted by name (not compared)
 
   /// The dataset at `path`, or nullptr.
   [[nodiscard]] const TraceDataset* find(const std::string& path) const;
