@@ -118,8 +118,13 @@ TEST(ScenarioLoading, WrongListLengthSaysExpectedAndGivenCount) {
 }
 
 TEST(ScenarioLoading, ScalarWhereListExpectedIsAnError) {
-  expect_problems(Text{}.replace(4, "  torque_limits: 150"),
-                  {"s.yaml:4:18: arm.torque_limits: expected a list of 2 numbers, got '150'"});
+  expect_problems(
+      Text{}.replace(4, "  torque_limits: 150"),
+      {"s.yaml:4:18: arm.torque_limits: expected a list of 2 numbers, got '150': for the "
+       "same value on every axis write [150, 150]"});
+  // A list-valued node that is not a scalar gets no hint.
+  expect_problems(Text{}.replace(4, "  torque_limits: {a: 1}"),
+                  {"s.yaml:4:18: arm.torque_limits: expected a list of 2 numbers, got a map"});
 }
 
 TEST(ScenarioLoading, UnknownKeySuggestsNearestValidKey) {
@@ -165,7 +170,11 @@ TEST(ScenarioLoading, NonNumberIsAnError) {
   expect_problems(Text{}.replace(14, "  amplitude: abc"),
                   {"s.yaml:14:14: path.amplitude: expected a number, got 'abc'"});
   expect_problems(Text{}.replace(14, "  amplitude: \"0.25\""),
-                  {"s.yaml:14:14: path.amplitude: expected a number, got '0.25'"});
+                  {"s.yaml:14:14: path.amplitude: expected a number, got the string \"0.25\" "
+                   "(quoted): write the number without quotes, 0.25"});
+  // A quoted word is just a string.
+  expect_problems(Text{}.replace(14, "  amplitude: 'abc'"),
+                  {"s.yaml:14:14: path.amplitude: expected a number, got 'abc'"});
   expect_problems(Text{}.replace(14, "  amplitude:"),
                   {"s.yaml:14:3: path.amplitude: expected a number, got nothing (null)"});
 }
@@ -203,6 +212,9 @@ TEST(ScenarioLoading, WrongTypesAreErrors) {
 TEST(ScenarioLoading, IntegerSettingsRejectFractionsAndOutOfRange) {
   expect_problems(Text{}.insert_after(34, "output:").insert_after(35, "  decimation: 2.5"),
                   {"s.yaml:36:15: output.decimation: expected an integer, got '2.5'"});
+  expect_problems(Text{}.insert_after(34, "output:").insert_after(35, "  decimation: \"10\""),
+                  {"s.yaml:36:15: output.decimation: expected an integer, got the string \"10\" "
+                   "(quoted): write the number without quotes, 10"});
   expect_problems(Text{}.insert_after(34, "output: {compression: 12, decimation: 0}"),
                   {"s.yaml:35:39: output.decimation: must be ≥ 1, got 0",
                    "s.yaml:35:23: output.compression: must be from 0 to 9, got 12"});

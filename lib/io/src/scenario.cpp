@@ -163,9 +163,23 @@ bool is_plain_scalar(const YAML::Node& node) {
   return node.IsScalar() && node.Tag() != "!";  // "!" marks a quoted scalar
 }
 
+// "got ...", saying when a quoted scalar is a number written as a string and how to write it.
+std::string describe_non_number(const YAML::Node& node) {
+  if (node.IsScalar() && !is_plain_scalar(node)) {
+    const std::string& text = node.Scalar();
+    double value = 0.0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (!text.empty() && ec == std::errc() && ptr == end) {
+      return "the string \"" + text + "\" (quoted): write the number without quotes, " + text;
+    }
+  }
+  return describe_node(node);
+}
+
 // A finite double from a plain YAML scalar. Returns an error text on failure.
 std::optional<std::string> parse_double(const YAML::Node& node, double& out) {
-  if (!is_plain_scalar(node)) return "expected a number, got " + describe_node(node);
+  if (!is_plain_scalar(node)) return "expected a number, got " + describe_non_number(node);
   std::string_view text = node.Scalar();
   static const std::set<std::string_view> kNonFinite = {
       ".nan",  ".NaN",  ".NAN",  ".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF",
@@ -190,7 +204,7 @@ std::optional<std::string> parse_double(const YAML::Node& node, double& out) {
 }
 
 std::optional<std::string> parse_int(const YAML::Node& node, int& out) {
-  if (!is_plain_scalar(node)) return "expected an integer, got " + describe_node(node);
+  if (!is_plain_scalar(node)) return "expected an integer, got " + describe_non_number(node);
   std::string_view text = node.Scalar();
   std::string_view digits = text;
   if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
@@ -522,7 +536,14 @@ class ScenarioReader {
     if (!node) return false;
     const std::string expected = "expected a list of " + std::to_string(length) + " numbers, got ";
     if (!node->IsSequence()) {
-      fail(path, mark_of(*node), expected + describe_node(*node));
+      std::string hint;
+      if (is_plain_scalar(*node) && length > 1) {
+        // One value where a vector is expected: show the list that repeats it.
+        hint = ": for the same value on every axis write [";
+        for (std::size_t i = 0; i < length; ++i) hint += (i ? ", " : "") + node->Scalar();
+        hint += "]";
+      }
+      fail(path, mark_of(*node), expected + describe_node(*node) + hint);
       return false;
     }
     if (node->size() != length) {
