@@ -194,10 +194,31 @@ TEST(Simulate, ReportsDivergenceWithTimeAndOffendingQuantityAndKeepsTheLastFinit
   ASSERT_EQ(result.status, simulation::RunStatus::kDiverged);
   EXPECT_NE(result.message.find("non-finite"), std::string::npos) << result.message;
   EXPECT_NE(result.message.find("t = "), std::string::npos) << result.message;
+  EXPECT_NE(result.message.find("; fastest growing before it: "), std::string::npos)
+      << result.message;
+  // The step's two ends are printed with digits enough to differ.
+  const auto from = result.message.find("from t = ") + 9;
+  const auto to = result.message.find(" s to t = ", from);
+  ASSERT_NE(to, std::string::npos) << result.message;
+  const std::string t0 = result.message.substr(from, to - from);
+  const std::string t1 =
+      result.message.substr(to + 10, result.message.find(' ', to + 10) - to - 10);
+  EXPECT_NE(t0, t1) << result.message;
+  EXPECT_NEAR(std::stod(t1) - std::stod(t0), 1e-3, 1e-12) << result.message;
   EXPECT_LT(result.final_time, 1.0);
   ASSERT_FALSE(rec.samples.empty());
   EXPECT_NEAR(rec.samples.back().time, result.final_time, 1e-12);
   EXPECT_TRUE(rec.samples.back().q.allFinite());
+}
+
+TEST(Simulate, FastestGrowingComponentIsTheLargestGrowthFactorAboveAFloorOfOne) {
+  Eigen::Vector3d then(0.5, 1e-9, 100.0), now(0.6, 1e-3, 5000.0);
+  EXPECT_EQ(simulation::fastest_growing(then, now), 2);  // ×50; ×1e6 near zero does not count
+  now[0] = 60.0;                                         // 60 / max(0.5, 1) = 60 > 50
+  EXPECT_EQ(simulation::fastest_growing(then, now), 0);
+  EXPECT_EQ(simulation::fastest_growing(now, now), 0);  // a tie goes to the first
+  // Shrinking to 1e-3 of itself is not growth.
+  EXPECT_EQ(simulation::fastest_growing(Eigen::Vector2d(1e3, 2.0), Eigen::Vector2d(1.0, 2.0)), 1);
 }
 
 TEST(Simulate, StopsWhenTheStopFlagIsRaisedAndSaysInterrupted) {

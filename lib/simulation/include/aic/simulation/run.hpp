@@ -3,6 +3,7 @@
 // `decimation` steps, summary metrics at every step, a divergence check after every step and a
 // cooperative stop flag. The library never prints or exits: it returns a RunResult.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -60,6 +61,26 @@ concept RunObserver = requires(O& o, const typename Loop::State& s,
   o.progress(0.0);
 };
 
+// The component whose magnitude grew by the largest factor from `then` to `now` (both finite),
+// with a floor of 1 on both magnitudes so that a component near zero does not win by a factor
+// over round-off. Ties go to the first.
+template <class V>
+int fastest_growing(const V& then, const V& now) {
+  int best = 0;
+  double best_factor = -1.0;
+  for (Eigen::Index i = 0; i < now.size(); ++i) {
+    const double factor = std::fmax(std::fabs(now[i]), 1.0) / std::fmax(std::fabs(then[i]), 1.0);
+    if (factor > best_factor) {
+      best_factor = factor;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+// The span, in s, over which the divergence report looks for the fastest-growing quantity.
+inline constexpr double kGrowthWindow = 0.1;
+
 template <model::ArmModel Arm, RunObserver<ClosedLoop<Arm>> Observer>
 RunResult simulate(const ClosedLoop<Arm>& loop, typename ClosedLoop<Arm>::State state,
                    const RunOptions& options, Observer& observer,
@@ -77,11 +98,24 @@ RunResult simulate(const ClosedLoop<Arm>& loop, typename ClosedLoop<Arm>::State 
   typename Loop::Signals sig;
   auto f = [&loop](double t, const State& y, State& dy) { loop.derivative(t, y, dy); };
 
+  // Snapshots every `window` steps: at a divergence, the older one is between one and two
+  // windows before the last finite state.
+  const std::int64_t window =
+      std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(kGrowthWindow / h)));
+  State snapshot = state, older_snapshot = state;
+  std::int64_t snapshot_step = 0, older_snapshot_step = 0;
+
   RunResult result;
   std::int64_t k = 0;
   std::int64_t last_sampled = -1;
   for (; k < total; ++k) {
     const double t = static_cast<double>(k) * h;
+    if (k > 0 && k % window == 0) {
+      older_snapshot = snapshot;
+      older_snapshot_step = snapshot_step;
+      snapshot = state;
+      snapshot_step = k;
+    }
     loop.evaluate(t, state, k1, sig);
     if (k % options.decimation == 0) {
       observer.sample(state, sig);
@@ -94,10 +128,16 @@ RunResult simulate(const ClosedLoop<Arm>& loop, typename ClosedLoop<Arm>::State 
       int bad = 0;
       while (std::isfinite(state[bad])) ++bad;
       if (last_sampled != k) observer.sample(previous, sig);
+      const int fast = fastest_growing(older_snapshot, previous);
+      const double since = static_cast<double>(older_snapshot_step) * h;
       std::ostringstream msg;
+      msg.precision(12);  // t and t + h differ in the printed digits
       msg << "the state became non-finite in the step from t = " << t << " s to t = " << t + h
           << " s (step " << k + 1 << "): " << Loop::state_name(bad) << " = " << state[bad]
-          << " (it was " << previous[bad] << "); the trace ends at t = " << t << " s";
+          << " (it was " << previous[bad]
+          << "); fastest growing before it: " << Loop::state_name(fast) << ", from "
+          << older_snapshot[fast] << " at t = " << since << " s to " << previous[fast]
+          << " at t = " << t << " s; the trace ends at t = " << t << " s";
       result.status = RunStatus::kDiverged;
       result.message = msg.str();
       state = previous;
