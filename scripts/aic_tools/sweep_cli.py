@@ -4,6 +4,7 @@ import argparse
 import os
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 from . import runs as runsmod
 from . import slurm as slurmmod
@@ -141,15 +142,33 @@ def load_sweep(args):
     return specmod.parse(None, "command line", os.getcwd(), **cli)
 
 
-def print_dry_run(sweep, lengths):
+def print_dry_run(sweep, lengths, aic_sim, jobs):
+    """Lists the runs and checks each with aic-sim's own loader (--print-config), as the run
+    would; returns how many aic-sim rejects."""
     points = sweep.points()
+    pairs = [runsmod.point_pairs(sweep, point, lengths) for point in points]
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        answers = list(pool.map(lambda p: runsmod.print_config(aic_sim, sweep.base, p), pairs))
     print(f"base: {sweep.base}")
     for key, value in sweep.fixed:
         print(f"set:  {key}={yamlio.flow(value)}")
     print(f"{len(points)} runs ({sweep.combine} of {', '.join(p.key for p in sweep.parameters)})")
-    for i, point in enumerate(points):
-        swept = runsmod.point_pairs(sweep, point, lengths)[len(sweep.fixed):]
+    rejected = 0
+    for i, (run_pairs, (code, _, error)) in enumerate(zip(pairs, answers)):
+        swept = run_pairs[len(sweep.fixed):]
         print(f"{i:4d}  " + "  ".join(f"{k}={yamlio.flow(v)}" for k, v in swept))
+        if code != 0:
+            rejected += 1
+            lines = (error.strip() or f"aic-sim exited with code {code}").splitlines()
+            print(f"      rejected: {lines[0]}")
+            for line in lines[1:]:
+                print(f"        {line}")
+    if rejected:
+        print(f"{rejected} of {len(points)} runs rejected by aic-sim (they would be config "
+              f"errors)")
+    else:
+        print(f"all {len(points)} runs accepted by aic-sim")
+    return rejected
 
 
 def _exit_code(counts):
@@ -163,19 +182,19 @@ def _report(out_dir, counts, quiet):
 
 
 def _plan_unless_dry_run(args, jobs, stop):
-    """The plan of the sweep the arguments describe, or None after printing a dry run."""
+    """The plan of the sweep the arguments describe, or the exit code after a dry run."""
     sweep = load_sweep(args)
     aic_sim = runsmod.find_aic_sim(args.aic_sim)
     if args.dry_run:
-        print_dry_run(sweep, runsmod.check_base(sweep, aic_sim))
-        return None
+        rejected = print_dry_run(sweep, runsmod.check_base(sweep, aic_sim), aic_sim, jobs)
+        return EXIT_USAGE if rejected else EXIT_OK
     return runsmod.make_plan(sweep, aic_sim, args.output, jobs, stop)
 
 
 def command_run(args, stop):
     plan = _plan_unless_dry_run(args, args.jobs, stop)
-    if plan is None:
-        return EXIT_OK
+    if isinstance(plan, int):
+        return plan
     out_dir = args.output
     _, _, interrupted = runsmod.execute(out_dir, plan, range(len(plan["runs"])), args.jobs,
                                         stop, args.quiet)
@@ -190,8 +209,8 @@ def command_run(args, stop):
 
 def command_slurm(args, stop):
     plan = _plan_unless_dry_run(args, _default_jobs(), stop)
-    if plan is None:
-        return EXIT_OK
+    if isinstance(plan, int):
+        return plan
     out_dir = args.output
     pending = [run["index"] for run in plan["runs"]
                if run["config_error"] is None and not runsmod.is_done(out_dir, run)]

@@ -118,6 +118,22 @@ class LocalGridAndResume(unittest.TestCase):
         self.assertIn("4 runs (product of controller.proportional_gain, "
                       "controller.derivative_gain)", done.stdout)
         self.assertIn(f"   3  {KP}=[15000.0, 15000.0]  {KD}=[2500.0, 2500.0]", done.stdout)
+        self.assertIn("all 4 runs accepted by aic-sim", done.stdout)
+        self.assertFalse(os.path.exists(out))
+
+    def test_dry_run_checks_every_point_with_aic_sim(self):
+        # A swept value the base accepts in form but aic-sim rejects (K_D must be > 0).
+        out = os.path.join(self.folder, "dry-bad")
+        done = common.run([common.AIC_SWEEP, "run", grid_sweep(self.folder, (1500.0, -1.0)),
+                           "-o", out, "--dry-run"], env=self.env)
+        self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
+        lines = done.stdout.splitlines()
+        row = lines.index(f"   1  {KP}=[10000.0, 10000.0]  {KD}=[-1.0, -1.0]")
+        self.assertEqual(lines[row + 1], "      rejected: aic-sim: invalid scenario:")
+        self.assertEqual(lines[row + 2], f"        --set {KD}=[-1.0, -1.0]: {KD}[0]: must be > 0, "
+                                         f"got -1")
+        self.assertIn("2 of 4 runs rejected by aic-sim (they would be config errors)",
+                      done.stdout)
         self.assertFalse(os.path.exists(out))
 
     def test_unknown_scenario_key_is_an_error_before_any_run(self):
