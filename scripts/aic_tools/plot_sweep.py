@@ -35,7 +35,10 @@ class Table:
 
     def column(self, name, option):
         if name not in self.header:
-            raise TableError(f"{option} {name}: no such column in {self.path}; columns: "
+            import difflib
+            near = difflib.get_close_matches(name, self.header, n=1, cutoff=0.8)
+            hint = f" (did you mean {near[0]}?)" if near else ""
+            raise TableError(f"{option} {name}: no such column in {self.path}{hint}; columns: "
                              f"{', '.join(self.header)}")
         return name
 

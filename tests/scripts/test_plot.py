@@ -252,6 +252,11 @@ parameters:
         done = self.plot("--x", "controller.damping", "-o", target)
         self.assertEqual(done.returncode, 2)
         self.assertIn("--x controller.damping: no such column in", done.stderr)
+        self.assertNotIn("did you mean", done.stderr)  # nothing is near enough
+        done = self.plot("--x", "controller.derivative_gian", "-o", target)
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("--x controller.derivative_gian: no such column in ", done.stderr)
+        self.assertIn("(did you mean controller.derivative_gain?); columns: ", done.stderr)
         done = self.plot("--x", "controller.derivative_gain", "--where",
                          "controller.proportional_gain=12345", "-o", target)
         self.assertEqual(done.returncode, 2)
