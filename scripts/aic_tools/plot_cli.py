@@ -25,6 +25,16 @@ def build_parser():
     trace.add_argument("--prefix", default="", help="prefix of the file names")
     trace.add_argument("--only", metavar="NAME[,NAME...]",
                        help="only these figures (" + ", ".join(plot_trace.FIGURES) + ")")
+    trace.add_argument("--from", dest="start", type=float, metavar="T",
+                       help="time window: leave out the samples before T s")
+    trace.add_argument("--to", dest="end", type=float, metavar="T",
+                       help="time window: leave out the samples after T s")
+    trace.add_argument("--steady-from", type=float, metavar="T",
+                       help="start of the steady-state insets of the errors and estimates "
+                       "(default: the last quarter of what is shown)")
+    trace.add_argument("--ylim", action="append", default=[], metavar="FIGURE=LOW,HIGH",
+                       help="y-axis limits of a figure's panels (not of the insets), repeatable")
+    trace.add_argument("--title", help="title of the figures (default: from the scenario)")
     trace.add_argument("--dpi", type=int, default=120)
 
     compare = commands.add_parser(
@@ -89,8 +99,25 @@ def main(argv=None):
                         f"{', '.join(plot_trace.FIGURES)})")
             if not os.path.isfile(args.trace):
                 raise plot_trace.TraceError(f"{args.trace}: no such file")
+            limits = {}
+            for text in args.ylim:
+                name, _, pair = text.partition("=")
+                try:
+                    low, high = (float(v) for v in pair.split(","))
+                except ValueError:
+                    raise plot_trace.TraceError(f"--ylim {text!r}: expected FIGURE=LOW,HIGH") \
+                        from None
+                if name not in plot_trace.FIGURES:
+                    raise plot_trace.TraceError(
+                        f"--ylim {text!r}: unknown figure {name!r} (expected "
+                        f"{', '.join(plot_trace.FIGURES)})")
+                if not low < high:
+                    raise plot_trace.TraceError(f"--ylim {text!r}: LOW must be below HIGH")
+                limits[name] = (low, high)
+            options = {"start": args.start, "end": args.end, "steady_from": args.steady_from,
+                       "limits": limits, "title": args.title}
             for path in plot_trace.plot_trace(args.trace, args.output, args.prefix, figures,
-                                              args.dpi):
+                                              args.dpi, **options):
                 print(path)
         else:
             conditions = []

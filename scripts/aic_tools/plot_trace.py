@@ -47,6 +47,52 @@ class Trace:
         if "time" not in self.data:
             raise TraceError(f"{path}: no /time dataset")
         self.time = self.data["time"]
+        self.diverged_at = None  # time of the last sample kept of a diverged run
+        self.steady_from = None  # start of the steady-state insets; None: last quarter
+
+    def _rows(self, keep):
+        count = self.time.shape[0]
+        for name, values in self.data.items():
+            if values.ndim >= 1 and values.shape[0] == count:
+                self.data[name] = values[keep]
+        self.time = self.data["time"]
+
+    def drop_blown_up_tail(self):
+        """Of a diverged run, leaves out the tail from the first sample where a value is not
+        finite or exceeds 1000 times the largest magnitude (at least 1) of its column over the
+        first half of the run: the samples that would flatten every plot."""
+        if self.status != "diverged" or self.time.size < 2:
+            return
+        count = self.time.shape[0]
+        first_bad = count
+        for name, values in self.data.items():
+            if name == "time" or values.shape[0] != count:
+                continue
+            columns = values.reshape(count, -1)
+            half = columns[:max(1, count // 2)]
+            with numpy.errstate(invalid="ignore"):
+                limit = 1e3 * numpy.maximum(numpy.nanmax(numpy.abs(half), axis=0,
+                                                         initial=0.0), 1.0)
+                bad = ~numpy.isfinite(columns) | (numpy.abs(columns) > limit)
+            rows = numpy.flatnonzero(bad.any(axis=1))
+            if rows.size:
+                first_bad = min(first_bad, int(rows[0]))
+        first_bad = max(first_bad, 1)
+        self.diverged_at = float(self.time[first_bad - 1])
+        if first_bad < count:
+            self._rows(slice(0, first_bad))
+
+    def window(self, start=None, end=None):
+        """Keeps the samples with start <= t <= end."""
+        keep = numpy.ones(self.time.shape[0], dtype=bool)
+        if start is not None:
+            keep &= self.time >= start
+        if end is not None:
+            keep &= self.time <= end
+        if not keep.any():
+            raise TraceError(f"{self.path}: no sample in the time window [{start}, {end}] s "
+                             f"(the trace spans [{self.time[0]:g}, {self.time[-1]:g}] s)")
+        self._rows(keep)
 
     def has(self, name):
         return name in self.data and self.data[name].shape[0] == self.time.shape[0]
@@ -100,12 +146,82 @@ def component_units(units, count):
     return result
 
 
+def typeset_units(units):
+    """Units as mathtext: products with a centred dot and powers as superscripts, e.g.
+    'N m s^2/rad' -> 'N·m·s$^{2}$/rad'."""
+    text = re.sub(r"(?<=[A-Za-z0-9])\s+(?=[A-Za-z])", "\u00b7", str(units or ""))
+    return re.sub(r"\^(-?\d+)", r"$^{\1}$", text)
+
+
+def scenario_name(trace):
+    """A name for the run from its stored scenario: the arm, the environment, the path and
+    the potential, e.g. 'planar2r on a ring (k_e = 5000 N/m), circle path, pd potential'."""
+    parts = [str(trace.setting("arm.model", "arm"))]
+    kind = trace.setting("environment.type")
+    if kind == "ring":
+        parts[0] += f" on a ring (k_e = {trace.setting('environment.stiffness'):g} N/m)"
+    elif kind == "wall":
+        parts[0] += f" at a wall (k_e = {trace.setting('environment.stiffness'):g} N/m)"
+    elif kind == "free":
+        parts[0] += " in free space"
+    if trace.setting("path.type"):
+        parts.append(f"{trace.setting('path.type')} path")
+    if trace.setting("controller.potential"):
+        parts.append(f"{trace.setting('controller.potential')} potential")
+    return ", ".join(parts)
+
+
 def _title(figure, trace):
-    folder = os.path.basename(os.path.dirname(os.path.abspath(trace.path)))
-    name = os.path.join(folder, os.path.basename(trace.path))
+    name = getattr(trace, "title", None) or scenario_name(trace)
     if trace.status and trace.status != "completed":
         name += f" ({trace.status})"
-    figure.suptitle(name, fontsize=9)
+    figure.suptitle(f"{name}\n{os.path.basename(trace.path)}", fontsize=9)
+
+
+def _mark_divergence(ax, trace):
+    if trace.diverged_at is not None:
+        ax.axvline(trace.diverged_at, color="tab:red", lw=1.0, ls="-.", zorder=6)
+        ax.text(trace.diverged_at, 0.98, f" diverged at t = {trace.diverged_at:.6g} s",
+                transform=ax.get_xaxis_transform(), color="tab:red", fontsize=7, ha="right",
+                va="top", rotation=90)
+
+
+def _steady_inset(ax, trace, series):
+    """An inset over the steady part of the run (from trace.steady_from, or the last quarter of
+    what is shown) with its own axis limits, so a millimetre error is visible under a 0.25 m
+    transient. `series` is [(values, style)]; returns the inset axes, or None."""
+    t = trace.time
+    if t.size < 4:
+        return None
+    start = trace.steady_from if trace.steady_from is not None else t[0] + 0.75 * (t[-1] - t[0])
+    part = t >= start
+    if part.sum() < 2:
+        return None
+    inset = ax.inset_axes([0.58, 0.52, 0.4, 0.44])
+    low, high = math.inf, -math.inf
+    for values, style in series:
+        inset.plot(t[part], values[part], **style)
+        finite = values[part][numpy.isfinite(values[part])]
+        if finite.size:
+            low, high = min(low, float(finite.min())), max(high, float(finite.max()))
+    if math.isfinite(low):
+        pad = 0.05 * (high - low) if high > low else max(abs(high), 1e-12) * 0.05
+        inset.set_ylim(low - pad, high + pad)
+    inset.set_xlim(float(t[part][0]), float(t[-1]))
+    inset.set_title(f"from t = {float(t[part][0]):.4g} s", fontsize=6, pad=2)
+    inset.tick_params(labelsize=6)
+    inset.grid(True, alpha=0.3)
+    inset.set_label("steady state")
+    return inset
+
+
+def _apply_limits(figure, trace, name):
+    limits = getattr(trace, "limits", {}).get(name)
+    if limits is None:
+        return
+    for ax in figure.axes:
+        if ax.get_label() not in ("steady state", "<colorbar>"):
+            ax.set_ylim(*limits)
 
 
 def _columns(array):
@@ -125,7 +241,9 @@ def plot_errors(trace):
             ax = axes[i][column]
             ax.plot(trace.time, values[:, i], lw=1.0)
             ax.axhline(0.0, color="0.6", lw=0.6)
-            ax.set_ylabel(f"${symbol}_{{{i + 1}}}$ ({units})")
+            ax.set_ylabel(f"${symbol}_{{{i + 1}}}$ ({typeset_units(units)})")
+            _steady_inset(ax, trace, [(values[:, i], {"lw": 0.8})])
+            _mark_divergence(ax, trace)
             if i == 0:
                 ax.set_title(label)
             ax.grid(True, alpha=0.3)
@@ -144,7 +262,7 @@ def plot_path(trace):
             ax.plot(desired[0, 0], desired[0, 1], "x", color="tab:orange", ms=9, mew=2,
                     label="desired $x_d$ (setpoint)")
         else:
-            ax.plot(desired[:, 0], desired[:, 1], "--", color="tab:orange", lw=1.2,
+            ax.plot(desired[:, 0], desired[:, 1], "--", color="tab:orange", lw=1.2, zorder=4,
                     label="desired $x_d$")
     ax.plot(x[:, 0], x[:, 1], color="tab:blue", lw=1.0, zorder=3, label="end effector $x$")
     ax.plot(x[0, 0], x[0, 1], "o", color="tab:blue", ms=5, label="$x(0)$")
@@ -169,7 +287,7 @@ def _draw_environment(ax, trace, x):
                              f"radius is missing")
         angle = numpy.linspace(0.0, 2.0 * math.pi, 721)
         ax.plot(center[0] + radius * numpy.cos(angle), center[1] + radius * numpy.sin(angle),
-                color="0.25", lw=2.0, alpha=0.5, zorder=1,
+                color="0.1", lw=1.0, ls=(0, (6, 3)), zorder=5,
                 label=f"ring surface ($\\rho_e$ = {radius} m)")
     elif kind == "wall":
         point = numpy.asarray(trace.setting("environment.point"), dtype=float)
@@ -182,7 +300,7 @@ def _draw_environment(ax, trace, x):
         span = max(float(numpy.ptp(x[:, 0])), float(numpy.ptp(x[:, 1])), 0.1)
         along = numpy.array([-1.0, 1.0]) * span
         ends = point[None, :] + along[:, None] * tangent[None, :]
-        ax.plot(ends[:, 0], ends[:, 1], color="0.25", lw=2.0, alpha=0.5, zorder=1,
+        ax.plot(ends[:, 0], ends[:, 1], color="0.1", lw=1.0, ls=(0, (6, 3)), zorder=5,
                 label="wall surface")
         depth = 0.15 * span * normal
         ax.fill([ends[0, 0], ends[1, 0], ends[1, 0] + depth[0], ends[0, 0] + depth[0]],
@@ -201,8 +319,10 @@ def plot_kinematic_estimates(trace):
         if true is not None and i < len(true):
             ax.axhline(true[i], ls="--", lw=1.0, color=line.get_color(),
                        label=f"true $\\theta_{{k{i + 1}}}$ = {true[i]}")
+    _steady_inset(ax, trace, [(estimate[:, i], {"lw": 0.8}) for i in range(estimate.shape[1])])
+    _mark_divergence(ax, trace)
     ax.set_xlabel("time t (s)")
-    ax.set_ylabel(f"kinematic estimates $\\hat{{\\theta}}_k$ ({units})")
+    ax.set_ylabel(f"kinematic estimates $\\hat{{\\theta}}_k$ ({typeset_units(units)})")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     _title(figure, trace)
@@ -222,7 +342,9 @@ def plot_dynamic_estimates(trace):
         if true is not None and i < len(true):
             ax.axhline(true[i], ls="--", lw=1.0, color="0.4",
                        label=f"true $\\theta_{{d{i + 1}}}$ = {true[i]}")
-        ax.set_ylabel(f"$\\hat{{\\theta}}_{{d{i + 1}}}$\n({units[i]})", fontsize=8)
+        ax.set_ylabel(f"$\\hat{{\\theta}}_{{d{i + 1}}}$\n({typeset_units(units[i])})", fontsize=8)
+        _steady_inset(ax, trace, [(estimate[:, i], {"lw": 0.8})])
+        _mark_divergence(ax, trace)
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize=7)
     axes[-1][0].set_xlabel("time t (s)")
@@ -242,7 +364,8 @@ def plot_contact_force(trace):
         ax.text(0.5, 0.9, "free space: no contact", transform=ax.transAxes, ha="center",
                 fontsize=9, color="0.4")
     ax.set_xlabel("time t (s)")
-    ax.set_ylabel(f"contact force $f_e$ ({units})")
+    _mark_divergence(ax, trace)
+    ax.set_ylabel(f"contact force $f_e$ ({typeset_units(units)})")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     _title(figure, trace)
@@ -275,7 +398,8 @@ def plot_torques(trace):
             ax.text(0.01, 0.04, f"axis clipped: commanded peak |τ| = {command_peak:.4g} "
                     f"{trace.units['control/torque']}",
                     transform=ax.transAxes, fontsize=7, color="tab:orange")
-        ax.set_ylabel(f"$\\tau_{i + 1}$ ({trace.units['control/torque']})")
+        ax.set_ylabel(f"$\\tau_{i + 1}$ ({typeset_units(trace.units['control/torque'])})")
+        _mark_divergence(ax, trace)
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper right", fontsize=7)
     axes[-1][0].set_xlabel("time t (s)")
@@ -291,7 +415,8 @@ def plot_lyapunov(trace):
     if finite.size and numpy.all(finite > 0):
         ax.set_yscale("log")
     ax.set_xlabel("time t (s)")
-    ax.set_ylabel(f"Lyapunov function $V$, eq. (31) ({trace.units['lyapunov/V']})")
+    _mark_divergence(ax, trace)
+    ax.set_ylabel(f"Lyapunov function $V$, eq. (31) ({typeset_units(trace.units['lyapunov/V'])})")
     ax.grid(True, alpha=0.3, which="both")
     _title(figure, trace)
     return figure
@@ -308,15 +433,35 @@ PLOTTERS = {
 }
 
 
-def plot_trace(path, out_dir, prefix="", figures=FIGURES, dpi=120):
-    """Writes one PNG per figure into out_dir; returns the files written."""
+def load(path, start=None, end=None, steady_from=None, limits=None, title=None):
+    """The trace prepared for plotting: a diverged run's blown-up tail left out, the time
+    window [start, end] s, the start of the steady-state insets, y-axis limits per figure
+    ({name: (low, high)}) and a title (default: from the scenario)."""
     trace = Trace(path)
     if trace.time.size == 0:
         raise TraceError(f"{path}: the trace holds no samples")
+    trace.drop_blown_up_tail()
+    trace.window(start, end)
+    trace.steady_from = steady_from
+    trace.limits = dict(limits or {})
+    trace.title = title
+    return trace
+
+
+def make_figure(trace, name):
+    figure = PLOTTERS[name](trace)
+    _apply_limits(figure, trace, name)
+    return figure
+
+
+def plot_trace(path, out_dir, prefix="", figures=FIGURES, dpi=120, **options):
+    """Writes one PNG per figure into out_dir; returns the files written. `options` are those
+    of load()."""
+    trace = load(path, **options)
     os.makedirs(out_dir, exist_ok=True)
     written = []
     for name in figures:
-        figure = PLOTTERS[name](trace)
+        figure = make_figure(trace, name)
         target = os.path.join(out_dir, f"{prefix}{name}.png")
         save(figure, target, dpi)
         written.append(target)

@@ -35,6 +35,8 @@ if(TARGET aic-sim)
     PROPERTIES RESOURCE_LOCK aic_local_slurm)
   aic_script_test(scripts.plot_trace_writes_the_paper_figures
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.TraceFigures TIMEOUT 180)
+  aic_script_test(scripts.plot_trace_draws_windows_limits_insets_titles_and_divergence
+    COMMAND ${AIC_PYTHON} -m unittest -v test_plot.TraceFigureContents TIMEOUT 120)
   aic_script_test(scripts.plot_compare_overlays_traces_with_one_legend_entry_each
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.CompareFigures TIMEOUT 180)
   aic_script_test(scripts.plot_sweep_table_line_and_heat_map

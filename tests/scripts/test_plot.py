@@ -265,5 +265,127 @@ parameters:
         self.assertFalse(os.path.exists(target))
 
 
+class TraceFigureContents(unittest.TestCase):
+    """What the trace figures draw, read from the figure objects before they are saved."""
+
+    @classmethod
+    def setUpClass(cls):
+        from aic_tools import plot_trace
+        cls.pt = plot_trace
+        cls.folder = common.scratch("plot-contents")
+        cls.ring = simulate(cls.folder, common.TEST2, "ring.h5", 0.4)
+        # The printed bilateral law blows up within 0.1 s (docs: Test 2 variants).
+        cls.diverged = os.path.join(cls.folder, "bilateral.h5")
+        done = common.run([common.aic_sim(), os.path.join(common.SOURCE_DIR, "configs", "paper",
+                                                          "test2_bilateral_ring.yaml"),
+                           "-o", cls.diverged, "--quiet"])
+        if done.returncode != 1:
+            raise RuntimeError(f"the bilateral run did not diverge: {done.stderr}")
+
+    def figure(self, path, name, **options):
+        from matplotlib import pyplot
+        figure = self.pt.make_figure(self.pt.load(path, **options), name)
+        self.addCleanup(pyplot.close, figure)
+        return figure
+
+    @staticmethod
+    def main_axes(figure):
+        return [ax for ax in figure.axes if ax.get_label() != "steady state"]
+
+    @staticmethod
+    def insets(figure):
+        return [child for ax in figure.axes for child in ax.child_axes
+                if child.get_label() == "steady state"]
+
+    def test_units_are_typeset(self):
+        self.assertEqual(self.pt.typeset_units("N m s^2/rad"), "N\u00b7m\u00b7s$^{2}$/rad")
+        self.assertEqual(self.pt.typeset_units("rad/s^2"), "rad/s$^{2}$")
+        self.assertEqual(self.pt.typeset_units("J (mixed)"), "J (mixed)")
+        figure = self.figure(self.ring, "dynamic_estimates")
+        labels = [ax.get_ylabel() for ax in self.main_axes(figure)]
+        self.assertIn("(N\u00b7m\u00b7s$^{2}$/rad)", labels[0])
+        self.assertIn("(N\u00b7m)", labels[3])
+        torques = self.figure(self.ring, "torques")
+        self.assertTrue(self.main_axes(torques)[0].get_ylabel().endswith("(N\u00b7m)"))
+
+    def test_title_names_the_scenario_not_only_the_file(self):
+        figure = self.figure(self.ring, "errors")
+        self.assertEqual(figure._suptitle.get_text(),
+                         "planar2r on a ring (k_e = 5000 N/m), circle path, pd potential\n"
+                         "ring.h5")
+        figure = self.figure(self.ring, "errors", title="K_P = 15000")
+        self.assertEqual(figure._suptitle.get_text(), "K_P = 15000\nring.h5")
+
+    def test_time_window_and_axis_limits(self):
+        figure = self.figure(self.ring, "errors", start=0.1, end=0.3,
+                             limits={"errors": (-0.002, 0.002)})
+        for ax in self.main_axes(figure):
+            self.assertEqual(ax.get_ylim(), (-0.002, 0.002))
+            low, high = ax.get_xlim()
+            self.assertGreater(low, 0.08)
+            self.assertLess(high, 0.32)
+            for line in ax.get_lines():
+                xs = line.get_xdata()
+                if len(xs) > 2:
+                    self.assertGreaterEqual(min(xs), 0.1)
+                    self.assertLessEqual(max(xs), 0.3)
+        with self.assertRaises(self.pt.TraceError):
+            self.pt.load(self.ring, start=5.0)
+
+    def test_steady_state_insets_zoom_on_the_last_quarter(self):
+        figure = self.figure(self.ring, "errors")
+        insets = self.insets(figure)
+        self.assertEqual(len(insets), 4)  # ξ̃1, ξ̃2, x̃1, x̃2
+        main = self.main_axes(figure)[0]
+        low, high = insets[0].get_xlim()
+        self.assertAlmostEqual(low, 0.3, places=2)
+        self.assertAlmostEqual(high, 0.4, places=6)
+        main_span = main.get_ylim()[1] - main.get_ylim()[0]
+        inset_span = insets[0].get_ylim()[1] - insets[0].get_ylim()[0]
+        self.assertLess(inset_span, 0.5 * main_span)
+        # Every data point of the inset's line is inside its limits.
+        ys = insets[0].get_lines()[0].get_ydata()
+        self.assertGreaterEqual(min(ys), insets[0].get_ylim()[0])
+        self.assertLessEqual(max(ys), insets[0].get_ylim()[1])
+        figure = self.figure(self.ring, "dynamic_estimates", steady_from=0.2)
+        self.assertEqual(len(self.insets(figure)), 5)
+        self.assertAlmostEqual(self.insets(figure)[0].get_xlim()[0], 0.2, places=2)
+        self.assertEqual(len(self.insets(self.figure(self.ring, "kinematic_estimates"))), 1)
+
+    def test_ring_and_desired_path_are_drawn_over_the_trace(self):
+        ax = self.figure(self.ring, "path").axes[0]
+        by_label = {line.get_label(): line for line in ax.get_lines()}
+        trace = by_label["end effector $x$"]
+        self.assertGreater(by_label["desired $x_d$"].get_zorder(), trace.get_zorder())
+        ring = [line for label, line in by_label.items() if label.startswith("ring surface")]
+        self.assertEqual(len(ring), 1)
+        self.assertGreater(ring[0].get_zorder(), trace.get_zorder())
+
+    def test_diverged_run_leaves_out_the_blown_up_tail_and_marks_the_divergence(self):
+        trace = self.pt.load(self.diverged)
+        self.assertEqual(trace.status, "diverged")
+        raw = self.pt.Trace(self.diverged)
+        self.assertLess(trace.time.size, raw.time.size)
+        self.assertEqual(trace.diverged_at, trace.time[-1])
+        for name, values in trace.data.items():
+            self.assertTrue(numpy_all_finite(values), name)
+        figure = self.figure(self.diverged, "errors")
+        for ax in self.main_axes(figure):
+            marks = [line for line in ax.get_lines()
+                     if list(line.get_xdata()) == [trace.diverged_at, trace.diverged_at]]
+            self.assertEqual(len(marks), 1)
+            texts = [t.get_text() for t in ax.texts]
+            self.assertIn(f" diverged at t = {trace.diverged_at:.6g} s", texts)
+        self.assertIn("(diverged)", figure._suptitle.get_text())
+        # The θ̂d1 axis is set by the kept samples, not by the 1e51 of the last one.
+        ax = self.main_axes(self.figure(self.diverged, "dynamic_estimates"))[0]
+        self.assertLess(max(abs(v) for v in ax.get_ylim()), 1e4)
+
+
+def numpy_all_finite(values):
+    import numpy
+    return bool(numpy.all(numpy.isfinite(values)))
+
+
 if __name__ == "__main__":
     unittest.main()
