@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "aic/io/scenario.hpp"
 #include "aic/io/trace.hpp"
 #include "aic/runner/runner.hpp"
 
@@ -43,8 +44,10 @@ int main(int argc, char** argv) {
       "set", po::value<std::vector<std::string>>()->composing(),
       "override a scenario key: --set dotted.key=VALUE (VALUE is YAML; repeatable)")(
       "print-config", "print the fully resolved scenario as YAML and exit")(
-      "quiet,q", "print nothing but errors")("help,h", "show this help")("version",
-                                                                         "show the version");
+      "print-schema",
+      "print the scenario reference (every key with type, unit, symbol, check) as Markdown "
+      "and exit")("quiet,q", "print nothing but errors")("help,h", "show this help")(
+      "version", "show the version");
   po::options_description hidden;
   hidden.add_options()("scenario", po::value<std::vector<std::string>>(), "scenario file");
   po::options_description all;
@@ -66,6 +69,10 @@ int main(int argc, char** argv) {
   }
   if (vm.count("help")) {
     std::cout << visible << "\n";
+    return kCompleted;
+  }
+  if (vm.count("print-schema")) {
+    std::cout << aic::io::scenario_reference_markdown();
     return kCompleted;
   }
   if (vm.count("version")) {

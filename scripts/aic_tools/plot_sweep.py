@@ -75,8 +75,103 @@ def _sorted_values(rows, column):
     return values
 
 
-def _label(column):
-    return column
+def _schema_rows(aic_sim):
+    """{key: (unit, symbol)} from `aic-sim --print-schema`, the scenario reference generated
+    from the schema that declares every key; {} when aic-sim cannot be found or run."""
+    import re
+    import subprocess
+    try:
+        done = subprocess.run([aic_sim, "--print-schema"], capture_output=True, text=True,
+                              timeout=30, stdin=subprocess.DEVNULL)
+    except (OSError, subprocess.SubprocessError):
+        return {}
+    if done.returncode != 0:
+        return {}
+    rows = {}
+    for line in done.stdout.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        match = re.fullmatch(r"`([^`]+)`", cells[0]) if len(cells) >= 7 else None
+        if match and match.group(1) not in rows:
+            rows[match.group(1)] = (cells[3], cells[4])
+    return rows
+
+
+def _mathtext(symbol):
+    """'K_P' -> '$K_{P}$', 'θ̂k(0)' stays as it is."""
+    import re
+    match = re.fullmatch(r"([A-Za-z\u0370-\u03ff]+)_([A-Za-z0-9,]+)", symbol)
+    return f"${match.group(1)}_{{{match.group(2)}}}$" if match else symbol
+
+
+def _find_aic_sim(table):
+    """The aic-sim of the sweep (its plan.json beside results.csv), else the usual search."""
+    import json
+    import os
+    plan = os.path.join(os.path.dirname(os.path.abspath(table.path)), "plan.json")
+    try:
+        with open(plan, encoding="utf-8") as stream:
+            path = json.load(stream).get("aic_sim")
+        if path and os.access(path, os.X_OK):
+            return path
+    except (OSError, ValueError, AttributeError):
+        pass
+    from . import runs
+    try:
+        return runs.find_aic_sim(None)
+    except Exception:  # noqa: BLE001 - no aic-sim: plain labels
+        return None
+
+
+def _label(column, table=None):
+    """A swept column as the paper's symbol with its unit, then the key:
+    '$K_{P}$ (N/m): controller.proportional_gain[0]'. The symbol and unit are those of the
+    scenario schema (aic-sim --print-schema); without them, the key alone."""
+    import re
+    if table is None:
+        return column
+    if not hasattr(table, "schema"):
+        aic_sim = _find_aic_sim(table)
+        table.schema = _schema_rows(aic_sim) if aic_sim else {}
+    key = re.sub(r"\[\d+\]$", "", column)
+    unit, symbol = table.schema.get(key, ("", ""))
+    if not symbol:
+        return column
+    text = _mathtext(symbol)
+    index = re.search(r"\[(\d+)\]$", column)
+    if index:
+        text += f" [{index.group(1)}]"
+    if unit:
+        from .plot_trace import typeset_units
+        text += f" ({typeset_units(unit)})"
+    return f"{text}: {column}"
+
+
+def _ticks(values):
+    """Tick labels rounded to 3 significant digits, more only where needed to tell two
+    values apart."""
+    for digits in range(3, 17):
+        labels = [f"{float(f'{v:.{digits}g}'):g}" for v in values]
+        if len(set(labels)) == len(labels):
+            return labels
+    return [repr(v) for v in values]
+
+
+def _not_drawn(rows):
+    """'1 diverged, 2 failed (not drawn)' for the runs that did not complete, or ''."""
+    diverged = sum(1 for r in rows if r["status"] == "diverged")
+    other = sum(1 for r in rows if r["status"] not in ("completed", "diverged"))
+    parts = [f"{diverged} diverged"] if diverged else []
+    if other:
+        parts.append(f"{other} failed")
+    return ", ".join(parts) + " (not drawn)" if parts else ""
+
+
+def _set_title(ax, table, metric, conditions, rows):
+    title = metric_label(table, metric)
+    where = ", ".join(f"{n} = {v}" for n, v in conditions)
+    note = _not_drawn(rows)
+    details = "; ".join(part for part in (where, note) if part)
+    ax.set_title(title + (f"\n{details}" if details else ""), fontsize=9)
 
 
 def metric_label(table, metric):
@@ -110,19 +205,16 @@ def plot_line(table, metric, x, conditions=(), log_x=False, log_metric=False):
     for row in rows:
         groups.setdefault(tuple(row[c] for c in others), []).append(row)
     figure, ax = pyplot.subplots(figsize=(7.5, 4.8))
-    skipped = 0
     scattered = len(groups) > 1 and all(len(members) == 1 for members in groups.values())
     if scattered:
         # A zip or random sweep: the other columns change with x, so no line holds them
         # fixed; draw the runs as points.
         good = [r for r in rows if r["status"] == "completed"]
-        skipped = len(rows) - len(good)
         ax.plot([_number(r[x]) for r in good], [_number(r[metric]) for r in good], "o", ms=5,
                 label=f"runs (also varying: {', '.join(others)})")
         groups = {}
     for key, members in sorted(groups.items(), key=lambda item: [_number(v) for v in item[0]]):
         good = [r for r in members if r["status"] == "completed"]
-        skipped += len(members) - len(good)
         good.sort(key=lambda r: _number(r[x]))
         xs = [_number(r[x]) for r in good]
         ys = [_number(r[metric]) for r in good]
@@ -132,12 +224,9 @@ def plot_line(table, metric, x, conditions=(), log_x=False, log_metric=False):
         ax.set_xscale("log")
     if log_metric:
         ax.set_yscale("log")
-    ax.set_xlabel(_label(x))
+    ax.set_xlabel(_label(x, table))
     ax.set_ylabel(metric_label(table, metric))
-    title = ", ".join(f"{n} = {v}" for n, v in conditions)
-    if skipped:
-        title = (title + "; " if title else "") + f"{skipped} runs not completed (not drawn)"
-    ax.set_title(title, fontsize=9)
+    _set_title(ax, table, metric, conditions, rows)
     ax.grid(True, alpha=0.3, which="both")
     if len(groups) > 1 or scattered:
         ax.legend(fontsize=7, loc="best")
@@ -192,20 +281,22 @@ def plot_heatmap(table, metric, x, y, conditions=(), log_metric=False):
                 bright = status[i, j] == "completed" and mesh.norm(grid[i, j]) > 0.6
                 ax.text(j, i, text, ha="center", va="center", fontsize=7,
                         color="white" if status[i, j] == "completed" and not bright else "black")
-    ax.set_xticks(range(len(xs)), [f"{v:g}" for v in xs], rotation=45 if len(xs) > 6 else 0)
-    ax.set_yticks(range(len(ys)), [f"{v:g}" for v in ys])
-    ax.set_xlabel(_label(x))
-    ax.set_ylabel(_label(y))
-    ax.set_title(", ".join(f"{n} = {v}" for n, v in conditions), fontsize=9)
+    ax.set_xticks(range(len(xs)), _ticks(xs), rotation=45 if len(xs) > 6 else 0)
+    ax.set_yticks(range(len(ys)), _ticks(ys))
+    ax.set_xlabel(_label(x, table))
+    ax.set_ylabel(_label(y, table))
+    _set_title(ax, table, metric, conditions, rows)
     return figure
+
+
+def make_figure(path, metric, x, y=None, conditions=(), log_x=False, log_metric=False):
+    table = Table(path)
+    if y is None:
+        return plot_line(table, metric, x, conditions, log_x, log_metric)
+    return plot_heatmap(table, metric, x, y, conditions, log_metric)
 
 
 def plot_table(path, out, metric, x, y=None, conditions=(), log_x=False, log_metric=False,
                dpi=120):
-    table = Table(path)
-    if y is None:
-        figure = plot_line(table, metric, x, conditions, log_x, log_metric)
-    else:
-        figure = plot_heatmap(table, metric, x, y, conditions, log_metric)
-    save(figure, out, dpi)
+    save(make_figure(path, metric, x, y, conditions, log_x, log_metric), out, dpi)
     return out

@@ -460,7 +460,8 @@ class Progress:
         self.stream = stream or sys.stderr
         self.total = total
         self.done = skipped
-        self.failed = 0
+        self.failed = 0  # every run that did not complete, the diverged ones included
+        self.diverged = 0
         self.running = 0
         self.quiet = quiet
         self.tty = self.stream.isatty()
@@ -468,7 +469,8 @@ class Progress:
 
     def line(self):
         left = self.total - self.done - self.running
-        return (f"aic-sweep: {self.done}/{self.total} done, {self.failed} failed, "
+        return (f"aic-sweep: {self.done}/{self.total} done, {self.diverged} diverged, "
+                f"{self.failed - self.diverged} failed, "
                 f"{self.running} running, {left} left")
 
     def update(self, note=None, finished=False):
@@ -543,6 +545,7 @@ def execute(out_dir, plan, indices, jobs, stop, quiet=False):
                 note = None
                 if result["status"] != "completed":
                     progress.failed += 1
+                    progress.diverged += result["status"] == "diverged"
                     note = (f"aic-sweep: run {r.run['name']}: {result['status']}: "
                             f"{result['status_message']}")
                 progress.update(note, finished=True)

@@ -247,6 +247,59 @@ parameters:
         self.assertEqual(done.returncode, 0, done.stderr)
         self.assertGreater(png_size(target)[0], 400)
 
+    def figure(self, table, *arguments, **options):
+        from matplotlib import pyplot
+        from aic_tools import plot_sweep
+        figure = plot_sweep.make_figure(table, *arguments, **options)
+        self.addCleanup(pyplot.close, figure)
+        return figure
+
+    def test_axes_carry_the_schema_symbol_and_unit_and_the_title_names_the_metric(self):
+        figure = self.figure(self.table, "rms_tracking_error", "controller.derivative_gain",
+                             "controller.proportional_gain")
+        ax = figure.axes[0]
+        self.assertEqual(ax.get_xlabel(), "$K_{D}$ (N\u00b7s/m): controller.derivative_gain")
+        self.assertEqual(ax.get_ylabel(), "$K_{P}$ (N/m): controller.proportional_gain")
+        self.assertEqual(ax.get_title(), "rms_tracking_error (m)")
+        self.assertEqual([t.get_text() for t in ax.get_xticklabels()], ["1500", "2000", "2500"])
+        line = self.figure(self.table, "rms_tracking_error", "controller.derivative_gain")
+        self.assertEqual(line.axes[0].get_xlabel(),
+                         "$K_{D}$ (N\u00b7s/m): controller.derivative_gain")
+        self.assertEqual(line.axes[0].get_title(), "rms_tracking_error (m)")
+
+    def test_tick_values_are_rounded_but_kept_apart(self):
+        from aic_tools import plot_sweep
+        self.assertEqual(plot_sweep._ticks([3684.03, 5000.0, 0.000123456]),
+                         ["3680", "5000", "0.000123"])
+        self.assertEqual(plot_sweep._ticks([1.0001, 1.0002]), ["1.0001", "1.0002"])
+
+    def test_log_colour_scale(self):
+        from matplotlib.colors import LogNorm
+        figure = self.figure(self.table, "rms_tracking_error", "controller.derivative_gain",
+                             "controller.proportional_gain", log_metric=True)
+        self.assertIsInstance(figure.axes[0].collections[0].norm, LogNorm)
+        figure = self.figure(self.table, "rms_tracking_error", "controller.derivative_gain",
+                             "controller.proportional_gain")
+        self.assertNotIsInstance(figure.axes[0].collections[0].norm, LogNorm)
+
+    def test_diverged_runs_are_counted_apart_from_failed_ones(self):
+        header, rows = common.read_table(self.table)
+        rows[1]["status"], rows[1]["rms_tracking_error"] = "diverged", ""
+        rows[2]["status"], rows[2]["rms_tracking_error"] = "failed", ""
+        edited = os.path.join(self.out, "edited.csv")  # beside results.csv: same run_dir paths
+        with open(edited, "w", encoding="utf-8", newline="") as stream:
+            import csv
+            writer = csv.DictWriter(stream, fieldnames=header)
+            writer.writeheader()
+            writer.writerows(rows)
+        line = self.figure(edited, "rms_tracking_error", "controller.derivative_gain")
+        self.assertEqual(line.axes[0].get_title(),
+                         "rms_tracking_error (m)\n1 diverged, 1 failed (not drawn)")
+        heat = self.figure(edited, "rms_tracking_error", "controller.derivative_gain",
+                           "controller.proportional_gain")
+        self.assertIn("1 diverged, 1 failed (not drawn)", heat.axes[0].get_title())
+        self.assertIn("diverged", [t.get_text() for t in heat.axes[0].texts])
+
     def test_errors_name_the_column(self):
         target = os.path.join(self.folder, "never.png")
         done = self.plot("--x", "controller.damping", "-o", target)

@@ -170,6 +170,9 @@ parameters:
         self.assertEqual([r["exit_code"] for r in rows], ["0", "1", "0"])
         self.assertNotEqual(rows[1]["status_message"], "")
         self.assertIn("diverged", done.stderr)
+        # The progress line counts the diverged run apart from failures.
+        self.assertIn("aic-sweep: 3/3 done, 1 diverged, 0 failed, 0 running, 0 left",
+                      done.stderr)
         # Diverged is a final outcome: a rerun does not repeat it.
         before = mtimes(out)
         again = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out],
