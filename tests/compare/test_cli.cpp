@@ -241,6 +241,11 @@ TEST_F(CliTest, FromLeavesEarlierSamplesUnjudged) {
             std::string::npos)
       << after.out;
   EXPECT_EQ(run({reference_, candidate}).out.find("judged from"), std::string::npos);
+  EXPECT_NE(
+      run({reference_, candidate, "--from", "0.43", "--json"}).out.find("\"judged_from\": 0.4"),
+      std::string::npos);
+  EXPECT_NE(run({reference_, candidate, "--json"}).out.find("\"judged_from\": null,"),
+            std::string::npos);
   EXPECT_EQ(run({reference_, candidate, "--from", "-1"}).status, 2);
 }
 

@@ -241,6 +241,8 @@ void write_json(std::ostream& out, const Report& report) {
             report.candidate_start, report.candidate_end, report.candidate_samples);
   out << ",\n  \"software_version_differs\": " << json_bool(report.software_version.differs())
       << ",\n  \"source_revision_differs\": " << json_bool(report.source_revision.differs())
+      << ",\n  \"judged_from\": "
+      << (std::isfinite(report.from) ? json_number(report.from) : std::string("null"))
       << ",\n  \"problems\": ";
   json_array(out, report.problems, "  ", [&out](const std::string& p) { out << json_string(p); });
   out << ",\n  \"scenario_differences\": ";
