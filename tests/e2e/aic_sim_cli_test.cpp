@@ -5,6 +5,7 @@
 #include <csignal>
 #include <map>
 
+#include "aic/io/scenario.hpp"
 #include "e2e_support.hpp"
 
 namespace {
@@ -88,6 +89,19 @@ TEST(AicSimCli, PrintConfigShowsTheResolvedScenarioWithOverridesAndWritesNothing
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("proportional_gain: [123.0, 456.0]"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("decimation"), std::string::npos);
+  EXPECT_TRUE(produced_files(dir).empty());
+}
+
+// --print-schema prints the reference generated from the schema: the symbols and units that
+// aic-plot sweep puts on its axes.
+TEST(AicSimCli, PrintSchemaPrintsTheGeneratedReferenceAndWritesNothing) {
+  const auto dir = temp_dir("schema");
+  const auto r = run({"--print-schema"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, aic::io::scenario_reference_markdown());
+  EXPECT_NE(r.out.find("| `controller.proportional_gain` | list of m numbers | required | N/m | "
+                       "K_P |"),
+            std::string::npos);
   EXPECT_TRUE(produced_files(dir).empty());
 }
 
