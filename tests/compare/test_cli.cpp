@@ -88,6 +88,7 @@ TEST_F(CliTest, PerturbedCandidateExitsOneNamingDatasetAndTime) {
   EXPECT_NE(row.find("FAIL"), std::string::npos) << o.out;
   EXPECT_NE(row.find("1/101"), std::string::npos) << row;
   EXPECT_NE(row.find("0.42"), std::string::npos) << row;
+  EXPECT_NE(row.find(" 0.42      x1   "), std::string::npos) << row;  // the column by name
   EXPECT_NE(o.out.find("\nFAIL: 1 of 3 datasets outside tolerance\n"), std::string::npos);
 }
 

@@ -22,22 +22,49 @@ std::string or_absent(const std::optional<std::string>& text) {
   return text ? *text : std::string("(absent)");
 }
 
+// Characters of UTF-8 text (code points: the labels hold Greek letters only).
+std::size_t text_width(const std::string& text) {
+  std::size_t n = 0;
+  for (const char ch : text) n += (static_cast<unsigned char>(ch) & 0xC0) != 0x80 ? 1 : 0;
+  return n;
+}
+
 // Left-aligned columns separated by two spaces; trailing spaces trimmed.
 void write_table(std::ostream& out, const std::vector<std::vector<std::string>>& rows) {
   std::vector<std::size_t> width;
   for (const auto& row : rows) {
     if (width.size() < row.size()) width.resize(row.size(), 0);
-    for (std::size_t j = 0; j < row.size(); ++j) width[j] = std::max(width[j], row[j].size());
+    for (std::size_t j = 0; j < row.size(); ++j) width[j] = std::max(width[j], text_width(row[j]));
   }
   for (const auto& row : rows) {
     std::string line;
     for (std::size_t j = 0; j < row.size(); ++j) {
       line += row[j];
-      if (j + 1 < row.size()) line += std::string(width[j] - row[j].size() + 2, ' ');
+      if (j + 1 < row.size()) line += std::string(width[j] - text_width(row[j]) + 2, ' ');
     }
     while (!line.empty() && line.back() == ' ') line.pop_back();
     out << line << '\n';
   }
+}
+
+// The name of column j of an aic-trace dataset (the labels of docs/hdf5-format.md: q1.. per
+// joint, x1.. per task axis, θk1.., θd1..); the index for a dataset of another layout.
+std::string column_name(const std::string& path, std::size_t j, std::size_t columns) {
+  auto under = [&path](const char* prefix) { return path.rfind(prefix, 0) == 0; };
+  std::string stem;
+  if (columns <= 1) {
+    stem = "";
+  } else if (path == "/estimate/kinematic") {
+    stem = "\u03b8k";
+  } else if (path == "/estimate/dynamic") {
+    stem = "\u03b8d";
+  } else if (under("/joint/") || under("/control/")) {
+    stem = "q";
+  } else if (under("/task/") || under("/error/") || under("/contact/")) {
+    stem = "x";
+  }
+  if (stem.empty()) return std::to_string(j);
+  return stem.append(std::to_string(j + 1));
 }
 
 std::string dataset_note(const DatasetResult& d) {
@@ -191,8 +218,8 @@ void write_text(std::ostream& out, const Report& report) {
     }
     if (d.worst) {
       row.insert(row.end(), {number(d.worst->excess), number(d.worst->time, 10),
-                             std::to_string(d.worst->column), number(d.worst->reference, 10),
-                             number(d.worst->candidate, 10)});
+                             column_name(d.path, d.worst->column, d.columns),
+                             number(d.worst->reference, 10), number(d.worst->candidate, 10)});
     } else {
       row.insert(row.end(), {"-", "-", "-", "-", "-"});
     }
