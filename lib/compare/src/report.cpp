@@ -22,22 +22,49 @@ std::string or_absent(const std::optional<std::string>& text) {
   return text ? *text : std::string("(absent)");
 }
 
+// Characters of UTF-8 text (code points: the labels hold Greek letters only).
+std::size_t text_width(const std::string& text) {
+  std::size_t n = 0;
+  for (const char ch : text) n += (static_cast<unsigned char>(ch) & 0xC0) != 0x80 ? 1 : 0;
+  return n;
+}
+
 // Left-aligned columns separated by two spaces; trailing spaces trimmed.
 void write_table(std::ostream& out, const std::vector<std::vector<std::string>>& rows) {
   std::vector<std::size_t> width;
   for (const auto& row : rows) {
     if (width.size() < row.size()) width.resize(row.size(), 0);
-    for (std::size_t j = 0; j < row.size(); ++j) width[j] = std::max(width[j], row[j].size());
+    for (std::size_t j = 0; j < row.size(); ++j) width[j] = std::max(width[j], text_width(row[j]));
   }
   for (const auto& row : rows) {
     std::string line;
     for (std::size_t j = 0; j < row.size(); ++j) {
       line += row[j];
-      if (j + 1 < row.size()) line += std::string(width[j] - row[j].size() + 2, ' ');
+      if (j + 1 < row.size()) line += std::string(width[j] - text_width(row[j]) + 2, ' ');
     }
     while (!line.empty() && line.back() == ' ') line.pop_back();
     out << line << '\n';
   }
+}
+
+// The name of column j of an aic-trace dataset (the labels of docs/hdf5-format.md: q1.. per
+// joint, x1.. per task axis, θk1.., θd1..); the index for a dataset of another layout.
+std::string column_name(const std::string& path, std::size_t j, std::size_t columns) {
+  auto under = [&path](const char* prefix) { return path.rfind(prefix, 0) == 0; };
+  std::string stem;
+  if (columns <= 1) {
+    stem = "";
+  } else if (path == "/estimate/kinematic") {
+    stem = "\u03b8k";
+  } else if (path == "/estimate/dynamic") {
+    stem = "\u03b8d";
+  } else if (under("/joint/") || under("/control/")) {
+    stem = "q";
+  } else if (under("/task/") || under("/error/") || under("/contact/")) {
+    stem = "x";
+  }
+  if (stem.empty()) return std::to_string(j);
+  return stem.append(std::to_string(j + 1));
 }
 
 std::string dataset_note(const DatasetResult& d) {
@@ -171,6 +198,10 @@ void write_text(std::ostream& out, const Report& report) {
           << '\n';
     }
   }
+  if (std::isfinite(report.from)) {
+    out << "judged from t = " << number(report.from, 10)
+        << " s: earlier reference samples are not compared\n";
+  }
   out << '\n';
 
   std::vector<std::vector<std::string>> rows;
@@ -187,8 +218,8 @@ void write_text(std::ostream& out, const Report& report) {
     }
     if (d.worst) {
       row.insert(row.end(), {number(d.worst->excess), number(d.worst->time, 10),
-                             std::to_string(d.worst->column), number(d.worst->reference, 10),
-                             number(d.worst->candidate, 10)});
+                             column_name(d.path, d.worst->column, d.columns),
+                             number(d.worst->reference, 10), number(d.worst->candidate, 10)});
     } else {
       row.insert(row.end(), {"-", "-", "-", "-", "-"});
     }
@@ -237,6 +268,8 @@ void write_json(std::ostream& out, const Report& report) {
             report.candidate_start, report.candidate_end, report.candidate_samples);
   out << ",\n  \"software_version_differs\": " << json_bool(report.software_version.differs())
       << ",\n  \"source_revision_differs\": " << json_bool(report.source_revision.differs())
+      << ",\n  \"judged_from\": "
+      << (std::isfinite(report.from) ? json_number(report.from) : std::string("null"))
       << ",\n  \"problems\": ";
   json_array(out, report.problems, "  ", [&out](const std::string& p) { out << json_string(p); });
   out << ",\n  \"scenario_differences\": ";
@@ -281,6 +314,59 @@ void write_json(std::ostream& out, const Report& report) {
         << "}";
   });
   out << "\n}\n";
+}
+
+namespace {
+
+// Display width of UTF-8 text (code points; the labels hold Greek letters only).
+std::size_t display_width(const std::string& text) {
+  std::size_t n = 0;
+  for (const char ch : text) n += (static_cast<unsigned char>(ch) & 0xC0) != 0x80 ? 1 : 0;
+  return n;
+}
+
+std::string pad(std::string text, std::size_t width, bool right) {
+  const std::size_t w = display_width(text);
+  if (w >= width) return text;
+  const std::string fill(width - w, ' ');
+  return right ? fill + text : text + fill;
+}
+
+}  // namespace
+
+void write_summary_text(std::ostream& out, const std::vector<SummaryRow>& rows) {
+  constexpr std::size_t kLabel = 44, kValue = 13, kChange = 11, kRelative = 9;
+  auto line = [&](const std::string& label, const std::string& r, const std::string& c,
+                  const std::string& d, const std::string& rel) {
+    std::string text = pad(label, kLabel, false) + " " + pad(r, kValue, true) + " " +
+                       pad(c, kValue, true) + " " + pad(d, kChange, true) + " " +
+                       pad(rel, kRelative, true);
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    out << text << '\n';
+  };
+  out << "summary metrics (not judged by the tolerances):\n";
+  line("metric [units]", "reference", "candidate", "change", "relative");
+  for (const SummaryRow& row : rows) {
+    std::string label = row.label;
+    // Units that fit: the mixed θd units of the paper's arm are in docs/hdf5-format.md.
+    if (!row.units.empty() && row.units != "1" &&
+        display_width(label) + row.units.size() + 3 <= kLabel) {
+      label += " [" + row.units + "]";
+    }
+    const std::string r = row.reference ? number(*row.reference) : "-";
+    const std::string c = row.candidate ? number(*row.candidate) : "-";
+    std::string d = "-", rel = "-";
+    if (row.reference && row.candidate) {
+      const double change = *row.candidate - *row.reference;
+      d = number(change, 4);
+      if (std::isfinite(change) && *row.reference != 0.0 && std::isfinite(*row.reference)) {
+        char buffer[32];
+        std::snprintf(buffer, sizeof buffer, "%+.3g%%", 100.0 * change / std::abs(*row.reference));
+        rel = buffer;
+      }
+    }
+    line(label, r, c, d, rel);
+  }
 }
 
 }  // namespace aic::compare
