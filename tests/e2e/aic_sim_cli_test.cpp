@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <map>
 
 #include "e2e_support.hpp"
@@ -79,6 +80,36 @@ TEST(AicSimFile, StoredScenarioRerunsToTheSameTrace) {
   ASSERT_EQ(run({(dir / "stored.yaml").string(), "-o", b, "-q"}, dir).exit_code, 0);
   EXPECT_EQ(aic::io::TraceFile(a).read("/task/position").values,
             aic::io::TraceFile(b).read("/task/position").values);
+}
+
+// output.content: summary writes the root attributes and the same /summary as a full trace, and
+// no time series; the default (traces) writes both.
+TEST(AicSimFile, SummaryContentWritesTheSameSummaryAndNoTimeSeries) {
+  const auto dir = temp_dir("summary-only");
+  const auto full = (dir / "full.h5").string(), brief = (dir / "brief.h5").string();
+  ASSERT_EQ(
+      run({config(kTest1), "-o", full, "-q", "--set", "simulation.duration=0.2"}, dir).exit_code,
+      0);
+  const auto r = run({config(kTest1), "-o", brief, "-q", "--set", "simulation.duration=0.2",
+                      "--set", "output.content=summary"},
+                     dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const aic::io::TraceFile a(full), b(brief);
+  EXPECT_TRUE(a.has_dataset("/time"));
+  std::vector<std::string> summary_of_full;
+  for (const auto& d : a.datasets())
+    if (d.rfind("/summary/", 0) == 0) summary_of_full.push_back(d);
+  EXPECT_EQ(b.datasets(), summary_of_full);  // nothing but /summary
+  for (const auto& d : summary_of_full) {
+    if (d == "/summary/wall_time" || d == "/summary/steps_per_second") continue;
+    const auto x = a.read(d).values, y = b.read(d).values;  // bit for bit (NaN included)
+    ASSERT_EQ(x.size(), y.size()) << d;
+    EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size() * sizeof(double)), 0) << d;
+  }
+  EXPECT_EQ(b.attribute("status"), "completed");
+  EXPECT_EQ(b.attribute("format"), "aic-trace");
+  EXPECT_NE(b.attribute("scenario").find("content: summary"), std::string::npos);
+  EXPECT_NE(a.attribute("scenario").find("content: traces"), std::string::npos);
 }
 
 TEST(AicSimCli, PrintConfigShowsTheResolvedScenarioWithOverridesAndWritesNothing) {

@@ -190,6 +190,20 @@ TEST(TraceWriter, SummaryEntriesHaveScalarOrVectorShape) {
   EXPECT_TRUE(std::isnan(values_of(f.openDataSet("/summary/max_contact_force"))[0]));
 }
 
+// A summary-only file (output.content: summary): no channels, only root attributes and /summary.
+TEST(TraceWriter, WithoutChannelsWritesOnlyAttributesAndSummary) {
+  const fs::path file = fresh_folder("no_channels") / "run.h5";
+  TraceWriter writer(file, {}, {});
+  EXPECT_EQ(writer.row_size(), 0u);
+  writer.set_attribute("format", std::string("aic-trace"));
+  writer.write_summary({{"rms_tracking_error", {0.25}, true, "m", "sqrt(mean |x~|^2)"}});
+  writer.close("completed", "");
+  const TraceFile f(file);
+  EXPECT_EQ(f.datasets(), std::vector<std::string>{"/summary/rms_tracking_error"});
+  EXPECT_EQ(f.attribute("format"), "aic-trace");
+  EXPECT_EQ(f.attribute("status"), "completed");
+}
+
 TEST(TraceWriter, BadSummaryEntriesAreRejected) {
   const fs::path file = fresh_folder("bad_summary") / "run.h5";
   TraceWriter writer(file, test_channels(), {});
@@ -445,7 +459,6 @@ TEST(TraceWriter, InvalidChannelDeclarationsAreRejectedBeforeAnyFileExists) {
   expect_rejected({{"/a", 0, true, "", ""}}, "channel '/a': needs at least one column");
   expect_rejected({{"/a", 1, true, "", ""}, {"/a/b", 1, true, "", ""}},
                   "channel '/a' is also a group of channel '/a/b'");
-  expect_rejected({}, "no channels declared");
   EXPECT_TRUE(fs::is_empty(folder));
 }
 

@@ -68,6 +68,9 @@ std::string_view to_string(Elbow value) {
 std::string_view to_string(ContactLaw value) {
   return choice_name(schema::kContactLaws, value);
 }
+std::string_view to_string(OutputContent value) {
+  return choice_name(schema::kOutputContents, value);
+}
 std::string_view to_string(Potential value) {
   return choice_name(schema::kPotentials, value);
 }

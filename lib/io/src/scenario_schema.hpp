@@ -71,6 +71,11 @@ inline constexpr std::array<Choice<JacobianRate>, 2> kJacobianRates{{
      "Ĵ̇ q̇ = J̇(q, q̇; θ̂k) q̇ + Y_k(q, q̇) θ̂̇k, the total time derivative of Ĵ(q; θ̂k) with θ̂̇k "
      "of eq. (18)"},
 }};
+inline constexpr std::array<Choice<OutputContent>, 2> kOutputContents{{
+    {"traces", OutputContent::traces, "the root attributes, every time series and /summary"},
+    {"summary", OutputContent::summary,
+     "the root attributes and /summary only, no time series (for sweeps that need the table)"},
+}};
 inline constexpr std::array<Alternative, 3> kEnvironments{{
     {"free", "no contact: f_e ≡ 0"},
     {"ring", "ring surface of eqs. (42)-(43); the arm presses outward against it"},
@@ -304,6 +309,8 @@ void describe(A& a, Output& o) {
   a.value("compression", o.compression,
           Spec{"", "", "deflate level of the trace datasets, 0: none, the fastest (integer)",
                Check::level_0_9, Presence::optional, "0"});
+  a.choice("content", o.content, kOutputContents,
+           Spec{"", "", "what the trace file holds", Check::none, Presence::optional, "traces"});
 }
 
 template <class A>

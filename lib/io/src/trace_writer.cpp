@@ -225,7 +225,6 @@ namespace {
 
 void validate_channels(const std::vector<ChannelSpec>& channels, const std::string& file) {
   std::set<std::string> seen;
-  if (channels.empty()) throw IoError("trace '" + file + "': no channels declared");
   for (const ChannelSpec& c : channels) {
     const std::string where = "trace '" + file + "': channel '" + c.path + "': ";
     if (c.path.size() < 2 || c.path.front() != '/' || c.path.back() == '/' ||

@@ -35,10 +35,14 @@ class TraceObserver {
 
  public:
   TraceObserver(const Loop& loop, io::TraceWriter& writer, const ProgressCallback& progress,
-                double duration)
-      : loop_(loop), writer_(writer), progress_(progress), duration_(duration) {}
+                double duration, bool time_series)
+      : loop_(loop),
+        writer_(writer),
+        progress_(progress),
+        duration_(duration),
+        time_series_(time_series) {}
   void sample(const Loop::State& s, const Loop::Signals& sig) {
-    simulation::fill_trace_row<Arm>(loop_, s, sig, writer_.next_row());
+    if (time_series_) simulation::fill_trace_row<Arm>(loop_, s, sig, writer_.next_row());
   }
   void progress(double t) {
     if (progress_) progress_(t, duration_);
@@ -49,6 +53,7 @@ class TraceObserver {
   io::TraceWriter& writer_;
   const ProgressCallback& progress_;
   double duration_;
+  bool time_series_;
 };
 
 template <model::ArmModel Arm>
@@ -63,11 +68,16 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
 
   io::WriterOptions options;
   options.compression_level = scenario.output.compression;
-  io::TraceWriter writer(output, channel_specs<Arm>(), options);
-  std::vector<io::ColumnAxis> axes;
-  for (const auto& a : simulation::trace_column_axes<Arm>())
-    axes.push_back({a.channel, a.dimension, a.labels});
-  writer.add_dimension_scales("/time", axes);
+  // Summary only: a file without channels, holding the root attributes and /summary.
+  const bool time_series = scenario.output.content == io::OutputContent::traces;
+  io::TraceWriter writer(
+      output, time_series ? channel_specs<Arm>() : std::vector<io::ChannelSpec>{}, options);
+  if (time_series) {
+    std::vector<io::ColumnAxis> axes;
+    for (const auto& a : simulation::trace_column_axes<Arm>())
+      axes.push_back({a.channel, a.dimension, a.labels});
+    writer.add_dimension_scales("/time", axes);
+  }
   writer.set_attribute("format", std::string("aic-trace"));
   writer.set_attribute("format_version", std::int64_t{1});
   writer.set_attribute("software_version", software_version());
@@ -79,7 +89,7 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
   run.duration = scenario.simulation.duration;
   run.time_step = scenario.simulation.time_step;
   run.decimation = scenario.output.decimation;
-  TraceObserver<Arm> observer(loop, writer, progress, run.duration);
+  TraceObserver<Arm> observer(loop, writer, progress, run.duration, time_series);
   RunReport report;
   report.result = simulation::simulate(loop, loop.initial_state(q0, qd0), run, observer, stop);
 

@@ -177,9 +177,13 @@ struct Simulation {
   bool operator==(const Simulation&) const = default;
 };
 
+// What a trace file holds: everything, or the root attributes and /summary only.
+enum class OutputContent { traces, summary };
+
 struct Output {
   int decimation = 10;  // log every decimation-th step
   int compression = 0;  // deflate level 0..9 (0: none, the fastest)
+  OutputContent content = OutputContent::traces;
   bool operator==(const Output&) const = default;
 };
 
@@ -215,6 +219,7 @@ std::string scenario_reference_markdown();
 std::string_view to_string(ArmModel value);
 std::string_view to_string(Elbow value);
 std::string_view to_string(ContactLaw value);
+std::string_view to_string(OutputContent value);
 std::string_view to_string(Potential value);
 std::string_view to_string(AccelerationSource value);
 
