@@ -1,10 +1,10 @@
-foreach(app aic-sim aic-compare)
+foreach(app aic-sim aic-batch aic-compare)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${app}/CMakeLists.txt)
     add_subdirectory(${app})
   endif()
 endforeach()
 
-foreach(app aic-sim aic-compare)
+foreach(app aic-sim aic-batch aic-compare)
   if(TARGET ${app})
     install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()

@@ -317,9 +317,13 @@ TEST(TraceWriter, AbandonedTemporariesOfEndedProcessesOnThisHostAreRemovedAndNoO
   const std::string dead = std::to_string(ended_process());
   const std::string live = "1";  // init runs as long as the machine does
   const std::vector<std::string> removed = {"run.h5.tmp-" + dead + "@" + host,
+                                            "run.h5.tmp-" + dead + ".4242@" + host,
                                             "run.h5.tmp-" + dead};
   const std::vector<std::string> kept = {"run.h5.tmp-" + live + "@" + host,
                                          "run.h5.tmp-" + live,
+                                         "run.h5.tmp-" + live + ".4242@" + host,
+                                         "run.h5.tmp-" + dead + ".4242x@" + host,
+                                         "run.h5.tmp-" + dead + ".@" + host,
                                          "run.h5.tmp-" + dead + "@another-host",
                                          "other.h5.tmp-" + dead + "@" + host,
                                          "run.h5.tmp-" + dead + "x",

@@ -4,9 +4,20 @@
 #include <H5Cpp.h>
 
 #include <cstdlib>
+#include <mutex>
 #include <string>
 
 namespace aic::io::hdf5 {
+
+// Held by every writer operation that calls HDF5: a program running points on several threads
+// (aic-batch) then never interleaves two writers' HDF5 sequences (a call that fails and the
+// reading of its error stack, the flag of a damaged file). Debian's HDF5 is built thread-safe
+// and serializes each call behind its own global lock anyway, so this costs no parallelism;
+// the simulation itself runs outside it. Recursive: a writer operation calls others.
+inline std::recursive_mutex& process_lock() {
+  static std::recursive_mutex lock;
+  return lock;
+}
 
 // The library prints its error stack by default; aic reports errors through exceptions.
 inline void silence_errors() {

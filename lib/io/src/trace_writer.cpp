@@ -160,10 +160,20 @@ hid_t create_channel(hid_t file, const ChannelSpec& c, const WriterOptions& opti
   return dataset;
 }
 
-// `digits` or `digits@host` after ".tmp-": the pid, and whether the file is this host's.
+// `pid`, `pid@host` or `pid.tid@host` after ".tmp-": the pid, and whether the file is this
+// host's.
 bool parse_temporary_suffix(const std::string& suffix, const std::string& host, long& pid) {
   const std::size_t at = suffix.find('@');
-  const std::string digits = suffix.substr(0, at);
+  std::string digits = suffix.substr(0, at);
+  if (const std::size_t dot = digits.find('.');
+      dot != std::string::npos && at != std::string::npos) {
+    const std::string tid = digits.substr(dot + 1);
+    if (tid.empty() || tid.size() > 9 ||
+        !std::all_of(tid.begin(), tid.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      return false;
+    }
+    digits.resize(dot);
+  }
   if (digits.empty() || digits.size() > 9 ||
       !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
     return false;
@@ -195,7 +205,11 @@ bool hdf5_left_damaged() noexcept {
 
 std::filesystem::path temporary_path_for(const std::filesystem::path& final_path) {
   std::filesystem::path temporary = final_path;
-  temporary += ".tmp-" + std::to_string(::getpid()) + "@" + host_name();
+  // A thread other than the main one adds its thread id: two threads of one process never
+  // share a temporary name.
+  const pid_t pid = ::getpid(), tid = ::gettid();
+  temporary += ".tmp-" + std::to_string(pid) + (tid == pid ? "" : "." + std::to_string(tid)) + "@" +
+               host_name();
   return temporary;
 }
 
@@ -301,7 +315,8 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
   for (const ChannelSpec& c : channels_) widest = std::max(widest, c.columns);
   gather_.assign(options_.chunk_rows * widest, 0.0);
 
-  hdf5::silence_errors();
+  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+  hdf5::silence_errors();  // per thread: a thread-safe HDF5 keeps an error stack per thread
   hdf5_ = std::make_unique<Hdf5>();
   created_ = true;  // the name holds this process's id: whatever is there is this writer's
   hdf5_->file = H5Fcreate(temporary_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -319,6 +334,7 @@ TraceWriter::~TraceWriter() {
 }
 
 void TraceWriter::discard() noexcept {
+  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   if (hdf5_) {
     if (hdf5_->file >= 0) {
       detach_from_disk(hdf5_->file);
@@ -337,6 +353,7 @@ void TraceWriter::discard() noexcept {
 }
 
 void TraceWriter::fail(const std::string& doing) {
+  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   const int error_number = errno;
   hdf5::Failure failure = hdf5::last_failure();
   // Some of HDF5's failures leave its error stack empty; the errno of the write that failed is
@@ -354,11 +371,13 @@ void TraceWriter::fail(const std::string& doing) {
 }
 
 void TraceWriter::set_attribute(const std::string& name, const std::string& value) {
+  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
   if (!write_string_attribute(hdf5_->file, name, value)) fail("writing attribute " + name);
 }
 
 void TraceWriter::set_attribute(const std::string& name, std::int64_t value) {
+  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
   if (!write_integer_attribute(hdf5_->file, name, value)) fail("writing attribute " + name);
 }
@@ -381,6 +400,7 @@ void TraceWriter::append(std::span<const double> values) {
 }
 
 void TraceWriter::flush() {
+  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   if (buffered_ == 0) return;
   const hsize_t rows = buffered_;
   const hsize_t total = rows_written_ + rows;
@@ -416,6 +436,7 @@ void TraceWriter::flush() {
 }
 
 void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
+  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
   for (const SummaryEntry& entry : entries) {
     if (entry.name.empty() || entry.name.find('/') != std::string::npos) {
@@ -455,6 +476,7 @@ void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
 }
 
 void TraceWriter::close(std::string_view status, std::string_view message) {
+  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
   flush();
   set_attribute("status", std::string(status));
@@ -540,6 +562,7 @@ bool write_label_scale(hid_t file, const std::string& path, const std::string& d
 
 void TraceWriter::add_dimension_scales(const std::string& time_channel,
                                        const std::vector<ColumnAxis>& axes) {
+  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
   const std::string file = temporary_path_.string();
   auto index_of = [this, &file](const std::string& path) {

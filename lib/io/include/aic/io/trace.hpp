@@ -52,12 +52,14 @@ void silence_hdf5_errors() noexcept;
 // library shuts down at exit, so a program should end with std::_Exit after reporting the error.
 bool hdf5_left_damaged() noexcept;
 
-// The temporary file a writer of `final_path` uses: `<final>.tmp-<pid>@<host>`.
+// The temporary file a writer of `final_path` uses: `<final>.tmp-<pid>@<host>` on the process's
+// main thread, `<final>.tmp-<pid>.<tid>@<host>` on any other thread (aic-batch's workers).
 std::filesystem::path temporary_path_for(const std::filesystem::path& final_path);
 
 // Removes the temporary files of `final_path` left by writers that no longer run (killed with
 // SIGKILL, or the machine stopped): `<final>.tmp-<pid>@<host>` of this host whose process does
-// not exist (kill(pid, 0) fails with ESRCH) or is a zombie, and the older `<final>.tmp-<pid>`
+// not exist (kill(pid, 0) fails with ESRCH) or is a zombie (`<final>.tmp-<pid>.<tid>@<host>`
+// likewise), and the older `<final>.tmp-<pid>`
 // form likewise. A live process's file, or another host's, is never touched. Returns the files
 // removed.
 std::vector<std::filesystem::path> remove_abandoned_temporaries(

@@ -1,0 +1,122 @@
+// aic-batch: run many points of a sweep in one process, on a pool of threads. Each point is run
+// as aic-sim runs one scenario, into its own folder (log.txt, trace.h5, result.json).
+// Exit codes: 0 every point ran (whatever its status); 1 stopped by SIGINT/SIGTERM before all
+// points ran, or the HDF5 library was left damaged; 2 usage error or unreadable points file.
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <boost/program_options.hpp>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#include "aic/io/trace.hpp"
+#include "aic/runner/batch.hpp"
+#include "aic/runner/runner.hpp"
+
+namespace po = boost::program_options;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) {
+  g_stop.store(true);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  aic::io::silence_hdf5_errors();
+  std::signal(SIGXFSZ, SIG_IGN);
+  po::options_description visible(
+      "Usage: aic-batch POINTS.tsv [-j N]\n"
+      "Runs every point of POINTS.tsv (one a line: FOLDER<TAB>HASH<TAB>BASE<TAB>KEY=VALUE...) "
+      "as aic-sim BASE --set KEY=VALUE... -o FOLDER/trace.h5 would, writing FOLDER/log.txt, "
+      "FOLDER/trace.h5 and FOLDER/result.json. Prints one line per finished point: "
+      "INDEX<TAB>STATUS<TAB>MESSAGE.\n\nOptions");
+  visible.add_options()("jobs,j", po::value<unsigned>(),
+                        "threads (default: the cores this process may use)")(
+      "stop-with-parent", "stop as on SIGTERM when the parent process ends (aic-sweep)")(
+      "help,h", "show this help")("version", "show the version");
+  po::options_description hidden;
+  hidden.add_options()("points", po::value<std::vector<std::string>>(), "points file");
+  po::options_description all;
+  all.add(visible).add(hidden);
+  po::positional_options_description positional;
+  positional.add("points", -1);
+  po::variables_map vm;
+  try {
+    const int style =
+        po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
+    po::store(
+        po::command_line_parser(argc, argv).options(all).positional(positional).style(style).run(),
+        vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "aic-batch: " << e.what() << " (see aic-batch --help)\n";
+    return 2;
+  }
+  if (vm.count("help")) {
+    std::cout << visible << "\n";
+    return 0;
+  }
+  if (vm.count("version")) {
+    std::cout << "aic-batch " << aic::runner::software_version() << " ("
+              << aic::runner::source_revision() << ")\n";
+    return 0;
+  }
+  const auto files =
+      vm.count("points") ? vm["points"].as<std::vector<std::string>>() : std::vector<std::string>{};
+  if (files.size() != 1) {
+    std::cerr << "aic-batch: expected exactly one points file, got " << files.size()
+              << " (see aic-batch --help)\n";
+    return 2;
+  }
+  const unsigned jobs =
+      vm.count("jobs") ? vm["jobs"].as<unsigned>() : aic::runner::available_cores();
+  if (jobs == 0) {
+    std::cerr << "aic-batch: -j must be at least 1\n";
+    return 2;
+  }
+  std::vector<aic::runner::BatchPoint> points;
+  try {
+    points = aic::runner::read_points(files.front());
+  } catch (const std::exception& e) {
+    std::cerr << "aic-batch: " << e.what() << "\n";
+    return 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  // A sweep killed with SIGKILL must not leave its engine running points it will run again.
+  if (vm.count("stop-with-parent")) {
+    const pid_t parent = ::getppid();
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) g_stop.store(true);
+  }
+  std::size_t ran = 0;
+  try {
+    ran = aic::runner::run_batch(
+        points, jobs, &g_stop, [](std::size_t i, const aic::runner::BatchOutcome& o) {
+          std::string message = o.message;
+          for (char& c : message)
+            if (c == '\n' || c == '\t') c = ' ';
+          std::printf("%zu\t%s\t%s\n", i, o.status.c_str(), message.c_str());
+          std::fflush(stdout);
+        });
+  } catch (const std::exception& e) {
+    std::cerr << "aic-batch: " << e.what() << "\n";
+    std::fflush(stdout);
+    std::_Exit(1);
+  }
+  const bool stopped = g_stop.load() || ran < points.size();
+  if (stopped)
+    std::cerr << "aic-batch: stopped after " << ran << " of " << points.size() << " points\n";
+  if (aic::io::hdf5_left_damaged()) {
+    std::fflush(stdout);
+    std::cerr.flush();
+    std::_Exit(1);
+  }
+  return stopped ? 1 : 0;
+}

@@ -1,0 +1,55 @@
+#pragma once
+// Many points in one process (aic-batch): a pool of threads, each point run as aic-sim runs one
+// scenario, into its own folder with the files a sweep's run folder holds.
+
+#include <atomic>
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace aic::runner {
+
+// One point: the base scenario and its `--set` overrides (as aic-sim takes them), the folder it
+// is run in and the hash the sweep's plan gives its resolved scenario (copied into result.json).
+struct BatchPoint {
+  std::filesystem::path folder;
+  std::string hash;
+  std::string base;
+  std::vector<std::string> overrides;  // "dotted.key=VALUE"
+};
+
+// What became of one point, as result.json records it: status is completed, diverged,
+// interrupted, config_error or failed; exit_code is the one aic-sim would have returned.
+struct BatchOutcome {
+  std::string status;
+  int exit_code = 0;
+  std::string message;
+  double elapsed = 0.0;  // s
+};
+
+// Reads a points file: one point a line, fields separated by tabs:
+// FOLDER, HASH, BASE, then any number of KEY=VALUE overrides. Empty lines and lines starting
+// with '#' are skipped; a relative FOLDER or BASE is taken as it is (relative to the working
+// folder). Throws std::runtime_error naming the file and line.
+std::vector<BatchPoint> read_points(const std::filesystem::path& file);
+
+// Runs one point in its folder: removes its old result.json and trace.h5, writes log.txt (the
+// equivalent aic-sim command line, then what aic-sim would print on stderr with --quiet),
+// trace.h5 and, last, result.json (status, exit_code, hash, status_message, started_utc,
+// elapsed, source_revision). A point stopped by `stop` is recorded as interrupted.
+BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop);
+
+// Runs the points on `threads` threads (each takes the next point not yet started). After
+// `stop` is set no point starts; the running ones end as interrupted. `done` is called (from
+// the worker threads, one at a time) after each point's result.json is written. Returns the
+// number of points run.
+std::size_t run_batch(const std::vector<BatchPoint>& points, unsigned threads,
+                      const std::atomic<bool>* stop,
+                      const std::function<void(std::size_t index, const BatchOutcome&)>& done);
+
+// The number of cores this process may run on (sched_getaffinity), at least 1.
+unsigned available_cores();
+
+}  // namespace aic::runner

@@ -1,0 +1,243 @@
+#include "aic/runner/batch.hpp"
+
+#include <sched.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "aic/io/scenario.hpp"
+#include "aic/io/trace.hpp"
+#include "aic/runner/runner.hpp"
+
+namespace aic::runner {
+namespace {
+
+std::string utc_now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S+00:00", &tm);
+  return buf;
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+// Words of a command line as a shell would need them (as the sweep's log quotes them).
+std::string quoted(const std::string& word) {
+  bool plain = !word.empty();
+  for (const char c : word)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) ||
+          std::string("-_./=,:+[]").find(c) != std::string::npos))
+      plain = false;
+  if (plain) return word;
+  std::string out = "'";
+  for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// Writes `text` to `path` through a temporary file and a rename.
+void write_atomically(const std::filesystem::path& path, const std::string& text) {
+  std::filesystem::path temporary = path;
+  temporary += ".tmp-" + std::to_string(::getpid()) + "." + std::to_string(::gettid());
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(temporary, ec);
+      throw std::runtime_error("cannot write " + path.string());
+    }
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+// aic-sim runs in the point's folder with -o trace.h5 and its messages say 'trace.h5'; the
+// threads of one process share a working folder, so they write FOLDER/trace.h5 and say the same.
+std::string as_in_the_folder(std::string text, const std::filesystem::path& trace) {
+  const std::string full = trace.string();
+  for (std::size_t at; (at = text.find(full)) != std::string::npos;)
+    text.replace(at, full.size(), "trace.h5");
+  return text;
+}
+
+std::string last_line(const std::string& text) {
+  std::istringstream lines(text);
+  std::string last;
+  for (std::string line; std::getline(lines, line);)
+    if (line.find_first_not_of(" \t") != std::string::npos) last = line;
+  return last;
+}
+
+}  // namespace
+
+std::vector<BatchPoint> read_points(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read the points file " + file.string());
+  std::vector<BatchPoint> points;
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    if (line.empty() || line.front() == '#') continue;
+    std::vector<std::string> fields;
+    std::size_t start = 0;
+    for (std::size_t tab; (tab = line.find('\t', start)) != std::string::npos; start = tab + 1)
+      fields.push_back(line.substr(start, tab - start));
+    fields.push_back(line.substr(start));
+    if (fields.size() < 3 || fields[0].empty() || fields[2].empty()) {
+      throw std::runtime_error(file.string() + ":" + std::to_string(number) +
+                               ": expected FOLDER, HASH, BASE and KEY=VALUE overrides separated "
+                               "by tabs");
+    }
+    BatchPoint p{fields[0], fields[1], fields[2], {fields.begin() + 3, fields.end()}};
+    for (const auto& o : p.overrides) {
+      if (o.find('=') == std::string::npos) {
+        throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": override '" + o +
+                                 "' is not KEY=VALUE");
+      }
+    }
+    points.push_back(std::move(p));
+  }
+  return points;
+}
+
+BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
+  const auto started = std::chrono::steady_clock::now();
+  const std::string started_utc = utc_now();
+  std::filesystem::create_directories(point.folder);
+  for (const char* stale : {"result.json", "trace.h5"}) {
+    std::error_code ec;
+    std::filesystem::remove(point.folder / stale, ec);
+  }
+  const std::filesystem::path trace = point.folder / "trace.h5";
+  std::string command = "aic-sim " + quoted(point.base);
+  for (const auto& o : point.overrides) command += " --set " + quoted(o);
+  command += " -o trace.h5 --quiet";
+  char host[256] = "localhost";
+  ::gethostname(host, sizeof host - 1);
+  std::string log = "# " + command + "\n# run by aic-batch (" + source_revision() + "), started " +
+                    started_utc + " on " + host + "\n";
+
+  // The header first (a point under way shows in its folder), the whole log when it ends.
+  std::ofstream(point.folder / "log.txt", std::ios::trunc) << log;
+  BatchOutcome outcome;
+  std::string errors;  // what aic-sim would print on stderr
+  try {
+    const io::Scenario scenario = io::load_scenario(point.base, point.overrides);
+    RunReport report;
+    try {
+      report = run_scenario(scenario, trace, stop, nullptr);
+    } catch (const io::ConfigError& e) {  // only the physics rejects it: name the file
+      std::vector<std::string> problems;
+      for (const auto& p : e.problems()) problems.push_back(point.base + ": " + p);
+      throw io::ConfigError(problems);
+    }
+    outcome.status = simulation::to_string(report.result.status);
+    outcome.message = report.result.message;
+    if (report.result.status == simulation::RunStatus::kCompleted) {
+      outcome.exit_code = 0;
+    } else {
+      outcome.exit_code = 1;
+      errors = "aic-sim: run " + outcome.status + ": " + report.result.message +
+               "; partial trace written to " + report.output.string() + "\n";
+    }
+  } catch (const io::ConfigError& e) {
+    errors = std::string("aic-sim: invalid scenario:\n") + e.what() + "\n";
+    outcome = {"config_error", 2, last_line(errors), 0.0};
+  } catch (const io::WriteError& e) {
+    errors = std::string("aic-sim: ") + e.what() + "\n";
+    outcome = {"failed", 1, e.what(), 0.0};
+  } catch (const io::IoError& e) {
+    errors = std::string("aic-sim: ") + e.what() + "\n";
+    outcome = {"config_error", 2, last_line(errors), 0.0};
+  }
+  errors = as_in_the_folder(errors, trace);
+  outcome.message = as_in_the_folder(outcome.message, trace);
+  outcome.elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  write_atomically(point.folder / "log.txt", log + errors);
+  char elapsed[32];
+  std::snprintf(elapsed, sizeof elapsed, "%.6f", outcome.elapsed);
+  write_atomically(
+      point.folder / "result.json",
+      "{\n \"status\": " + json_string(outcome.status) + ",\n \"exit_code\": " +
+          std::to_string(outcome.exit_code) + ",\n \"hash\": " + json_string(point.hash) +
+          ",\n \"status_message\": " + json_string(outcome.message) +
+          ",\n \"started_utc\": " + json_string(started_utc) + ",\n \"elapsed\": " + elapsed +
+          ",\n \"source_revision\": " + json_string(source_revision()) + "\n}\n");
+  return outcome;
+}
+
+std::size_t run_batch(const std::vector<BatchPoint>& points, unsigned threads,
+                      const std::atomic<bool>* stop,
+                      const std::function<void(std::size_t, const BatchOutcome&)>& done) {
+  std::atomic<std::size_t> next{0}, ran{0};
+  std::mutex report;
+  auto worker = [&] {
+    for (;;) {
+      if (stop != nullptr && stop->load()) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= points.size()) return;
+      const BatchOutcome outcome = run_point(points[i], stop);
+      ran.fetch_add(1);
+      if (done) {
+        const std::lock_guard<std::mutex> lock(report);
+        done(i, outcome);
+      }
+    }
+  };
+  const unsigned n =
+      std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(points.size())));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < n; ++t) pool.emplace_back(worker);
+  worker();  // the calling thread is one of them
+  for (auto& t : pool) t.join();
+  return ran.load();
+}
+
+unsigned available_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+}  // namespace aic::runner

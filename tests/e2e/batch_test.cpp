@@ -1,0 +1,207 @@
+// aic-batch: the points it runs give the traces aic-sim gives on the same scenarios, whatever the
+// number of threads; it records each point's outcome as a sweep's run folder holds it; SIGTERM
+// keeps the finished points and marks the running ones interrupted.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <thread>
+
+#include "e2e_support.hpp"
+
+namespace {
+
+using namespace e2e;
+
+const char* kTest1 = "configs/paper/test1_unconstrained.yaml";
+
+struct Point {
+  std::string folder;
+  std::vector<std::string> overrides;
+};
+
+fs::path write_points(const fs::path& dir, const std::string& base,
+                      const std::vector<Point>& points) {
+  const fs::path file = dir / "points.tsv";
+  std::ofstream out(file);
+  out << "# folder, hash, base, overrides\n";
+  for (const auto& p : points) {
+    out << (dir / p.folder).string() << "\thash-" << p.folder << "\t" << base;
+    for (const auto& o : p.overrides) out << "\t" << o;
+    out << "\n";
+  }
+  return file;
+}
+
+Result run_batch(const std::vector<std::string>& args, const fs::path& dir) {
+  std::string cmd = quote(AIC_BATCH);
+  for (const auto& a : args) cmd += " " + quote(a);
+  cmd += " >" + quote((dir / "stdout.txt").string()) + " 2>" +
+         quote((dir / "stderr.txt").string()) + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(dir / "stdout.txt");
+  r.err = slurp(dir / "stderr.txt");
+  return r;
+}
+
+// The value of a top-level field of result.json: a string's text (escapes kept), or a number.
+std::string json_field(const std::string& json, const std::string& key) {
+  const std::string tag = "\"" + key + "\": ";
+  const std::size_t at = json.find(tag);
+  if (at == std::string::npos) return "<absent>";
+  std::size_t i = at + tag.size();
+  if (json[i] != '"') return json.substr(i, json.find_first_of(",\n", i) - i);
+  std::string value;
+  for (++i; i < json.size() && json[i] != '"'; ++i) {
+    if (json[i] == '\\') value += json[i++];
+    value += json[i];
+  }
+  return value;
+}
+
+// Every dataset bit for bit, every root attribute but the creation time; the wall-time
+// metrics of the summary excepted.
+void expect_same_trace(const fs::path& expected, const fs::path& actual) {
+  const aic::io::TraceFile a(expected), b(actual);
+  ASSERT_EQ(a.datasets(), b.datasets()) << actual;
+  for (const auto& d : a.datasets()) {
+    if (d == "/summary/wall_time" || d == "/summary/steps_per_second") continue;
+    const auto x = a.read(d), y = b.read(d);
+    ASSERT_EQ(x.shape, y.shape) << actual << " " << d;
+    ASSERT_EQ(x.values.size(), y.values.size()) << actual << " " << d;
+    EXPECT_EQ(std::memcmp(x.values.data(), y.values.data(), x.values.size() * sizeof(double)), 0)
+        << actual << " " << d;
+    EXPECT_EQ(x.units, y.units) << d;
+  }
+  auto strings = [](const aic::io::TraceFile& f) {
+    auto s = f.string_attributes();
+    s.erase("created_utc");
+    return s;
+  };
+  EXPECT_EQ(strings(a), strings(b)) << actual;
+  EXPECT_EQ(a.integer_attributes(), b.integer_attributes()) << actual;
+}
+
+TEST(AicBatch, PointsGiveTheTracesOfAicSimWhateverTheThreads) {
+  const auto dir = temp_dir("batch-same");
+  std::vector<Point> points;
+  for (int i = 0; i < 5; ++i) {
+    points.push_back({"p" + std::to_string(i),
+                      {"simulation.duration=0.15", "controller.proportional_gain=[" +
+                                                       std::to_string(100 + 60 * i) + ", 300]"}});
+  }
+  points[3].overrides.push_back("output.content=summary");
+  for (const auto& p : points) {
+    std::vector<std::string> args = {config(kTest1), "-o", (dir / (p.folder + ".h5")).string(),
+                                     "-q"};
+    for (const auto& o : p.overrides) args.insert(args.end(), {"--set", o});
+    ASSERT_EQ(run(args, dir).exit_code, 0);
+  }
+  for (const char* jobs : {"1", "3"}) {
+    const auto sub = dir / ("j" + std::string(jobs));
+    fs::create_directories(sub);
+    const auto r = run_batch({write_points(sub, config(kTest1), points).string(), "-j", jobs}, sub);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    for (const auto& p : points) {
+      const std::string result = slurp(sub / p.folder / "result.json");
+      EXPECT_EQ(json_field(result, "status"), "completed") << result;
+      EXPECT_EQ(json_field(result, "exit_code"), "0");
+      EXPECT_EQ(json_field(result, "hash"), "hash-" + p.folder);
+      EXPECT_NE(json_field(result, "source_revision"), "<absent>");
+      expect_same_trace(dir / (p.folder + ".h5"), sub / p.folder / "trace.h5");
+      // Nothing but the three files: no temporary left.
+      std::vector<std::string> files;
+      for (const auto& e : fs::directory_iterator(sub / p.folder))
+        files.push_back(e.path().filename().string());
+      std::sort(files.begin(), files.end());
+      EXPECT_EQ(files, (std::vector<std::string>{"log.txt", "result.json", "trace.h5"}));
+    }
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 5) << r.out;
+  }
+}
+
+// Each point ends as aic-sim would: a rejected scenario is a config_error (exit code 2) with
+// aic-sim's message in log.txt and no trace; a diverged run keeps its partial trace (exit 1).
+TEST(AicBatch, RejectedAndDivergedPointsAreRecordedAsAicSimEndsThem) {
+  const auto dir = temp_dir("batch-outcomes");
+  const auto points = write_points(dir, config(kTest1),
+                                   {{"bad", {"simulation.duration=-1"}},
+                                    {"diverged",
+                                     {"simulation.duration=0.5", "arm.saturate_torque=false",
+                                      "controller.proportional_gain=[1e12, 1e12]"}}});
+  const auto r = run_batch({points.string(), "-j", "2"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string bad = slurp(dir / "bad" / "result.json");
+  EXPECT_EQ(json_field(bad, "status"), "config_error");
+  EXPECT_EQ(json_field(bad, "exit_code"), "2");
+  EXPECT_EQ(json_field(bad, "status_message"),
+            "--set simulation.duration=-1: simulation.duration: must be > 0, got -1");
+  EXPECT_NE(slurp(dir / "bad" / "log.txt").find("aic-sim: invalid scenario:"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "bad" / "trace.h5"));
+  const std::string diverged = slurp(dir / "diverged" / "result.json");
+  EXPECT_EQ(json_field(diverged, "status"), "diverged") << diverged;
+  EXPECT_EQ(json_field(diverged, "exit_code"), "1");
+  EXPECT_EQ(aic::io::TraceFile(dir / "diverged" / "trace.h5").attribute("status"), "diverged");
+}
+
+TEST(AicBatch, SigtermKeepsFinishedPointsMarksRunningOnesInterruptedAndStartsNoMore) {
+  const auto dir = temp_dir("batch-sigterm");
+  const std::string longer = "simulation.duration=5000";  // minutes of work: stopped long before
+  const auto points = write_points(dir, config(kTest1),
+                                   {{"short", {"simulation.duration=0.05"}},
+                                    {"long1", {longer, "output.content=summary"}},
+                                    {"long2", {longer, "output.content=summary"}},
+                                    {"never", {"simulation.duration=0.05"}}});
+  const std::string cmd = quote(AIC_BATCH) + " " + quote(points.string()) + " -j 2 >" +
+                          quote((dir / "stdout.txt").string()) + " 2>" +
+                          quote((dir / "stderr.txt").string()) + " </dev/null & echo $! >" +
+                          quote((dir / "pid").string());
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(dir / "short" / "result.json") || !fs::exists(dir / "long2" / "log.txt") ||
+         !fs::exists(dir / "pid")) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // long2 started when short ended; give it a moment to be inside its run.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const pid_t pid = std::stoi(slurp(dir / "pid"));
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  while (::kill(pid, 0) == 0 && !(fs::exists(dir / "long1" / "result.json") &&
+                                  fs::exists(dir / "long2" / "result.json"))) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  while (::kill(pid, 0) == 0) {  // a zombie of the shell's child is reaped by init
+    if (slurp("/proc/" + std::to_string(pid) + "/stat").find(") Z ") != std::string::npos) break;
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(json_field(slurp(dir / "short" / "result.json"), "status"), "completed");
+  for (const char* p : {"long1", "long2"}) {
+    const std::string result = slurp(dir / p / "result.json");
+    EXPECT_EQ(json_field(result, "status"), "interrupted") << p << ": " << result;
+    EXPECT_EQ(json_field(result, "exit_code"), "1");
+    EXPECT_EQ(aic::io::TraceFile(dir / p / "trace.h5").attribute("status"), "interrupted");
+  }
+  EXPECT_FALSE(fs::exists(dir / "never")) << "a point started after SIGTERM";
+  EXPECT_NE(slurp(dir / "stderr.txt").find("aic-batch: stopped after 3 of 4 points"),
+            std::string::npos)
+      << slurp(dir / "stderr.txt");
+}
+
+TEST(AicBatch, BadPointsFileIsAUsageErrorNamingTheLine) {
+  const auto dir = temp_dir("batch-badfile");
+  { std::ofstream(dir / "points.tsv") << "# comment\nonly-a-folder\n"; }
+  const auto r = run_batch({(dir / "points.tsv").string()}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "aic-batch: " + (dir / "points.tsv").string() +
+                       ":2: expected FOLDER, HASH, BASE and KEY=VALUE overrides separated by "
+                       "tabs\n");
+}
+
+}  // namespace
