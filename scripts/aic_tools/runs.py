@@ -104,6 +104,10 @@ def remove_abandoned_temporaries(path):
         if not entry.startswith(prefix):
             continue
         digits, at, entry_host = entry[len(prefix):].partition("@")
+        if at and "." in digits:  # PATH.tmp-<pid>.<tid>@<host>: a thread of aic-batch
+            digits, _, tid = digits.partition(".")
+            if not tid.isdigit() or len(tid) > 9:
+                continue
         if not digits.isdigit() or len(digits) > 9 or (at and entry_host != host):
             continue
         pid = int(digits)
@@ -379,9 +383,13 @@ def read_result(out_dir, run):
     return result
 
 
-def is_done(out_dir, run):
-    """True if the run finished with a final status for exactly this scenario."""
+def is_done(out_dir, run, revision=None):
+    """True if the run finished with a final status for exactly this scenario (and, when
+    `revision` is given, by a build of that source revision)."""
     result = read_result(out_dir, run)
+    if revision is not None and result is not None and \
+            result.get("source_revision") != revision:
+        return False
     return (result is not None and result["status"] in FINAL_STATUSES
             and os.path.isfile(os.path.join(run_folder(out_dir, run), "trace.h5")))
 
@@ -610,9 +618,15 @@ class Outcome:
 def execute(out_dir, plan, indices, jobs, stop, quiet=False):
     """Runs the given runs of the plan, `jobs` at a time; skips runs already done.
 
+    The runs go to one aic-batch process (`jobs` threads) when there is an aic-batch beside the
+    plan's aic-sim (batch.py), else to one aic-sim process each.
     When the disk is full (a run's trace, or the sweep's own files, cannot be written for lack
     of space) no further run starts; the runs under way finish. Returns an Outcome.
     """
+    from . import batch
+    engine = batch.find_engine(plan["aic_sim"])
+    if engine is not None:
+        return batch.execute(engine, out_dir, plan, indices, jobs, stop, quiet)
     runs = [plan["runs"][i] for i in indices]
     rejected = [run for run in runs if run["config_error"] is not None]
     todo = [run for run in runs if run["config_error"] is None and not is_done(out_dir, run)]
