@@ -42,6 +42,12 @@ def source_revision(program):
     return text[text.rfind("(") + 1:text.rfind(")")]
 
 
+def plan_revision(plan):
+    """The source revision of the engine that runs the plan's points, None without one."""
+    engine = find_engine(plan["aic_sim"])
+    return source_revision(engine) if engine else None
+
+
 def _points_text(out_dir, plan, runs):
     lines = []
     for run in runs:

@@ -63,7 +63,10 @@ def write_scripts(out_dir, plan, pending, options):
     slurm_dir = os.path.join(out_dir, "slurm")
     os.makedirs(os.path.join(slurm_dir, "logs"), exist_ok=True)
     number = _next_submission(slurm_dir)
-    tasks = min(options.tasks or len(pending), len(pending), MAX_ARRAY_TASKS)
+    wanted = options.tasks or len(pending)
+    if getattr(options, "points_per_task", None):
+        wanted = math.ceil(len(pending) / options.points_per_task)
+    tasks = min(wanted, len(pending), MAX_ARRAY_TASKS)
     limit = max(1, min(options.limit, tasks))
     runs_file = os.path.join(slurm_dir, f"array-{number}.runs")
     runsmod.atomic_write(runs_file, json.dumps({"runs": pending, "tasks": tasks}) + "\n")

@@ -5,6 +5,7 @@ import os
 import sys
 import time
 
+from . import batch as batchmod
 from . import runs as runsmod
 from . import slurm as slurmmod
 from . import spec as specmod
@@ -92,11 +93,14 @@ def build_parser():
     submit.add_argument("--tasks", type=_positive,
                         help="array tasks (default: one per run, at most "
                         f"{slurmmod.MAX_ARRAY_TASKS}); runs are split in contiguous chunks")
+    submit.add_argument("--points-per-task", type=_positive,
+                        help="runs per array task instead of --tasks (each task runs its chunk "
+                        "in one aic-batch with --cpus-per-task threads)")
     submit.add_argument("--limit", type=_positive, default=16,
                         help="array tasks running at a time (sbatch --array=...%%LIMIT, "
                         "default %(default)s)")
     submit.add_argument("--cpus-per-task", type=_positive, default=1,
-                        help="CPUs per task; a task runs that many aic-sim at a time")
+                        help="CPUs per task; a task runs that many points at a time")
     submit.add_argument("--job-name", default="aic-sweep")
     submit.add_argument("--partition")
     submit.add_argument("--account")
@@ -199,8 +203,9 @@ def command_slurm(args, stop):
     if plan is None:
         return EXIT_OK
     out_dir = args.output
+    revision = batchmod.plan_revision(plan)  # a run of another build is to do again
     pending = [run["index"] for run in plan["runs"]
-               if run["config_error"] is None and not runsmod.is_done(out_dir, run)]
+               if run["config_error"] is None and not runsmod.is_done(out_dir, run, revision)]
     if not pending:
         counts = runsmod.write_table(out_dir, plan)
         sys.stderr.write("aic-sweep: every run already has a result; nothing to submit\n")

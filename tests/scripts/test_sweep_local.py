@@ -1,6 +1,7 @@
 """Local sweeps with the real aic-sim: a 2x2 grid, resuming, a diverging point, Ctrl-C."""
 
 import glob
+import json
 import math
 import os
 import signal
@@ -93,6 +94,24 @@ class LocalGridAndResume(unittest.TestCase):
         self.assertIn("4 of 4 runs already have a result for the same scenario", again.stderr)
         self.assertEqual(mtimes(self.out), before, "resume must not rerun completed runs")
         self.assertEqual(common.read_table(os.path.join(self.out, "results.csv"))[1], rows)
+
+        # A result recorded by a build of another source revision is run again, alone.
+        recorded = glob.glob(os.path.join(self.out, "runs", "0001-*", "result.json"))[0]
+        with open(recorded, encoding="utf-8") as stream:
+            result = json.load(stream)
+        self.assertTrue(result["source_revision"])
+        result["source_revision"] = "0123456789ab"
+        with open(recorded, "w", encoding="utf-8") as stream:
+            json.dump(result, stream)
+        rebuilt = self.sweep(sweep_file)
+        self.assertEqual(rebuilt.returncode, 0, rebuilt.stderr)
+        self.assertIn("3 of 4 runs already have a result for the same scenario", rebuilt.stderr)
+        self.assertIn("1 runs have a result of another build", rebuilt.stderr)
+        with open(recorded, encoding="utf-8") as stream:
+            self.assertNotEqual(json.load(stream)["source_revision"], "0123456789ab")
+        rerun = mtimes(self.out)
+        self.assertEqual(sum(rerun[k] != before[k] for k in before), 1)
+        before = rerun
 
         # Growing the grid runs only the new points, although the old ones change index.
         grown = self.sweep(grid_sweep(self.folder, kd_values=(1500.0, 2000.0, 2500.0)))
