@@ -234,11 +234,14 @@ class KilledSweep(unittest.TestCase):
         time.sleep(0.2)  # the next runs are under way
         runs = children_of(process.pid)
         self.assertTrue(runs, "no aic-sim under way")
+        if with_runs:
+            # The runs first: an aic-batch whose sweep has died stops on its own (SIGTERM from
+            # --stop-with-parent) and would close its traces before a later SIGKILL.
+            for pid in runs:
+                os.kill(pid, signal.SIGKILL)
         process.kill()
         process.wait()
         if with_runs:
-            for pid in runs:
-                os.kill(pid, signal.SIGKILL)
             wait_gone(runs)
             self.assertTrue(leftovers(out), "a killed aic-sim leaves its temporary file")
 
