@@ -190,6 +190,20 @@ TEST(TraceWriter, SummaryEntriesHaveScalarOrVectorShape) {
   EXPECT_TRUE(std::isnan(values_of(f.openDataSet("/summary/max_contact_force"))[0]));
 }
 
+// A summary-only file (output.content: summary): no channels, only root attributes and /summary.
+TEST(TraceWriter, WithoutChannelsWritesOnlyAttributesAndSummary) {
+  const fs::path file = fresh_folder("no_channels") / "run.h5";
+  TraceWriter writer(file, {}, {});
+  EXPECT_EQ(writer.row_size(), 0u);
+  writer.set_attribute("format", std::string("aic-trace"));
+  writer.write_summary({{"rms_tracking_error", {0.25}, true, "m", "sqrt(mean |x~|^2)"}});
+  writer.close("completed", "");
+  const TraceFile f(file);
+  EXPECT_EQ(f.datasets(), std::vector<std::string>{"/summary/rms_tracking_error"});
+  EXPECT_EQ(f.attribute("format"), "aic-trace");
+  EXPECT_EQ(f.attribute("status"), "completed");
+}
+
 TEST(TraceWriter, BadSummaryEntriesAreRejected) {
   const fs::path file = fresh_folder("bad_summary") / "run.h5";
   TraceWriter writer(file, test_channels(), {});
@@ -303,9 +317,13 @@ TEST(TraceWriter, AbandonedTemporariesOfEndedProcessesOnThisHostAreRemovedAndNoO
   const std::string dead = std::to_string(ended_process());
   const std::string live = "1";  // init runs as long as the machine does
   const std::vector<std::string> removed = {"run.h5.tmp-" + dead + "@" + host,
+                                            "run.h5.tmp-" + dead + ".4242@" + host,
                                             "run.h5.tmp-" + dead};
   const std::vector<std::string> kept = {"run.h5.tmp-" + live + "@" + host,
                                          "run.h5.tmp-" + live,
+                                         "run.h5.tmp-" + live + ".4242@" + host,
+                                         "run.h5.tmp-" + dead + ".4242x@" + host,
+                                         "run.h5.tmp-" + dead + ".@" + host,
                                          "run.h5.tmp-" + dead + "@another-host",
                                          "other.h5.tmp-" + dead + "@" + host,
                                          "run.h5.tmp-" + dead + "x",
@@ -445,7 +463,6 @@ TEST(TraceWriter, InvalidChannelDeclarationsAreRejectedBeforeAnyFileExists) {
   expect_rejected({{"/a", 0, true, "", ""}}, "channel '/a': needs at least one column");
   expect_rejected({{"/a", 1, true, "", ""}, {"/a/b", 1, true, "", ""}},
                   "channel '/a' is also a group of channel '/a/b'");
-  expect_rejected({}, "no channels declared");
   EXPECT_TRUE(fs::is_empty(folder));
 }
 
