@@ -49,7 +49,10 @@ class CliTest : public ::testing::Test {
 
   Outcome run(const std::vector<std::string>& args) {
     std::string command = quoted(AIC_COMPARE_EXE);
-    for (const std::string& arg : args) command += " " + quoted(arg);
+    for (const std::string& arg : args) {
+      command += ' ';  // two appends: GCC 12 warns falsely (-Wrestrict) on " " + std::string
+      command += quoted(arg);
+    }
     const auto out = dir_.file("stdout.txt");
     const auto err = dir_.file("stderr.txt");
     command += " >" + quoted(out.string()) + " 2>" + quoted(err.string());
