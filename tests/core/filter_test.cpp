@@ -31,6 +31,11 @@ Controller::Parameters parameters() {
   return p;
 }
 
+// The desired path holds still at the measured position: only the filters move.
+Controller::Reference at_rest(const Controller::Measurement& m) {
+  return {m.x, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+}
+
 // Integrates the controller block from `s` over [0, duration] with the measurement y(t).
 Block integrate(const Controller& c, Block s,
                 const std::function<Controller::Measurement(double)>& y, double duration,
@@ -39,7 +44,7 @@ Block integrate(const Controller& c, Block s,
   auto f = [&](double t, const Block& x, Block& dx) {
     const auto m = y(t);
     Controller::Law law;
-    c.torque(m, Controller::StateView(x.data()), law);
+    c.torque(m, at_rest(m), Controller::StateView(x.data()), law);
     c.rates(m, Controller::StateView(x.data()), law, law.filtered_acceleration,
             Controller::RateView(dx.data()));
   };
@@ -54,9 +59,6 @@ Controller::Measurement still(const Eigen::Vector2d& force) {
   m.qd.setZero();
   m.x << 0.4, -0.5;
   m.contact_force = force;
-  m.desired_position = m.x;
-  m.desired_velocity.setZero();
-  m.desired_acceleration.setZero();
   return m;
 }
 
@@ -129,7 +131,7 @@ TEST(AccelerationFilter, AlphaIsTheFilteredDerivativeOfAVelocityRamp) {
   for (double t : {0.005, 0.02, 0.1}) {
     const Block s = integrate(c, s0, y, t);
     Controller::Law law;
-    c.torque(y(t), Controller::StateView(s.data()), law);
+    c.torque(y(t), at_rest(y(t)), Controller::StateView(s.data()), law);
     EXPECT_LT((law.filtered_acceleration - a * (1 - std::exp(-t / tau))).norm(), 1e-8)
         << "t = " << t;
   }

@@ -636,6 +636,7 @@ class SemanticChecks {
     derivative_gain(s.controller);
     acceleration(s.controller);
     simulation(s.simulation);
+    sampling(s.controller, s.simulation);
     if (auto* wall = std::get_if<Wall>(&s.environment)) normalise(wall->normal);
   }
 
@@ -766,6 +767,34 @@ class SemanticChecks {
       add("simulation.time_step", "simulation.time_step",
           "must be ≤ simulation.duration = " + text::number(s.duration) + ", got " +
               text::number(s.time_step));
+    }
+  }
+
+  // The digital controller's keys: T_s = N h with N whole, the delay only with T_s, and the
+  // filtered acceleration (a sampled controller cannot know q̈).
+  void sampling(const Controller& c, const Simulation& s) {
+    const std::string period = "controller.sample_period";
+    const std::string delay = "controller.sample_delay";
+    if (!reader_.present(period)) {
+      if (reader_.present(delay)) add(delay, delay, "only allowed with " + period);
+      return;
+    }
+    if (!ok({"controller.sample_period"}) || !c.sample_period) return;
+    if (reader_.present("controller.acceleration_source") &&
+        ok({"controller.acceleration_source"}) &&
+        c.acceleration_source != AccelerationSource::filtered) {
+      add(period, period,
+          "needs controller.acceleration_source filtered: a sampled controller cannot measure "
+          "the plant's joint acceleration");
+    }
+    if (!reader_.present("simulation.time_step") || !ok({"simulation.time_step"})) return;
+    const double ratio = *c.sample_period / s.time_step;
+    const double whole = std::round(ratio);
+    if (!(whole >= 1.0) || std::abs(ratio - whole) > 1e-9 * whole) {
+      add(period, period,
+          "must be a whole multiple of simulation.time_step = " + text::number(s.time_step) +
+              ", got " + text::number(*c.sample_period) + " (" + text::number(ratio) +
+              " time steps)");
     }
   }
 

@@ -281,6 +281,16 @@ void describe(A& a, Controller& c) {
                 Presence::optional, "held"});
   a.section("initial_estimates", Presence::required, "initial parameter estimates",
             [&] { describe(a, c.initial_estimates); });
+  a.value("sample_period", c.sample_period,
+          Spec{"T_s", "s",
+               "sample period of the digital controller: its law is evaluated on the samples at "
+               "t_k = k T_s, its states advance once a sample, its torque is held in between",
+               Check::positive, Presence::optional, "absent: the continuous controller",
+               "a whole multiple of simulation.time_step; needs acceleration_source filtered"});
+  a.value("sample_delay", c.sample_delay,
+          Spec{"d", "samples",
+               "computation delay: the torque computed at t_k is applied from t_{k+d} (integer)",
+               Check::nonnegative, Presence::optional, "0", "only with sample_period"});
 }
 
 template <class A>

@@ -77,7 +77,14 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
   run.decimation = scenario.output.decimation;
   TraceObserver<Arm> observer(loop, writer, progress, run.duration);
   RunReport report;
-  report.result = simulation::simulate(loop, loop.initial_state(q0, qd0), run, observer, stop);
+  if (const auto& period = scenario.controller.sample_period) {
+    simulation::SampledLoop<Arm> sampled(loop, run.time_step, std::llround(*period / run.time_step),
+                                         scenario.controller.sample_delay.value_or(0));
+    report.result =
+        simulation::simulate(sampled, sampled.initial_state(q0, qd0), run, observer, stop);
+  } else {
+    report.result = simulation::simulate(loop, loop.initial_state(q0, qd0), run, observer, stop);
+  }
 
   std::vector<io::SummaryEntry> summary;
   for (const auto& m : report.result.summary)

@@ -3,8 +3,10 @@
 //
 // The controller is a pure function of its parameters, the measurements and its own state (the
 // parameter estimates and every filter state); it keeps no mutable state, so one integrator
-// advances the plant and the controller together. Its state is a contiguous block of the
-// closed-loop state vector, laid out by ControllerLayout.
+// advances the plant and the controller together, or a sampled controller advances its state
+// once a sample (sampled_controller.hpp). Its state is a contiguous block laid out by
+// ControllerLayout, read through a view: the continuous loop keeps it inside the closed-loop
+// state vector, the sampled loop in a discrete state of its own.
 //
 // The law is affine in the joint acceleration that it is given (through δ_M, eq. 25, and Y_d in
 // eq. 17), so it is evaluated in two phases: `torque` returns τ = τ_0 + D q̈ with D = M̂ − M̂0,
@@ -16,6 +18,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include "aic/control/first_order.hpp"
 #include "aic/control/potential.hpp"
 #include "aic/model/arm_model.hpp"
 
@@ -98,15 +101,19 @@ class AdaptiveImpedanceController {
   using RateView = Eigen::Map<StateBlock>;         // the same block of its derivative
 
   // What the controller measures: joint position and velocity, the task position x (used only by
-  // the filtered kinematics z, eq. 5), the contact force f_e and the desired path at time t.
+  // the filtered kinematics z, eq. 5) and the contact force f_e.
   struct Measurement {
     JointVector q;
     JointVector qd;
     TaskVector x;
     TaskVector contact_force;
-    TaskVector desired_position;
-    TaskVector desired_velocity;
-    TaskVector desired_acceleration;
+  };
+
+  // The desired path at the same instant: x_d, ẋ_d, ẍ_d.
+  struct Reference {
+    TaskVector position;
+    TaskVector velocity;
+    TaskVector acceleration;
   };
 
   // Everything phase one computes; phase two and the logs read it.
@@ -127,11 +134,18 @@ class AdaptiveImpedanceController {
     JointVector filtered_acceleration;            // α = (q̇ − low-pass q̇)/λ_a
   };
 
-  explicit AdaptiveImpedanceController(const Parameters& params) : params_(params) {
+  explicit AdaptiveImpedanceController(const Parameters& params)
+      : params_(params),
+        kinematic_filter_(params.kinematic_filter_cutoff),
+        velocity_filter_(params.acceleration_filter_time_constant) {
     inv_inertia_ = params_.impedance_inertia.cwiseInverse();
   }
 
   const Parameters& parameters() const { return params_; }
+  // λ/(s + λ) of eq. (5), for the position filter of z and for W_k.
+  const CutoffLowPass& kinematic_filter() const { return kinematic_filter_; }
+  // 1/(λ_a s + 1), whose rate is α.
+  const TimeConstantLowPass& velocity_filter() const { return velocity_filter_; }
 
   // Initial controller state: θ̂(0) from the parameters, zero impedance filter and W_k, z(0) = 0
   // (the position low-pass starts at x(0)), α(0) = 0 (the velocity low-pass starts at q̇(0)).
@@ -145,7 +159,7 @@ class AdaptiveImpedanceController {
   }
 
   // Phase one: τ = τ_0 + D q̈, eq. (16) with (19) and (25).
-  void torque(const Measurement& y, const StateView& s, Law& law) const {
+  void torque(const Measurement& y, const Reference& ref, const StateView& s, Law& law) const {
     const KinematicParameters theta_k = s.template segment<r>(Layout::kKinematicEstimate);
     const DynamicParameters theta_d = s.template segment<p>(Layout::kDynamicEstimate);
     const TaskVector x_fe = s.template segment<m>(Layout::kImpedanceOffset);
@@ -160,14 +174,14 @@ class AdaptiveImpedanceController {
 
     law.estimated_jacobian = Arm::jacobian(k, theta_k);
     // Impedance error, eq. (10), and its estimated rate ζ̂ (text after eq. 18).
-    law.impedance_error = y.desired_position - y.x - x_fe;
-    law.impedance_error_rate = y.desired_velocity - law.estimated_jacobian * y.qd - xd_fe;
+    law.impedance_error = ref.position - y.x - x_fe;
+    law.impedance_error_rate = ref.velocity - law.estimated_jacobian * y.qd - xd_fe;
 
     law.potential_gradient =
         potential_gradient<m>(params_.potential, params_.proportional_gain, law.impedance_error);
     // Eq. (19).
     law.command_acceleration =
-        y.desired_acceleration - law.impedance_offset_acceleration +
+        ref.acceleration - law.impedance_offset_acceleration +
         inv_inertia_.cwiseProduct(law.potential_gradient +
                                   params_.derivative_gain.cwiseProduct(law.impedance_error_rate));
 
@@ -192,8 +206,8 @@ class AdaptiveImpedanceController {
                       Arm::coriolis_times_velocity(k, y.qd, theta_d) + Arm::gravity(k, theta_d) +
                       law.estimated_jacobian.transpose() * y.contact_force;
 
-    law.filtered_acceleration = (y.qd - s.template segment<n>(Layout::kVelocityLowPass)) /
-                                params_.acceleration_filter_time_constant;
+    law.filtered_acceleration =
+        velocity_filter_.rate(y.qd, s.template segment<n>(Layout::kVelocityLowPass));
   }
 
   // Phase two: the derivative of the controller's state, given the acceleration `qdd` that the
@@ -211,18 +225,16 @@ class AdaptiveImpedanceController {
     // Eq. (18), computed in phase one.
     ds.template segment<r>(Layout::kKinematicEstimate) = law.kinematic_estimate_rate;
 
-    const double lambda = params_.kinematic_filter_cutoff;
-    const TaskVector position_lowpass = s.template segment<m>(Layout::kPositionLowPass);
-
     // Impedance filter states.
     ds.template segment<m>(Layout::kImpedanceOffset) =
         s.template segment<m>(Layout::kImpedanceOffsetRate);
     ds.template segment<m>(Layout::kImpedanceOffsetRate) = law.impedance_offset_acceleration;
 
     // Filter states of z, W_k and α.
-    ds.template segment<m>(Layout::kPositionLowPass) = lambda * (y.x - position_lowpass);
+    ds.template segment<m>(Layout::kPositionLowPass) =
+        kinematic_filter_.rate(y.x, s.template segment<m>(Layout::kPositionLowPass));
     Eigen::Map<RegressorFilter> dw_k(ds.data() + Layout::kRegressorFilter);
-    dw_k = lambda * (Arm::kinematic_regressor(k, y.qd) - w_k);
+    dw_k = kinematic_filter_.rate(Arm::kinematic_regressor(k, y.qd), w_k);
     ds.template segment<n>(Layout::kVelocityLowPass) = law.filtered_acceleration;
   }
 
@@ -280,8 +292,8 @@ class AdaptiveImpedanceController {
                                (law.estimated_jacobian.transpose() * weighted_error);
 
     // Filtered kinematics, eq. (5): z = λ s/(λ + s) x = λ (x − low-pass x), W_k = λ/(λ + s) Y_k.
-    const double lambda = params_.kinematic_filter_cutoff;
-    const TaskVector z = lambda * (y.x - s.template segment<m>(Layout::kPositionLowPass));
+    const TaskVector z =
+        kinematic_filter_.rate(y.x, s.template segment<m>(Layout::kPositionLowPass));
 
     // Eq. (18): θ̂k' = Γ_k [Φ_eᵀ M_d [ξ̃ + ζ̂] − W_kᵀ Λ_k (W_k θ̂k − z)].
     const typename Arm::ContactRegressor y_e = Arm::contact_regressor(k, y.contact_force);
@@ -292,6 +304,8 @@ class AdaptiveImpedanceController {
   }
 
   Parameters params_;
+  CutoffLowPass kinematic_filter_;
+  TimeConstantLowPass velocity_filter_;
   TaskVector inv_inertia_;  // M_d⁻¹
 };
 

@@ -168,6 +168,12 @@ struct Controller {
   std::optional<double> acceleration_filter_time_constant;
   JacobianRate jacobian_rate = JacobianRate::held;
   InitialEstimates initial_estimates;
+  // T_s (s) of the sampled controller, a whole multiple of simulation.time_step; absent: the
+  // continuous controller.
+  std::optional<double> sample_period;
+  // Computation delay in whole samples (the torque from the samples at t_k acts from t_{k+d});
+  // only with sample_period; absent: 0.
+  std::optional<int> sample_delay;
   bool operator==(const Controller&) const = default;
 };
 

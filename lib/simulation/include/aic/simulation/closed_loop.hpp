@@ -1,7 +1,10 @@
 #pragma once
-// The closed loop: plant (7) with friction and contact, torque saturation, and the adaptive
-// impedance controller. Its state is one fixed-size vector [q; q̇; controller block] that a
-// single integrator advances; `evaluate` is a pure function of (time, state).
+// The continuous closed loop: it composes the parts (the physical plant with friction, contact
+// and saturation, physical_plant.hpp; the reference, the desired path; ideal sensors; the
+// adaptive impedance controller) with the controller integrated together with the plant. Its
+// state is one fixed-size vector [q; q̇; controller block] that a single integrator advances;
+// `evaluate` is a pure function of (time, state). sampled_loop.hpp composes the same parts with
+// a sampled controller.
 
 #include <Eigen/Core>
 #include <Eigen/LU>
@@ -12,12 +15,14 @@
 #include "aic/environment/contact.hpp"
 #include "aic/model/arm_model.hpp"
 #include "aic/path/desired_path.hpp"
+#include "aic/simulation/physical_plant.hpp"
 
 namespace aic::simulation {
 
 template <model::ArmModel Arm>
 class ClosedLoop {
  public:
+  using ArmModel = Arm;
   static constexpr int n = Arm::kJoints;
   static constexpr int m = Arm::kTask;
   static constexpr int r = Arm::kKinematicParameters;
@@ -53,15 +58,21 @@ class ClosedLoop {
 
   ClosedLoop(model::Plant<Arm> plant, control::ControllerParameters<Arm> controller,
              environment::Environment environment, path::DesiredPath desired_path)
-      : plant_(std::move(plant)),
+      : physical_(std::move(plant), std::move(environment)),
         controller_(controller),
-        environment_(std::move(environment)),
         path_(std::move(desired_path)) {}
 
-  const model::Plant<Arm>& plant() const { return plant_; }
+  const ClosedLoop& continuous() const { return *this; }
+  const model::Plant<Arm>& plant() const { return physical_.plant(); }
+  const PhysicalPlant<Arm>& physical_plant() const { return physical_; }
   const Controller& controller() const { return controller_; }
-  const environment::Environment& environment() const { return environment_; }
+  const environment::Environment& environment() const { return physical_.environment(); }
   const path::DesiredPath& desired_path() const { return path_; }
+
+  // The reference part: the desired path at time t, as the controller takes it.
+  static typename Controller::Reference reference(const path::PathSample& d) {
+    return {d.position, d.velocity, d.acceleration};
+  }
 
   State initial_state(const JointVector& q0, const JointVector& qd0) const {
     State s;
@@ -69,7 +80,7 @@ class ClosedLoop {
     s.template segment<n>(kJointVelocity) = qd0;
     const auto k = Arm::configure(q0);
     s.template segment<ControllerLayout::kSize>(kController) =
-        controller_.initial_state(Arm::forward_kinematics(k, plant_.kinematic_parameters), qd0);
+        controller_.initial_state(Arm::forward_kinematics(k, plant().kinematic_parameters), qd0);
     return s;
   }
 
@@ -80,35 +91,22 @@ class ClosedLoop {
     sig.qd = s.template segment<n>(kJointVelocity);
     const typename Controller::StateView cs(s.data() + kController);
 
-    const auto k = Arm::configure(sig.q);
-    const auto& th_k = plant_.kinematic_parameters;
-    const auto& th_d = plant_.dynamic_parameters;
-    const typename Arm::Jacobian jac = Arm::jacobian(k, th_k);
-    sig.x = Arm::forward_kinematics(k, th_k);
-    sig.xd = jac * sig.qd;
-    sig.contact = environment::contact_force(environment_, sig.x, sig.xd);
+    // Plant outputs, the reference, and ideal sensors: the controller measures the true signals.
+    typename Arm::Configuration k;
+    typename Arm::Jacobian jac;
+    physical_.observe(sig.q, sig.qd, k, jac, sig.x, sig.xd, sig.contact);
     sig.desired = path::sample(path_, t);
-
-    const typename Controller::Measurement y{sig.q,
-                                             sig.qd,
-                                             sig.x,
-                                             sig.contact.force,
-                                             sig.desired.position,
-                                             sig.desired.velocity,
-                                             sig.desired.acceleration};
+    const typename Controller::Measurement y{sig.q, sig.qd, sig.x, sig.contact.force};
     auto& law = sig.law;
-    controller_.torque(y, cs, law);
+    controller_.torque(y, reference(sig.desired), cs, law);
 
-    // Plant, eq. (7) with friction: M q̈ = τ − C q̇ − g − f_r − Jᵀ f_e.
-    const JointMatrix inertia = Arm::inertia(k, th_d);
-    const JointVector passive = Arm::coriolis_times_velocity(k, sig.qd, th_d) +
-                                Arm::gravity(k, th_d) + plant_.friction.torque(sig.qd) +
-                                jac.transpose() * sig.contact.force;
+    const JointMatrix inertia = physical_.inertia(k);
+    const JointVector passive = physical_.passive_torque(k, sig.qd, jac, sig.contact);
 
     if (controller_.parameters().acceleration_source == control::AccelerationSource::kFiltered) {
       sig.acceleration_used = law.filtered_acceleration;
       sig.torque_command = law.torque_base + law.acceleration_gain * sig.acceleration_used;
-      apply_saturation(sig);
+      sig.saturated = physical_.saturate(sig.torque_command, sig.torque);
       sig.acceleration = inertia.inverse() * (sig.torque - passive);
     } else {
       // The algebraic loop τ = τ_0 + (M̂ − M̂0) q̈,  M q̈ = τ − passive, solved exactly:
@@ -116,7 +114,7 @@ class ClosedLoop {
       // from the clipped torque and the controller keeps using it.
       sig.acceleration = (inertia - law.acceleration_gain).inverse() * (law.torque_base - passive);
       sig.torque_command = law.torque_base + law.acceleration_gain * sig.acceleration;
-      apply_saturation(sig);
+      sig.saturated = physical_.saturate(sig.torque_command, sig.torque);
       if (sig.saturated) sig.acceleration = inertia.inverse() * (sig.torque - passive);
       sig.acceleration_used = sig.acceleration;
     }
@@ -135,14 +133,14 @@ class ClosedLoop {
   // V of eq. (31) for a state whose signals were just evaluated.
   double lyapunov(const State& s, const Signals& sig) const {
     return controller_.lyapunov(sig.law, typename Controller::StateView(s.data() + kController),
-                                plant_.kinematic_parameters, plant_.dynamic_parameters);
+                                plant().kinematic_parameters, plant().dynamic_parameters);
   }
 
   // The right-hand side of eq. (32) for the same state.
   double lyapunov_rate_claimed(const State& s, const Signals& sig) const {
     return controller_.lyapunov_rate_claimed(sig.law,
                                              typename Controller::StateView(s.data() + kController),
-                                             plant_.kinematic_parameters);
+                                             plant().kinematic_parameters);
   }
 
   // A readable name of the state component i, for divergence reports.
@@ -167,25 +165,8 @@ class ClosedLoop {
   }
 
  private:
-  void apply_saturation(Signals& sig) const {
-    sig.torque = sig.torque_command;
-    sig.saturated = false;
-    if (!plant_.saturate_torque) return;
-    for (int i = 0; i < n; ++i) {
-      const double limit = plant_.torque_limits[i];
-      if (sig.torque[i] > limit) {
-        sig.torque[i] = limit;
-        sig.saturated = true;
-      } else if (sig.torque[i] < -limit) {
-        sig.torque[i] = -limit;
-        sig.saturated = true;
-      }
-    }
-  }
-
-  model::Plant<Arm> plant_;
+  PhysicalPlant<Arm> physical_;
   Controller controller_;
-  environment::Environment environment_;
   path::DesiredPath path_;
 };
 

@@ -1,5 +1,7 @@
 #pragma once
-// The run loop: fixed-step RK4 over the closed-loop state, a sample to the observer every
+// The run loop, for the continuous (closed_loop.hpp) or the sampled (sampled_loop.hpp) closed
+// loop: fixed-step RK4 over the closed-loop state (a sampled loop first runs its controller's
+// read / update / write at every sample instant), a sample to the observer every
 // `decimation` steps, summary metrics at every step, a divergence check after every step and a
 // cooperative stop flag. The library never prints or exits: it returns a RunResult.
 
@@ -12,6 +14,7 @@
 
 #include "aic/simulation/closed_loop.hpp"
 #include "aic/simulation/rk4.hpp"
+#include "aic/simulation/sampled_loop.hpp"
 #include "aic/simulation/summary.hpp"
 
 namespace aic::simulation {
@@ -60,11 +63,13 @@ concept RunObserver = requires(O& o, const typename Loop::State& s,
   o.progress(0.0);
 };
 
-template <model::ArmModel Arm, RunObserver<ClosedLoop<Arm>> Observer>
-RunResult simulate(const ClosedLoop<Arm>& loop, typename ClosedLoop<Arm>::State state,
+// Loop: ClosedLoop<Arm> (const or not) or SampledLoop<Arm> (not const: it holds the torque).
+template <class LoopRef, RunObserver<std::remove_const_t<LoopRef>> Observer>
+RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State state,
                    const RunOptions& options, Observer& observer,
                    const std::atomic<bool>* stop = nullptr) {
-  using Loop = ClosedLoop<Arm>;
+  using Loop = std::remove_const_t<LoopRef>;
+  using Arm = typename Loop::ArmModel;
   using State = typename Loop::State;
   const auto wall_start = std::chrono::steady_clock::now();
   const double h = options.time_step;
@@ -81,6 +86,7 @@ RunResult simulate(const ClosedLoop<Arm>& loop, typename ClosedLoop<Arm>::State 
   std::int64_t last_sampled = -1;
   for (; k < total; ++k) {
     const double t = static_cast<double>(k) * h;
+    if constexpr (requires { loop.before_step(k, t, state); }) loop.before_step(k, t, state);
     loop.evaluate(t, state, k1, sig);
     if (k % options.decimation == 0) {
       observer.sample(state, sig);
@@ -124,8 +130,8 @@ RunResult simulate(const ClosedLoop<Arm>& loop, typename ClosedLoop<Arm>::State 
   result.steps = k;
   result.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  result.summary =
-      summary.metrics(state, loop, result.final_time, static_cast<double>(k), result.wall_time);
+  result.summary = summary.metrics(state, loop.continuous(), result.final_time,
+                                   static_cast<double>(k), result.wall_time);
   return result;
 }
 

@@ -1,0 +1,75 @@
+#pragma once
+// The physical plant part: the arm of eq. (7) with friction, the environment's contact force and
+// the actuators' torque saturation. Both the continuous and the sampled closed loop compose it;
+// it knows nothing of the controller.
+
+#include <Eigen/Core>
+#include <utility>
+
+#include "aic/environment/contact.hpp"
+#include "aic/model/arm_model.hpp"
+
+namespace aic::simulation {
+
+template <model::ArmModel Arm>
+class PhysicalPlant {
+ public:
+  static constexpr int n = Arm::kJoints;
+  using JointVector = typename Arm::JointVector;
+  using TaskVector = typename Arm::TaskVector;
+  using JointMatrix = typename Arm::JointMatrix;
+
+  PhysicalPlant(model::Plant<Arm> plant, environment::Environment environment)
+      : plant_(std::move(plant)), environment_(std::move(environment)) {}
+
+  const model::Plant<Arm>& plant() const { return plant_; }
+  const environment::Environment& environment() const { return environment_; }
+
+  // The plant's outputs at (q, q̇): configuration, J(q; θk), x, ẋ and the contact force f_e.
+  void observe(const JointVector& q, const JointVector& qd, typename Arm::Configuration& k,
+               typename Arm::Jacobian& jac, TaskVector& x, TaskVector& xd,
+               environment::ContactForce& contact) const {
+    k = Arm::configure(q);
+    jac = Arm::jacobian(k, plant_.kinematic_parameters);
+    x = Arm::forward_kinematics(k, plant_.kinematic_parameters);
+    xd = jac * qd;
+    contact = environment::contact_force(environment_, x, xd);
+  }
+
+  JointMatrix inertia(const typename Arm::Configuration& k) const {
+    return Arm::inertia(k, plant_.dynamic_parameters);
+  }
+
+  // Eq. (7) with friction, M q̈ = τ − C q̇ − g − f_r − Jᵀ f_e: the torque C q̇ + g + f_r + Jᵀ f_e.
+  JointVector passive_torque(const typename Arm::Configuration& k, const JointVector& qd,
+                             const typename Arm::Jacobian& jac,
+                             const environment::ContactForce& contact) const {
+    const auto& th_d = plant_.dynamic_parameters;
+    return Arm::coriolis_times_velocity(k, qd, th_d) + Arm::gravity(k, th_d) +
+           plant_.friction.torque(qd) + jac.transpose() * contact.force;
+  }
+
+  // τ applied = the command clipped to the torque limits (when saturation is on); true if clipped.
+  bool saturate(const JointVector& command, JointVector& torque) const {
+    torque = command;
+    bool saturated = false;
+    if (!plant_.saturate_torque) return false;
+    for (int i = 0; i < n; ++i) {
+      const double limit = plant_.torque_limits[i];
+      if (torque[i] > limit) {
+        torque[i] = limit;
+        saturated = true;
+      } else if (torque[i] < -limit) {
+        torque[i] = -limit;
+        saturated = true;
+      }
+    }
+    return saturated;
+  }
+
+ private:
+  model::Plant<Arm> plant_;
+  environment::Environment environment_;
+};
+
+}  // namespace aic::simulation

@@ -1,0 +1,159 @@
+#pragma once
+// The sampled closed loop: the same parts as the continuous loop (physical plant, reference,
+// sensors, controller) composed the way a robot's control computer runs them, a
+// read / update / write cycle every sample period T_s = N h:
+//
+// - read: at t_k = k T_s the sensors sample the plant (ideal here: the true q, q̇, f_e; the task
+//   position x = K(q; θk) of the sampled q);
+// - update: the controller evaluates its law on the samples and advances its own discrete state
+//   once (control/sampled_controller.hpp);
+// - write: the command computed at t_k is applied, saturated, from t_{k+d} on (d samples of
+//   computation delay) and held constant until the next one (zero-order hold). Before the first
+//   command arrives (the first d samples) the command computed at t_0 is held.
+//
+// Between samples the plant, friction and contact stay continuous: RK4 at h integrates the plant
+// with the held torque. The state has the continuous loop's layout, so traces, summaries and
+// divergence reports read it the same way; its controller block holds s_k over [t_k, t_{k+1}).
+
+#include <cstdint>
+#include <vector>
+
+#include "aic/control/sampled_controller.hpp"
+#include "aic/simulation/closed_loop.hpp"
+
+namespace aic::simulation {
+
+template <model::ArmModel Arm>
+class SampledLoop {
+ public:
+  using ArmModel = Arm;
+  using Continuous = ClosedLoop<Arm>;
+  using State = typename Continuous::State;
+  using Signals = typename Continuous::Signals;
+  using Controller = typename Continuous::Controller;
+  using ControllerLayout = typename Continuous::ControllerLayout;
+  using JointVector = typename Arm::JointVector;
+  static constexpr int n = Continuous::n;
+  static constexpr int m = Continuous::m;
+  static constexpr int r = Continuous::r;
+  static constexpr int p = Continuous::p;
+  static constexpr int kController = Continuous::kController;
+  static constexpr int kJointPosition = Continuous::kJointPosition;
+  static constexpr int kJointVelocity = Continuous::kJointVelocity;
+
+  // `decimation`: T_s / h, a whole number ≥ 1; `delay`: whole samples ≥ 0.
+  SampledLoop(const Continuous& parts, double time_step, std::int64_t decimation,
+              std::int64_t delay)
+      : parts_(parts),
+        sampled_(parts.controller(), time_step * static_cast<double>(decimation)),
+        decimation_(decimation),
+        delay_(delay),
+        pipeline_(static_cast<std::size_t>(delay + 1), JointVector::Zero()) {}
+
+  const Continuous& continuous() const { return parts_; }
+  const model::Plant<Arm>& plant() const { return parts_.plant(); }
+  const control::SampledController<Arm>& sampled_controller() const { return sampled_; }
+  std::int64_t decimation() const { return decimation_; }
+  std::int64_t delay() const { return delay_; }
+  double period() const { return sampled_.period(); }
+
+  State initial_state(const JointVector& q0, const JointVector& qd0) const {
+    return parts_.initial_state(q0, qd0);
+  }
+
+  // Called by `simulate` before step `step`: at a sample instant runs read / update / write.
+  void before_step(std::int64_t step, double t, State& s) {
+    if (step % decimation_ != 0) return;
+    auto block = s.template segment<ControllerLayout::kSize>(kController);
+    if (started_) block = next_;  // s_k, advanced at the previous sample
+
+    // Read.
+    const JointVector q = s.template segment<n>(kJointPosition);
+    const JointVector qd = s.template segment<n>(kJointVelocity);
+    typename Arm::Configuration k;
+    typename Arm::Jacobian jac;
+    typename Arm::TaskVector x, xd;
+    environment::ContactForce contact;
+    parts_.physical_plant().observe(q, qd, k, jac, x, xd, contact);
+    const typename Controller::Measurement y{q, qd, x, contact.force};
+    const path::PathSample desired = path::sample(parts_.desired_path(), t);
+
+    // Update.
+    const typename Controller::StateBlock current = block;
+    JointVector command;
+    sampled_.update(y, Continuous::reference(desired), current, law_, command, next_);
+    acceleration_used_ = law_.filtered_acceleration;
+
+    // Write: a pipeline of d + 1 commands; the oldest is applied.
+    if (!started_) {
+      for (auto& c : pipeline_) c = command;
+      started_ = true;
+    }
+    pipeline_[static_cast<std::size_t>(head_)] = command;
+    head_ = (head_ + 1) % (delay_ + 1);
+    command_ = pipeline_[static_cast<std::size_t>(head_)];
+    saturated_ = parts_.physical_plant().saturate(command_, torque_);
+  }
+
+  // The plant's derivative with the held torque; the controller's block does not move between
+  // samples. Fills the instant's signals (the law is the last sample's).
+  void evaluate(double t, const State& s, State& ds, Signals& sig) const {
+    sig.time = t;
+    sig.q = s.template segment<n>(kJointPosition);
+    sig.qd = s.template segment<n>(kJointVelocity);
+    typename Arm::Configuration k;
+    typename Arm::Jacobian jac;
+    const auto& plant = parts_.physical_plant();
+    plant.observe(sig.q, sig.qd, k, jac, sig.x, sig.xd, sig.contact);
+    sig.desired = path::sample(parts_.desired_path(), t);
+    sig.law = law_;
+    sig.torque_command = command_;
+    sig.torque = torque_;
+    sig.saturated = saturated_;
+    sig.acceleration_used = acceleration_used_;
+    sig.acceleration =
+        plant.inertia(k).inverse() * (torque_ - plant.passive_torque(k, sig.qd, jac, sig.contact));
+    ds.template segment<n>(kJointPosition) = sig.qd;
+    ds.template segment<n>(kJointVelocity) = sig.acceleration;
+    ds.template segment<ControllerLayout::kSize>(kController).setZero();
+  }
+
+  void derivative(double t, const State& s, State& ds) const {
+    const auto& plant = parts_.physical_plant();
+    const JointVector q = s.template segment<n>(kJointPosition);
+    const JointVector qd = s.template segment<n>(kJointVelocity);
+    typename Arm::Configuration k;
+    typename Arm::Jacobian jac;
+    typename Arm::TaskVector x, xd;
+    environment::ContactForce contact;
+    plant.observe(q, qd, k, jac, x, xd, contact);
+    (void)t;
+    ds.template segment<n>(kJointPosition) = qd;
+    ds.template segment<n>(kJointVelocity) =
+        plant.inertia(k).inverse() * (torque_ - plant.passive_torque(k, qd, jac, contact));
+    ds.template segment<ControllerLayout::kSize>(kController).setZero();
+  }
+
+  double lyapunov(const State& s, const Signals& sig) const { return parts_.lyapunov(s, sig); }
+  double lyapunov_rate_claimed(const State& s, const Signals& sig) const {
+    return parts_.lyapunov_rate_claimed(s, sig);
+  }
+  static std::string state_name(int i) { return Continuous::state_name(i); }
+
+ private:
+  const Continuous& parts_;
+  control::SampledController<Arm> sampled_;
+  std::int64_t decimation_;
+  std::int64_t delay_;
+  std::vector<JointVector> pipeline_;  // sized once, at construction
+  std::int64_t head_ = 0;
+  bool started_ = false;
+  typename Controller::StateBlock next_ = Controller::StateBlock::Zero();
+  typename Controller::Law law_{};
+  JointVector command_ = JointVector::Zero();
+  JointVector torque_ = JointVector::Zero();
+  JointVector acceleration_used_ = JointVector::Zero();
+  bool saturated_ = false;
+};
+
+}  // namespace aic::simulation

@@ -1,0 +1,198 @@
+// The sampled closed loop: zero-order hold, convergence to the continuous loop as T_s → h,
+// delay as a shift of the command sequence, divergence reports.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "aic/control/sampled_controller.hpp"
+#include "aic/simulation/paper_tests.hpp"
+#include "aic/simulation/run.hpp"
+
+namespace {
+
+using namespace aic;
+using Arm = model::Planar2R;
+using Loop = simulation::ClosedLoop<Arm>;
+using Sampled = simulation::SampledLoop<Arm>;
+
+struct Recorder {
+  std::vector<Loop::Signals> samples;
+  void sample(const Loop::State&, const Loop::Signals& sig) { samples.push_back(sig); }
+  void progress(double) {}
+};
+
+constexpr double kStep = 1e-4;
+
+template <class L>
+simulation::RunResult run(L& loop, Recorder& rec, double duration, std::int64_t decimation = 1) {
+  simulation::RunOptions opt;
+  opt.duration = duration;
+  opt.time_step = kStep;
+  opt.decimation = decimation;
+  return simulation::simulate(
+      loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt, rec);
+}
+
+// The command the sampled controller computed at the sample whose law `sig` holds.
+Arm::JointVector computed_command(const Loop::Signals& sig) {
+  return sig.law.torque_base + sig.law.acceleration_gain * sig.law.filtered_acceleration;
+}
+
+TEST(SampledLoop, TorqueIsHeldConstantWithinEverySamplePeriod) {
+  const Loop parts = simulation::paper::test1();
+  Sampled loop(parts, kStep, 10, 0);
+  Recorder rec;
+  const auto r = run(loop, rec, 0.2);
+  ASSERT_EQ(r.status, simulation::RunStatus::kCompleted) << r.message;
+  ASSERT_EQ(rec.samples.size(), 2001u);
+  int changes = 0;
+  for (std::size_t k = 1; k + 1 < rec.samples.size(); ++k) {
+    const bool sample_instant = k % 10 == 0;
+    const bool same = rec.samples[k].torque == rec.samples[k - 1].torque;
+    if (!sample_instant) {
+      ASSERT_TRUE(same) << "step " << k;
+    } else if (!same) {
+      ++changes;
+    }
+  }
+  EXPECT_EQ(changes, 199);  // a new command at every one of the 199 later samples
+}
+
+TEST(SampledLoop, WithNoDelayTheCommandAppliedIsTheOneComputedAtTheSample) {
+  const Loop parts = simulation::paper::test1();
+  Sampled loop(parts, kStep, 5, 0);
+  Recorder rec;
+  ASSERT_EQ(run(loop, rec, 0.05).status, simulation::RunStatus::kCompleted);
+  for (std::size_t k = 0; k < rec.samples.size(); k += 5)
+    ASSERT_EQ(rec.samples[k].torque_command, computed_command(rec.samples[k])) << k;
+}
+
+TEST(SampledLoop, DelayShiftsTheCommandSequenceByWholeSamples) {
+  const Loop parts = simulation::paper::test1();
+  for (std::int64_t d : {1, 3}) {
+    Sampled loop(parts, kStep, 5, d);
+    Recorder rec;
+    ASSERT_EQ(run(loop, rec, 0.1).status, simulation::RunStatus::kCompleted);
+    std::vector<Arm::JointVector> computed, applied;
+    for (std::size_t k = 0; k + 1 < rec.samples.size(); k += 5) {
+      computed.push_back(computed_command(rec.samples[k]));
+      applied.push_back(rec.samples[k].torque_command);
+    }
+    ASSERT_EQ(computed.size(), 200u);
+    for (std::size_t i = 0; i < applied.size(); ++i) {
+      const std::size_t from =
+          i < static_cast<std::size_t>(d) ? 0 : i - static_cast<std::size_t>(d);
+      ASSERT_EQ(applied[i], computed[from]) << "d = " << d << ", sample " << i;
+    }
+    EXPECT_NE(computed[10], computed[9]);  // the shift is visible
+  }
+}
+
+// On a set point held at rest with frozen adaptation and exact estimates, the plant does not
+// move whatever the delay, so the torque sequence with delay d is the d = 0 one shifted.
+TEST(SampledLoop, DelayOnAFrozenSetPointIsAShiftOfTheUndelayedSequence) {
+  auto c = simulation::paper::test1_controller();
+  c.dynamic_adaptation_gain.setZero();
+  c.kinematic_adaptation_gain.setZero();
+  c.initial_dynamic_estimate = simulation::paper::plant().dynamic_parameters;
+  c.initial_kinematic_estimate = simulation::paper::plant().kinematic_parameters;
+  const auto q0 = simulation::paper::test1_initial_joints();
+  const auto k0 = Arm::configure(q0);
+  const Arm::TaskVector x0 =
+      Arm::forward_kinematics(k0, simulation::paper::plant().kinematic_parameters);
+  const Loop parts(simulation::paper::plant(), c, environment::FreeSpace{}, path::SetPoint{x0});
+  auto sequence = [&](std::int64_t d) {
+    Sampled loop(parts, kStep, 10, d);
+    Recorder rec;
+    EXPECT_EQ(run(loop, rec, 0.05).status, simulation::RunStatus::kCompleted);
+    std::vector<Arm::JointVector> out;
+    for (std::size_t k = 0; k + 1 < rec.samples.size(); k += 10)
+      out.push_back(rec.samples[k].torque);
+    return out;
+  };
+  const auto base = sequence(0);
+  ASSERT_GT(base.front().norm(), 1.0);  // gravity is held up
+  for (std::int64_t d : {1, 2}) {
+    const auto delayed = sequence(d);
+    ASSERT_EQ(delayed.size(), base.size());
+    for (std::size_t i = static_cast<std::size_t>(d); i < base.size(); ++i)
+      EXPECT_EQ(delayed[i], base[i - static_cast<std::size_t>(d)]) << "d = " << d << ", " << i;
+  }
+}
+
+// Largest joint-position difference from the continuous run over the common instants.
+double distance_to_continuous(std::int64_t decimation, const Recorder& continuous,
+                              double duration) {
+  const Loop parts = simulation::paper::test1();
+  Sampled loop(parts, kStep, decimation, 0);
+  Recorder rec;
+  EXPECT_EQ(run(loop, rec, duration).status, simulation::RunStatus::kCompleted);
+  double largest = 0.0;
+  for (std::size_t k = 0; k < rec.samples.size(); ++k)
+    largest = std::max(largest, (rec.samples[k].q - continuous.samples[k].q).cwiseAbs().maxCoeff());
+  return largest;
+}
+
+// Zero-order hold and forward Euler are both first order: the distance falls at least as T_s.
+TEST(SampledLoop, ApproachesTheContinuousLoopAtFirstOrderInTheSamplePeriod) {
+  const double duration = 0.5;
+  const Loop continuous_loop = simulation::paper::test1();
+  Recorder continuous;
+  ASSERT_EQ(run(continuous_loop, continuous, duration).status, simulation::RunStatus::kCompleted);
+  const double e16 = distance_to_continuous(16, continuous, duration);
+  const double e8 = distance_to_continuous(8, continuous, duration);
+  const double e4 = distance_to_continuous(4, continuous, duration);
+  const double e2 = distance_to_continuous(2, continuous, duration);
+  for (auto [coarse, fine] : {std::pair{e16, e8}, {e8, e4}, {e4, e2}}) {
+    const double order = std::log2(coarse / fine);
+    // Measured (h = 0.1 ms, 0.5 s of Test 1): 0.8 to 1.25 from 16 h to 8 h, 2.2 from 8 h to 4 h,
+    // 2.1 from 4 h to 2 h: at least the first order predicted.
+    EXPECT_GT(order, 0.8) << coarse << " vs " << fine;
+    EXPECT_LT(order, 2.6) << coarse << " vs " << fine;
+    EXPECT_LT(fine, coarse);
+  }
+  EXPECT_LT(e2, 1e-3);
+}
+
+TEST(SampledLoop, TooLongASamplePeriodReportsDivergenceWithTheTime) {
+  auto plant = simulation::paper::plant();
+  plant.saturate_torque = false;  // unbounded torque: an unstable loop becomes non-finite
+  const Loop parts(plant, simulation::paper::test1_controller(), environment::FreeSpace{},
+                   simulation::paper::test1_path());
+  Sampled loop(parts, kStep, 100, 1);  // 10 ms and one sample of delay: K_D/M_d = 1000 1/s
+  Recorder rec;
+  const auto r = run(loop, rec, 2.0, 100);
+  ASSERT_EQ(r.status, simulation::RunStatus::kDiverged) << r.message;
+  EXPECT_NE(r.message.find("t = "), std::string::npos) << r.message;
+  EXPECT_LT(r.final_time, 2.0);
+}
+
+TEST(SampledController, ImpedanceFilterUpdateIsTheExactSolutionForAHeldForce) {
+  auto c = simulation::paper::test2_controller();
+  const control::AdaptiveImpedanceController<Arm> controller(c);
+  const double period = 1e-3;
+  const control::SampledController<Arm> sampled(controller, period);
+  // A critically damped or under-damped axis: compare with the closed form of the step response.
+  const double md = c.impedance_inertia[0], bd = c.impedance_damping[0],
+               kd = c.impedance_stiffness[0];
+  const auto& axis = sampled.impedance_axis(0);
+  // From rest with f held: x(T) is the step response of 1/(M s² + B s + K) at T.
+  const double wn = std::sqrt(kd / md), zeta = bd / (2.0 * std::sqrt(kd * md));
+  double x_exact = 0.0;
+  if (zeta < 1.0) {
+    const double wd = wn * std::sqrt(1 - zeta * zeta);
+    x_exact = (1.0 - std::exp(-zeta * wn * period) *
+                         (std::cos(wd * period) + zeta * wn / wd * std::sin(wd * period))) /
+              kd;
+  } else {
+    const double s1 = -wn * (zeta - std::sqrt(zeta * zeta - 1)),
+                 s2 = -wn * (zeta + std::sqrt(zeta * zeta - 1));
+    x_exact = (1.0 + (s2 * std::exp(s1 * period) - s1 * std::exp(s2 * period)) / (s1 - s2)) / kd;
+  }
+  EXPECT_NEAR(axis.input[0], x_exact, 1e-12 * std::max(1.0, std::abs(x_exact)) + 1e-15);
+  // Starting at x = 1 at rest with f = K_d held is the equilibrium: Φ00 + Γ0 K_d = 1.
+  EXPECT_NEAR(axis.transition(0, 0), 1.0 - kd * x_exact, 1e-12);
+}
+
+}  // namespace
