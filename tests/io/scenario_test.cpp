@@ -389,6 +389,41 @@ TEST(ScenarioConditions, TimeStepMustNotExceedDuration) {
                    "30"});
 }
 
+// The one problem the overrides give, which must contain every one of `parts`.
+void expect_one_problem_containing(const std::vector<std::string>& overrides,
+                                   const std::vector<std::string>& parts) {
+  const auto problems = problems_of(Text{}.str(), overrides);
+  ASSERT_EQ(problems.size(), 1u) << ::testing::PrintToString(problems);
+  for (const auto& part : parts)
+    EXPECT_NE(problems[0].find(part), std::string::npos) << problems[0];
+}
+
+TEST(ScenarioConditions, SamplePeriodMustBeAWholeMultipleOfTheTimeStep) {
+  EXPECT_TRUE(problems_of(Text{}.str(), {"controller.sample_period=0.001"}).empty());
+  EXPECT_TRUE(problems_of(Text{}.str(), {"controller.sample_period=1.0e-4"}).empty());
+  expect_one_problem_containing({"controller.sample_period=0.00015"},
+                                {"controller.sample_period: must be a whole multiple of "
+                                 "simulation.time_step = 1e-04, got 0.00015 (1.5 time steps)"});
+  expect_one_problem_containing(
+      {"controller.sample_period=5.0e-5"},
+      {"controller.sample_period", "1e-04", "got 5e-05 (0.5 time steps)"});
+  expect_one_problem_containing({"controller.sample_period=0"},
+                                {"controller.sample_period", "must be > 0"});
+}
+
+TEST(ScenarioConditions, SampleDelayIsAWholeNonNegativeNumberOfSamplesAndNeedsAPeriod) {
+  EXPECT_TRUE(
+      problems_of(Text{}.str(), {"controller.sample_period=0.001", "controller.sample_delay=2"})
+          .empty());
+  expect_one_problem_containing({"controller.sample_period=0.001", "controller.sample_delay=1.5"},
+                                {"controller.sample_delay"});
+  expect_one_problem_containing({"controller.sample_period=0.001", "controller.sample_delay=-1"},
+                                {"controller.sample_delay", "must be ≥ 0"});
+  expect_one_problem_containing({"controller.sample_delay=1"},
+                                {"controller.sample_delay: only allowed with "
+                                 "controller.sample_period"});
+}
+
 TEST(ScenarioConditions, WallNormalIsNormalisedAndMustBeNonZero) {
   const std::vector<std::string> wall = {"environment.type=wall",
                                          "environment.point=[0.6, -0.4]",

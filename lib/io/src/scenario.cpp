@@ -770,6 +770,12 @@ class SemanticChecks {
     }
   }
 
+  static std::string steps_text(double ratio) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", ratio);
+    return buf;
+  }
+
   // The digital controller's keys: T_s = N h with N whole, the delay only with T_s, and the
   // filtered acceleration (a sampled controller cannot know q̈).
   void sampling(const Controller& c, const Simulation& s) {
@@ -793,7 +799,7 @@ class SemanticChecks {
     if (!(whole >= 1.0) || std::abs(ratio - whole) > 1e-9 * whole) {
       add(period, period,
           "must be a whole multiple of simulation.time_step = " + text::number(s.time_step) +
-              ", got " + text::number(*c.sample_period) + " (" + text::number(ratio) +
+              ", got " + text::number(*c.sample_period) + " (" + steps_text(ratio) +
               " time steps)");
     }
   }
