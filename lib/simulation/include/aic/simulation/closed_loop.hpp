@@ -84,8 +84,9 @@ class ClosedLoop {
     return s;
   }
 
-  // ds = f(t, s); fills `sig` with the instant's signals.
-  void evaluate(double t, const State& s, State& ds, Signals& sig) const {
+  // ds = f(t, s); fills `sig` with the instant's signals. The hot path of a run: flattened, so
+  // that every part it composes is inlined into it whatever else calls them.
+  [[gnu::flatten]] void evaluate(double t, const State& s, State& ds, Signals& sig) const {
     sig.time = t;
     sig.q = s.template segment<n>(kJointPosition);
     sig.qd = s.template segment<n>(kJointVelocity);
