@@ -94,11 +94,24 @@ TEST_F(ReadTraceTest, OtherFormatIsNotATrace) {
 
 TEST_F(ReadTraceTest, UnsupportedFormatVersionIsAnError) {
   TraceSpec spec = make_trace(5);
-  spec.format_version = 2;
+  spec.format_version = 3;
   const std::string file = write(spec);
   EXPECT_EQ(error_of(file), file +
-                                ": unsupported format_version 2 (this aic-compare reads "
-                                "version 1)");
+                                ": unsupported format_version 3 (this aic-compare reads "
+                                "versions 1 to 2)");
+  spec.format_version = 0;
+  const std::string old = write(spec);
+  EXPECT_EQ(error_of(old), old +
+                               ": unsupported format_version 0 (this aic-compare reads "
+                               "versions 1 to 2)");
+}
+
+TEST_F(ReadTraceTest, BothFormatVersionsAreRead) {
+  for (long long version : {1LL, 2LL}) {
+    TraceSpec spec = make_trace(5);
+    spec.format_version = version;
+    EXPECT_EQ(read_trace(write(spec)).attributes.format_version, version);
+  }
 }
 
 TEST_F(ReadTraceTest, TimeNotStrictlyIncreasingIsAnError) {

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "aic/control/sampled_controller.hpp"
 #include "aic/simulation/paper_tests.hpp"
 #include "aic/simulation/run.hpp"
+#include "aic/simulation/sensors.hpp"
 
 namespace {
 
@@ -193,6 +195,67 @@ TEST(SampledController, ImpedanceFilterUpdateIsTheExactSolutionForAHeldForce) {
   EXPECT_NEAR(axis.input[0], x_exact, 1e-12 * std::max(1.0, std::abs(x_exact)) + 1e-15);
   // Starting at x = 1 at rest with f = K_d held is the equilibrium: Φ00 + Γ0 K_d = 1.
   EXPECT_NEAR(axis.transition(0, 0), 1.0 - kd * x_exact, 1e-12);
+}
+
+}  // namespace
+
+namespace {
+
+using aic::simulation::NormalSource;
+using aic::simulation::SensorParameters;
+using aic::simulation::Sensors;
+
+TEST(NormalSource, IsReproducibleAndStandard) {
+  NormalSource a(42), b(42), c(43);
+  double sum = 0.0, sum_sq = 0.0;
+  const int count = 200000;
+  bool differs = false;
+  for (int i = 0; i < count; ++i) {
+    const double x = a.next();
+    ASSERT_EQ(x, b.next());
+    if (x != c.next()) differs = true;
+    sum += x;
+    sum_sq += x * x;
+  }
+  EXPECT_TRUE(differs);
+  EXPECT_NEAR(sum / count, 0.0, 0.01);      // σ of the mean: 0.0022
+  EXPECT_NEAR(sum_sq / count, 1.0, 0.015);  // σ of the variance: 0.0032
+}
+
+TEST(Sensors, IdealSensorsReadTheTrueSignals) {
+  const auto plant = aic::simulation::paper::plant();
+  Sensors<Arm> s(SensorParameters<Arm>{}, 1e-3, plant);
+  const Arm::JointVector q{0.3, -1.1}, qd{0.2, 0.4};
+  const Arm::TaskVector f{1.5, -2.0};
+  const auto y = s.sample(q, qd, f);
+  EXPECT_EQ(y.q, q);
+  EXPECT_EQ(y.qd, qd);
+  EXPECT_EQ(y.contact_force, f);
+  EXPECT_EQ(y.x, Arm::forward_kinematics(Arm::configure(q), plant.kinematic_parameters));
+}
+
+TEST(Sensors, EncoderAndForceQuantizationAndTheDifferencedVelocity) {
+  const auto plant = aic::simulation::paper::plant();
+  SensorParameters<Arm> p;
+  p.encoder_counts = 1000;
+  p.velocity_by_difference = true;
+  p.force_bias << 0.1, -0.1;
+  p.force_resolution = 0.25;
+  const double period = 1e-3;
+  Sensors<Arm> s(p, period, plant);
+  const double quantum = 2.0 * std::numbers::pi / 1000.0;
+  const Arm::JointVector q0{0.3001, -1.1}, q1{0.3101, -1.0995};
+  const auto y0 = s.sample(q0, Arm::JointVector::Zero(), Arm::TaskVector{1.0, 1.3});
+  const auto y1 = s.sample(q1, Arm::JointVector::Zero(), Arm::TaskVector{1.0, 1.3});
+  for (const auto& [y, q] : {std::pair{y0, q0}, std::pair{y1, q1}}) {
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_DOUBLE_EQ(y.q[i], quantum * std::round(y.q[i] / quantum));
+      EXPECT_LE(std::abs(y.q[i] - q[i]), 0.5 * quantum);
+    }
+  }
+  EXPECT_EQ(y0.qd, Arm::JointVector::Zero());  // no previous sample
+  EXPECT_EQ(y1.qd, ((y1.q - y0.q) / period).eval());
+  EXPECT_EQ(y1.contact_force, (Arm::TaskVector{1.0, 1.25}));  // 1.1 → 1.0, 1.2 → 1.25
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 # End-to-end tests through the built aic-sim binary.
-add_executable(e2e_tests aic_sim_cli_test.cpp paper_claims_test.cpp step_size_test.cpp)
+add_executable(e2e_tests aic_sim_cli_test.cpp paper_claims_test.cpp step_size_test.cpp
+  digital_test.cpp)
 target_link_libraries(e2e_tests PRIVATE aic::io GTest::gtest_main aic_warnings aic_sanitizers)
 target_compile_definitions(e2e_tests PRIVATE
   AIC_SIM="$<TARGET_FILE:aic-sim>"

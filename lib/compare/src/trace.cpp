@@ -62,10 +62,10 @@ TraceAttributes read_attributes(const H5::H5File& h5, const std::string& file) {
   }
   long long version_value = 0;
   version.read(H5::PredType::NATIVE_LLONG, &version_value);
-  if (version_value != kSupportedFormatVersion) {
+  if (version_value < kOldestFormatVersion || version_value > kSupportedFormatVersion) {
     throw Error(file + ": unsupported format_version " + std::to_string(version_value) +
-                " (this aic-compare reads version " + std::to_string(kSupportedFormatVersion) +
-                ")");
+                " (this aic-compare reads versions " + std::to_string(kOldestFormatVersion) +
+                " to " + std::to_string(kSupportedFormatVersion) + ")");
   }
   attributes.format_version = version_value;
   attributes.software_version = string_attribute(h5, file, "software_version");

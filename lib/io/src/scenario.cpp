@@ -637,6 +637,7 @@ class SemanticChecks {
     acceleration(s.controller);
     simulation(s.simulation);
     sampling(s.controller, s.simulation);
+    sensors(s.sensors);
     if (auto* wall = std::get_if<Wall>(&s.environment)) normalise(wall->normal);
   }
 
@@ -767,6 +768,19 @@ class SemanticChecks {
       add("simulation.time_step", "simulation.time_step",
           "must be ≤ simulation.duration = " + text::number(s.duration) + ", got " +
               text::number(s.time_step));
+    }
+  }
+
+  // Sensors sample at T_s; a noise on a differenced velocity has no meaning.
+  void sensors(const Sensors& sn) {
+    if (reader_.present("sensors") && !reader_.present("controller.sample_period")) {
+      add("sensors", "sensors",
+          "only allowed with controller.sample_period (sensors sample at T_s)");
+    }
+    if (reader_.present("sensors.velocity_noise") && sn.joint_velocity &&
+        *sn.joint_velocity == VelocitySensor::difference) {
+      add("sensors.velocity_noise", "sensors.velocity_noise",
+          "only allowed with sensors.joint_velocity measured");
     }
   }
 
@@ -969,12 +983,22 @@ class ScenarioWriter {
   std::string text() const { return out_.str(); }
 
   void section(std::string_view key, Presence, std::string_view doc, const auto& body) {
+    // A section whose keys are all absent (an optional section left out) is not written.
+    const std::string before = out_.str();
+    const bool was_first = first_;
+    const int lines_before = lines_;
     if (indent_ == 0 && !first_) out_ << '\n';
     first_ = false;
     line(std::string(key) + ":", std::string(doc));
     indent_ += 2;
     body();
     indent_ -= 2;
+    if (lines_ == lines_before + 1) {
+      out_.str(before);
+      out_.seekp(0, std::ios_base::end);
+      first_ = was_first;
+      lines_ = lines_before;
+    }
   }
 
   void value(std::string_view key, double v, const Spec& spec) {
@@ -1043,10 +1067,12 @@ class ScenarioWriter {
       l += "# " + note;
     }
     out_ << l << '\n';
+    ++lines_;
   }
 
   std::ostringstream out_;
   int indent_ = 0;
+  int lines_ = 0;
   bool first_ = true;
 };
 

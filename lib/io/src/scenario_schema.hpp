@@ -71,6 +71,11 @@ inline constexpr std::array<Choice<JacobianRate>, 2> kJacobianRates{{
      "Ĵ̇ q̇ = J̇(q, q̇; θ̂k) q̇ + Y_k(q, q̇) θ̂̇k, the total time derivative of Ĵ(q; θ̂k) with θ̂̇k "
      "of eq. (18)"},
 }};
+inline constexpr std::array<Choice<VelocitySensor>, 2> kVelocitySensors{{
+    {"measured", VelocitySensor::measured, "a velocity sensor: q̇ plus Gaussian noise"},
+    {"difference", VelocitySensor::difference,
+     "the backward difference of the sampled joint position over T_s (0 at the first sample)"},
+}};
 inline constexpr std::array<Alternative, 3> kEnvironments{{
     {"free", "no contact: f_e ≡ 0"},
     {"ring", "ring surface of eqs. (42)-(43); the arm presses outward against it"},
@@ -294,6 +299,33 @@ void describe(A& a, Controller& c) {
 }
 
 template <class A>
+void describe(A& a, Sensors& sn) {
+  a.value("encoder_counts", sn.encoder_counts,
+          Spec{"", "counts/rev",
+               "joint encoder resolution: q is read as 2π/counts · round(q counts/2π) (integer)",
+               Check::at_least_one, Presence::optional, "absent: exact q"});
+  a.choice("joint_velocity", sn.joint_velocity, kVelocitySensors,
+           Spec{"", "", "how q̇ is measured", Check::none, Presence::optional, "measured"});
+  a.value("velocity_noise", sn.velocity_noise,
+          Spec{"σ_q̇", "rad/s", "standard deviation of the velocity sensor's Gaussian noise",
+               Check::nonnegative, Presence::optional, "0", "only with joint_velocity measured"});
+  a.vector("force_noise", sn.force_noise, Dim::task,
+           Spec{"σ_f", "N", "standard deviation of the force sensor's Gaussian noise, per axis",
+                Check::nonnegative, Presence::optional, "zeros"});
+  a.vector("force_bias", sn.force_bias, Dim::task,
+           Spec{"", "N", "constant bias of the force sensor, per axis", Check::none,
+                Presence::optional, "zeros"});
+  a.value("force_resolution", sn.force_resolution,
+          Spec{"", "N", "quantum of the force reading (rounded to the nearest)", Check::positive,
+               Presence::optional, "absent: no quantization"});
+  a.value("seed", sn.seed,
+          Spec{"", "",
+               "seed of the noise generator (std::mt19937_64, Box-Muller normals): the same seed "
+               "gives the same run bit for bit (integer)",
+               Check::nonnegative, Presence::optional, "1"});
+}
+
+template <class A>
 void describe(A& a, Simulation& s) {
   a.value("duration", s.duration, Spec{"", "s", "simulated time", Check::positive});
   a.value("time_step", s.time_step,
@@ -329,6 +361,10 @@ void describe(A& a, Scenario& s) {
   });
   a.section("controller", Presence::required, "adaptive impedance controller, eq. (16)",
             [&] { describe(a, s.controller); });
+  a.section("sensors", Presence::optional,
+            "what the sampled controller measures; absent: ideal sensors (rule: only with "
+            "controller.sample_period)",
+            [&] { describe(a, s.sensors); });
   a.section("simulation", Presence::required, "integration", [&] { describe(a, s.simulation); });
   a.section("output", Presence::optional, "trace file settings; absent: defaults",
             [&] { describe(a, s.output); });

@@ -20,9 +20,9 @@ std::string utc_now() {
 }
 
 template <model::ArmModel Arm>
-std::vector<io::ChannelSpec> channel_specs() {
+std::vector<io::ChannelSpec> channel_specs(bool sampled) {
   std::vector<io::ChannelSpec> specs;
-  for (const auto& c : simulation::trace_channels<Arm>())
+  for (const auto& c : simulation::trace_channels<Arm>(sampled))
     specs.push_back(
         {c.path, static_cast<std::size_t>(c.columns), c.vector_valued, c.units, c.description});
   return specs;
@@ -35,10 +35,10 @@ class TraceObserver {
 
  public:
   TraceObserver(const Loop& loop, io::TraceWriter& writer, const ProgressCallback& progress,
-                double duration)
-      : loop_(loop), writer_(writer), progress_(progress), duration_(duration) {}
+                double duration, bool sampled)
+      : loop_(loop), writer_(writer), progress_(progress), duration_(duration), sampled_(sampled) {}
   void sample(const Loop::State& s, const Loop::Signals& sig) {
-    simulation::fill_trace_row<Arm>(loop_, s, sig, writer_.next_row());
+    simulation::fill_trace_row<Arm>(loop_, s, sig, writer_.next_row(), sampled_);
   }
   void progress(double t) {
     if (progress_) progress_(t, duration_);
@@ -49,7 +49,24 @@ class TraceObserver {
   io::TraceWriter& writer_;
   const ProgressCallback& progress_;
   double duration_;
+  bool sampled_;
 };
+
+template <model::ArmModel Arm>
+simulation::SensorParameters<Arm> sensor_parameters(const io::Sensors& s) {
+  simulation::SensorParameters<Arm> p;
+  p.encoder_counts = s.encoder_counts.value_or(0);
+  p.velocity_by_difference = s.joint_velocity == io::VelocitySensor::difference;
+  p.velocity_noise = s.velocity_noise.value_or(0.0);
+  for (int i = 0; i < Arm::kTask; ++i) {
+    const auto at = static_cast<std::size_t>(i);
+    if (s.force_noise) p.force_noise[i] = s.force_noise->at(at);
+    if (s.force_bias) p.force_bias[i] = s.force_bias->at(at);
+  }
+  p.force_resolution = s.force_resolution.value_or(0.0);
+  p.seed = static_cast<std::uint64_t>(s.seed.value_or(1));
+  return p;
+}
 
 template <model::ArmModel Arm>
 RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& output,
@@ -63,9 +80,10 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
 
   io::WriterOptions options;
   options.compression_level = scenario.output.compression;
-  io::TraceWriter writer(output, channel_specs<Arm>(), options);
+  const bool sampled = scenario.controller.sample_period.has_value();
+  io::TraceWriter writer(output, channel_specs<Arm>(sampled), options);
   writer.set_attribute("format", std::string("aic-trace"));
-  writer.set_attribute("format_version", std::int64_t{1});
+  writer.set_attribute("format_version", simulation::kTraceFormatVersion);
   writer.set_attribute("software_version", software_version());
   writer.set_attribute("source_revision", source_revision());
   writer.set_attribute("scenario", io::to_yaml(scenario));
@@ -75,13 +93,14 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
   run.duration = scenario.simulation.duration;
   run.time_step = scenario.simulation.time_step;
   run.decimation = scenario.output.decimation;
-  TraceObserver<Arm> observer(loop, writer, progress, run.duration);
+  TraceObserver<Arm> observer(loop, writer, progress, run.duration, sampled);
   RunReport report;
   if (const auto& period = scenario.controller.sample_period) {
-    simulation::SampledLoop<Arm> sampled(loop, run.time_step, std::llround(*period / run.time_step),
-                                         scenario.controller.sample_delay.value_or(0));
+    simulation::SampledLoop<Arm> digital(loop, run.time_step, std::llround(*period / run.time_step),
+                                         scenario.controller.sample_delay.value_or(0),
+                                         sensor_parameters<Arm>(scenario.sensors));
     report.result =
-        simulation::simulate(sampled, sampled.initial_state(q0, qd0), run, observer, stop);
+        simulation::simulate(digital, digital.initial_state(q0, qd0), run, observer, stop);
   } else {
     report.result = simulation::simulate(loop, loop.initial_state(q0, qd0), run, observer, stop);
   }

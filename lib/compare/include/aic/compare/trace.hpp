@@ -44,8 +44,10 @@ struct TraceFile {
   [[nodiscard]] const TraceDataset* find(const std::string& path) const;
 };
 
-/// The format_version this reader understands.
-inline constexpr long long kSupportedFormatVersion = 1;
+/// The format_versions this reader understands: 1, and 2 (which adds the /sensor/ channels of a
+/// sampled controller's runs; docs/hdf5-format.md).
+inline constexpr long long kOldestFormatVersion = 1;
+inline constexpr long long kSupportedFormatVersion = 2;
 
 /// Reads an aic-trace file. Throws Error, naming the file and the reason, when the file is
 /// missing or unreadable, is not HDF5, has no `format` attribute equal to "aic-trace", has an

@@ -177,6 +177,22 @@ struct Controller {
   bool operator==(const Controller&) const = default;
 };
 
+// How the joint velocity is measured: a velocity sensor (with Gaussian noise), or the backward
+// difference of the sampled (quantized) joint position over T_s.
+enum class VelocitySensor { measured, difference };
+
+// The sensors of a sampled controller; every one is ideal when its keys are absent.
+struct Sensors {
+  std::optional<int> encoder_counts;               // counts per revolution, every joint
+  std::optional<VelocitySensor> joint_velocity;    // absent: measured
+  std::optional<double> velocity_noise;            // σ (rad/s), measured velocity only
+  std::optional<std::vector<double>> force_noise;  // σ per axis [m] (N)
+  std::optional<std::vector<double>> force_bias;   // per axis [m] (N)
+  std::optional<double> force_resolution;          // quantum of the force reading (N)
+  std::optional<int> seed;                         // of the noise generator; absent: 1
+  bool operator==(const Sensors&) const = default;
+};
+
 struct Simulation {
   double duration = 0.0;   // s
   double time_step = 0.0;  // RK4 step h (s)
@@ -194,6 +210,7 @@ struct Scenario {
   Environment environment;
   Path path;
   Controller controller;
+  Sensors sensors;
   Simulation simulation;
   Output output;
   bool operator==(const Scenario&) const = default;

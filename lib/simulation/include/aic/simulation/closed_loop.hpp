@@ -54,6 +54,9 @@ class ClosedLoop {
     JointVector torque;          // τ applied to the plant
     bool saturated = false;
     typename Controller::Law law;
+    // What a sampled controller measured at its last sample (its sensors' output, held between
+    // samples); the continuous loop, whose sensors are ideal, leaves it unset.
+    typename Controller::Measurement measured;
   };
 
   ClosedLoop(model::Plant<Arm> plant, control::ControllerParameters<Arm> controller,

@@ -3,8 +3,8 @@
 // sensors, controller) composed the way a robot's control computer runs them, a
 // read / update / write cycle every sample period T_s = N h:
 //
-// - read: at t_k = k T_s the sensors sample the plant (ideal here: the true q, q̇, f_e; the task
-//   position x = K(q; θk) of the sampled q);
+// - read: at t_k = k T_s the sensors sample the plant (sensors.hpp: ideal, or quantized and
+//   noisy; the task position is x = K(q_m; θk) of the sampled q);
 // - update: the controller evaluates its law on the samples and advances its own discrete state
 //   once (control/sampled_controller.hpp);
 // - write: the command computed at t_k is applied, saturated, from t_{k+d} on (d samples of
@@ -20,6 +20,7 @@
 
 #include "aic/control/sampled_controller.hpp"
 #include "aic/simulation/closed_loop.hpp"
+#include "aic/simulation/sensors.hpp"
 
 namespace aic::simulation {
 
@@ -43,8 +44,9 @@ class SampledLoop {
 
   // `decimation`: T_s / h, a whole number ≥ 1; `delay`: whole samples ≥ 0.
   SampledLoop(const Continuous& parts, double time_step, std::int64_t decimation,
-              std::int64_t delay)
+              std::int64_t delay, const SensorParameters<Arm>& sensors = {})
       : parts_(parts),
+        sensors_(sensors, time_step * static_cast<double>(decimation), parts.plant()),
         sampled_(parts.controller(), time_step * static_cast<double>(decimation)),
         decimation_(decimation),
         delay_(delay),
@@ -75,7 +77,8 @@ class SampledLoop {
     typename Arm::TaskVector x, xd;
     environment::ContactForce contact;
     parts_.physical_plant().observe(q, qd, k, jac, x, xd, contact);
-    const typename Controller::Measurement y{q, qd, x, contact.force};
+    measured_ = sensors_.sample(q, qd, contact.force);
+    const typename Controller::Measurement& y = measured_;
     const path::PathSample desired = path::sample(parts_.desired_path(), t);
 
     // Update.
@@ -107,6 +110,7 @@ class SampledLoop {
     plant.observe(sig.q, sig.qd, k, jac, sig.x, sig.xd, sig.contact);
     sig.desired = path::sample(parts_.desired_path(), t);
     sig.law = law_;
+    sig.measured = measured_;
     sig.torque_command = command_;
     sig.torque = torque_;
     sig.saturated = saturated_;
@@ -142,6 +146,7 @@ class SampledLoop {
 
  private:
   const Continuous& parts_;
+  Sensors<Arm> sensors_;
   control::SampledController<Arm> sampled_;
   std::int64_t decimation_;
   std::int64_t delay_;
@@ -150,6 +155,7 @@ class SampledLoop {
   bool started_ = false;
   typename Controller::StateBlock next_ = Controller::StateBlock::Zero();
   typename Controller::Law law_{};
+  typename Controller::Measurement measured_{};
   JointVector command_ = JointVector::Zero();
   JointVector torque_ = JointVector::Zero();
   JointVector acceleration_used_ = JointVector::Zero();

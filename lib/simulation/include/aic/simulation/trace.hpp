@@ -3,6 +3,7 @@
 // is filled from the signals of one instant. Knows nothing of any file format: a sink writes
 // the rows.
 
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -19,11 +20,16 @@ struct Channel {
   std::string description;
 };
 
+// The trace format version these channels make (docs/hdf5-format.md). Version 2 adds the
+// /sensor/ channels of a sampled controller's runs.
+inline constexpr std::int64_t kTraceFormatVersion = 2;
+
+// `sampled`: a sampled controller's run, which also logs what it measured (/sensor/...).
 template <model::ArmModel Arm>
-std::vector<Channel> trace_channels() {
+std::vector<Channel> trace_channels(bool sampled = false) {
   constexpr int n = Arm::kJoints, m = Arm::kTask, r = Arm::kKinematicParameters,
                 p = Arm::kDynamicParameters;
-  return {
+  std::vector<Channel> channels{
       {"/time", 1, false, "s", "simulated time t"},
       {"/joint/position", n, true, "rad", "joint positions q"},
       {"/joint/velocity", n, true, "rad/s", "joint velocities qdot"},
@@ -43,12 +49,22 @@ std::vector<Channel> trace_channels() {
       {"/control/torque", n, true, "N m", "torque applied to the plant (after saturation)"},
       {"/lyapunov/V", 1, false, "J (mixed)", "Lyapunov function V, eq. (31)"},
   };
+  if (sampled) {
+    channels.push_back({"/sensor/joint_position", n, true, "rad",
+                        "joint positions the controller measured at its last sample (held)"});
+    channels.push_back({"/sensor/joint_velocity", n, true, "rad/s",
+                        "joint velocities the controller measured at its last sample (held)"});
+    channels.push_back({"/sensor/contact_force", m, true, "N",
+                        "contact force the controller measured at its last sample (held)"});
+  }
+  return channels;
 }
 
 // Writes one row (the channels' values concatenated in declaration order) into `row`.
 template <model::ArmModel Arm>
 void fill_trace_row(const ClosedLoop<Arm>& loop, const typename ClosedLoop<Arm>::State& s,
-                    const typename ClosedLoop<Arm>::Signals& sig, std::span<double> row) {
+                    const typename ClosedLoop<Arm>::Signals& sig, std::span<double> row,
+                    bool sampled = false) {
   using Loop = ClosedLoop<Arm>;
   using L = typename Loop::ControllerLayout;
   std::size_t i = 0;
@@ -70,6 +86,11 @@ void fill_trace_row(const ClosedLoop<Arm>& loop, const typename ClosedLoop<Arm>:
   put(sig.torque_command);
   put(sig.torque);
   row[i++] = loop.lyapunov(s, sig);
+  if (sampled) {
+    put(sig.measured.q);
+    put(sig.measured.qd);
+    put(sig.measured.contact_force);
+  }
 }
 
 }  // namespace aic::simulation
