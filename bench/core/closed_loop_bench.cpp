@@ -91,6 +91,25 @@ void BM_Test1WholeRunBare(benchmark::State& state) {
 }
 BENCHMARK(BM_Test1WholeRunBare)->Unit(benchmark::kMillisecond);
 
+// The same 20 s Test 1 run by the digital controller at 1 kHz (T_s = 10 h) with ideal sensors:
+// the controller's law once a sample, the plant alone in the RK4 stages.
+void BM_Test1WholeRunBareDigital1kHz(benchmark::State& state) {
+  const Loop loop = simulation::paper::test1();
+  simulation::RunOptions opt;
+  opt.duration = 20.0;
+  opt.time_step = 1e-4;
+  opt.decimation = 10;
+  NoTrace obs;
+  for (auto _ : state) {
+    simulation::SampledLoop<model::Planar2R> digital(loop, opt.time_step, 10, 0);
+    auto r = simulation::simulate(
+        digital, digital.initial_state(simulation::paper::test1_initial_joints(), {0, 0}), opt,
+        obs);
+    benchmark::DoNotOptimize(r.steps);
+  }
+}
+BENCHMARK(BM_Test1WholeRunBareDigital1kHz)->Unit(benchmark::kMillisecond);
+
 // The same run as aic-sim does it: from the shipped scenario file, with the trace written to
 // HDF5 at the default decimation and compression.
 void BM_Test1WholeRunWithTrace(benchmark::State& state) {
