@@ -62,9 +62,11 @@ sensors:
   encoder_counts: 1048576
   joint_velocity: difference
   # A 6-axis force/torque sensor of the ATI Mini45 class: its datasheet resolution in Fx, Fy is
-  # of the order of 1/16 to 1/8 N; the noise (σ) and the bias are assumed of the same order.
+  # of the order of 1/16 to 1/8 N; the noise (σ) is assumed of the same order. The sensor is
+  # tared before the run: a bias left in drives x_fe without bound where K_d = B_d = 0, as in
+  # Test 1 (README, "Digital controller").
   force_noise: [0.06, 0.06]             # σ per axis (N)
-  force_bias: [0.1, -0.1]               # N
+  force_bias: [0.0, 0.0]                # N
   force_resolution: 0.0625              # N (1/16 N)
   seed: 1
 
