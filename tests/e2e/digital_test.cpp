@@ -52,9 +52,14 @@ TEST(DigitalRun, TheSameSeedGivesTheSameFileAndAnotherSeedChangesOnlyTheNoisyCha
   const auto a = run_digital(kDigital2, "seed_a", with(noisy, "7"));
   const auto b = run_digital(kDigital2, "seed_b", with(noisy, "7"));
   const auto c = run_digital(kDigital2, "seed_c", with(noisy, "8"));
+  // Every trace dataset, bit for bit (the summary holds the wall time).
+  int compared = 0;
   for (const auto& path : a.datasets()) {
+    if (path.rfind("/summary/", 0) == 0) continue;
     EXPECT_EQ(a.read(path).values, b.read(path).values) << path;
+    ++compared;
   }
+  EXPECT_EQ(compared, 18);
   EXPECT_NE(a.read("/sensor/joint_velocity").values, c.read("/sensor/joint_velocity").values);
   EXPECT_NE(a.read("/sensor/contact_force").values, c.read("/sensor/contact_force").values);
   EXPECT_EQ(a.read("/time").values, c.read("/time").values);
