@@ -77,6 +77,33 @@ TEST(NoAllocation, Test2WithTheTotalJacobianRateDoesNotAllocate) {
       loop, loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
 }
 
+// The sampled loop with noisy, quantized sensors and a delay: its samples and steps allocate
+// nothing either (its delay line is sized when it is built).
+TEST(NoAllocation, SampledLoopWithSensorsAndDelayStepsDoNotAllocate) {
+  using Sampled = simulation::SampledLoop<model::Planar2R>;
+  const Loop parts = simulation::paper::test2();
+  simulation::SensorParameters<model::Planar2R> sensors;
+  sensors.encoder_counts = 1 << 20;
+  sensors.velocity_noise = 0.01;
+  sensors.force_noise << 0.06, 0.06;
+  sensors.force_resolution = 0.0625;
+  Sampled loop(parts, 1e-4, 10, 1, sensors);
+  Loop::State s = loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0});
+  simulation::Rk4<Loop::State> rk4;
+  Loop::State k1;
+  Loop::Signals sig;
+  auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
+  const long before = g_allocations.load();
+  for (int k = 0; k < 1000; ++k) {
+    loop.before_step(k, k * 1e-4, s);
+    loop.evaluate(k * 1e-4, s, k1, sig);
+    (void)loop.lyapunov(s, sig);
+    rk4.step_from(f, k * 1e-4, s, 1e-4, k1);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(s.allFinite());
+}
+
 TEST(NoAllocation, CounterSeesAnAllocation) {
   // The check above can fail: an allocation is counted.
   const long before = g_allocations.load();
