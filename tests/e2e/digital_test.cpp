@@ -113,3 +113,38 @@ TEST(DigitalRun, SensorsWithoutASamplePeriodAndANegativeNoiseAreErrors) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace e2e;
+
+TEST(DigitalRun, TheExactAccelerationSourceWithASamplePeriodIsAnError) {
+  const auto dir = temp_dir("exact_source");
+  const auto r = run({config("configs/digital/test1_1khz.yaml"), "-o", (dir / "x.h5").string(),
+                      "--set", "controller.acceleration_source=exact"},
+                     dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("controller.sample_period: needs controller.acceleration_source filtered"),
+            std::string::npos)
+      << r.err;
+}
+
+// Test 2 with ideal sensors at 500 Hz diverges after about a second (README, "Digital
+// controller"): exit 1, a readable trace saying when.
+TEST(DigitalRun, ATooLongSamplePeriodReportsDivergedWithTheTime) {
+  const auto dir = temp_dir("digital_diverged");
+  const auto out = (dir / "d.h5").string();
+  const auto r = run({config("configs/paper/test2_ring_contact.yaml"), "-o", out, "--set",
+                      "simulation.duration=2", "--set", "controller.sample_period=0.002", "-q"},
+                     dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const aic::io::TraceFile f(out);
+  EXPECT_EQ(f.attribute("status"), "diverged");
+  EXPECT_NE(f.attribute("status_message").find("t = "), std::string::npos)
+      << f.attribute("status_message");
+  const auto t = f.read("/time").values;
+  EXPECT_LT(t.back(), 2.0);
+  EXPECT_GT(t.back(), 0.5);
+}
+
+}  // namespace
