@@ -146,14 +146,19 @@ TEST(SampledLoop, ApproachesTheContinuousLoopAtFirstOrderInTheSamplePeriod) {
   const double e8 = distance_to_continuous(8, continuous, duration);
   const double e4 = distance_to_continuous(4, continuous, duration);
   const double e2 = distance_to_continuous(2, continuous, duration);
+  // Measured (h = 0.1 ms, 0.5 s of Test 1): 2.23 from 16 h to 8 h and 2.10 from 8 h to 4 h
+  // (not yet asymptotic), 1.00 from 4 h to 2 h: the first order that zero-order hold and forward
+  // Euler predict.
+  int pair = 0;
   for (auto [coarse, fine] : {std::pair{e16, e8}, {e8, e4}, {e4, e2}}) {
     const double order = std::log2(coarse / fine);
-    // Measured (h = 0.1 ms, 0.5 s of Test 1): 0.8 to 1.25 from 16 h to 8 h, 2.2 from 8 h to 4 h,
-    // 2.1 from 4 h to 2 h: at least the first order predicted.
+    RecordProperty("order_" + std::to_string(pair++), std::to_string(order));
     EXPECT_GT(order, 0.8) << coarse << " vs " << fine;
     EXPECT_LT(order, 2.6) << coarse << " vs " << fine;
-    EXPECT_LT(fine, coarse);
   }
+  const double finest = std::log2(e4 / e2);
+  EXPECT_GT(finest, 0.8);
+  EXPECT_LT(finest, 1.25);
   EXPECT_LT(e2, 1e-3);
 }
 
