@@ -38,7 +38,7 @@ simulation::RunResult run(L& loop, Recorder& rec, double duration, std::int64_t 
 
 // The command the sampled controller computed at the sample whose law `sig` holds.
 Arm::JointVector computed_command(const Loop::Signals& sig) {
-  return sig.law.torque_base + sig.law.acceleration_gain * sig.law.filtered_acceleration;
+  return Loop::Controller::command(sig.law, sig.law.filtered_acceleration);
 }
 
 TEST(SampledLoop, TorqueIsHeldConstantWithinEverySamplePeriod) {

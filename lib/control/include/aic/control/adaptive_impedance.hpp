@@ -210,6 +210,12 @@ class AdaptiveImpedanceController {
         velocity_filter_.rate(y.qd, s.template segment<n>(Layout::kVelocityLowPass));
   }
 
+  // The torque command of eq. (16) for the acceleration `qdd` the controller uses:
+  // τ = τ_0 + D q̈ with δ_M = D q̈ of eq. (25).
+  static JointVector command(const Law& law, const JointVector& qdd) {
+    return law.torque_base + law.acceleration_gain * qdd;
+  }
+
   // Phase two: the derivative of the controller's state, given the acceleration `qdd` that the
   // controller uses in Y_d (eq. 17): α, or the exact q̈.
   void rates(const Measurement& y, const StateView& s, const Law& law, const JointVector& qdd,

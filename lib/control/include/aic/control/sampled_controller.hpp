@@ -94,7 +94,7 @@ class SampledController {
               StateBlock& next) const {
     const typename Controller::StateView view(s.data());
     controller_.torque(y, ref, view, law);
-    torque_command = law.torque_base + law.acceleration_gain * law.filtered_acceleration;
+    torque_command = Controller::command(law, law.filtered_acceleration);
     StateBlock rate;
     controller_.rates(y, view, law, law.filtered_acceleration,
                       typename Controller::RateView(rate.data()));

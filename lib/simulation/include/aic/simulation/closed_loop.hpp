@@ -109,7 +109,7 @@ class ClosedLoop {
 
     if (controller_.parameters().acceleration_source == control::AccelerationSource::kFiltered) {
       sig.acceleration_used = law.filtered_acceleration;
-      sig.torque_command = law.torque_base + law.acceleration_gain * sig.acceleration_used;
+      sig.torque_command = Controller::command(law, sig.acceleration_used);
       sig.saturated = physical_.saturate(sig.torque_command, sig.torque);
       sig.acceleration = inertia.inverse() * (sig.torque - passive);
     } else {
@@ -117,7 +117,7 @@ class ClosedLoop {
       // (M − M̂ + M̂0) q̈ = τ_0 − passive. When saturation clips τ, the plant's q̈ is recomputed
       // from the clipped torque and the controller keeps using it.
       sig.acceleration = (inertia - law.acceleration_gain).inverse() * (law.torque_base - passive);
-      sig.torque_command = law.torque_base + law.acceleration_gain * sig.acceleration;
+      sig.torque_command = Controller::command(law, sig.acceleration);
       sig.saturated = physical_.saturate(sig.torque_command, sig.torque);
       if (sig.saturated) sig.acceleration = inertia.inverse() * (sig.torque - passive);
       sig.acceleration_used = sig.acceleration;
