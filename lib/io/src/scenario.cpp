@@ -660,6 +660,8 @@ class SemanticChecks {
     derivative_gain(s.controller);
     acceleration(s.controller);
     simulation(s.simulation);
+    sampling(s.controller, s.simulation);
+    sensors(s.sensors);
     if (auto* wall = std::get_if<Wall>(&s.environment)) normalise(wall->normal);
   }
 
@@ -790,6 +792,53 @@ class SemanticChecks {
       add("simulation.time_step", "simulation.time_step",
           "must be ≤ simulation.duration = " + text::number(s.duration) + ", got " +
               text::number(s.time_step));
+    }
+  }
+
+  // Sensors sample at T_s; a noise on a differenced velocity has no meaning.
+  void sensors(const Sensors& sn) {
+    if (reader_.present("sensors") && !reader_.present("controller.sample_period")) {
+      add("sensors", "sensors",
+          "only allowed with controller.sample_period (sensors sample at T_s)");
+    }
+    if (reader_.present("sensors.velocity_noise") && sn.joint_velocity &&
+        *sn.joint_velocity == VelocitySensor::difference) {
+      add("sensors.velocity_noise", "sensors.velocity_noise",
+          "only allowed with sensors.joint_velocity measured");
+    }
+  }
+
+  static std::string steps_text(double ratio) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", ratio);
+    return buf;
+  }
+
+  // The digital controller's keys: T_s = N h with N whole, the delay only with T_s, and the
+  // filtered acceleration (a sampled controller cannot know q̈).
+  void sampling(const Controller& c, const Simulation& s) {
+    const std::string period = "controller.sample_period";
+    const std::string delay = "controller.sample_delay";
+    if (!reader_.present(period)) {
+      if (reader_.present(delay)) add(delay, delay, "only allowed with " + period);
+      return;
+    }
+    if (!ok({"controller.sample_period"}) || !c.sample_period) return;
+    if (reader_.present("controller.acceleration_source") &&
+        ok({"controller.acceleration_source"}) &&
+        c.acceleration_source != AccelerationSource::filtered) {
+      add(period, period,
+          "needs controller.acceleration_source filtered: a sampled controller cannot measure "
+          "the plant's joint acceleration");
+    }
+    if (!reader_.present("simulation.time_step") || !ok({"simulation.time_step"})) return;
+    const double ratio = *c.sample_period / s.time_step;
+    const double whole = std::round(ratio);
+    if (!(whole >= 1.0) || std::abs(ratio - whole) > 1e-9 * whole) {
+      add(period, period,
+          "must be a whole multiple of simulation.time_step = " + text::number(s.time_step) +
+              ", got " + text::number(*c.sample_period) + " (" + steps_text(ratio) +
+              " time steps)");
     }
   }
 
@@ -958,12 +1007,22 @@ class ScenarioWriter {
   std::string text() const { return out_.str(); }
 
   void section(std::string_view key, Presence, std::string_view doc, const auto& body) {
+    // A section whose keys are all absent (an optional section left out) is not written.
+    const std::string before = out_.str();
+    const bool was_first = first_;
+    const int lines_before = lines_;
     if (indent_ == 0 && !first_) out_ << '\n';
     first_ = false;
     line(std::string(key) + ":", std::string(doc));
     indent_ += 2;
     body();
     indent_ -= 2;
+    if (lines_ == lines_before + 1) {
+      out_.str(before);
+      out_.seekp(0, std::ios_base::end);
+      first_ = was_first;
+      lines_ = lines_before;
+    }
   }
 
   void value(std::string_view key, double v, const Spec& spec) {
@@ -1032,10 +1091,12 @@ class ScenarioWriter {
       l += "# " + note;
     }
     out_ << l << '\n';
+    ++lines_;
   }
 
   std::ostringstream out_;
   int indent_ = 0;
+  int lines_ = 0;
   bool first_ = true;
 };
 

@@ -20,9 +20,9 @@ std::string utc_now() {
 }
 
 template <model::ArmModel Arm>
-std::vector<io::ChannelSpec> channel_specs() {
+std::vector<io::ChannelSpec> channel_specs(bool sampled) {
   std::vector<io::ChannelSpec> specs;
-  for (const auto& c : simulation::trace_channels<Arm>())
+  for (const auto& c : simulation::trace_channels<Arm>(sampled))
     specs.push_back(
         {c.path, static_cast<std::size_t>(c.columns), c.vector_valued, c.units, c.description});
   return specs;
@@ -35,14 +35,15 @@ class TraceObserver {
 
  public:
   TraceObserver(const Loop& loop, io::TraceWriter& writer, const ProgressCallback& progress,
-                double duration, bool time_series)
+                double duration, bool time_series, bool sampled)
       : loop_(loop),
         writer_(writer),
         progress_(progress),
         duration_(duration),
-        time_series_(time_series) {}
+        time_series_(time_series),
+        sampled_(sampled) {}
   void sample(const Loop::State& s, const Loop::Signals& sig) {
-    if (time_series_) simulation::fill_trace_row<Arm>(loop_, s, sig, writer_.next_row());
+    if (time_series_) simulation::fill_trace_row<Arm>(loop_, s, sig, writer_.next_row(), sampled_);
   }
   void progress(double t) {
     if (progress_) progress_(t, duration_);
@@ -54,7 +55,24 @@ class TraceObserver {
   const ProgressCallback& progress_;
   double duration_;
   bool time_series_;
+  bool sampled_;
 };
+
+template <model::ArmModel Arm>
+simulation::SensorParameters<Arm> sensor_parameters(const io::Sensors& s) {
+  simulation::SensorParameters<Arm> p;
+  p.encoder_counts = s.encoder_counts.value_or(0);
+  p.velocity_by_difference = s.joint_velocity == io::VelocitySensor::difference;
+  p.velocity_noise = s.velocity_noise.value_or(0.0);
+  for (int i = 0; i < Arm::kTask; ++i) {
+    const auto at = static_cast<std::size_t>(i);
+    if (s.force_noise) p.force_noise[i] = s.force_noise->at(at);
+    if (s.force_bias) p.force_bias[i] = s.force_bias->at(at);
+  }
+  p.force_resolution = s.force_resolution.value_or(0.0);
+  p.seed = static_cast<std::uint64_t>(s.seed.value_or(1));
+  return p;
+}
 
 template <model::ArmModel Arm>
 RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& output,
@@ -70,16 +88,17 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
   options.compression_level = scenario.output.compression;
   // Summary only: a file without channels, holding the root attributes and /summary.
   const bool time_series = scenario.output.content == io::OutputContent::traces;
+  const bool sampled = scenario.controller.sample_period.has_value();
   io::TraceWriter writer(
-      output, time_series ? channel_specs<Arm>() : std::vector<io::ChannelSpec>{}, options);
+      output, time_series ? channel_specs<Arm>(sampled) : std::vector<io::ChannelSpec>{}, options);
   if (time_series) {
     std::vector<io::ColumnAxis> axes;
-    for (const auto& a : simulation::trace_column_axes<Arm>())
+    for (const auto& a : simulation::trace_column_axes<Arm>(sampled))
       axes.push_back({a.channel, a.dimension, a.labels});
     writer.add_dimension_scales("/time", axes);
   }
   writer.set_attribute("format", std::string("aic-trace"));
-  writer.set_attribute("format_version", std::int64_t{1});
+  writer.set_attribute("format_version", simulation::kTraceFormatVersion);
   writer.set_attribute("software_version", software_version());
   writer.set_attribute("source_revision", source_revision());
   writer.set_attribute("scenario", io::to_yaml(scenario));
@@ -89,9 +108,17 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
   run.duration = scenario.simulation.duration;
   run.time_step = scenario.simulation.time_step;
   run.decimation = scenario.output.decimation;
-  TraceObserver<Arm> observer(loop, writer, progress, run.duration, time_series);
+  TraceObserver<Arm> observer(loop, writer, progress, run.duration, time_series, sampled);
   RunReport report;
-  report.result = simulation::simulate(loop, loop.initial_state(q0, qd0), run, observer, stop);
+  if (const auto& period = scenario.controller.sample_period) {
+    simulation::SampledLoop<Arm> digital(loop, run.time_step, std::llround(*period / run.time_step),
+                                         scenario.controller.sample_delay.value_or(0),
+                                         sensor_parameters<Arm>(scenario.sensors));
+    report.result =
+        simulation::simulate(digital, digital.initial_state(q0, qd0), run, observer, stop);
+  } else {
+    report.result = simulation::simulate(loop, loop.initial_state(q0, qd0), run, observer, stop);
+  }
 
   std::vector<io::SummaryEntry> summary;
   for (const auto& m : report.result.summary)

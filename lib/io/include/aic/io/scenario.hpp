@@ -168,7 +168,29 @@ struct Controller {
   std::optional<double> acceleration_filter_time_constant;
   JacobianRate jacobian_rate = JacobianRate::held;
   InitialEstimates initial_estimates;
+  // T_s (s) of the sampled controller, a whole multiple of simulation.time_step; absent: the
+  // continuous controller.
+  std::optional<double> sample_period;
+  // Computation delay in whole samples (the torque from the samples at t_k acts from t_{k+d});
+  // only with sample_period; absent: 0.
+  std::optional<int> sample_delay;
   bool operator==(const Controller&) const = default;
+};
+
+// How the joint velocity is measured: a velocity sensor (with Gaussian noise), or the backward
+// difference of the sampled (quantized) joint position over T_s.
+enum class VelocitySensor { measured, difference };
+
+// The sensors of a sampled controller; every one is ideal when its keys are absent.
+struct Sensors {
+  std::optional<int> encoder_counts;               // counts per revolution, every joint
+  std::optional<VelocitySensor> joint_velocity;    // absent: measured
+  std::optional<double> velocity_noise;            // σ (rad/s), measured velocity only
+  std::optional<std::vector<double>> force_noise;  // σ per axis [m] (N)
+  std::optional<std::vector<double>> force_bias;   // per axis [m] (N)
+  std::optional<double> force_resolution;          // quantum of the force reading (N)
+  std::optional<int> seed;                         // of the noise generator; absent: 1
+  bool operator==(const Sensors&) const = default;
 };
 
 struct Simulation {
@@ -192,6 +214,7 @@ struct Scenario {
   Environment environment;
   Path path;
   Controller controller;
+  Sensors sensors;
   Simulation simulation;
   Output output;
   bool operator==(const Scenario&) const = default;
