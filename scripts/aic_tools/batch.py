@@ -96,7 +96,14 @@ def execute(engine, out_dir, plan, indices, jobs, stop, quiet=False):
                                                           "trace.h5"))
     command = [engine, points, "-j", str(jobs), "--stop-with-parent"]
     process = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                               text=True, bufsize=1, start_new_session=True)
+                               stderr=subprocess.PIPE, text=True, bufsize=1,
+                               start_new_session=True)
+    # The engine's own errors (it cannot write a run's files) are passed on, and a full disk
+    # among them stops the sweep as a run's full disk does.
+    engine_errors = []
+    forwarder = threading.Thread(target=_forward_errors, args=(process.stderr, engine_errors),
+                                 daemon=True)
+    forwarder.start()
     progress.running = min(jobs, len(todo))
     progress.update()
     lines = queue.Queue()
@@ -131,6 +138,7 @@ def execute(engine, out_dir, plan, indices, jobs, stop, quiet=False):
             note = None
             if status != "completed":
                 progress.failed += 1
+                progress.diverged += status == "diverged"
                 note = f"aic-sweep: run {run['name']}: {status}: {message}"
             progress.update(note, finished=True)
             if status == "failed" and runsmod.is_disk_full(message) and disk_full is None:
@@ -148,6 +156,11 @@ def execute(engine, out_dir, plan, indices, jobs, stop, quiet=False):
             _signal(process, signal.SIGKILL)
             process.wait()
         progress.close()
+        forwarder.join(timeout=5)
+        if disk_full is None:
+            full = [line for line in engine_errors if runsmod.is_disk_full(line)]
+            if full:
+                disk_full = f"the disk is full ({full[0].strip()})"
         try:
             os.unlink(points)
         except OSError:
@@ -155,6 +168,13 @@ def execute(engine, out_dir, plan, indices, jobs, stop, quiet=False):
     if stop.requested and process.returncode != 0 and not quiet:
         sys.stderr.write("aic-sweep: stopped; the runs under way are marked interrupted\n")
     return runsmod.Outcome(len(todo), skipped, stop.requested, disk_full)
+
+
+def _forward_errors(stream, kept):
+    for line in stream:
+        kept.append(line)
+        sys.stderr.write(line)
+        sys.stderr.flush()
 
 
 def _read_lines(stream, lines):

@@ -120,13 +120,13 @@ class FullDisk(unittest.TestCase):
     def setUp(self):
         self.folder = common.scratch("full-disk-sweep")
         self.disk = os.path.join(self.folder, "disk")
-        why_not = mount_tmpfs(self.disk, "700k")
+        why_not = mount_tmpfs(self.disk, "850k")
         if why_not:
             self.skipTest(why_not)
         self.addCleanup(unmount, self.disk)
 
     def test_stops_on_full_disk_keeps_results_whole_and_resume_completes(self):
-        # Four 1 s runs of about 260 kB each on 700 kB: two fit, the third fills the disk.
+        # Four 1 s runs of about 335 kB each on 850 kB: two fit, the third fills the disk.
         spec = sweep_file(self.folder, "kd.yaml", "[1500.0, 2000.0, 2500.0, 3000.0]", 1.0)
         reference = os.path.join(self.folder, "reference")
         sweep(spec, reference, "-j", "1", check=0)

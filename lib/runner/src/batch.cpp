@@ -1,10 +1,14 @@
 #include "aic/runner/batch.hpp"
 
+#include <fcntl.h>
 #include <sched.h>
 #include <unistd.h>
 
+#include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <mutex>
@@ -73,21 +77,33 @@ std::string quoted(const std::string& word) {
   return out + "'";
 }
 
-// Writes `text` to `path` through a temporary file and a rename.
+// The operating system's reason for `error`, as aic-sim words it ("no space left on device").
+std::string os_reason(int error) {
+  std::string reason = std::strerror(error);
+  if (!reason.empty())
+    reason[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(reason[0])));
+  return reason;
+}
+
+// Writes `text` to `path` through a temporary file and a rename; throws naming the file and the
+// operating system's reason (the sweep stops on a full disk by that reason).
 void write_atomically(const std::filesystem::path& path, const std::string& text) {
   std::filesystem::path temporary = path;
   temporary += ".tmp-" + std::to_string(::getpid()) + "." + std::to_string(::gettid());
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(temporary, ec);
-      throw std::runtime_error("cannot write " + path.string());
-    }
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  int error = fd < 0 ? errno : 0;
+  for (std::size_t written = 0; error == 0 && written < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+    if (n < 0 && errno != EINTR) error = errno;
+    if (n > 0) written += static_cast<std::size_t>(n);
   }
-  std::filesystem::rename(temporary, path);
+  if (fd >= 0 && ::close(fd) != 0 && error == 0) error = errno;
+  if (error == 0 && ::rename(temporary.c_str(), path.c_str()) != 0) error = errno;
+  if (error != 0) {
+    std::error_code ec;
+    std::filesystem::remove(temporary, ec);
+    throw std::runtime_error("cannot write " + path.string() + ": " + os_reason(error));
+  }
 }
 
 // aic-sim runs in the point's folder with -o trace.h5 and its messages say 'trace.h5'; the
@@ -184,7 +200,8 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
     outcome = {"config_error", 2, last_line(errors), 0.0};
   } catch (const io::WriteError& e) {
     errors = std::string("aic-sim: ") + e.what() + "\n";
-    outcome = {"failed", 1, e.what(), 0.0};
+    outcome = {"failed", 1, e.what(), 0.0,
+               e.error_number() == ENOSPC || e.error_number() == EDQUOT};
   } catch (const io::IoError& e) {
     errors = std::string("aic-sim: ") + e.what() + "\n";
     outcome = {"config_error", 2, last_line(errors), 0.0};
@@ -210,13 +227,15 @@ std::size_t run_batch(const std::vector<BatchPoint>& points, unsigned threads,
                       const std::atomic<bool>* stop,
                       const std::function<void(std::size_t, const BatchOutcome&)>& done) {
   std::atomic<std::size_t> next{0}, ran{0};
+  std::atomic<bool> disk_full{false};  // every later point would fail the same way: start none
   std::mutex report;
   auto worker = [&] {
     for (;;) {
-      if (stop != nullptr && stop->load()) return;
+      if ((stop != nullptr && stop->load()) || disk_full.load()) return;
       const std::size_t i = next.fetch_add(1);
       if (i >= points.size()) return;
       const BatchOutcome outcome = run_point(points[i], stop);
+      if (outcome.disk_full) disk_full.store(true);
       ran.fetch_add(1);
       if (done) {
         const std::lock_guard<std::mutex> lock(report);

@@ -26,7 +26,8 @@ struct BatchOutcome {
   std::string status;
   int exit_code = 0;
   std::string message;
-  double elapsed = 0.0;  // s
+  double elapsed = 0.0;    // s
+  bool disk_full = false;  // the trace could not be written: no space left (ENOSPC, EDQUOT)
 };
 
 // Reads a points file: one point a line, fields separated by tabs:
@@ -42,7 +43,8 @@ std::vector<BatchPoint> read_points(const std::filesystem::path& file);
 BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop);
 
 // Runs the points on `threads` threads (each takes the next point not yet started). After
-// `stop` is set no point starts; the running ones end as interrupted. `done` is called (from
+// `stop` is set no point starts; the running ones end as interrupted. After a point finds the
+// disk full no point starts either; the running ones finish. `done` is called (from
 // the worker threads, one at a time) after each point's result.json is written. Returns the
 // number of points run.
 std::size_t run_batch(const std::vector<BatchPoint>& points, unsigned threads,
