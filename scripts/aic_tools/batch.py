@@ -64,27 +64,8 @@ def _points_text(out_dir, plan, runs):
 def execute(engine, out_dir, plan, indices, jobs, stop, quiet=False):
     """runs.execute() through aic-batch. A run done by a build of another source revision runs
     again (its result would mix two builds)."""
-    runs = [plan["runs"][i] for i in indices]
     revision = source_revision(engine)
-    rejected = [run for run in runs if run["config_error"] is not None]
-    stale = [run for run in runs if run["config_error"] is None
-             and runsmod.is_done(out_dir, run) and not runsmod.is_done(out_dir, run, revision)]
-    todo = [run for run in runs
-            if run["config_error"] is None and not runsmod.is_done(out_dir, run, revision)]
-    skipped = len(runs) - len(todo) - len(rejected)
-    progress = runsmod.Progress(len(runs), skipped + len(rejected), quiet)
-    progress.failed = len(rejected)
-    if rejected and not quiet:
-        sys.stderr.write(f"aic-sweep: aic-sim rejects the scenario of {len(rejected)} runs "
-                         f"(config_error), e.g. {rejected[0]['name']}: "
-                         f"{rejected[0]['config_error'].splitlines()[-1]}\n")
-    if skipped and not quiet:
-        sys.stderr.write(f"aic-sweep: {skipped} of {len(runs)} runs already have a result "
-                         f"for the same scenario; not running them again\n")
-    if stale and not quiet:
-        sys.stderr.write(f"aic-sweep: {len(stale)} runs have a result of another build (source "
-                         f"revision other than {revision}); running them again\n")
-    progress.update(finished=True)
+    todo, skipped, progress = runsmod.start_runs(out_dir, plan, indices, quiet, revision)
     if not todo:
         progress.close()
         return runsmod.Outcome(0, skipped, stop.requested, None)

@@ -394,6 +394,33 @@ def is_done(out_dir, run, revision=None):
             and os.path.isfile(os.path.join(run_folder(out_dir, run), "trace.h5")))
 
 
+def start_runs(out_dir, plan, indices, quiet, revision=None):
+    """The runs of `indices` still to run, how many have a result already, and the progress
+    line, with the rejected and skipped runs said. With `revision`, a result of a build of
+    another source revision does not count (the run is to run again)."""
+    runs = [plan["runs"][i] for i in indices]
+    rejected = [run for run in runs if run["config_error"] is not None]
+    todo = [run for run in runs
+            if run["config_error"] is None and not is_done(out_dir, run, revision)]
+    skipped = len(runs) - len(todo) - len(rejected)
+    stale = 0 if revision is None else sum(
+        1 for run in todo if is_done(out_dir, run))  # done, but by another build
+    progress = Progress(len(runs), skipped + len(rejected), quiet)
+    progress.failed = len(rejected)
+    if rejected and not quiet:
+        sys.stderr.write(f"aic-sweep: aic-sim rejects the scenario of {len(rejected)} runs "
+                         f"(config_error), e.g. {rejected[0]['name']}: "
+                         f"{rejected[0]['config_error'].splitlines()[-1]}\n")
+    if skipped and not quiet:
+        sys.stderr.write(f"aic-sweep: {skipped} of {len(runs)} runs already have a result "
+                         f"for the same scenario; not running them again\n")
+    if stale and not quiet:
+        sys.stderr.write(f"aic-sweep: {stale} runs have a result of another build (source "
+                         f"revision other than {revision}); running them again\n")
+    progress.update(finished=True)
+    return todo, skipped, progress
+
+
 def record_config_error(folder, digest, code, message, pairs):
     with open(os.path.join(folder, "log.txt"), "w", encoding="utf-8") as log:
         log.write("# aic-sim --print-config with\n")
@@ -629,20 +656,7 @@ def execute(out_dir, plan, indices, jobs, stop, quiet=False):
     engine = batch.find_engine(plan["aic_sim"])
     if engine is not None:
         return batch.execute(engine, out_dir, plan, indices, jobs, stop, quiet)
-    runs = [plan["runs"][i] for i in indices]
-    rejected = [run for run in runs if run["config_error"] is not None]
-    todo = [run for run in runs if run["config_error"] is None and not is_done(out_dir, run)]
-    skipped = len(runs) - len(todo) - len(rejected)
-    progress = Progress(len(runs), skipped + len(rejected), quiet)
-    progress.failed = len(rejected)
-    if rejected and not quiet:
-        sys.stderr.write(f"aic-sweep: aic-sim rejects the scenario of {len(rejected)} runs "
-                         f"(config_error), e.g. {rejected[0]['name']}: "
-                         f"{rejected[0]['config_error'].splitlines()[-1]}\n")
-    if skipped and not quiet:
-        sys.stderr.write(f"aic-sweep: {skipped} of {len(runs)} runs already have a result "
-                         f"for the same scenario; not running them again\n")
-    progress.update(finished=True)
+    todo, skipped, progress = start_runs(out_dir, plan, indices, quiet)
     running = []
     forwarded = False
     started = 0
