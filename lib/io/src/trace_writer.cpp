@@ -363,8 +363,18 @@ void TraceWriter::fail(const std::string& doing) {
        error_number == EIO || error_number == EROFS)) {
     failure.error_number = error_number;
   }
+  // A folder removed under the writer fails whatever HDF5 was doing (creating the file, writing
+  // a chunk), often with a reason of HDF5's own: say what happened, as the rename does.
+  const std::filesystem::path folder = folder_of(final_path_);
+  std::error_code folder_ec;
+  const bool folder_gone = !std::filesystem::is_directory(folder, folder_ec);
   discard();
   closed_ = true;
+  if (folder_gone) {
+    throw WriteError("cannot write trace '" + final_path_.string() + "': " + reason_of(ENOENT) +
+                         " (the folder '" + folder.string() + "' was removed during the run)",
+                     ENOENT);
+  }
   throw WriteError("cannot write trace '" + final_path_.string() + "': " + reason_of(failure) +
                        " (" + doing + ")",
                    failure.error_number);
