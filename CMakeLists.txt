@@ -12,6 +12,11 @@ endif()
 option(AIC_BUILD_TESTS "Build the test suite" ON)
 option(AIC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(AIC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(AIC_SANITIZE_THREAD "Build with ThreadSanitizer (not with AIC_SANITIZE)" OFF)
+if(AIC_SANITIZE AND AIC_SANITIZE_THREAD)
+  message(FATAL_ERROR "AIC_SANITIZE and AIC_SANITIZE_THREAD exclude each other: "
+                      "ThreadSanitizer cannot run beside AddressSanitizer; use two build trees")
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -42,6 +47,12 @@ if(AIC_SANITIZE)
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
     -Wno-error=maybe-uninitialized)
   target_link_options(aic_sanitizers INTERFACE -fsanitize=address,undefined)
+elseif(AIC_SANITIZE_THREAD)
+  # GCC 12 warns that atomic_thread_fence is not supported by ThreadSanitizer (-Wtsan) in
+  # libstdc++ headers; the project's own code uses no fences.
+  target_compile_options(aic_sanitizers INTERFACE -fsanitize=thread -fno-omit-frame-pointer
+    -Wno-error=maybe-uninitialized -Wno-tsan)
+  target_link_options(aic_sanitizers INTERFACE -fsanitize=thread)
 endif()
 
 include(GNUInstallDirs)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing (Debian 12, as root), builds, runs every test, then
-# builds again with AddressSanitizer and UndefinedBehaviorSanitizer and runs every test once more.
+# builds again with AddressSanitizer and UndefinedBehaviorSanitizer and runs every test once more,
+# then builds the batch engine with ThreadSanitizer and runs its multi-threaded tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,3 +18,11 @@ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAIC_SANITIZE=ON
 cmake --build build-sanitize -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
+
+echo "== ThreadSanitizer build and the batch engine's tests"
+# Only what runs threads: aic-batch's thread pool (every AicBatch test runs it at -j > 1 or
+# stops it by a signal). A race makes the instrumented aic-batch exit non-zero (halt_on_error).
+cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAIC_SANITIZE_THREAD=ON -DAIC_BUILD_BENCHMARKS=OFF
+cmake --build build-tsan -j"$jobs" --target aic-sim aic-batch e2e_tests
+TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
+  ctest --test-dir build-tsan --output-on-failure -j"$jobs" -R '^AicBatch\.'
