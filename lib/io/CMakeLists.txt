@@ -1,5 +1,6 @@
-# Scenario loading (YAML) and the HDF5 trace writer/reader. Pure data and files: knows nothing of
-# the physics; the only component that links yaml-cpp and HDF5.
+# Scenario loading (YAML) and the HDF5 trace writer/reader. Data and files; of the physics it
+# uses only the arm model (header-only), to derive θk, θd from a physical description and to
+# check the initial inertia matrices. The only component that links yaml-cpp and HDF5.
 add_library(aic_io
   src/scenario.cpp
   src/trace_writer.cpp
@@ -12,5 +13,5 @@ target_include_directories(aic_io
 target_compile_features(aic_io PUBLIC cxx_std_20)
 target_include_directories(aic_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(aic_io
-  PRIVATE yaml-cpp ${HDF5_CXX_LIBRARIES} ${HDF5_CXX_HL_LIBRARIES} $<BUILD_INTERFACE:aic_warnings>
+  PRIVATE yaml-cpp aic_model ${HDF5_CXX_LIBRARIES} ${HDF5_CXX_HL_LIBRARIES} $<BUILD_INTERFACE:aic_warnings>
   PUBLIC $<BUILD_INTERFACE:aic_sanitizers>)

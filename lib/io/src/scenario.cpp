@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -16,6 +17,9 @@
 #include <system_error>
 #include <utility>
 
+#include "aic/model/physical.hpp"
+#include "aic/model/planar2r.hpp"
+#include "aic/model/planar2r_horizontal.hpp"
 #include "scenario_schema.hpp"
 #include "text.hpp"
 
@@ -646,6 +650,74 @@ class ScenarioReader {
   std::map<std::string, std::string> locations_;
 };
 
+// ---- the physics the loader needs: the derivation of θk, θd and the initial inertia -----------
+
+model::PhysicalParameters physical_parameters(const PhysicalArm& ph) {
+  model::PhysicalParameters a;
+  for (int i = 0; i < 2; ++i) {
+    const auto at = static_cast<std::size_t>(i);
+    a.link_lengths[i] = ph.link_lengths.at(at);
+    a.link_masses[i] = ph.link_masses.at(at);
+    a.centers_of_mass[i] = ph.centers_of_mass.at(at);
+    a.link_inertias[i] = ph.link_inertias.at(at);
+  }
+  if (ph.payload) {
+    a.payload_mass = ph.payload->mass;
+    a.payload_inertia = ph.payload->inertia;
+  }
+  a.gravity = ph.gravity.value_or(0.0);  // the horizontal arm has none
+  return a;
+}
+
+template <class V>
+std::vector<double> to_vector(const V& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+// θk and θd of the arm model from its physical description (the formulas: model/physical.hpp).
+std::pair<std::vector<double>, std::vector<double>> derive_base_parameters(ArmModel arm,
+                                                                           const PhysicalArm& ph) {
+  const model::PhysicalParameters a = physical_parameters(ph);
+  const std::vector<double> theta_k = to_vector(model::kinematic_parameters_of(a));
+  switch (arm) {
+    case ArmModel::planar2r_horizontal:
+      return {theta_k, to_vector(model::Planar2RHorizontal::dynamic_parameters(a))};
+    case ArmModel::planar2r:
+      break;
+  }
+  return {theta_k, to_vector(model::Planar2R::dynamic_parameters(a))};
+}
+
+// Why M(q; θd) is not positive definite ("= [[..], [..]] is not positive definite (...)"), or
+// nothing when it is. Positive definite: M11 > 0 and det M > 0 (Sylvester's criterion).
+std::optional<std::string> not_positive_definite(ArmModel arm, const std::vector<double>& theta_d,
+                                                 const std::array<double, 2>& q) {
+  const auto k = model::Planar2R::configure({q[0], q[1]});
+  Eigen::Matrix2d m;
+  if (arm == ArmModel::planar2r_horizontal) {
+    m = model::Planar2RHorizontal::inertia(
+        k, model::Planar2RHorizontal::DynamicParameters(theta_d.data()));
+  } else {
+    m = model::Planar2R::inertia(k, model::Planar2R::DynamicParameters(theta_d.data()));
+  }
+  const double det = m.determinant();
+  if (m(0, 0) > 0.0 && det > 0.0) return std::nullopt;
+  return "= [[" + text::number(m(0, 0)) + ", " + text::number(m(0, 1)) + "], [" +
+         text::number(m(1, 0)) + ", " + text::number(m(1, 1)) +
+         "]] is not positive definite (M11 = " + text::number(m(0, 0)) +
+         ", det = " + text::number(det) + "; both must be > 0)";
+}
+
+std::optional<std::array<double, 2>> inverse_kinematics(const std::vector<double>& theta_k,
+                                                        const std::vector<double>& x,
+                                                        Elbow elbow) {
+  const auto q = model::Planar2R::inverse_kinematics(
+      {x.at(0), x.at(1)}, {theta_k.at(0), theta_k.at(1)},
+      elbow == Elbow::positive ? model::Elbow::kPositive : model::Elbow::kNegative);
+  if (!q) return std::nullopt;
+  return std::array<double, 2>{(*q)[0], (*q)[1]};
+}
+
 // ---- the semantic step: rules that relate several fields --------------------------------------
 
 class SemanticChecks {
@@ -656,6 +728,8 @@ class SemanticChecks {
   void run(Scenario& s) {
     friction(s.arm.friction);
     initial_state();
+    arm_form(s.arm);
+    inertia_matrices(s);
     impedance(s);
     derivative_gain(s.controller);
     acceleration(s.controller);
@@ -705,6 +779,142 @@ class SemanticChecks {
           "must be absent when arm.initial.joint_position is given");
     }
   }
+
+  // ---- the arm's two forms and its physical consistency ----
+
+  // Exactly one of the base form and the physical description; the physical one's rules
+  // (centres of mass on their links, gravity only for the vertical arm) and its derivation of
+  // θk, θd (aic/model/physical.hpp).
+  void arm_form(Arm& arm) {
+    if (!reader_.present("arm")) return;
+    const bool kinematic = reader_.present("arm.kinematic_parameters");
+    const bool dynamic = reader_.present("arm.dynamic_parameters");
+    const bool physical = reader_.present("arm.physical");
+    if (!physical) {
+      arm.physical.reset();
+      for (auto [given, key] : {std::pair{kinematic, "arm.kinematic_parameters"},
+                                std::pair{dynamic, "arm.dynamic_parameters"}}) {
+        if (!given) parent_missing("arm", key, "required unless arm.physical is given");
+      }
+      return;
+    }
+    for (auto [given, key] : {std::pair{kinematic, "arm.kinematic_parameters"},
+                              std::pair{dynamic, "arm.dynamic_parameters"}}) {
+      if (given) {
+        add(key, key,
+            "not allowed together with arm.physical (give the base parameters or the physical "
+            "description, not both)");
+      }
+    }
+    PhysicalArm& ph = *arm.physical;
+    if (!reader_.present("arm.physical.payload")) ph.payload.reset();
+    if (!reader_.present("arm.physical.derived.kinematic_parameters"))
+      ph.derived_kinematic_parameters.reset();
+    if (!reader_.present("arm.physical.derived.dynamic_parameters"))
+      ph.derived_dynamic_parameters.reset();
+    const bool model_ok = ok({"arm.model"});
+    const bool vertical = arm.model == ArmModel::planar2r;
+    if (model_ok && !vertical && reader_.present("arm.physical.gravity")) {
+      add("arm.physical.gravity", "arm.physical.gravity",
+          "must be absent for arm.model " + std::string(to_string(arm.model)) +
+              " (gravity is normal to the plane of motion)");
+    } else if (model_ok && vertical && !ph.gravity) {
+      ph.gravity = kStandardGravity;
+    }
+    bool consistent = true;
+    if (ok({"arm.physical.link_lengths", "arm.physical.centers_of_mass"}) &&
+        reader_.present("arm.physical.link_lengths") &&
+        reader_.present("arm.physical.centers_of_mass")) {
+      for (std::size_t i = 0; i < ph.link_lengths.size(); ++i) {
+        if (!(ph.centers_of_mass[i] <= ph.link_lengths[i])) {
+          const std::string idx = "[" + std::to_string(i) + "]";
+          add("arm.physical.centers_of_mass", "arm.physical.centers_of_mass" + idx,
+              "must be ≤ arm.physical.link_lengths" + idx + " = " +
+                  text::number(ph.link_lengths[i]) +
+                  " (the centre of mass lies on its link), got " +
+                  text::number(ph.centers_of_mass[i]));
+          consistent = false;
+        }
+      }
+    }
+    const bool complete = reader_.present("arm.physical.link_lengths") &&
+                          reader_.present("arm.physical.link_masses") &&
+                          reader_.present("arm.physical.centers_of_mass") &&
+                          reader_.present("arm.physical.link_inertias");
+    const bool read = ok({"arm.physical.link_lengths", "arm.physical.link_masses",
+                          "arm.physical.centers_of_mass", "arm.physical.link_inertias",
+                          "arm.physical.gravity"}) &&
+                      (!reader_.present("arm.physical.payload") ||
+                       ok({"arm.physical.payload.mass", "arm.physical.payload.inertia"}));
+    if (!consistent || !complete || !read || !model_ok || kinematic || dynamic) {
+      return;
+    }
+    auto [theta_k, theta_d] = derive_base_parameters(arm.model, ph);
+    auto compare = [&](const std::optional<std::vector<double>>& given,
+                       const std::vector<double>& derived, const char* key) {
+      if (given && *given != derived) {
+        add(key, key,
+            "must equal what the physical values give, " + text::list(derived) + ", got " +
+                text::list(*given) +
+                " (it is written for the record; remove it to derive it again)");
+      }
+    };
+    compare(ph.derived_kinematic_parameters, theta_k, "arm.physical.derived.kinematic_parameters");
+    compare(ph.derived_dynamic_parameters, theta_d, "arm.physical.derived.dynamic_parameters");
+    ph.derived_kinematic_parameters = theta_k;
+    ph.derived_dynamic_parameters = theta_d;
+    arm.kinematic_parameters = std::move(theta_k);
+    arm.dynamic_parameters = std::move(theta_d);
+    arm_parameters_derived_ = true;
+  }
+
+  // M(q(0); θd) and M(q(0); θ̂d(0)) positive definite: the plant's inertia is (every physical arm
+  // has one), and the controller inverts M̂0 = M(q; θ̂d(0)) in eqs. (17)-(18). Only the initial
+  // estimate is checked: the adaptation may take θ̂d where M̂ is indefinite later (Test 2 does).
+  void inertia_matrices(const Scenario& s) {
+    if (!ok({"arm.model"})) return;
+    const std::optional<std::array<double, 2>> q0 = initial_joint_position(s);
+    if (!q0) return;
+    const std::string at = "at q(0) = " + text::list({(*q0)[0], (*q0)[1]}) + " rad";
+    const bool plant_given =
+        arm_parameters_derived_ ||
+        (reader_.present("arm.dynamic_parameters") && ok({"arm.dynamic_parameters"}));
+    if (plant_given && !s.arm.physical) {
+      if (auto why = not_positive_definite(s.arm.model, s.arm.dynamic_parameters, *q0)) {
+        add("arm.dynamic_parameters", "arm.dynamic_parameters",
+            "M(q(0); θd) " + at + " " + *why +
+                ": no arm has such an inertia matrix (see the physical form, docs/model.md)");
+      }
+    }
+    const char* estimate = "controller.initial_estimates.dynamic";
+    if (reader_.present(estimate) && ok({estimate})) {
+      if (auto why =
+              not_positive_definite(s.arm.model, s.controller.initial_estimates.dynamic, *q0)) {
+        add(estimate, estimate,
+            "M̂0 = M(q(0); θ̂d(0)) " + at + " " + *why +
+                ": the law inverts M̂0 (eqs. 17, 18) and it must be an arm's inertia matrix");
+      }
+    }
+  }
+
+  // q(0): the joint position, or the inverse kinematics of x(0) with the true θk; nothing when
+  // a key it needs failed or x(0) is out of reach (the run's check reports that).
+  std::optional<std::array<double, 2>> initial_joint_position(const Scenario& s) const {
+    const InitialState& init = s.arm.initial;
+    if (init.joint_position && ok({"arm.initial.joint_position"})) {
+      return std::array<double, 2>{(*init.joint_position)[0], (*init.joint_position)[1]};
+    }
+    const bool lengths =
+        arm_parameters_derived_ ||
+        (reader_.present("arm.kinematic_parameters") && ok({"arm.kinematic_parameters"}));
+    if (!init.task_position || !init.elbow || !lengths ||
+        !ok({"arm.initial.task_position", "arm.initial.elbow"})) {
+      return std::nullopt;
+    }
+    return inverse_kinematics(s.arm.kinematic_parameters, *init.task_position, *init.elbow);
+  }
+
+  bool arm_parameters_derived_ = false;
 
   void impedance(const Scenario& s) {
     const Impedance& imp = s.controller.impedance;
@@ -1004,6 +1214,7 @@ namespace {
 
 class ScenarioWriter {
  public:
+  static constexpr bool kWrites = true;  // see schema::kWrites
   std::string text() const { return out_.str(); }
 
   void section(std::string_view key, Presence, std::string_view doc, const auto& body) {

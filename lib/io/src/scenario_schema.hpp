@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string_view>
 
 #include "aic/io/scenario.hpp"
@@ -141,15 +142,105 @@ void describe(A& a, InitialState& s) {
       Spec{"q̇(0)", "rad/s", "initial joint velocity", Check::none, Presence::optional, "zeros"});
 }
 
+// ---- the arm's physical description (an alternative to its base parameters) ------------------
+
+// The writer writes what a scenario holds; the reader and the documenter visit every key.
+template <class A>
+inline constexpr bool kWrites = requires { A::kWrites; };
+
+template <class A>
+void describe(A& a, Payload& p);
+template <class A>
+void describe(A& a, PhysicalArm& ph);
+
+// An optional section held in a std::optional: the reader fills a value (the semantic step
+// drops it when the section is absent), the writer writes it only when set.
+template <class A, class T>
+void describe_optional(A& a, std::optional<T>& v) {
+  if constexpr (kWrites<A>) {
+    if (v) describe(a, *v);
+  } else {
+    if (!v) v.emplace();
+    describe(a, *v);
+  }
+}
+
+template <class A>
+void describe(A& a, Payload& p) {
+  a.value("mass", p.mass, Spec{"m_p", "kg", "mass held at the tip", Check::nonnegative});
+  a.value("inertia", p.inertia,
+          Spec{"I_p", "kg m²", "its moment of inertia about the tip (0: a point mass)",
+               Check::nonnegative, Presence::optional, "0"});
+}
+
+template <class A>
+void describe(A& a, PhysicalArm& ph) {
+  a.vector("link_lengths", ph.link_lengths, Dim::joints,
+           Spec{"l", "m", "link lengths l1, l2 (= θk)", Check::positive});
+  a.vector("link_masses", ph.link_masses, Dim::joints,
+           Spec{"m", "kg", "link masses", Check::positive});
+  a.vector("centers_of_mass", ph.centers_of_mass, Dim::joints,
+           Spec{"lc",
+                "m",
+                "distance of link i's centre of mass from joint i, along the link",
+                Check::nonnegative,
+                Presence::required,
+                {},
+                "0 ≤ lc_i ≤ l_i (on the link)"});
+  a.vector("link_inertias", ph.link_inertias, Dim::joints,
+           Spec{"I", "kg m²", "moment of inertia of link i about its centre of mass",
+                Check::positive});
+  a.value("gravity", ph.gravity,
+          Spec{"g", "m/s²", "gravitational acceleration, along −x2", Check::nonnegative,
+               Presence::optional, "9.81", "planar2r only: absent for planar2r_horizontal"});
+  a.section("payload", Presence::optional, "a payload held rigidly at the tip; absent: none",
+            [&] { describe_optional(a, ph.payload); });
+  a.section(
+      "derived", Presence::optional,
+      "output only: the base parameters the physical values give (docs/model.md), written by "
+      "the resolved scenario (aic-sim --print-config) for the record; a file that gives them must "
+      "give exactly these values",
+      [&] {
+        a.vector("kinematic_parameters", ph.derived_kinematic_parameters, Dim::kinematic,
+                 Spec{"θk", "m", "derived kinematic parameters [l1, l2]", Check::none,
+                      Presence::optional, "derived"});
+        a.vector("dynamic_parameters", ph.derived_dynamic_parameters, Dim::dynamic,
+                 Spec{"θd", "N m s²/rad ×3, N m ×2", "derived dynamic parameters", Check::none,
+                      Presence::optional, "derived"});
+      });
+}
+
 template <class A>
 void describe(A& a, Arm& arm) {
   a.choice("model", arm.model, kArmModels,
            Spec{"", "", "arm model; fixes the lengths n, m, r, p of the lists", Check::none,
                 Presence::optional, "planar2r"});
-  a.vector("kinematic_parameters", arm.kinematic_parameters, Dim::kinematic,
-           Spec{"θk", "m", "true kinematic parameters (link lengths l1, l2)", Check::positive});
-  a.vector("dynamic_parameters", arm.dynamic_parameters, Dim::dynamic,
-           Spec{"θd", "N m s²/rad ×3, N m ×2", "true dynamic parameters (Table 1)"});
+  constexpr std::string_view one_form =
+      "exactly one form: kinematic_parameters with dynamic_parameters, or physical";
+  // A physical arm's resolved scenario records its base parameters under physical.derived.
+  if (!(kWrites<A> && arm.physical)) {
+    a.vector("kinematic_parameters", arm.kinematic_parameters, Dim::kinematic,
+             Spec{"θk",
+                  "m",
+                  "true kinematic parameters (link lengths l1, l2)",
+                  Check::positive,
+                  Presence::conditional,
+                  {},
+                  one_form});
+    a.vector("dynamic_parameters", arm.dynamic_parameters, Dim::dynamic,
+             Spec{"θd",
+                  "N m s²/rad ×3, N m ×2",
+                  "true dynamic parameters (Table 1)",
+                  Check::none,
+                  Presence::conditional,
+                  {},
+                  one_form});
+  }
+  a.section("physical", Presence::optional,
+            "the arm's physical description, from which θk and θd are derived (docs/model.md); "
+            "rule: given instead of arm.kinematic_parameters and arm.dynamic_parameters, never "
+            "with them",
+            [&] { describe_optional(a, arm.physical); });
   a.section("friction", Presence::optional, "plant friction; absent: disabled",
             [&] { describe(a, arm.friction); });
   a.vector("torque_limits", arm.torque_limits, Dim::joints,

@@ -64,10 +64,38 @@ struct InitialState {
   bool operator==(const InitialState&) const = default;
 };
 
+// A payload rigidly held at the tip: a mass there, with its own moment of inertia about the tip.
+struct Payload {
+  double mass = 0.0;     // m_p (kg)
+  double inertia = 0.0;  // I_p (kg m²), 0: a point mass
+  bool operator==(const Payload&) const = default;
+};
+
+// The physical description of the arm, the alternative to the base parameters θk, θd (the
+// formulas that derive them are in aic/model/physical.hpp, documented in docs/model.md).
+struct PhysicalArm {
+  std::vector<double> link_lengths;     // l [n] (m)
+  std::vector<double> link_masses;      // m [n] (kg)
+  std::vector<double> centers_of_mass;  // lc [n] (m), from joint i along link i
+  std::vector<double> link_inertias;    // I [n] (kg m²), about the centre of mass
+  std::optional<double> gravity;        // g (m/s²), planar2r only; absent: 9.81
+  std::optional<Payload> payload;       // absent: none
+  // θk and θd derived from the above: filled in by the loader and written by to_yaml for the
+  // record; a file that gives them must give the values the physical ones derive.
+  std::optional<std::vector<double>> derived_kinematic_parameters;  // θk [r] (m)
+  std::optional<std::vector<double>> derived_dynamic_parameters;    // θd [p]
+  bool operator==(const PhysicalArm&) const = default;
+};
+
+inline constexpr double kStandardGravity = 9.81;  // m/s², the value Table 1 was computed with
+
 struct Arm {
   ArmModel model = ArmModel::planar2r;
+  // The base parameters the plant uses: as given, or derived from `physical` by the loader.
   std::vector<double> kinematic_parameters;  // θk [r] (m)
   std::vector<double> dynamic_parameters;    // θd [p]
+  // Given instead of kinematic_parameters and dynamic_parameters (never with them).
+  std::optional<PhysicalArm> physical;
   Friction friction;
   std::vector<double> torque_limits;  // T [n] (N m)
   bool saturate_torque = false;       // clip τ to ±T before the plant

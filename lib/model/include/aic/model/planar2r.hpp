@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "aic/model/arm_model.hpp"
+#include "aic/model/physical.hpp"
 
 namespace aic::model {
 
@@ -144,6 +145,11 @@ struct Planar2R {
     const double q2 = std::atan2(s2, c2c);
     const double q1 = std::atan2(u, v) - std::atan2(l2 * s2, l1 + l2 * c2c);
     return JointVector{q1, q2};
+  }
+
+  // θd from the physical description (the formulas are in physical.hpp).
+  static DynamicParameters dynamic_parameters(const PhysicalParameters& a) {
+    return dynamic_parameters_of(a);
   }
 
   // det J = l1 l2 sin q2: the arm is singular (Assumption 1 fails) at q2 = 0 or π.

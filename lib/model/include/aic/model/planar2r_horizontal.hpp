@@ -66,6 +66,12 @@ struct Planar2RHorizontal {
     return Vertical::inverse_kinematics(x, th, elbow);
   }
 
+  // θd1..θd3 of the vertical arm's formulas (physical.hpp); the payload and the link masses enter
+  // only through the inertia, gravity not at all.
+  static DynamicParameters dynamic_parameters(const PhysicalParameters& a) {
+    return dynamic_parameters_of(a).head<kDynamicParameters>();
+  }
+
  private:
   static Vertical::DynamicParameters vertical(const DynamicParameters& th) {
     Vertical::DynamicParameters v;
