@@ -1,6 +1,6 @@
 // aic-sim: run one scenario YAML and write its traces to HDF5.
-// Exit codes: 0 completed; 1 the run failed (diverged or interrupted) or its trace could not be
-// written; 2 usage or config error (including an output path that cannot be used).
+// Exit codes: 0 completed; 1 the run failed (diverged, singular or interrupted) or its trace
+// could not be written; 2 usage or config error (including an output path that cannot be used).
 #include <unistd.h>
 
 #include <atomic>
@@ -55,8 +55,8 @@ int main(int argc, char** argv) {
   po::options_description visible(
       "Usage: aic-sim SCENARIO.yaml -o OUT.h5 [options]\n"
       "Runs the adaptive impedance control scenario and writes its traces to OUT.h5.\n"
-      "Exit codes: 0 completed, 1 run failed (diverged or interrupted, or the trace could not "
-      "be written), 2 usage or config error.\n\n"
+      "Exit codes: 0 completed, 1 run failed (diverged, singular or interrupted, or the trace "
+      "could not be written), 2 usage or config error.\n\n"
       "Options");
   visible.add_options()("output,o", po::value<std::string>(), "HDF5 trace file to write")(
       "set", po::value<std::vector<std::string>>()->composing(),

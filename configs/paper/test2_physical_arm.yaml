@@ -5,14 +5,18 @@ arm:
   model: planar2r                       # 2-DOF direct-drive arm of Table 1 (q = 0 hangs down)
   # The physical description of Reyes and Kelly's direct-drive arm (Reyes and Kelly,
   # Mechatronics 11 (2001) 267-282; Kelly, Santibáñez and Loría, Control of Robot Manipulators in
-  # Joint Space, Springer 2005), from which θk and θd are derived (docs/model.md). It gives
-  # Table 1 to its printed digits except θd4 = 38.4658 (38.465) and θd5 = 1.8271 (1.825).
+  # Joint Space, Springer 2005), from which θk and θd are derived (docs/model.md): θd =
+  # [2.3516, 0.0838, 0.1019, 38.4658, 1.8270] against Table 1's [2.351, 0.084, 0.102, 38.465,
+  # 1.825], within 0.0025 (the published values are rounded; see docs/model.md).
   physical:
     link_lengths: [0.45, 0.45]          # l1, l2 (m)
     link_masses: [23.902, 3.880]        # m1, m2 (kg)
     centers_of_mass: [0.091, 0.048]     # lc1, lc2 (m), from joint i along link i
     link_inertias: [1.266, 0.093]       # I1, I2 (kg m²), about each centre of mass
     gravity: 9.81                       # g (m/s²)
+    payload:                            # at the tip: none here; the Monte Carlo sweeps draw it
+      mass: 0.0                         # m_p (kg)
+      inertia: 0.0                      # I_p (kg m²) about the tip; 0: a point mass
   friction:                             # unmodelled dynamics, acts on the plant only (Section 5)
     enabled: true
     viscous: [2.288, 0.175]             # f_v (N m s/rad)

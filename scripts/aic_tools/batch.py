@@ -120,6 +120,7 @@ def execute(engine, out_dir, plan, indices, jobs, stop, quiet=False):
             if status != "completed":
                 progress.failed += 1
                 progress.diverged += status == "diverged"
+                progress.singular += status == "singular"
                 note = f"aic-sweep: run {run['name']}: {status}: {message}"
             progress.update(note, finished=True)
             if status == "failed" and runsmod.is_disk_full(message) and disk_full is None:

@@ -157,10 +157,14 @@ def _ticks(values):
 
 
 def _not_drawn(rows):
-    """'1 diverged, 2 failed (not drawn)' for the runs that did not complete, or ''."""
+    """'1 diverged, 1 singular, 2 failed (not drawn)' for the runs that did not complete, or
+    ''."""
     diverged = sum(1 for r in rows if r["status"] == "diverged")
-    other = sum(1 for r in rows if r["status"] not in ("completed", "diverged"))
+    singular = sum(1 for r in rows if r["status"] == "singular")
+    other = sum(1 for r in rows if r["status"] not in ("completed", "diverged", "singular"))
     parts = [f"{diverged} diverged"] if diverged else []
+    if singular:
+        parts.append(f"{singular} singular")
     if other:
         parts.append(f"{other} failed")
     return ", ".join(parts) + " (not drawn)" if parts else ""

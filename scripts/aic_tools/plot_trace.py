@@ -13,6 +13,13 @@ FIGURES = ("errors", "path", "kinematic_estimates", "dynamic_estimates", "contac
            "torques", "lyapunov")
 
 
+# Where the resolved scenario of an arm in physical form records θk and θd.
+DERIVED_PARAMETERS = {
+    "arm.kinematic_parameters": "arm.physical.derived.kinematic_parameters",
+    "arm.dynamic_parameters": "arm.physical.derived.dynamic_parameters",
+}
+
+
 class TraceError(Exception):
     pass
 
@@ -47,7 +54,7 @@ class Trace:
         if "time" not in self.data:
             raise TraceError(f"{path}: no /time dataset")
         self.time = self.data["time"]
-        self.diverged_at = None  # time of the last sample kept of a diverged run
+        self.diverged_at = None  # time of the last sample kept of a diverged or singular run
         self.steady_from = None  # start of the steady-state insets; None: last quarter
 
     def _rows(self, keep):
@@ -58,10 +65,10 @@ class Trace:
         self.time = self.data["time"]
 
     def drop_blown_up_tail(self):
-        """Of a diverged run, leaves out the tail from the first sample where a value is not
+        """Of a diverged (or singular) run, leaves out the tail from the first sample where a value is not
         finite or exceeds 1000 times the largest magnitude (at least 1) of its column over the
         first half of the run: the samples that would flatten every plot."""
-        if self.status != "diverged" or self.time.size < 2:
+        if self.status not in ("diverged", "singular") or self.time.size < 2:
             return
         count = self.time.shape[0]
         first_bad = count
@@ -103,10 +110,16 @@ class Trace:
         return self.data[name]
 
     def setting(self, dotted, default=None):
-        try:
-            return yamlio.lookup(self.scenario, dotted)
-        except KeyError:
-            return default
+        """A key of the run's resolved scenario; the base parameters of an arm given in
+        physical form are read from the record of their derivation."""
+        for key in (dotted, DERIVED_PARAMETERS.get(dotted)):
+            if key is None:
+                continue
+            try:
+                return yamlio.lookup(self.scenario, key)
+            except KeyError:
+                pass
+        return default
 
 
 def _text(value):
@@ -181,7 +194,7 @@ def _title(figure, trace):
 def _mark_divergence(ax, trace):
     if trace.diverged_at is not None:
         ax.axvline(trace.diverged_at, color="tab:red", lw=1.0, ls="-.", zorder=6)
-        ax.text(trace.diverged_at, 0.98, f" diverged at t = {trace.diverged_at:.6g} s",
+        ax.text(trace.diverged_at, 0.98, f" {trace.status} at t = {trace.diverged_at:.6g} s",
                 transform=ax.get_xaxis_transform(), color="tab:red", fontsize=7, ha="right",
                 va="top", rotation=90)
 

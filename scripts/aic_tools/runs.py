@@ -35,8 +35,12 @@ from . import yamlio
 
 PLAN_FORMAT = "aic-sweep-plan"
 PLAN_VERSION = 1
-FINAL_STATUSES = ("completed", "diverged")  # a rerun would give the same result
-STATUSES = ("completed", "diverged", "interrupted", "config_error", "failed", "not_run")
+FINAL_STATUSES = ("completed", "diverged", "singular")  # a rerun would give the same result
+STATUSES = ("completed", "diverged", "singular", "interrupted", "config_error", "failed",
+            "not_run")
+# The runs that ended early on their own: the state became non-finite, or a matrix the law
+# inverts became singular (aic-sim exits 1 and keeps the partial trace).
+RUN_FAILURES = ("diverged", "singular")
 INTERRUPT_GRACE = 10.0  # s between forwarding Ctrl-C to aic-sim and killing it
 
 
@@ -516,7 +520,7 @@ class Running:
         last = _last_log_line(self.folder)
         if code == 0 and status == "completed":
             outcome = "completed"
-        elif code == 1 and status in ("diverged", "interrupted"):
+        elif code == 1 and status in RUN_FAILURES + ("interrupted",):
             outcome = status
         elif code == 1 and status is None and last.startswith("aic-sim: cannot write trace"):
             # The trace could not be written (full disk, I/O error, file-size limit): aic-sim's
@@ -604,6 +608,7 @@ class Progress:
         self.done = skipped
         self.failed = 0  # every run that did not complete, the diverged ones included
         self.diverged = 0
+        self.singular = 0  # counted apart, and shown, only when there is one
         self.running = 0
         self.quiet = quiet
         self.tty = self.stream.isatty()
@@ -611,8 +616,9 @@ class Progress:
 
     def line(self):
         left = self.total - self.done - self.running
+        singular = f"{self.singular} singular, " if self.singular else ""
         return (f"aic-sweep: {self.done}/{self.total} done, {self.diverged} diverged, "
-                f"{self.failed - self.diverged} failed, "
+                f"{singular}{self.failed - self.diverged - self.singular} failed, "
                 f"{self.running} running, {left} left")
 
     def update(self, note=None, finished=False):
@@ -718,6 +724,7 @@ def execute(out_dir, plan, indices, jobs, stop, quiet=False):
                 if result["status"] != "completed":
                     progress.failed += 1
                     progress.diverged += result["status"] == "diverged"
+                    progress.singular += result["status"] == "singular"
                     note = (f"aic-sweep: run {r.run['name']}: {result['status']}: "
                             f"{result['status_message']}")
                 progress.update(note, finished=True)

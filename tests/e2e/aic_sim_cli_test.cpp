@@ -283,6 +283,55 @@ TEST(AicSimErrors, DivergingGainsExitOneAndLeaveAReadableTraceSayingDiverged) {
   for (double v : q.values) EXPECT_TRUE(std::isfinite(v));
 }
 
+// The stretched arm (q2 = 0) makes Ĵ singular at t = 0: the run ends singular, exit 1, with a
+// readable trace that says so and names the matrix, instead of running into a non-finite state.
+TEST(AicSimErrors, SingularJacobianExitsOneAndLeavesATraceSayingSingular) {
+  const auto dir = temp_dir("singular-jacobian");
+  const auto out = (dir / "out.h5").string();
+  const auto r = run({config(kTest1), "-o", out, "--set", "arm.initial.task_position=null", "--set",
+                      "arm.initial.elbow=null", "--set", "arm.initial.joint_position=[0.3, 0.0]"},
+                     dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.out.find("status: singular: the estimated Jacobian"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("aic-sim: run singular: the estimated Jacobian \u0134 = J(q; "
+                       "\u03b8\u0302k) is singular at t = 0 s"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("partial trace written to"), std::string::npos) << r.err;
+  EXPECT_EQ(produced_files(dir), std::vector<std::string>{"out.h5"});
+  const aic::io::TraceFile f(out);
+  EXPECT_EQ(f.attribute("status"), "singular");
+  EXPECT_NE(f.attribute("status_message").find("relative determinant 0 < 1e-06"),
+            std::string::npos)
+      << f.attribute("status_message");
+  const auto q = f.read("/joint/position");
+  ASSERT_EQ(q.shape.at(0), 1u);  // the singular instant only
+  for (double v : q.values) EXPECT_TRUE(std::isfinite(v));
+}
+
+// The exact-acceleration loop inverts M − M̂ + M̂0; a huge Γ_d1 drives θ̂d1 until it is singular.
+TEST(AicSimErrors, SingularExactAccelerationLoopEndsTheRunSingularWithItsTime) {
+  const auto dir = temp_dir("singular-loop");
+  const auto out = (dir / "out.h5").string();
+  const auto r = run({config("configs/paper/test1_ideal.yaml"), "-o", out, "--quiet", "--set",
+                      "controller.adaptation.dynamic_gain=[200000.0, 0.007, 0.8, 200.0, 1.5]",
+                      "--set", "simulation.duration=2"},
+                     dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("aic-sim: run singular: M \u2212 M\u0302 + M\u0302\u2080 of the "
+                       "exact-acceleration loop is singular at t = 0.7"),
+            std::string::npos)
+      << r.err;
+  const aic::io::TraceFile f(out);
+  EXPECT_EQ(f.attribute("status"), "singular");
+  const auto t = f.read("/time");
+  ASSERT_GE(t.shape.at(0), 2u);
+  EXPECT_GT(t.values.back(), 0.7);
+  EXPECT_LT(t.values.back(), 0.8);
+  for (const char* name : {"/joint/position", "/joint/velocity", "/estimate/dynamic"})
+    for (double v : f.read(name).values) EXPECT_TRUE(std::isfinite(v)) << name;
+}
+
 TEST(AicSimErrors, InterruptLeavesAReadableTraceSayingInterrupted) {
   const auto dir = temp_dir("interrupt");
   const auto out = dir / "out.h5";

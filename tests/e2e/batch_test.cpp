@@ -148,6 +148,22 @@ TEST(AicBatch, RejectedAndDivergedPointsAreRecordedAsAicSimEndsThem) {
   EXPECT_EQ(aic::io::TraceFile(dir / "diverged" / "trace.h5").attribute("status"), "diverged");
 }
 
+// A point whose Ĵ is singular ends as aic-sim ends it: status singular, exit code 1, its trace.
+TEST(AicBatch, SingularPointIsRecordedAsAicSimEndsIt) {
+  const auto dir = temp_dir("batch-singular");
+  const auto points = write_points(
+      dir, config(kTest1),
+      {{"singular",
+        {"arm.initial.task_position=null", "arm.initial.elbow=null",
+         "arm.initial.joint_position=[0.3, 0.0]"}}});
+  const auto r = run_batch({points.string()}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string result = slurp(dir / "singular" / "result.json");
+  EXPECT_EQ(json_field(result, "status"), "singular") << result;
+  EXPECT_EQ(json_field(result, "exit_code"), "1");
+  EXPECT_EQ(aic::io::TraceFile(dir / "singular" / "trace.h5").attribute("status"), "singular");
+}
+
 TEST(AicBatch, SigtermKeepsFinishedPointsMarksRunningOnesInterruptedAndStartsNoMore) {
   const auto dir = temp_dir("batch-sigterm");
   const std::string longer = "simulation.duration=5000";  // minutes of work: stopped long before

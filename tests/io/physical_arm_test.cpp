@@ -131,13 +131,14 @@ TEST(PhysicalArm, HorizontalArmDerivesThreeParametersAndTakesNoGravity) {
   const Scenario vertical = parse_scenario(Text{}.str(), "s.yaml");
   for (std::size_t i = 0; i < 3; ++i)
     EXPECT_EQ(s.arm.dynamic_parameters[i], vertical.arm.dynamic_parameters[i]);
-  EXPECT_EQ(problems_of(Text{}.insert_after(1, "  model: planar2r_horizontal")
-                            .insert_after(7, "    gravity: 9.81"),
-                        {"controller.adaptation.dynamic_gain=[1, 1, 1]",
-                         "controller.initial_estimates.dynamic=[2.0, 0.15, 0.15]"}),
-            (std::vector<std::string>{
-                "s.yaml:8:14: arm.physical.gravity: must be absent for arm.model "
-                "planar2r_horizontal (gravity is normal to the plane of motion)"}));
+  EXPECT_EQ(
+      problems_of(Text{}
+                      .insert_after(1, "  model: planar2r_horizontal")
+                      .insert_after(7, "    gravity: 9.81"),
+                  {"controller.adaptation.dynamic_gain=[1, 1, 1]",
+                   "controller.initial_estimates.dynamic=[2.0, 0.15, 0.15]"}),
+      (std::vector<std::string>{"s.yaml:8:14: arm.physical.gravity: must be absent for arm.model "
+                                "planar2r_horizontal (gravity is normal to the plane of motion)"}));
 }
 
 TEST(PhysicalArm, BothFormsAreAnError) {
@@ -145,12 +146,11 @@ TEST(PhysicalArm, BothFormsAreAnError) {
             (std::vector<std::string>{
                 "s.yaml:2:25: arm.kinematic_parameters: not allowed together with arm.physical "
                 "(give the base parameters or the physical description, not both)"}));
-  EXPECT_EQ(
-      problems_of(Text{}, {"arm.dynamic_parameters=[2.351, 0.084, 0.102, 38.465, 1.825]"}),
-      (std::vector<std::string>{
-          "--set arm.dynamic_parameters=[2.351, 0.084, 0.102, 38.465, 1.825]: "
-          "arm.dynamic_parameters: not allowed together with arm.physical (give the base "
-          "parameters or the physical description, not both)"}));
+  EXPECT_EQ(problems_of(Text{}, {"arm.dynamic_parameters=[2.351, 0.084, 0.102, 38.465, 1.825]"}),
+            (std::vector<std::string>{
+                "--set arm.dynamic_parameters=[2.351, 0.084, 0.102, 38.465, 1.825]: "
+                "arm.dynamic_parameters: not allowed together with arm.physical (give the base "
+                "parameters or the physical description, not both)"}));
 }
 
 TEST(PhysicalArm, NeitherFormIsAnError) {
@@ -165,7 +165,8 @@ TEST(PhysicalArm, CentreOfMassOnItsLinkAtBothEnds) {
   // On the edges: lc = 0 (at the joint) and lc = l (at the next joint) are allowed.
   EXPECT_TRUE(problems_of(Text{}.replace(5, "    centers_of_mass: [0.0, 0.45]")).empty());
   // Just inside.
-  EXPECT_TRUE(problems_of(Text{}.replace(5, "    centers_of_mass: [1.0e-12, 0.449999999]")).empty());
+  EXPECT_TRUE(
+      problems_of(Text{}.replace(5, "    centers_of_mass: [1.0e-12, 0.449999999]")).empty());
   // Just outside, beyond the tip and behind the joint.
   const double beyond = std::nextafter(0.45, 1.0);
   EXPECT_EQ(problems_of(Text{}.replace(5, "    centers_of_mass: [0.091, " + number(beyond) + "]")),
@@ -180,21 +181,22 @@ TEST(PhysicalArm, CentreOfMassOnItsLinkAtBothEnds) {
 
 TEST(PhysicalArm, MassesAndInertiasMustBePositive) {
   EXPECT_TRUE(problems_of(Text{}.replace(4, "    link_masses: [1.0e-9, 3.88]")).empty());
-  EXPECT_EQ(problems_of(Text{}.replace(4, "    link_masses: [0.0, 3.88]")),
-            (std::vector<std::string>{
-                "s.yaml:4:19: arm.physical.link_masses[0]: must be > 0, got 0"}));
+  EXPECT_EQ(
+      problems_of(Text{}.replace(4, "    link_masses: [0.0, 3.88]")),
+      (std::vector<std::string>{"s.yaml:4:19: arm.physical.link_masses[0]: must be > 0, got 0"}));
   EXPECT_EQ(problems_of(Text{}.replace(4, "    link_masses: [23.902, -1.0e-9]")),
             (std::vector<std::string>{
                 "s.yaml:4:27: arm.physical.link_masses[1]: must be > 0, got -1e-09"}));
   EXPECT_TRUE(problems_of(Text{}.replace(6, "    link_inertias: [1.266, 1.0e-9]")).empty());
-  EXPECT_EQ(problems_of(Text{}.replace(6, "    link_inertias: [1.266, 0.0]")),
-            (std::vector<std::string>{
-                "s.yaml:6:28: arm.physical.link_inertias[1]: must be > 0, got 0"}));
-  EXPECT_EQ(problems_of(Text{}.replace(3, "    link_lengths: [0.0, 0.45]")),
-            (std::vector<std::string>{
-                "s.yaml:3:20: arm.physical.link_lengths[0]: must be > 0, got 0"}));
+  EXPECT_EQ(
+      problems_of(Text{}.replace(6, "    link_inertias: [1.266, 0.0]")),
+      (std::vector<std::string>{"s.yaml:6:28: arm.physical.link_inertias[1]: must be > 0, got 0"}));
+  EXPECT_EQ(
+      problems_of(Text{}.replace(3, "    link_lengths: [0.0, 0.45]")),
+      (std::vector<std::string>{"s.yaml:3:20: arm.physical.link_lengths[0]: must be > 0, got 0"}));
   // A payload may be empty (0), never negative.
-  EXPECT_TRUE(problems_of(Text{}.insert_after(6, "    payload: {mass: 0.0, inertia: 0.0}")).empty());
+  EXPECT_TRUE(
+      problems_of(Text{}.insert_after(6, "    payload: {mass: 0.0, inertia: 0.0}")).empty());
   EXPECT_EQ(problems_of(Text{}.insert_after(6, "    payload: {mass: -1.0e-9}")),
             (std::vector<std::string>{
                 "s.yaml:7:21: arm.physical.payload.mass: must be ≥ 0, got -1e-09"}));
@@ -232,9 +234,8 @@ TEST(PhysicalArm, RecordedDerivedValuesMustMatchThePhysicalOnes) {
         << e.what();
   }
   // Removing it derives it again.
-  EXPECT_NO_THROW(parse_scenario(written, "w.yaml",
-                                 {"arm.physical.link_masses=[23.902, 4.0]",
-                                  "arm.physical.derived=null"}));
+  EXPECT_NO_THROW(parse_scenario(
+      written, "w.yaml", {"arm.physical.link_masses=[23.902, 4.0]", "arm.physical.derived=null"}));
 }
 
 // M(q(0); θd) positive definite for a base-form arm. The edge is built at q2 = 0, where
@@ -289,7 +290,8 @@ TEST(PhysicalArm, InitialEstimateInertiaMatrixPositiveDefiniteAtTheEdge) {
   const auto physical = problems_of(Text{}, {key + "[2.0, 0.15, -0.15, 30.0, 1.0]"});
   ASSERT_EQ(physical.size(), 1u);
   EXPECT_EQ(physical[0].rfind("--set " + key, 0), 0u) << physical[0];
-  EXPECT_NE(physical[0].find("at q(0) = [0, 1.5707963267948966] rad"), std::string::npos) << physical[0];
+  EXPECT_NE(physical[0].find("at q(0) = [0, 1.5707963267948966] rad"), std::string::npos)
+      << physical[0];
 }
 
 // Every shipped scenario still loads (their initial estimates included); the physical variants

@@ -709,8 +709,7 @@ std::optional<std::string> not_positive_definite(ArmModel arm, const std::vector
 }
 
 std::optional<std::array<double, 2>> inverse_kinematics(const std::vector<double>& theta_k,
-                                                        const std::vector<double>& x,
-                                                        Elbow elbow) {
+                                                        const std::vector<double>& x, Elbow elbow) {
   const auto q = model::Planar2R::inverse_kinematics(
       {x.at(0), x.at(1)}, {theta_k.at(0), theta_k.at(1)},
       elbow == Elbow::positive ? model::Elbow::kPositive : model::Elbow::kNegative);
@@ -841,11 +840,11 @@ class SemanticChecks {
                           reader_.present("arm.physical.link_masses") &&
                           reader_.present("arm.physical.centers_of_mass") &&
                           reader_.present("arm.physical.link_inertias");
-    const bool read = ok({"arm.physical.link_lengths", "arm.physical.link_masses",
-                          "arm.physical.centers_of_mass", "arm.physical.link_inertias",
-                          "arm.physical.gravity"}) &&
-                      (!reader_.present("arm.physical.payload") ||
-                       ok({"arm.physical.payload.mass", "arm.physical.payload.inertia"}));
+    const bool read =
+        ok({"arm.physical.link_lengths", "arm.physical.link_masses", "arm.physical.centers_of_mass",
+            "arm.physical.link_inertias", "arm.physical.gravity"}) &&
+        (!reader_.present("arm.physical.payload") ||
+         ok({"arm.physical.payload.mass", "arm.physical.payload.inertia"}));
     if (!consistent || !complete || !read || !model_ok || kinematic || dynamic) {
       return;
     }
@@ -904,9 +903,8 @@ class SemanticChecks {
     if (init.joint_position && ok({"arm.initial.joint_position"})) {
       return std::array<double, 2>{(*init.joint_position)[0], (*init.joint_position)[1]};
     }
-    const bool lengths =
-        arm_parameters_derived_ ||
-        (reader_.present("arm.kinematic_parameters") && ok({"arm.kinematic_parameters"}));
+    const bool lengths = arm_parameters_derived_ || (reader_.present("arm.kinematic_parameters") &&
+                                                     ok({"arm.kinematic_parameters"}));
     if (!init.task_position || !init.elbow || !lengths ||
         !ok({"arm.initial.task_position", "arm.initial.elbow"})) {
       return std::nullopt;

@@ -146,7 +146,9 @@ void describe(A& a, InitialState& s) {
 
 // The writer writes what a scenario holds; the reader and the documenter visit every key.
 template <class A>
-inline constexpr bool kWrites = requires { A::kWrites; };
+inline constexpr bool kWrites = requires {
+  A::kWrites;
+};
 
 template <class A>
 void describe(A& a, Payload& p);
@@ -187,9 +189,9 @@ void describe(A& a, PhysicalArm& ph) {
                 Presence::required,
                 {},
                 "0 ≤ lc_i ≤ l_i (on the link)"});
-  a.vector("link_inertias", ph.link_inertias, Dim::joints,
-           Spec{"I", "kg m²", "moment of inertia of link i about its centre of mass",
-                Check::positive});
+  a.vector(
+      "link_inertias", ph.link_inertias, Dim::joints,
+      Spec{"I", "kg m²", "moment of inertia of link i about its centre of mass", Check::positive});
   a.value("gravity", ph.gravity,
           Spec{"g", "m/s²", "gravitational acceleration, along −x2", Check::nonnegative,
                Presence::optional, "9.81", "planar2r only: absent for planar2r_horizontal"});

@@ -27,7 +27,7 @@ struct TraceAttributes {
   std::optional<std::string> software_version;
   std::optional<std::string> source_revision;
   std::optional<std::string> scenario;  ///< resolved scenario as YAML text
-  std::optional<std::string> status;    ///< completed, diverged or interrupted
+  std::optional<std::string> status;    ///< completed, diverged, singular or interrupted
   std::optional<std::string> status_message;
   std::optional<std::string> created_utc;
 };

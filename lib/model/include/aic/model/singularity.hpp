@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
 
 namespace aic::model {
 
@@ -13,18 +14,23 @@ namespace aic::model {
 // which is 1 for a multiple of an orthogonal matrix, 0 for a singular one, and for a 2×2 matrix
 // with singular values σ1 ≥ σ2 equals 2 σ1 σ2 / (σ1² + σ2²) ≈ 2/κ(A) when the condition number
 // κ = σ1/σ2 is large. It never exceeds 1 (Hadamard's inequality with the AM-GM inequality).
+// Computed on A / max|a_ij|, so that it neither overflows nor underflows; NaN when A has a
+// non-finite entry (no judgement: the run's divergence check reports such a state).
 template <int N>
 double relative_determinant(const Eigen::Matrix<double, N, N>& a) {
-  const double scale = a.squaredNorm() / N;
-  if (!(scale > 0.0)) return 0.0;
+  const double largest = a.cwiseAbs().maxCoeff();
+  if (!std::isfinite(largest)) return std::numeric_limits<double>::quiet_NaN();
+  if (largest == 0.0) return 0.0;
+  const Eigen::Matrix<double, N, N> b = a / largest;
+  const double scale = b.squaredNorm() / N;
   double power = 1.0;
   for (int i = 0; i < N / 2; ++i) power *= scale;
   if (N % 2 == 1) power *= std::sqrt(scale);
-  return std::fabs(a.determinant()) / power;
+  return std::fabs(b.determinant()) / power;
 }
 
-// A matrix whose relative determinant is below this is singular for the run loop (run.hpp):
-// for a 2×2 matrix a condition number above about 2·10⁸. The paper's runs stay above 10⁻³.
-inline constexpr double kSingularRelativeDeterminant = 1e-8;
+// A matrix whose relative determinant is below this is singular for the run loop (run.hpp): for
+// a 2×2 matrix, a condition number above about 2·10⁶. The paper's runs stay above 0.15 (Ĵ).
+inline constexpr double kSingularRelativeDeterminant = 1e-6;
 
 }  // namespace aic::model

@@ -21,7 +21,7 @@ struct BatchPoint {
 };
 
 // What became of one point, as result.json records it: status is completed, diverged,
-// interrupted, config_error or failed; exit_code is the one aic-sim would have returned.
+// singular, interrupted, config_error or failed; exit_code is the one aic-sim would have returned.
 struct BatchOutcome {
   std::string status;
   int exit_code = 0;

@@ -9,11 +9,13 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <array>
+#include <optional>
 #include <string>
 
 #include "aic/control/adaptive_impedance.hpp"
 #include "aic/environment/contact.hpp"
 #include "aic/model/arm_model.hpp"
+#include "aic/model/singularity.hpp"
 #include "aic/path/desired_path.hpp"
 #include "aic/simulation/physical_plant.hpp"
 
@@ -132,6 +134,34 @@ class ClosedLoop {
   void derivative(double t, const State& s, State& ds) const {
     Signals sig;
     evaluate(t, s, ds, sig);
+  }
+
+  // A matrix that the law inverts, found singular at an instant: its name and value.
+  struct Singularity {
+    const char* matrix;  // what it is, with its symbol
+    JointMatrix value;
+    double relative_determinant;  // model::relative_determinant of value
+  };
+
+  // Whether a matrix the instant's law inverts is singular (model/singularity.hpp): Ĵ in eq.
+  // (16), and with the exact acceleration M − M̂ + M̂0 of the algebraic loop. A matrix with a
+  // non-finite entry is not judged (its state is the divergence check's). For signals just
+  // evaluated (the continuous loop's, or a sampled loop's, whose law is its last sample's).
+  std::optional<Singularity> singular_matrix(const Signals& sig) const {
+    const JointMatrix jacobian = sig.law.estimated_jacobian;
+    const double rj = model::relative_determinant<n>(jacobian);
+    if (rj < model::kSingularRelativeDeterminant) {
+      return Singularity{"the estimated Jacobian \u0134 = J(q; \u03b8\u0302k)", jacobian, rj};
+    }
+    if (controller_.parameters().acceleration_source == control::AccelerationSource::kExact) {
+      const JointMatrix loop = physical_.inertia(sig.law.configuration) - sig.law.acceleration_gain;
+      const double rl = model::relative_determinant<n>(loop);
+      if (rl < model::kSingularRelativeDeterminant) {
+        return Singularity{"M \u2212 M\u0302 + M\u0302\u2080 of the exact-acceleration loop", loop,
+                           rl};
+      }
+    }
+    return std::nullopt;
   }
 
   // V of eq. (31) for a state whose signals were just evaluated.

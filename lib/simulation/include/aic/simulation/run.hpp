@@ -2,8 +2,9 @@
 // The run loop, for the continuous (closed_loop.hpp) or the sampled (sampled_loop.hpp) closed
 // loop: fixed-step RK4 over the closed-loop state (a sampled loop first runs its controller's
 // read / update / write at every sample instant), a sample to the observer every
-// `decimation` steps, summary metrics at every step, a divergence check after every step and a
-// cooperative stop flag. The library never prints or exits: it returns a RunResult.
+// `decimation` steps, summary metrics at every step, a check of the matrices the law inverts at
+// the start of every step (ClosedLoop::singular_matrix), a divergence check after every step and
+// a cooperative stop flag. The library never prints or exits: it returns a RunResult.
 
 #include <algorithm>
 #include <atomic>
@@ -20,7 +21,9 @@
 
 namespace aic::simulation {
 
-enum class RunStatus { kCompleted, kDiverged, kInterrupted };
+// kSingular: a matrix the law inverts (Ĵ, or M − M̂ + M̂0 with the exact acceleration) became
+// singular (model/singularity.hpp); the run stops there, before the state becomes non-finite.
+enum class RunStatus { kCompleted, kDiverged, kInterrupted, kSingular };
 
 inline const char* to_string(RunStatus s) {
   switch (s) {
@@ -30,6 +33,8 @@ inline const char* to_string(RunStatus s) {
       return "diverged";
     case RunStatus::kInterrupted:
       return "interrupted";
+    case RunStatus::kSingular:
+      return "singular";
   }
   return "unknown";
 }
@@ -123,6 +128,24 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
     }
     if constexpr (requires { loop.before_step(k, t, state); }) loop.before_step(k, t, state);
     loop.evaluate(t, state, k1, sig);
+    if (const auto singular = loop.continuous().singular_matrix(sig)) {
+      // The instant is logged, whatever the decimation; no step is taken from it.
+      observer.sample(state, sig);
+      const auto& a = singular->value;
+      std::ostringstream msg;
+      msg.precision(12);
+      msg << singular->matrix << " is singular at t = " << t << " s (step " << k << "): [";
+      for (Eigen::Index i = 0; i < a.rows(); ++i) {
+        msg << (i ? "; " : "");
+        for (Eigen::Index j = 0; j < a.cols(); ++j) msg << (j ? ", " : "") << a(i, j);
+      }
+      msg << "], det = " << a.determinant() << ", relative determinant "
+          << singular->relative_determinant << " < " << model::kSingularRelativeDeterminant
+          << " (docs/model.md); the trace ends at t = " << t << " s";
+      result.status = RunStatus::kSingular;
+      result.message = msg.str();
+      break;
+    }
     if (k % options.decimation == 0) {
       observer.sample(state, sig);
       last_sampled = k;
@@ -161,7 +184,7 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
       }
     }
   }
-  if (result.status != RunStatus::kDiverged) {
+  if (result.status != RunStatus::kDiverged && result.status != RunStatus::kSingular) {
     // The final state is logged whatever the decimation.
     const double t = static_cast<double>(k) * h;
     loop.evaluate(t, state, k1, sig);
