@@ -1,7 +1,7 @@
 # Monte Carlo over a payload at the tip, Test 2 (README, "Physical uncertainty: a payload"):
 # the plant carries a point mass m_p ~ U(0, 5) kg at the tip while it presses on the ring; the
-# controller's initial estimates stay the paper's. Beyond about 2.5 kg the static torque
-# m_p g l2 alone exceeds the 15 N m of joint 2. Seeded; the table only.
+# controller's initial estimates stay the paper's. The heavier payloads saturate the 15 N m of
+# joint 2 and the run diverges (README). Seeded; the table only.
 base: ../paper/test2_physical_arm.yaml
 set:
   output.content: summary

@@ -282,6 +282,12 @@ parameters:
                              "controller.proportional_gain")
         self.assertNotIsInstance(figure.axes[0].collections[0].norm, LogNorm)
 
+    def test_singular_runs_are_counted_apart_from_diverged_and_failed_ones(self):
+        from aic_tools import plot_sweep
+        rows = [{"status": s} for s in ("completed", "singular", "diverged", "failed", "singular")]
+        self.assertEqual(plot_sweep._not_drawn(rows),
+                         "1 diverged, 2 singular, 1 failed (not drawn)")
+
     def test_diverged_runs_are_counted_apart_from_failed_ones(self):
         header, rows = common.read_table(self.table)
         rows[1]["status"], rows[1]["rms_tracking_error"] = "diverged", ""
@@ -433,6 +439,55 @@ class TraceFigureContents(unittest.TestCase):
         # The θ̂d1 axis is set by the kept samples, not by the 1e51 of the last one.
         ax = self.main_axes(self.figure(self.diverged, "dynamic_estimates"))[0]
         self.assertLess(max(abs(v) for v in ax.get_ylim()), 1e4)
+
+
+class SingularAndPhysicalTraceFigures(unittest.TestCase):
+    """A run that ended singular is cut and marked like a diverged one; the true θd of an arm in
+    physical form is read from its resolved scenario's record of the derivation."""
+
+    @classmethod
+    def setUpClass(cls):
+        from aic_tools import plot_trace
+        cls.pt = plot_trace
+        cls.folder = common.scratch("plot-singular")
+        # A huge Γ_d1 drives M − M̂ + M̂0 of the exact-acceleration loop singular at t ≈ 0.75 s.
+        cls.singular = os.path.join(cls.folder, "singular.h5")
+        done = common.run([common.aic_sim(), os.path.join(common.SOURCE_DIR, "configs", "paper",
+                                                          "test1_ideal.yaml"),
+                           "-o", cls.singular, "--quiet", "--set", "simulation.duration=1",
+                           "--set",
+                           "controller.adaptation.dynamic_gain=[200000.0, 0.007, 0.8, 200.0, 1.5]"])
+        if done.returncode != 1:
+            raise RuntimeError(f"the run did not end singular: {done.stderr}")
+        cls.physical = simulate(cls.folder, os.path.join(common.SOURCE_DIR, "configs", "paper",
+                                                         "test1_physical_arm.yaml"),
+                                "physical.h5", 0.2)
+
+    def figure(self, path, name):
+        from matplotlib import pyplot
+        figure = self.pt.make_figure(self.pt.load(path), name)
+        self.addCleanup(pyplot.close, figure)
+        return figure
+
+    def test_singular_run_is_marked_with_its_status(self):
+        trace = self.pt.load(self.singular)
+        self.assertEqual(trace.status, "singular")
+        self.assertIsNotNone(trace.diverged_at)
+        self.assertGreater(trace.diverged_at, 0.5)
+        figure = self.figure(self.singular, "errors")
+        texts = [t.get_text() for ax in figure.axes for t in ax.texts]
+        self.assertIn(f" singular at t = {trace.diverged_at:.6g} s", texts)
+        self.assertIn("(singular)", figure._suptitle.get_text())
+
+    def test_physical_arm_draws_its_derived_true_parameters(self):
+        trace = self.pt.load(self.physical)
+        self.assertIsNone(trace.scenario["arm"].get("dynamic_parameters"))
+        derived = trace.setting("arm.dynamic_parameters")
+        self.assertEqual(derived, trace.scenario["arm"]["physical"]["derived"]["dynamic_parameters"])
+        self.assertAlmostEqual(derived[0], 2.35157, places=5)
+        figure = self.figure(self.physical, "dynamic_estimates")
+        labels = [line.get_label() for ax in figure.axes for line in ax.get_lines()]
+        self.assertIn(f"true $\\theta_{{d1}}$ = {derived[0]}", labels)
 
 
 def numpy_all_finite(values):

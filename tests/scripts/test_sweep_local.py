@@ -167,6 +167,40 @@ class LocalGridAndResume(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(out, "results.csv")))
 
 
+class SingularPoint(unittest.TestCase):
+    """A point whose exact-acceleration loop becomes singular (a huge Γ_d1) is recorded as
+    singular, counted apart in the progress line, and final: a rerun does not repeat it."""
+
+    def test_singular_run_is_recorded_counted_and_final(self):
+        folder = common.scratch("singular")
+        out = os.path.join(folder, "out")
+        ideal = os.path.join(common.SOURCE_DIR, "configs", "paper", "test1_ideal.yaml")
+        sweep_file = common.write(os.path.join(folder, "singular.yaml"), f"""\
+base: {ideal}
+set:
+  simulation.duration: 1.0
+  output.content: summary
+parameters:
+  controller.adaptation.dynamic_gain:
+    values: [[2.0, 0.00007, 0.008, 2.0, 0.015], [200000.0, 0.007, 0.8, 200.0, 1.5]]
+""")
+        done = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out, "-j", "2"],
+                          env={"AIC_SIM": common.aic_sim()})
+        self.assertEqual(done.returncode, 1, done.stderr)  # finished, not every run completed
+        _, rows = common.read_table(os.path.join(out, "results.csv"))
+        self.assertEqual([r["status"] for r in rows], ["completed", "singular"])
+        self.assertEqual(rows[1]["exit_code"], "1")
+        self.assertIn("of the exact-acceleration loop is singular at t = 0.7",
+                      rows[1]["status_message"])
+        self.assertIn("aic-sweep: 2/2 done, 0 diverged, 1 singular, 0 failed, 0 running, 0 left",
+                      done.stderr)
+        before = mtimes(out)
+        again = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out],
+                           env={"AIC_SIM": common.aic_sim()})
+        self.assertEqual(again.returncode, 1, again.stderr)
+        self.assertEqual(mtimes(out), before)
+
+
 class DivergingPoint(unittest.TestCase):
     """An absurd gain without torque saturation diverges; the sweep records it and goes on."""
 
