@@ -28,7 +28,8 @@ struct Recorder {
 
 // diag(1, e) with relative determinant exactly 2e/(1 + e²) = rho (to rounding).
 Eigen::Matrix2d with_relative_determinant(double rho) {
-  const double e = (1.0 - std::sqrt(1.0 - rho * rho)) / rho;
+  const double e =
+      rho / (1.0 + std::sqrt(1.0 - rho * rho));  // the small root, without cancellation
   return Eigen::Vector2d(1.0, e).asDiagonal();
 }
 
