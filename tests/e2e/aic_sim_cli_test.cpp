@@ -301,8 +301,7 @@ TEST(AicSimErrors, SingularJacobianExitsOneAndLeavesATraceSayingSingular) {
   EXPECT_EQ(produced_files(dir), std::vector<std::string>{"out.h5"});
   const aic::io::TraceFile f(out);
   EXPECT_EQ(f.attribute("status"), "singular");
-  EXPECT_NE(f.attribute("status_message").find("relative determinant 0 < 1e-06"),
-            std::string::npos)
+  EXPECT_NE(f.attribute("status_message").find("relative determinant 0 < 1e-06"), std::string::npos)
       << f.attribute("status_message");
   const auto q = f.read("/joint/position");
   ASSERT_EQ(q.shape.at(0), 1u);  // the singular instant only

@@ -151,11 +151,10 @@ TEST(AicBatch, RejectedAndDivergedPointsAreRecordedAsAicSimEndsThem) {
 // A point whose Ĵ is singular ends as aic-sim ends it: status singular, exit code 1, its trace.
 TEST(AicBatch, SingularPointIsRecordedAsAicSimEndsIt) {
   const auto dir = temp_dir("batch-singular");
-  const auto points = write_points(
-      dir, config(kTest1),
-      {{"singular",
-        {"arm.initial.task_position=null", "arm.initial.elbow=null",
-         "arm.initial.joint_position=[0.3, 0.0]"}}});
+  const auto points = write_points(dir, config(kTest1),
+                                   {{"singular",
+                                     {"arm.initial.task_position=null", "arm.initial.elbow=null",
+                                      "arm.initial.joint_position=[0.3, 0.0]"}}});
   const auto r = run_batch({points.string()}, dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string result = slurp(dir / "singular" / "result.json");
