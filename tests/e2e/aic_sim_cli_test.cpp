@@ -301,8 +301,10 @@ TEST(AicSimErrors, SingularJacobianExitsOneAndLeavesATraceSayingSingular) {
   EXPECT_EQ(produced_files(dir), std::vector<std::string>{"out.h5"});
   const aic::io::TraceFile f(out);
   EXPECT_EQ(f.attribute("status"), "singular");
-  EXPECT_NE(f.attribute("status_message").find("relative determinant 0 < 1e-06"), std::string::npos)
-      << f.attribute("status_message");
+  const std::string message = f.attribute("status_message");
+  EXPECT_NE(message.find("], det = 0, relative determinant "), std::string::npos) << message;
+  EXPECT_NE(message.find(" < 1e-06 (docs/model.md); the trace ends at t = 0 s"), std::string::npos)
+      << message;
   const auto q = f.read("/joint/position");
   ASSERT_EQ(q.shape.at(0), 1u);  // the singular instant only
   for (double v : q.values) EXPECT_TRUE(std::isfinite(v));
