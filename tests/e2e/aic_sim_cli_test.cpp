@@ -4,6 +4,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstring>
+#include <fstream>
 #include <map>
 
 #include "aic/io/scenario.hpp"
@@ -121,6 +122,33 @@ TEST(AicSimCli, PrintConfigShowsTheResolvedScenarioWithOverridesAndWritesNothing
   EXPECT_NE(r.out.find("proportional_gain: [123.0, 456.0]"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("decimation"), std::string::npos);
   EXPECT_TRUE(produced_files(dir).empty());
+}
+
+// An arm in physical form: the resolved scenario records the physical values and the derived
+// base parameters, and reads back as the same scenario; adding the base form is an error.
+TEST(AicSimCli, PhysicalArmPrintsBothFormsAndRejectsTheBaseFormBesideIt) {
+  const auto dir = temp_dir("print-physical");
+  const auto r = run({config("configs/paper/test1_physical_arm.yaml"), "--print-config"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("  physical:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("    link_masses: [23.902, 3.88]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("      dynamic_parameters: [2.3515719820000003, 0.083808, 0.10193952, "
+                       "38.46581442, 1.8270144]"),
+            std::string::npos)
+      << r.out;
+  const auto resolved = dir / "resolved.yaml";
+  std::ofstream(resolved) << r.out;
+  const auto again = run({resolved.string(), "--print-config"}, dir);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.out, r.out);
+  const auto both = run({config("configs/paper/test1_physical_arm.yaml"), "--print-config", "--set",
+                         "arm.kinematic_parameters=[0.45, 0.45]"},
+                        dir);
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.err.find("--set arm.kinematic_parameters=[0.45, 0.45]: arm.kinematic_parameters: "
+                          "not allowed together with arm.physical"),
+            std::string::npos)
+      << both.err;
 }
 
 // --print-schema prints the reference generated from the schema: the symbols and units that
