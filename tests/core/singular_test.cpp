@@ -107,7 +107,7 @@ TEST(Singular, RunEndsAtTheSingularInstantWithTheMatrixNamedAndTheStateFinite) {
 
 // Through the workspace boundary: a set point out of reach (1 m from the base, the arm reaches
 // 0.9 m) stretches the arm until Ĵ is singular; with saturated torques the state stays finite and
-// the run ends singular, where it used to run on with a chattering torque.
+// the run ends singular.
 TEST(Singular, SetPointOutOfReachEndsTheRunSingularBeforeANonFiniteState) {
   const Loop loop(simulation::paper::plant(), simulation::paper::test1_controller(),
                   environment::FreeSpace{}, path::SetPoint{Eigen::Vector2d(0.0, -1.0)});
