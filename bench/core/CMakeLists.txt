@@ -1,3 +1,7 @@
-add_executable(bench_core closed_loop_bench.cpp)
+add_executable(bench_core closed_loop_bench.cpp yardstick_bench.cpp)
 target_link_libraries(bench_core PRIVATE aic::core aic::runner benchmark::benchmark aic_warnings)
 target_compile_definitions(bench_core PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The whole-process yardstick: the hand-written Test 1 loop for Test 1's duration, no trace.
+add_executable(yardstick_test1_process yardstick_test1_process.cpp)
+target_link_libraries(yardstick_test1_process PRIVATE aic_warnings)
