@@ -11,6 +11,15 @@ foreach(component model environment path control simulation)
   target_compile_features(aic_${component} INTERFACE cxx_std_20)
 endforeach()
 target_link_libraries(aic_model INTERFACE Eigen3::Eigen)
+# Eigen's explicit SSE code for 2-vectors and 2×2 matrices is slower here than scalar code: a
+# packet loaded right after its two halves were stored one by one (comma initializers, the
+# model's closed forms) waits for the stores to retire (a failed store-to-load forwarding), and
+# the closed-loop step spent a third of its time there (perf annotate of BM_Test1Rk4Step).
+# Element-wise arithmetic is the same either way, so results do not change. An interface
+# definition, so that every translation unit sees the same Eigen.
+foreach(component model environment path)
+  target_compile_definitions(aic_${component} INTERFACE EIGEN_DONT_VECTORIZE)
+endforeach()
 target_link_libraries(aic_environment INTERFACE Eigen3::Eigen)
 target_link_libraries(aic_path INTERFACE Eigen3::Eigen)
 target_link_libraries(aic_control INTERFACE aic_model)
