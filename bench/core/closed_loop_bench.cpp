@@ -19,7 +19,7 @@ using Loop = simulation::ClosedLoop<model::Planar2R>;
 void run_steps(benchmark::State& state, const Loop& loop, const Loop::State& start) {
   Loop::State s = start;
   simulation::Rk4<Loop::State> rk4;
-  auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
+  simulation::StageDerivative<const Loop> f(loop);  // as the run loop integrates it
   const double h = 1e-4;
   std::int64_t k = 0;
   for (auto _ : state) {

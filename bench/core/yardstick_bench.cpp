@@ -12,6 +12,7 @@
 
 #include "aic/simulation/paper_tests.hpp"
 #include "aic/simulation/rk4.hpp"
+#include "aic/simulation/run.hpp"
 #include "yardstick_test1.hpp"
 
 namespace {
@@ -32,7 +33,7 @@ ys::State yardstick_start() {
 bool yardstick_agrees(const Loop& loop) {
   Loop::State s = loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0});
   simulation::Rk4<Loop::State> rk4;
-  auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
+  simulation::StageDerivative<const Loop> f(loop);  // as the run loop integrates it
   ys::State y = yardstick_start();
   ys::Rk4 yrk4;
   const ys::Test1 test;
@@ -77,7 +78,7 @@ void BM_Test1StepVersusYardstick(benchmark::State& state) {
   const Loop::State start = loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0});
   Loop::State s = start;
   simulation::Rk4<Loop::State> rk4;
-  auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
+  simulation::StageDerivative<const Loop> f(loop);  // as the run loop integrates it
   const ys::Test1 test;
   const ys::State ystart = yardstick_start();
   ys::State y = ystart;

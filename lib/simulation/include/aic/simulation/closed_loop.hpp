@@ -87,9 +87,19 @@ class ClosedLoop {
     return s;
   }
 
-  // ds = f(t, s); fills `sig` with the instant's signals. The hot path of a run: flattened, so
-  // that every part it composes is inlined into it whatever else calls them.
-  [[gnu::flatten]] void evaluate(double t, const State& s, State& ds, Signals& sig) const {
+  // The desired path at time t: the part of an evaluation that depends on t alone.
+  path::PathSample desired(double t) const { return path::sample(path_, t); }
+
+  // ds = f(t, s); fills `sig` with the instant's signals.
+  void evaluate(double t, const State& s, State& ds, Signals& sig) const {
+    evaluate(t, desired(t), s, ds, sig);
+  }
+
+  // The same with the desired path at t given (`desired(t)`): the run loop samples it once for
+  // the two RK4 stages at t + h/2. The hot path of a run: flattened, so that every part it
+  // composes is inlined into it whatever else calls them.
+  [[gnu::flatten]] void evaluate(double t, const path::PathSample& desired, const State& s,
+                                 State& ds, Signals& sig) const {
     sig.time = t;
     sig.q = s.template segment<n>(kJointPosition);
     sig.qd = s.template segment<n>(kJointVelocity);
@@ -99,7 +109,7 @@ class ClosedLoop {
     typename Arm::Configuration k;
     typename Arm::Jacobian jac;
     physical_.observe(sig.q, sig.qd, k, jac, sig.x, sig.xd, sig.contact);
-    sig.desired = path::sample(path_, t);
+    sig.desired = desired;
     const typename Controller::Measurement y{sig.q, sig.qd, sig.x, sig.contact.force};
     auto& law = sig.law;
     controller_.torque(y, reference(sig.desired), cs, law);
@@ -131,7 +141,12 @@ class ClosedLoop {
 
   void derivative(double t, const State& s, State& ds) const {
     Signals sig;
-    evaluate(t, s, ds, sig);
+    evaluate(t, desired(t), s, ds, sig);
+  }
+  [[gnu::flatten]] void derivative(double t, const path::PathSample& desired, const State& s,
+                                   State& ds) const {
+    Signals sig;
+    evaluate(t, desired, s, ds, sig);
   }
 
   // V of eq. (31) for a state whose signals were just evaluated.

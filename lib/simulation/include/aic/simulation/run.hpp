@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -84,6 +85,33 @@ int fastest_growing(const V& then, const V& now) {
 // The span, in s, over which the divergence report looks for the fastest-growing quantity.
 inline constexpr double kGrowthWindow = 0.1;
 
+// The f(t, y, dy) that the run loop's RK4 integrates. The stages k2 and k3 of a step are at the
+// same time t + h/2, so the continuous loop's desired path (its trigonometry is an eighth of a
+// step) is sampled once for both; the result is the same, bit for bit.
+template <class LoopRef>
+class StageDerivative {
+  using Loop = std::remove_const_t<LoopRef>;
+
+ public:
+  explicit StageDerivative(LoopRef& loop) : loop_(loop) {}
+  void operator()(double t, const typename Loop::State& y, typename Loop::State& dy) {
+    if constexpr (requires { loop_.desired(t); }) {
+      if (!(t == time_)) {
+        desired_ = loop_.desired(t);
+        time_ = t;
+      }
+      loop_.derivative(t, desired_, y, dy);
+    } else {
+      loop_.derivative(t, y, dy);
+    }
+  }
+
+ private:
+  LoopRef& loop_;
+  double time_ = std::numeric_limits<double>::quiet_NaN();
+  path::PathSample desired_;
+};
+
 // Loop: ClosedLoop<Arm> (const or not) or SampledLoop<Arm> (not const: it holds the torque).
 template <class LoopRef, RunObserver<std::remove_const_t<LoopRef>> Observer>
 RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State state,
@@ -101,7 +129,7 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
   State k1;
   State previous;
   typename Loop::Signals sig;
-  auto f = [&loop](double t, const State& y, State& dy) { loop.derivative(t, y, dy); };
+  StageDerivative<LoopRef> f(loop);
 
   // Snapshots every `window` steps: at a divergence, the older one is between one and two
   // windows before the last finite state.
