@@ -16,7 +16,12 @@ option(AIC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS CXX HL)  # HL: dimension scales of the trace
+option(AIC_STATIC_DEPENDENCIES
+       "Link HDF5, yaml-cpp and Boost.Program_options statically (a faster process start)" ON)
+set(Boost_USE_STATIC_LIBS ${AIC_STATIC_DEPENDENCIES})
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(Threads REQUIRED)
+include(cmake/static_dependencies.cmake)  # AIC_HDF5_LIBRARIES, AIC_YAML_CPP_LIBRARY
 
 # Source revision recorded in every output file: a header regenerated at every build (not only
 # at configure time), so a trace names the tree it was really built from.

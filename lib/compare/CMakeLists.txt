@@ -11,6 +11,6 @@ target_include_directories(aic_compare PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(aic_compare SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(aic_compare PRIVATE ${HDF5_CXX_DEFINITIONS})
-target_link_libraries(aic_compare PRIVATE ${HDF5_CXX_LIBRARIES} yaml-cpp $<BUILD_INTERFACE:aic_warnings>
+target_link_libraries(aic_compare PRIVATE ${AIC_HDF5_LIBRARIES} ${AIC_YAML_CPP_LIBRARY} $<BUILD_INTERFACE:aic_warnings>
   PUBLIC $<BUILD_INTERFACE:aic_sanitizers>)
 target_compile_features(aic_compare PUBLIC cxx_std_20)

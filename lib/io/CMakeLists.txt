@@ -12,5 +12,5 @@ target_include_directories(aic_io
 target_compile_features(aic_io PUBLIC cxx_std_20)
 target_include_directories(aic_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(aic_io
-  PRIVATE yaml-cpp ${HDF5_CXX_LIBRARIES} ${HDF5_CXX_HL_LIBRARIES} $<BUILD_INTERFACE:aic_warnings>
+  PRIVATE ${AIC_YAML_CPP_LIBRARY} ${AIC_HDF5_LIBRARIES} $<BUILD_INTERFACE:aic_warnings>
   PUBLIC $<BUILD_INTERFACE:aic_sanitizers>)

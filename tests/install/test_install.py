@@ -27,9 +27,12 @@ CPACK = os.environ.get("AIC_CPACK", "cpack")
 PROGRAMS = ("aic-sim", "aic-compare", "aic-sweep", "aic-plot")
 PYTHON_DEPENDS = ("python3", "python3-h5py", "python3-numpy", "python3-matplotlib",
                   "python3-yaml")
-# Shared libraries the binaries link, as dpkg-shlibdeps names their Debian 12 packages.
-LIBRARY_DEPENDS = ("libc6", "libstdc++6", "libhdf5-103-1", "libhdf5-cpp-103-1",
-                   "libyaml-cpp0.7", "libboost-program-options1.74.0")
+# Shared libraries the binaries link, as dpkg-shlibdeps names their Debian 12 packages. HDF5,
+# yaml-cpp and Boost.Program_options are linked statically (AIC_STATIC_DEPENDENCIES, the
+# default), so the package does not depend on them.
+LIBRARY_DEPENDS = ("libc6", "libstdc++6")
+STATICALLY_LINKED = ("libhdf5-103-1", "libhdf5-cpp-103-1", "libyaml-cpp0.7",
+                     "libboost-program-options1.74.0")
 
 
 def scratch(name):
@@ -186,6 +189,8 @@ class DebianPackage(unittest.TestCase):
         names = depends(self.package)
         for name in PYTHON_DEPENDS + LIBRARY_DEPENDS:
             self.assertIn(name, names)
+        for name in STATICALLY_LINKED:
+            self.assertNotIn(name, names)
         self.assertEqual(len(names), len(set(names)), names)
 
     def test_contents_under_usr(self):

@@ -5,7 +5,7 @@ add_executable(io_tests
   scenario_reference_test.cpp
   trace_test.cpp)
 target_link_libraries(io_tests PRIVATE aic::io GTest::gtest_main aic_warnings aic_sanitizers
-  ${HDF5_CXX_LIBRARIES} ${HDF5_CXX_HL_LIBRARIES})
+  ${AIC_HDF5_LIBRARIES})
 target_include_directories(io_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(io_tests PRIVATE
   AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,0 +1,50 @@
+# AIC_STATIC_DEPENDENCIES: the programs link HDF5 (with its szip and zlib), yaml-cpp and
+# Boost.Program_options from their static archives (Debian's -dev packages ship them). Debian's
+# shared HDF5 pulls in about 40 shared libraries (curl, TLS, Kerberos, LDAP, for a remote-file
+# driver aic never uses): loading and relocating them was about 12 ms of CPU of every aic-sim
+# process (`aic-sim --version`: 17 ms against 5 ms linked statically).
+#
+# Sets AIC_HDF5_LIBRARIES (the C, high-level and C++ libraries and what they need) and
+# AIC_YAML_CPP_LIBRARY for lib/io and lib/compare.
+
+# The archive beside a shared library: .../libfoo.so[.N] -> .../libfoo.a.
+function(aic_static_archive out shared)
+  get_filename_component(dir "${shared}" DIRECTORY)
+  get_filename_component(name "${shared}" NAME)
+  string(REGEX REPLACE "\\.so(\\.[0-9.]*)?$" ".a" archive "${name}")
+  if(NOT EXISTS "${dir}/${archive}")
+    message(FATAL_ERROR "AIC_STATIC_DEPENDENCIES: no static archive ${dir}/${archive} beside "
+                        "${shared} (install the -dev package, or -DAIC_STATIC_DEPENDENCIES=OFF)")
+  endif()
+  set(${out} "${dir}/${archive}" PARENT_SCOPE)
+endfunction()
+
+if(AIC_STATIC_DEPENDENCIES)
+  set(AIC_HDF5_LIBRARIES)
+  # Order matters for archives: the C++ and high-level libraries before the C library.
+  foreach(component hdf5_cpp hdf5_hl hdf5 sz z)
+    if(NOT HDF5_CXX_LIBRARY_${component})
+      message(FATAL_ERROR "AIC_STATIC_DEPENDENCIES: HDF5's ${component} library was not found")
+    endif()
+    aic_static_archive(archive "${HDF5_CXX_LIBRARY_${component}}")
+    list(APPEND AIC_HDF5_LIBRARIES "${archive}")
+    if(component STREQUAL "sz")  # libsz is a wrapper of libaec
+      get_filename_component(dir "${archive}" DIRECTORY)
+      if(EXISTS "${dir}/libaec.a")
+        list(APPEND AIC_HDF5_LIBRARIES "${dir}/libaec.a")
+      endif()
+    endif()
+  endforeach()
+  list(APPEND AIC_HDF5_LIBRARIES ${CMAKE_DL_LIBS} m Threads::Threads)
+  get_target_property(yaml_location yaml-cpp IMPORTED_LOCATION_RELEASE)
+  if(NOT yaml_location)
+    get_target_property(yaml_location yaml-cpp IMPORTED_LOCATION_NONE)
+  endif()
+  if(NOT yaml_location)
+    get_target_property(yaml_location yaml-cpp IMPORTED_LOCATION)
+  endif()
+  aic_static_archive(AIC_YAML_CPP_LIBRARY "${yaml_location}")
+else()
+  set(AIC_HDF5_LIBRARIES ${HDF5_CXX_LIBRARIES} ${HDF5_CXX_HL_LIBRARIES})
+  set(AIC_YAML_CPP_LIBRARY yaml-cpp)
+endif()
