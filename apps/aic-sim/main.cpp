@@ -12,6 +12,7 @@
 
 #include "aic/io/scenario.hpp"
 #include "aic/io/trace.hpp"
+#include "aic/runner/batch.hpp"
 #include "aic/runner/runner.hpp"
 
 namespace po = boost::program_options;
@@ -114,6 +115,11 @@ int main(int argc, char** argv) {
   const auto overrides =
       vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
 
+  if (print_config) {  // the answer aic-batch --resolve gives for the same point
+    const auto resolved = aic::runner::resolve_point(scenarios.front(), overrides);
+    (resolved.exit_code == 0 ? std::cout : std::cerr) << resolved.text;
+    return resolved.exit_code;
+  }
   try {
     const aic::io::Scenario scenario = aic::io::load_scenario(scenarios.front(), overrides);
     // What only the physics can reject (reachability of x(0)) is found when the closed loop is
@@ -127,11 +133,6 @@ int main(int argc, char** argv) {
         throw aic::io::ConfigError(problems);
       }
     };
-    if (print_config) {
-      naming_the_file([&] { aic::runner::check_scenario(scenario); });
-      std::cout << aic::io::to_yaml(scenario);
-      return kCompleted;
-    }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     const bool bar = !quiet && isatty(STDERR_FILENO);

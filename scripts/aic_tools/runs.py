@@ -215,6 +215,58 @@ def print_config(aic_sim, base, pairs):
     return done.returncode, done.stdout, done.stderr
 
 
+def resolve_points(aic_sim, base, pairs_list, jobs, stop=None):
+    """What `aic-sim BASE --set ... --print-config` answers for each list of (key, value)
+    overrides: [(exit code, stdout, stderr)]. One `aic-batch --resolve` of the same build
+    answers for all of them (one process, `jobs` threads) when there is one; else one aic-sim
+    process a point."""
+    from . import batch  # batch imports this module
+    engine = batch.find_engine(aic_sim)
+    lines = []
+    for pairs in pairs_list:
+        fields = ["-", "-", base] + [f"{key}={yamlio.flow(value)}" for key, value in pairs]
+        if any("\t" in field or "\n" in field for field in fields):
+            engine = None  # not expressible as a points line: ask aic-sim point by point
+            break
+        lines.append("\t".join(fields) + "\n")
+    if engine is None:
+        def resolve(pairs):
+            if stop is not None and stop.requested:
+                return None
+            return print_config(aic_sim, base, pairs)
+        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+            answers = list(pool.map(resolve, pairs_list))
+        if stop is not None and stop.requested:
+            raise KeyboardInterrupt
+        return answers
+    if not pairs_list:
+        return []
+    try:
+        done = subprocess.run([engine, "--resolve", "-j", str(max(1, jobs)), "/dev/stdin"],
+                              input="".join(lines).encode("utf-8"), capture_output=True,
+                              timeout=600, start_new_session=True)
+    except subprocess.TimeoutExpired:
+        raise SweepError(f"{engine} --resolve did not answer within 600 s") from None
+    if stop is not None and stop.requested:
+        raise KeyboardInterrupt
+    if done.returncode != 0:
+        raise SweepError(f"{engine} --resolve failed (exit code {done.returncode}): "
+                         f"{done.stderr.decode('utf-8', 'replace').strip()}")
+    answers, data, at = [], done.stdout, 0
+    while at < len(data):
+        end = data.index(b"\n", at)
+        index, code, size = (int(field) for field in data[at:end].split(b"\t"))
+        text = data[end + 1:end + 1 + size].decode("utf-8")
+        at = end + 1 + size
+        if index != len(answers):
+            raise SweepError(f"{engine} --resolve answered point {index} out of order")
+        answers.append((code, text, "") if code == 0 else (code, "", text))
+    if len(answers) != len(pairs_list):
+        raise SweepError(f"{engine} --resolve answered {len(answers)} of {len(pairs_list)} "
+                         f"points")
+    return answers
+
+
 def scenario_hash(text):
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
@@ -240,7 +292,7 @@ def check_base(sweep, aic_sim):
 
     Returns {key: length of the base value} for parameters with `broadcast: true`.
     """
-    code, text, error = print_config(aic_sim, sweep.base, sweep.fixed)
+    (code, text, error), = resolve_points(aic_sim, sweep.base, [sweep.fixed], 1)
     if code != 0:
         raise SweepError(f"{sweep.source}: aic-sim does not accept the base scenario {sweep.base}"
                          f" with the fixed settings (exit code {code}):\n{error.strip()}")
@@ -281,21 +333,12 @@ def run_name(index, digest, count):
 
 
 def make_plan(sweep, aic_sim, out_dir, jobs, stop=None):
-    """Resolves every point with aic-sim --print-config and writes plan.json and the
+    """Resolves every point as aic-sim --print-config does (resolve_points) and writes plan.json and the
     scenario.yaml of each run folder. A point aic-sim rejects becomes a config_error run."""
     lengths = check_base(sweep, aic_sim)
     points = sweep.points()
     pairs = [point_pairs(sweep, point, lengths) for point in points]
-
-    def resolve(i):
-        if stop is not None and stop.requested:
-            return None
-        return print_config(aic_sim, sweep.base, pairs[i])
-
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        answers = list(pool.map(resolve, range(len(points))))
-    if stop is not None and stop.requested:
-        raise KeyboardInterrupt
+    answers = resolve_points(aic_sim, sweep.base, pairs, jobs, stop)
 
     os.makedirs(os.path.join(out_dir, "runs"), exist_ok=True)
     runs = []

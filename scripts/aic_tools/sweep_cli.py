@@ -4,7 +4,6 @@ import argparse
 import os
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
 
 from . import batch as batchmod
 from . import runs as runsmod
@@ -153,8 +152,7 @@ def print_dry_run(sweep, lengths, aic_sim, jobs):
     would; returns how many aic-sim rejects."""
     points = sweep.points()
     pairs = [runsmod.point_pairs(sweep, point, lengths) for point in points]
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        answers = list(pool.map(lambda p: runsmod.print_config(aic_sim, sweep.base, p), pairs))
+    answers = runsmod.resolve_points(aic_sim, sweep.base, pairs, jobs)
     print(f"base: {sweep.base}")
     for key, value in sweep.fixed:
         print(f"set:  {key}={yamlio.flow(value)}")
