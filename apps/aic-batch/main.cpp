@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
   visible.add_options()("jobs,j", po::value<unsigned>(),
                         "threads (default: the cores this process may use)")(
       "stop-with-parent", "stop as on SIGTERM when the parent process ends (aic-sweep)")(
+      "resolve",
+      "run nothing: print what aic-sim BASE --set KEY=VALUE... --print-config would print for "
+      "each point (FOLDER and HASH are not used), as INDEX<TAB>EXIT_CODE<TAB>BYTES<NEWLINE> "
+      "followed by BYTES bytes: the resolved scenario (exit code 0) or the error (2)")(
       "help,h", "show this help")("version", "show the version");
   po::options_description hidden;
   hidden.add_options()("points", po::value<std::vector<std::string>>(), "points file");
@@ -86,6 +90,15 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "aic-batch: " << e.what() << "\n";
     return 2;
+  }
+  aic::runner::keep_freed_memory_for_reuse();
+  if (vm.count("resolve")) {
+    aic::runner::resolve_points(points, jobs,
+                                [](std::size_t i, const aic::runner::ResolvedPoint& r) {
+                                  std::printf("%zu\t%d\t%zu\n", i, r.exit_code, r.text.size());
+                                  std::fwrite(r.text.data(), 1, r.text.size(), stdout);
+                                });
+    return std::fflush(stdout) == 0 ? 0 : 2;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

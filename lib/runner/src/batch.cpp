@@ -1,9 +1,11 @@
 #include "aic/runner/batch.hpp"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <sched.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
@@ -155,6 +157,49 @@ std::vector<BatchPoint> read_points(const std::filesystem::path& file) {
   return points;
 }
 
+ResolvedPoint resolve_point(const std::string& base, const std::vector<std::string>& overrides) {
+  try {
+    const io::Scenario scenario = io::load_scenario(base, overrides);
+    try {
+      check_scenario(scenario);
+    } catch (const io::ConfigError& e) {  // only the physics rejects it: name the file
+      std::vector<std::string> problems;
+      for (const auto& p : e.problems()) problems.push_back(base + ": " + p);
+      throw io::ConfigError(problems);
+    }
+    return {0, io::to_yaml(scenario)};
+  } catch (const io::ConfigError& e) {
+    return {2, std::string("aic-sim: invalid scenario:\n") + e.what() + "\n"};
+  } catch (const io::IoError& e) {
+    return {2, std::string("aic-sim: ") + e.what() + "\n"};
+  }
+}
+
+void resolve_points(const std::vector<BatchPoint>& points, unsigned threads,
+                    const std::function<void(std::size_t, const ResolvedPoint&)>& done) {
+  // Resolved in blocks, each block on the threads, then reported in order: memory stays that of
+  // one block whatever the number of points.
+  const std::size_t block = 256;
+  std::vector<ResolvedPoint> answers(block);
+  for (std::size_t first = 0; first < points.size(); first += block) {
+    const std::size_t count = std::min(block, points.size() - first);
+    std::atomic<std::size_t> next{0};
+    auto worker = [&] {
+      for (std::size_t i; (i = next.fetch_add(1)) < count;)
+        answers[i] = resolve_point(points[first + i].base, points[first + i].overrides);
+    };
+    const unsigned n = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(count)));
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < n; ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+    for (std::size_t i = 0; i < count; ++i) {
+      done(first + i, answers[i]);
+      answers[i] = {};
+    }
+  }
+}
+
 BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
   const auto started = std::chrono::steady_clock::now();
   const std::string started_utc = utc_now();
@@ -210,6 +255,11 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
   outcome.message = as_in_the_folder(outcome.message, trace);
   outcome.elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  // The header's file is removed first: a rename over an existing file makes ext4 write the new
+  // file out at once (its replace-via-rename safeguard, auto_da_alloc), which cost a summary-only
+  // point of 0.01 s a third of its time.
+  std::error_code header_gone;
+  std::filesystem::remove(point.folder / "log.txt", header_gone);
   write_atomically(point.folder / "log.txt", log + errors);
   char elapsed[32];
   std::snprintf(elapsed, sizeof elapsed, "%.6f", outcome.elapsed);
@@ -250,6 +300,12 @@ std::size_t run_batch(const std::vector<BatchPoint>& points, unsigned threads,
   worker();  // the calling thread is one of them
   for (auto& t : pool) t.join();
   return ran.load();
+}
+
+void keep_freed_memory_for_reuse() {
+  // Fixed thresholds also turn off glibc's dynamic adjustment of them.
+  ::mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  ::mallopt(M_TRIM_THRESHOLD, 128 << 20);
 }
 
 unsigned available_cores() {

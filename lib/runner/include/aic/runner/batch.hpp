@@ -36,6 +36,20 @@ struct BatchOutcome {
 // folder). Throws std::runtime_error naming the file and line.
 std::vector<BatchPoint> read_points(const std::filesystem::path& file);
 
+// What `aic-sim BASE --set OVERRIDES... --print-config` prints: exit code 0 and the resolved
+// scenario YAML (its standard output), or exit code 2 and its error message (its standard
+// error). aic-sim's --print-config and aic-batch --resolve both answer with it.
+struct ResolvedPoint {
+  int exit_code = 0;
+  std::string text;
+};
+ResolvedPoint resolve_point(const std::string& base, const std::vector<std::string>& overrides);
+
+// Resolves every point on `threads` threads and calls `done` (from the calling thread, in point
+// order) with each answer.
+void resolve_points(const std::vector<BatchPoint>& points, unsigned threads,
+                    const std::function<void(std::size_t index, const ResolvedPoint&)>& done);
+
 // Runs one point in its folder: removes its old result.json and trace.h5, writes log.txt (the
 // equivalent aic-sim command line, then what aic-sim would print on stderr with --quiet),
 // trace.h5 and, last, result.json (status, exit_code, hash, status_message, started_utc,
@@ -50,6 +64,12 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop);
 std::size_t run_batch(const std::vector<BatchPoint>& points, unsigned threads,
                       const std::atomic<bool>* stop,
                       const std::function<void(std::size_t index, const BatchOutcome&)>& done);
+
+// Keeps the memory freed after a point for the next one (glibc's malloc: no mmap of the large
+// buffers of a trace, no trimming of the heap), instead of returning it to the system and
+// faulting it in, zeroed, again for every point: that was a sixth of the cost of a short point
+// with a trace. Called once by aic-batch before the points run.
+void keep_freed_memory_for_reuse();
 
 // The number of cores this process may run on (sched_getaffinity), at least 1.
 unsigned available_cores();
