@@ -5,6 +5,7 @@
 #include <sys/prctl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <boost/program_options.hpp>
 #include <csignal>
@@ -84,21 +85,23 @@ int main(int argc, char** argv) {
     std::cerr << "aic-batch: -j must be at least 1\n";
     return 2;
   }
-  std::vector<aic::runner::BatchPoint> points;
+  aic::runner::keep_freed_memory_for_reuse();
+  // Points are read as they start (the file is checked whole first): memory stays flat
+  // whatever their number.
+  std::pair<std::size_t, aic::runner::PointSource> points;
   try {
-    points = aic::runner::read_points(files.front());
+    if (vm.count("resolve")) {
+      aic::runner::resolve_points(aic::runner::read_points(files.front()), jobs,
+                                  [](std::size_t i, const aic::runner::ResolvedPoint& r) {
+                                    std::printf("%zu\t%d\t%zu\n", i, r.exit_code, r.text.size());
+                                    std::fwrite(r.text.data(), 1, r.text.size(), stdout);
+                                  });
+      return std::fflush(stdout) == 0 ? 0 : 2;
+    }
+    points = aic::runner::stream_points(files.front());
   } catch (const std::exception& e) {
     std::cerr << "aic-batch: " << e.what() << "\n";
     return 2;
-  }
-  aic::runner::keep_freed_memory_for_reuse();
-  if (vm.count("resolve")) {
-    aic::runner::resolve_points(points, jobs,
-                                [](std::size_t i, const aic::runner::ResolvedPoint& r) {
-                                  std::printf("%zu\t%d\t%zu\n", i, r.exit_code, r.text.size());
-                                  std::fwrite(r.text.data(), 1, r.text.size(), stdout);
-                                });
-    return std::fflush(stdout) == 0 ? 0 : 2;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -111,7 +114,9 @@ int main(int argc, char** argv) {
   std::size_t ran = 0;
   try {
     ran = aic::runner::run_batch(
-        points, jobs, &g_stop, [](std::size_t i, const aic::runner::BatchOutcome& o) {
+        points.second,
+        static_cast<unsigned>(std::min<std::size_t>(jobs, std::max<std::size_t>(1, points.first))),
+        &g_stop, [](std::size_t i, const aic::runner::BatchOutcome& o) {
           std::string message = o.message;
           for (char& c : message)
             if (c == '\n' || c == '\t') c = ' ';
@@ -123,9 +128,9 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     std::_Exit(1);
   }
-  const bool stopped = g_stop.load() || ran < points.size();
+  const bool stopped = g_stop.load() || ran < points.first;
   if (stopped)
-    std::cerr << "aic-batch: stopped after " << ran << " of " << points.size() << " points\n";
+    std::cerr << "aic-batch: stopped after " << ran << " of " << points.first << " points\n";
   if (aic::io::hdf5_left_damaged()) {
     std::fflush(stdout);
     std::cerr.flush();

@@ -205,3 +205,35 @@ TEST(AicBatch, BadPointsFileIsAUsageErrorNamingTheLine) {
 }
 
 }  // namespace
+
+// --resolve answers, for every point, what aic-sim --print-config prints: the resolved scenario
+// byte for byte (exit code 0), or aic-sim's error (exit code 2), in point order, on -j threads.
+TEST(AicBatch, ResolveAnswersWhatAicSimPrintConfigPrintsForEachPoint) {
+  const auto dir = temp_dir("batch-resolve");
+  const std::vector<Point> points = {
+      {"a", {"simulation.duration=0.5"}},
+      {"typo", {"controller.proportional_gian=[1, 1]"}},
+      {"b", {"controller.proportional_gain=[123, 456]", "output.content=summary"}},
+      {"unreachable", {"arm.initial.task_position=[2.0, 0.0]"}},
+      {"plain", {}}};
+  const auto r =
+      run_batch({write_points(dir, config(kTest1), points).string(), "--resolve", "-j", "3"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    std::vector<std::string> args = {config(kTest1), "--print-config"};
+    for (const auto& o : points[i].overrides) args.insert(args.end(), {"--set", o});
+    const auto sim = run(args, dir);
+    const std::size_t end = r.out.find('\n', at);
+    ASSERT_NE(end, std::string::npos) << "no answer for point " << i;
+    const std::string header = r.out.substr(at, end - at);
+    const std::string text = sim.exit_code == 0 ? sim.out : sim.err;
+    EXPECT_EQ(header, std::to_string(i) + "\t" + std::to_string(sim.exit_code) + "\t" +
+                          std::to_string(text.size()));
+    EXPECT_EQ(r.out.substr(end + 1, text.size()), text) << points[i].folder;
+    at = end + 1 + text.size();
+  }
+  EXPECT_EQ(at, r.out.size());
+  EXPECT_FALSE(fs::exists(dir / "a")) << "--resolve runs nothing";
+}

@@ -13,7 +13,9 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -127,34 +129,64 @@ std::string last_line(const std::string& text) {
 
 }  // namespace
 
+namespace {
+
+// One line of a points file: nothing for a blank or comment line. Throws naming the line.
+std::optional<BatchPoint> parse_point(const std::filesystem::path& file, int number,
+                                      const std::string& line) {
+  if (line.empty() || line.front() == '#') return std::nullopt;
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (std::size_t tab; (tab = line.find('\t', start)) != std::string::npos; start = tab + 1)
+    fields.push_back(line.substr(start, tab - start));
+  fields.push_back(line.substr(start));
+  if (fields.size() < 3 || fields[0].empty() || fields[2].empty()) {
+    throw std::runtime_error(file.string() + ":" + std::to_string(number) +
+                             ": expected FOLDER, HASH, BASE and KEY=VALUE overrides separated "
+                             "by tabs");
+  }
+  BatchPoint p{fields[0], fields[1], fields[2], {fields.begin() + 3, fields.end()}};
+  for (const auto& o : p.overrides) {
+    if (o.find('=') == std::string::npos) {
+      throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": override '" + o +
+                               "' is not KEY=VALUE");
+    }
+  }
+  return p;
+}
+
+}  // namespace
+
 std::vector<BatchPoint> read_points(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw std::runtime_error("cannot read the points file " + file.string());
   std::vector<BatchPoint> points;
   int number = 0;
   for (std::string line; std::getline(in, line);) {
-    ++number;
-    if (line.empty() || line.front() == '#') continue;
-    std::vector<std::string> fields;
-    std::size_t start = 0;
-    for (std::size_t tab; (tab = line.find('\t', start)) != std::string::npos; start = tab + 1)
-      fields.push_back(line.substr(start, tab - start));
-    fields.push_back(line.substr(start));
-    if (fields.size() < 3 || fields[0].empty() || fields[2].empty()) {
-      throw std::runtime_error(file.string() + ":" + std::to_string(number) +
-                               ": expected FOLDER, HASH, BASE and KEY=VALUE overrides separated "
-                               "by tabs");
-    }
-    BatchPoint p{fields[0], fields[1], fields[2], {fields.begin() + 3, fields.end()}};
-    for (const auto& o : p.overrides) {
-      if (o.find('=') == std::string::npos) {
-        throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": override '" + o +
-                                 "' is not KEY=VALUE");
-      }
-    }
-    points.push_back(std::move(p));
+    if (auto p = parse_point(file, ++number, line)) points.push_back(std::move(*p));
   }
   return points;
+}
+
+std::pair<std::size_t, PointSource> stream_points(const std::filesystem::path& file) {
+  std::size_t count = 0;
+  {
+    std::ifstream in(file);
+    if (!in) throw std::runtime_error("cannot read the points file " + file.string());
+    int number = 0;
+    for (std::string line; std::getline(in, line);)
+      if (parse_point(file, ++number, line)) ++count;
+  }
+  auto in = std::make_shared<std::ifstream>(file);
+  if (!*in) throw std::runtime_error("cannot read the points file " + file.string());
+  auto number = std::make_shared<int>(0);
+  PointSource source = [file, in, number]() -> std::optional<BatchPoint> {
+    for (std::string line; std::getline(*in, line);) {
+      if (auto p = parse_point(file, ++*number, line)) return p;
+    }
+    return std::nullopt;
+  };
+  return {count, std::move(source)};
 }
 
 ResolvedPoint resolve_point(const std::string& base, const std::vector<std::string>& overrides) {
@@ -276,15 +308,38 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
 std::size_t run_batch(const std::vector<BatchPoint>& points, unsigned threads,
                       const std::atomic<bool>* stop,
                       const std::function<void(std::size_t, const BatchOutcome&)>& done) {
-  std::atomic<std::size_t> next{0}, ran{0};
+  std::size_t next = 0;
+  const PointSource source = [&points, &next]() -> std::optional<BatchPoint> {
+    if (next >= points.size()) return std::nullopt;
+    return points[next++];
+  };
+  return run_batch(source, std::min<std::size_t>(threads, std::max<std::size_t>(1, points.size())),
+                   stop, done);
+}
+
+std::size_t run_batch(const PointSource& points, unsigned threads, const std::atomic<bool>* stop,
+                      const std::function<void(std::size_t, const BatchOutcome&)>& done) {
+  std::atomic<std::size_t> ran{0};
   std::atomic<bool> disk_full{false};  // every later point would fail the same way: start none
-  std::mutex report;
+  std::mutex take, report;
+  std::size_t taken = 0;
+  bool exhausted = false;
   auto worker = [&] {
     for (;;) {
       if ((stop != nullptr && stop->load()) || disk_full.load()) return;
-      const std::size_t i = next.fetch_add(1);
-      if (i >= points.size()) return;
-      const BatchOutcome outcome = run_point(points[i], stop);
+      std::optional<BatchPoint> point;
+      std::size_t i = 0;
+      {
+        const std::lock_guard<std::mutex> lock(take);
+        if (exhausted) return;
+        point = points();
+        if (!point) {
+          exhausted = true;
+          return;
+        }
+        i = taken++;
+      }
+      const BatchOutcome outcome = run_point(*point, stop);
       if (outcome.disk_full) disk_full.store(true);
       ran.fetch_add(1);
       if (done) {
@@ -293,8 +348,7 @@ std::size_t run_batch(const std::vector<BatchPoint>& points, unsigned threads,
       }
     }
   };
-  const unsigned n =
-      std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(points.size())));
+  const unsigned n = std::max(1u, threads);
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < n; ++t) pool.emplace_back(worker);
   worker();  // the calling thread is one of them

@@ -6,7 +6,9 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace aic::runner {
@@ -36,6 +38,13 @@ struct BatchOutcome {
 // folder). Throws std::runtime_error naming the file and line.
 std::vector<BatchPoint> read_points(const std::filesystem::path& file);
 
+// The points of a points file one at a time, read as they are asked for, so that a run of many
+// points holds none but those running: checks the whole file first (throws as read_points does,
+// before any point runs) and returns the number of points and the source. The source returns
+// the next point, or nothing after the last; it is called by one thread at a time.
+using PointSource = std::function<std::optional<BatchPoint>()>;
+std::pair<std::size_t, PointSource> stream_points(const std::filesystem::path& file);
+
 // What `aic-sim BASE --set OVERRIDES... --print-config` prints: exit code 0 and the resolved
 // scenario YAML (its standard output), or exit code 2 and its error message (its standard
 // error). aic-sim's --print-config and aic-batch --resolve both answer with it.
@@ -63,6 +72,9 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop);
 // number of points run.
 std::size_t run_batch(const std::vector<BatchPoint>& points, unsigned threads,
                       const std::atomic<bool>* stop,
+                      const std::function<void(std::size_t index, const BatchOutcome&)>& done);
+// The same for the points of a source (stream_points), numbered from 0 in its order.
+std::size_t run_batch(const PointSource& points, unsigned threads, const std::atomic<bool>* stop,
                       const std::function<void(std::size_t index, const BatchOutcome&)>& done);
 
 // Keeps the memory freed after a point for the next one (glibc's malloc: no mmap of the large
