@@ -560,8 +560,14 @@ bool write_label_scale(hid_t file, const std::string& path, const std::string& d
                                  : H5I_INVALID_HID;
   std::vector<const char*> text;
   for (const std::string& label : labels) text.push_back(label.c_str());
-  ok = scale >= 0 && H5Dwrite(scale, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.data()) >= 0 &&
+  // Strings are converted on the way to the file through a buffer that HDF5 allocates and
+  // zeroes for every write, 1 MiB unless told: for a few labels that zeroing was a third of the
+  // cost of a short run's trace. A few kilobytes hold them.
+  const hid_t transfer = H5Pcreate(H5P_DATASET_XFER);
+  ok = transfer >= 0 && H5Pset_buffer(transfer, 16 * 1024, nullptr, nullptr) >= 0;
+  ok = ok && scale >= 0 && H5Dwrite(scale, type, H5S_ALL, H5S_ALL, transfer, text.data()) >= 0 &&
        H5DSset_scale(scale, dimension.c_str()) >= 0;
+  if (transfer >= 0) H5Pclose(transfer);
   if (scale >= 0) ok = H5Dclose(scale) >= 0 && ok;
   if (space >= 0) H5Sclose(space);
   H5Tclose(type);
