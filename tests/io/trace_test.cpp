@@ -423,12 +423,29 @@ TEST(TraceWriter, RowsAcrossSeveralChunksAreAllWritten) {
 
 TEST(TraceWriter, RowBufferIsAllocatedOnce) {
   const fs::path file = fresh_folder("buffer") / "run.h5";
-  TraceWriter writer(file, test_channels(), WriterOptions{3, 0});
+  TraceWriter writer(file, test_channels(), WriterOptions{3, 0, 1, 0});
   const double* first = writer.next_row().data();
   writer.next_row();
   writer.next_row();
   EXPECT_EQ(writer.next_row().data(), first);  // after a flush the same memory is reused
   writer.close("completed", "");
+}
+
+// Two chunks a write: the buffer holds 6 rows, then is written (both chunks) and reused; the
+// file holds every row in order, in chunks of 3.
+TEST(TraceWriter, SeveralChunksAWriteKeepEveryRowInOrder) {
+  const fs::path file = fresh_folder("buffer2") / "run.h5";
+  {
+    TraceWriter writer(file, test_channels(), WriterOptions{3, 0, 2, 0});
+    const double* first = writer.next_row().data();
+    for (int i = 1; i < 6; ++i) EXPECT_NE(writer.next_row().data(), first);
+    EXPECT_EQ(writer.next_row().data(), first);
+    writer.close("completed", "");
+  }
+  TraceWriter writer(file, test_channels(), WriterOptions{3, 0, 2, 0});
+  write_rows(writer, 11);
+  writer.close("completed", "");
+  check_rows(file, 11);
 }
 
 TEST(TraceWriter, RowOfTheWrongSizeIsRejected) {

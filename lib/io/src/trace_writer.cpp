@@ -310,10 +310,18 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
     offsets_.push_back(row_size_);
     row_size_ += c.columns;
   }
-  buffer_.assign(options_.chunk_rows * row_size_, 0.0);
+  // Several chunks a write (then flushed, as one chunk was): an HDF5 write and flush per dataset
+  // cost about as much for one chunk as for eight. No more chunks than the expected rows fill.
+  std::size_t chunks = std::max<std::size_t>(1, options_.chunks_per_write);
+  if (options_.expected_rows > 0) {
+    chunks =
+        std::min(chunks, (options_.expected_rows + options_.chunk_rows - 1) / options_.chunk_rows);
+  }
+  buffer_rows_ = options_.chunk_rows * chunks;
+  buffer_.assign(buffer_rows_ * row_size_, 0.0);
   std::size_t widest = 0;
   for (const ChannelSpec& c : channels_) widest = std::max(widest, c.columns);
-  gather_.assign(options_.chunk_rows * widest, 0.0);
+  gather_.assign(buffer_rows_ * widest, 0.0);
 
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   hdf5::silence_errors();  // per thread: a thread-safe HDF5 keeps an error stack per thread
@@ -394,7 +402,7 @@ void TraceWriter::set_attribute(const std::string& name, std::int64_t value) {
 
 std::span<double> TraceWriter::next_row() {
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
-  if (buffered_ == options_.chunk_rows) flush();
+  if (buffered_ == buffer_rows_) flush();
   double* row = buffer_.data() + buffered_ * row_size_;
   ++buffered_;
   return {row, row_size_};
@@ -437,8 +445,10 @@ void TraceWriter::flush() {
         H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memory_space, file_space, H5P_DEFAULT, block) >= 0;
     if (memory_space >= 0) H5Sclose(memory_space);
     if (file_space >= 0) H5Sclose(file_space);
-    // Written now rather than when HDF5 evicts the chunk from its cache: a write that fails
-    // inside an eviction loses the chunk's memory (HDF5 1.10) and sometimes its reason too.
+    // Written now rather than when HDF5 evicts the chunks from its cache: a write that fails
+    // inside an eviction loses the chunk's memory (HDF5 1.10) and sometimes its reason too. The
+    // chunks of one write (at most 8 of at most 40 kB) fit the cache of 1 MiB a dataset, so none
+    // is evicted while dirty.
     if (!ok || H5Dflush(dataset) < 0) fail("writing dataset " + c.path);
   }
   rows_written_ = total;

@@ -86,6 +86,11 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
 
   io::WriterOptions options;
   options.compression_level = scenario.output.compression;
+  // Every decimation-th step and the last state.
+  options.expected_rows = static_cast<std::size_t>(
+      simulation::step_count(scenario.simulation.duration, scenario.simulation.time_step) /
+          scenario.output.decimation +
+      2);
   // Summary only: a file without channels, holding the root attributes and /summary.
   const bool time_series = scenario.output.content == io::OutputContent::traces;
   const bool sampled = scenario.controller.sample_period.has_value();

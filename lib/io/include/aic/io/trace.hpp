@@ -85,8 +85,10 @@ struct ColumnAxis {
 };
 
 struct WriterOptions {
-  std::size_t chunk_rows = 1024;  // rows per HDF5 chunk and per buffered write (≥ 1)
-  int compression_level = 4;      // deflate level 0..9; 0 writes uncompressed
+  std::size_t chunk_rows = 1024;     // rows per HDF5 chunk (≥ 1)
+  int compression_level = 4;         // deflate level 0..9; 0 writes uncompressed
+  std::size_t chunks_per_write = 8;  // chunks buffered, then written and flushed at once (≥ 1)
+  std::size_t expected_rows = 0;     // rows the caller will write, if known: a smaller buffer
 };
 
 // One dataset of the /summary group: shape () when scalar (values.size() == 1), else (k).
@@ -101,8 +103,8 @@ struct SummaryEntry {
 // Writes to temporary_path_for(final) and renames it to `<final>` on close(). Not copyable.
 // Every failure of the file system is a WriteError, after which the temporary file is gone.
 // A row is the values of all channels concatenated in declaration order; appending a row never
-// allocates (one buffer of chunk_rows rows, written one hyperslab per dataset when full; both
-// buffers are allocated by the constructor).
+// allocates (one buffer of chunks_per_write chunks of rows, written one hyperslab per dataset
+// when full and flushed; both buffers are allocated by the constructor).
 class TraceWriter {
  public:
   // Checks that the folder exists and is writable and that the final path is not a folder
@@ -163,8 +165,9 @@ class TraceWriter {
   std::vector<std::size_t> offsets_;  // first column of each channel in a row
   WriterOptions options_;
   std::size_t row_size_ = 0;
-  std::vector<double> buffer_;  // chunk_rows × row_size, row-major
-  std::vector<double> gather_;  // one channel's columns of the buffered rows, contiguous
+  std::size_t buffer_rows_ = 0;  // chunk_rows × the chunks of one write
+  std::vector<double> buffer_;   // buffer_rows_ × row_size, row-major
+  std::vector<double> gather_;   // one channel's columns of the buffered rows, contiguous
   std::size_t buffered_ = 0;
   std::size_t rows_written_ = 0;
   bool closed_ = false;
