@@ -34,12 +34,14 @@ void BM_BatchPointOverhead(benchmark::State& state) {
   const fs::path folder =
       fs::temp_directory_path() / joined({"aic-bench-batch-", std::to_string(::getpid())});
   fs::create_directories(folder);
-  const aic::runner::BatchPoint point{
-      folder / "point",
+  aic::runner::BatchPoint point{
+      {},
       std::string(1, '-'),
       test1(),
       {"simulation.duration=0.01", traces ? "output.content=traces" : "output.content=summary"}};
+  std::size_t k = 0;
   for (auto _ : state) {
+    point.folder = folder / std::to_string(k++);  // a new folder each, as in a sweep
     const auto outcome = aic::runner::run_point(point, nullptr);
     if (outcome.status != "completed") {
       state.SkipWithError(

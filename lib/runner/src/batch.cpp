@@ -287,11 +287,6 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
   outcome.message = as_in_the_folder(outcome.message, trace);
   outcome.elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  // The header's file is removed first: a rename over an existing file makes ext4 write the new
-  // file out at once (its replace-via-rename safeguard, auto_da_alloc), which cost a summary-only
-  // point of 0.01 s a third of its time.
-  std::error_code header_gone;
-  std::filesystem::remove(point.folder / "log.txt", header_gone);
   write_atomically(point.folder / "log.txt", log + errors);
   char elapsed[32];
   std::snprintf(elapsed, sizeof elapsed, "%.6f", outcome.elapsed);
