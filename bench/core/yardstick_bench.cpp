@@ -3,12 +3,12 @@
 //   build/bench/core/bench_core --benchmark_filter=Yardstick --benchmark_repetitions=5
 // BM_Test1StepVersusYardstick alternates blocks of steps of the two and reports the ratio of
 // their times (project / yardstick; below 1: the project's step is the faster), so that a
-// machine whose speed drifts moves both alike.
+// machine whose speed drifts moves both alike; the times are the thread's CPU time.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include "aic/simulation/paper_tests.hpp"
 #include "aic/simulation/rk4.hpp"
@@ -22,6 +22,14 @@ using Loop = simulation::ClosedLoop<model::Planar2R>;
 namespace ys = bench::yardstick;
 
 constexpr double kH = 1e-4;
+
+// The CPU time of this thread: a block's time without the time the thread was preempted (the
+// machine may be shared).
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 constexpr std::int64_t kRestart = 200000;  // 20 s of simulated time, then start again
 
 ys::State yardstick_start() {
@@ -86,21 +94,20 @@ void BM_Test1StepVersusYardstick(benchmark::State& state) {
   constexpr std::int64_t kBlock = 2000;
   std::int64_t k = 0;
   double project = 0.0, yardstick = 0.0;
-  using Clock = std::chrono::steady_clock;
   for (auto _ : state) {
-    const auto t0 = Clock::now();
+    const double t0 = thread_cpu_seconds();
     for (std::int64_t i = 0; i < kBlock; ++i) {
       rk4.step(f, static_cast<double>(k + i) * kH, s, kH);
       benchmark::DoNotOptimize(s.data());
     }
-    const auto t1 = Clock::now();
+    const double t1 = thread_cpu_seconds();
     for (std::int64_t i = 0; i < kBlock; ++i) {
       yrk4.step(test, static_cast<double>(k + i) * kH, y, kH);
       benchmark::DoNotOptimize(y.data());
     }
-    const auto t2 = Clock::now();
-    project += std::chrono::duration<double>(t1 - t0).count();
-    yardstick += std::chrono::duration<double>(t2 - t1).count();
+    const double t2 = thread_cpu_seconds();
+    project += t1 - t0;
+    yardstick += t2 - t1;
     k += kBlock;
     if (k >= kRestart) {
       k = 0;
