@@ -53,7 +53,7 @@ void BM_BatchPointOverhead(benchmark::State& state) {
 }
 BENCHMARK(BM_BatchPointOverhead)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// The same points through run_batch on two threads: the engine's throughput, per point.
+// 64 such points (summary only) through run_batch on two threads: the engine's throughput.
 void BM_BatchTwoThreads(benchmark::State& state) {
   aic::runner::keep_freed_memory_for_reuse();
   const fs::path folder =
@@ -65,7 +65,13 @@ void BM_BatchTwoThreads(benchmark::State& state) {
                       test1(),
                       {"simulation.duration=0.01", "output.content=summary"}});
   }
+  int round = 0;
   for (auto _ : state) {
+    state.PauseTiming();  // new folders each round, as in a sweep
+    ++round;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      points[i].folder = folder / joined({std::to_string(round), "-", std::to_string(i)});
+    state.ResumeTiming();
     const auto ran = aic::runner::run_batch(points, 2, nullptr, nullptr);
     benchmark::DoNotOptimize(ran);
   }
