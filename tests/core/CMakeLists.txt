@@ -6,7 +6,7 @@ add_executable(core_tests
   closed_loop_test.cpp
   lyapunov_test.cpp
   paper_test1_test.cpp
-  summary_test.cpp sampled_loop_test.cpp)
+  summary_test.cpp sampled_loop_test.cpp robust_adaptation_test.cpp)
 target_link_libraries(core_tests PRIVATE aic::core GTest::gtest_main aic_warnings aic_sanitizers)
 gtest_discover_tests(core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 

@@ -104,6 +104,54 @@ TEST(NoAllocation, SampledLoopWithSensorsAndDelayStepsDoNotAllocate) {
   EXPECT_TRUE(s.allFinite());
 }
 
+// The robust adaptation options (projection, σ-modification, dead zone) allocate nothing, in the
+// continuous loop (with the clamp after each step) and in the sampled controller.
+control::ControllerParameters<model::Planar2R> robust_test2_controller() {
+  auto c = simulation::paper::test2_controller();
+  c.robust.dynamic.project = c.robust.kinematic.project = true;
+  c.robust.dynamic.lower << 1.0, 0.05, 0.05, 20.0, 0.5;
+  c.robust.dynamic.upper << 4.0, 0.25, 0.3, 40.0, 2.0;
+  c.robust.kinematic.lower << 0.4, 0.4;
+  c.robust.kinematic.upper << 0.55, 0.62;
+  c.robust.dynamic.leakage = 0.01;
+  c.robust.kinematic.leakage = 0.1;
+  c.robust.dead_zone = 1e-3;
+  return c;
+}
+
+TEST(NoAllocation, RobustAdaptationStepsDoNotAllocate) {
+  const Loop loop(simulation::paper::plant(), robust_test2_controller(),
+                  simulation::paper::test2_ring(), simulation::paper::test2_path());
+  Loop::State s = loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0});
+  simulation::Rk4<Loop::State> rk4;
+  Loop::State k1;
+  Loop::Signals sig;
+  auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
+  const long before = g_allocations.load();
+  for (int k = 0; k < 1000; ++k) {
+    loop.evaluate(k * 1e-4, s, k1, sig);
+    rk4.step_from(f, k * 1e-4, s, 1e-4, k1);
+    loop.after_step(s);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(s.allFinite());
+
+  using Sampled = simulation::SampledLoop<model::Planar2R>;
+  Sampled sampled(loop, 1e-4, 10, 0);
+  s = sampled.initial_state(simulation::paper::test2_initial_joints(), {0, 0});
+  auto g = [&sampled](double t, const Loop::State& y, Loop::State& dy) {
+    sampled.derivative(t, y, dy);
+  };
+  const long before_sampled = g_allocations.load();
+  for (int k = 0; k < 1000; ++k) {
+    sampled.before_step(k, k * 1e-4, s);
+    sampled.evaluate(k * 1e-4, s, k1, sig);
+    rk4.step_from(g, k * 1e-4, s, 1e-4, k1);
+  }
+  EXPECT_EQ(g_allocations.load() - before_sampled, 0);
+  EXPECT_TRUE(s.allFinite());
+}
+
 TEST(NoAllocation, CounterSeesAnAllocation) {
   // The check above can fail: an allocation is counted.
   const long before = g_allocations.load();

@@ -3,6 +3,7 @@
 add_executable(io_tests
   scenario_test.cpp
   scenario_reference_test.cpp
+  robust_adaptation_scenario_test.cpp
   trace_test.cpp)
 target_link_libraries(io_tests PRIVATE aic::io GTest::gtest_main aic_warnings aic_sanitizers
   ${HDF5_CXX_LIBRARIES} ${HDF5_CXX_HL_LIBRARIES})

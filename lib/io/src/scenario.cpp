@@ -662,6 +662,8 @@ class SemanticChecks {
     simulation(s.simulation);
     sampling(s.controller, s.simulation);
     sensors(s.sensors);
+    potential_scale(s.controller);
+    robust_adaptation(s.controller);
     if (auto* wall = std::get_if<Wall>(&s.environment)) normalise(wall->normal);
   }
 
@@ -839,6 +841,72 @@ class SemanticChecks {
           "must be a whole multiple of simulation.time_step = " + text::number(s.time_step) +
               ", got " + text::number(*c.sample_period) + " (" + steps_text(ratio) +
               " time steps)");
+    }
+  }
+
+  // The scale of the Tanh(P)D potential means nothing for PD.
+  void potential_scale(const Controller& c) {
+    const std::string path = "controller.tanh_scale";
+    if (!reader_.present(path) || !reader_.present("controller.potential") ||
+        !ok({"controller.potential"}) || c.potential == Potential::tanh_pd) {
+      return;
+    }
+    add(path, path, "only allowed with controller.potential tanh_pd");
+  }
+
+  // Bounds of the projection: both or neither of a pair, lower ≤ upper element by element, and
+  // the initial estimate within them (the projected law keeps θ̂ in the box it starts in).
+  void robust_adaptation(const Controller& c) {
+    const RobustAdaptation& ra = c.robust_adaptation;
+    bounds("dynamic", ra.dynamic_lower_bound, ra.dynamic_upper_bound, c.initial_estimates.dynamic);
+    bounds("kinematic", ra.kinematic_lower_bound, ra.kinematic_upper_bound,
+           c.initial_estimates.kinematic);
+  }
+
+  void bounds(const std::string& which, const std::optional<std::vector<double>>& lower,
+              const std::optional<std::vector<double>>& upper, const std::vector<double>& initial) {
+    const std::string section = "controller.robust_adaptation";
+    const std::string lower_path = section + "." + which + "_lower_bound";
+    const std::string upper_path = section + "." + which + "_upper_bound";
+    const bool has_lower = reader_.present(lower_path);
+    const bool has_upper = reader_.present(upper_path);
+    if (has_lower != has_upper) {
+      parent_missing(section, has_lower ? upper_path : lower_path,
+                     "required together with " + (has_lower ? lower_path : upper_path));
+      return;
+    }
+    if (!has_lower || !lower || !upper || !ok({lower_path.c_str(), upper_path.c_str()})) return;
+    std::string violations;
+    for (std::size_t i = 0; i < lower->size(); ++i) {
+      if ((*lower)[i] > (*upper)[i]) {
+        const std::string idx = "[" + std::to_string(i) + "]";
+        violations += (violations.empty() ? "" : "; ") + std::string("lower") + idx + " = " +
+                      text::number((*lower)[i]) + " > upper" + idx + " = " +
+                      text::number((*upper)[i]);
+      }
+    }
+    if (!violations.empty()) {
+      add(lower_path, lower_path, "must not exceed " + upper_path + ": " + violations);
+      return;
+    }
+    const std::string initial_path = "controller.initial_estimates." + which;
+    if (!reader_.present(initial_path) || !ok({initial_path.c_str()}) ||
+        initial.size() != lower->size()) {
+      return;
+    }
+    std::string outside;
+    for (std::size_t i = 0; i < initial.size(); ++i) {
+      if (!(initial[i] >= (*lower)[i] && initial[i] <= (*upper)[i])) {
+        const std::string idx = "[" + std::to_string(i) + "]";
+        outside += (outside.empty() ? "" : "; ") + which + idx + " = " + text::number(initial[i]) +
+                   " outside [" + text::number((*lower)[i]) + ", " + text::number((*upper)[i]) +
+                   "]";
+      }
+    }
+    if (!outside.empty()) {
+      add(initial_path, initial_path,
+          "must lie within the projection bounds of " + section + " (" + which + "_lower_bound, " +
+              which + "_upper_bound): " + outside);
     }
   }
 

@@ -258,6 +258,38 @@ void describe(A& a, InitialEstimates& e) {
 }
 
 template <class A>
+void describe(A& a, RobustAdaptation& ra) {
+  constexpr std::string_view dynamic_rule =
+      "dynamic_lower_bound and dynamic_upper_bound go together; lower ≤ upper; "
+      "initial_estimates.dynamic within them";
+  a.vector("dynamic_lower_bound", ra.dynamic_lower_bound, Dim::dynamic,
+           Spec{"l_d", "", "lower bounds of θ̂d: projection of (17) onto [l_d, u_d]", Check::none,
+                Presence::optional, "absent: no projection of θ̂d", dynamic_rule});
+  a.vector("dynamic_upper_bound", ra.dynamic_upper_bound, Dim::dynamic,
+           Spec{"u_d", "", "upper bounds of θ̂d", Check::none, Presence::optional,
+                "absent: no projection of θ̂d", dynamic_rule});
+  constexpr std::string_view kinematic_rule =
+      "kinematic_lower_bound and kinematic_upper_bound go together; lower ≤ upper; "
+      "initial_estimates.kinematic within them";
+  a.vector("kinematic_lower_bound", ra.kinematic_lower_bound, Dim::kinematic,
+           Spec{"l_k", "m", "lower bounds of θ̂k: projection of (18) onto [l_k, u_k]", Check::none,
+                Presence::optional, "absent: no projection of θ̂k", kinematic_rule});
+  a.vector("kinematic_upper_bound", ra.kinematic_upper_bound, Dim::kinematic,
+           Spec{"u_k", "m", "upper bounds of θ̂k", Check::none, Presence::optional,
+                "absent: no projection of θ̂k", kinematic_rule});
+  a.value("dynamic_leakage", ra.dynamic_leakage,
+          Spec{"σ_d", "", "σ-modification of (17): θ̂̇d = Γ_d [Φ_dᵀ M_d (ξ̃ + ζ̂) − σ_d (θ̂d − θ̂d(0))]",
+               Check::nonnegative, Presence::optional, "0 (off)"});
+  a.value("kinematic_leakage", ra.kinematic_leakage,
+          Spec{"σ_k", "", "σ-modification of (18): the term −σ_k Γ_k (θ̂k − θ̂k(0)) is added",
+               Check::nonnegative, Presence::optional, "0 (off)"});
+  a.value("dead_zone", ra.dead_zone,
+          Spec{"d_0", "m",
+               "dead zone: the terms of (17), (18) driven by ξ̃ + ζ̂ are off while ‖ξ̃ + ζ̂‖ ≤ d_0",
+               Check::nonnegative, Presence::optional, "0 (off)"});
+}
+
+template <class A>
 void describe(A& a, Controller& c) {
   a.choice("potential", c.potential, kPotentials, Spec{"U_P", "", "potential of the P term"});
   a.vector("proportional_gain", c.proportional_gain, Dim::task,
@@ -301,6 +333,16 @@ void describe(A& a, Controller& c) {
           Spec{"d", "samples",
                "computation delay: the torque computed at t_k is applied from t_{k+d} (integer)",
                Check::nonnegative, Presence::optional, "0", "only with sample_period"});
+  a.value("tanh_scale", c.tanh_scale,
+          Spec{"s", "m",
+               "scale of the Tanh(P)D potential: ∇U_P = K_P s tanh(ξ̃/s), "
+               "U_P = Σ K_P,i s² ln cosh(ξ̃_i/s)",
+               Check::positive, Presence::optional, "1 (the form as printed)",
+               "only with potential tanh_pd"});
+  a.section("robust_adaptation", Presence::optional,
+            "robust modifications of the adaptation laws (17), (18) (docs/robust-adaptation.md); "
+            "absent: the paper's laws",
+            [&] { describe(a, c.robust_adaptation); });
 }
 
 template <class A>

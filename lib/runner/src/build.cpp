@@ -119,6 +119,22 @@ simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
                                                               : control::JacobianRate::kTotal;
   p.initial_kinematic_estimate = fixed<Arm::kKinematicParameters>(c.initial_estimates.kinematic);
   p.initial_dynamic_estimate = fixed<Arm::kDynamicParameters>(c.initial_estimates.dynamic);
+  p.tanh_scale = c.tanh_scale.value_or(1.0);
+  // Robust adaptation options, each off when its keys are absent.
+  const auto& ra = c.robust_adaptation;
+  if (ra.dynamic_lower_bound && ra.dynamic_upper_bound) {
+    p.robust.dynamic.project = true;
+    p.robust.dynamic.lower = fixed<Arm::kDynamicParameters>(*ra.dynamic_lower_bound);
+    p.robust.dynamic.upper = fixed<Arm::kDynamicParameters>(*ra.dynamic_upper_bound);
+  }
+  if (ra.kinematic_lower_bound && ra.kinematic_upper_bound) {
+    p.robust.kinematic.project = true;
+    p.robust.kinematic.lower = fixed<Arm::kKinematicParameters>(*ra.kinematic_lower_bound);
+    p.robust.kinematic.upper = fixed<Arm::kKinematicParameters>(*ra.kinematic_upper_bound);
+  }
+  p.robust.dynamic.leakage = ra.dynamic_leakage.value_or(0.0);
+  p.robust.kinematic.leakage = ra.kinematic_leakage.value_or(0.0);
+  p.robust.dead_zone = ra.dead_zone.value_or(0.0);
 
   return simulation::ClosedLoop<Arm>(plant, p, std::visit(EnvironmentBuilder{}, s.environment),
                                      std::visit(PathBuilder{}, s.path));

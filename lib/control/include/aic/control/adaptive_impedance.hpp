@@ -20,6 +20,7 @@
 
 #include "aic/control/first_order.hpp"
 #include "aic/control/potential.hpp"
+#include "aic/control/robust_adaptation.hpp"
 #include "aic/model/arm_model.hpp"
 
 namespace aic::control {
@@ -43,6 +44,7 @@ struct ControllerParameters {
   using DynamicParameters = typename Arm::DynamicParameters;
 
   Potential potential = Potential::kPd;
+  double tanh_scale = 1.0;  // s (m) of the Tanh(P)D potential; 1 m is the form as printed
   TaskVector proportional_gain = TaskVector::Zero();    // K_P (diagonal)
   TaskVector derivative_gain = TaskVector::Zero();      // K_D (diagonal), condition (20)
   TaskVector impedance_inertia = TaskVector::Ones();    // M_d (diagonal)
@@ -57,6 +59,8 @@ struct ControllerParameters {
   JacobianRate jacobian_rate = JacobianRate::kHeld;                              // Ĵ̇ q̇ in (16)
   KinematicParameters initial_kinematic_estimate = KinematicParameters::Zero();  // θ̂k(0)
   DynamicParameters initial_dynamic_estimate = DynamicParameters::Zero();        // θ̂d(0)
+  // Projection, σ-modification and dead zone of (17), (18) (robust_adaptation.hpp); all off.
+  RobustAdaptation<Arm::kKinematicParameters, Arm::kDynamicParameters> robust{};
 };
 
 // Offsets of the controller's state inside its block.
@@ -131,7 +135,8 @@ class AdaptiveImpedanceController {
     TaskVector jacobian_rate_times_velocity;   // Ĵ̇ q̇ as eq. (16) uses it (held or total)
     JointVector adaptation_direction;  // ω = (Ĵ M̂0⁻¹)ᵀ M_d [ξ̃ + ζ̂], shared by (17), (18)
     KinematicParameters kinematic_estimate_rate;  // θ̂̇k, eq. (18)
-    JointVector filtered_acceleration;            // α = (q̇ − low-pass q̇)/λ_a
+    bool adapting = true;  // ‖ξ̃ + ζ̂‖ outside the dead zone (always, without one)
+    JointVector filtered_acceleration;  // α = (q̇ − low-pass q̇)/λ_a
   };
 
   explicit AdaptiveImpedanceController(const Parameters& params)
@@ -177,8 +182,8 @@ class AdaptiveImpedanceController {
     law.impedance_error = ref.position - y.x - x_fe;
     law.impedance_error_rate = ref.velocity - law.estimated_jacobian * y.qd - xd_fe;
 
-    law.potential_gradient =
-        potential_gradient<m>(params_.potential, params_.proportional_gain, law.impedance_error);
+    law.potential_gradient = potential_gradient<m>(params_.potential, params_.proportional_gain,
+                                                   law.impedance_error, params_.tanh_scale);
     // Eq. (19).
     law.command_acceleration =
         ref.acceleration - law.impedance_offset_acceleration +
@@ -225,8 +230,21 @@ class AdaptiveImpedanceController {
 
     // Eq. (17): θ̂d' = Γ_d Φ_dᵀ M_d [ξ̃ + ζ̂] = Γ_d Y_dᵀ ω.
     const typename Arm::DynamicRegressor y_d = Arm::dynamic_regressor(k, y.qd, qdd);
-    ds.template segment<p>(Layout::kDynamicEstimate) =
-        params_.dynamic_adaptation_gain.cwiseProduct(y_d.transpose() * law.adaptation_direction);
+    if (!params_.robust.any()) {
+      ds.template segment<p>(Layout::kDynamicEstimate) =
+          params_.dynamic_adaptation_gain.cwiseProduct(y_d.transpose() * law.adaptation_direction);
+    } else {
+      // With the options of robust_adaptation.hpp: dead zone, σ-modification, projection.
+      DynamicParameters rate = DynamicParameters::Zero();
+      if (law.adapting) {
+        rate = params_.dynamic_adaptation_gain.cwiseProduct(y_d.transpose() *
+                                                            law.adaptation_direction);
+      }
+      robust_rate<p>(params_.robust.dynamic, params_.dynamic_adaptation_gain,
+                     s.template segment<p>(Layout::kDynamicEstimate),
+                     params_.initial_dynamic_estimate, rate);
+      ds.template segment<p>(Layout::kDynamicEstimate) = rate;
+    }
 
     // Eq. (18), computed in phase one.
     ds.template segment<r>(Layout::kKinematicEstimate) = law.kinematic_estimate_rate;
@@ -267,7 +285,8 @@ class AdaptiveImpedanceController {
       if (params_.kinematic_adaptation_gain[i] > 0.0)
         v += 0.5 * ek[i] * ek[i] / params_.kinematic_adaptation_gain[i];
     }
-    return v + potential_value<m>(params_.potential, params_.proportional_gain, xi);
+    return v +
+           potential_value<m>(params_.potential, params_.proportional_gain, xi, params_.tanh_scale);
   }
 
   // The right-hand side of eq. (32): −ξ̃ᵀ∇U_P − ζ̂ᵀ(K_D − M_d)ζ̂ − θ̃kᵀ W_kᵀ Λ_k W_k θ̃k, which the
@@ -304,11 +323,36 @@ class AdaptiveImpedanceController {
     // Eq. (18): θ̂k' = Γ_k [Φ_eᵀ M_d [ξ̃ + ζ̂] − W_kᵀ Λ_k (W_k θ̂k − z)].
     const typename Arm::ContactRegressor y_e = Arm::contact_regressor(k, y.contact_force);
     const TaskVector prediction_error = w_k * theta_k - z;
-    law.kinematic_estimate_rate = params_.kinematic_adaptation_gain.cwiseProduct(
-        y_e.transpose() * law.adaptation_direction -
-        w_k.transpose() * params_.kinematic_filter_weight.cwiseProduct(prediction_error));
+    if (!params_.robust.any()) {
+      law.adapting = true;
+      law.kinematic_estimate_rate = params_.kinematic_adaptation_gain.cwiseProduct(
+          y_e.transpose() * law.adaptation_direction -
+          w_k.transpose() * params_.kinematic_filter_weight.cwiseProduct(prediction_error));
+      return;
+    }
+    // With the options of robust_adaptation.hpp: the dead zone on ε = ξ̃ + ζ̂ switches off the
+    // ε-driven term, then σ-modification and projection.
+    law.adapting = adapts_outside_dead_zone<m>(params_.robust.dead_zone,
+                                               law.impedance_error + law.impedance_error_rate);
+    KinematicParameters gradient =
+        -(w_k.transpose() * params_.kinematic_filter_weight.cwiseProduct(prediction_error));
+    if (law.adapting) gradient += y_e.transpose() * law.adaptation_direction;
+    law.kinematic_estimate_rate = params_.kinematic_adaptation_gain.cwiseProduct(gradient);
+    robust_rate<r>(params_.robust.kinematic, params_.kinematic_adaptation_gain, theta_k,
+                   params_.initial_kinematic_estimate, law.kinematic_estimate_rate);
   }
 
+ public:
+  // The projection's discrete part: θ̂k and θ̂d of a controller block clamped to their bounds after
+  // a step (RK4's, or the sampled controller's Euler step); nothing without projection.
+  template <class Block>
+  void clamp_estimates(Block&& block) const {
+    clamp_estimate<r>(params_.robust.kinematic,
+                      block.template segment<r>(Layout::kKinematicEstimate));
+    clamp_estimate<p>(params_.robust.dynamic, block.template segment<p>(Layout::kDynamicEstimate));
+  }
+
+ private:
   Parameters params_;
   CutoffLowPass kinematic_filter_;
   TimeConstantLowPass velocity_filter_;

@@ -10,7 +10,9 @@
 //   [x_fe; ẋ_fe]_{k+1} = Φ [x_fe; ẋ_fe]_k + Γ f_e,k with Φ = e^{A T_s}, Γ = ∫_0^{T_s} e^{A s} ds b,
 //   A = [[0, 1], [−K_d/M_d, −B_d/M_d]], b = [0; 1/M_d];
 // - the adaptation laws, eq. (17) for θ̂d and eq. (18) for θ̂k, by forward Euler:
-//   θ̂_{k+1} = θ̂_k + T_s θ̂̇(t_k), with the rates the continuous law returns at the samples.
+//   θ̂_{k+1} = θ̂_k + T_s θ̂̇(t_k), with the rates the continuous law returns at the samples
+//   (with the robust options of robust_adaptation.hpp when they are on; with projection,
+//   θ̂_{k+1} is then clamped to its bounds: θ̂_{k+1} = min(u, max(l, θ̂_k + T_s θ̂̇(t_k)))).
 //
 // The acceleration in Y_d (eq. 17) and δ_M (eq. 25) is the filtered estimate α at the sample:
 // a sampled controller cannot know the plant's q̈.
@@ -105,6 +107,8 @@ class SampledController {
         period_ * rate.template segment<r>(Layout::kKinematicEstimate);
     next.template segment<p>(Layout::kDynamicEstimate) +=
         period_ * rate.template segment<p>(Layout::kDynamicEstimate);
+    // With projection (robust_adaptation.hpp), θ̂_{k+1} is clamped to its bounds.
+    controller_.clamp_estimates(next);
     // Eq. (11), exact with f_e held.
     for (int i = 0; i < m; ++i) {
       const auto& axis = impedance_[static_cast<std::size_t>(i)];

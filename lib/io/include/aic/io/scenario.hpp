@@ -156,6 +156,19 @@ struct InitialEstimates {
   bool operator==(const InitialEstimates&) const = default;
 };
 
+// Robust modifications of the adaptation laws (17), (18); every one is off when its keys are
+// absent (the paper's laws). Bounds come in lower/upper pairs.
+struct RobustAdaptation {
+  std::optional<std::vector<double>> dynamic_lower_bound;    // l_d [p]
+  std::optional<std::vector<double>> dynamic_upper_bound;    // u_d [p]
+  std::optional<std::vector<double>> kinematic_lower_bound;  // l_k [r] (m)
+  std::optional<std::vector<double>> kinematic_upper_bound;  // u_k [r] (m)
+  std::optional<double> dynamic_leakage;                     // σ_d ≥ 0
+  std::optional<double> kinematic_leakage;                   // σ_k ≥ 0
+  std::optional<double> dead_zone;                           // d_0 ≥ 0 on ‖ξ̃ + ζ̂‖
+  bool operator==(const RobustAdaptation&) const = default;
+};
+
 struct Controller {
   Potential potential = Potential::pd;
   std::vector<double> proportional_gain;  // K_P [m]
@@ -174,6 +187,10 @@ struct Controller {
   // Computation delay in whole samples (the torque from the samples at t_k acts from t_{k+d});
   // only with sample_period; absent: 0.
   std::optional<int> sample_delay;
+  // s (m) of the Tanh(P)D potential, ∇U_P = K_P s tanh(ξ̃/s); only with potential tanh_pd;
+  // absent: 1 m, the form as printed.
+  std::optional<double> tanh_scale;
+  RobustAdaptation robust_adaptation;
   bool operator==(const Controller&) const = default;
 };
 

@@ -134,6 +134,12 @@ class ClosedLoop {
     evaluate(t, s, ds, sig);
   }
 
+  // After every RK4 step: with parameter projection, the estimates are clamped to their bounds
+  // (control/robust_adaptation.hpp); nothing otherwise.
+  void after_step(State& s) const {
+    controller_.clamp_estimates(s.template segment<ControllerLayout::kSize>(kController));
+  }
+
   // V of eq. (31) for a state whose signals were just evaluated.
   double lyapunov(const State& s, const Signals& sig) const {
     return controller_.lyapunov(sig.law, typename Controller::StateView(s.data() + kController),

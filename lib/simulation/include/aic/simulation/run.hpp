@@ -149,6 +149,8 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
       state = previous;
       break;
     }
+    // After the finiteness check, so that a clamp cannot hide a non-finite estimate.
+    if constexpr (requires { loop.after_step(state); }) loop.after_step(state);
     if ((k + 1) % options.check_interval == 0) {
       observer.progress(static_cast<double>(k + 1) * h);
       if (stop != nullptr && stop->load(std::memory_order_relaxed)) {

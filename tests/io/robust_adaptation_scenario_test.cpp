@@ -1,0 +1,195 @@
+// Loading of the robust adaptation keys (controller.robust_adaptation) and of the Tanh(P)D scale
+// (controller.tanh_scale): values, defaults, and every error with its exact message.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "aic/io/scenario.hpp"
+
+namespace aic::io {
+namespace {
+
+// A valid free-space scenario with projection bounds of θ̂d; line numbers are fixed here.
+const std::vector<std::string> kRobust = {
+    "arm:",                                                        // 1
+    "  kinematic_parameters: [0.45, 0.45]",                        // 2
+    "  dynamic_parameters: [2.351, 0.084, 0.102, 38.465, 1.825]",  // 3
+    "  torque_limits: [150.0, 15.0]",                              // 4
+    "  saturate_torque: true",                                     // 5
+    "  initial:",                                                  // 6
+    "    task_position: [0.45, -0.45]",                            // 7
+    "    elbow: negative",                                         // 8
+    "environment:",                                                // 9
+    "  type: free",                                                // 10
+    "path:",                                                       // 11
+    "  type: lissajous",                                           // 12
+    "  center: [0.35, -0.4]",                                      // 13
+    "  amplitude: 0.25",                                           // 14
+    "  frequencies: [3.0, 2.0]",                                   // 15
+    "controller:",                                                 // 16
+    "  potential: pd",                                             // 17
+    "  proportional_gain: [15000.0, 15000.0]",                     // 18
+    "  derivative_gain: [2000.0, 2000.0]",                         // 19
+    "  impedance:",                                                // 20
+    "    inertia: [2.0, 2.0]",                                     // 21
+    "  adaptation:",                                               // 22
+    "    dynamic_gain: [2000.0, 0.007, 0.8, 200.0, 1.5]",          // 23
+    "    kinematic_gain: [1.2, 1.2]",                              // 24
+    "    kinematic_filter_weight: [50.0, 50.0]",                   // 25
+    "  kinematic_filter_cutoff: 10.0",                             // 26
+    "  acceleration_source: filtered",                             // 27
+    "  acceleration_filter_time_constant: 0.016666666666666666",   // 28
+    "  initial_estimates:",                                        // 29
+    "    kinematic: [0.5, 0.6]",                                   // 30
+    "    dynamic: [2.0, 0.15, 0.15, 30.0, 1.0]",                   // 31
+    "  robust_adaptation:",                                        // 32
+    "    dynamic_lower_bound: [0.5, 0.0, 0.01, 10.0, 0.1]",        // 33
+    "    dynamic_upper_bound: [10.0, 0.5, 1.0, 60.0, 5.0]",        // 34
+    "simulation:",                                                 // 35
+    "  duration: 20.0",                                            // 36
+    "  time_step: 1.0e-4",                                         // 37
+};
+
+struct Text {
+  std::vector<std::string> lines = kRobust;
+  Text& replace(std::size_t n, std::string line) {
+    lines.at(n - 1) = std::move(line);
+    return *this;
+  }
+  Text& insert_after(std::size_t n, std::string line) {
+    lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(n), std::move(line));
+    return *this;
+  }
+  Text& remove(std::size_t n) {
+    lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(n - 1));
+    return *this;
+  }
+  std::string str() const {
+    std::string s;
+    for (const auto& l : lines) s += l + "\n";
+    return s;
+  }
+};
+
+std::vector<std::string> problems_of(const Text& text,
+                                     const std::vector<std::string>& overrides = {}) {
+  try {
+    parse_scenario(text.str(), "s.yaml", overrides);
+  } catch (const ConfigError& e) {
+    return e.problems();
+  }
+  return {};
+}
+
+TEST(RobustAdaptationScenario, BoundsAreReadAndTheOtherOptionsDefaultToOff) {
+  const Scenario s = parse_scenario(Text{}.str(), "s.yaml");
+  const RobustAdaptation& ra = s.controller.robust_adaptation;
+  EXPECT_EQ(ra.dynamic_lower_bound, (std::vector<double>{0.5, 0.0, 0.01, 10.0, 0.1}));
+  EXPECT_EQ(ra.dynamic_upper_bound, (std::vector<double>{10.0, 0.5, 1.0, 60.0, 5.0}));
+  EXPECT_FALSE(ra.kinematic_lower_bound.has_value());
+  EXPECT_FALSE(ra.dynamic_leakage.has_value());
+  EXPECT_FALSE(ra.dead_zone.has_value());
+  EXPECT_FALSE(s.controller.tanh_scale.has_value());
+  // Without the section nothing is set, and the resolved scenario writes no section.
+  const Scenario plain = parse_scenario(Text{}.remove(34).remove(33).remove(32).str(), "s.yaml");
+  EXPECT_EQ(plain.controller.robust_adaptation, RobustAdaptation{});
+  EXPECT_EQ(to_yaml(plain).find("robust_adaptation"), std::string::npos);
+}
+
+TEST(RobustAdaptationScenario, EveryKeyRoundTripsThroughTheResolvedScenario) {
+  const Scenario s =
+      parse_scenario(Text{}.replace(17, "  potential: tanh_pd").str(), "s.yaml",
+                     {"controller.robust_adaptation.kinematic_lower_bound=[0.3, 0.3]",
+                      "controller.robust_adaptation.kinematic_upper_bound=[0.6, 0.6]",
+                      "controller.robust_adaptation.dynamic_leakage=0.001",
+                      "controller.robust_adaptation.kinematic_leakage=0.05",
+                      "controller.robust_adaptation.dead_zone=2e-4", "controller.tanh_scale=0.01"});
+  EXPECT_EQ(s.controller.robust_adaptation.dead_zone, 2e-4);
+  EXPECT_EQ(s.controller.tanh_scale, 0.01);
+  EXPECT_EQ(parse_scenario(to_yaml(s), "resolved.yaml"), s);
+}
+
+TEST(RobustAdaptationScenario, LowerAboveUpperNamesTheComponents) {
+  EXPECT_EQ(problems_of(Text{}.replace(33, "    dynamic_lower_bound: [0.5, 0.0, 2.0, 70.0, 0.1]")),
+            (std::vector<std::string>{
+                "s.yaml:33:26: controller.robust_adaptation.dynamic_lower_bound: must not exceed "
+                "controller.robust_adaptation.dynamic_upper_bound: lower[2] = 2 > upper[2] = 1; "
+                "lower[3] = 70 > upper[3] = 60"}));
+  // Equal bounds are allowed (they hold the estimate), given the initial estimate lies on them.
+  EXPECT_TRUE(problems_of(Text{}
+                              .replace(33, "    dynamic_lower_bound: [2.0, 0.0, 0.01, 10.0, 0.1]")
+                              .replace(34, "    dynamic_upper_bound: [2.0, 0.5, 1.0, 60.0, 5.0]"))
+                  .empty());
+}
+
+TEST(RobustAdaptationScenario, InitialEstimateOutsideTheBoundsIsAnError) {
+  EXPECT_EQ(
+      problems_of(Text{}
+                      .replace(33, "    dynamic_lower_bound: [2.0000001, 0.0, 0.01, 10.0, 0.1]")
+                      .replace(34, "    dynamic_upper_bound: [10.0, 0.5, 1.0, 29.9, 5.0]")),
+      (std::vector<std::string>{
+          "s.yaml:31:14: controller.initial_estimates.dynamic: must lie within the "
+          "projection bounds of controller.robust_adaptation (dynamic_lower_bound, "
+          "dynamic_upper_bound): dynamic[0] = 2 outside [2.0000001, 10]; dynamic[3] = 30 "
+          "outside [10, 29.9]"}));
+  EXPECT_EQ(
+      problems_of(Text{}, {"controller.robust_adaptation.kinematic_lower_bound=[0.3, 0.3]",
+                           "controller.robust_adaptation.kinematic_upper_bound=[0.6, 0.55]"}),
+      (std::vector<std::string>{
+          "s.yaml:30:16: controller.initial_estimates.kinematic: must lie within the projection "
+          "bounds of controller.robust_adaptation (kinematic_lower_bound, kinematic_upper_bound): "
+          "kinematic[1] = 0.6 outside [0.3, 0.55]"}));
+  // On a bound is inside.
+  EXPECT_TRUE(problems_of(Text{}, {"controller.robust_adaptation.kinematic_lower_bound=[0.5, 0.6]",
+                                   "controller.robust_adaptation.kinematic_upper_bound=[0.5, 0.6]"})
+                  .empty());
+}
+
+TEST(RobustAdaptationScenario, ABoundWithoutItsPairIsAnError) {
+  EXPECT_EQ(problems_of(Text{}.remove(34)),
+            (std::vector<std::string>{
+                "s.yaml:32:3: controller.robust_adaptation.dynamic_upper_bound: missing required "
+                "key (required together with controller.robust_adaptation.dynamic_lower_bound)"}));
+  EXPECT_EQ(problems_of(Text{}, {"controller.robust_adaptation.kinematic_upper_bound=[1, 1]"}),
+            (std::vector<std::string>{
+                "s.yaml:32:3: controller.robust_adaptation.kinematic_lower_bound: missing "
+                "required key (required together with "
+                "controller.robust_adaptation.kinematic_upper_bound)"}));
+}
+
+TEST(RobustAdaptationScenario, NegativeLeakageOrDeadZoneIsAnError) {
+  EXPECT_EQ(problems_of(Text{}.insert_after(34, "    dynamic_leakage: -0.1")),
+            (std::vector<std::string>{
+                "s.yaml:35:22: controller.robust_adaptation.dynamic_leakage: must be ≥ 0, got "
+                "-0.1"}));
+  EXPECT_EQ(problems_of(Text{}.insert_after(34, "    kinematic_leakage: -1")),
+            (std::vector<std::string>{
+                "s.yaml:35:24: controller.robust_adaptation.kinematic_leakage: must be ≥ 0, got "
+                "-1"}));
+  EXPECT_EQ(problems_of(Text{}.insert_after(34, "    dead_zone: -1.0e-3")),
+            (std::vector<std::string>{
+                "s.yaml:35:16: controller.robust_adaptation.dead_zone: must be ≥ 0, got -0.001"}));
+  // Zero is allowed and means off.
+  EXPECT_TRUE(problems_of(Text{}.insert_after(34, "    dead_zone: 0")).empty());
+  EXPECT_EQ(problems_of(Text{}.insert_after(34, "    dead_zoen: 0.1")),
+            (std::vector<std::string>{"s.yaml:35:5: controller.robust_adaptation.dead_zoen: "
+                                      "unknown key (did you mean 'dead_zone'?)"}));
+}
+
+TEST(RobustAdaptationScenario, TanhScaleIsPositiveAndOnlyForTheTanhPotential) {
+  EXPECT_EQ(problems_of(Text{}.insert_after(31, "  tanh_scale: 0.01")),
+            (std::vector<std::string>{
+                "s.yaml:32:15: controller.tanh_scale: only allowed with controller.potential "
+                "tanh_pd"}));
+  EXPECT_EQ(
+      problems_of(Text{}.replace(17, "  potential: tanh_pd").insert_after(31, "  tanh_scale: 0")),
+      (std::vector<std::string>{"s.yaml:32:15: controller.tanh_scale: must be > 0, got 0"}));
+  const Scenario s = parse_scenario(
+      Text{}.replace(17, "  potential: tanh_pd").insert_after(31, "  tanh_scale: 0.01").str(),
+      "s.yaml");
+  EXPECT_EQ(s.controller.tanh_scale, 0.01);
+}
+
+}  // namespace
+}  // namespace aic::io
