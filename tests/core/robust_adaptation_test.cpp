@@ -317,6 +317,50 @@ TEST(RobustAdaptation, ProjectionKeepsEveryEstimateInsideItsBoundsInTheSampledLo
   EXPECT_GT(free_obs.outside, 1000);
 }
 
+// ---- σ-modification on a noisy sampled run: bounded where the paper's law drifts ----
+
+// Test 2 at 4 kHz with the realistic sensors of configs/digital/ (20-bit encoder differenced,
+// force noise 0.06 N and resolution 1/16 N), 24 s: the largest distance of θ̂d from θ̂d(0) over
+// the second half, per parameter.
+Eigen::Matrix<double, 5, 1> noisy_test2_distance_from_prior(double leakage) {
+  auto c = simulation::paper::test2_controller();
+  c.robust.dynamic.leakage = leakage;
+  const Loop parts(simulation::paper::plant(), c, simulation::paper::test2_ring(),
+                   simulation::paper::test2_path());
+  simulation::SensorParameters<Arm> sensors;
+  sensors.encoder_counts = 1 << 20;
+  sensors.velocity_by_difference = true;
+  sensors.force_noise << 0.06, 0.06;
+  sensors.force_resolution = 0.0625;
+  simulation::SampledLoop<Arm> loop(parts, 5e-5, 5, 0, sensors);
+  struct Observer {
+    Eigen::Matrix<double, 5, 1> prior, distance = Eigen::Matrix<double, 5, 1>::Zero();
+    void sample(const Loop::State& s, const Loop::Signals& sig) {
+      if (sig.time < 12.0) return;
+      const auto th_d = s.segment<5>(Loop::kController + Layout::kDynamicEstimate);
+      distance = distance.cwiseMax((th_d - prior).cwiseAbs());
+    }
+    void progress(double) {}
+  } obs{c.initial_dynamic_estimate};
+  simulation::RunOptions opt;
+  opt.duration = 24.0;
+  opt.time_step = 5e-5;
+  opt.decimation = 20;
+  const auto result = simulation::simulate(
+      loop, loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0}), opt, obs);
+  EXPECT_EQ(result.status, simulation::RunStatus::kCompleted) << result.message;
+  return obs.distance;
+}
+
+TEST(RobustAdaptation, LeakageKeepsTheDynamicEstimateNearItsPriorWhereThePaperLawDrifts) {
+  const auto paper = noisy_test2_distance_from_prior(0.0);
+  const auto leaky = noisy_test2_distance_from_prior(0.05);
+  // The pass criterion: every θ̂d,i within 5 of θ̂d(0) over 12-24 s. The paper's law fails it
+  // (θ̂d1 wanders about −100 after its transient, θ̂d3 drifts down steadily).
+  EXPECT_LT(leaky.maxCoeff(), 5.0) << leaky.transpose();
+  EXPECT_GT(paper.maxCoeff(), 5.0) << paper.transpose();
+}
+
 // ---- the Tanh(P)D potential's scale ----
 
 TEST(TanhPotential, GradientIsTheFiniteDifferenceOfThePotentialForEveryScale) {
