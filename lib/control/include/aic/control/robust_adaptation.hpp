@@ -5,14 +5,14 @@
 // controller (forward Euler) use the same laws. With θ̂ the estimate, Γ its (diagonal) gain and
 // g the paper's gradient term (θ̂̇ = Γ g in (17), (18)):
 //
-// - dead zone (Peterson and Narendra 1982; Ioannou and Sun 1996, Sec. 8.5, "dead zone"): the
-//   terms driven by the error ε = ξ̃ + ζ̂ (all of (17), the Φ_eᵀ M_d [ξ̃ + ζ̂] term of (18)) are
-//   switched off while ‖ξ̃ + ζ̂‖ ≤ d_0: g_ε → 0 if ‖ε‖ ≤ d_0, g_ε otherwise. The prediction-error
-//   term −W_kᵀ Λ_k (W_k θ̂k − z) of (18) is a gradient law on another error and stays.
-// - σ-modification, fixed leakage (Ioannou and Kokotović 1983; Ioannou and Sun 1996, Sec. 8.5,
-//   "leakage"), towards the initial estimate θ̂0 = θ̂(0) (the prior):
+// - dead zone (Peterson and Narendra 1982; Ioannou and Sun 1996, ch. 8): the terms driven by
+//   the error ε = ξ̃ + ζ̂ (all of (17), the Φ_eᵀ M_d ε term of (18)) are switched off while
+//   ‖ε‖ ≤ d_0: g_ε → 0 if ‖ε‖ ≤ d_0, g_ε otherwise. The prediction-error term
+//   −W_kᵀ Λ_k (W_k θ̂k − z) of (18) is a gradient law on another error and stays.
+// - σ-modification, fixed leakage (Ioannou and Kokotović 1983; Ioannou and Sun 1996, ch. 8),
+//   towards the initial estimate θ̂0 = θ̂(0) (the prior):
 //   θ̂̇ = Γ g − σ Γ (θ̂ − θ̂0).
-// - projection onto a box [l, u] (Ioannou and Sun 1996, Sec. 8.5, "parameter projection"; for a
+// - projection onto a box [l, u] (Ioannou and Sun 1996, ch. 8, parameter projection; for a
 //   diagonal Γ and the constraints l_i ≤ θ̂_i ≤ u_i the gradient projection Γg − Γ∇c ∇cᵀ Γg /
 //   (∇cᵀ Γ ∇c) of an active constraint c reduces to zeroing that component):
 //   θ̂̇_i = 0 if (θ̂_i ≥ u_i and ρ_i > 0) or (θ̂_i ≤ l_i and ρ_i < 0), ρ_i otherwise, with ρ the
@@ -25,8 +25,9 @@
 //   further out.
 //
 // With θ* ∈ [l, u] the projection only adds non-positive terms to V̇ of (31), (32), and the
-// leakage adds −σ θ̃ᵀ(θ̂ − θ̂0) ≤ −σ/2 ‖θ̃‖² + σ/2 ‖θ* − θ̂0‖² (Ioannou and Sun 1996, Sec. 8.5): it
-// trades the ideal-case convergence for boundedness without persistent excitation.
+// leakage adds −σ θ̃ᵀ(θ̂ − θ̂0) ≤ −σ/2 ‖θ̃‖² + σ/2 ‖θ* − θ̂0‖² (Ioannou and Sun 1996, ch. 8): it
+// trades the ideal-case convergence for boundedness without persistent excitation. Equations,
+// choices and tests: docs/robust-adaptation.md.
 
 #include <Eigen/Core>
 
