@@ -1,0 +1,64 @@
+"""scripts/robust-table end to end on shortened runs: one row per rate and adaptation, and each
+row's figures equal those recomputed here from its trace."""
+
+import os
+import unittest
+
+import common
+
+ROBUST_TABLE = os.path.join(common.SCRIPTS_DIR, "robust-table")
+
+
+def cells(line):
+    return [c.strip() for c in line.strip().strip("|").split(" | ")]
+
+
+class RobustTable(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = common.scratch("robust-table")
+        cls.done = common.run([ROBUST_TABLE, common.aic_sim(), cls.folder, "--duration", "0.4"],
+                              env={"PATH": common.decoy_python_path(cls.folder)}, timeout=600)
+
+    def test_rows_and_figures_match_the_traces(self):
+        import h5py
+        import numpy
+        self.assertEqual(self.done.returncode, 0, self.done.stderr)
+        lines = [l for l in self.done.stdout.splitlines() if l.startswith("|")]
+        self.assertEqual(len(lines), 2 + 2 * 5, self.done.stdout)
+        rows = [cells(l) for l in lines[2:]]
+        self.assertEqual([r[0] for r in rows], ["1 kHz"] * 5 + ["4 kHz"] * 5)
+        for n, row in enumerate(rows):
+            rate = row[0].replace(" ", "")
+            trace = os.path.join(self.folder, f"{rate}_{n % 5}.h5")
+            with h5py.File(trace, "r") as f:
+                self.assertEqual(row[2], "completed", row)
+                rms = float(numpy.asarray(f["/summary/rms_impedance_error_last_quarter"]))
+                self.assertEqual(row[3], format(1e3 * rms, ".3g"))
+                t = numpy.asarray(f["/estimate/time"])
+                theta = numpy.asarray(f["/estimate/dynamic"])
+                q2 = numpy.asarray(f["/joint/position"])[:, 1]
+                self.assertAlmostEqual(t[-1], 0.4, places=9)
+            self.assertEqual(row[5], format(numpy.abs(theta).max(), ".4g"))
+            second = t >= 0.2
+            first_of_half = numpy.nonzero(second)[0][0]
+            drift = numpy.abs(theta[-1] - theta[first_of_half]).max()
+            self.assertEqual(row[6], format(drift, ".3g"))
+            # M(q; θ̂d) of Section 5, positive definite by its eigenvalues.
+            definite = []
+            for th, angle in zip(theta[second], q2[second]):
+                c = numpy.cos(angle)
+                m = numpy.array([[th[0] + 2 * th[1] * c, th[2] + th[1] * c],
+                                 [th[2] + th[1] * c, th[2]]])
+                definite.append(numpy.linalg.eigvalsh(m).min() > 0)
+            self.assertEqual(row[7], format(numpy.mean(definite), ".3f"))
+            self.assertEqual(row[8], "[" + ", ".join(format(v, ".3g") for v in theta[-1]) + "]")
+        # The options act: the projection row keeps θ̂d in its box, no adaptation holds θ̂d(0).
+        self.assertLessEqual(float(rows[1][5]), 60.0)
+        self.assertEqual(rows[4][6], "0")
+        self.assertEqual(rows[4][8], "[2, 0.15, 0.15, 30, 1]")
+
+
+if __name__ == "__main__":
+    unittest.main()
