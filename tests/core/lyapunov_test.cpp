@@ -35,6 +35,8 @@ struct Trajectory {
   std::vector<double> v, claimed;
   double min_loop_eigenvalue = 1e300;
   double final_impedance_error = 0.0;
+  Arm::DynamicParameters min_dynamic_estimate = Arm::DynamicParameters::Constant(1e300);
+  Arm::DynamicParameters max_dynamic_estimate = Arm::DynamicParameters::Constant(-1e300);
 };
 
 Trajectory run(const Loop& loop, double duration, double h) {
@@ -57,7 +59,14 @@ Trajectory run(const Loop& loop, double duration, double h) {
     out.min_loop_eigenvalue =
         std::min(out.min_loop_eigenvalue,
                  Eigen::SelfAdjointEigenSolver<Arm::JointMatrix>(m).eigenvalues().minCoeff());
-    if (k < steps) rk4.step_from(f, t, s, h, ds);
+    if (k < steps) {
+      rk4.step_from(f, t, s, h, ds);
+      loop.after_step(s);  // the projection's clamp; nothing with the robust options off
+    }
+    const Arm::DynamicParameters th =
+        s.segment<5>(Loop::kController + Loop::ControllerLayout::kDynamicEstimate);
+    out.min_dynamic_estimate = out.min_dynamic_estimate.cwiseMin(th);
+    out.max_dynamic_estimate = out.max_dynamic_estimate.cwiseMax(th);
   }
   out.final_impedance_error = sig.law.impedance_error.norm();
   return out;
@@ -97,6 +106,72 @@ INSTANTIATE_TEST_SUITE_P(Potentials, IdealCaseLyapunov,
                          [](const ::testing::TestParamInfo<control::Potential>& p) {
                            return p.param == control::Potential::kPd ? "Pd" : "TanhPd";
                          });
+
+// The robust options off by default: the test above runs the paper's laws.
+TEST(IdealCaseLyapunovOptions, TheTestAboveRunsThePaperLaws) {
+  const Loop loop = ideal_loop(control::Potential::kPd);
+  const auto& c = loop.controller().parameters();
+  EXPECT_FALSE(c.robust.any());
+  EXPECT_EQ(c.tanh_scale, 1.0);
+}
+
+// Projection onto a box that holds θd (Ioannou and Sun 1996, ch. 8) keeps the theorem: it only
+// adds non-positive terms to V̇, and the clamp after a step moves θ̂ towards θd. The box holds θd
+// and θ̂d(0) and is active: without it θ̂d1 passes 2.4, θ̂d3 rises to 0.176 (away from θd3 =
+// 0.102) and θ̂d4 falls below 29.97 (away from θd4 = 38.5) within 4 s.
+TEST(IdealCaseLyapunovOptions, VNeverIncreasesWithProjectionActive) {
+  const Loop plain = ideal_loop(control::Potential::kPd);
+  auto c = plain.controller().parameters();
+  c.robust.dynamic.project = true;
+  c.robust.dynamic.lower << 1.0, 0.05, 0.05, 29.97, 0.5;
+  c.robust.dynamic.upper << 2.4, 0.2, 0.16, 40.0, 2.0;
+  const Loop loop(plain.plant(), c, environment::FreeSpace{}, simulation::paper::test1_path());
+  const double h = 1e-4;
+  const Trajectory tr = run(loop, 4.0, h);
+  ASSERT_GT(tr.min_loop_eigenvalue, 0.0);
+  const double v0 = tr.v.front();
+  double worst_increase = 0.0;
+  for (std::size_t k = 0; k + 1 < tr.v.size(); ++k)
+    worst_increase = std::max(worst_increase, tr.v[k + 1] - tr.v[k]);
+  EXPECT_LT(worst_increase, 1e-9 * v0);
+  EXPECT_LT(tr.v.back(), 0.5 * v0);
+  // The box is reached (the clamp holds the estimates on it), never left.
+  EXPECT_EQ(tr.max_dynamic_estimate[0], 2.4);
+  EXPECT_EQ(tr.max_dynamic_estimate[2], 0.16);
+  EXPECT_EQ(tr.min_dynamic_estimate[3], 29.97);
+  EXPECT_TRUE((tr.min_dynamic_estimate.array() >= c.robust.dynamic.lower.array()).all());
+  EXPECT_TRUE((tr.max_dynamic_estimate.array() <= c.robust.dynamic.upper.array()).all());
+}
+
+// The Tanh(P)D potential with a scale s: V of (31) uses U_P = Σ K_P s² ln cosh(ξ̃/s), whose
+// gradient is the ∇U_P of (19), so the theorem holds for every s.
+TEST(IdealCaseLyapunovOptions, VNeverIncreasesWithAScaledTanhPotential) {
+  const Loop plain = ideal_loop(control::Potential::kTanhPd);
+  auto c = plain.controller().parameters();
+  c.tanh_scale = 0.01;
+  const Loop loop(plain.plant(), c, environment::FreeSpace{}, simulation::paper::test1_path());
+  const double h = 1e-4;
+  const Trajectory tr = run(loop, 4.0, h);
+  ASSERT_GT(tr.min_loop_eigenvalue, 0.0);
+  const double v0 = tr.v.front();
+  double worst_increase = 0.0, worst_rate_error = 0.0, rate_scale = 0.0, integral = 0.0;
+  for (std::size_t k = 0; k + 1 < tr.v.size(); ++k)
+    integral += 0.5 * h * (tr.claimed[k] + tr.claimed[k + 1]);
+  for (std::size_t k = 1; k + 1 < tr.v.size(); ++k) {
+    worst_increase = std::max(worst_increase, tr.v[k + 1] - tr.v[k]);
+    const double numeric = (tr.v[k + 1] - tr.v[k - 1]) / (2 * h);
+    worst_rate_error = std::max(worst_rate_error, std::fabs(numeric - tr.claimed[k]));
+    rate_scale = std::max(rate_scale, std::fabs(tr.claimed[k]));
+  }
+  EXPECT_LT(worst_increase, 1e-9 * v0);
+  // Pointwise the central difference of V is coarser than with s = 1 m (U_P curves on the scale
+  // of 1 cm; measured 0.9 % of the largest rate); over the run, V(T) − V(0) is the integral of
+  // eq. (32) to trapezoid accuracy.
+  EXPECT_LT(worst_rate_error, 2e-2 * rate_scale);
+  EXPECT_NEAR(tr.v.back() - v0, integral, 1e-4 * v0);
+  // The P force saturates at K_P s = 150 N: V falls more slowly than with the printed form.
+  EXPECT_LT(tr.v.back(), 0.9 * v0);
+}
 
 TEST(Lyapunov, IsPositiveAwayFromTheEquilibriumAndZeroAtIt) {
   const Loop loop = ideal_loop(control::Potential::kPd);
