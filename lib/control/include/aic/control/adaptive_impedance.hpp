@@ -262,6 +262,15 @@ class AdaptiveImpedanceController {
     ds.template segment<n>(Layout::kVelocityLowPass) = law.filtered_acceleration;
   }
 
+  // The projection's discrete part: θ̂k and θ̂d of a controller block clamped to their bounds after
+  // a step (RK4's, or the sampled controller's Euler step); nothing without projection.
+  template <class Block>
+  void clamp_estimates(Block&& block) const {
+    clamp_estimate<r>(params_.robust.kinematic,
+                      block.template segment<r>(Layout::kKinematicEstimate));
+    clamp_estimate<p>(params_.robust.dynamic, block.template segment<p>(Layout::kDynamicEstimate));
+  }
+
   // The Lyapunov function V of eq. (31) at the current state, given the true parameters:
   // V = ½ [εᵀ X ε + θ̃dᵀ Γ_d⁻¹ θ̃d + θ̃kᵀ Γ_k⁻¹ θ̃k] + U_P(ξ̃), ε = [ξ̃; ζ̂],
   // X = [[K_D, M_d], [M_d, M_d]]. A parameter with zero adaptation gain is frozen; its term is
@@ -342,17 +351,6 @@ class AdaptiveImpedanceController {
                    params_.initial_kinematic_estimate, law.kinematic_estimate_rate);
   }
 
- public:
-  // The projection's discrete part: θ̂k and θ̂d of a controller block clamped to their bounds after
-  // a step (RK4's, or the sampled controller's Euler step); nothing without projection.
-  template <class Block>
-  void clamp_estimates(Block&& block) const {
-    clamp_estimate<r>(params_.robust.kinematic,
-                      block.template segment<r>(Layout::kKinematicEstimate));
-    clamp_estimate<p>(params_.robust.dynamic, block.template segment<p>(Layout::kDynamicEstimate));
-  }
-
- private:
   Parameters params_;
   CutoffLowPass kinematic_filter_;
   TimeConstantLowPass velocity_filter_;
