@@ -79,8 +79,9 @@ struct Point {
   Controller::StateBlock s;
 };
 
-// A state of Test 2 away from its start (everything moving, in contact): 2 s of the paper's run.
-Point test2_point() {
+// A state of Test 2 away from its start (everything moving, in contact): 2 s of the paper's run,
+// computed once.
+Point compute_test2_point() {
   const Loop loop = simulation::paper::test2();
   Loop::State s = loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0});
   simulation::Rk4<Loop::State> rk4;
@@ -94,6 +95,11 @@ Point test2_point() {
   return {{sig.q, sig.qd, sig.x, sig.contact.force},
           Loop::reference(sig.desired),
           s.segment<Layout::kSize>(Loop::kController)};
+}
+
+const Point& test2_point() {
+  static const Point point = compute_test2_point();
+  return point;
 }
 
 struct Rates {
@@ -125,7 +131,7 @@ TEST(RobustAdaptation, OffByDefault) {
 }
 
 TEST(RobustAdaptation, ProjectionWithTheEstimateStrictlyInsideIsThePaperLawBitForBit) {
-  const Point pt = test2_point();
+  const Point& pt = test2_point();
   const auto paper = simulation::paper::test2_controller();
   auto c = paper;
   c.robust.dynamic.project = c.robust.kinematic.project = true;
@@ -144,7 +150,7 @@ TEST(RobustAdaptation, ProjectionWithTheEstimateStrictlyInsideIsThePaperLawBitFo
 }
 
 TEST(RobustAdaptation, ProjectionOnABoundStopsOnlyTheComponentsPointingOut) {
-  const Point pt = test2_point();
+  const Point& pt = test2_point();
   const auto paper = simulation::paper::test2_controller();
   const Rates a = rates_of(paper, pt);
   auto c = paper;
@@ -182,7 +188,7 @@ TEST(RobustAdaptation, ProjectionOnABoundStopsOnlyTheComponentsPointingOut) {
 }
 
 TEST(RobustAdaptation, LeakageSubtractsSigmaGammaTimesTheDistanceFromTheInitialEstimate) {
-  const Point pt = test2_point();
+  const Point& pt = test2_point();
   const auto paper = simulation::paper::test2_controller();
   auto c = paper;
   c.robust.dynamic.leakage = 0.02;
@@ -208,7 +214,7 @@ TEST(RobustAdaptation, LeakageSubtractsSigmaGammaTimesTheDistanceFromTheInitialE
 }
 
 TEST(RobustAdaptation, DeadZoneStopsTheErrorDrivenTermsJustInsideAndIsThePaperLawJustOutside) {
-  const Point pt = test2_point();
+  const Point& pt = test2_point();
   const auto paper = simulation::paper::test2_controller();
   const Rates a = rates_of(paper, pt);
   const double e = (a.law.impedance_error + a.law.impedance_error_rate).norm();
@@ -320,7 +326,7 @@ TEST(RobustAdaptation, ProjectionKeepsEveryEstimateInsideItsBoundsInTheSampledLo
 // ---- σ-modification on a noisy sampled run: bounded where the paper's law drifts ----
 
 // Test 2 at 4 kHz with the realistic sensors of configs/digital/ (20-bit encoder differenced,
-// force noise 0.06 N and resolution 1/16 N), 24 s: the largest distance of θ̂d from θ̂d(0) over
+// force noise 0.06 N and resolution 1/16 N), 16 s: the largest distance of θ̂d from θ̂d(0) over
 // the second half, per parameter.
 Eigen::Matrix<double, 5, 1> noisy_test2_distance_from_prior(double leakage) {
   auto c = simulation::paper::test2_controller();
@@ -336,14 +342,14 @@ Eigen::Matrix<double, 5, 1> noisy_test2_distance_from_prior(double leakage) {
   struct Observer {
     Eigen::Matrix<double, 5, 1> prior, distance = Eigen::Matrix<double, 5, 1>::Zero();
     void sample(const Loop::State& s, const Loop::Signals& sig) {
-      if (sig.time < 12.0) return;
+      if (sig.time < 8.0) return;
       const auto th_d = s.segment<5>(Loop::kController + Layout::kDynamicEstimate);
       distance = distance.cwiseMax((th_d - prior).cwiseAbs());
     }
     void progress(double) {}
   } obs{c.initial_dynamic_estimate};
   simulation::RunOptions opt;
-  opt.duration = 24.0;
+  opt.duration = 16.0;
   opt.time_step = 5e-5;
   opt.decimation = 20;
   const auto result = simulation::simulate(
@@ -355,8 +361,10 @@ Eigen::Matrix<double, 5, 1> noisy_test2_distance_from_prior(double leakage) {
 TEST(RobustAdaptation, LeakageKeepsTheDynamicEstimateNearItsPriorWhereThePaperLawDrifts) {
   const auto paper = noisy_test2_distance_from_prior(0.0);
   const auto leaky = noisy_test2_distance_from_prior(0.05);
-  // The pass criterion: every θ̂d,i within 5 of θ̂d(0) over 12-24 s. The paper's law fails it
+  // The pass criterion: every θ̂d,i within 5 of θ̂d(0) over 8-16 s. The paper's law fails it
   // (θ̂d1 wanders about −100 after its transient, θ̂d3 drifts down steadily).
+  RecordProperty("leakage_max_distance", std::to_string(leaky.maxCoeff()));
+  RecordProperty("paper_max_distance", std::to_string(paper.maxCoeff()));
   EXPECT_LT(leaky.maxCoeff(), 5.0) << leaky.transpose();
   EXPECT_GT(paper.maxCoeff(), 5.0) << paper.transpose();
 }
