@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "aic/io/scenario.hpp"
+#include "scenario_text.hpp"
 
 namespace aic::io {
 namespace {
@@ -53,32 +54,8 @@ const std::vector<std::string> kPhysical = {
     "  time_step: 1.0e-4",                                        // 35
 };
 
-struct Text {
-  std::vector<std::string> lines = kPhysical;
-  Text& replace(std::size_t n, std::string line) {
-    lines.at(n - 1) = std::move(line);
-    return *this;
-  }
-  Text& insert_after(std::size_t n, std::string line) {
-    lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(n), std::move(line));
-    return *this;
-  }
-  std::string str() const {
-    std::string s;
-    for (const auto& l : lines) s += l + "\n";
-    return s;
-  }
-};
-
-std::vector<std::string> problems_of(const Text& text,
-                                     const std::vector<std::string>& overrides = {}) {
-  try {
-    parse_scenario(text.str(), "s.yaml", overrides);
-  } catch (const ConfigError& e) {
-    return e.problems();
-  }
-  return {};
-}
+using Text = scenario_text::Text<kPhysical>;
+using scenario_text::problems_of;
 
 std::string number(double v) {
   char buf[40];

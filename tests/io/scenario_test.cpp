@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "aic/io/scenario.hpp"
+#include "scenario_text.hpp"
 
 namespace aic::io {
 namespace {
@@ -55,37 +56,8 @@ const std::vector<std::string> kBase = {
     "  time_step: 1.0e-4",                                         // 34
 };
 
-// Edits of kBase: replace line n (1-based), insert after line n, or remove line n.
-struct Text {
-  std::vector<std::string> lines = kBase;
-  Text& replace(std::size_t n, std::string line) {
-    lines.at(n - 1) = std::move(line);
-    return *this;
-  }
-  Text& insert_after(std::size_t n, std::string line) {
-    lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(n), std::move(line));
-    return *this;
-  }
-  Text& remove(std::size_t n) {
-    lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(n - 1));
-    return *this;
-  }
-  std::string str() const {
-    std::string s;
-    for (const auto& l : lines) s += l + "\n";
-    return s;
-  }
-};
-
-std::vector<std::string> problems_of(const std::string& yaml,
-                                     const std::vector<std::string>& overrides = {}) {
-  try {
-    parse_scenario(yaml, "s.yaml", overrides);
-  } catch (const ConfigError& e) {
-    return e.problems();
-  }
-  return {};
-}
+using Text = scenario_text::Text<kBase>;
+using scenario_text::problems_of;
 
 void expect_problems(const Text& text, const std::vector<std::string>& expected,
                      const std::vector<std::string>& overrides = {}) {
