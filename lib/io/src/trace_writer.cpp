@@ -193,6 +193,37 @@ bool process_ended(long pid) {
   return end_of_name != std::string::npos && text.compare(end_of_name, 4, ") Z ") == 0;
 }
 
+// Copies `columns` values of each of `rows` rows, `stride` values apart, into `block`, row after
+// row. A channel has a few columns: a std::copy of a run-time length called memmove for every
+// row of every channel (800 000 calls for a 20 s Test 1, 5 % of its process).
+template <std::size_t Columns>
+void gather_fixed(const double* from, std::size_t stride, std::size_t rows, double* block) {
+  for (std::size_t r = 0; r < rows; ++r, from += stride, block += Columns) {
+    for (std::size_t k = 0; k < Columns; ++k) block[k] = from[k];
+  }
+}
+
+void gather_columns(const double* from, std::size_t stride, std::size_t rows, std::size_t columns,
+                    double* block) {
+  switch (columns) {
+    case 1:
+      return gather_fixed<1>(from, stride, rows, block);
+    case 2:
+      return gather_fixed<2>(from, stride, rows, block);
+    case 3:
+      return gather_fixed<3>(from, stride, rows, block);
+    case 4:
+      return gather_fixed<4>(from, stride, rows, block);
+    case 5:
+      return gather_fixed<5>(from, stride, rows, block);
+    case 6:
+      return gather_fixed<6>(from, stride, rows, block);
+    default:
+      for (std::size_t r = 0; r < rows; ++r, from += stride, block += columns)
+        std::copy(from, from + columns, block);
+  }
+}
+
 }  // namespace
 
 void silence_hdf5_errors() noexcept {
@@ -431,10 +462,7 @@ void TraceWriter::flush() {
     // Gather this channel's columns from the row buffer into a contiguous block: much faster
     // than letting HDF5 walk a strided memory selection.
     double* block = gather_.data();
-    for (std::size_t r = 0; r < buffered_; ++r) {
-      const double* row = buffer_.data() + r * row_size_ + offsets_[i];
-      std::copy(row, row + c.columns, block + r * c.columns);
-    }
+    gather_columns(buffer_.data() + offsets_[i], row_size_, buffered_, c.columns, block);
     const hsize_t file_start[2] = {rows_written_, 0};
     const hsize_t count[2] = {rows, c.columns};
     const hid_t file_space = H5Dget_space(dataset);
