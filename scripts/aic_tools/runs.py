@@ -128,17 +128,25 @@ def remove_abandoned_temporaries(path):
     return removed
 
 
-def atomic_write(path, text):
+def atomic_write(path, text, durable=True):
     """Writes `text` to `path` through a temporary file in the same folder, fsync and a rename:
     `path` holds either its previous content or all of `text`, whatever happens (a full disk,
-    SIGKILL, a power cut). Temporaries of killed writers are removed first."""
+    SIGKILL, a power cut). Temporaries of killed writers are removed first.
+
+    durable=False leaves out the two fsyncs (a few ms each): `path` still never holds part of
+    `text` while the machine runs, but after a power cut it may be empty or missing. Only for
+    files that the next sweep writes again when they are not what it expects (a run's
+    scenario.yaml, compared with the resolved scenario by every plan) or that live no longer
+    than the sweep (the points file of aic-batch). What a resume trusts, plan.json, sweep.yaml,
+    result.json and results.csv, stays durable."""
     remove_abandoned_temporaries(path)
     tmp = temporary_path(path)
     try:
         with open(tmp, "w", encoding="utf-8", newline="") as stream:
             stream.write(text)
-            stream.flush()
-            os.fsync(stream.fileno())
+            if durable:
+                stream.flush()
+                os.fsync(stream.fileno())
         os.replace(tmp, path)
     except BaseException as error:
         if os.path.exists(tmp):
@@ -146,6 +154,8 @@ def atomic_write(path, text):
         if isinstance(error, OSError) and error.errno is not None:
             raise OSError(error.errno, error.strerror, path) from None  # name the real file
         raise
+    if not durable:
+        return
     try:  # the rename itself survives a power cut once the folder is synced
         folder = os.open(os.path.dirname(path) or ".", os.O_RDONLY)
         try:
@@ -366,7 +376,7 @@ def make_plan(sweep, aic_sim, out_dir, jobs, stop=None):
         if run["config_error"] is None:
             scenario_file = os.path.join(folder, "scenario.yaml")
             if not os.path.exists(scenario_file) or _read_text(scenario_file) != text:
-                atomic_write(scenario_file, text)
+                atomic_write(scenario_file, text, durable=False)  # rewritten if torn
         else:
             record_config_error(folder, run["hash"], answers[run["index"]][0],
                                 run["config_error"], pairs=run["set"])

@@ -22,8 +22,6 @@ import itertools
 import math
 import os
 
-import numpy
-
 from . import yamlio
 
 
@@ -137,6 +135,7 @@ def _range_values(spec, source, path):
         raise SpecError(f"{_where(source, spec, 'scale')}: {path}.scale: expected 'linear' or "
                         f"'log', got {scale!r}")
     if has_num:
+        import numpy  # here, not at the top: a sweep of listed values never needs it (0.1 s)
         num = _number(spec, "num", source, path, integer=True)
         if num < 1:
             raise SpecError(f"{_where(source, spec, 'num')}: {path}.num: must be at least 1, "
@@ -207,6 +206,7 @@ def _random_values(spec, source, path):
         if distribution == "log-uniform" and lo <= 0:
             raise SpecError(f"{_where(source, spec, 'low')}: {path}: log-uniform needs "
                             f"low{label} > 0, got {lo}")
+    import numpy  # here, not at the top: a sweep of listed values never needs it (0.1 s)
     rng = numpy.random.default_rng(seed)
     lo = numpy.array(low_list, dtype=float)
     hi = numpy.array(high_list, dtype=float)
