@@ -132,7 +132,8 @@ bool ensure_groups(hid_t file, const std::string& path) {
 }
 
 // A chunked, extendible float64 dataset of `columns` columns (rank 1 when not vector valued).
-hid_t create_channel(hid_t file, const ChannelSpec& c, const WriterOptions& options) {
+hid_t create_channel(hid_t file, const ChannelSpec& c, const WriterOptions& options,
+                     std::size_t chunks_per_write) {
   const int rank = c.vector_valued ? 2 : 1;
   const hsize_t dims[2] = {0, c.columns};
   const hsize_t max_dims[2] = {H5S_UNLIMITED, c.columns};
@@ -146,10 +147,19 @@ hid_t create_channel(hid_t file, const ChannelSpec& c, const WriterOptions& opti
     ok = H5Pset_shuffle(properties) >= 0 &&
          H5Pset_deflate(properties, static_cast<unsigned>(options.compression_level)) >= 0;
   }
+  // A chunk cache of one write's chunks (they are flushed before the next write, which then
+  // evicts them clean and reuses their memory), not HDF5's 1 MiB: that kept every chunk of a
+  // short run's trace in memory, a page fault each 4 KiB.
+  const hid_t access = ok ? H5Pcreate(H5P_DATASET_ACCESS) : H5I_INVALID_HID;
+  ok = access >= 0 &&
+       H5Pset_chunk_cache(access, H5D_CHUNK_CACHE_NSLOTS_DEFAULT,
+                          chunks_per_write * options.chunk_rows * c.columns * sizeof(double),
+                          H5D_CHUNK_CACHE_W0_DEFAULT) >= 0;
   if (ok) {
-    dataset = H5Dcreate2(file, c.path.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, properties,
-                         H5P_DEFAULT);
+    dataset =
+        H5Dcreate2(file, c.path.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, properties, access);
   }
+  if (access >= 0) H5Pclose(access);
   if (properties >= 0) H5Pclose(properties);
   if (space >= 0) H5Sclose(space);
   if (dataset >= 0 && (!write_string_attribute(dataset, "units", c.units) ||
@@ -362,7 +372,8 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
   if (hdf5_->file < 0) fail("creating the file");
   for (const ChannelSpec& c : channels_) {
     if (!ensure_groups(hdf5_->file, c.path)) fail("creating the groups of dataset " + c.path);
-    const hid_t dataset = create_channel(hdf5_->file, c, options_);
+    const hid_t dataset =
+        create_channel(hdf5_->file, c, options_, buffer_rows_ / options_.chunk_rows);
     if (dataset < 0) fail("creating dataset " + c.path);
     hdf5_->datasets.push_back(dataset);
   }
