@@ -14,16 +14,16 @@ namespace {
 std::atomic<long> g_allocations{0};
 }
 
-void* operator new(std::size_t size) {
+// None of them inlined: inlined into a test body, GCC 12 pairs the malloc and free inside them
+// with the new and delete of the same expression and reports a false -Wmismatched-new-delete.
+[[gnu::noinline]] void* operator new(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t size) {
+[[gnu::noinline]] void* operator new[](std::size_t size) {
   return operator new(size);
 }
-// Not inlined: inlined into a test body, GCC 12 pairs the std::free here with the operator new
-// of the same expression and reports a false -Wmismatched-new-delete.
 [[gnu::noinline]] void operator delete(void* p) noexcept {
   std::free(p);
 }
@@ -42,7 +42,10 @@ namespace {
 using namespace aic;
 using Loop = simulation::ClosedLoop<model::Planar2R>;
 
-void expect_steps_do_not_allocate(const Loop& loop, const Loop::State& start) {
+// A thousand steps as the run loop takes them (the sample before the step, the Lyapunov function
+// where the loop has one, the clamp of the estimates after it) add nothing to the count.
+template <class L>  // ClosedLoop (const) or SampledLoop, whose samples change it
+void expect_steps_do_not_allocate(L& loop, const Loop::State& start) {
   Loop::State s = start;
   simulation::Rk4<Loop::State> rk4;
   Loop::State k1;
@@ -50,9 +53,11 @@ void expect_steps_do_not_allocate(const Loop& loop, const Loop::State& start) {
   auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
   const long before = g_allocations.load();
   for (int k = 0; k < 1000; ++k) {
+    if constexpr (requires { loop.before_step(k, 0.0, s); }) loop.before_step(k, k * 1e-4, s);
     loop.evaluate(k * 1e-4, s, k1, sig);
-    (void)loop.lyapunov(s, sig);
+    if constexpr (requires { loop.lyapunov(s, sig); }) (void)loop.lyapunov(s, sig);
     rk4.step_from(f, k * 1e-4, s, 1e-4, k1);
+    if constexpr (requires { loop.after_step(s); }) loop.after_step(s);
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_TRUE(s.allFinite());
@@ -90,20 +95,9 @@ TEST(NoAllocation, SampledLoopWithSensorsAndDelayStepsDoNotAllocate) {
   sensors.force_noise << 0.06, 0.06;
   sensors.force_resolution = 0.0625;
   Sampled loop(parts, 1e-4, 10, 1, sensors);
-  Loop::State s = loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0});
-  simulation::Rk4<Loop::State> rk4;
-  Loop::State k1;
-  Loop::Signals sig;
-  auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
-  const long before = g_allocations.load();
-  for (int k = 0; k < 1000; ++k) {
-    loop.before_step(k, k * 1e-4, s);
-    loop.evaluate(k * 1e-4, s, k1, sig);
-    (void)loop.lyapunov(s, sig);
-    rk4.step_from(f, k * 1e-4, s, 1e-4, k1);
-  }
-  EXPECT_EQ(g_allocations.load() - before, 0);
-  EXPECT_TRUE(s.allFinite());
+  static_assert(requires(Loop::State & y) { loop.before_step(0, 0.0, y); });  // it samples
+  expect_steps_do_not_allocate(
+      loop, loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
 }
 
 // The robust adaptation options (projection, σ-modification, dead zone) allocate nothing, in the
@@ -124,34 +118,14 @@ control::ControllerParameters<model::Planar2R> robust_test2_controller() {
 TEST(NoAllocation, RobustAdaptationStepsDoNotAllocate) {
   const Loop loop(simulation::paper::plant(), robust_test2_controller(),
                   simulation::paper::test2_ring(), simulation::paper::test2_path());
-  Loop::State s = loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0});
-  simulation::Rk4<Loop::State> rk4;
-  Loop::State k1;
-  Loop::Signals sig;
-  auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
-  const long before = g_allocations.load();
-  for (int k = 0; k < 1000; ++k) {
-    loop.evaluate(k * 1e-4, s, k1, sig);
-    rk4.step_from(f, k * 1e-4, s, 1e-4, k1);
-    loop.after_step(s);
-  }
-  EXPECT_EQ(g_allocations.load() - before, 0);
-  EXPECT_TRUE(s.allFinite());
+  static_assert(requires(Loop::State & y) { loop.after_step(y); });  // it clamps
+  expect_steps_do_not_allocate(
+      loop, loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
 
   using Sampled = simulation::SampledLoop<model::Planar2R>;
   Sampled sampled(loop, 1e-4, 10, 0);
-  s = sampled.initial_state(simulation::paper::test2_initial_joints(), {0, 0});
-  auto g = [&sampled](double t, const Loop::State& y, Loop::State& dy) {
-    sampled.derivative(t, y, dy);
-  };
-  const long before_sampled = g_allocations.load();
-  for (int k = 0; k < 1000; ++k) {
-    sampled.before_step(k, k * 1e-4, s);
-    sampled.evaluate(k * 1e-4, s, k1, sig);
-    rk4.step_from(g, k * 1e-4, s, 1e-4, k1);
-  }
-  EXPECT_EQ(g_allocations.load() - before_sampled, 0);
-  EXPECT_TRUE(s.allFinite());
+  expect_steps_do_not_allocate(
+      sampled, sampled.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
 }
 
 TEST(NoAllocation, CounterSeesAnAllocation) {
