@@ -52,12 +52,14 @@ if(AIC_SANITIZE)
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
     -Wno-error=maybe-uninitialized)
   target_link_options(aic_sanitizers INTERFACE -fsanitize=address,undefined)
+  target_compile_definitions(aic_sanitizers INTERFACE AIC_NO_FLATTEN)
 elseif(AIC_SANITIZE_THREAD)
   # GCC 12 warns that atomic_thread_fence is not supported by ThreadSanitizer (-Wtsan) in
   # libstdc++ headers; the project's own code uses no fences.
   target_compile_options(aic_sanitizers INTERFACE -fsanitize=thread -fno-omit-frame-pointer
     -Wno-error=maybe-uninitialized -Wno-tsan)
   target_link_options(aic_sanitizers INTERFACE -fsanitize=thread)
+  target_compile_definitions(aic_sanitizers INTERFACE AIC_NO_FLATTEN)
 endif()
 
 include(GNUInstallDirs)

@@ -19,6 +19,16 @@
 #include "aic/path/desired_path.hpp"
 #include "aic/simulation/physical_plant.hpp"
 
+// The closed loop's hot path is flattened (every part it composes inlined into it; README,
+// "Speed"). Instrumented builds (AIC_SANITIZE, AIC_SANITIZE_THREAD) define AIC_NO_FLATTEN: there
+// flattening the many instantiations of a runner translation unit took GCC 12 over ten minutes
+// and 3 GB, for no use. Inlining does not change the arithmetic, so the results are the same.
+#if defined(AIC_NO_FLATTEN)
+#define AIC_FLATTEN
+#else
+#define AIC_FLATTEN [[gnu::flatten]]
+#endif
+
 namespace aic::simulation {
 
 template <model::ArmModel Arm>
@@ -100,8 +110,8 @@ class ClosedLoop {
   // The same with the desired path at t given (`desired(t)`): the run loop samples it once for
   // the two RK4 stages at t + h/2. The hot path of a run: flattened, so that every part it
   // composes is inlined into it whatever else calls them.
-  [[gnu::flatten]] void evaluate(double t, const path::PathSample& desired, const State& s,
-                                 State& ds, Signals& sig) const {
+  AIC_FLATTEN void evaluate(double t, const path::PathSample& desired, const State& s, State& ds,
+                            Signals& sig) const {
     sig.time = t;
     sig.q = s.template segment<n>(kJointPosition);
     sig.qd = s.template segment<n>(kJointVelocity);
@@ -145,8 +155,8 @@ class ClosedLoop {
     Signals sig;
     evaluate(t, desired(t), s, ds, sig);
   }
-  [[gnu::flatten]] void derivative(double t, const path::PathSample& desired, const State& s,
-                                   State& ds) const {
+  AIC_FLATTEN void derivative(double t, const path::PathSample& desired, const State& s,
+                              State& ds) const {
     Signals sig;
     evaluate(t, desired, s, ds, sig);
   }
