@@ -72,6 +72,27 @@ Trajectory run(const Loop& loop, double duration, double h) {
   return out;
 }
 
+// V along a trajectory against eq. (32): the largest one-step rise of V, the largest gap between
+// a central difference of V and the claimed rate (and that rate's largest magnitude), and the
+// trapezoid integral of the claimed rate over the run.
+struct RateCheck {
+  double worst_increase = 0.0, worst_rate_error = 0.0, rate_scale = 0.0, integral = 0.0;
+};
+
+RateCheck check_rate(const Trajectory& tr, double h) {
+  RateCheck c;
+  for (std::size_t k = 0; k + 1 < tr.v.size(); ++k) {
+    c.worst_increase = std::max(c.worst_increase, tr.v[k + 1] - tr.v[k]);
+    c.integral += 0.5 * h * (tr.claimed[k] + tr.claimed[k + 1]);
+  }
+  for (std::size_t k = 1; k + 1 < tr.v.size(); ++k) {
+    const double numeric = (tr.v[k + 1] - tr.v[k - 1]) / (2 * h);
+    c.worst_rate_error = std::max(c.worst_rate_error, std::fabs(numeric - tr.claimed[k]));
+    c.rate_scale = std::max(c.rate_scale, std::fabs(tr.claimed[k]));
+  }
+  return c;
+}
+
 class IdealCaseLyapunov : public ::testing::TestWithParam<control::Potential> {};
 
 TEST_P(IdealCaseLyapunov, VNeverIncreasesAndItsRateMatchesEquation32) {
@@ -80,16 +101,8 @@ TEST_P(IdealCaseLyapunov, VNeverIncreasesAndItsRateMatchesEquation32) {
   ASSERT_GT(tr.min_loop_eigenvalue, 0.0) << "M - M_hat + M_hat0 lost positive definiteness";
   const double v0 = tr.v.front();
   ASSERT_GT(v0, 0.0);
-  double worst_increase = 0.0, worst_rate_error = 0.0, rate_scale = 0.0, integral = 0.0;
-  for (std::size_t k = 0; k + 1 < tr.v.size(); ++k)
-    integral += 0.5 * h * (tr.claimed[k] + tr.claimed[k + 1]);
-  for (std::size_t k = 1; k + 1 < tr.v.size(); ++k) {
-    worst_increase = std::max(worst_increase, tr.v[k + 1] - tr.v[k]);
-    const double numeric = (tr.v[k + 1] - tr.v[k - 1]) / (2 * h);
-    worst_rate_error = std::max(worst_rate_error, std::fabs(numeric - tr.claimed[k]));
-    rate_scale = std::max(rate_scale, std::fabs(tr.claimed[k]));
-    EXPECT_LE(tr.claimed[k], 0.0);
-  }
+  const auto [worst_increase, worst_rate_error, rate_scale, integral] = check_rate(tr, h);
+  for (std::size_t k = 1; k + 1 < tr.v.size(); ++k) EXPECT_LE(tr.claimed[k], 0.0);
   // Integration error only: far below the decrease that V actually shows.
   EXPECT_LT(worst_increase, 1e-9 * v0);
   // Pointwise, a central difference of V is only second-order accurate against poles near
@@ -130,10 +143,7 @@ TEST(IdealCaseLyapunovOptions, VNeverIncreasesWithProjectionActive) {
   const Trajectory tr = run(loop, 4.0, h);
   ASSERT_GT(tr.min_loop_eigenvalue, 0.0);
   const double v0 = tr.v.front();
-  double worst_increase = 0.0;
-  for (std::size_t k = 0; k + 1 < tr.v.size(); ++k)
-    worst_increase = std::max(worst_increase, tr.v[k + 1] - tr.v[k]);
-  EXPECT_LT(worst_increase, 1e-9 * v0);
+  EXPECT_LT(check_rate(tr, h).worst_increase, 1e-9 * v0);
   EXPECT_LT(tr.v.back(), 0.5 * v0);
   // The box is reached (the clamp holds the estimates on it), never left.
   EXPECT_EQ(tr.max_dynamic_estimate[0], 2.4);
@@ -154,15 +164,7 @@ TEST(IdealCaseLyapunovOptions, VNeverIncreasesWithAScaledTanhPotential) {
   const Trajectory tr = run(loop, 4.0, h);
   ASSERT_GT(tr.min_loop_eigenvalue, 0.0);
   const double v0 = tr.v.front();
-  double worst_increase = 0.0, worst_rate_error = 0.0, rate_scale = 0.0, integral = 0.0;
-  for (std::size_t k = 0; k + 1 < tr.v.size(); ++k)
-    integral += 0.5 * h * (tr.claimed[k] + tr.claimed[k + 1]);
-  for (std::size_t k = 1; k + 1 < tr.v.size(); ++k) {
-    worst_increase = std::max(worst_increase, tr.v[k + 1] - tr.v[k]);
-    const double numeric = (tr.v[k + 1] - tr.v[k - 1]) / (2 * h);
-    worst_rate_error = std::max(worst_rate_error, std::fabs(numeric - tr.claimed[k]));
-    rate_scale = std::max(rate_scale, std::fabs(tr.claimed[k]));
-  }
+  const auto [worst_increase, worst_rate_error, rate_scale, integral] = check_rate(tr, h);
   EXPECT_LT(worst_increase, 1e-9 * v0);
   // Pointwise the central difference of V is coarser than with s = 1 m (U_P curves on the scale
   // of 1 cm; measured 0.9 % of the largest rate); over the run, V(T) − V(0) is the integral of
