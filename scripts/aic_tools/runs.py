@@ -8,7 +8,8 @@ Layout of a sweep folder OUT:
         scenario.yaml             `aic-sim --print-config` output (the resolved scenario)
         trace.h5                  the HDF5 trace (docs/hdf5-format.md)
         log.txt                   aic-sim's command line, stdout and stderr
-        result.json               written last: status, exit code, hash of scenario.yaml
+        result.json               written last: status, exit code, hash of scenario.yaml and,
+                                  from aic-batch, the values of the trace's /summary
     OUT/results.csv               one row per run (written atomically)
 """
 
@@ -869,8 +870,25 @@ def swept_cells(plan, run):
     return cells
 
 
-def build_table(out_dir, plan):
-    """(header, rows, status counts) of the results table; rows are lists of cells."""
+def summary_columns(summary):
+    """[(column, value)] of the "summary" of a result.json, as read_summary gives them from the
+    trace: vectors become name[i], null (NaN in the trace) is None."""
+    columns = []
+    for name, value in summary.items():
+        if isinstance(value, list):
+            columns.extend((f"{name}[{i}]", item) for i, item in enumerate(value))
+        else:
+            columns.append((name, value))
+    return columns
+
+
+def build_table(out_dir, plan, from_traces=False):
+    """(header, rows, status counts) of the results table; rows are lists of cells.
+
+    A run's metrics come from the "summary" of its result.json, which aic-batch writes from the
+    values it wrote to the trace's /summary, when there is one and the trace is there; otherwise,
+    and for every run when `from_traces`, from the trace itself (a trace that cannot be read is
+    said in the run's row)."""
     fixed_columns = ["run", "run_dir"] + plan["columns"] + ["status", "exit_code",
                                                             "status_message"]
     metric_columns = []
@@ -887,7 +905,10 @@ def build_table(out_dir, plan):
             record.update(status=result["status"], exit_code=result["exit_code"],
                           status_message=result.get("status_message", ""))
             trace = os.path.join(run_folder(out_dir, run), "trace.h5")
-            if os.path.exists(trace):
+            summary = result.get("summary")
+            if not from_traces and isinstance(summary, dict) and os.path.exists(trace):
+                metrics = summary_columns(summary)
+            elif os.path.exists(trace):
                 try:
                     metrics = read_summary(trace)
                 except (OSError, ValueError, KeyError) as error:
@@ -905,9 +926,9 @@ def build_table(out_dir, plan):
     return header, rows, counts
 
 
-def write_table(out_dir, plan):
+def write_table(out_dir, plan, from_traces=False):
     """Writes OUT/results.csv atomically; returns the status counts."""
-    header, rows, counts = build_table(out_dir, plan)
+    header, rows, counts = build_table(out_dir, plan, from_traces)
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(header)

@@ -117,7 +117,8 @@ def build_parser():
                         help="wait for the jobs to end (Ctrl-C cancels them), then write "
                         "results.csv here")
 
-    collect = commands.add_parser("collect", help="write OUT/results.csv from the run folders")
+    collect = commands.add_parser(
+        "collect", help="write OUT/results.csv from the run folders, reading every trace")
     collect.add_argument("output", metavar="OUT", help="sweep folder")
     collect.add_argument("-q", "--quiet", action="store_true")
 
@@ -256,7 +257,7 @@ def command_slurm(args, stop):
 
 def command_collect(args, stop):
     plan = runsmod.load_plan(args.output)
-    counts = runsmod.write_table(args.output, plan)
+    counts = runsmod.write_table(args.output, plan, from_traces=True)
     _report(args.output, counts, args.quiet)
     return _exit_code(counts)
 

@@ -4,10 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <thread>
 
+#include "aic/runner/batch.hpp"
 #include "e2e_support.hpp"
 
 namespace {
@@ -85,6 +89,61 @@ void expect_same_trace(const fs::path& expected, const fs::path& actual) {
   EXPECT_EQ(a.integer_attributes(), b.integer_attributes()) << actual;
 }
 
+// result.json's "summary" holds the values of the trace's /summary datasets: each read back
+// from the JSON text (null for NaN) is the same double, bit for bit.
+void expect_summary_of_trace(const std::string& result, const fs::path& trace) {
+  const aic::io::TraceFile file(trace);
+  const std::size_t summary = result.find("\"summary\": {");
+  ASSERT_NE(summary, std::string::npos) << result;
+  int metrics = 0;
+  for (const auto& d : file.datasets()) {
+    if (d.rfind("/summary/", 0) != 0) continue;
+    ++metrics;
+    const auto data = file.read(d);
+    const std::string tag = "\"" + d.substr(9) + "\": ";
+    const std::size_t at = result.find(tag, summary);
+    ASSERT_NE(at, std::string::npos) << d;
+    const char* text = result.c_str() + at + tag.size();
+    const bool vector = *text == '[';
+    EXPECT_EQ(vector, !data.shape.empty()) << d;
+    if (vector) ++text;
+    for (const double expected : data.values) {
+      while (*text == ' ' || *text == ',') ++text;
+      if (std::isnan(expected)) {
+        EXPECT_EQ(std::string(text, 4), "null") << d;
+        text += 4;
+        continue;
+      }
+      char* end = nullptr;
+      const double value = std::strtod(text, &end);
+      EXPECT_EQ(std::memcmp(&value, &expected, sizeof value), 0) << d << ": " << value;
+      text = end;
+    }
+  }
+  EXPECT_GT(metrics, 20);
+}
+
+TEST(AicBatch, SummaryNumbersReadBackAsTheSameDoubles) {
+  using aic::runner::json_summary_number;
+  EXPECT_EQ(json_summary_number(0.0), "0.0");  // a float to a JSON reader, as in the trace
+  EXPECT_EQ(json_summary_number(-0.0), "-0.0");
+  EXPECT_EQ(json_summary_number(20000.0), "20000.0");
+  EXPECT_EQ(json_summary_number(1e20), "1e+20");
+  EXPECT_EQ(json_summary_number(0.1), "0.1");
+  EXPECT_EQ(json_summary_number(std::nan("")), "null");
+  EXPECT_EQ(json_summary_number(std::numeric_limits<double>::infinity()), "1e999");
+  EXPECT_EQ(json_summary_number(-std::numeric_limits<double>::infinity()), "-1e999");
+  EXPECT_TRUE(std::isinf(std::strtod("1e999", nullptr)));
+  // Just inside the finite range and at its edges.
+  for (const double v : {std::numeric_limits<double>::max(), std::numeric_limits<double>::lowest(),
+                         std::numeric_limits<double>::min(),
+                         std::numeric_limits<double>::denorm_min(), 1.0 / 3.0, -2.5e-300}) {
+    const std::string text = json_summary_number(v);
+    EXPECT_EQ(std::strtod(text.c_str(), nullptr), v) << text;
+    EXPECT_NE(text.find_first_of(".e"), std::string::npos) << text;
+  }
+}
+
 TEST(AicBatch, PointsGiveTheTracesOfAicSimWhateverTheThreads) {
   const auto dir = temp_dir("batch-same");
   std::vector<Point> points;
@@ -113,6 +172,7 @@ TEST(AicBatch, PointsGiveTheTracesOfAicSimWhateverTheThreads) {
       EXPECT_EQ(json_field(result, "hash"), "hash-" + p.folder);
       EXPECT_NE(json_field(result, "source_revision"), "<absent>");
       expect_same_trace(dir / (p.folder + ".h5"), sub / p.folder / "trace.h5");
+      expect_summary_of_trace(result, sub / p.folder / "trace.h5");
       // Nothing but the three files: no temporary left.
       std::vector<std::string> files;
       for (const auto& e : fs::directory_iterator(sub / p.folder))

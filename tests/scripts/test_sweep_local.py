@@ -35,6 +35,20 @@ def leftovers(out):
     return [p for p in glob.glob(os.path.join(out, "**", "*.tmp*"), recursive=True)]
 
 
+def assert_collect_reads_the_same_table(test, out):
+    """The table of `run` takes the metrics from the runs' result.json; `collect` reads them from
+    the traces: both give the same file, byte for byte (every digit, NaN cells, integer counts,
+    column order)."""
+    path = os.path.join(out, "results.csv")
+    with open(path, encoding="utf-8") as stream:
+        from_results = stream.read()
+    collect = common.run([common.AIC_SWEEP, "collect", out, "-q"])
+    with open(path, encoding="utf-8") as stream:
+        from_traces = stream.read()
+    test.assertEqual(from_traces, from_results)
+    return collect
+
+
 class LocalGridAndResume(unittest.TestCase):
     """A 2x2 K_P x K_D sweep of Test 1 gives four completed rows; a rerun runs nothing."""
 
@@ -84,8 +98,14 @@ class LocalGridAndResume(unittest.TestCase):
             self.assertEqual(row["min_contact_force"], "")
             self.assertEqual(row["max_contact_force"], "")
             self.assertEqual(row["steps"], "5000")
+            with open(os.path.join(folder, "result.json"), encoding="utf-8") as stream:
+                summary = json.load(stream)["summary"]
+            self.assertEqual(summary["rms_tracking_error"], float(stored))
+            self.assertEqual(summary["final_kinematic_estimate"], list(estimate))
+            self.assertIsNone(summary["min_contact_force"])  # NaN in the trace
         # A stiffer K_D lowers the tracking error of this short run at both K_P.
         self.assertNotEqual(rows[0]["rms_tracking_error"], rows[1]["rms_tracking_error"])
+        self.assertEqual(assert_collect_reads_the_same_table(self, self.out).returncode, 0)
 
         before = mtimes(self.out)
         time.sleep(0.05)
@@ -194,6 +214,7 @@ parameters:
                       rows[1]["status_message"])
         self.assertIn("aic-sweep: 2/2 done, 0 diverged, 1 singular, 0 failed, 0 running, 0 left",
                       done.stderr)
+        self.assertEqual(assert_collect_reads_the_same_table(self, out).returncode, 1)
         before = mtimes(out)
         again = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out],
                            env={"AIC_SIM": common.aic_sim()})
@@ -226,6 +247,7 @@ parameters:
         # The progress line counts the diverged run apart from failures.
         self.assertIn("aic-sweep: 3/3 done, 1 diverged, 0 failed, 0 running, 0 left",
                       done.stderr)
+        self.assertEqual(assert_collect_reads_the_same_table(self, out).returncode, 1)
         # Diverged is a final outcome: a rerun does not repeat it.
         before = mtimes(out)
         again = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out],

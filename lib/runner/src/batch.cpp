@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -66,6 +68,41 @@ std::string json_string(const std::string& text) {
     }
   }
   return out + "\"";
+}
+
+}  // namespace
+
+std::string json_summary_number(double value) {
+  if (std::isnan(value)) return "null";
+  if (std::isinf(value)) return value > 0 ? "1e999" : "-1e999";
+  char buffer[32];
+  const auto written = std::to_chars(buffer, buffer + sizeof buffer, value);
+  std::string text(buffer, written.ptr);
+  if (text.find_first_of(".e") == std::string::npos) text += ".0";
+  return text;
+}
+
+namespace {
+
+// The "summary" member of result.json: the values of the trace's /summary datasets, by name in
+// the order HDF5 lists them (byte order), a vector-valued metric as an array.
+std::string json_summary(std::vector<simulation::Metric> metrics) {
+  std::sort(metrics.begin(), metrics.end(),
+            [](const auto& a, const auto& b) { return a.name < b.name; });
+  std::string out = "{";
+  for (std::size_t i = 0; i < metrics.size(); ++i) {
+    const simulation::Metric& m = metrics[i];
+    out += (i ? ",\n  " : "\n  ") + json_string(m.name) + ": ";
+    if (m.scalar && m.values.size() == 1) {
+      out += json_summary_number(m.values[0]);
+      continue;
+    }
+    out += "[";
+    for (std::size_t j = 0; j < m.values.size(); ++j)
+      out += (j ? ", " : "") + json_summary_number(m.values[j]);
+    out += "]";
+  }
+  return out + (metrics.empty() ? "}" : "\n }");
 }
 
 // Words of a command line as a shell would need them (as the sweep's log quotes them).
@@ -252,7 +289,8 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
   // The header first (a point under way shows in its folder), the whole log when it ends.
   std::ofstream(point.folder / "log.txt", std::ios::trunc) << log;
   BatchOutcome outcome;
-  std::string errors;  // what aic-sim would print on stderr
+  std::optional<std::string> summary;  // of the trace written, when one was
+  std::string errors;                  // what aic-sim would print on stderr
   try {
     const io::Scenario scenario = io::load_scenario(point.base, point.overrides);
     RunReport report;
@@ -265,6 +303,7 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
     }
     outcome.status = simulation::to_string(report.result.status);
     outcome.message = report.result.message;
+    summary = json_summary(report.result.summary);
     if (report.result.status == simulation::RunStatus::kCompleted) {
       outcome.exit_code = 0;
     } else {
@@ -290,13 +329,14 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
   write_atomically(point.folder / "log.txt", log + errors);
   char elapsed[32];
   std::snprintf(elapsed, sizeof elapsed, "%.6f", outcome.elapsed);
-  write_atomically(
-      point.folder / "result.json",
-      "{\n \"status\": " + json_string(outcome.status) + ",\n \"exit_code\": " +
-          std::to_string(outcome.exit_code) + ",\n \"hash\": " + json_string(point.hash) +
-          ",\n \"status_message\": " + json_string(outcome.message) +
-          ",\n \"started_utc\": " + json_string(started_utc) + ",\n \"elapsed\": " + elapsed +
-          ",\n \"source_revision\": " + json_string(source_revision()) + "\n}\n");
+  write_atomically(point.folder / "result.json",
+                   "{\n \"status\": " + json_string(outcome.status) +
+                       ",\n \"exit_code\": " + std::to_string(outcome.exit_code) +
+                       ",\n \"hash\": " + json_string(point.hash) +
+                       ",\n \"status_message\": " + json_string(outcome.message) +
+                       ",\n \"started_utc\": " + json_string(started_utc) + ",\n \"elapsed\": " +
+                       elapsed + ",\n \"source_revision\": " + json_string(source_revision()) +
+                       (summary ? ",\n \"summary\": " + *summary : std::string()) + "\n}\n");
   return outcome;
 }
 

@@ -59,10 +59,17 @@ ResolvedPoint resolve_point(const std::string& base, const std::vector<std::stri
 void resolve_points(const std::vector<BatchPoint>& points, unsigned threads,
                     const std::function<void(std::size_t index, const ResolvedPoint&)>& done);
 
+// A value of result.json's "summary": the shortest digits that read back as the same double,
+// always with a '.' or an exponent so that a reader takes it for a float, as the trace's float64
+// is; NaN (a metric without a value) is null, and ±∞ is ±1e999, which JSON readers (Python's
+// json, JavaScript's JSON.parse) read as ±infinity.
+std::string json_summary_number(double value);
+
 // Runs one point in its folder: removes its old result.json and trace.h5, writes log.txt (the
 // equivalent aic-sim command line, then what aic-sim would print on stderr with --quiet),
 // trace.h5 and, last, result.json (status, exit_code, hash, status_message, started_utc,
-// elapsed, source_revision). A point stopped by `stop` is recorded as interrupted.
+// elapsed, source_revision and, when a trace was written, summary: the values of its /summary
+// datasets by name). A point stopped by `stop` is recorded as interrupted.
 BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop);
 
 // Runs the points on `threads` threads (each takes the next point not yet started). After
