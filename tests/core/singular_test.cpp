@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "aic/model/singularity.hpp"
@@ -59,6 +61,52 @@ TEST(Singular, ThresholdOnTheRelativeDeterminantOfTheEstimatedJacobian) {
   // A non-finite Ĵ is the divergence check's, not a singularity.
   sig.law.estimated_jacobian << std::nan(""), 1.0, 0.0, 1.0;
   EXPECT_FALSE(loop.singular_matrix(sig).has_value());
+}
+
+// The per-step shortcut: it says "regular" only where the relative determinant is above the
+// threshold, and does say it just above its own margin of twice the threshold.
+TEST(Singular, ClearlyRegularShortcutNeverCallsASingularMatrixRegular) {
+  for (double scale : {1.0, 1e-130, 1e130}) {
+    EXPECT_TRUE(model::clearly_regular<2>(
+        Eigen::Matrix2d(scale * with_relative_determinant(2.0 * kThreshold * (1.0 + 1e-9)))))
+        << "just above the margin, scale " << scale;
+    // On the margin itself rounding decides, and either answer is right (2k > k).
+    for (double rho :
+         {2.0 * kThreshold * (1.0 - 1e-9), kThreshold, kThreshold * (1.0 - 1e-9), 0.0}) {
+      EXPECT_FALSE(
+          model::clearly_regular<2>(Eigen::Matrix2d(scale * with_relative_determinant(rho))))
+          << "below the margin: " << rho << ", scale " << scale;
+    }
+  }
+  // Far from the range where its products are exact enough: the full measure decides.
+  for (double scale : {1e-150, 1e150})
+    EXPECT_FALSE(model::clearly_regular<2>(Eigen::Matrix2d(scale * Eigen::Matrix2d::Identity())));
+  Eigen::Matrix2d bad;
+  bad << std::nan(""), 1.0, 0.0, 1.0;
+  EXPECT_FALSE(model::clearly_regular<2>(bad));
+  bad << std::numeric_limits<double>::infinity(), 1.0, 0.0, 1.0;
+  EXPECT_FALSE(model::clearly_regular<2>(bad));
+  // Random matrices around the threshold, rotated and scaled: never regular by the shortcut
+  // and singular by the measure.
+  std::uint64_t seed = 12345;
+  auto uniform = [&seed] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(seed >> 11) * 0x1.0p-53;
+  };
+  int shortcut = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double rho = kThreshold * std::pow(10.0, 2.0 * uniform() - 0.5);
+    const double angle = 6.283185307179586 * uniform();
+    Eigen::Matrix2d rotation;
+    rotation << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+    const Eigen::Matrix2d a =
+        std::pow(10.0, 200.0 * uniform() - 100.0) * rotation * with_relative_determinant(rho);
+    if (model::clearly_regular<2>(a)) {
+      ++shortcut;
+      EXPECT_GE(model::relative_determinant<2>(a), kThreshold) << a;
+    }
+  }
+  EXPECT_GT(shortcut, 1000);
 }
 
 TEST(Singular, ThresholdOnTheExactAccelerationLoopMatrixOnlyInThatMode) {

@@ -33,4 +33,21 @@ double relative_determinant(const Eigen::Matrix<double, N, N>& a) {
 // a 2×2 matrix, a condition number above about 2·10⁶. The paper's runs stay above 0.15 (Ĵ).
 inline constexpr double kSingularRelativeDeterminant = 1e-6;
 
+// True when A is certainly not singular for the run loop, by a test cheap enough for every step
+// (no scaling, no division): for a 2×2 matrix with ‖A‖_F² a normal number far from overflow and
+// underflow, |det A| > k ‖A‖_F² says that the relative determinant 2|det A|/‖A‖_F² exceeds 2k,
+// and the rounding of those few products (a few ulps of ‖A‖_F²) cannot carry a matrix below k
+// across that margin. False says nothing: relative_determinant decides then.
+template <int N>
+bool clearly_regular(const Eigen::Matrix<double, N, N>& a) {
+  if constexpr (N == 2) {
+    const double frobenius2 = a.squaredNorm();
+    if (!(frobenius2 > 1e-280 && frobenius2 < 1e280)) return false;
+    const double det = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
+    return std::fabs(det) > kSingularRelativeDeterminant * frobenius2;
+  } else {
+    return false;
+  }
+}
+
 }  // namespace aic::model

@@ -46,7 +46,6 @@ class SummaryAccumulator {
       xt_sq_quarter_ += xt2 * h;
       max_xi_quarter_ = std::fmax(max_xi_quarter_, std::sqrt(xi2));
     }
-    const double f = sig.contact.force.norm();
     if (sig.contact.inside) {
       contact_time_ += h;
       if (!inside_) interval_start_ = sig.time;
@@ -58,6 +57,7 @@ class SummaryAccumulator {
       last_lost_ = sig.time;
     }
     if (touched_) {
+      const double f = sig.contact.force.norm();
       max_force_ = std::fmax(max_force_, f);
       min_force_ = std::fmin(min_force_, f);
     }
@@ -65,11 +65,17 @@ class SummaryAccumulator {
 
     using L = typename Loop::ControllerLayout;
     const auto c = Loop::kController;
-    const double ek =
-        (s.template segment<r>(c + L::kKinematicEstimate) - kinematic_parameters_).norm();
-    if (ek > max_kinematic_error_) {
-      max_kinematic_error_ = ek;
-      max_kinematic_error_time_ = sig.time;
+    // ‖θ̂k − θk‖ = √(its square), taken only when the square grew past the largest one so far:
+    // the square root is monotonic, so no larger norm is missed, and the norm kept is the same.
+    const double ek2 =
+        (s.template segment<r>(c + L::kKinematicEstimate) - kinematic_parameters_).squaredNorm();
+    if (ek2 > max_kinematic_error_squared_) {
+      max_kinematic_error_squared_ = ek2;
+      const double ek = std::sqrt(ek2);
+      if (ek > max_kinematic_error_) {
+        max_kinematic_error_ = ek;
+        max_kinematic_error_time_ = sig.time;
+      }
     }
     for (int i = 0; i < p; ++i) {
       const double d = std::fabs(s[c + L::kDynamicEstimate + i]);
@@ -209,6 +215,7 @@ class SummaryAccumulator {
   double interval_start_ = 0, longest_contact_ = 0, last_lost_ = -1;
   Eigen::Matrix<double, r, 1> kinematic_parameters_;
   double max_kinematic_error_ = -1, max_kinematic_error_time_ = 0;
+  double max_kinematic_error_squared_ = -1;  // the square of the largest norm so far
   Eigen::Matrix<double, p, 1> max_dynamic_ = Eigen::Matrix<double, p, 1>::Constant(-1);
   Eigen::Matrix<double, p, 1> max_dynamic_time_ = Eigen::Matrix<double, p, 1>::Zero();
   using JointVector = typename Arm::JointVector;
