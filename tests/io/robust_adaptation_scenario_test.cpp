@@ -131,6 +131,43 @@ TEST(RobustAdaptationScenario, ABoundWithoutItsPairIsAnError) {
                 "controller.robust_adaptation.kinematic_upper_bound)"}));
 }
 
+// The leakage is a decay of rate σ Γ_i: forward Euler once a sample resolves it for
+// σ Γ_i T_s < 2, RK4 at h for σ Γ_i h < 2.7853; Γ_d[0] = 2000 is the largest gain here.
+TEST(RobustAdaptationScenario, LeakageTooFastForTheUpdateIsAnError) {
+  const std::string sampled = "controller.sample_period=0.001";
+  const std::string dynamic = "    dynamic_leakage: ";
+  EXPECT_TRUE(problems_of(Text{}.insert_after(34, dynamic + "0.999999"), {sampled}).empty());
+  EXPECT_EQ(problems_of(Text{}.insert_after(34, dynamic + "1.0"), {sampled}),
+            (std::vector<std::string>{
+                "s.yaml:35:22: controller.robust_adaptation.dynamic_leakage: σ_d Γ_d[0] T_s = 2 "
+                "must be < 2 (forward Euler of the sampled controller, T_s = "
+                "controller.sample_period): the leakage alone would make the estimate θ̂d[0] "
+                "oscillate with a growing amplitude (controller.adaptation.dynamic_gain[0] = "
+                "2000); take dynamic_leakage < 1"}));
+  EXPECT_EQ(problems_of(Text{}.insert_after(34, dynamic + "1.000001"), {sampled}).size(), 1u);
+  // The continuous loop's RK4: 13.9265 is the limit at h = 1e-4.
+  EXPECT_TRUE(problems_of(Text{}.insert_after(34, dynamic + "13.9264")).empty());
+  const auto rk4 = problems_of(Text{}.insert_after(34, dynamic + "13.9265"));
+  ASSERT_EQ(rk4.size(), 1u);
+  EXPECT_NE(rk4[0].find("σ_d Γ_d[0] h = 2.7853"), std::string::npos) << rk4[0];
+  EXPECT_NE(rk4[0].find(" must be < 2.785293563405282 (RK4 at h = simulation.time_step)"),
+            std::string::npos)
+      << rk4[0];
+  // θ̂k with its own gain (Γ_k = 1.2): just inside and just outside 2 / (1.2 × 0.001).
+  const std::string kinematic = "    kinematic_leakage: ";
+  EXPECT_TRUE(problems_of(Text{}.insert_after(34, kinematic + "1666.66"), {sampled}).empty());
+  const auto k = problems_of(Text{}.insert_after(34, kinematic + "1666.67"), {sampled});
+  ASSERT_EQ(k.size(), 1u);
+  EXPECT_NE(k[0].find("s.yaml:35:24: controller.robust_adaptation.kinematic_leakage: σ_k Γ_k[0] "
+                      "T_s = 2.00000"),
+            std::string::npos)
+      << k[0];
+  // Off (σ = 0) whatever the gain and the period.
+  EXPECT_TRUE(problems_of(Text{}.insert_after(34, dynamic + "0"),
+                          {sampled, "controller.adaptation.dynamic_gain=[1e12, 1, 1, 1, 1]"})
+                  .empty());
+}
+
 TEST(RobustAdaptationScenario, NegativeLeakageOrDeadZoneIsAnError) {
   EXPECT_EQ(problems_of(Text{}.insert_after(34, "    dynamic_leakage: -0.1")),
             (std::vector<std::string>{

@@ -737,6 +737,7 @@ class SemanticChecks {
     sensors(s.sensors);
     potential_scale(s.controller);
     robust_adaptation(s.controller);
+    leakage(s.controller, s.simulation);
     if (auto* wall = std::get_if<Wall>(&s.environment)) normalise(wall->normal);
   }
 
@@ -1070,6 +1071,52 @@ class SemanticChecks {
     bounds("kinematic", ra.kinematic_lower_bound, ra.kinematic_upper_bound,
            c.initial_estimates.kinematic);
   }
+
+  // The σ-modification is a decay of rate σ Γ_i that the update of the estimates must resolve
+  // (docs/robust-adaptation.md): forward Euler once a sample needs σ Γ_i T_s < 2, the
+  // continuous loop's RK4 σ Γ_i h < 2.7853 (RK4's stability limit on the negative real axis).
+  // On or beyond the limit the leakage alone makes the estimate oscillate with a growing
+  // amplitude, whatever else the law does.
+  void leakage(const Controller& c, const Simulation& s) {
+    const RobustAdaptation& ra = c.robust_adaptation;
+    leakage_rate("dynamic", ra.dynamic_leakage, c.adaptation.dynamic_gain, c, s);
+    leakage_rate("kinematic", ra.kinematic_leakage, c.adaptation.kinematic_gain, c, s);
+  }
+
+  void leakage_rate(const std::string& which, const std::optional<double>& sigma,
+                    const std::vector<double>& gain, const Controller& c, const Simulation& s) {
+    const std::string path = "controller.robust_adaptation." + which + "_leakage";
+    const std::string gain_path = "controller.adaptation." + which + "_gain";
+    if (!reader_.present(path) || !sigma || !(*sigma > 0.0) ||
+        !ok({path.c_str(), gain_path.c_str(), "simulation.time_step",
+             "controller.sample_period"})) {
+      return;
+    }
+    const bool sampled = c.sample_period.has_value();
+    const double step = sampled ? *c.sample_period : s.time_step;
+    const double limit = sampled ? 2.0 : kRk4StabilityLimit;
+    std::size_t worst = 0;
+    for (std::size_t i = 1; i < gain.size(); ++i)
+      if (gain[i] > gain[worst]) worst = i;
+    if (gain.empty() || !(*sigma * gain[worst] * step >= limit)) return;
+    const std::string idx = "[" + std::to_string(worst) + "]";
+    const std::string symbol = sampled ? "T_s" : "h";
+    const std::string sub = which == "dynamic" ? "d" : "k";
+    const std::string estimate = "θ̂" + sub;
+    add(path, path,
+        "σ_" + sub + " Γ_" + sub + idx + " " + symbol + " = " +
+            text::number(*sigma * gain[worst] * step) + " must be < " + text::number(limit) +
+            (sampled ? " (forward Euler of the sampled controller, T_s = controller.sample_period)"
+                     : " (RK4 at h = simulation.time_step)") +
+            ": the leakage alone would make the estimate " + estimate + idx +
+            " oscillate with a growing amplitude (" + gain_path + idx + " = " +
+            text::number(gain[worst]) + "); take " + which + "_leakage < " +
+            text::number(limit / (gain[worst] * step)));
+  }
+
+  // |1 − x + x²/2 − x³/6 + x⁴/24| = 1 at x = 2.785293563405282...: RK4 on y' = −λ y decays for
+  // 0 < λh below it.
+  static constexpr double kRk4StabilityLimit = 2.785293563405282;
 
   void bounds(const std::string& which, const std::optional<std::vector<double>>& lower,
               const std::optional<std::vector<double>>& upper, const std::vector<double>& initial) {
