@@ -70,14 +70,8 @@ class SampledLoop {
     if (started_) block = next_;  // s_k, advanced at the previous sample
 
     // Read.
-    const JointVector q = s.template segment<n>(kJointPosition);
-    const JointVector qd = s.template segment<n>(kJointVelocity);
-    typename Arm::Configuration k;
-    typename Arm::Jacobian jac;
-    typename Arm::TaskVector x, xd;
-    environment::ContactForce contact;
-    parts_.physical_plant().observe(q, qd, k, jac, x, xd, contact);
-    measured_ = sensors_.sample(q, qd, contact.force);
+    const Reading here = read(s);
+    measured_ = sensors_.sample(here.q, here.qd, here.contact.force);
     const typename Controller::Measurement& y = measured_;
     const path::PathSample desired = path::sample(parts_.desired_path(), t);
 
@@ -101,13 +95,13 @@ class SampledLoop {
   // The plant's derivative with the held torque; the controller's block does not move between
   // samples. Fills the instant's signals (the law is the last sample's).
   void evaluate(double t, const State& s, State& ds, Signals& sig) const {
+    const Reading here = read(s);
     sig.time = t;
-    sig.q = s.template segment<n>(kJointPosition);
-    sig.qd = s.template segment<n>(kJointVelocity);
-    typename Arm::Configuration k;
-    typename Arm::Jacobian jac;
-    const auto& plant = parts_.physical_plant();
-    plant.observe(sig.q, sig.qd, k, jac, sig.x, sig.xd, sig.contact);
+    sig.q = here.q;
+    sig.qd = here.qd;
+    sig.x = here.x;
+    sig.xd = here.xd;
+    sig.contact = here.contact;
     sig.desired = path::sample(parts_.desired_path(), t);
     sig.law = law_;
     sig.measured = measured_;
@@ -115,26 +109,17 @@ class SampledLoop {
     sig.torque = torque_;
     sig.saturated = saturated_;
     sig.acceleration_used = acceleration_used_;
-    sig.acceleration =
-        plant.inertia(k).inverse() * (torque_ - plant.passive_torque(k, sig.qd, jac, sig.contact));
+    sig.acceleration = joint_acceleration(here);
     ds.template segment<n>(kJointPosition) = sig.qd;
     ds.template segment<n>(kJointVelocity) = sig.acceleration;
     ds.template segment<ControllerLayout::kSize>(kController).setZero();
   }
 
   void derivative(double t, const State& s, State& ds) const {
-    const auto& plant = parts_.physical_plant();
-    const JointVector q = s.template segment<n>(kJointPosition);
-    const JointVector qd = s.template segment<n>(kJointVelocity);
-    typename Arm::Configuration k;
-    typename Arm::Jacobian jac;
-    typename Arm::TaskVector x, xd;
-    environment::ContactForce contact;
-    plant.observe(q, qd, k, jac, x, xd, contact);
     (void)t;
-    ds.template segment<n>(kJointPosition) = qd;
-    ds.template segment<n>(kJointVelocity) =
-        plant.inertia(k).inverse() * (torque_ - plant.passive_torque(k, qd, jac, contact));
+    const Reading here = read(s);
+    ds.template segment<n>(kJointPosition) = here.qd;
+    ds.template segment<n>(kJointVelocity) = joint_acceleration(here);
     ds.template segment<ControllerLayout::kSize>(kController).setZero();
   }
 
@@ -145,6 +130,29 @@ class SampledLoop {
   static std::string state_name(int i) { return Continuous::state_name(i); }
 
  private:
+  // The plant at a state, as a sample, the signals and the derivative all read it.
+  struct Reading {
+    JointVector q, qd;
+    typename Arm::Configuration k;
+    typename Arm::Jacobian jac;
+    typename Arm::TaskVector x, xd;
+    environment::ContactForce contact;
+  };
+  Reading read(const State& s) const {
+    Reading reading;
+    reading.q = s.template segment<n>(kJointPosition);
+    reading.qd = s.template segment<n>(kJointVelocity);
+    parts_.physical_plant().observe(reading.q, reading.qd, reading.k, reading.jac, reading.x,
+                                    reading.xd, reading.contact);
+    return reading;
+  }
+  // q̈ under the held torque.
+  JointVector joint_acceleration(const Reading& here) const {
+    const auto& plant = parts_.physical_plant();
+    return plant.inertia(here.k).inverse() *
+           (torque_ - plant.passive_torque(here.k, here.qd, here.jac, here.contact));
+  }
+
   const Continuous& parts_;
   Sensors<Arm> sensors_;
   control::SampledController<Arm> sampled_;
