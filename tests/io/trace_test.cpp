@@ -149,6 +149,48 @@ TEST(TraceWriter, CompressionZeroWritesWithoutFilters) {
   check_rows(file, 3);
 }
 
+// Uncompressed datasets are written as whole chunks (H5Dwrite_chunk), compressed ones through
+// HDF5's chunk cache: both give the same datasets, at the edges of a chunk and of the buffer of
+// one write (2 chunks of 4 rows): shorter than a chunk, a chunk less one row, exactly one chunk,
+// one row more, the buffer exactly full, one row more, several writes with a partial last chunk.
+TEST(TraceWriter, DirectChunkWritesGiveTheSameDatasetsAsTheChunkCache) {
+  for (std::size_t rows : {1, 3, 4, 5, 8, 9, 19}) {
+    const fs::path folder = fresh_folder("direct_chunks" + std::to_string(rows));
+    for (int level : {0, 1}) {
+      TraceWriter writer(folder / ("level" + std::to_string(level) + ".h5"), test_channels(),
+                         WriterOptions{4, level, 2, 0});
+      write_rows(writer, rows);
+      writer.close("completed", "");
+      check_rows(writer.final_path(), rows);
+    }
+    H5::H5File direct((folder / "level0.h5").string(), H5F_ACC_RDONLY);
+    H5::H5File cached((folder / "level1.h5").string(), H5F_ACC_RDONLY);
+    for (const char* path : {"/time", "/joint/position", "/estimate/dynamic"}) {
+      EXPECT_EQ(shape_of(direct.openDataSet(path)), shape_of(cached.openDataSet(path))) << path;
+      EXPECT_EQ(values_of(direct.openDataSet(path)), values_of(cached.openDataSet(path)))
+          << rows << " rows, " << path;
+    }
+    // The file's chunks hold the rows in row-major order; the rows of the last chunk beyond the
+    // extent are zeros.
+    const H5::DataSet dynamic = direct.openDataSet("/estimate/dynamic");
+    const std::size_t chunks = (rows + 3) / 4;
+    for (std::size_t k = 0; k < chunks; ++k) {
+      const hsize_t offset[2] = {4 * k, 0};
+      std::vector<double> chunk(4 * 5, -1.0);
+      uint32_t filters = 1;
+      ASSERT_GE(H5Dread_chunk(dynamic.getId(), H5P_DEFAULT, offset, &filters, chunk.data()), 0);
+      EXPECT_EQ(filters, 0u);
+      for (std::size_t r = 0; r < 4; ++r) {
+        const std::size_t row = 4 * k + r;
+        for (std::size_t c = 0; c < 5; ++c) {
+          EXPECT_EQ(chunk[5 * r + c], row < rows ? test_row(row)[3 + c] : 0.0)
+              << rows << " rows, row " << row << " column " << c;
+        }
+      }
+    }
+  }
+}
+
 TEST(TraceWriter, RootAttributesAndStatusAreWritten) {
   const fs::path file = fresh_folder("attributes") / "run.h5";
   TraceWriter writer(file, test_channels(), {});

@@ -25,6 +25,17 @@ namespace aic::io {
 struct TraceWriter::Hdf5 {
   hid_t file = H5I_INVALID_HID;
   std::vector<hid_t> datasets;
+  // A direct chunk write that failed: HDF5 had allocated its space in the file, so the file's
+  // end of allocation (EOA) lies beyond the last byte its driver wrote (EOF), and no record of
+  // the chunk is left to write it again at close, as a chunk of the cache is. The close would
+  // then ask the driver to extend the file to the EOA, which the descriptor pointed at
+  // /dev/null refuses (EINVAL): the file could not be released. discard() writes the chunk
+  // again to /dev/null, which allocates and writes a new chunk at the end, bringing the EOF to
+  // the EOA.
+  hid_t unwritten_dataset = H5I_INVALID_HID;
+  hsize_t unwritten_offset[2] = {0, 0};
+  const double* unwritten_data = nullptr;
+  std::size_t unwritten_bytes = 0;
 };
 
 namespace {
@@ -234,6 +245,23 @@ void gather_columns(const double* from, std::size_t stride, std::size_t rows, st
   }
 }
 
+// Rows `start` to `start + rows` of a dataset of `columns` columns from the contiguous `block`,
+// through HDF5's chunk cache.
+bool write_rows(hid_t dataset, int rank, hsize_t start, hsize_t rows, hsize_t columns,
+                const double* block) {
+  const hsize_t file_start[2] = {start, 0};
+  const hsize_t count[2] = {rows, columns};
+  const hid_t file_space = H5Dget_space(dataset);
+  const hid_t memory_space = H5Screate_simple(rank, count, nullptr);
+  const bool ok =
+      file_space >= 0 && memory_space >= 0 &&
+      H5Sselect_hyperslab(file_space, H5S_SELECT_SET, file_start, nullptr, count, nullptr) >= 0 &&
+      H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memory_space, file_space, H5P_DEFAULT, block) >= 0;
+  if (memory_space >= 0) H5Sclose(memory_space);
+  if (file_space >= 0) H5Sclose(file_space);
+  return ok;
+}
+
 }  // namespace
 
 void silence_hdf5_errors() noexcept {
@@ -370,6 +398,10 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
   created_ = true;  // the name holds this process's id: whatever is there is this writer's
   hdf5_->file = H5Fcreate(temporary_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (hdf5_->file < 0) fail("creating the file");
+  // Direct chunk writes store the memory's bytes as they are: only when nothing filters the
+  // chunks and the file's float64 little-endian is the machine's double.
+  direct_chunks_ =
+      options_.compression_level == 0 && H5Tequal(H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE) > 0;
   for (const ChannelSpec& c : channels_) {
     if (!ensure_groups(hdf5_->file, c.path)) fail("creating the groups of dataset " + c.path);
     const hid_t dataset =
@@ -388,6 +420,11 @@ void TraceWriter::discard() noexcept {
   if (hdf5_) {
     if (hdf5_->file >= 0) {
       detach_from_disk(hdf5_->file);
+      if (hdf5_->unwritten_dataset >= 0) {
+        H5Dwrite_chunk(hdf5_->unwritten_dataset, H5P_DEFAULT, 0, hdf5_->unwritten_offset,
+                       hdf5_->unwritten_bytes, hdf5_->unwritten_data);
+        hdf5_->unwritten_dataset = H5I_INVALID_HID;
+      }
       for (hid_t dataset : hdf5_->datasets) H5Dclose(dataset);
       if (H5Fclose(hdf5_->file) < 0) g_hdf5_damaged.store(true);
     }
@@ -464,31 +501,48 @@ void TraceWriter::flush() {
   if (buffered_ == 0) return;
   const hsize_t rows = buffered_;
   const hsize_t total = rows_written_ + rows;
+  // Whole chunks straight to the file when nothing filters them and the write starts on a chunk
+  // boundary (it always does: only the last write of a trace is shorter than the buffer).
+  const bool direct = direct_chunks_ && rows_written_ % options_.chunk_rows == 0;
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     const ChannelSpec& c = channels_[i];
     const hid_t dataset = hdf5_->datasets[i];
-    const int rank = c.vector_valued ? 2 : 1;
     const hsize_t new_dims[2] = {total, c.columns};
     if (H5Dset_extent(dataset, new_dims) < 0) fail("extending dataset " + c.path);
     // Gather this channel's columns from the row buffer into a contiguous block: much faster
     // than letting HDF5 walk a strided memory selection.
     double* block = gather_.data();
     gather_columns(buffer_.data() + offsets_[i], row_size_, buffered_, c.columns, block);
-    const hsize_t file_start[2] = {rows_written_, 0};
-    const hsize_t count[2] = {rows, c.columns};
-    const hid_t file_space = H5Dget_space(dataset);
-    const hid_t memory_space = H5Screate_simple(rank, count, nullptr);
-    const bool ok =
-        file_space >= 0 && memory_space >= 0 &&
-        H5Sselect_hyperslab(file_space, H5S_SELECT_SET, file_start, nullptr, count, nullptr) >= 0 &&
-        H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memory_space, file_space, H5P_DEFAULT, block) >= 0;
-    if (memory_space >= 0) H5Sclose(memory_space);
-    if (file_space >= 0) H5Sclose(file_space);
+    if (!direct) {
+      if (!write_rows(dataset, c.vector_valued ? 2 : 1, rows_written_, rows, c.columns, block))
+        fail("writing dataset " + c.path);
+    } else {
+      // A chunk of chunk_rows rows of the channel's columns, row-major, is the chunk's layout in
+      // the file (float64 little-endian, checked by the constructor): the gathered block goes
+      // to the file chunk by chunk with H5Dwrite_chunk, bypassing the chunk cache (no copy into
+      // it, no fill of a new chunk). The rows of the last chunk beyond the extent are zeros, as
+      // HDF5's default fill value makes them; a reader never sees them.
+      const std::size_t chunk_values = options_.chunk_rows * c.columns;
+      const std::size_t chunks = (buffered_ + options_.chunk_rows - 1) / options_.chunk_rows;
+      std::fill(block + buffered_ * c.columns, block + chunks * chunk_values, 0.0);
+      for (std::size_t k = 0; k < chunks; ++k) {
+        const hsize_t offset[2] = {rows_written_ + k * options_.chunk_rows, 0};
+        const double* chunk = block + k * chunk_values;
+        if (H5Dwrite_chunk(dataset, H5P_DEFAULT, 0, offset, chunk_values * sizeof(double), chunk) <
+            0) {
+          hdf5_->unwritten_dataset = dataset;
+          std::copy(offset, offset + 2, hdf5_->unwritten_offset);
+          hdf5_->unwritten_data = chunk;
+          hdf5_->unwritten_bytes = chunk_values * sizeof(double);
+          fail("writing dataset " + c.path);
+        }
+      }
+    }
     // Written now rather than when HDF5 evicts the chunks from its cache: a write that fails
     // inside an eviction loses the chunk's memory (HDF5 1.10) and sometimes its reason too. The
     // chunks of one write (at most 8 of at most 40 kB) fit the cache of 1 MiB a dataset, so none
-    // is evicted while dirty.
-    if (!ok || H5Dflush(dataset) < 0) fail("writing dataset " + c.path);
+    // is evicted while dirty. A direct chunk write leaves only the chunk index to flush.
+    if (H5Dflush(dataset) < 0) fail("writing dataset " + c.path);
   }
   rows_written_ = total;
   buffered_ = 0;

@@ -171,7 +171,8 @@ class TraceWriter {
   std::size_t buffered_ = 0;
   std::size_t rows_written_ = 0;
   bool closed_ = false;
-  bool created_ = false;  // the temporary file exists and is this writer's
+  bool created_ = false;        // the temporary file exists and is this writer's
+  bool direct_chunks_ = false;  // uncompressed: whole chunks written with H5Dwrite_chunk
   std::unique_ptr<Hdf5> hdf5_;
 };
 
