@@ -387,10 +387,12 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
         std::min(chunks, (options_.expected_rows + options_.chunk_rows - 1) / options_.chunk_rows);
   }
   buffer_rows_ = options_.chunk_rows * chunks;
-  buffer_.assign(buffer_rows_ * row_size_, 0.0);
+  // Not zeroed: every buffered row is written by the caller before it is read (gathered), and
+  // zeroing 2.6 MB for Test 1 cost 2.4 million instructions.
+  buffer_ = std::make_unique_for_overwrite<double[]>(buffer_rows_ * row_size_);
   std::size_t widest = 0;
   for (const ChannelSpec& c : channels_) widest = std::max(widest, c.columns);
-  gather_.assign(buffer_rows_ * widest, 0.0);
+  gather_ = std::make_unique_for_overwrite<double[]>(buffer_rows_ * widest);
 
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   hdf5::silence_errors();  // per thread: a thread-safe HDF5 keeps an error stack per thread
@@ -482,7 +484,7 @@ void TraceWriter::set_attribute(const std::string& name, std::int64_t value) {
 std::span<double> TraceWriter::next_row() {
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
   if (buffered_ == buffer_rows_) flush();
-  double* row = buffer_.data() + buffered_ * row_size_;
+  double* row = buffer_.get() + buffered_ * row_size_;
   ++buffered_;
   return {row, row_size_};
 }
@@ -511,8 +513,8 @@ void TraceWriter::flush() {
     if (H5Dset_extent(dataset, new_dims) < 0) fail("extending dataset " + c.path);
     // Gather this channel's columns from the row buffer into a contiguous block: much faster
     // than letting HDF5 walk a strided memory selection.
-    double* block = gather_.data();
-    gather_columns(buffer_.data() + offsets_[i], row_size_, buffered_, c.columns, block);
+    double* block = gather_.get();
+    gather_columns(buffer_.get() + offsets_[i], row_size_, buffered_, c.columns, block);
     if (!direct) {
       if (!write_rows(dataset, c.vector_valued ? 2 : 1, rows_written_, rows, c.columns, block))
         fail("writing dataset " + c.path);

@@ -165,9 +165,9 @@ class TraceWriter {
   std::vector<std::size_t> offsets_;  // first column of each channel in a row
   WriterOptions options_;
   std::size_t row_size_ = 0;
-  std::size_t buffer_rows_ = 0;  // chunk_rows × the chunks of one write
-  std::vector<double> buffer_;   // buffer_rows_ × row_size, row-major
-  std::vector<double> gather_;   // one channel's columns of the buffered rows, contiguous
+  std::size_t buffer_rows_ = 0;       // chunk_rows × the chunks of one write
+  std::unique_ptr<double[]> buffer_;  // buffer_rows_ × row_size, row-major, not initialised
+  std::unique_ptr<double[]> gather_;  // one channel's columns of the buffered rows, contiguous
   std::size_t buffered_ = 0;
   std::size_t rows_written_ = 0;
   bool closed_ = false;
