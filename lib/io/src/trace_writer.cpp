@@ -392,7 +392,6 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
   buffer_ = std::make_unique_for_overwrite<double[]>(buffer_rows_ * row_size_);
   std::size_t widest = 0;
   for (const ChannelSpec& c : channels_) widest = std::max(widest, c.columns);
-  gather_ = std::make_unique_for_overwrite<double[]>(buffer_rows_ * widest);
 
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   hdf5::silence_errors();  // per thread: a thread-safe HDF5 keeps an error stack per thread
@@ -404,6 +403,10 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
   // chunks and the file's float64 little-endian is the machine's double.
   direct_chunks_ =
       options_.compression_level == 0 && H5Tequal(H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE) > 0;
+  // A direct write gathers one chunk of a channel at a time, a write through the cache all the
+  // buffered rows of a channel.
+  gather_ = std::make_unique_for_overwrite<double[]>(
+      (direct_chunks_ ? options_.chunk_rows : buffer_rows_) * widest);
   for (const ChannelSpec& c : channels_) {
     if (!ensure_groups(hdf5_->file, c.path)) fail("creating the groups of dataset " + c.path);
     const hid_t dataset =
@@ -501,53 +504,77 @@ void TraceWriter::append(std::span<const double> values) {
 void TraceWriter::flush() {
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   if (buffered_ == 0) return;
-  const hsize_t rows = buffered_;
-  const hsize_t total = rows_written_ + rows;
   // Whole chunks straight to the file when nothing filters them and the write starts on a chunk
   // boundary (it always does: only the last write of a trace is shorter than the buffer).
-  const bool direct = direct_chunks_ && rows_written_ % options_.chunk_rows == 0;
+  if (direct_chunks_ && rows_written_ % options_.chunk_rows == 0) {
+    write_direct();
+  } else {
+    write_through_cache();
+  }
+  rows_written_ += buffered_;
+  buffered_ = 0;
+}
+
+void TraceWriter::write_through_cache() {
+  const hsize_t rows = buffered_;
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     const ChannelSpec& c = channels_[i];
     const hid_t dataset = hdf5_->datasets[i];
-    const hsize_t new_dims[2] = {total, c.columns};
+    const hsize_t new_dims[2] = {rows_written_ + rows, c.columns};
     if (H5Dset_extent(dataset, new_dims) < 0) fail("extending dataset " + c.path);
     // Gather this channel's columns from the row buffer into a contiguous block: much faster
     // than letting HDF5 walk a strided memory selection.
     double* block = gather_.get();
     gather_columns(buffer_.get() + offsets_[i], row_size_, buffered_, c.columns, block);
-    if (!direct) {
-      if (!write_rows(dataset, c.vector_valued ? 2 : 1, rows_written_, rows, c.columns, block))
-        fail("writing dataset " + c.path);
-    } else {
-      // A chunk of chunk_rows rows of the channel's columns, row-major, is the chunk's layout in
-      // the file (float64 little-endian, checked by the constructor): the gathered block goes
-      // to the file chunk by chunk with H5Dwrite_chunk, bypassing the chunk cache (no copy into
-      // it, no fill of a new chunk). The rows of the last chunk beyond the extent are zeros, as
-      // HDF5's default fill value makes them; a reader never sees them.
-      const std::size_t chunk_values = options_.chunk_rows * c.columns;
-      const std::size_t chunks = (buffered_ + options_.chunk_rows - 1) / options_.chunk_rows;
-      std::fill(block + buffered_ * c.columns, block + chunks * chunk_values, 0.0);
-      for (std::size_t k = 0; k < chunks; ++k) {
-        const hsize_t offset[2] = {rows_written_ + k * options_.chunk_rows, 0};
-        const double* chunk = block + k * chunk_values;
-        if (H5Dwrite_chunk(dataset, H5P_DEFAULT, 0, offset, chunk_values * sizeof(double), chunk) <
-            0) {
-          hdf5_->unwritten_dataset = dataset;
-          std::copy(offset, offset + 2, hdf5_->unwritten_offset);
-          hdf5_->unwritten_data = chunk;
-          hdf5_->unwritten_bytes = chunk_values * sizeof(double);
-          fail("writing dataset " + c.path);
-        }
-      }
-    }
+    if (!write_rows(dataset, c.vector_valued ? 2 : 1, rows_written_, rows, c.columns, block))
+      fail("writing dataset " + c.path);
     // Written now rather than when HDF5 evicts the chunks from its cache: a write that fails
     // inside an eviction loses the chunk's memory (HDF5 1.10) and sometimes its reason too. The
     // chunks of one write (at most 8 of at most 40 kB) fit the cache of 1 MiB a dataset, so none
-    // is evicted while dirty. A direct chunk write leaves only the chunk index to flush.
+    // is evicted while dirty.
     if (H5Dflush(dataset) < 0) fail("writing dataset " + c.path);
   }
-  rows_written_ = total;
-  buffered_ = 0;
+}
+
+// A chunk of chunk_rows rows of a channel's columns, row-major, is the chunk's layout in the
+// file (float64 little-endian, checked by the constructor): each chunk is gathered from the row
+// buffer and written with H5Dwrite_chunk, bypassing the chunk cache (no copy into it, no fill of
+// a new chunk). The rows of a last chunk beyond the extent are zeros, as HDF5's default fill
+// value makes them; a reader never sees them. Chunk after chunk, every channel's: the rows of a
+// chunk are read from memory once (2.6 MB for Test 1's eight chunks, more than the core's
+// cache), not once per channel.
+void TraceWriter::write_direct() {
+  const std::size_t chunk_rows = options_.chunk_rows;
+  const std::size_t total = rows_written_ + buffered_;
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    const hsize_t new_dims[2] = {total, channels_[i].columns};
+    if (H5Dset_extent(hdf5_->datasets[i], new_dims) < 0)
+      fail("extending dataset " + channels_[i].path);
+  }
+  for (std::size_t first = 0; first < buffered_; first += chunk_rows) {
+    const std::size_t rows = std::min(chunk_rows, buffered_ - first);
+    for (std::size_t i = 0; i < channels_.size(); ++i) {
+      const std::size_t columns = channels_[i].columns;
+      double* chunk = gather_.get();
+      gather_columns(buffer_.get() + first * row_size_ + offsets_[i], row_size_, rows, columns,
+                     chunk);
+      std::fill(chunk + rows * columns, chunk + chunk_rows * columns, 0.0);
+      const hsize_t offset[2] = {rows_written_ + first, 0};
+      const std::size_t bytes = chunk_rows * columns * sizeof(double);
+      if (H5Dwrite_chunk(hdf5_->datasets[i], H5P_DEFAULT, 0, offset, bytes, chunk) < 0) {
+        hdf5_->unwritten_dataset = hdf5_->datasets[i];
+        std::copy(offset, offset + 2, hdf5_->unwritten_offset);
+        hdf5_->unwritten_data = chunk;
+        hdf5_->unwritten_bytes = bytes;
+        fail("writing dataset " + channels_[i].path);
+      }
+    }
+  }
+  // Each chunk is in the file once written; the datasets' chunk indexes and extents are written
+  // now, as the chunks of the cache are, so that a failure is met here.
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    if (H5Dflush(hdf5_->datasets[i]) < 0) fail("writing dataset " + channels_[i].path);
+  }
 }
 
 void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {

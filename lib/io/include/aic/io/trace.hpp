@@ -155,6 +155,8 @@ class TraceWriter {
  private:
   struct Hdf5;  // the HDF5 objects, kept out of this header
   void flush();
+  void write_direct();         // the buffered rows as whole chunks (H5Dwrite_chunk)
+  void write_through_cache();  // the buffered rows as one hyperslab a dataset (H5Dwrite)
   void discard() noexcept;
   // Discards the file and throws the WriteError of the HDF5 failure that just happened.
   [[noreturn]] void fail(const std::string& doing);
