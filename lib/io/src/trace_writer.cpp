@@ -513,6 +513,7 @@ void TraceWriter::flush() {
   }
   rows_written_ += buffered_;
   buffered_ = 0;
+  datasets_flushed_ = true;
 }
 
 void TraceWriter::write_through_cache() {
@@ -625,8 +626,13 @@ void TraceWriter::close(std::string_view status, std::string_view message) {
   set_attribute("status_message", std::string(message));
   // Flushed before they are closed: a failed H5Dflush leaves the dataset open with its data,
   // which the close after detach_from_disk() frees, while a failed H5Dclose loses (leaks) it.
-  for (std::size_t i = 0; i < hdf5_->datasets.size(); ++i) {
-    if (H5Dflush(hdf5_->datasets[i]) < 0) fail("writing dataset " + channels_[i].path);
+  // Each dataset was flushed after the last write to it unless no row came after the datasets
+  // were created or given their dimension scales (a flush with nothing to write still costs
+  // a walk of every dirty entry of HDF5's metadata cache: 15 of them were 4 % of a short run).
+  if (!datasets_flushed_) {
+    for (std::size_t i = 0; i < hdf5_->datasets.size(); ++i) {
+      if (H5Dflush(hdf5_->datasets[i]) < 0) fail("writing dataset " + channels_[i].path);
+    }
   }
   while (!hdf5_->datasets.empty()) {
     const hid_t dataset = hdf5_->datasets.back();
@@ -728,6 +734,7 @@ void TraceWriter::add_dimension_scales(const std::string& time_channel,
     throw IoError("trace '" + file + "': dimension scales must be added before the first row");
   }
   const std::string time_name = time_channel.substr(time_channel.rfind('/') + 1);
+  datasets_flushed_ = false;  // (rows() == 0: no flush came yet)
   const hid_t time = hdf5_->datasets[time_index];
   if (H5DSset_scale(time, time_name.c_str()) < 0) {
     fail("adding dimension scales at " + time_channel);

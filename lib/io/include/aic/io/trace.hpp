@@ -175,6 +175,8 @@ class TraceWriter {
   bool closed_ = false;
   bool created_ = false;        // the temporary file exists and is this writer's
   bool direct_chunks_ = false;  // uncompressed: whole chunks written with H5Dwrite_chunk
+  // Every dataset flushed since it last changed (true after a flush() that wrote rows).
+  bool datasets_flushed_ = false;
   std::unique_ptr<Hdf5> hdf5_;
 };
 
