@@ -1,6 +1,7 @@
 // Rows per second of TraceWriter for a 40-column row (the size aic-sim logs), with deflate level
-// 4 (the default) and 0. One row is written every `decimation` RK4 steps, so the cost per step is
-// this time divided by the decimation.
+// 4 and 1 (written through HDF5's chunk cache) and 0 (aic-sim's default: whole chunks written
+// straight to the file with H5Dwrite_chunk). One row is written every `decimation` RK4 steps, so
+// the cost per step is this time divided by the decimation.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -42,6 +43,7 @@ void BM_TraceWriterRows(benchmark::State& state) {
       table[r * width + c] = std::sin(t * static_cast<double>(c));
     }
   }
+  state.SetLabel(level == 0 ? "direct chunk writes" : "through the chunk cache");
   std::size_t i = 0;
   for (auto _ : state) {
     std::span<double> row = writer.next_row();
