@@ -103,8 +103,9 @@ struct SummaryEntry {
 // Writes to temporary_path_for(final) and renames it to `<final>` on close(). Not copyable.
 // Every failure of the file system is a WriteError, after which the temporary file is gone.
 // A row is the values of all channels concatenated in declaration order; appending a row never
-// allocates (one buffer of chunks_per_write chunks of rows, written one hyperslab per dataset
-// when full and flushed; both buffers are allocated by the constructor).
+// allocates (one buffer of chunks_per_write chunks of rows, written when full: uncompressed, as
+// whole chunks straight to the file with H5Dwrite_chunk; compressed, one hyperslab per dataset
+// through HDF5's chunk cache; then flushed. Both buffers are allocated by the constructor).
 class TraceWriter {
  public:
   // Checks that the folder exists and is writable and that the final path is not a folder
