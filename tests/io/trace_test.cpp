@@ -253,6 +253,16 @@ TEST(TraceWriter, BadSummaryEntriesAreRejected) {
   EXPECT_THROW(writer.write_summary({{"a/b", {1.0}, true, "", ""}}), IoError);
   writer.write_summary({{"x", {1.0}, true, "", ""}});
   EXPECT_THROW(writer.write_summary({{"x", {1.0}, true, "", ""}}), IoError);
+  // Twice in the call that creates /summary.
+  const fs::path other = fresh_folder("bad_summary_once") / "run.h5";
+  TraceWriter once(other, test_channels(), {});
+  try {
+    once.write_summary({{"y", {1.0}, true, "", ""}, {"y", {2.0}, true, "", ""}});
+    ADD_FAILURE() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "trace '" + other.string() + "': summary entry 'y' written twice");
+  }
 }
 
 TEST(TraceWriter, TemporaryFileIsRenamedOnClose) {

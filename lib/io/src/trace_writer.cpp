@@ -90,12 +90,15 @@ void detach_from_disk(hid_t file) noexcept {
   ::close(null);
 }
 
-// A variable-length UTF-8 string attribute on an HDF5 object, replacing one of the same name.
-bool write_string_attribute(hid_t object, const std::string& name, const std::string& value) {
+// A variable-length UTF-8 string attribute on an HDF5 object, replacing one of the same name
+// (`replace`; an object just created has none).
+bool write_string_attribute(hid_t object, const std::string& name, const std::string& value,
+                            bool replace = true) {
   const hid_t type = H5Tcopy(H5T_C_S1);
   if (type < 0) return false;
   bool ok = H5Tset_size(type, H5T_VARIABLE) >= 0 && H5Tset_cset(type, H5T_CSET_UTF8) >= 0;
-  if (ok && H5Aexists(object, name.c_str()) > 0) ok = H5Adelete(object, name.c_str()) >= 0;
+  if (ok && replace && H5Aexists(object, name.c_str()) > 0)
+    ok = H5Adelete(object, name.c_str()) >= 0;
   const hid_t space = ok ? H5Screate(H5S_SCALAR) : H5I_INVALID_HID;
   const hid_t attribute =
       space >= 0 ? H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT)
@@ -173,8 +176,8 @@ hid_t create_channel(hid_t file, const ChannelSpec& c, const WriterOptions& opti
   if (access >= 0) H5Pclose(access);
   if (properties >= 0) H5Pclose(properties);
   if (space >= 0) H5Sclose(space);
-  if (dataset >= 0 && (!write_string_attribute(dataset, "units", c.units) ||
-                       !write_string_attribute(dataset, "description", c.description))) {
+  if (dataset >= 0 && (!write_string_attribute(dataset, "units", c.units, false) ||
+                       !write_string_attribute(dataset, "description", c.description, false))) {
     H5Dclose(dataset);
     return H5I_INVALID_HID;
   }
@@ -592,13 +595,16 @@ void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
     }
   }
   const hid_t file = hdf5_->file;
-  if (!link_exists(file, "/summary")) {
+  // A /summary created now holds only this call's entries: no need to ask HDF5 for each.
+  const bool existed = link_exists(file, "/summary");
+  if (!existed) {
     const hid_t group = H5Gcreate2(file, "/summary", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (group < 0 || H5Gclose(group) < 0) fail("creating group /summary");
   }
+  std::set<std::string> names;
   for (const SummaryEntry& entry : entries) {
     const std::string path = "/summary/" + entry.name;
-    if (link_exists(file, path)) {
+    if (!names.insert(entry.name).second || (existed && link_exists(file, path))) {
       throw IoError("trace '" + final_path_.string() + "': summary entry '" + entry.name +
                     "' written twice");
     }
@@ -610,8 +616,8 @@ void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
     bool ok = dataset >= 0 &&
               (entry.values.empty() || H5Dwrite(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL,
                                                 H5P_DEFAULT, entry.values.data()) >= 0) &&
-              write_string_attribute(dataset, "units", entry.units) &&
-              write_string_attribute(dataset, "description", entry.description);
+              write_string_attribute(dataset, "units", entry.units, false) &&
+              write_string_attribute(dataset, "description", entry.description, false);
     if (dataset >= 0) ok = H5Dclose(dataset) >= 0 && ok;
     if (space >= 0) H5Sclose(space);
     if (!ok) fail("writing dataset " + path);
