@@ -406,10 +406,9 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
   // chunks and the file's float64 little-endian is the machine's double.
   direct_chunks_ =
       options_.compression_level == 0 && H5Tequal(H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE) > 0;
-  // A direct write gathers one chunk of a channel at a time, a write through the cache all the
-  // buffered rows of a channel.
-  gather_ = std::make_unique_for_overwrite<double[]>(
-      (direct_chunks_ ? options_.chunk_rows : buffer_rows_) * widest);
+  // A write through the cache gathers all the buffered rows of a channel, a direct write one
+  // chunk at a time (the rest of the block, never touched, costs no memory).
+  gather_ = std::make_unique_for_overwrite<double[]>(buffer_rows_ * widest);
   for (const ChannelSpec& c : channels_) {
     if (!ensure_groups(hdf5_->file, c.path)) fail("creating the groups of dataset " + c.path);
     const hid_t dataset =
