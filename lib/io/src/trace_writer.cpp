@@ -25,6 +25,17 @@ namespace aic::io {
 struct TraceWriter::Hdf5 {
   hid_t file = H5I_INVALID_HID;
   std::vector<hid_t> datasets;
+  // A direct chunk write that failed: HDF5 had allocated its space in the file, so the file's
+  // end of allocation (EOA) lies beyond the last byte its driver wrote (EOF), and no record of
+  // the chunk is left to write it again at close, as a chunk of the cache is. The close would
+  // then ask the driver to extend the file to the EOA, which the descriptor pointed at
+  // /dev/null refuses (EINVAL): the file could not be released. discard() writes the chunk
+  // again to /dev/null, which allocates and writes a new chunk at the end, bringing the EOF to
+  // the EOA.
+  hid_t unwritten_dataset = H5I_INVALID_HID;
+  hsize_t unwritten_offset[2] = {0, 0};
+  const double* unwritten_data = nullptr;
+  std::size_t unwritten_bytes = 0;
 };
 
 namespace {
@@ -79,12 +90,15 @@ void detach_from_disk(hid_t file) noexcept {
   ::close(null);
 }
 
-// A variable-length UTF-8 string attribute on an HDF5 object, replacing one of the same name.
-bool write_string_attribute(hid_t object, const std::string& name, const std::string& value) {
+// A variable-length UTF-8 string attribute on an HDF5 object, replacing one of the same name
+// (`replace`; an object just created has none).
+bool write_string_attribute(hid_t object, const std::string& name, const std::string& value,
+                            bool replace = true) {
   const hid_t type = H5Tcopy(H5T_C_S1);
   if (type < 0) return false;
   bool ok = H5Tset_size(type, H5T_VARIABLE) >= 0 && H5Tset_cset(type, H5T_CSET_UTF8) >= 0;
-  if (ok && H5Aexists(object, name.c_str()) > 0) ok = H5Adelete(object, name.c_str()) >= 0;
+  if (ok && replace && H5Aexists(object, name.c_str()) > 0)
+    ok = H5Adelete(object, name.c_str()) >= 0;
   const hid_t space = ok ? H5Screate(H5S_SCALAR) : H5I_INVALID_HID;
   const hid_t attribute =
       space >= 0 ? H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT)
@@ -162,8 +176,8 @@ hid_t create_channel(hid_t file, const ChannelSpec& c, const WriterOptions& opti
   if (access >= 0) H5Pclose(access);
   if (properties >= 0) H5Pclose(properties);
   if (space >= 0) H5Sclose(space);
-  if (dataset >= 0 && (!write_string_attribute(dataset, "units", c.units) ||
-                       !write_string_attribute(dataset, "description", c.description))) {
+  if (dataset >= 0 && (!write_string_attribute(dataset, "units", c.units, false) ||
+                       !write_string_attribute(dataset, "description", c.description, false))) {
     H5Dclose(dataset);
     return H5I_INVALID_HID;
   }
@@ -232,6 +246,23 @@ void gather_columns(const double* from, std::size_t stride, std::size_t rows, st
       for (std::size_t r = 0; r < rows; ++r, from += stride, block += columns)
         std::copy(from, from + columns, block);
   }
+}
+
+// Rows `start` to `start + rows` of a dataset of `columns` columns from the contiguous `block`,
+// through HDF5's chunk cache.
+bool write_rows(hid_t dataset, int rank, hsize_t start, hsize_t rows, hsize_t columns,
+                const double* block) {
+  const hsize_t file_start[2] = {start, 0};
+  const hsize_t count[2] = {rows, columns};
+  const hid_t file_space = H5Dget_space(dataset);
+  const hid_t memory_space = H5Screate_simple(rank, count, nullptr);
+  const bool ok =
+      file_space >= 0 && memory_space >= 0 &&
+      H5Sselect_hyperslab(file_space, H5S_SELECT_SET, file_start, nullptr, count, nullptr) >= 0 &&
+      H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memory_space, file_space, H5P_DEFAULT, block) >= 0;
+  if (memory_space >= 0) H5Sclose(memory_space);
+  if (file_space >= 0) H5Sclose(file_space);
+  return ok;
 }
 
 }  // namespace
@@ -359,10 +390,11 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
         std::min(chunks, (options_.expected_rows + options_.chunk_rows - 1) / options_.chunk_rows);
   }
   buffer_rows_ = options_.chunk_rows * chunks;
-  buffer_.assign(buffer_rows_ * row_size_, 0.0);
+  // Not zeroed: every buffered row is written by the caller before it is read (gathered), and
+  // zeroing 2.6 MB for Test 1 cost 2.4 million instructions.
+  buffer_ = std::make_unique_for_overwrite<double[]>(buffer_rows_ * row_size_);
   std::size_t widest = 0;
   for (const ChannelSpec& c : channels_) widest = std::max(widest, c.columns);
-  gather_.assign(buffer_rows_ * widest, 0.0);
 
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   hdf5::silence_errors();  // per thread: a thread-safe HDF5 keeps an error stack per thread
@@ -370,6 +402,13 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
   created_ = true;  // the name holds this process's id: whatever is there is this writer's
   hdf5_->file = H5Fcreate(temporary_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (hdf5_->file < 0) fail("creating the file");
+  // Direct chunk writes store the memory's bytes as they are: only when nothing filters the
+  // chunks and the file's float64 little-endian is the machine's double.
+  direct_chunks_ =
+      options_.compression_level == 0 && H5Tequal(H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE) > 0;
+  // A write through the cache gathers all the buffered rows of a channel, a direct write one
+  // chunk at a time (the rest of the block, never touched, costs no memory).
+  gather_ = std::make_unique_for_overwrite<double[]>(buffer_rows_ * widest);
   for (const ChannelSpec& c : channels_) {
     if (!ensure_groups(hdf5_->file, c.path)) fail("creating the groups of dataset " + c.path);
     const hid_t dataset =
@@ -388,6 +427,11 @@ void TraceWriter::discard() noexcept {
   if (hdf5_) {
     if (hdf5_->file >= 0) {
       detach_from_disk(hdf5_->file);
+      if (hdf5_->unwritten_dataset >= 0) {
+        H5Dwrite_chunk(hdf5_->unwritten_dataset, H5P_DEFAULT, 0, hdf5_->unwritten_offset,
+                       hdf5_->unwritten_bytes, hdf5_->unwritten_data);
+        hdf5_->unwritten_dataset = H5I_INVALID_HID;
+      }
       for (hid_t dataset : hdf5_->datasets) H5Dclose(dataset);
       if (H5Fclose(hdf5_->file) < 0) g_hdf5_damaged.store(true);
     }
@@ -445,7 +489,7 @@ void TraceWriter::set_attribute(const std::string& name, std::int64_t value) {
 std::span<double> TraceWriter::next_row() {
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
   if (buffered_ == buffer_rows_) flush();
-  double* row = buffer_.data() + buffered_ * row_size_;
+  double* row = buffer_.get() + buffered_ * row_size_;
   ++buffered_;
   return {row, row_size_};
 }
@@ -462,36 +506,78 @@ void TraceWriter::append(std::span<const double> values) {
 void TraceWriter::flush() {
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   if (buffered_ == 0) return;
+  // Whole chunks straight to the file when nothing filters them and the write starts on a chunk
+  // boundary (it always does: only the last write of a trace is shorter than the buffer).
+  if (direct_chunks_ && rows_written_ % options_.chunk_rows == 0) {
+    write_direct();
+  } else {
+    write_through_cache();
+  }
+  rows_written_ += buffered_;
+  buffered_ = 0;
+  datasets_flushed_ = true;
+}
+
+void TraceWriter::write_through_cache() {
   const hsize_t rows = buffered_;
-  const hsize_t total = rows_written_ + rows;
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     const ChannelSpec& c = channels_[i];
     const hid_t dataset = hdf5_->datasets[i];
-    const int rank = c.vector_valued ? 2 : 1;
-    const hsize_t new_dims[2] = {total, c.columns};
+    const hsize_t new_dims[2] = {rows_written_ + rows, c.columns};
     if (H5Dset_extent(dataset, new_dims) < 0) fail("extending dataset " + c.path);
     // Gather this channel's columns from the row buffer into a contiguous block: much faster
     // than letting HDF5 walk a strided memory selection.
-    double* block = gather_.data();
-    gather_columns(buffer_.data() + offsets_[i], row_size_, buffered_, c.columns, block);
-    const hsize_t file_start[2] = {rows_written_, 0};
-    const hsize_t count[2] = {rows, c.columns};
-    const hid_t file_space = H5Dget_space(dataset);
-    const hid_t memory_space = H5Screate_simple(rank, count, nullptr);
-    const bool ok =
-        file_space >= 0 && memory_space >= 0 &&
-        H5Sselect_hyperslab(file_space, H5S_SELECT_SET, file_start, nullptr, count, nullptr) >= 0 &&
-        H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memory_space, file_space, H5P_DEFAULT, block) >= 0;
-    if (memory_space >= 0) H5Sclose(memory_space);
-    if (file_space >= 0) H5Sclose(file_space);
+    double* block = gather_.get();
+    gather_columns(buffer_.get() + offsets_[i], row_size_, buffered_, c.columns, block);
+    if (!write_rows(dataset, c.vector_valued ? 2 : 1, rows_written_, rows, c.columns, block))
+      fail("writing dataset " + c.path);
     // Written now rather than when HDF5 evicts the chunks from its cache: a write that fails
     // inside an eviction loses the chunk's memory (HDF5 1.10) and sometimes its reason too. The
     // chunks of one write (at most 8 of at most 40 kB) fit the cache of 1 MiB a dataset, so none
     // is evicted while dirty.
-    if (!ok || H5Dflush(dataset) < 0) fail("writing dataset " + c.path);
+    if (H5Dflush(dataset) < 0) fail("writing dataset " + c.path);
   }
-  rows_written_ = total;
-  buffered_ = 0;
+}
+
+// A chunk of chunk_rows rows of a channel's columns, row-major, is the chunk's layout in the
+// file (float64 little-endian, checked by the constructor): each chunk is gathered from the row
+// buffer and written with H5Dwrite_chunk, bypassing the chunk cache (no copy into it, no fill of
+// a new chunk). The rows of a last chunk beyond the extent are zeros, as HDF5's default fill
+// value makes them; a reader never sees them. Chunk after chunk, every channel's: the rows of a
+// chunk are read from memory once (2.6 MB for Test 1's eight chunks, more than the core's
+// cache), not once per channel.
+void TraceWriter::write_direct() {
+  const std::size_t chunk_rows = options_.chunk_rows;
+  const std::size_t total = rows_written_ + buffered_;
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    const hsize_t new_dims[2] = {total, channels_[i].columns};
+    if (H5Dset_extent(hdf5_->datasets[i], new_dims) < 0)
+      fail("extending dataset " + channels_[i].path);
+  }
+  for (std::size_t first = 0; first < buffered_; first += chunk_rows) {
+    const std::size_t rows = std::min(chunk_rows, buffered_ - first);
+    for (std::size_t i = 0; i < channels_.size(); ++i) {
+      const std::size_t columns = channels_[i].columns;
+      double* chunk = gather_.get();
+      gather_columns(buffer_.get() + first * row_size_ + offsets_[i], row_size_, rows, columns,
+                     chunk);
+      std::fill(chunk + rows * columns, chunk + chunk_rows * columns, 0.0);
+      const hsize_t offset[2] = {rows_written_ + first, 0};
+      const std::size_t bytes = chunk_rows * columns * sizeof(double);
+      if (H5Dwrite_chunk(hdf5_->datasets[i], H5P_DEFAULT, 0, offset, bytes, chunk) < 0) {
+        hdf5_->unwritten_dataset = hdf5_->datasets[i];
+        std::copy(offset, offset + 2, hdf5_->unwritten_offset);
+        hdf5_->unwritten_data = chunk;
+        hdf5_->unwritten_bytes = bytes;
+        fail("writing dataset " + channels_[i].path);
+      }
+    }
+  }
+  // Each chunk is in the file once written; the datasets' chunk indexes and extents are written
+  // now, as the chunks of the cache are, so that a failure is met here.
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    if (H5Dflush(hdf5_->datasets[i]) < 0) fail("writing dataset " + channels_[i].path);
+  }
 }
 
 void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
@@ -508,13 +594,16 @@ void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
     }
   }
   const hid_t file = hdf5_->file;
-  if (!link_exists(file, "/summary")) {
+  // A /summary created now holds only this call's entries: no need to ask HDF5 for each.
+  const bool existed = link_exists(file, "/summary");
+  if (!existed) {
     const hid_t group = H5Gcreate2(file, "/summary", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (group < 0 || H5Gclose(group) < 0) fail("creating group /summary");
   }
+  std::set<std::string> names;
   for (const SummaryEntry& entry : entries) {
     const std::string path = "/summary/" + entry.name;
-    if (link_exists(file, path)) {
+    if (!names.insert(entry.name).second || (existed && link_exists(file, path))) {
       throw IoError("trace '" + final_path_.string() + "': summary entry '" + entry.name +
                     "' written twice");
     }
@@ -526,8 +615,8 @@ void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
     bool ok = dataset >= 0 &&
               (entry.values.empty() || H5Dwrite(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL,
                                                 H5P_DEFAULT, entry.values.data()) >= 0) &&
-              write_string_attribute(dataset, "units", entry.units) &&
-              write_string_attribute(dataset, "description", entry.description);
+              write_string_attribute(dataset, "units", entry.units, false) &&
+              write_string_attribute(dataset, "description", entry.description, false);
     if (dataset >= 0) ok = H5Dclose(dataset) >= 0 && ok;
     if (space >= 0) H5Sclose(space);
     if (!ok) fail("writing dataset " + path);
@@ -542,8 +631,13 @@ void TraceWriter::close(std::string_view status, std::string_view message) {
   set_attribute("status_message", std::string(message));
   // Flushed before they are closed: a failed H5Dflush leaves the dataset open with its data,
   // which the close after detach_from_disk() frees, while a failed H5Dclose loses (leaks) it.
-  for (std::size_t i = 0; i < hdf5_->datasets.size(); ++i) {
-    if (H5Dflush(hdf5_->datasets[i]) < 0) fail("writing dataset " + channels_[i].path);
+  // Each dataset was flushed after the last write to it unless no row came after the datasets
+  // were created or given their dimension scales (a flush with nothing to write still costs
+  // a walk of every dirty entry of HDF5's metadata cache: 15 of them were 4 % of a short run).
+  if (!datasets_flushed_) {
+    for (std::size_t i = 0; i < hdf5_->datasets.size(); ++i) {
+      if (H5Dflush(hdf5_->datasets[i]) < 0) fail("writing dataset " + channels_[i].path);
+    }
   }
   while (!hdf5_->datasets.empty()) {
     const hid_t dataset = hdf5_->datasets.back();
@@ -645,6 +739,7 @@ void TraceWriter::add_dimension_scales(const std::string& time_channel,
     throw IoError("trace '" + file + "': dimension scales must be added before the first row");
   }
   const std::string time_name = time_channel.substr(time_channel.rfind('/') + 1);
+  datasets_flushed_ = false;  // (rows() == 0: no flush came yet)
   const hid_t time = hdf5_->datasets[time_index];
   if (H5DSset_scale(time, time_name.c_str()) < 0) {
     fail("adding dimension scales at " + time_channel);

@@ -103,8 +103,9 @@ struct SummaryEntry {
 // Writes to temporary_path_for(final) and renames it to `<final>` on close(). Not copyable.
 // Every failure of the file system is a WriteError, after which the temporary file is gone.
 // A row is the values of all channels concatenated in declaration order; appending a row never
-// allocates (one buffer of chunks_per_write chunks of rows, written one hyperslab per dataset
-// when full and flushed; both buffers are allocated by the constructor).
+// allocates (one buffer of chunks_per_write chunks of rows, written when full: uncompressed, as
+// whole chunks straight to the file with H5Dwrite_chunk; compressed, one hyperslab per dataset
+// through HDF5's chunk cache; then flushed. Both buffers are allocated by the constructor).
 class TraceWriter {
  public:
   // Checks that the folder exists and is writable and that the final path is not a folder
@@ -155,6 +156,8 @@ class TraceWriter {
  private:
   struct Hdf5;  // the HDF5 objects, kept out of this header
   void flush();
+  void write_direct();         // the buffered rows as whole chunks (H5Dwrite_chunk)
+  void write_through_cache();  // the buffered rows as one hyperslab a dataset (H5Dwrite)
   void discard() noexcept;
   // Discards the file and throws the WriteError of the HDF5 failure that just happened.
   [[noreturn]] void fail(const std::string& doing);
@@ -165,13 +168,16 @@ class TraceWriter {
   std::vector<std::size_t> offsets_;  // first column of each channel in a row
   WriterOptions options_;
   std::size_t row_size_ = 0;
-  std::size_t buffer_rows_ = 0;  // chunk_rows × the chunks of one write
-  std::vector<double> buffer_;   // buffer_rows_ × row_size, row-major
-  std::vector<double> gather_;   // one channel's columns of the buffered rows, contiguous
+  std::size_t buffer_rows_ = 0;       // chunk_rows × the chunks of one write
+  std::unique_ptr<double[]> buffer_;  // buffer_rows_ × row_size, row-major, not initialised
+  std::unique_ptr<double[]> gather_;  // one channel's columns of the buffered rows, contiguous
   std::size_t buffered_ = 0;
   std::size_t rows_written_ = 0;
   bool closed_ = false;
-  bool created_ = false;  // the temporary file exists and is this writer's
+  bool created_ = false;        // the temporary file exists and is this writer's
+  bool direct_chunks_ = false;  // uncompressed: whole chunks written with H5Dwrite_chunk
+  // Every dataset flushed since it last changed (true after a flush() that wrote rows).
+  bool datasets_flushed_ = false;
   std::unique_ptr<Hdf5> hdf5_;
 };
 
