@@ -57,7 +57,7 @@ controller:
   sample_delay: 0                       # samples of computation delay
   robust_adaptation:                    # docs/robust-adaptation.md
     # σ_d: the term −σ_d Γ_d (θ̂d − θ̂d(0)) of (17). Forward Euler at T_s needs σ_d Γ_d,i T_s < 2
-    # for every i: with Γ_d1 = 30000 and T_s = 1 ms, σ_d < 0.067 (0.1 diverges at t = 0.16 s).
+    # for every i: with Γ_d1 = 30000 and T_s = 1 ms, σ_d < 0.067 (the loader refuses 0.1).
     dynamic_leakage: 0.05
     # σ_k: none; θ̂k converges under the prediction-error term of (18), and a leakage would
     # bias it towards θ̂k(0).
