@@ -49,6 +49,17 @@ def assert_collect_reads_the_same_table(test, out):
     return collect
 
 
+def assert_final_runs_are_not_rerun(test, sweep_file, out):
+    """A table from the traces like the sweep's, then a rerun that repeats no run: completed,
+    diverged and singular are final outcomes (the exit code stays 1: not every run completed)."""
+    test.assertEqual(assert_collect_reads_the_same_table(test, out).returncode, 1)
+    before = mtimes(out)
+    again = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out],
+                       env={"AIC_SIM": common.aic_sim()})
+    test.assertEqual(again.returncode, 1, again.stderr)
+    test.assertEqual(mtimes(out), before)
+
+
 class LocalGridAndResume(unittest.TestCase):
     """A 2x2 K_P x K_D sweep of Test 1 gives four completed rows; a rerun runs nothing."""
 
@@ -214,12 +225,7 @@ parameters:
                       rows[1]["status_message"])
         self.assertIn("aic-sweep: 2/2 done, 0 diverged, 1 singular, 0 failed, 0 running, 0 left",
                       done.stderr)
-        self.assertEqual(assert_collect_reads_the_same_table(self, out).returncode, 1)
-        before = mtimes(out)
-        again = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out],
-                           env={"AIC_SIM": common.aic_sim()})
-        self.assertEqual(again.returncode, 1, again.stderr)
-        self.assertEqual(mtimes(out), before)
+        assert_final_runs_are_not_rerun(self, sweep_file, out)
 
 
 class DivergingPoint(unittest.TestCase):
@@ -247,13 +253,8 @@ parameters:
         # The progress line counts the diverged run apart from failures.
         self.assertIn("aic-sweep: 3/3 done, 1 diverged, 0 failed, 0 running, 0 left",
                       done.stderr)
-        self.assertEqual(assert_collect_reads_the_same_table(self, out).returncode, 1)
         # Diverged is a final outcome: a rerun does not repeat it.
-        before = mtimes(out)
-        again = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out],
-                           env={"AIC_SIM": common.aic_sim()})
-        self.assertEqual(again.returncode, 1, again.stderr)
-        self.assertEqual(mtimes(out), before)
+        assert_final_runs_are_not_rerun(self, sweep_file, out)
 
 
 class Interrupt(unittest.TestCase):

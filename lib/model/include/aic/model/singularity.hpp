@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace aic::model {
 
@@ -48,6 +49,17 @@ bool clearly_regular(const Eigen::Matrix<double, N, N>& a) {
   } else {
     return false;
   }
+}
+
+// The relative determinant of A when A is singular for the run loop (below the threshold),
+// nothing otherwise: the shortcut first, so that a regular matrix costs no division. NaN (a
+// non-finite entry) is not singular.
+template <int N>
+std::optional<double> singular_relative_determinant(const Eigen::Matrix<double, N, N>& a) {
+  if (clearly_regular<N>(a)) return std::nullopt;
+  const double relative = relative_determinant<N>(a);
+  if (relative < kSingularRelativeDeterminant) return relative;
+  return std::nullopt;
 }
 
 }  // namespace aic::model

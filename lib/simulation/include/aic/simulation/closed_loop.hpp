@@ -174,18 +174,14 @@ class ClosedLoop {
   // evaluated (the continuous loop's, or a sampled loop's, whose law is its last sample's).
   std::optional<Singularity> singular_matrix(const Signals& sig) const {
     const JointMatrix jacobian = sig.law.estimated_jacobian;
-    const double rj =
-        model::clearly_regular<n>(jacobian) ? 1.0 : model::relative_determinant<n>(jacobian);
-    if (rj < model::kSingularRelativeDeterminant) {
-      return Singularity{"the estimated Jacobian \u0134 = J(q; \u03b8\u0302k)", jacobian, rj};
+    if (const auto rj = model::singular_relative_determinant<n>(jacobian)) {
+      return Singularity{"the estimated Jacobian \u0134 = J(q; \u03b8\u0302k)", jacobian, *rj};
     }
     if (controller_.parameters().acceleration_source == control::AccelerationSource::kExact) {
       const JointMatrix loop = physical_.inertia(sig.law.configuration) - sig.law.acceleration_gain;
-      const double rl =
-          model::clearly_regular<n>(loop) ? 1.0 : model::relative_determinant<n>(loop);
-      if (rl < model::kSingularRelativeDeterminant) {
+      if (const auto rl = model::singular_relative_determinant<n>(loop)) {
         return Singularity{"M \u2212 M\u0302 + M\u0302\u2080 of the exact-acceleration loop", loop,
-                           rl};
+                           *rl};
       }
     }
     return std::nullopt;
