@@ -90,9 +90,12 @@ int fastest_growing(const V& then, const V& now) {
 // The span, in s, over which the divergence report looks for the fastest-growing quantity.
 inline constexpr double kGrowthWindow = 0.1;
 
-// The f(t, y, dy) that the run loop's RK4 integrates. The stages k2 and k3 of a step are at the
-// same time t + h/2, so the continuous loop's desired path (its trigonometry is an eighth of a
-// step) is sampled once for both; the result is the same, bit for bit.
+// The f(t, y, dy) that the run loop's RK4 integrates, and the evaluation with signals of each
+// step's first stage. The continuous loop's desired path (its trigonometry is an eighth of a
+// step) is sampled once for each time the stages meet: the stages k2 and k3 of a step are both
+// at t + h/2, and the stage k4 of a step is at t + h, which is the next step's t = (k + 1) h in
+// most steps (82 % of them at h = 1e-4 s; the other ones differ in the last bit). A sample is
+// reused only for the same time, so the result is the same, bit for bit.
 template <class LoopRef>
 class StageDerivative {
   using Loop = std::remove_const_t<LoopRef>;
@@ -101,17 +104,30 @@ class StageDerivative {
   explicit StageDerivative(LoopRef& loop) : loop_(loop) {}
   void operator()(double t, const typename Loop::State& y, typename Loop::State& dy) {
     if constexpr (requires { loop_.desired(t); }) {
-      if (!(t == time_)) {
-        desired_ = loop_.desired(t);
-        time_ = t;
-      }
-      loop_.derivative(t, desired_, y, dy);
+      loop_.derivative(t, desired(t), y, dy);
     } else {
       loop_.derivative(t, y, dy);
     }
   }
+  // dy = f(t, y) with the instant's signals.
+  void evaluate(double t, const typename Loop::State& y, typename Loop::State& dy,
+                typename Loop::Signals& sig) {
+    if constexpr (requires { loop_.desired(t); }) {
+      loop_.evaluate(t, desired(t), y, dy, sig);
+    } else {
+      loop_.evaluate(t, y, dy, sig);
+    }
+  }
 
  private:
+  const path::PathSample& desired(double t) {
+    if (!(t == time_)) {
+      desired_ = loop_.desired(t);
+      time_ = t;
+    }
+    return desired_;
+  }
+
   LoopRef& loop_;
   double time_ = std::numeric_limits<double>::quiet_NaN();
   path::PathSample desired_;
@@ -155,7 +171,7 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
       snapshot_step = k;
     }
     if constexpr (requires { loop.before_step(k, t, state); }) loop.before_step(k, t, state);
-    loop.evaluate(t, state, k1, sig);
+    f.evaluate(t, state, k1, sig);
     if (const auto singular = loop.continuous().singular_matrix(sig)) {
       // The instant is logged, whatever the decimation; no step is taken from it.
       observer.sample(state, sig);
@@ -217,7 +233,7 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
   if (result.status != RunStatus::kDiverged && result.status != RunStatus::kSingular) {
     // The final state is logged whatever the decimation.
     const double t = static_cast<double>(k) * h;
-    loop.evaluate(t, state, k1, sig);
+    f.evaluate(t, state, k1, sig);
     observer.sample(state, sig);
   }
   result.final_time = static_cast<double>(k) * h;
