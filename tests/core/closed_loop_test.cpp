@@ -242,6 +242,47 @@ TEST(Simulate, LogsEveryDecimatedStepAndTheFinalState) {
   EXPECT_NEAR(rec.samples.back().time, 0.105, 1e-12);
 }
 
+// The run loop samples the desired path once for stages at the same time (k2 and k3 of a step; k4
+// of a step and the first stage of the next when t + h == (k + 1) h): the same states and signals
+// bit for bit as sampling it at every stage. At h = 1 ms both cases occur (t + h is the next
+// step's time in about three steps of four, one bit off in the others).
+TEST(Simulate, SamplingThePathOnceATimeGivesTheSameRunBitForBit) {
+  const Loop loop = simulation::paper::test1();
+  const double h = 1e-3;
+  const std::int64_t steps = 2000;
+  Recorder rec;
+  const auto result = run_from_test1_start(loop, rec, static_cast<double>(steps) * h, 1);
+  ASSERT_EQ(result.status, simulation::RunStatus::kCompleted);
+  ASSERT_EQ(rec.samples.size(), static_cast<std::size_t>(steps + 1));
+
+  Loop::State s = loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0});
+  simulation::Rk4<Loop::State> rk4;
+  auto every_stage = [&loop](double t, const Loop::State& y, Loop::State& dy) {
+    loop.derivative(t, y, dy);  // samples the path itself
+  };
+  Loop::State k1;
+  Loop::Signals sig;
+  int reused = 0, resampled = 0;
+  for (std::int64_t k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * h;
+    loop.evaluate(t, s, k1, sig);
+    const auto& logged = rec.samples[static_cast<std::size_t>(k)];
+    ASSERT_EQ(logged.time, t) << "step " << k;
+    ASSERT_EQ(logged.desired.position, sig.desired.position) << "step " << k;
+    ASSERT_EQ(logged.desired.acceleration, sig.desired.acceleration) << "step " << k;
+    ASSERT_EQ(logged.q, sig.q) << "step " << k;
+    ASSERT_EQ(logged.qd, sig.qd) << "step " << k;
+    ASSERT_EQ(logged.torque, sig.torque) << "step " << k;
+    ASSERT_EQ(logged.law.impedance_error, sig.law.impedance_error) << "step " << k;
+    ASSERT_EQ(logged.law.kinematic_estimate_rate, sig.law.kinematic_estimate_rate) << "step " << k;
+    if (k == steps) break;
+    (t + h == static_cast<double>(k + 1) * h ? reused : resampled) += 1;
+    rk4.step_from(every_stage, t, s, h, k1);
+  }
+  EXPECT_GT(reused, 1000);
+  EXPECT_GT(resampled, 100);
+}
+
 }  // namespace
 
 namespace {
