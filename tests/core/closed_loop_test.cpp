@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <limits>
 
 #include "aic/model/planar2r_horizontal.hpp"
 #include "aic/simulation/paper_tests.hpp"
@@ -219,6 +221,37 @@ TEST(Simulate, FastestGrowingComponentIsTheLargestGrowthFactorAboveAFloorOfOne) 
   EXPECT_EQ(simulation::fastest_growing(now, now), 0);  // a tie goes to the first
   // Shrinking to 1e-3 of itself is not growth.
   EXPECT_EQ(simulation::fastest_growing(Eigen::Vector2d(1e3, 2.0), Eigen::Vector2d(1.0, 2.0)), 1);
+}
+
+// The divergence check's test of the state: a finite sum settles it, an overflowing sum of finite
+// components does not make them non-finite, and any NaN or infinity anywhere is found.
+TEST(Simulate, AllFiniteIsTheComponentWiseTestAtItsEdges) {
+  using V = Loop::State;
+  const double big = std::numeric_limits<double>::max();
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  V v = V::LinSpaced(-1.0, 1.0);
+  EXPECT_TRUE(simulation::all_finite(v));
+  v.setConstant(big);  // the sum overflows; every component is finite
+  EXPECT_TRUE(simulation::all_finite(v));
+  v.setConstant(-big);
+  EXPECT_TRUE(simulation::all_finite(v));
+  v.setConstant(std::numeric_limits<double>::denorm_min());
+  EXPECT_TRUE(simulation::all_finite(v));
+  for (const Eigen::Index i : std::array<Eigen::Index, 3>{0, 11, V::SizeAtCompileTime - 1}) {
+    for (const double bad : {nan, inf, -inf}) {
+      v = V::LinSpaced(-1.0, 1.0);
+      v[i] = bad;
+      EXPECT_FALSE(simulation::all_finite(v)) << "component " << i << " = " << bad;
+      v.setConstant(big);  // with a sum that overflows anyway
+      v[i] = bad;
+      EXPECT_FALSE(simulation::all_finite(v)) << "component " << i << " = " << bad;
+    }
+  }
+  v = V::Zero();
+  v[3] = inf;
+  v[4] = -inf;  // their sum is NaN
+  EXPECT_FALSE(simulation::all_finite(v));
 }
 
 TEST(Simulate, StopsWhenTheStopFlagIsRaisedAndSaysInterrupted) {

@@ -87,6 +87,15 @@ int fastest_growing(const V& then, const V& now) {
   return best;
 }
 
+// Whether every component of v is finite: the sum of the components is finite when they all are,
+// except when finite components overflow it, which the component-wise test then settles. A sum
+// is 22 additions for the 23 components of the continuous loop's state, against 23 subtractions
+// and 23 compares of Eigen's allFinite.
+template <class V>
+bool all_finite(const V& v) {
+  return std::isfinite(v.sum()) || v.allFinite();
+}
+
 // The span, in s, over which the divergence report looks for the fastest-growing quantity.
 inline constexpr double kGrowthWindow = 0.1;
 
@@ -197,7 +206,7 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
     summary.add_step(state, sig, h);
     previous = state;
     rk4.step_from(f, t, state, h, k1);
-    if (!state.allFinite()) {
+    if (!all_finite(state)) {
       int bad = 0;
       while (std::isfinite(state[bad])) ++bad;
       if (last_sampled != k) observer.sample(previous, sig);
