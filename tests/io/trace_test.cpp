@@ -150,11 +150,14 @@ TEST(TraceWriter, CompressionZeroWritesWithoutFilters) {
 }
 
 // Uncompressed datasets are written as whole chunks (H5Dwrite_chunk), compressed ones through
-// HDF5's chunk cache: both give the same datasets, at the edges of a chunk and of the buffer of
-// one write (2 chunks of 4 rows): shorter than a chunk, a chunk less one row, exactly one chunk,
-// one row more, the buffer exactly full, one row more, several writes with a partial last chunk.
+// HDF5's chunk cache: both give the same datasets, at the edges of a chunk and of a write of 2
+// chunks of 4 rows (the direct writes' extent grows by 8 rows, and is set to the rows written
+// when the last chunk is): shorter than a chunk, a chunk less one row, exactly one chunk, one row
+// more, exactly one write, one row more (the extent grows from 8 to 9), a last chunk that is full
+// (to 12), one that is the second of its write (it shrinks from 16 to 13), exactly two writes,
+// several writes with a partial last chunk.
 TEST(TraceWriter, DirectChunkWritesGiveTheSameDatasetsAsTheChunkCache) {
-  for (std::size_t rows : {1, 3, 4, 5, 8, 9, 19}) {
+  for (std::size_t rows : {1, 3, 4, 5, 8, 9, 12, 13, 16, 19}) {
     const fs::path folder = fresh_folder("direct_chunks" + std::to_string(rows));
     for (int level : {0, 1}) {
       TraceWriter writer(folder / ("level" + std::to_string(level) + ".h5"), test_channels(),
@@ -483,21 +486,26 @@ TEST(TraceWriter, RowBufferIsAllocatedOnce) {
   writer.close("completed", "");
 }
 
-// Two chunks a write: the buffer holds 6 rows, then is written (both chunks) and reused; the
-// file holds every row in order, in chunks of 3.
+// Two chunks a write. Uncompressed, the buffer holds one chunk (3 rows), written as soon as it is
+// full and then reused, and the datasets are flushed every two chunks; compressed, it holds both
+// chunks (6 rows), written at once. Either way the file holds every row in order, in chunks of 3.
 TEST(TraceWriter, SeveralChunksAWriteKeepEveryRowInOrder) {
-  const fs::path file = fresh_folder("buffer2") / "run.h5";
-  {
-    TraceWriter writer(file, test_channels(), WriterOptions{3, 0, 2, 0});
-    const double* first = writer.next_row().data();
-    for (int i = 1; i < 6; ++i) EXPECT_NE(writer.next_row().data(), first);
-    EXPECT_EQ(writer.next_row().data(), first);
+  for (const int level : {0, 1}) {
+    const std::size_t buffered = level == 0 ? 3 : 6;
+    const fs::path file = fresh_folder("buffer2_" + std::to_string(level)) / "run.h5";
+    {
+      TraceWriter writer(file, test_channels(), WriterOptions{3, level, 2, 0});
+      const double* first = writer.next_row().data();
+      for (std::size_t i = 1; i < buffered; ++i)
+        EXPECT_NE(writer.next_row().data(), first) << "level " << level;
+      EXPECT_EQ(writer.next_row().data(), first) << "level " << level;
+      writer.close("completed", "");
+    }
+    TraceWriter writer(file, test_channels(), WriterOptions{3, level, 2, 0});
+    write_rows(writer, 11);
     writer.close("completed", "");
+    check_rows(file, 11);
   }
-  TraceWriter writer(file, test_channels(), WriterOptions{3, 0, 2, 0});
-  write_rows(writer, 11);
-  writer.close("completed", "");
-  check_rows(file, 11);
 }
 
 TEST(TraceWriter, RowOfTheWrongSizeIsRejected) {

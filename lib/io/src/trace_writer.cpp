@@ -382,37 +382,41 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
     offsets_.push_back(row_size_);
     row_size_ += c.columns;
   }
-  // Several chunks a write (then flushed, as one chunk was): an HDF5 write and flush per dataset
-  // cost about as much for one chunk as for eight. No more chunks than the expected rows fill.
-  std::size_t chunks = std::max<std::size_t>(1, options_.chunks_per_write);
-  if (options_.expected_rows > 0) {
-    chunks =
-        std::min(chunks, (options_.expected_rows + options_.chunk_rows - 1) / options_.chunk_rows);
-  }
-  buffer_rows_ = options_.chunk_rows * chunks;
-  // Not zeroed: every buffered row is written by the caller before it is read (gathered), and
-  // zeroing 2.6 MB for Test 1 cost 2.4 million instructions.
-  buffer_ = std::make_unique_for_overwrite<double[]>(buffer_rows_ * row_size_);
   std::size_t widest = 0;
   for (const ChannelSpec& c : channels_) widest = std::max(widest, c.columns);
 
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   hdf5::silence_errors();  // per thread: a thread-safe HDF5 keeps an error stack per thread
-  hdf5_ = std::make_unique<Hdf5>();
-  created_ = true;  // the name holds this process's id: whatever is there is this writer's
-  hdf5_->file = H5Fcreate(temporary_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (hdf5_->file < 0) fail("creating the file");
   // Direct chunk writes store the memory's bytes as they are: only when nothing filters the
   // chunks and the file's float64 little-endian is the machine's double.
   direct_chunks_ =
       options_.compression_level == 0 && H5Tequal(H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE) > 0;
+  // The chunks of a group are flushed together, once all are written (an HDF5 write and flush
+  // per dataset cost about as much for one chunk as for eight). No more chunks than the expected
+  // rows fill. Written directly, a chunk goes to the file as soon as its rows are buffered, so
+  // the buffer holds one chunk (for Test 1 327 kB, not the group's 2.6 MB: 560 page faults
+  // fewer); through the cache, the group's rows are buffered and written at once.
+  group_chunks_ = std::max<std::size_t>(1, options_.chunks_per_write);
+  if (options_.expected_rows > 0) {
+    group_chunks_ = std::min(
+        group_chunks_, (options_.expected_rows + options_.chunk_rows - 1) / options_.chunk_rows);
+  }
+  buffer_rows_ = options_.chunk_rows * (direct_chunks_ ? 1 : group_chunks_);
+  // Not zeroed: every buffered row is written by the caller before it is read (gathered), and
+  // zeroing 2.6 MB for Test 1 cost 2.4 million instructions.
+  buffer_ = std::make_unique_for_overwrite<double[]>(buffer_rows_ * row_size_);
   // A write through the cache gathers all the buffered rows of a channel, a direct write one
-  // chunk at a time (the rest of the block, never touched, costs no memory).
+  // chunk.
   gather_ = std::make_unique_for_overwrite<double[]>(buffer_rows_ * widest);
+
+  hdf5_ = std::make_unique<Hdf5>();
+  created_ = true;  // the name holds this process's id: whatever is there is this writer's
+  hdf5_->file = H5Fcreate(temporary_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (hdf5_->file < 0) fail("creating the file");
   for (const ChannelSpec& c : channels_) {
     if (!ensure_groups(hdf5_->file, c.path)) fail("creating the groups of dataset " + c.path);
     const hid_t dataset =
-        create_channel(hdf5_->file, c, options_, buffer_rows_ / options_.chunk_rows);
+        create_channel(hdf5_->file, c, options_, direct_chunks_ ? 1 : group_chunks_);
     if (dataset < 0) fail("creating dataset " + c.path);
     hdf5_->datasets.push_back(dataset);
   }
@@ -488,7 +492,7 @@ void TraceWriter::set_attribute(const std::string& name, std::int64_t value) {
 
 std::span<double> TraceWriter::next_row() {
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
-  if (buffered_ == buffer_rows_) flush();
+  if (buffered_ == buffer_rows_) flush(false);
   double* row = buffer_.get() + buffered_ * row_size_;
   ++buffered_;
   return {row, row_size_};
@@ -503,19 +507,19 @@ void TraceWriter::append(std::span<const double> values) {
   std::copy(values.begin(), values.end(), row.begin());
 }
 
-void TraceWriter::flush() {
+void TraceWriter::flush(bool last) {
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+  // Rows are written when the next one finds the buffer full, so that the trace's last rows are
+  // still buffered when it ends, unless there are none.
   if (buffered_ == 0) return;
-  // Whole chunks straight to the file when nothing filters them and the write starts on a chunk
-  // boundary (it always does: only the last write of a trace is shorter than the buffer).
-  if (direct_chunks_ && rows_written_ % options_.chunk_rows == 0) {
-    write_direct();
+  if (direct_chunks_) {
+    write_direct(last);
   } else {
     write_through_cache();
+    datasets_flushed_ = true;
   }
   rows_written_ += buffered_;
   buffered_ = 0;
-  datasets_flushed_ = true;
 }
 
 void TraceWriter::write_through_cache() {
@@ -540,43 +544,49 @@ void TraceWriter::write_through_cache() {
 }
 
 // A chunk of chunk_rows rows of a channel's columns, row-major, is the chunk's layout in the
-// file (float64 little-endian, checked by the constructor): each chunk is gathered from the row
-// buffer and written with H5Dwrite_chunk, bypassing the chunk cache (no copy into it, no fill of
-// a new chunk). The rows of a last chunk beyond the extent are zeros, as HDF5's default fill
-// value makes them; a reader never sees them. Chunk after chunk, every channel's: the rows of a
-// chunk are read from memory once (2.6 MB for Test 1's eight chunks, more than the core's
-// cache), not once per channel.
-void TraceWriter::write_direct() {
+// file (float64 little-endian, checked by the constructor): the buffered chunk (at most
+// chunk_rows rows) of each channel is gathered from the row buffer and written with
+// H5Dwrite_chunk, bypassing the chunk cache (no copy into it, no fill of a new chunk). The rows of
+// a last chunk beyond the extent are zeros, as HDF5's default fill value makes them; a reader
+// never sees them. A chunk is written within the datasets' extent, which grows a group of chunks
+// at a time and is the rows written when the group's chunks are flushed and when the trace
+// ends (`last`).
+void TraceWriter::write_direct(bool last) {
   const std::size_t chunk_rows = options_.chunk_rows;
   const std::size_t total = rows_written_ + buffered_;
-  for (std::size_t i = 0; i < channels_.size(); ++i) {
-    const hsize_t new_dims[2] = {total, channels_[i].columns};
-    if (H5Dset_extent(hdf5_->datasets[i], new_dims) < 0)
-      fail("extending dataset " + channels_[i].path);
-  }
-  for (std::size_t first = 0; first < buffered_; first += chunk_rows) {
-    const std::size_t rows = std::min(chunk_rows, buffered_ - first);
+  if (last ? total != extent_rows_ : total > extent_rows_) {
+    const std::size_t extent = last ? total : rows_written_ + group_chunks_ * chunk_rows;
     for (std::size_t i = 0; i < channels_.size(); ++i) {
-      const std::size_t columns = channels_[i].columns;
-      double* chunk = gather_.get();
-      gather_columns(buffer_.get() + first * row_size_ + offsets_[i], row_size_, rows, columns,
-                     chunk);
-      std::fill(chunk + rows * columns, chunk + chunk_rows * columns, 0.0);
-      const hsize_t offset[2] = {rows_written_ + first, 0};
-      const std::size_t bytes = chunk_rows * columns * sizeof(double);
-      if (H5Dwrite_chunk(hdf5_->datasets[i], H5P_DEFAULT, 0, offset, bytes, chunk) < 0) {
-        hdf5_->unwritten_dataset = hdf5_->datasets[i];
-        std::copy(offset, offset + 2, hdf5_->unwritten_offset);
-        hdf5_->unwritten_data = chunk;
-        hdf5_->unwritten_bytes = bytes;
-        fail("writing dataset " + channels_[i].path);
-      }
+      const hsize_t new_dims[2] = {extent, channels_[i].columns};
+      if (H5Dset_extent(hdf5_->datasets[i], new_dims) < 0)
+        fail("extending dataset " + channels_[i].path);
+    }
+    extent_rows_ = extent;
+  }
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    const std::size_t columns = channels_[i].columns;
+    double* chunk = gather_.get();
+    gather_columns(buffer_.get() + offsets_[i], row_size_, buffered_, columns, chunk);
+    std::fill(chunk + buffered_ * columns, chunk + chunk_rows * columns, 0.0);
+    const hsize_t offset[2] = {rows_written_, 0};
+    const std::size_t bytes = chunk_rows * columns * sizeof(double);
+    if (H5Dwrite_chunk(hdf5_->datasets[i], H5P_DEFAULT, 0, offset, bytes, chunk) < 0) {
+      hdf5_->unwritten_dataset = hdf5_->datasets[i];
+      std::copy(offset, offset + 2, hdf5_->unwritten_offset);
+      hdf5_->unwritten_data = chunk;
+      hdf5_->unwritten_bytes = bytes;
+      fail("writing dataset " + channels_[i].path);
     }
   }
   // Each chunk is in the file once written; the datasets' chunk indexes and extents are written
-  // now, as the chunks of the cache are, so that a failure is met here.
-  for (std::size_t i = 0; i < channels_.size(); ++i) {
-    if (H5Dflush(hdf5_->datasets[i]) < 0) fail("writing dataset " + channels_[i].path);
+  // when a group's chunks are (the extent is then the rows written), as the chunks of the cache
+  // are, so that a failure is met here.
+  datasets_flushed_ = false;
+  if (last || total == extent_rows_) {
+    for (std::size_t i = 0; i < channels_.size(); ++i) {
+      if (H5Dflush(hdf5_->datasets[i]) < 0) fail("writing dataset " + channels_[i].path);
+    }
+    datasets_flushed_ = true;
   }
 }
 
@@ -626,7 +636,7 @@ void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
 void TraceWriter::close(std::string_view status, std::string_view message) {
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
-  flush();
+  flush(true);
   set_attribute("status", std::string(status));
   set_attribute("status_message", std::string(message));
   // Flushed before they are closed: a failed H5Dflush leaves the dataset open with its data,

@@ -87,7 +87,7 @@ struct ColumnAxis {
 struct WriterOptions {
   std::size_t chunk_rows = 1024;     // rows per HDF5 chunk (≥ 1)
   int compression_level = 4;         // deflate level 0..9; 0 writes uncompressed
-  std::size_t chunks_per_write = 8;  // chunks buffered, then written and flushed at once (≥ 1)
+  std::size_t chunks_per_write = 8;  // chunks written, then flushed together (≥ 1)
   std::size_t expected_rows = 0;     // rows the caller will write, if known: a smaller buffer
 };
 
@@ -103,9 +103,11 @@ struct SummaryEntry {
 // Writes to temporary_path_for(final) and renames it to `<final>` on close(). Not copyable.
 // Every failure of the file system is a WriteError, after which the temporary file is gone.
 // A row is the values of all channels concatenated in declaration order; appending a row never
-// allocates (one buffer of chunks_per_write chunks of rows, written when full: uncompressed, as
-// whole chunks straight to the file with H5Dwrite_chunk; compressed, one hyperslab per dataset
-// through HDF5's chunk cache; then flushed. Both buffers are allocated by the constructor).
+// allocates (uncompressed: a buffer of one chunk of rows, written when full as whole chunks
+// straight to the file with H5Dwrite_chunk, the datasets flushed every chunks_per_write chunks;
+// compressed: a buffer of chunks_per_write chunks of rows, written when full as one hyperslab per
+// dataset through HDF5's chunk cache, then flushed. Both buffers are allocated by the
+// constructor).
 class TraceWriter {
  public:
   // Checks that the folder exists and is writable and that the final path is not a folder
@@ -154,10 +156,10 @@ class TraceWriter {
   bool closed() const noexcept { return closed_; }
 
  private:
-  struct Hdf5;  // the HDF5 objects, kept out of this header
-  void flush();
-  void write_direct();         // the buffered rows as whole chunks (H5Dwrite_chunk)
-  void write_through_cache();  // the buffered rows as one hyperslab a dataset (H5Dwrite)
+  struct Hdf5;                   // the HDF5 objects, kept out of this header
+  void flush(bool last);         // writes the buffered rows; `last`: the trace ends with them
+  void write_direct(bool last);  // the buffered chunk of each channel (H5Dwrite_chunk)
+  void write_through_cache();    // the buffered rows as one hyperslab a dataset (H5Dwrite)
   void discard() noexcept;
   // Discards the file and throws the WriteError of the HDF5 failure that just happened.
   [[noreturn]] void fail(const std::string& doing);
@@ -168,7 +170,9 @@ class TraceWriter {
   std::vector<std::size_t> offsets_;  // first column of each channel in a row
   WriterOptions options_;
   std::size_t row_size_ = 0;
-  std::size_t buffer_rows_ = 0;       // chunk_rows × the chunks of one write
+  std::size_t group_chunks_ = 1;      // chunks written, then flushed together
+  std::size_t buffer_rows_ = 0;       // chunk_rows × (direct: 1, else group_chunks_)
+  std::size_t extent_rows_ = 0;       // the datasets' extent (direct writes)
   std::unique_ptr<double[]> buffer_;  // buffer_rows_ × row_size, row-major, not initialised
   std::unique_ptr<double[]> gather_;  // one channel's columns of the buffered rows, contiguous
   std::size_t buffered_ = 0;
