@@ -171,13 +171,17 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
   RunResult result;
   std::int64_t k = 0;
   std::int64_t last_sampled = -1;
+  // The steps of the next snapshot, sample and check: counted, not k % n, three integer
+  // divisions a step that shared the divider with the step's own.
+  std::int64_t next_snapshot = window, next_sample = 0, next_check = options.check_interval;
   for (; k < total; ++k) {
     const double t = static_cast<double>(k) * h;
-    if (k > 0 && k % window == 0) {
+    if (k == next_snapshot) {
       older_snapshot = snapshot;
       older_snapshot_step = snapshot_step;
       snapshot = state;
       snapshot_step = k;
+      next_snapshot += window;
     }
     if constexpr (requires { loop.before_step(k, t, state); }) loop.before_step(k, t, state);
     f.evaluate(t, state, k1, sig);
@@ -199,9 +203,10 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
       result.message = msg.str();
       break;
     }
-    if (k % options.decimation == 0) {
+    if (k == next_sample) {
       observer.sample(state, sig);
       last_sampled = k;
+      next_sample += options.decimation;
     }
     summary.add_step(state, sig, h);
     previous = state;
@@ -227,7 +232,8 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
     }
     // After the finiteness check, so that a clamp cannot hide a non-finite estimate.
     if constexpr (requires { loop.after_step(state); }) loop.after_step(state);
-    if ((k + 1) % options.check_interval == 0) {
+    if (k + 1 == next_check) {
+      next_check += options.check_interval;
       observer.progress(static_cast<double>(k + 1) * h);
       if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
         ++k;
