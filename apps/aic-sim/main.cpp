@@ -137,9 +137,10 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, on_signal);
     const bool bar = !quiet && isatty(STDERR_FILENO);
     const auto report = naming_the_file([&] {
-      return aic::runner::run_scenario(
-          scenario, vm["output"].as<std::string>(), &g_stop,
-          bar ? aic::runner::ProgressCallback(draw_progress) : nullptr);
+      // The trace is written on a second core when the process may use one.
+      return aic::runner::run_scenario(scenario, vm["output"].as<std::string>(), &g_stop,
+                                       bar ? aic::runner::ProgressCallback(draw_progress) : nullptr,
+                                       aic::runner::available_cores() > 1);
     });
     if (bar) std::fprintf(stderr, "\n");
     if (!quiet) std::cout << aic::runner::format_summary(report);

@@ -156,22 +156,30 @@ TEST(TraceWriter, CompressionZeroWritesWithoutFilters) {
 // more, exactly one write, one row more (the extent grows from 8 to 9), a last chunk that is full
 // (to 12), one that is the second of its write (it shrinks from 16 to 13), exactly two writes,
 // several writes with a partial last chunk.
+// Each is written on the caller's thread and on the writer's own (WriterOptions::background),
+// with the same datasets.
 TEST(TraceWriter, DirectChunkWritesGiveTheSameDatasetsAsTheChunkCache) {
   for (std::size_t rows : {1, 3, 4, 5, 8, 9, 12, 13, 16, 19}) {
     const fs::path folder = fresh_folder("direct_chunks" + std::to_string(rows));
     for (int level : {0, 1}) {
-      TraceWriter writer(folder / ("level" + std::to_string(level) + ".h5"), test_channels(),
-                         WriterOptions{4, level, 2, 0});
-      write_rows(writer, rows);
-      writer.close("completed", "");
-      check_rows(writer.final_path(), rows);
+      for (bool background : {false, true}) {
+        TraceWriter writer(
+            folder / ("level" + std::to_string(level) + (background ? "_thread" : "") + ".h5"),
+            test_channels(), WriterOptions{4, level, 2, 0, background});
+        write_rows(writer, rows);
+        writer.close("completed", "");
+        check_rows(writer.final_path(), rows);
+      }
     }
     H5::H5File direct((folder / "level0.h5").string(), H5F_ACC_RDONLY);
-    H5::H5File cached((folder / "level1.h5").string(), H5F_ACC_RDONLY);
-    for (const char* path : {"/time", "/joint/position", "/estimate/dynamic"}) {
-      EXPECT_EQ(shape_of(direct.openDataSet(path)), shape_of(cached.openDataSet(path))) << path;
-      EXPECT_EQ(values_of(direct.openDataSet(path)), values_of(cached.openDataSet(path)))
-          << rows << " rows, " << path;
+    for (const char* other : {"level1.h5", "level0_thread.h5", "level1_thread.h5"}) {
+      H5::H5File cached((folder / other).string(), H5F_ACC_RDONLY);
+      for (const char* path : {"/time", "/joint/position", "/estimate/dynamic"}) {
+        EXPECT_EQ(shape_of(direct.openDataSet(path)), shape_of(cached.openDataSet(path)))
+            << other << " " << path;
+        EXPECT_EQ(values_of(direct.openDataSet(path)), values_of(cached.openDataSet(path)))
+            << rows << " rows, " << other << " " << path;
+      }
     }
     // The file's chunks hold the rows in row-major order; the rows of the last chunk beyond the
     // extent are zeros.
@@ -288,12 +296,18 @@ TEST(TraceWriter, TemporaryFileIsRenamedOnClose) {
 TEST(TraceWriter, DestructorWithoutCloseLeavesNoFileBehind) {
   const fs::path folder = fresh_folder("abandoned");
   const fs::path file = folder / "run.h5";
-  {
-    TraceWriter writer(file, test_channels(), WriterOptions{4, 4});
-    write_rows(writer, 10);
+  for (bool background : {false, true}) {
+    {
+      TraceWriter writer(file, test_channels(), WriterOptions{4, 4, 8, 0, background});
+      write_rows(writer, 10);
+    }
+    {  // uncompressed, rows handed to the writing thread while the writer is destroyed
+      TraceWriter writer(file, test_channels(), WriterOptions{4, 0, 2, 0, background});
+      write_rows(writer, 10);
+    }
+    EXPECT_FALSE(fs::exists(file));
+    EXPECT_TRUE(fs::is_empty(folder));
   }
-  EXPECT_FALSE(fs::exists(file));
-  EXPECT_TRUE(fs::is_empty(folder));
 }
 
 TEST(TraceWriter, MissingFolderIsAnErrorAndCreatesNothing) {
@@ -429,20 +443,30 @@ TEST(TraceWriter, FailedWriteIsAWriteErrorWithTheReasonAndLeavesTheOldFileUntouc
   const fs::path folder = fresh_folder("file_size_limit");
   const fs::path file = folder / "run.h5";
   std::ofstream(file) << "the previous trace";
-  {
-    TraceWriter writer(file, test_channels(), WriterOptions{64, 0});
-    FileSizeLimit limit(32 * 1024);
-    try {
-      write_rows(writer, 20000);
-      writer.close("completed", "");
-      FAIL() << "no error";
-    } catch (const WriteError& e) {
-      const std::string prefix = "cannot write trace '" + file.string() + "': file too large (";
-      EXPECT_EQ(std::string(e.what()).substr(0, prefix.size()), prefix) << e.what();
-      EXPECT_EQ(e.error_number(), EFBIG);
+  // On the writer's own thread the failure is met there and rethrown at the caller's next
+  // operation: a row, the summary or the close.
+  for (bool background : {false, true}) {
+    for (std::size_t rows : {20000, 300}) {
+      TraceWriter writer(file, test_channels(), WriterOptions{64, 0, 8, 0, background});
+      FileSizeLimit limit(rows == 20000 ? 32 * 1024 : 4 * 1024);
+      try {
+        write_rows(writer, rows);
+        writer.write_summary({{"x", {1.0}, true, "", ""}});
+        writer.close("completed", "");
+        ADD_FAILURE() << "no error";
+      } catch (const WriteError& e) {
+        const std::string prefix = "cannot write trace '" + file.string() + "': file too large (";
+        EXPECT_EQ(std::string(e.what()).substr(0, prefix.size()), prefix)
+            << e.what() << (background ? " (background)" : "");
+        EXPECT_EQ(e.error_number(), EFBIG);
+      }
+      EXPECT_TRUE(writer.closed());
+      EXPECT_FALSE(fs::exists(writer.temporary_path()));
+      // Once failed, the writer says so again, not that it was closed.
+      if (background) {
+        EXPECT_THROW(writer.next_row(), WriteError);
+      }
     }
-    EXPECT_TRUE(writer.closed());
-    EXPECT_FALSE(fs::exists(writer.temporary_path()));
   }
   EXPECT_FALSE(hdf5_left_damaged());
   EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
@@ -484,6 +508,31 @@ TEST(TraceWriter, RowBufferIsAllocatedOnce) {
   writer.next_row();
   EXPECT_EQ(writer.next_row().data(), first);  // after a flush the same memory is reused
   writer.close("completed", "");
+}
+
+// On the writer's own thread: the caller fills one buffer while the thread writes the other,
+// two buffers allocated once; every row is in the file, in order.
+TEST(TraceWriter, WritingThreadAlternatesTwoBuffers) {
+  const fs::path file = fresh_folder("buffer_thread") / "run.h5";
+  {
+    TraceWriter writer(file, test_channels(), WriterOptions{3, 0, 1, 0, true});
+    const double* first = writer.next_row().data();
+    writer.next_row();
+    writer.next_row();
+    const double* second = writer.next_row().data();
+    EXPECT_NE(second, first);
+    writer.next_row();
+    writer.next_row();
+    EXPECT_EQ(writer.next_row().data(), first);
+    writer.next_row();
+    writer.next_row();
+    EXPECT_EQ(writer.next_row().data(), second);
+    writer.close("completed", "");
+  }
+  TraceWriter writer(file, test_channels(), WriterOptions{3, 0, 2, 0, true});
+  write_rows(writer, 100);
+  writer.close("completed", "");
+  check_rows(file, 100);
 }
 
 // Two chunks a write. Uncompressed, the buffer holds one chunk (3 rows), written as soon as it is

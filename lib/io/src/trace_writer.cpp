@@ -7,13 +7,17 @@
 #include <atomic>
 #include <cctype>
 #include <cerrno>
+#include <condition_variable>
 #include <csignal>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <mutex>
 #include <set>
 #include <system_error>
+#include <thread>
 
 #include "aic/io/trace.hpp"
 #include "hdf5_util.hpp"
@@ -36,6 +40,23 @@ struct TraceWriter::Hdf5 {
   hsize_t unwritten_offset[2] = {0, 0};
   const double* unwritten_data = nullptr;
   std::size_t unwritten_bytes = 0;
+};
+
+// WriterOptions::background: the caller fills one buffer of rows while the thread writes the
+// other. The thread is the only one to call HDF5 while it writes (the caller's other operations
+// first drain it), and it writes in the order the rows came, so the file is the one the caller's
+// thread would have written. A failure is kept and rethrown to the caller at its next operation.
+struct TraceWriter::Background {
+  std::thread thread;
+  std::mutex mutex;
+  std::condition_variable work;    // a buffer was given, or the thread is to end
+  std::condition_variable idle;    // the given buffer is written
+  std::unique_ptr<double[]> rows;  // the buffer given to the thread, else the free one
+  std::size_t count = 0;           // its rows
+  std::size_t first = 0;           // the trace's row of its first
+  bool pending = false;            // given and not yet written
+  bool stop = false;
+  std::exception_ptr error;  // the failure of a write; nothing is written after it
 };
 
 namespace {
@@ -250,8 +271,8 @@ void gather_columns(const double* from, std::size_t stride, std::size_t rows, st
 
 // Rows `start` to `start + rows` of a dataset of `columns` columns from the contiguous `block`,
 // through HDF5's chunk cache.
-bool write_rows(hid_t dataset, int rank, hsize_t start, hsize_t rows, hsize_t columns,
-                const double* block) {
+bool write_hyperslab(hid_t dataset, int rank, hsize_t start, hsize_t rows, hsize_t columns,
+                     const double* block) {
   const hsize_t file_start[2] = {start, 0};
   const hsize_t count[2] = {rows, columns};
   const hid_t file_space = H5Dget_space(dataset);
@@ -280,8 +301,15 @@ std::filesystem::path temporary_path_for(const std::filesystem::path& final_path
   // A thread other than the main one adds its thread id: two threads of one process never
   // share a temporary name.
   const pid_t pid = ::getpid(), tid = ::gettid();
-  temporary += ".tmp-" + std::to_string(pid) + (tid == pid ? "" : "." + std::to_string(tid)) + "@" +
-               host_name();
+  // Appended piece by piece: GCC 12 finds a false overlap (-Wrestrict) in the one expression.
+  std::string suffix = ".tmp-" + std::to_string(pid);
+  if (tid != pid) {
+    suffix += '.';
+    suffix += std::to_string(tid);
+  }
+  suffix += '@';
+  suffix += host_name();
+  temporary += suffix;
   return temporary;
 }
 
@@ -420,9 +448,19 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
     if (dataset < 0) fail("creating dataset " + c.path);
     hdf5_->datasets.push_back(dataset);
   }
+  if (options_.background) {
+    background_ = std::make_unique<Background>();
+    background_->rows = std::make_unique_for_overwrite<double[]>(buffer_rows_ * row_size_);
+    try {
+      background_->thread = std::thread([this] { write_in_background(); });
+    } catch (const std::system_error&) {
+      background_.reset();  // no thread to be had: the rows are written here
+    }
+  }
 }
 
 TraceWriter::~TraceWriter() {
+  stop_background();
   if (!closed_) discard();
 }
 
@@ -479,20 +517,28 @@ void TraceWriter::fail(const std::string& doing) {
 }
 
 void TraceWriter::set_attribute(const std::string& name, const std::string& value) {
+  drain();
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
-  if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
+  if (closed_) throw_closed();
   if (!write_string_attribute(hdf5_->file, name, value)) fail("writing attribute " + name);
 }
 
 void TraceWriter::set_attribute(const std::string& name, std::int64_t value) {
+  drain();
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
-  if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
+  if (closed_) throw_closed();
   if (!write_integer_attribute(hdf5_->file, name, value)) fail("writing attribute " + name);
 }
 
 std::span<double> TraceWriter::next_row() {
-  if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
-  if (buffered_ == buffer_rows_) flush(false);
+  if (closed_) throw_closed();
+  if (buffered_ == buffer_rows_) {
+    if (background_) {
+      hand_off();
+    } else {
+      flush(false);
+    }
+  }
   double* row = buffer_.get() + buffered_ * row_size_;
   ++buffered_;
   return {row, row_size_};
@@ -508,32 +554,121 @@ void TraceWriter::append(std::span<const double> values) {
 }
 
 void TraceWriter::flush(bool last) {
-  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   // Rows are written when the next one finds the buffer full, so that the trace's last rows are
   // still buffered when it ends, unless there are none.
   if (buffered_ == 0) return;
-  if (direct_chunks_) {
-    write_direct(last);
-  } else {
-    write_through_cache();
-    datasets_flushed_ = true;
-  }
+  write_rows(buffer_.get(), buffered_, rows_written_, last);
   rows_written_ += buffered_;
   buffered_ = 0;
 }
 
-void TraceWriter::write_through_cache() {
-  const hsize_t rows = buffered_;
+void TraceWriter::write_rows(const double* rows, std::size_t count, std::size_t first, bool last) {
+  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+  if (direct_chunks_) {
+    write_direct(rows, count, first, last);
+  } else {
+    write_through_cache(rows, count, first);
+    datasets_flushed_ = true;
+  }
+}
+
+void TraceWriter::hand_off() {
+  Background& bg = *background_;
+  std::unique_lock<std::mutex> lock(bg.mutex);
+  bg.idle.wait(lock, [&bg] { return !bg.pending; });
+  if (bg.error) {
+    const std::exception_ptr error = bg.error;
+    lock.unlock();
+    std::rethrow_exception(error);
+  }
+  std::swap(buffer_, bg.rows);
+  bg.count = buffered_;
+  bg.first = rows_written_;
+  bg.pending = true;
+  rows_written_ += buffered_;
+  buffered_ = 0;
+  bg.work.notify_one();
+}
+
+void TraceWriter::write_in_background() {
+  {
+    const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+    hdf5::silence_errors();  // per thread
+  }
+  Background& bg = *background_;
+  std::unique_lock<std::mutex> lock(bg.mutex);
+  for (;;) {
+    bg.work.wait(lock, [&bg] { return bg.pending || bg.stop; });
+    if (!bg.pending) return;
+    lock.unlock();
+    std::exception_ptr error;
+    try {
+      write_rows(bg.rows.get(), bg.count, bg.first, false);
+      start_writeback();
+    } catch (...) {
+      error = std::current_exception();  // fail() has discarded the file
+    }
+    lock.lock();
+    bg.error = error;
+    bg.pending = false;
+    bg.idle.notify_all();
+    if (error) return;
+  }
+}
+
+// Asks the kernel to start writing the file's pages to the disk, without waiting. Replacing a
+// file by renaming another over it makes ext4 write the new file's pages out first (its
+// auto_da_alloc), and the rename waits for that; begun on the writing thread as the rows come, it
+// is mostly done by then. A hint: a failure is met by the writes and the close.
+void TraceWriter::start_writeback() {
+  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+  void* handle = nullptr;
+  if (H5Fget_vfd_handle(hdf5_->file, H5P_DEFAULT, &handle) >= 0 && handle != nullptr) {
+    ::sync_file_range(*static_cast<int*>(handle), 0, 0, SYNC_FILE_RANGE_WRITE);
+  } else {
+    H5Eclear2(H5E_DEFAULT);
+  }
+}
+
+void TraceWriter::drain() {
+  if (!background_) return;
+  Background& bg = *background_;
+  std::unique_lock<std::mutex> lock(bg.mutex);
+  bg.idle.wait(lock, [&bg] { return !bg.pending; });
+  if (bg.error) {
+    const std::exception_ptr error = bg.error;
+    lock.unlock();
+    std::rethrow_exception(error);
+  }
+}
+
+void TraceWriter::stop_background() noexcept {
+  if (!background_ || !background_->thread.joinable()) return;
+  {
+    const std::lock_guard<std::mutex> lock(background_->mutex);
+    background_->stop = true;  // after what it was given
+  }
+  background_->work.notify_one();
+  background_->thread.join();
+}
+
+void TraceWriter::throw_closed() {
+  drain();  // a failure of the writing thread closed it: that is the error
+  throw IoError("trace '" + final_path_.string() + "': already closed");
+}
+
+void TraceWriter::write_through_cache(const double* buffer, std::size_t count, std::size_t first) {
+  const hsize_t rows = count;
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     const ChannelSpec& c = channels_[i];
     const hid_t dataset = hdf5_->datasets[i];
-    const hsize_t new_dims[2] = {rows_written_ + rows, c.columns};
+    const hsize_t new_dims[2] = {first + rows, c.columns};
     if (H5Dset_extent(dataset, new_dims) < 0) fail("extending dataset " + c.path);
     // Gather this channel's columns from the row buffer into a contiguous block: much faster
     // than letting HDF5 walk a strided memory selection.
     double* block = gather_.get();
-    gather_columns(buffer_.get() + offsets_[i], row_size_, buffered_, c.columns, block);
-    if (!write_rows(dataset, c.vector_valued ? 2 : 1, rows_written_, rows, c.columns, block))
+    gather_columns(buffer + offsets_[i], row_size_, count, c.columns, block);
+    if (!write_hyperslab(dataset, c.vector_valued ? 2 : 1, first, rows, c.columns, block))
       fail("writing dataset " + c.path);
     // Written now rather than when HDF5 evicts the chunks from its cache: a write that fails
     // inside an eviction loses the chunk's memory (HDF5 1.10) and sometimes its reason too. The
@@ -551,11 +686,12 @@ void TraceWriter::write_through_cache() {
 // never sees them. A chunk is written within the datasets' extent, which grows a group of chunks
 // at a time and is the rows written when the group's chunks are flushed and when the trace
 // ends (`last`).
-void TraceWriter::write_direct(bool last) {
+void TraceWriter::write_direct(const double* rows, std::size_t count, std::size_t first,
+                               bool last) {
   const std::size_t chunk_rows = options_.chunk_rows;
-  const std::size_t total = rows_written_ + buffered_;
+  const std::size_t total = first + count;
   if (last ? total != extent_rows_ : total > extent_rows_) {
-    const std::size_t extent = last ? total : rows_written_ + group_chunks_ * chunk_rows;
+    const std::size_t extent = last ? total : first + group_chunks_ * chunk_rows;
     for (std::size_t i = 0; i < channels_.size(); ++i) {
       const hsize_t new_dims[2] = {extent, channels_[i].columns};
       if (H5Dset_extent(hdf5_->datasets[i], new_dims) < 0)
@@ -566,9 +702,9 @@ void TraceWriter::write_direct(bool last) {
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     const std::size_t columns = channels_[i].columns;
     double* chunk = gather_.get();
-    gather_columns(buffer_.get() + offsets_[i], row_size_, buffered_, columns, chunk);
-    std::fill(chunk + buffered_ * columns, chunk + chunk_rows * columns, 0.0);
-    const hsize_t offset[2] = {rows_written_, 0};
+    gather_columns(rows + offsets_[i], row_size_, count, columns, chunk);
+    std::fill(chunk + count * columns, chunk + chunk_rows * columns, 0.0);
+    const hsize_t offset[2] = {first, 0};
     const std::size_t bytes = chunk_rows * columns * sizeof(double);
     if (H5Dwrite_chunk(hdf5_->datasets[i], H5P_DEFAULT, 0, offset, bytes, chunk) < 0) {
       hdf5_->unwritten_dataset = hdf5_->datasets[i];
@@ -591,8 +727,9 @@ void TraceWriter::write_direct(bool last) {
 }
 
 void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
+  drain();
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
-  if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
+  if (closed_) throw_closed();
   for (const SummaryEntry& entry : entries) {
     if (entry.name.empty() || entry.name.find('/') != std::string::npos) {
       throw IoError("trace '" + final_path_.string() + "': summary entry '" + entry.name +
@@ -634,8 +771,10 @@ void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
 }
 
 void TraceWriter::close(std::string_view status, std::string_view message) {
+  drain();
+  stop_background();  // the last rows are written here
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
-  if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
+  if (closed_) throw_closed();
   flush(true);
   set_attribute("status", std::string(status));
   set_attribute("status_message", std::string(message));
@@ -731,8 +870,9 @@ bool write_label_scale(hid_t file, const std::string& path, const std::string& d
 
 void TraceWriter::add_dimension_scales(const std::string& time_channel,
                                        const std::vector<ColumnAxis>& axes) {
+  drain();
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
-  if (closed_) throw IoError("trace '" + final_path_.string() + "': already closed");
+  if (closed_) throw_closed();
   const std::string file = temporary_path_.string();
   auto index_of = [this, &file](const std::string& path) {
     for (std::size_t i = 0; i < channels_.size(); ++i) {

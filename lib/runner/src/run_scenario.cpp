@@ -76,7 +76,8 @@ simulation::SensorParameters<Arm> sensor_parameters(const io::Sensors& s) {
 
 template <model::ArmModel Arm>
 RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& output,
-                    const std::atomic<bool>* stop, const ProgressCallback& progress) {
+                    const std::atomic<bool>* stop, const ProgressCallback& progress,
+                    bool write_in_background) {
   // Everything that can reject the scenario happens before the output file exists.
   const simulation::ClosedLoop<Arm> loop = build_closed_loop<Arm>(scenario);
   const typename Arm::JointVector q0 = initial_joint_position<Arm>(scenario);
@@ -86,6 +87,7 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
 
   io::WriterOptions options;
   options.compression_level = scenario.output.compression;
+  options.background = write_in_background;
   // Every decimation-th step and the last state.
   options.expected_rows = static_cast<std::size_t>(
       simulation::step_count(scenario.simulation.duration, scenario.simulation.time_step) /
@@ -137,9 +139,11 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
 }  // namespace
 
 RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path& output,
-                       const std::atomic<bool>* stop, const ProgressCallback& progress) {
-  return with_arm_model(
-      scenario, [&]<class Arm>(Arm) { return run_model<Arm>(scenario, output, stop, progress); });
+                       const std::atomic<bool>* stop, const ProgressCallback& progress,
+                       bool write_in_background) {
+  return with_arm_model(scenario, [&]<class Arm>(Arm) {
+    return run_model<Arm>(scenario, output, stop, progress, write_in_background);
+  });
 }
 
 }  // namespace aic::runner

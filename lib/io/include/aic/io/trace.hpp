@@ -2,6 +2,7 @@
 // physics: it writes the channels declared up front, one row per logged sample.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -89,6 +90,9 @@ struct WriterOptions {
   int compression_level = 4;         // deflate level 0..9; 0 writes uncompressed
   std::size_t chunks_per_write = 8;  // chunks written, then flushed together (≥ 1)
   std::size_t expected_rows = 0;     // rows the caller will write, if known: a smaller buffer
+  // Write the rows on a thread of the writer's own, so that the caller does not wait for HDF5
+  // and the file system (aic-sim when it may use more than one core). The file is the same.
+  bool background = false;
 };
 
 // One dataset of the /summary group: shape () when scalar (values.size() == 1), else (k).
@@ -153,13 +157,25 @@ class TraceWriter {
   // it to the final path (replacing a file of that name). Throws WriteError; after a failure the
   // temporary file is removed.
   void close(std::string_view status, std::string_view message);
-  bool closed() const noexcept { return closed_; }
+  bool closed() const noexcept { return closed_.load(); }
 
  private:
-  struct Hdf5;                   // the HDF5 objects, kept out of this header
-  void flush(bool last);         // writes the buffered rows; `last`: the trace ends with them
-  void write_direct(bool last);  // the buffered chunk of each channel (H5Dwrite_chunk)
-  void write_through_cache();    // the buffered rows as one hyperslab a dataset (H5Dwrite)
+  struct Hdf5;            // the HDF5 objects, kept out of this header
+  struct Background;      // the writing thread of WriterOptions::background
+  void flush(bool last);  // writes the buffered rows here; `last`: the trace ends with them
+  // `count` rows from `rows`, the first being row `first` of the trace: uncompressed, one chunk
+  // of each channel (H5Dwrite_chunk); compressed, one hyperslab a dataset (H5Dwrite).
+  void write_rows(const double* rows, std::size_t count, std::size_t first, bool last);
+  void write_direct(const double* rows, std::size_t count, std::size_t first, bool last);
+  void write_through_cache(const double* rows, std::size_t count, std::size_t first);
+  void hand_off();             // the full buffer to the writing thread, which gives a free one
+  void write_in_background();  // the writing thread's loop
+  void start_writeback();      // the kernel starts writing the file's pages out
+  // Waits until the writing thread has written what it was given; rethrows its failure. Called
+  // without the HDF5 lock, which the writing thread takes.
+  void drain();
+  void stop_background() noexcept;  // drains and ends the writing thread
+  [[noreturn]] void throw_closed();
   void discard() noexcept;
   // Discards the file and throws the WriteError of the HDF5 failure that just happened.
   [[noreturn]] void fail(const std::string& doing);
@@ -177,12 +193,13 @@ class TraceWriter {
   std::unique_ptr<double[]> gather_;  // one channel's columns of the buffered rows, contiguous
   std::size_t buffered_ = 0;
   std::size_t rows_written_ = 0;
-  bool closed_ = false;
-  bool created_ = false;        // the temporary file exists and is this writer's
-  bool direct_chunks_ = false;  // uncompressed: whole chunks written with H5Dwrite_chunk
+  std::atomic<bool> closed_{false};  // set by the writing thread too, when a write fails
+  bool created_ = false;             // the temporary file exists and is this writer's
+  bool direct_chunks_ = false;       // uncompressed: whole chunks written with H5Dwrite_chunk
   // Every dataset flushed since it last changed (true after a flush() that wrote rows).
   bool datasets_flushed_ = false;
   std::unique_ptr<Hdf5> hdf5_;
+  std::unique_ptr<Background> background_;
 };
 
 // A dataset read back: values in row-major order and the dataset's shape ({} for a scalar).

@@ -54,9 +54,12 @@ using ProgressCallback = std::function<void(double time, double duration)>;
 
 // Runs the scenario and writes its trace to `output` (through a temporary file beside it).
 // Throws io::ConfigError before creating any file when the scenario cannot be built, and
-// io::IoError when the output cannot be written.
+// io::IoError when the output cannot be written. `write_in_background`: the trace's rows are
+// written on a thread of their own (io::WriterOptions::background), for a program that runs one
+// scenario and may use a second core; the file is the same.
 RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path& output,
-                       const std::atomic<bool>* stop, const ProgressCallback& progress);
+                       const std::atomic<bool>* stop, const ProgressCallback& progress,
+                       bool write_in_background = false);
 
 }  // namespace aic::runner
 
