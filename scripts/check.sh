@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing (Debian 12, as root), builds, runs every test, then
 # builds again with AddressSanitizer and UndefinedBehaviorSanitizer and runs every test once more,
-# then builds the batch engine with ThreadSanitizer and runs its multi-threaded tests.
+# then builds with ThreadSanitizer and runs the tests that run threads.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,10 +19,14 @@ cmake --build build-sanitize -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
 
-echo "== ThreadSanitizer build and the batch engine's tests"
+echo "== ThreadSanitizer build and the tests that run threads"
 # Only what runs threads: aic-batch's thread pool (every AicBatch test runs it at -j > 1 or
-# stops it by a signal). A race makes the instrumented aic-batch exit non-zero (halt_on_error).
+# stops it by a signal) and the trace writer's writing thread (the TraceWriter tests of both
+# paths, and aic-sim, which writes on it when it may use more than one core: its CLI and
+# output-fault tests). A race makes the instrumented program or test exit non-zero
+# (halt_on_error).
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAIC_SANITIZE_THREAD=ON -DAIC_BUILD_BENCHMARKS=OFF
-cmake --build build-tsan -j"$jobs" --target aic-sim aic-batch e2e_tests
+cmake --build build-tsan -j"$jobs" --target aic-sim aic-batch e2e_tests io_tests
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
-  ctest --test-dir build-tsan --output-on-failure -j"$jobs" -R '^AicBatch\.'
+  ctest --test-dir build-tsan --output-on-failure -j"$jobs" \
+  -R '^(AicBatch|TraceWriter|AicSimCli|OutputFaults)\.'
