@@ -718,12 +718,12 @@ void TraceWriter::write_direct(const double* rows, std::size_t count, std::size_
   }
   // Each chunk is in the file once written; the datasets' chunk indexes and extents are written
   // when a group's chunks are (the extent is then the rows written), as the chunks of the cache
-  // are, so that a failure is met here.
+  // are, so that a failure is met here. One flush of the file's metadata, not one a dataset:
+  // each H5Dflush walks HDF5's metadata cache for its dataset's entries (3 million instructions
+  // more for Test 1).
   datasets_flushed_ = false;
   if (last || total == extent_rows_) {
-    for (std::size_t i = 0; i < channels_.size(); ++i) {
-      if (H5Dflush(hdf5_->datasets[i]) < 0) fail("writing dataset " + channels_[i].path);
-    }
+    if (H5Fflush(hdf5_->file, H5F_SCOPE_LOCAL) < 0) fail("writing the datasets' chunk indexes");
     datasets_flushed_ = true;
   }
 }
