@@ -576,13 +576,7 @@ void TraceWriter::write_rows(const double* rows, std::size_t count, std::size_t 
 
 void TraceWriter::hand_off() {
   Background& bg = *background_;
-  std::unique_lock<std::mutex> lock(bg.mutex);
-  bg.idle.wait(lock, [&bg] { return !bg.pending; });
-  if (bg.error) {
-    const std::exception_ptr error = bg.error;
-    lock.unlock();
-    std::rethrow_exception(error);
-  }
+  const std::unique_lock<std::mutex> lock = background_idle();
   std::swap(buffer_, bg.rows);
   bg.count = buffered_;
   bg.first = rows_written_;
@@ -632,8 +626,7 @@ void TraceWriter::start_writeback() {
   }
 }
 
-void TraceWriter::drain() {
-  if (!background_) return;
+std::unique_lock<std::mutex> TraceWriter::background_idle() {
   Background& bg = *background_;
   std::unique_lock<std::mutex> lock(bg.mutex);
   bg.idle.wait(lock, [&bg] { return !bg.pending; });
@@ -642,6 +635,11 @@ void TraceWriter::drain() {
     lock.unlock();
     std::rethrow_exception(error);
   }
+  return lock;
+}
+
+void TraceWriter::drain() {
+  if (background_) background_idle();
 }
 
 void TraceWriter::stop_background() noexcept {

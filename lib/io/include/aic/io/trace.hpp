@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -174,7 +175,8 @@ class TraceWriter {
   // Waits until the writing thread has written what it was given; rethrows its failure. Called
   // without the HDF5 lock, which the writing thread takes.
   void drain();
-  void stop_background() noexcept;  // drains and ends the writing thread
+  std::unique_lock<std::mutex> background_idle();  // the same, returning the thread's lock held
+  void stop_background() noexcept;                 // drains and ends the writing thread
   [[noreturn]] void throw_closed();
   void discard() noexcept;
   // Discards the file and throws the WriteError of the HDF5 failure that just happened.
