@@ -171,8 +171,8 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
   RunResult result;
   std::int64_t k = 0;
   std::int64_t last_sampled = -1;
-  // The steps of the next snapshot, sample and check: counted, not k % n, three integer
-  // divisions a step that shared the divider with the step's own.
+  // The steps of the next snapshot, sample and check: counted, not k % n (three 64-bit integer
+  // divisions a step, each tens of cycles).
   std::int64_t next_snapshot = window, next_sample = 0, next_check = options.check_interval;
   for (; k < total; ++k) {
     const double t = static_cast<double>(k) * h;
