@@ -4,11 +4,11 @@ foreach(app aic-sim aic-batch aic-compare)
   endif()
 endforeach()
 
-# With AIC_STATIC_DEPENDENCIES the programs carry the C++ runtime too (libstdc++ and libgcc):
-# the dynamic loader then relocates libc and libm only, 1.7 million instructions fewer at every
-# start (`aic-sim --version`: 3.85 against 2.17 million, 0.79 of the time). Not in the
-# sanitizer builds, whose runtimes replace the allocator that libstdc++ would bring.
-if(AIC_STATIC_DEPENDENCIES AND NOT AIC_SANITIZE AND NOT AIC_SANITIZE_THREAD)
+# AIC_STATIC_RUNTIME (cmake/static_dependencies.cmake): the programs carry the C++ runtime too
+# (libstdc++ and libgcc): the dynamic loader then relocates libc and libm only, 1.7 million
+# instructions fewer at every start (`aic-sim --version`: 3.85 against 2.17 million, 0.79 of
+# the time).
+if(AIC_STATIC_RUNTIME)
   foreach(app aic-sim aic-batch aic-compare)
     if(TARGET ${app})
       target_link_options(${app} PRIVATE -static-libstdc++ -static-libgcc)

@@ -19,6 +19,14 @@ function(aic_static_archive out shared)
   set(${out} "${dir}/${archive}" PARENT_SCOPE)
 endfunction()
 
+# The programs carry the C++ runtime as well (apps/CMakeLists.txt), except in the sanitizer
+# builds, whose runtimes replace the allocator that libstdc++ would bring.
+if(AIC_STATIC_DEPENDENCIES AND NOT AIC_SANITIZE AND NOT AIC_SANITIZE_THREAD)
+  set(AIC_STATIC_RUNTIME ON)
+else()
+  set(AIC_STATIC_RUNTIME OFF)
+endif()
+
 if(AIC_STATIC_DEPENDENCIES)
   set(AIC_HDF5_LIBRARIES)
   # Order matters for archives: the C++ and high-level libraries before the C library.

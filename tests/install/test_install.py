@@ -28,11 +28,14 @@ PROGRAMS = ("aic-sim", "aic-compare", "aic-sweep", "aic-plot")
 PYTHON_DEPENDS = ("python3", "python3-h5py", "python3-numpy", "python3-matplotlib",
                   "python3-yaml")
 # Shared libraries the binaries link, as dpkg-shlibdeps names their Debian 12 packages. HDF5,
-# yaml-cpp, Boost.Program_options and the C++ runtime are linked statically
-# (AIC_STATIC_DEPENDENCIES, the default), so the package does not depend on them.
-LIBRARY_DEPENDS = ("libc6",)
+# yaml-cpp and Boost.Program_options are linked statically (AIC_STATIC_DEPENDENCIES, the
+# default), so the package does not depend on them; so is the C++ runtime, except in the
+# sanitizer builds (AIC_STATIC_RUNTIME).
+CXX_RUNTIME = ("libstdc++6", "libgcc-s1")
+STATIC_RUNTIME = os.environ.get("AIC_STATIC_RUNTIME", "1") == "1"
+LIBRARY_DEPENDS = ("libc6",) + (() if STATIC_RUNTIME else CXX_RUNTIME)
 STATICALLY_LINKED = ("libhdf5-103-1", "libhdf5-cpp-103-1", "libyaml-cpp0.7",
-                     "libboost-program-options1.74.0", "libstdc++6", "libgcc-s1")
+                     "libboost-program-options1.74.0") + (CXX_RUNTIME if STATIC_RUNTIME else ())
 
 
 def scratch(name):
