@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libhdf5-dev hdf5-tools libboost-program-options-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   python3 python3-h5py python3-numpy python3-matplotlib python3-yaml
-  python3-xarray python3-h5netcdf dpkg-dev
+  python3-xarray python3-h5netcdf dpkg-dev file
 )
 if [[ "${AIC_WITH_SLURM:-1}" == 1 ]]; then
   packages+=(slurm-wlm munge)
