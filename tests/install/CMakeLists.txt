@@ -23,7 +23,7 @@ set(install_env
 foreach(case
     "install.tree_has_programs_headers_configs_and_a_cmake_package_a_consumer_links:InstallTree"
     "install.deb_has_computed_depends_and_runs_from_a_throwaway_root:DebianPackage"
-    "install.deb_installs_on_this_machine_runs_and_is_removed:DebianPackageOnThisMachine")
+    "install.deb_installs_with_apt_resolving_its_depends_runs_and_is_removed:DebianPackageOnThisMachine")
   string(REPLACE ":" ";" parts "${case}")
   list(GET parts 0 name)
   list(GET parts 1 class)
@@ -31,5 +31,5 @@ foreach(case
            COMMAND ${AIC_PYTHON} test_install.py ${class}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${install_env}" LABELS install
-                       TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK aic_install_tree)
+                       TIMEOUT 900 SKIP_RETURN_CODE 77 RESOURCE_LOCK aic_install_tree)
 endforeach()

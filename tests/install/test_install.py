@@ -1,7 +1,9 @@
 """Installing and packaging aic: `cmake --install` into a temporary prefix and a consumer
 project built against its CMake package; the Debian package of `cpack -G DEB`, its contents and
 Depends, unpacked into a throwaway root and run; and, as root, installed on this machine with
-dpkg, run and removed.
+apt-get (which resolves its Depends from Debian's archive), run and removed; and the same
+resolution computed from an empty machine, so that a bare Debian 12 is shown to reach every
+dependency.
 
 Environment (set by CMakeLists.txt): AIC_SOURCE_DIR, AIC_BUILD_DIR (the build tree),
 AIC_TEST_SCRATCH, AIC_VERSION, AIC_CMAKE, AIC_CPACK, AIC_CONSUMER_FLAGS.
@@ -214,46 +216,61 @@ class DebianPackage(unittest.TestCase):
         check_programs_work(self, os.path.join(root, "usr"), os.path.join(self.folder, "run"))
 
 
-class DebianPackageOnThisMachine(unittest.TestCase):
-    """dpkg -i, run the programs from /usr/bin, dpkg -r. Only as root, and only if no package
-    named aic is installed already (it is not this test's to replace)."""
+def package_lists_present():
+    return bool(glob.glob("/var/lib/apt/lists/*_Packages*"))
 
-    def setUp(self):
+
+def apt_get(*arguments):
+    # Another dpkg or apt on the machine holds the lock for a while: apt waits for it.
+    return run(["apt-get", "-o", "DPkg::Lock::Timeout=300", *arguments],
+               env={"DEBIAN_FRONTEND": "noninteractive"}, timeout=900, check=False)
+
+
+class DebianPackageOnThisMachine(unittest.TestCase):
+    """`apt-get install ./aic_VERSION_amd64.deb` as a user runs it, the programs run from
+    /usr/bin, `apt-get purge aic`. Only as root, and only if no package named aic is installed
+    already (it is not this test's to replace). apt installs any Depends the machine lacks."""
+
+    @classmethod
+    def setUpClass(cls):
         if os.geteuid() != 0:
-            self.skipTest("not root: installing a package on this machine needs root")
+            raise unittest.SkipTest("not root: installing a package on this machine needs root")
         status = run(["dpkg-query", "-W", "-f=${Status}", "aic"], check=False).stdout
         if "installed" in status and "not-installed" not in status:
-            self.skipTest("a package named aic is already installed here; left alone")
-        missing = [p for p in PYTHON_DEPENDS + LIBRARY_DEPENDS
-                   if "install ok installed" not in run(["dpkg-query", "-W", "-f=${Status}", p],
-                                                        check=False).stdout]
-        if missing:
-            self.skipTest(f"dependencies not installed ({', '.join(missing)}): dpkg -i would "
-                          f"leave the package unconfigured; scripts/setup.sh installs them")
-        self.folder = scratch("machine")
-        self.package = make_package(self.folder)
+            raise unittest.SkipTest("a package named aic is already installed here; left alone")
+        if not package_lists_present():
+            raise unittest.SkipTest("no apt package lists on this machine (apt-get update has "
+                                    "not run): apt could not resolve the package's Depends")
+        cls.folder = scratch("machine")
+        cls.package = make_package(cls.folder)
 
-    def dpkg(self, *arguments):
-        # Another dpkg or apt on the machine holds the lock for a while: wait for it.
-        for _ in range(60):
-            done = run(["dpkg", *arguments], check=False)
-            if done.returncode == 0 or "lock" not in done.stderr:
-                return done
-            time.sleep(2)
-        return done
+    def test_apt_resolves_depends_from_an_empty_machine(self):
+        # The dependency resolution of a machine on which nothing at all is installed (an empty
+        # dpkg status), computed by apt against this machine's package lists and not carried
+        # out: every Depends of the package, and theirs, must be found in Debian 12's archive.
+        empty = os.path.join(self.folder, "empty-status")
+        open(empty, "w").close()
+        planned = apt_get("install", "--simulate", "-o", f"Dir::State::status={empty}",
+                          self.package)
+        self.assertEqual(planned.returncode, 0, planned.stdout + planned.stderr)
+        installed = {line.split()[1] for line in planned.stdout.splitlines()
+                     if line.startswith("Inst ")}
+        for name in ("aic",) + PYTHON_DEPENDS + LIBRARY_DEPENDS:
+            self.assertIn(name, installed)
+        self.assertNotIn("Broken", planned.stdout)
 
     def test_install_run_and_remove(self):
-        installed = self.dpkg("-i", self.package)
+        installed = apt_get("install", "-y", "--no-install-recommends", self.package)
         try:
-            self.assertEqual(installed.returncode, 0, installed.stderr)
+            self.assertEqual(installed.returncode, 0, installed.stdout + installed.stderr)
             for program in PROGRAMS:
                 self.assertTrue(os.access(f"/usr/bin/{program}", os.X_OK), program)
             version = run(["/usr/bin/aic-sim", "--version"]).stdout
             self.assertTrue(version.startswith(f"aic-sim {VERSION}"), version)
             check_programs_work(self, "/usr", os.path.join(self.folder, "run"))
         finally:
-            removed = self.dpkg("--purge", "aic")
-        self.assertEqual(removed.returncode, 0, removed.stderr)
+            removed = apt_get("purge", "-y", "aic")
+        self.assertEqual(removed.returncode, 0, removed.stdout + removed.stderr)
         for program in PROGRAMS:
             self.assertFalse(os.path.exists(f"/usr/bin/{program}"), program)
         self.assertFalse(os.path.exists("/usr/share/aic"))
@@ -265,7 +282,7 @@ if __name__ == "__main__":
     result = unittest.TextTestRunner(verbosity=2).run(suite)
     if not result.wasSuccessful():
         sys.exit(1)
-    if result.testsRun and len(result.skipped) == result.testsRun:
+    if result.skipped and len(result.skipped) >= result.testsRun:
         for _, reason in result.skipped:
             print(f"skipped: {reason}")
         sys.exit(77)
