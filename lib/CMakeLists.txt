@@ -10,6 +10,11 @@ foreach(component model environment path control simulation)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_features(aic_${component} INTERFACE cxx_std_20)
 endforeach()
+# What the programs and the runner's threads do with an exception nothing else handled
+# (aic/program/errors.hpp): one line saying what failed. Used inside the build, not installed.
+add_library(aic_program INTERFACE)
+target_include_directories(aic_program INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/program/include)
+target_compile_features(aic_program INTERFACE cxx_std_20)
 target_link_libraries(aic_model INTERFACE Eigen3::Eigen)
 # Eigen's explicit SSE code for 2-vectors and 2×2 matrices is slower here than scalar code: a
 # packet loaded right after its two halves were stored one by one (comma initializers, the

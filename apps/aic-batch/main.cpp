@@ -1,7 +1,9 @@
 // aic-batch: run many points of a sweep in one process, on a pool of threads. Each point is run
 // as aic-sim runs one scenario, into its own folder (log.txt, trace.h5, result.json).
-// Exit codes: 0 every point ran (whatever its status); 1 stopped by SIGINT/SIGTERM before all
-// points ran, or the HDF5 library was left damaged; 2 usage error or unreadable points file.
+// Exit codes: 0 every point ran (whatever its status, a point whose files could not be written
+// included); 1 stopped before all points ran (SIGINT/SIGTERM, a full disk, or an error that is
+// no point's own, such as running out of memory: one line on stderr), or the HDF5 library was
+// left damaged; 2 usage error or unreadable points file.
 #include <sys/prctl.h>
 #include <unistd.h>
 
@@ -14,6 +16,7 @@
 #include <iostream>
 
 #include "aic/io/trace.hpp"
+#include "aic/program/errors.hpp"
 #include "aic/runner/batch.hpp"
 #include "aic/runner/runner.hpp"
 
@@ -26,11 +29,7 @@ extern "C" void on_signal(int) {
   g_stop.store(true);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  aic::io::silence_hdf5_errors();
-  std::signal(SIGXFSZ, SIG_IGN);
+int run(int argc, char** argv) {
   po::options_description visible(
       "Usage: aic-batch POINTS.tsv [-j N]\n"
       "Runs every point of POINTS.tsv (one a line: FOLDER<TAB>HASH<TAB>BASE<TAB>KEY=VALUE...) "
@@ -111,30 +110,34 @@ int main(int argc, char** argv) {
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) g_stop.store(true);
   }
-  std::size_t ran = 0;
-  try {
-    ran = aic::runner::run_batch(
-        points.second,
-        static_cast<unsigned>(std::min<std::size_t>(jobs, std::max<std::size_t>(1, points.first))),
-        &g_stop, [](std::size_t i, const aic::runner::BatchOutcome& o) {
-          std::string message = o.message;
-          for (char& c : message)
-            if (c == '\n' || c == '\t') c = ' ';
-          std::printf("%zu\t%s\t%s\n", i, o.status.c_str(), message.c_str());
-          std::fflush(stdout);
-        });
-  } catch (const std::exception& e) {
-    std::cerr << "aic-batch: " << e.what() << "\n";
-    std::fflush(stdout);
-    std::_Exit(1);
-  }
+  const std::size_t ran = aic::runner::run_batch(
+      points.second,
+      static_cast<unsigned>(std::min<std::size_t>(jobs, std::max<std::size_t>(1, points.first))),
+      &g_stop, [](std::size_t i, const aic::runner::BatchOutcome& o) {
+        std::string message = o.message;
+        for (char& c : message)
+          if (c == '\n' || c == '\t') c = ' ';
+        std::printf("%zu\t%s\t%s\n", i, o.status.c_str(), message.c_str());
+        std::fflush(stdout);
+      });
   const bool stopped = g_stop.load() || ran < points.first;
   if (stopped)
     std::cerr << "aic-batch: stopped after " << ran << " of " << points.first << " points\n";
+  return stopped ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  aic::io::silence_hdf5_errors();
+  std::signal(SIGXFSZ, SIG_IGN);
+  const int code = aic::program::run_main("aic-batch", 1, [&] { return run(argc, argv); });
+  // If HDF5 could not release a file it failed to close, the library would crash on it at exit:
+  // end without running its exit handlers.
   if (aic::io::hdf5_left_damaged()) {
     std::fflush(stdout);
     std::cerr.flush();
-    std::_Exit(1);
+    std::_Exit(code == 0 ? 1 : code);
   }
-  return stopped ? 1 : 0;
+  return code;
 }

@@ -5,7 +5,7 @@ add_library(aic::runner ALIAS aic_runner)
 target_include_directories(aic_runner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Threads REQUIRED)
-target_link_libraries(aic_runner PUBLIC aic::core aic::io Threads::Threads PRIVATE $<BUILD_INTERFACE:aic_warnings> $<BUILD_INTERFACE:aic_sanitizers>)
+target_link_libraries(aic_runner PUBLIC aic::core aic::io Threads::Threads PRIVATE $<BUILD_INTERFACE:aic_program> $<BUILD_INTERFACE:aic_warnings> $<BUILD_INTERFACE:aic_sanitizers>)
 target_compile_definitions(aic_runner PRIVATE AIC_VERSION="${PROJECT_VERSION}")
 target_include_directories(aic_runner PRIVATE ${AIC_GENERATED_DIR})
 add_dependencies(aic_runner aic_source_revision)

@@ -3,12 +3,16 @@
 // keeps the finished points and marks the running ones interrupted.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <optional>
 #include <thread>
 
 #include "aic/runner/batch.hpp"
@@ -38,8 +42,12 @@ fs::path write_points(const fs::path& dir, const std::string& base,
   return file;
 }
 
-Result run_batch(const std::vector<std::string>& args, const fs::path& dir) {
-  std::string cmd = quote(AIC_BATCH);
+// `env`: NAME=VALUE settings added to aic-batch's environment.
+Result run_batch(const std::vector<std::string>& args, const fs::path& dir,
+                 const std::vector<std::string>& env = {}) {
+  std::string cmd;
+  for (const auto& e : env) cmd += quote(e) + " ";
+  cmd = (env.empty() ? "" : "env " + cmd) + quote(AIC_BATCH);
   for (const auto& a : args) cmd += " " + quote(a);
   cmd += " >" + quote((dir / "stdout.txt").string()) + " 2>" +
          quote((dir / "stderr.txt").string()) + " </dev/null";
@@ -312,3 +320,156 @@ TEST(AicBatch, ResolveAnswersWhatAicSimPrintConfigPrintsForEachPoint) {
   EXPECT_EQ(at, r.out.size());
   EXPECT_FALSE(fs::exists(dir / "a")) << "--resolve runs nothing";
 }
+
+namespace {
+
+using namespace e2e;
+
+// aic-batch's stdout, INDEX<TAB>STATUS<TAB>MESSAGE a line, by index.
+std::map<std::size_t, std::pair<std::string, std::string>> point_lines(const std::string& out) {
+  std::map<std::size_t, std::pair<std::string, std::string>> lines;
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t a = line.find('\t'), b = line.find('\t', a + 1);
+    EXPECT_NE(b, std::string::npos) << line;
+    if (b == std::string::npos) continue;
+    EXPECT_TRUE(lines
+                    .emplace(std::stoul(line.substr(0, a)),
+                             std::pair{line.substr(a + 1, b - a - 1), line.substr(b + 1)})
+                    .second)
+        << "two lines for one point: " << line;
+  }
+  return lines;
+}
+
+bool has_temporary_file(const fs::path& folder) {
+  for (const auto& e : fs::directory_iterator(folder))
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) return true;
+  return false;
+}
+
+// Short points, each 0.05 s of Test 1 with a summary-only trace.
+std::vector<Point> short_points(const std::vector<std::string>& folders) {
+  std::vector<Point> points;
+  for (const auto& f : folders)
+    points.push_back({f, {"simulation.duration=0.05", "output.content=summary"}});
+  return points;
+}
+
+// The environment that makes every write to a file whose path holds `needle` fail with `error`
+// (fail_writes.cpp preloaded).
+std::vector<std::string> failing_writes(const std::string& needle, int error) {
+  std::string asan = std::getenv("ASAN_OPTIONS") ? std::getenv("ASAN_OPTIONS") : "";
+  asan += std::string(asan.empty() ? "" : ":") + "verify_asan_link_order=0";
+  return {std::string("LD_PRELOAD=") + AIC_FAIL_WRITES, "ASAN_OPTIONS=" + asan,
+          "AIC_FAIL_WRITES_PATH=" + needle, "AIC_FAIL_WRITES_AFTER=0",
+          "AIC_FAIL_WRITES_ERRNO=" + std::to_string(error)};
+}
+
+// A full disk met while writing result.json, in whichever of the two threads: each point that
+// met it is reported failed with the reason and keeps no result.json (a resume runs it again),
+// no further point starts, aic-batch says it stopped and exits 1; no temporary file is left.
+// Without the fault the same points file then runs every point.
+TEST(AicBatch, FullDiskWhileWritingAResultStopsTheBatchCleanlyOnTwoThreads) {
+  const auto dir = temp_dir("batch-full-result");
+  const std::vector<std::string> names = {"p0", "p1", "p2", "p3", "p4", "p5"};
+  const auto points = write_points(dir, config(kTest1), short_points(names));
+  const auto r =
+      run_batch({points.string(), "-j", "2"}, dir, failing_writes("result.json.tmp-", ENOSPC));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const auto lines = point_lines(r.out);
+  // Each thread stops after the point it was running: one or two points ran.
+  EXPECT_GE(lines.size(), 1u) << r.out;
+  EXPECT_LE(lines.size(), 2u) << r.out;
+  for (const auto& [i, line] : lines) {
+    const fs::path folder = dir / names.at(i);
+    EXPECT_EQ(line.first, "failed");
+    EXPECT_EQ(line.second,
+              "cannot write " + (folder / "result.json").string() + ": no space left on device");
+    EXPECT_FALSE(fs::exists(folder / "result.json"));
+    EXPECT_FALSE(has_temporary_file(folder));
+    EXPECT_EQ(aic::io::TraceFile(folder / "trace.h5").attribute("status"), "completed");
+  }
+  std::size_t started = 0;
+  for (const auto& n : names) started += fs::exists(dir / n);
+  EXPECT_EQ(started, lines.size()) << "a point started after the disk was found full";
+  EXPECT_EQ(r.err, "aic-batch: stopped after " + std::to_string(lines.size()) + " of 6 points\n");
+
+  const auto again = run_batch({points.string(), "-j", "2"}, dir);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  for (const auto& n : names)
+    EXPECT_EQ(json_field(slurp(dir / n / "result.json"), "status"), "completed") << n;
+}
+
+// A regular file where a point's folder goes fails that point only, with the reason; the file is
+// left as it was and the other points run.
+TEST(AicBatch, AFileWhereAPointsFolderGoesFailsThatPointOnlyOnTwoThreads) {
+  const auto dir = temp_dir("batch-file-in-the-way");
+  { std::ofstream(dir / "blocked") << "not a folder\n"; }
+  const std::vector<std::string> names = {"a", "blocked", "b", "c"};
+  const auto r =
+      run_batch({write_points(dir, config(kTest1), short_points(names)).string(), "-j", "2"}, dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const auto lines = point_lines(r.out);
+  ASSERT_EQ(lines.size(), 4u) << r.out;
+  using Line = std::pair<std::string, std::string>;
+  EXPECT_EQ(lines.at(1), Line("failed", "cannot create the folder " + (dir / "blocked").string() +
+                                            ": not a directory"));
+  EXPECT_EQ(slurp(dir / "blocked"), "not a folder\n");
+  for (const std::size_t i : {0u, 2u, 3u}) {
+    EXPECT_EQ(lines.at(i).first, "completed") << lines.at(i).second;
+    EXPECT_EQ(json_field(slurp(dir / names[i] / "result.json"), "status"), "completed");
+  }
+}
+
+// A sweep folder that cannot be written (a read-only file system; as root, permission bits do
+// not stop writes, so a read-only tmpfs): a new point's folder cannot be created, and an earlier
+// sweep's point folder cannot take its log; each point fails with the reason, before it
+// integrates (each would take hours), nothing in the folder changes, and aic-batch ends as after
+// any failed points.
+TEST(AicBatch, AReadOnlySweepFolderFailsEachPointWithTheReasonOnTwoThreads) {
+  const auto dir = temp_dir("batch-read-only");
+  const auto sweep = dir / "sweep";
+  std::optional<Tmpfs> tmpfs;
+  if (::geteuid() == 0) {
+    tmpfs.emplace(sweep, "size=64k");
+    if (!tmpfs->mounted()) GTEST_SKIP() << tmpfs->why_not();
+  }
+  fs::create_directories(sweep / "old");
+  { std::ofstream(sweep / "old" / "log.txt") << "an earlier run\n"; }
+  if (tmpfs) {
+    tmpfs->remount("size=64k", MS_RDONLY);
+  } else {
+    fs::permissions(sweep / "old", fs::perms::owner_read | fs::perms::owner_exec);
+    fs::permissions(sweep, fs::perms::owner_read | fs::perms::owner_exec);
+  }
+  const std::string reason = tmpfs ? "read-only file system" : "permission denied";
+  std::vector<Point> points;
+  for (const char* name : {"sweep/new1", "sweep/old", "sweep/new2"})
+    points.push_back({name, {"simulation.duration=1e5", "output.content=summary"}});
+  const auto r = run_batch({write_points(dir, config(kTest1), points).string(), "-j", "2"}, dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  using Line = std::pair<std::string, std::string>;
+  const auto lines = point_lines(r.out);
+  ASSERT_EQ(lines.size(), 3u) << r.out;
+  EXPECT_EQ(lines.at(0), Line("failed", "cannot create the folder " + (sweep / "new1").string() +
+                                            ": " + reason));
+  EXPECT_EQ(lines.at(1),
+            Line("failed", "cannot write " + (sweep / "old" / "log.txt").string() + ": " + reason));
+  EXPECT_EQ(lines.at(2), Line("failed", "cannot create the folder " + (sweep / "new2").string() +
+                                            ": " + reason));
+  std::vector<std::string> left;
+  for (const auto& e : fs::recursive_directory_iterator(sweep))
+    left.push_back(fs::relative(e.path(), sweep).string());
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (std::vector<std::string>{"old", "old/log.txt"}));
+  EXPECT_EQ(slurp(sweep / "old" / "log.txt"), "an earlier run\n");
+  if (!tmpfs) {
+    fs::permissions(sweep, fs::perms::owner_all);
+    fs::permissions(sweep / "old", fs::perms::owner_all);
+  }
+}
+
+}  // namespace

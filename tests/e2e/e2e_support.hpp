@@ -1,10 +1,14 @@
 #pragma once
 // Running the built aic-sim and reading what it wrote.
+#include <gtest/gtest.h>
+#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -86,5 +90,36 @@ inline std::vector<std::string> produced_files(const fs::path& dir) {
 inline double summary(const aic::io::TraceFile& f, const std::string& name, std::size_t i = 0) {
   return f.read("/summary/" + name).values.at(i);
 }
+
+// A small tmpfs mounted for one test: a real file system that fills up. Needs root.
+class Tmpfs {
+ public:
+  Tmpfs(const fs::path& where, const std::string& options, unsigned long flags = 0)
+      : where_(where) {
+    fs::create_directories(where_);
+    if (::geteuid() != 0) {
+      why_not_ = "mounting a tmpfs needs root (CI runs as root)";
+    } else if (::mount("tmpfs", where_.c_str(), "tmpfs", MS_NOSUID | MS_NODEV | flags,
+                       options.c_str()) != 0) {
+      why_not_ = std::string("mount -t tmpfs is not permitted here: ") + std::strerror(errno);
+    }
+  }
+  ~Tmpfs() {
+    if (why_not_.empty()) ::umount2(where_.c_str(), MNT_DETACH);
+  }
+  bool mounted() const { return why_not_.empty(); }
+  const std::string& why_not() const { return why_not_; }
+  // With MS_RDONLY in `flags`, the files already there stay and none can be written.
+  void remount(const std::string& options, unsigned long flags = 0) {
+    ASSERT_EQ(::mount("tmpfs", where_.c_str(), "tmpfs", MS_REMOUNT | MS_NOSUID | MS_NODEV | flags,
+                      options.c_str()),
+              0)
+        << std::strerror(errno);
+  }
+
+ private:
+  fs::path where_;
+  std::string why_not_;
+};
 
 }  // namespace e2e

@@ -222,36 +222,6 @@ TEST(OutputFaults, IoErrorInTheLastMetadataWriteOfTheCloseIsTheSameCleanError) {
   EXPECT_EQ(files_in(dir), std::vector<std::string>{"writes.txt"});
 }
 
-// A small tmpfs mounted for one test: a real file system that fills up. Needs root.
-class Tmpfs {
- public:
-  Tmpfs(const fs::path& where, const std::string& options, unsigned long flags = 0)
-      : where_(where) {
-    fs::create_directories(where_);
-    if (::geteuid() != 0) {
-      why_not_ = "mounting a tmpfs needs root (CI runs as root)";
-    } else if (::mount("tmpfs", where_.c_str(), "tmpfs", MS_NOSUID | MS_NODEV | flags,
-                       options.c_str()) != 0) {
-      why_not_ = std::string("mount -t tmpfs is not permitted here: ") + std::strerror(errno);
-    }
-  }
-  ~Tmpfs() {
-    if (why_not_.empty()) ::umount2(where_.c_str(), MNT_DETACH);
-  }
-  bool mounted() const { return why_not_.empty(); }
-  const std::string& why_not() const { return why_not_; }
-  void remount(const std::string& options) {
-    ASSERT_EQ(::mount("tmpfs", where_.c_str(), "tmpfs", MS_REMOUNT | MS_NOSUID | MS_NODEV,
-                      options.c_str()),
-              0)
-        << std::strerror(errno);
-  }
-
- private:
-  fs::path where_;
-  std::string why_not_;
-};
-
 TEST(OutputFaults, FullDiskExitsOneNamingTheReasonAndLeavesThePreviousTraceAlone) {
   const auto dir = temp_dir("full_disk");
   const auto disk = dir / "disk";

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -14,16 +15,20 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <exception>
 #include <fstream>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
+#include <vector>
 
 #include "aic/io/scenario.hpp"
 #include "aic/io/trace.hpp"
+#include "aic/program/errors.hpp"
 #include "aic/runner/runner.hpp"
 
 namespace aic::runner {
@@ -126,9 +131,9 @@ std::string os_reason(int error) {
   return reason;
 }
 
-// Writes `text` to `path` through a temporary file and a rename; throws naming the file and the
-// operating system's reason (the sweep stops on a full disk by that reason).
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
+// Writes `text` to `path` through a temporary file and a rename. Returns 0, or the operating
+// system's error number (the temporary file removed; `path` keeps its previous content).
+int write_atomically(const std::filesystem::path& path, const std::string& text) {
   std::filesystem::path temporary = path;
   temporary += ".tmp-" + std::to_string(::getpid()) + "." + std::to_string(::gettid());
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -140,11 +145,21 @@ void write_atomically(const std::filesystem::path& path, const std::string& text
   }
   if (fd >= 0 && ::close(fd) != 0 && error == 0) error = errno;
   if (error == 0 && ::rename(temporary.c_str(), path.c_str()) != 0) error = errno;
-  if (error != 0) {
+  if (error != 0 && fd >= 0) {
     std::error_code ec;
     std::filesystem::remove(temporary, ec);
-    throw std::runtime_error("cannot write " + path.string() + ": " + os_reason(error));
   }
+  return error;
+}
+
+bool is_disk_full(int error) {
+  return error == ENOSPC || error == EDQUOT;
+}
+
+// A point whose own files cannot be written: failed with the reason (exit code 1, as aic-sim's
+// for a trace it cannot write); a full disk stops the batch.
+BatchOutcome files_failed(const std::string& what, int error) {
+  return {"failed", 1, what + ": " + os_reason(error), 0.0, is_disk_full(error)};
 }
 
 // aic-sim runs in the point's folder with -o trace.h5 and its messages say 'trace.h5'; the
@@ -167,6 +182,39 @@ std::string last_line(const std::string& text) {
 }  // namespace
 
 namespace {
+
+// Runs `work` on `threads` threads, the calling one among them. The first exception that
+// escapes one of them sets stopped() (the others' work checks it and ends) and is thrown again
+// by run_on once every thread has ended, from the calling thread: never std::terminate.
+class StopOnError {
+ public:
+  bool stopped() const { return stopped_.load(); }
+  template <class Work>
+  void run_on(unsigned threads, Work& work) {
+    auto guarded = [this, &work] {
+      try {
+        work();
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        if (!first_) first_ = std::current_exception();
+        stopped_.store(true);
+      }
+    };
+    std::vector<std::thread> pool;
+    try {
+      for (unsigned t = 1; t < std::max(1u, threads); ++t) pool.emplace_back(guarded);
+    } catch (const std::system_error&) {  // no more threads: the ones started do the work
+    }
+    guarded();
+    for (auto& t : pool) t.join();
+    if (first_) std::rethrow_exception(first_);
+  }
+
+ private:
+  std::atomic<bool> stopped_{false};
+  std::mutex mutex_;
+  std::exception_ptr first_;
+};
 
 // One line of a points file: nothing for a blank or comment line. Throws naming the line.
 std::optional<BatchPoint> parse_point(const std::filesystem::path& file, int number,
@@ -241,6 +289,8 @@ ResolvedPoint resolve_point(const std::string& base, const std::vector<std::stri
     return {2, std::string("aic-sim: invalid scenario:\n") + e.what() + "\n"};
   } catch (const io::IoError& e) {
     return {2, std::string("aic-sim: ") + e.what() + "\n"};
+  } catch (const std::exception& e) {  // out of memory: what aic-sim's main says of it
+    return {1, "aic-sim: " + program::describe(e) + "\n"};
   }
 }
 
@@ -253,15 +303,12 @@ void resolve_points(const std::vector<BatchPoint>& points, unsigned threads,
   for (std::size_t first = 0; first < points.size(); first += block) {
     const std::size_t count = std::min(block, points.size() - first);
     std::atomic<std::size_t> next{0};
-    auto worker = [&] {
-      for (std::size_t i; (i = next.fetch_add(1)) < count;)
+    StopOnError error;
+    auto work = [&] {
+      for (std::size_t i; !error.stopped() && (i = next.fetch_add(1)) < count;)
         answers[i] = resolve_point(points[first + i].base, points[first + i].overrides);
     };
-    const unsigned n = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(count)));
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < n; ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
+    error.run_on(std::min<unsigned>(threads, static_cast<unsigned>(count)), work);
     for (std::size_t i = 0; i < count; ++i) {
       done(first + i, answers[i]);
       answers[i] = {};
@@ -271,8 +318,20 @@ void resolve_points(const std::vector<BatchPoint>& points, unsigned threads,
 
 BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
   const auto started = std::chrono::steady_clock::now();
+  auto seconds_since_start = [&started] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
   const std::string started_utc = utc_now();
-  std::filesystem::create_directories(point.folder);
+  // A point whose folder cannot be made or written fails before it integrates: there would be
+  // nowhere to keep what it gives.
+  std::error_code made;
+  std::filesystem::create_directories(point.folder, made);
+  if (made) {
+    BatchOutcome outcome =
+        files_failed("cannot create the folder " + point.folder.string(), made.value());
+    outcome.elapsed = seconds_since_start();
+    return outcome;
+  }
   for (const char* stale : {"result.json", "trace.h5"}) {
     std::error_code ec;
     std::filesystem::remove(point.folder / stale, ec);
@@ -287,7 +346,12 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
                     started_utc + " on " + host + "\n";
 
   // The header first (a point under way shows in its folder), the whole log when it ends.
-  std::ofstream(point.folder / "log.txt", std::ios::trunc) << log;
+  const std::filesystem::path log_file = point.folder / "log.txt";
+  if (const int error = write_atomically(log_file, log)) {
+    BatchOutcome outcome = files_failed("cannot write " + log_file.string(), error);
+    outcome.elapsed = seconds_since_start();
+    return outcome;
+  }
   BatchOutcome outcome;
   std::optional<std::string> summary;  // of the trace written, when one was
   std::string errors;                  // what aic-sim would print on stderr
@@ -316,27 +380,42 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
     outcome = {"config_error", 2, last_line(errors), 0.0};
   } catch (const io::WriteError& e) {
     errors = std::string("aic-sim: ") + e.what() + "\n";
-    outcome = {"failed", 1, e.what(), 0.0,
-               e.error_number() == ENOSPC || e.error_number() == EDQUOT};
+    outcome = {"failed", 1, e.what(), 0.0, is_disk_full(e.error_number())};
   } catch (const io::IoError& e) {
     errors = std::string("aic-sim: ") + e.what() + "\n";
     outcome = {"config_error", 2, last_line(errors), 0.0};
+  } catch (const std::exception& e) {  // out of memory: what aic-sim's main says of it
+    outcome = {"failed", 1, program::describe(e), 0.0};
+    errors = "aic-sim: " + outcome.message + "\n";
   }
   errors = as_in_the_folder(errors, trace);
   outcome.message = as_in_the_folder(outcome.message, trace);
-  outcome.elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  write_atomically(point.folder / "log.txt", log + errors);
+  // A log that cannot be completed fails the point, recorded in its result.json if that can
+  // be written (a resume runs it again).
+  if (const int error = write_atomically(log_file, log + errors)) {
+    const bool disk_full = outcome.disk_full;
+    outcome = files_failed("cannot write " + log_file.string(), error);
+    outcome.disk_full = outcome.disk_full || disk_full;
+  }
+  outcome.elapsed = seconds_since_start();
   char elapsed[32];
   std::snprintf(elapsed, sizeof elapsed, "%.6f", outcome.elapsed);
-  write_atomically(point.folder / "result.json",
-                   "{\n \"status\": " + json_string(outcome.status) +
-                       ",\n \"exit_code\": " + std::to_string(outcome.exit_code) +
-                       ",\n \"hash\": " + json_string(point.hash) +
-                       ",\n \"status_message\": " + json_string(outcome.message) +
-                       ",\n \"started_utc\": " + json_string(started_utc) + ",\n \"elapsed\": " +
-                       elapsed + ",\n \"source_revision\": " + json_string(source_revision()) +
-                       (summary ? ",\n \"summary\": " + *summary : std::string()) + "\n}\n");
+  const std::filesystem::path result = point.folder / "result.json";
+  const int error = write_atomically(
+      result, "{\n \"status\": " + json_string(outcome.status) + ",\n \"exit_code\": " +
+                  std::to_string(outcome.exit_code) + ",\n \"hash\": " + json_string(point.hash) +
+                  ",\n \"status_message\": " + json_string(outcome.message) +
+                  ",\n \"started_utc\": " + json_string(started_utc) + ",\n \"elapsed\": " +
+                  elapsed + ",\n \"source_revision\": " + json_string(source_revision()) +
+                  (summary ? ",\n \"summary\": " + *summary : std::string()) + "\n}\n");
+  // Without its result.json the point has no result (a resume runs it again): say why.
+  if (error != 0) {
+    const bool disk_full = outcome.disk_full;
+    const double took = outcome.elapsed;
+    outcome = files_failed("cannot write " + result.string(), error);
+    outcome.disk_full = outcome.disk_full || disk_full;
+    outcome.elapsed = took;
+  }
   return outcome;
 }
 
@@ -359,9 +438,12 @@ std::size_t run_batch(const PointSource& points, unsigned threads, const std::at
   std::mutex take, report;
   std::size_t taken = 0;
   bool exhausted = false;
-  auto worker = [&] {
+  // Anything else that escapes a worker (out of memory, a points file changed under it) stops
+  // the batch: no point starts, the running ones finish, and the calling thread throws it.
+  StopOnError error;
+  auto work = [&] {
     for (;;) {
-      if ((stop != nullptr && stop->load()) || disk_full.load()) return;
+      if ((stop != nullptr && stop->load()) || disk_full.load() || error.stopped()) return;
       std::optional<BatchPoint> point;
       std::size_t i = 0;
       {
@@ -383,11 +465,7 @@ std::size_t run_batch(const PointSource& points, unsigned threads, const std::at
       }
     }
   };
-  const unsigned n = std::max(1u, threads);
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();  // the calling thread is one of them
-  for (auto& t : pool) t.join();
+  error.run_on(threads, work);
   return ran.load();
 }
 
