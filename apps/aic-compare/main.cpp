@@ -20,6 +20,7 @@
 #include "aic/compare/report.hpp"
 #include "aic/compare/tolerance.hpp"
 #include "aic/compare/trace.hpp"
+#include "aic/program/errors.hpp"
 
 namespace po = boost::program_options;
 namespace cmp = aic::compare;
@@ -151,14 +152,14 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   cmp::silence_hdf5_errors();
-  try {
-    return run(argc, argv);
-  } catch (const po::error& e) {
-    std::cerr << "aic-compare: error: " << e.what() << "\nTry 'aic-compare --help'.\n";
-  } catch (const cmp::Error& e) {
-    std::cerr << "aic-compare: error: " << e.what() << '\n';
-  } catch (const std::exception& e) {
-    std::cerr << "aic-compare: error: " << e.what() << '\n';
-  }
-  return kExitError;
+  // Errors are one line, "aic-compare: error: WHAT" (out of memory included), and exit status 2;
+  // a bad option adds where to look.
+  return aic::program::run_main("aic-compare: error", kExitError, [&] {
+    try {
+      return run(argc, argv);
+    } catch (const po::error& e) {
+      std::cerr << "aic-compare: error: " << e.what() << "\nTry 'aic-compare --help'.\n";
+      return kExitError;
+    }
+  });
 }

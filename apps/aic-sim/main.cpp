@@ -1,6 +1,7 @@
 // aic-sim: run one scenario YAML and write its traces to HDF5.
-// Exit codes: 0 completed; 1 the run failed (diverged, singular or interrupted) or its trace
-// could not be written; 2 usage or config error (including an output path that cannot be used).
+// Exit codes: 0 completed; 1 the run failed (diverged, singular or interrupted), its trace could
+// not be written, or the machine failed it (out of memory): one line on stderr; 2 usage or
+// config error (including an output path that cannot be used).
 #include <unistd.h>
 
 #include <atomic>
@@ -12,6 +13,7 @@
 
 #include "aic/io/scenario.hpp"
 #include "aic/io/trace.hpp"
+#include "aic/program/errors.hpp"
 #include "aic/runner/batch.hpp"
 #include "aic/runner/runner.hpp"
 
@@ -46,18 +48,12 @@ int write_failed(const aic::io::WriteError& e) {
   return kRunFailed;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  aic::io::silence_hdf5_errors();
-  // Under a file-size limit (ulimit -f) a write then fails with EFBIG, reported like any failed
-  // write, instead of the signal killing the process with a core dump and a temporary file left.
-  std::signal(SIGXFSZ, SIG_IGN);
+int run(int argc, char** argv) {
   po::options_description visible(
       "Usage: aic-sim SCENARIO.yaml -o OUT.h5 [options]\n"
       "Runs the adaptive impedance control scenario and writes its traces to OUT.h5.\n"
-      "Exit codes: 0 completed, 1 run failed (diverged, singular or interrupted, or the trace "
-      "could not be written), 2 usage or config error.\n\n"
+      "Exit codes: 0 completed, 1 run failed (diverged, singular or interrupted, the trace "
+      "could not be written, or out of memory), 2 usage or config error.\n\n"
       "Options");
   visible.add_options()("output,o", po::value<std::string>(), "HDF5 trace file to write")(
       "set", po::value<std::vector<std::string>>()->composing(),
@@ -160,4 +156,21 @@ int main(int argc, char** argv) {
     std::cerr << "aic-sim: " << e.what() << "\n";
     return kUsage;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  aic::io::silence_hdf5_errors();
+  // Under a file-size limit (ulimit -f) a write then fails with EFBIG, reported like any failed
+  // write, instead of the signal killing the process with a core dump and a temporary file left.
+  std::signal(SIGXFSZ, SIG_IGN);
+  // Whatever else escapes (out of memory) is one line and exit code 1.
+  const int code = aic::program::run_main("aic-sim", kRunFailed, [&] { return run(argc, argv); });
+  if (aic::io::hdf5_left_damaged()) {  // see write_failed
+    std::cout.flush();
+    std::cerr.flush();
+    std::_Exit(code == kCompleted ? kRunFailed : code);
+  }
+  return code;
 }

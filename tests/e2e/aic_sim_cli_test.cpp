@@ -287,6 +287,25 @@ TEST_P(BadScenario, ExitsWithTwoNamesTheProblemAndCreatesNoFile) {
 INSTANTIATE_TEST_SUITE_P(Corpus, BadScenario, ::testing::ValuesIn(bad_cases()),
                          [](const ::testing::TestParamInfo<BadCase>& p) { return p.param.name; });
 
+// Out of memory (a scenario file that does not fit under a memory limit): one line, exit code 1,
+// no file; --print-config says the same.
+TEST(AicSimErrors, OutOfMemoryIsOneLineAndExitCodeOneAndCreatesNothing) {
+  if (!kMemoryLimitsWork) GTEST_SKIP() << "no address-space limit under the sanitizers";
+  const auto dir = temp_dir("out_of_memory");
+  const auto big = big_scenario(dir);
+  const auto out = dir / "out.h5";
+  const auto r =
+      run_with_memory_limit(AIC_SIM, {big.string(), "-o", out.string()}, dir, kSmallMemoryKib);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err, "aic-sim: out of memory\n");
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(out));
+  const auto printed =
+      run_with_memory_limit(AIC_SIM, {big.string(), "--print-config"}, dir, kSmallMemoryKib);
+  EXPECT_EQ(printed.exit_code, 1) << printed.err;
+  EXPECT_EQ(printed.err, "aic-sim: out of memory\n");
+}
+
 TEST(AicSimErrors, UnwritableOutputFolderExitsTwoAndCreatesNothing) {
   const auto dir = temp_dir("nofolder");
   const auto r = run({config(kTest1), "-o", (dir / "missing" / "out.h5").string()}, dir);

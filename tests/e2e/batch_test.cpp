@@ -472,4 +472,48 @@ TEST(AicBatch, AReadOnlySweepFolderFailsEachPointWithTheReasonOnTwoThreads) {
   }
 }
 
+// A point that runs out of memory (its scenario does not fit under a memory limit) fails alone,
+// as aic-sim ends: result.json says failed with exit code 1, log.txt has aic-sim's line; the
+// other points run. --resolve answers what aic-sim --print-config answers under the same limit.
+TEST(AicBatch, APointOutOfMemoryFailsThatPointOnlyOnTwoThreads) {
+  if (!kMemoryLimitsWork) GTEST_SKIP() << "no address-space limit under the sanitizers";
+  const auto dir = temp_dir("batch-out-of-memory");
+  const std::string big = big_scenario(dir).string();
+  const std::string small = config(kTest1);
+  const fs::path file = dir / "points.tsv";
+  {
+    std::ofstream out(file);
+    for (const auto& [name, base] : std::vector<std::pair<std::string, std::string>>{
+             {"big1", big}, {"small1", small}, {"big2", big}, {"small2", small}})
+      out << (dir / name).string() << "\thash\t" << base
+          << "\tsimulation.duration=0.05\toutput.content=summary\n";
+  }
+  const auto r = run_with_memory_limit(AIC_BATCH, {file.string(), "-j", "2"}, dir, kSmallMemoryKib);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const auto lines = point_lines(r.out);
+  ASSERT_EQ(lines.size(), 4u) << r.out;
+  for (const char* name : {"big1", "big2"}) {
+    const std::string result = slurp(dir / name / "result.json");
+    EXPECT_EQ(json_field(result, "status"), "failed") << result;
+    EXPECT_EQ(json_field(result, "exit_code"), "1");
+    EXPECT_EQ(json_field(result, "status_message"), "out of memory");
+    const std::string log = slurp(dir / name / "log.txt");
+    EXPECT_EQ(log.substr(log.rfind('\n', log.size() - 2) + 1), "aic-sim: out of memory\n");
+  }
+  EXPECT_EQ(lines.at(0).first, "failed");
+  EXPECT_EQ(lines.at(0).second, "out of memory");
+  EXPECT_EQ(lines.at(1).first, "completed");
+  EXPECT_EQ(lines.at(3).first, "completed");
+
+  const auto resolved = run_with_memory_limit(AIC_BATCH, {file.string(), "--resolve", "-j", "2"},
+                                              dir, kSmallMemoryKib);
+  EXPECT_EQ(resolved.exit_code, 0) << resolved.err;
+  EXPECT_EQ(resolved.out.substr(0, resolved.out.find('\n') + 1), "0\t1\t23\n");
+  EXPECT_EQ(resolved.out.substr(resolved.out.find('\n') + 1, 23), "aic-sim: out of memory\n");
+  const auto sim = run_with_memory_limit(AIC_SIM, {big, "--print-config"}, dir, kSmallMemoryKib);
+  EXPECT_EQ(sim.exit_code, 1);
+  EXPECT_EQ(sim.err, "aic-sim: out of memory\n");
+}
+
 }  // namespace

@@ -77,6 +77,44 @@ inline std::string config(const std::string& relative) {
   return (fs::path(AIC_SOURCE_DIR) / relative).string();
 }
 
+// `program` with `args` under an address-space limit of `kib` KiB (`ulimit -v`), its output in
+// files of `dir`.
+inline Result run_with_memory_limit(const std::string& program,
+                                    const std::vector<std::string>& args, const fs::path& dir,
+                                    long kib) {
+  std::string cmd = "ulimit -v " + std::to_string(kib) + " && exec " + quote(program);
+  for (const auto& a : args) cmd += " " + quote(a);
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+// A memory limit that a program starts under but that `big_scenario` does not fit in.
+constexpr long kSmallMemoryKib = 80 * 1024;
+
+// Test 1 with a 16 MB string added (an unknown key, found only once the file is parsed): reading
+// it runs out of memory under kSmallMemoryKib.
+inline fs::path big_scenario(const fs::path& dir) {
+  const fs::path file = dir / "big.yaml";
+  std::ofstream out(file);
+  out << slurp(config("configs/paper/test1_unconstrained.yaml")) << "\nnote: \""
+      << std::string(16u << 20, 'x') << "\"\n";
+  return file;
+}
+
+// The sanitizers reserve terabytes of address space at start: no address-space limit can be set
+// under them.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kMemoryLimitsWork = false;
+#else
+constexpr bool kMemoryLimitsWork = true;
+#endif
+
 // Files in `dir` other than the captured output.
 inline std::vector<std::string> produced_files(const fs::path& dir) {
   std::vector<std::string> names;

@@ -7,14 +7,6 @@
 namespace aic::runner {
 namespace {
 
-template <int N>
-Eigen::Matrix<double, N, 1> fixed(const std::vector<double>& v) {
-  // The loader has already checked every length against the model's dimensions.
-  Eigen::Matrix<double, N, 1> out;
-  for (int i = 0; i < N; ++i) out[i] = v.at(static_cast<std::size_t>(i));
-  return out;
-}
-
 Eigen::Vector2d vec2(const io::Vector2& v) {
   return {v[0], v[1]};
 }
@@ -61,9 +53,12 @@ std::string source_revision() {
 template <model::ArmModel Arm>
 typename Arm::JointVector initial_joint_position(const io::Scenario& s) {
   const auto& init = s.arm.initial;
-  if (init.joint_position) return fixed<Arm::kJoints>(*init.joint_position);
-  const auto lengths = fixed<Arm::kKinematicParameters>(s.arm.kinematic_parameters);
-  const typename Arm::TaskVector x = fixed<Arm::kTask>(init.task_position.value());
+  if (init.joint_position)
+    return fixed_vector<Arm::kJoints>(*init.joint_position, "arm.initial.joint_position");
+  const auto lengths = fixed_vector<Arm::kKinematicParameters>(s.arm.kinematic_parameters,
+                                                               "arm.kinematic_parameters");
+  const typename Arm::TaskVector x =
+      fixed_vector<Arm::kTask>(init.task_position.value(), "arm.initial.task_position");
   const auto elbow = init.elbow.value_or(io::Elbow::positive) == io::Elbow::positive
                          ? model::Elbow::kPositive
                          : model::Elbow::kNegative;
@@ -83,32 +78,46 @@ typename Arm::JointVector initial_joint_position(const io::Scenario& s) {
 template <model::ArmModel Arm>
 simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
   model::Plant<Arm> plant;
-  plant.kinematic_parameters = fixed<Arm::kKinematicParameters>(s.arm.kinematic_parameters);
-  plant.dynamic_parameters = fixed<Arm::kDynamicParameters>(s.arm.dynamic_parameters);
+  plant.kinematic_parameters = fixed_vector<Arm::kKinematicParameters>(s.arm.kinematic_parameters,
+                                                                       "arm.kinematic_parameters");
+  plant.dynamic_parameters =
+      fixed_vector<Arm::kDynamicParameters>(s.arm.dynamic_parameters, "arm.dynamic_parameters");
   plant.friction.enabled = s.arm.friction.enabled;
   if (s.arm.friction.enabled) {
-    plant.friction.viscous = fixed<Arm::kJoints>(s.arm.friction.viscous);
-    plant.friction.coulomb_positive = fixed<Arm::kJoints>(s.arm.friction.coulomb_positive);
-    plant.friction.coulomb_negative = fixed<Arm::kJoints>(s.arm.friction.coulomb_negative);
+    plant.friction.viscous =
+        fixed_vector<Arm::kJoints>(s.arm.friction.viscous, "arm.friction.viscous");
+    plant.friction.coulomb_positive = fixed_vector<Arm::kJoints>(s.arm.friction.coulomb_positive,
+                                                                 "arm.friction.coulomb_positive");
+    plant.friction.coulomb_negative = fixed_vector<Arm::kJoints>(s.arm.friction.coulomb_negative,
+                                                                 "arm.friction.coulomb_negative");
   }
-  plant.torque_limits = fixed<Arm::kJoints>(s.arm.torque_limits);
+  plant.torque_limits = fixed_vector<Arm::kJoints>(s.arm.torque_limits, "arm.torque_limits");
   plant.saturate_torque = s.arm.saturate_torque;
 
   const auto& c = s.controller;
   control::ControllerParameters<Arm> p;
   p.potential =
       c.potential == io::Potential::pd ? control::Potential::kPd : control::Potential::kTanhPd;
-  p.proportional_gain = fixed<Arm::kTask>(c.proportional_gain);
-  p.derivative_gain = fixed<Arm::kTask>(c.derivative_gain);
-  p.impedance_inertia = fixed<Arm::kTask>(c.impedance.inertia);
+  p.proportional_gain =
+      fixed_vector<Arm::kTask>(c.proportional_gain, "controller.proportional_gain");
+  p.derivative_gain = fixed_vector<Arm::kTask>(c.derivative_gain, "controller.derivative_gain");
+  p.impedance_inertia =
+      fixed_vector<Arm::kTask>(c.impedance.inertia, "controller.impedance.inertia");
   // In free space B_d and K_d may be left out: f_e ≡ 0 keeps the filter at rest whatever they are.
-  p.impedance_damping = c.impedance.damping ? fixed<Arm::kTask>(*c.impedance.damping)
-                                            : Arm::TaskVector::Zero().eval();
-  p.impedance_stiffness = c.impedance.stiffness ? fixed<Arm::kTask>(*c.impedance.stiffness)
-                                                : Arm::TaskVector::Zero().eval();
-  p.dynamic_adaptation_gain = fixed<Arm::kDynamicParameters>(c.adaptation.dynamic_gain);
-  p.kinematic_adaptation_gain = fixed<Arm::kKinematicParameters>(c.adaptation.kinematic_gain);
-  p.kinematic_filter_weight = fixed<Arm::kTask>(c.adaptation.kinematic_filter_weight);
+  p.impedance_damping =
+      c.impedance.damping
+          ? fixed_vector<Arm::kTask>(*c.impedance.damping, "controller.impedance.damping")
+          : Arm::TaskVector::Zero().eval();
+  p.impedance_stiffness =
+      c.impedance.stiffness
+          ? fixed_vector<Arm::kTask>(*c.impedance.stiffness, "controller.impedance.stiffness")
+          : Arm::TaskVector::Zero().eval();
+  p.dynamic_adaptation_gain = fixed_vector<Arm::kDynamicParameters>(
+      c.adaptation.dynamic_gain, "controller.adaptation.dynamic_gain");
+  p.kinematic_adaptation_gain = fixed_vector<Arm::kKinematicParameters>(
+      c.adaptation.kinematic_gain, "controller.adaptation.kinematic_gain");
+  p.kinematic_filter_weight = fixed_vector<Arm::kTask>(
+      c.adaptation.kinematic_filter_weight, "controller.adaptation.kinematic_filter_weight");
   p.kinematic_filter_cutoff = c.kinematic_filter_cutoff;
   p.acceleration_source = c.acceleration_source == io::AccelerationSource::filtered
                               ? control::AccelerationSource::kFiltered
@@ -117,20 +126,26 @@ simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
   p.acceleration_filter_time_constant = c.acceleration_filter_time_constant.value_or(1.0);
   p.jacobian_rate = c.jacobian_rate == io::JacobianRate::held ? control::JacobianRate::kHeld
                                                               : control::JacobianRate::kTotal;
-  p.initial_kinematic_estimate = fixed<Arm::kKinematicParameters>(c.initial_estimates.kinematic);
-  p.initial_dynamic_estimate = fixed<Arm::kDynamicParameters>(c.initial_estimates.dynamic);
+  p.initial_kinematic_estimate = fixed_vector<Arm::kKinematicParameters>(
+      c.initial_estimates.kinematic, "controller.initial_estimates.kinematic");
+  p.initial_dynamic_estimate = fixed_vector<Arm::kDynamicParameters>(
+      c.initial_estimates.dynamic, "controller.initial_estimates.dynamic");
   p.tanh_scale = c.tanh_scale.value_or(1.0);
   // Robust adaptation options, each off when its keys are absent.
   const auto& ra = c.robust_adaptation;
   if (ra.dynamic_lower_bound && ra.dynamic_upper_bound) {
     p.robust.dynamic.project = true;
-    p.robust.dynamic.lower = fixed<Arm::kDynamicParameters>(*ra.dynamic_lower_bound);
-    p.robust.dynamic.upper = fixed<Arm::kDynamicParameters>(*ra.dynamic_upper_bound);
+    p.robust.dynamic.lower = fixed_vector<Arm::kDynamicParameters>(
+        *ra.dynamic_lower_bound, "controller.robust_adaptation.dynamic_lower_bound");
+    p.robust.dynamic.upper = fixed_vector<Arm::kDynamicParameters>(
+        *ra.dynamic_upper_bound, "controller.robust_adaptation.dynamic_upper_bound");
   }
   if (ra.kinematic_lower_bound && ra.kinematic_upper_bound) {
     p.robust.kinematic.project = true;
-    p.robust.kinematic.lower = fixed<Arm::kKinematicParameters>(*ra.kinematic_lower_bound);
-    p.robust.kinematic.upper = fixed<Arm::kKinematicParameters>(*ra.kinematic_upper_bound);
+    p.robust.kinematic.lower = fixed_vector<Arm::kKinematicParameters>(
+        *ra.kinematic_lower_bound, "controller.robust_adaptation.kinematic_lower_bound");
+    p.robust.kinematic.upper = fixed_vector<Arm::kKinematicParameters>(
+        *ra.kinematic_upper_bound, "controller.robust_adaptation.kinematic_upper_bound");
   }
   p.robust.dynamic.leakage = ra.dynamic_leakage.value_or(0.0);
   p.robust.kinematic.leakage = ra.kinematic_leakage.value_or(0.0);

@@ -64,11 +64,9 @@ simulation::SensorParameters<Arm> sensor_parameters(const io::Sensors& s) {
   p.encoder_counts = s.encoder_counts.value_or(0);
   p.velocity_by_difference = s.joint_velocity == io::VelocitySensor::difference;
   p.velocity_noise = s.velocity_noise.value_or(0.0);
-  for (int i = 0; i < Arm::kTask; ++i) {
-    const auto at = static_cast<std::size_t>(i);
-    if (s.force_noise) p.force_noise[i] = s.force_noise->at(at);
-    if (s.force_bias) p.force_bias[i] = s.force_bias->at(at);
-  }
+  if (s.force_noise)
+    p.force_noise = fixed_vector<Arm::kTask>(*s.force_noise, "sensors.force_noise");
+  if (s.force_bias) p.force_bias = fixed_vector<Arm::kTask>(*s.force_bias, "sensors.force_bias");
   p.force_resolution = s.force_resolution.value_or(0.0);
   p.seed = static_cast<std::uint64_t>(s.seed.value_or(1));
   return p;
@@ -81,9 +79,8 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
   // Everything that can reject the scenario happens before the output file exists.
   const simulation::ClosedLoop<Arm> loop = build_closed_loop<Arm>(scenario);
   const typename Arm::JointVector q0 = initial_joint_position<Arm>(scenario);
-  typename Arm::JointVector qd0 = Arm::JointVector::Zero();
-  for (int i = 0; i < Arm::kJoints; ++i)
-    qd0[i] = scenario.arm.initial.joint_velocity.at(static_cast<std::size_t>(i));
+  const typename Arm::JointVector qd0 =
+      fixed_vector<Arm::kJoints>(scenario.arm.initial.joint_velocity, "arm.initial.joint_velocity");
 
   io::WriterOptions options;
   options.compression_level = scenario.output.compression;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "aic/io/scenario.hpp"
 #include "aic/model/planar2r.hpp"
@@ -16,6 +17,21 @@ namespace aic::runner {
 
 std::string software_version();
 std::string source_revision();
+
+// The N values of a scenario's list `key` as a vector. The loader checks every length against
+// the arm's dimensions; a Scenario built in code may not have been through it: then this throws
+// io::ConfigError naming the key, the length expected and the one found.
+template <int N>
+Eigen::Matrix<double, N, 1> fixed_vector(const std::vector<double>& values,
+                                         const std::string& key) {
+  if (values.size() != static_cast<std::size_t>(N)) {
+    throw io::ConfigError({key + ": expected a list of " + std::to_string(N) + " numbers, got " +
+                           std::to_string(values.size()) + " values"});
+  }
+  Eigen::Matrix<double, N, 1> out;
+  for (int i = 0; i < N; ++i) out[i] = values[static_cast<std::size_t>(i)];
+  return out;
+}
 
 // The closed loop a scenario describes, for the arm model type that `scenario.arm.model` names
 // (instantiated for model::Planar2R and model::Planar2RHorizontal).
