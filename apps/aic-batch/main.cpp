@@ -14,6 +14,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <stdexcept>
+#include <vector>
 
 #include "aic/io/trace.hpp"
 #include "aic/program/errors.hpp"
@@ -87,18 +89,27 @@ int run(int argc, char** argv) {
   aic::runner::keep_freed_memory_for_reuse();
   // Points are read as they start (the file is checked whole first): memory stays flat
   // whatever their number.
+  // A points file that cannot be read or has a bad line is a usage error (read_points and
+  // stream_points throw std::runtime_error naming the line); anything else is run_main's.
+  if (vm.count("resolve")) {
+    std::vector<aic::runner::BatchPoint> listed;
+    try {
+      listed = aic::runner::read_points(files.front());
+    } catch (const std::runtime_error& e) {
+      std::cerr << "aic-batch: " << e.what() << "\n";
+      return 2;
+    }
+    aic::runner::resolve_points(listed, jobs,
+                                [](std::size_t i, const aic::runner::ResolvedPoint& r) {
+                                  std::printf("%zu\t%d\t%zu\n", i, r.exit_code, r.text.size());
+                                  std::fwrite(r.text.data(), 1, r.text.size(), stdout);
+                                });
+    return std::fflush(stdout) == 0 ? 0 : 2;
+  }
   std::pair<std::size_t, aic::runner::PointSource> points;
   try {
-    if (vm.count("resolve")) {
-      aic::runner::resolve_points(aic::runner::read_points(files.front()), jobs,
-                                  [](std::size_t i, const aic::runner::ResolvedPoint& r) {
-                                    std::printf("%zu\t%d\t%zu\n", i, r.exit_code, r.text.size());
-                                    std::fwrite(r.text.data(), 1, r.text.size(), stdout);
-                                  });
-      return std::fflush(stdout) == 0 ? 0 : 2;
-    }
     points = aic::runner::stream_points(files.front());
-  } catch (const std::exception& e) {
+  } catch (const std::runtime_error& e) {
     std::cerr << "aic-batch: " << e.what() << "\n";
     return 2;
   }

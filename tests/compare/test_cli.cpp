@@ -47,8 +47,10 @@ class CliTest : public ::testing::Test {
     return file.string();
   }
 
-  Outcome run(const std::vector<std::string>& args) {
-    std::string command = quoted(AIC_COMPARE_EXE);
+  // `prefix`: shell words run first (a limit: "ulimit -v 81920 && exec").
+  Outcome run(const std::vector<std::string>& args, const std::string& prefix = "") {
+    std::string command = prefix.empty() ? std::string() : prefix + " ";
+    command += quoted(AIC_COMPARE_EXE);
     for (const std::string& arg : args) {
       command += ' ';  // two appends: GCC 12 warns falsely (-Wrestrict) on " " + std::string
       command += quoted(arg);
@@ -94,6 +96,23 @@ TEST_F(CliTest, PerturbedCandidateExitsOneNamingDatasetAndTime) {
   EXPECT_NE(row.find("0.42"), std::string::npos) << row;
   EXPECT_NE(row.find(" 0.42      x1   "), std::string::npos) << row;  // the column by name
   EXPECT_NE(o.out.find("\nFAIL: 1 of 3 datasets outside tolerance\n"), std::string::npos);
+}
+
+// Out of memory (a 16 MB tolerance file under an 80 MB address-space limit) is one line and
+// exit status 2 like any error; the sanitizers reserve terabytes of address space, so no
+// limit can be set under them.
+TEST_F(CliTest, OutOfMemoryIsOneLineAndExitsTwo) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "no address-space limit under the sanitizers";
+#endif
+  const auto tolerances = dir_.file("big.yaml");
+  std::ofstream(tolerances) << "default: {atol: 1e-9, rtol: 0}\nnote: \""
+                            << std::string(16u << 20, 'x') << "\"\n";
+  const Outcome o =
+      run({reference_, reference_, "--tolerances", tolerances.string()}, "ulimit -v 81920 && exec");
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_EQ(o.err, "aic-compare: error: out of memory\n");
+  EXPECT_EQ(o.out, "");
 }
 
 TEST_F(CliTest, LooseToleranceOnTheCommandLinePasses) {

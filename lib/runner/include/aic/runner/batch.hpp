@@ -55,7 +55,8 @@ struct ResolvedPoint {
 ResolvedPoint resolve_point(const std::string& base, const std::vector<std::string>& overrides);
 
 // Resolves every point on `threads` threads and calls `done` (from the calling thread, in point
-// order) with each answer.
+// order) with each answer. An exception in a thread stops them and is thrown again from the
+// calling thread once all have ended.
 void resolve_points(const std::vector<BatchPoint>& points, unsigned threads,
                     const std::function<void(std::size_t index, const ResolvedPoint&)>& done);
 
@@ -69,14 +70,20 @@ std::string json_summary_number(double value);
 // equivalent aic-sim command line, then what aic-sim would print on stderr with --quiet),
 // trace.h5 and, last, result.json (status, exit_code, hash, status_message, started_utc,
 // elapsed, source_revision and, when a trace was written, summary: the values of its /summary
-// datasets by name). A point stopped by `stop` is recorded as interrupted.
+// datasets by name). A point stopped by `stop` is recorded as interrupted. What the point meets
+// is its outcome, not an exception: a folder or log.txt that cannot be made or written fails it
+// before it integrates; a result.json that cannot be written fails it (message "cannot write
+// FOLDER/result.json: REASON") and leaves none; running out of memory fails it as aic-sim ends
+// ("out of memory"); disk_full is set when the reason is ENOSPC or EDQUOT.
 BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop);
 
 // Runs the points on `threads` threads (each takes the next point not yet started). After
 // `stop` is set no point starts; the running ones end as interrupted. After a point finds the
 // disk full no point starts either; the running ones finish. `done` is called (from
-// the worker threads, one at a time) after each point's result.json is written. Returns the
-// number of points run.
+// the worker threads, one at a time) after each point's result.json is written (or found
+// unwritable). An exception in a worker (from `points`, `done`, or memory that ran out outside a
+// point) stops the batch likewise and is thrown again from the calling thread once every thread
+// has ended: never std::terminate. Returns the number of points run.
 std::size_t run_batch(const std::vector<BatchPoint>& points, unsigned threads,
                       const std::atomic<bool>* stop,
                       const std::function<void(std::size_t index, const BatchOutcome&)>& done);
