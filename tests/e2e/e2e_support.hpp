@@ -1,10 +1,14 @@
 #pragma once
 // Running the built aic-sim and reading what it wrote.
+#include <gtest/gtest.h>
+#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -73,6 +77,44 @@ inline std::string config(const std::string& relative) {
   return (fs::path(AIC_SOURCE_DIR) / relative).string();
 }
 
+// `program` with `args` under an address-space limit of `kib` KiB (`ulimit -v`), its output in
+// files of `dir`.
+inline Result run_with_memory_limit(const std::string& program,
+                                    const std::vector<std::string>& args, const fs::path& dir,
+                                    long kib) {
+  std::string cmd = "ulimit -v " + std::to_string(kib) + " && exec " + quote(program);
+  for (const auto& a : args) cmd += " " + quote(a);
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+// A memory limit that a program starts under but that `big_scenario` does not fit in.
+constexpr long kSmallMemoryKib = 80 * 1024;
+
+// Test 1 with a 16 MB string added (an unknown key, found only once the file is parsed): reading
+// it runs out of memory under kSmallMemoryKib.
+inline fs::path big_scenario(const fs::path& dir) {
+  const fs::path file = dir / "big.yaml";
+  std::ofstream out(file);
+  out << slurp(config("configs/paper/test1_unconstrained.yaml")) << "\nnote: \""
+      << std::string(16u << 20, 'x') << "\"\n";
+  return file;
+}
+
+// The sanitizers reserve terabytes of address space at start: no address-space limit can be set
+// under them.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kMemoryLimitsWork = false;
+#else
+constexpr bool kMemoryLimitsWork = true;
+#endif
+
 // Files in `dir` other than the captured output.
 inline std::vector<std::string> produced_files(const fs::path& dir) {
   std::vector<std::string> names;
@@ -86,5 +128,36 @@ inline std::vector<std::string> produced_files(const fs::path& dir) {
 inline double summary(const aic::io::TraceFile& f, const std::string& name, std::size_t i = 0) {
   return f.read("/summary/" + name).values.at(i);
 }
+
+// A small tmpfs mounted for one test: a real file system that fills up. Needs root.
+class Tmpfs {
+ public:
+  Tmpfs(const fs::path& where, const std::string& options, unsigned long flags = 0)
+      : where_(where) {
+    fs::create_directories(where_);
+    if (::geteuid() != 0) {
+      why_not_ = "mounting a tmpfs needs root (CI runs as root)";
+    } else if (::mount("tmpfs", where_.c_str(), "tmpfs", MS_NOSUID | MS_NODEV | flags,
+                       options.c_str()) != 0) {
+      why_not_ = std::string("mount -t tmpfs is not permitted here: ") + std::strerror(errno);
+    }
+  }
+  ~Tmpfs() {
+    if (why_not_.empty()) ::umount2(where_.c_str(), MNT_DETACH);
+  }
+  bool mounted() const { return why_not_.empty(); }
+  const std::string& why_not() const { return why_not_; }
+  // With MS_RDONLY in `flags`, the files already there stay and none can be written.
+  void remount(const std::string& options, unsigned long flags = 0) {
+    ASSERT_EQ(::mount("tmpfs", where_.c_str(), "tmpfs", MS_REMOUNT | MS_NOSUID | MS_NODEV | flags,
+                      options.c_str()),
+              0)
+        << std::strerror(errno);
+  }
+
+ private:
+  fs::path where_;
+  std::string why_not_;
+};
 
 }  // namespace e2e
