@@ -734,6 +734,7 @@ class SemanticChecks {
     acceleration(s.controller);
     simulation(s.simulation);
     sampling(s.controller, s.simulation);
+    kinematic_discretization(s.controller);
     sensors(s.sensors);
     potential_scale(s.controller);
     robust_adaptation(s.controller);
@@ -1050,6 +1051,32 @@ class SemanticChecks {
           "must be a whole multiple of simulation.time_step = " + text::number(s.time_step) +
               ", got " + text::number(*c.sample_period) + " (" + steps_text(ratio) +
               " time steps)");
+    }
+  }
+
+  // The discretization of eq. (5) belongs to a sampled controller; forward Euler of the filter
+  // x̄' = λ (x − x̄) decays only for 0 < λ T_s < 2 (its multiplier is 1 − λ T_s).
+  void kinematic_discretization(const Controller& c) {
+    const std::string path = "controller.kinematic_discretization";
+    const std::string period = "controller.sample_period";
+    if (!reader_.present(path) || !ok({path.c_str()})) return;
+    if (!reader_.present(period)) {
+      add(path, path, "only allowed with " + period);
+      return;
+    }
+    if (!c.kinematic_discretization ||
+        *c.kinematic_discretization != KinematicDiscretization::euler || !c.sample_period ||
+        !ok({period.c_str(), "controller.kinematic_filter_cutoff"})) {
+      return;
+    }
+    const double product = c.kinematic_filter_cutoff * *c.sample_period;
+    if (!(product < 2.0)) {
+      add(path, path,
+          "euler needs λ T_s < 2 (forward Euler of the filters of eq. (5) decays only then), got "
+          "controller.kinematic_filter_cutoff × controller.sample_period = " +
+              text::number(c.kinematic_filter_cutoff) + " × " + text::number(*c.sample_period) +
+              " = " + text::number(product) + "; take zoh or consistent, or sample_period < " +
+              text::number(2.0 / c.kinematic_filter_cutoff));
     }
   }
 

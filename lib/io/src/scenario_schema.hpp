@@ -72,6 +72,17 @@ inline constexpr std::array<Choice<JacobianRate>, 2> kJacobianRates{{
      "Ĵ̇ q̇ = J̇(q, q̇; θ̂k) q̇ + Y_k(q, q̇) θ̂̇k, the total time derivative of Ĵ(q; θ̂k) with θ̂̇k "
      "of eq. (18)"},
 }};
+inline constexpr std::array<Choice<KinematicDiscretization>, 3> kKinematicDiscretizations{{
+    {"zoh", KinematicDiscretization::zoh,
+     "each filter exact for its own input held over the sample: x̄_{k+1} = x_k + e (x̄_k − x_k), "
+     "W_{k+1} = Y_k + e (W_k − Y_k), z_k = λ (x_k − x̄_k), e = e^{−λ T_s}; W_k θk − z = O(T_s)"},
+    {"consistent", KinematicDiscretization::consistent,
+     "both from the same sample interval: z_{k+1} = e z_k + (1 − e)(x_{k+1} − x_k)/T_s, "
+     "W_{k+1} = e W_k + (1 − e)(Y_k + Y_{k+1})/2 (the trapezoid of Y_k); W_k θk − z = O(T_s²)"},
+    {"euler", KinematicDiscretization::euler,
+     "forward Euler of both filters: x̄_{k+1} = x̄_k + λ T_s (x_k − x̄_k), "
+     "W_{k+1} = W_k + λ T_s (Y_k − W_k); W_k θk − z = O(T_s); needs λ T_s < 2"},
+}};
 inline constexpr std::array<Choice<OutputContent>, 2> kOutputContents{{
     {"traces", OutputContent::traces, "the root attributes, every time series and /summary"},
     {"summary", OutputContent::summary,
@@ -426,6 +437,13 @@ void describe(A& a, Controller& c) {
           Spec{"d", "samples",
                "computation delay: the torque computed at t_k is applied from t_{k+d} (integer)",
                Check::nonnegative, Presence::optional, "0", "only with sample_period"});
+  a.choice(
+      "kinematic_discretization", c.kinematic_discretization, kKinematicDiscretizations,
+      Spec{"z, W_k", "",
+           "how the sampled controller updates the filters of z and W_k, eq. (5), once a "
+           "sample (docs/digital-controller.md)",
+           Check::none, Presence::optional, "consistent",
+           "only with sample_period; euler needs kinematic_filter_cutoff × sample_period < 2"});
   a.value("tanh_scale", c.tanh_scale,
           Spec{"s", "m",
                "scale of the Tanh(P)D potential: ∇U_P = K_P s tanh(ξ̃/s), "

@@ -140,6 +140,18 @@ simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
                                      std::visit(PathBuilder{}, s.path));
 }
 
+control::KinematicDiscretization kinematic_discretization(const io::Scenario& s) {
+  switch (s.controller.kinematic_discretization.value_or(io::KinematicDiscretization::consistent)) {
+    case io::KinematicDiscretization::zoh:
+      return control::KinematicDiscretization::kZeroOrderHold;
+    case io::KinematicDiscretization::euler:
+      return control::KinematicDiscretization::kForwardEuler;
+    case io::KinematicDiscretization::consistent:
+      break;
+  }
+  return control::KinematicDiscretization::kConsistent;
+}
+
 void check_scenario(const io::Scenario& s) {
   with_arm_model(s, [&s]<class Arm>(Arm) {
     (void)build_closed_loop<Arm>(s);

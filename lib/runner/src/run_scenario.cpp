@@ -120,7 +120,8 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
   if (const auto& period = scenario.controller.sample_period) {
     simulation::SampledLoop<Arm> digital(loop, run.time_step, std::llround(*period / run.time_step),
                                          scenario.controller.sample_delay.value_or(0),
-                                         sensor_parameters<Arm>(scenario.sensors));
+                                         sensor_parameters<Arm>(scenario.sensors),
+                                         kinematic_discretization(scenario));
     report.result =
         simulation::simulate(digital, digital.initial_state(q0, qd0), run, observer, stop);
   } else {

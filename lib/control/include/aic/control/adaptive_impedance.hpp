@@ -163,8 +163,21 @@ class AdaptiveImpedanceController {
     return s;
   }
 
-  // Phase one: τ = τ_0 + D q̈, eq. (16) with (19) and (25).
+  // Phase one: τ = τ_0 + D q̈, eq. (16) with (19) and (25), with the filtered kinematics of
+  // eq. (5) read from the state: W_k its regressor filter, z = λ (x − its position low-pass).
   void torque(const Measurement& y, const Reference& ref, const StateView& s, Law& law) const {
+    const Eigen::Map<const RegressorFilter> w_k(s.data() + Layout::kRegressorFilter);
+    // Eq. (5): z = λ s/(λ + s) x = λ (x − low-pass x), W_k = λ/(λ + s) Y_k.
+    const TaskVector z =
+        kinematic_filter_.rate(y.x, s.template segment<m>(Layout::kPositionLowPass));
+    torque(y, ref, s, w_k, z, law);
+  }
+
+  // The same with W_k and z of eq. (5) given: a sampled controller forms them from its filter
+  // states and the sample (sampled_controller.hpp).
+  template <class W>
+  void torque(const Measurement& y, const Reference& ref, const StateView& s,
+              const Eigen::MatrixBase<W>& w_k, const TaskVector& z, Law& law) const {
     const KinematicParameters theta_k = s.template segment<r>(Layout::kKinematicEstimate);
     const DynamicParameters theta_d = s.template segment<p>(Layout::kDynamicEstimate);
     const TaskVector x_fe = s.template segment<m>(Layout::kImpedanceOffset);
@@ -191,7 +204,7 @@ class AdaptiveImpedanceController {
                                   params_.derivative_gain.cwiseProduct(law.impedance_error_rate));
 
     law.initial_inertia = Arm::inertia(k, params_.initial_dynamic_estimate);
-    kinematic_adaptation(y, s, law);
+    kinematic_adaptation(y, s, w_k, z, law);
 
     // Ĵ̇ q̇ along q̇ with θ̂k held (Wang and Xie 2009); the total form adds the θ̂k-rate part. J is
     // linear in θk, so ∂/∂θk [J(q; θk) q̇] θ̂̇k = J(q; θ̂̇k) q̇ = Y_k(q, q̇) θ̂̇k (eq. 4).
@@ -302,8 +315,15 @@ class AdaptiveImpedanceController {
   // proof claims equals dV/dt under its assumptions.
   double lyapunov_rate_claimed(const Law& law, const StateView& s,
                                const KinematicParameters& true_kinematics) const {
+    return lyapunov_rate_claimed(
+        law, s, Eigen::Map<const RegressorFilter>(s.data() + Layout::kRegressorFilter),
+        true_kinematics);
+  }
+  // The same with the W_k the law used given (a sampled controller's, sampled_controller.hpp).
+  template <class W>
+  double lyapunov_rate_claimed(const Law& law, const StateView& s, const Eigen::MatrixBase<W>& w_k,
+                               const KinematicParameters& true_kinematics) const {
     const TaskVector& zeta = law.impedance_error_rate;
-    const Eigen::Map<const RegressorFilter> w_k(s.data() + Layout::kRegressorFilter);
     const TaskVector wk_err =
         w_k * (true_kinematics - s.template segment<r>(Layout::kKinematicEstimate));
     return -law.impedance_error.dot(law.potential_gradient) -
@@ -312,22 +332,19 @@ class AdaptiveImpedanceController {
   }
 
  private:
-  // ω of (17)-(18) and θ̂̇k of eq. (18); neither depends on the joint acceleration. Needs the
-  // law's impedance error and rate, Ĵ and M̂0.
-  void kinematic_adaptation(const Measurement& y, const StateView& s, Law& law) const {
+  // ω of (17)-(18) and θ̂̇k of eq. (18) with the filtered kinematics W_k, z of eq. (5); neither
+  // depends on the joint acceleration. Needs the law's impedance error and rate, Ĵ and M̂0.
+  template <class W>
+  void kinematic_adaptation(const Measurement& y, const StateView& s,
+                            const Eigen::MatrixBase<W>& w_k, const TaskVector& z, Law& law) const {
     const auto& k = law.configuration;
     const KinematicParameters theta_k = s.template segment<r>(Layout::kKinematicEstimate);
-    const Eigen::Map<const RegressorFilter> w_k(s.data() + Layout::kRegressorFilter);
 
     // Φ = Ĵ M̂0⁻¹ Y: only Φᵀ M_d [ξ̃ + ζ̂] is needed, so form ω = (Ĵ M̂0⁻¹)ᵀ M_d [ξ̃ + ζ̂] once.
     const TaskVector weighted_error =
         params_.impedance_inertia.cwiseProduct(law.impedance_error + law.impedance_error_rate);
     law.adaptation_direction = law.initial_inertia.inverse().transpose() *
                                (law.estimated_jacobian.transpose() * weighted_error);
-
-    // Filtered kinematics, eq. (5): z = λ s/(λ + s) x = λ (x − low-pass x), W_k = λ/(λ + s) Y_k.
-    const TaskVector z =
-        kinematic_filter_.rate(y.x, s.template segment<m>(Layout::kPositionLowPass));
 
     // Eq. (18): θ̂k' = Γ_k [Φ_eᵀ M_d [ξ̃ + ζ̂] − W_kᵀ Λ_k (W_k θ̂k − z)].
     const typename Arm::ContactRegressor y_e = Arm::contact_regressor(k, y.contact_force);

@@ -178,6 +178,11 @@ enum class AccelerationSource { filtered, exact };
 // Ĵ̇ q̇ in eq. (16): with θ̂k held, or the total derivative including Y_k(q, q̇) θ̂̇k.
 enum class JacobianRate { held, total };
 
+// How the sampled controller discretizes the filters of z and W_k, eq. (5)
+// (control/sampled_controller.hpp): each exact for its own input held, both from the same
+// sample interval (W_k θk = z to O(T_s²)), or forward Euler.
+enum class KinematicDiscretization { zoh, consistent, euler };
+
 struct InitialEstimates {
   std::vector<double> kinematic;  // θ̂k(0) [r] (m)
   std::vector<double> dynamic;    // θ̂d(0) [p]
@@ -215,6 +220,8 @@ struct Controller {
   // Computation delay in whole samples (the torque from the samples at t_k acts from t_{k+d});
   // only with sample_period; absent: 0.
   std::optional<int> sample_delay;
+  // How the filters of eq. (5) are discretized; only with sample_period; absent: consistent.
+  std::optional<KinematicDiscretization> kinematic_discretization;
   // s (m) of the Tanh(P)D potential, ∇U_P = K_P s tanh(ξ̃/s); only with potential tanh_pd;
   // absent: 1 m, the form as printed.
   std::optional<double> tanh_scale;

@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 
+#include "aic/control/sampled_controller.hpp"
 #include "aic/io/scenario.hpp"
 #include "aic/model/planar2r.hpp"
 #include "aic/model/planar2r_horizontal.hpp"
@@ -21,6 +22,10 @@ std::string source_revision();
 // (instantiated for model::Planar2R and model::Planar2RHorizontal).
 template <model::ArmModel Arm>
 simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& scenario);
+
+// How the scenario's sampled controller discretizes the filters of eq. (5)
+// (controller.kinematic_discretization; absent: consistent).
+control::KinematicDiscretization kinematic_discretization(const io::Scenario& scenario);
 
 // q(0) of the scenario: its joint position, or the inverse kinematics of its task position with
 // its elbow choice. Throws io::ConfigError when out of reach.

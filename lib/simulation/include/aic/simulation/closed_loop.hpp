@@ -17,6 +17,7 @@
 #include "aic/model/arm_model.hpp"
 #include "aic/model/singularity.hpp"
 #include "aic/path/desired_path.hpp"
+#include "aic/simulation/loop_hooks.hpp"
 #include "aic/simulation/physical_plant.hpp"
 
 // The closed loop's hot path is flattened (every part it composes inlined into it; README,
@@ -52,6 +53,9 @@ class ClosedLoop {
   using JointVector = typename Arm::JointVector;
   using TaskVector = typename Arm::TaskVector;
   using JointMatrix = typename Arm::JointMatrix;
+
+  // The run loop's hooks it has (loop_hooks.hpp): the clamp of the estimates after each step.
+  static constexpr LoopHooks kHooks{.after_step = true};
 
   // Everything worth logging at one instant.
   struct Signals {

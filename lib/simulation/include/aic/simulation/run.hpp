@@ -16,6 +16,7 @@
 #include <string>
 
 #include "aic/simulation/closed_loop.hpp"
+#include "aic/simulation/loop_hooks.hpp"
 #include "aic/simulation/rk4.hpp"
 #include "aic/simulation/sampled_loop.hpp"
 #include "aic/simulation/summary.hpp"
@@ -143,7 +144,10 @@ class StageDerivative {
 };
 
 // Loop: ClosedLoop<Arm> (const or not) or SampledLoop<Arm> (not const: it holds the torque).
-template <class LoopRef, RunObserver<std::remove_const_t<LoopRef>> Observer>
+// The loop's hooks are the ones it declares (loop_hooks.hpp); a loop with a `start` hook starts
+// from its initial discrete state at every call, so a second run of the same loop repeats the
+// first.
+template <DeclaresItsHooks LoopRef, RunObserver<std::remove_const_t<LoopRef>> Observer>
 RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State state,
                    const RunOptions& options, Observer& observer,
                    const std::atomic<bool>* stop = nullptr) {
@@ -168,6 +172,7 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
   State snapshot = state, older_snapshot = state;
   std::int64_t snapshot_step = 0, older_snapshot_step = 0;
 
+  if constexpr (Loop::kHooks.start) loop.start();
   RunResult result;
   std::int64_t k = 0;
   std::int64_t last_sampled = -1;
@@ -183,7 +188,7 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
       snapshot_step = k;
       next_snapshot += window;
     }
-    if constexpr (requires { loop.before_step(k, t, state); }) loop.before_step(k, t, state);
+    if constexpr (Loop::kHooks.before_step) loop.before_step(k, t, state);
     f.evaluate(t, state, k1, sig);
     if (const auto singular = loop.continuous().singular_matrix(sig)) {
       // The instant is logged, whatever the decimation; no step is taken from it.
@@ -231,7 +236,7 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
       break;
     }
     // After the finiteness check, so that a clamp cannot hide a non-finite estimate.
-    if constexpr (requires { loop.after_step(state); }) loop.after_step(state);
+    if constexpr (Loop::kHooks.after_step) loop.after_step(state);
     if (k + 1 == next_check) {
       next_check += options.check_interval;
       observer.progress(static_cast<double>(k + 1) * h);

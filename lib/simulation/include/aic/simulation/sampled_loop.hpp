@@ -14,12 +14,18 @@
 // Between samples the plant, friction and contact stay continuous: RK4 at h integrates the plant
 // with the held torque. The state has the continuous loop's layout, so traces, summaries and
 // divergence reports read it the same way; its controller block holds s_k over [t_k, t_{k+1}).
+// The rest of the discrete state (s_{k+1}, the held law, sample and torque, the delay line, the
+// sensors' random stream) is one member that `start` returns to its initial value; the run loop
+// calls it (loop_hooks.hpp), so every run of the same loop starts alike. The loop owns a copy of
+// its continuous parts.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "aic/control/sampled_controller.hpp"
 #include "aic/simulation/closed_loop.hpp"
+#include "aic/simulation/loop_hooks.hpp"
 #include "aic/simulation/sensors.hpp"
 
 namespace aic::simulation {
@@ -42,15 +48,22 @@ class SampledLoop {
   static constexpr int kJointPosition = Continuous::kJointPosition;
   static constexpr int kJointVelocity = Continuous::kJointVelocity;
 
-  // `decimation`: T_s / h, a whole number ≥ 1; `delay`: whole samples ≥ 0.
-  SampledLoop(const Continuous& parts, double time_step, std::int64_t decimation,
-              std::int64_t delay, const SensorParameters<Arm>& sensors = {})
-      : parts_(parts),
-        sensors_(sensors, time_step * static_cast<double>(decimation), parts.plant()),
-        sampled_(parts.controller(), time_step * static_cast<double>(decimation)),
+  // The run loop's hooks it has (loop_hooks.hpp): the reset of its discrete state and the
+  // sample before each step.
+  static constexpr LoopHooks kHooks{.start = true, .before_step = true};
+
+  // `decimation`: T_s / h, a whole number ≥ 1; `delay`: whole samples ≥ 0; `kinematics`: how the
+  // filters of eq. (5) are discretized (control/sampled_controller.hpp).
+  SampledLoop(
+      Continuous parts, double time_step, std::int64_t decimation, std::int64_t delay,
+      const SensorParameters<Arm>& sensors = {},
+      control::KinematicDiscretization kinematics = control::KinematicDiscretization::kConsistent)
+      : parts_(std::move(parts)),
+        sensor_parameters_(sensors),
+        sampled_(parts_.controller(), time_step * static_cast<double>(decimation), kinematics),
         decimation_(decimation),
         delay_(delay),
-        pipeline_(static_cast<std::size_t>(delay + 1), JointVector::Zero()) {}
+        discrete_(sensor_parameters_, sampled_.period(), parts_.plant(), delay) {}
 
   const Continuous& continuous() const { return parts_; }
   const model::Plant<Arm>& plant() const { return parts_.plant(); }
@@ -59,37 +72,48 @@ class SampledLoop {
   std::int64_t delay() const { return delay_; }
   double period() const { return sampled_.period(); }
 
+  // The continuous loop's initial state, with the initial filter states of the sampled
+  // controller's scheme in its controller block.
   State initial_state(const JointVector& q0, const JointVector& qd0) const {
-    return parts_.initial_state(q0, qd0);
+    State s = parts_.initial_state(q0, qd0);
+    auto block = s.template segment<ControllerLayout::kSize>(kController);
+    block = sampled_.initial_state(block, q0, qd0);
+    return s;
   }
+
+  // Called by `simulate` before the first step: the discrete state as at construction (no
+  // sample taken, the delay line empty, the sensors' random stream at its seed). Allocates
+  // nothing: the delay line keeps its size.
+  void start() { discrete_.reset(sensor_parameters_, sampled_.period(), parts_.plant()); }
 
   // Called by `simulate` before step `step`: at a sample instant runs read / update / write.
   void before_step(std::int64_t step, double t, State& s) {
     if (step % decimation_ != 0) return;
+    Discrete& d = discrete_;
     auto block = s.template segment<ControllerLayout::kSize>(kController);
-    if (started_) block = next_;  // s_k, advanced at the previous sample
+    if (d.started) block = d.next;  // s_k, advanced at the previous sample
 
     // Read.
     const Reading here = read(s);
-    measured_ = sensors_.sample(here.q, here.qd, here.contact.force);
-    const typename Controller::Measurement& y = measured_;
+    d.measured = d.sensors.sample(here.q, here.qd, here.contact.force);
+    const typename Controller::Measurement& y = d.measured;
     const path::PathSample desired = path::sample(parts_.desired_path(), t);
 
     // Update.
     const typename Controller::StateBlock current = block;
     JointVector command;
-    sampled_.update(y, Continuous::reference(desired), current, law_, command, next_);
-    acceleration_used_ = law_.filtered_acceleration;
+    sampled_.update(y, Continuous::reference(desired), current, d.law, command, d.next);
+    d.acceleration_used = d.law.filtered_acceleration;
 
     // Write: a pipeline of d + 1 commands; the oldest is applied.
-    if (!started_) {
-      for (auto& c : pipeline_) c = command;
-      started_ = true;
+    if (!d.started) {
+      for (auto& c : d.pipeline) c = command;
+      d.started = true;
     }
-    pipeline_[static_cast<std::size_t>(head_)] = command;
-    head_ = (head_ + 1) % (delay_ + 1);
-    command_ = pipeline_[static_cast<std::size_t>(head_)];
-    saturated_ = parts_.physical_plant().saturate(command_, torque_);
+    d.pipeline[static_cast<std::size_t>(d.head)] = command;
+    d.head = (d.head + 1) % (delay_ + 1);
+    d.command = d.pipeline[static_cast<std::size_t>(d.head)];
+    d.saturated = parts_.physical_plant().saturate(d.command, d.torque);
   }
 
   // The plant's derivative with the held torque; the controller's block does not move between
@@ -103,12 +127,12 @@ class SampledLoop {
     sig.xd = here.xd;
     sig.contact = here.contact;
     sig.desired = path::sample(parts_.desired_path(), t);
-    sig.law = law_;
-    sig.measured = measured_;
-    sig.torque_command = command_;
-    sig.torque = torque_;
-    sig.saturated = saturated_;
-    sig.acceleration_used = acceleration_used_;
+    sig.law = discrete_.law;
+    sig.measured = discrete_.measured;
+    sig.torque_command = discrete_.command;
+    sig.torque = discrete_.torque;
+    sig.saturated = discrete_.saturated;
+    sig.acceleration_used = discrete_.acceleration_used;
     sig.acceleration = joint_acceleration(here);
     ds.template segment<n>(kJointPosition) = sig.qd;
     ds.template segment<n>(kJointVelocity) = sig.acceleration;
@@ -124,8 +148,15 @@ class SampledLoop {
   }
 
   double lyapunov(const State& s, const Signals& sig) const { return parts_.lyapunov(s, sig); }
+  // The right-hand side of eq. (32) with the W_k the law used at the last sample (the consistent
+  // scheme's differs from the filter state).
   double lyapunov_rate_claimed(const State& s, const Signals& sig) const {
-    return parts_.lyapunov_rate_claimed(s, sig);
+    const auto block = s.template segment<ControllerLayout::kSize>(kController);
+    const typename Controller::StateBlock current = block;
+    return parts_.controller().lyapunov_rate_claimed(
+        sig.law, typename Controller::StateView(current.data()),
+        sampled_.filtered_kinematics(sig.measured, current).regressor,
+        parts_.plant().kinematic_parameters);
   }
   static std::string state_name(int i) { return Continuous::state_name(i); }
 
@@ -150,24 +181,49 @@ class SampledLoop {
   JointVector joint_acceleration(const Reading& here) const {
     const auto& plant = parts_.physical_plant();
     return plant.inertia(here.k).inverse() *
-           (torque_ - plant.passive_torque(here.k, here.qd, here.jac, here.contact));
+           (discrete_.torque - plant.passive_torque(here.k, here.qd, here.jac, here.contact));
   }
 
-  const Continuous& parts_;
-  Sensors<Arm> sensors_;
+  // The discrete state besides the controller block s_k of the state vector.
+  struct Discrete {
+    Discrete(const SensorParameters<Arm>& p, double period, const model::Plant<Arm>& plant,
+             std::int64_t delay)
+        : sensors(p, period, plant), pipeline(static_cast<std::size_t>(delay + 1)) {
+      reset(p, period, plant);
+    }
+    // The initial value, in place: the delay line keeps its size (no allocation). The law and
+    // the sample are written whole by the first sample, before anything reads them.
+    void reset(const SensorParameters<Arm>& p, double period, const model::Plant<Arm>& plant) {
+      sensors = Sensors<Arm>(p, period, plant);
+      for (auto& c : pipeline) c.setZero();
+      head = 0;
+      started = false;
+      next.setZero();
+      command.setZero();
+      torque.setZero();
+      acceleration_used.setZero();
+      saturated = false;
+    }
+
+    Sensors<Arm> sensors;                         // with its random stream and previous sample
+    std::vector<JointVector> pipeline;            // the delay line, sized once, at construction
+    std::int64_t head = 0;                        // its newest entry
+    bool started = false;                         // a sample has been taken
+    typename Controller::StateBlock next;         // s_{k+1}, advanced at the last sample
+    typename Controller::Law law{};               // the law at the last sample
+    typename Controller::Measurement measured{};  // the last sample
+    JointVector command;                          // the command applied (before saturation)
+    JointVector torque;                           // the torque applied
+    JointVector acceleration_used;                // α at the last sample
+    bool saturated = false;
+  };
+
+  Continuous parts_;
+  SensorParameters<Arm> sensor_parameters_;
   control::SampledController<Arm> sampled_;
   std::int64_t decimation_;
   std::int64_t delay_;
-  std::vector<JointVector> pipeline_;  // sized once, at construction
-  std::int64_t head_ = 0;
-  bool started_ = false;
-  typename Controller::StateBlock next_ = Controller::StateBlock::Zero();
-  typename Controller::Law law_{};
-  typename Controller::Measurement measured_{};
-  JointVector command_ = JointVector::Zero();
-  JointVector torque_ = JointVector::Zero();
-  JointVector acceleration_used_ = JointVector::Zero();
-  bool saturated_ = false;
+  Discrete discrete_;
 };
 
 }  // namespace aic::simulation
