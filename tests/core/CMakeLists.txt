@@ -7,6 +7,8 @@ add_executable(core_tests
   lyapunov_test.cpp
   paper_test1_test.cpp
   summary_test.cpp sampled_loop_test.cpp
+  kinematic_discretization_test.cpp
+  loop_hooks_test.cpp
   physical_model_test.cpp
   singular_test.cpp
   robust_adaptation_test.cpp)

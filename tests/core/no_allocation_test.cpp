@@ -44,8 +44,10 @@ using Loop = simulation::ClosedLoop<model::Planar2R>;
 
 // A thousand steps as the run loop takes them (the sample before the step, the Lyapunov function
 // where the loop has one, the clamp of the estimates after it) add nothing to the count.
-template <class L>  // ClosedLoop (const) or SampledLoop, whose samples change it
-void expect_steps_do_not_allocate(L& loop, const Loop::State& start) {
+template <class LoopRef>  // ClosedLoop (const) or SampledLoop, whose samples change it
+void expect_steps_do_not_allocate(LoopRef& loop, const Loop::State& start) {
+  using L = std::remove_const_t<LoopRef>;
+  if constexpr (L::kHooks.start) loop.start();
   Loop::State s = start;
   simulation::Rk4<Loop::State> rk4;
   Loop::State k1;
@@ -53,11 +55,11 @@ void expect_steps_do_not_allocate(L& loop, const Loop::State& start) {
   auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
   const long before = g_allocations.load();
   for (int k = 0; k < 1000; ++k) {
-    if constexpr (requires { loop.before_step(k, 0.0, s); }) loop.before_step(k, k * 1e-4, s);
+    if constexpr (L::kHooks.before_step) loop.before_step(k, k * 1e-4, s);
     loop.evaluate(k * 1e-4, s, k1, sig);
     if constexpr (requires { loop.lyapunov(s, sig); }) (void)loop.lyapunov(s, sig);
     rk4.step_from(f, k * 1e-4, s, 1e-4, k1);
-    if constexpr (requires { loop.after_step(s); }) loop.after_step(s);
+    if constexpr (L::kHooks.after_step) loop.after_step(s);
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_TRUE(s.allFinite());
@@ -95,7 +97,7 @@ TEST(NoAllocation, SampledLoopWithSensorsAndDelayStepsDoNotAllocate) {
   sensors.force_noise << 0.06, 0.06;
   sensors.force_resolution = 0.0625;
   Sampled loop(parts, 1e-4, 10, 1, sensors);
-  static_assert(requires(Loop::State & y) { loop.before_step(0, 0.0, y); });  // it samples
+  static_assert(Sampled::kHooks.before_step);  // it samples
   expect_steps_do_not_allocate(
       loop, loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
 }
@@ -118,7 +120,7 @@ control::ControllerParameters<model::Planar2R> robust_test2_controller() {
 TEST(NoAllocation, RobustAdaptationStepsDoNotAllocate) {
   const Loop loop(simulation::paper::plant(), robust_test2_controller(),
                   simulation::paper::test2_ring(), simulation::paper::test2_path());
-  static_assert(requires(Loop::State & y) { loop.after_step(y); });  // it clamps
+  static_assert(Loop::kHooks.after_step);  // it clamps
   expect_steps_do_not_allocate(
       loop, loop.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
 

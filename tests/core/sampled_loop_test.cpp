@@ -162,6 +162,42 @@ TEST(SampledLoop, ApproachesTheContinuousLoopAtFirstOrderInTheSamplePeriod) {
   EXPECT_LT(e2, 1e-3);
 }
 
+// A second run of the same loop object starts from the same discrete state as the first (the
+// sensors' random stream, the delay line, the held torque and s_{k+1} are reset by `start`), so
+// it gives the same trace, bit for bit; the loop is built from a temporary (it owns its parts).
+TEST(SampledLoop, ASecondRunOfTheSameLoopRepeatsTheFirst) {
+  simulation::SensorParameters<Arm> sensors;
+  sensors.encoder_counts = 1 << 16;
+  sensors.velocity_noise = 0.02;
+  sensors.force_noise << 0.06, 0.06;
+  Sampled loop(simulation::paper::test2(), kStep, 10, 2, sensors);
+  simulation::RunOptions opt;
+  opt.duration = 0.3;
+  opt.time_step = kStep;
+  const auto q0 = simulation::paper::test2_initial_joints();
+  Recorder first, second;
+  ASSERT_EQ(simulation::simulate(loop, loop.initial_state(q0, {0, 0}), opt, first).status,
+            simulation::RunStatus::kCompleted);
+  ASSERT_EQ(simulation::simulate(loop, loop.initial_state(q0, {0, 0}), opt, second).status,
+            simulation::RunStatus::kCompleted);
+  ASSERT_EQ(first.samples.size(), second.samples.size());
+  std::size_t torque_changes = 0;
+  for (std::size_t k = 0; k < first.samples.size(); ++k) {
+    ASSERT_EQ(first.samples[k].q, second.samples[k].q) << "sample " << k;
+    ASSERT_EQ(first.samples[k].torque, second.samples[k].torque) << "sample " << k;
+    ASSERT_EQ(first.samples[k].measured.contact_force, second.samples[k].measured.contact_force)
+        << "sample " << k;
+    if (k > 0 && first.samples[k].torque != first.samples[k - 1].torque) ++torque_changes;
+  }
+  EXPECT_GT(torque_changes, 100u);  // the runs did something
+  // And a loop built afresh gives it too: the reset state is the one the loop is built with.
+  Sampled fresh(simulation::paper::test2(), kStep, 10, 2, sensors);
+  Recorder third;
+  ASSERT_EQ(simulation::simulate(fresh, fresh.initial_state(q0, {0, 0}), opt, third).status,
+            simulation::RunStatus::kCompleted);
+  EXPECT_EQ(third.samples.back().q, first.samples.back().q);
+}
+
 TEST(SampledLoop, TooLongASamplePeriodReportsDivergenceWithTheTime) {
   auto plant = simulation::paper::plant();
   plant.saturate_torque = false;  // unbounded torque: an unstable loop becomes non-finite

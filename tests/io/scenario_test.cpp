@@ -408,6 +408,56 @@ TEST(ScenarioConditions, SampleDelayIsAWholeNonNegativeNumberOfSamplesAndNeedsAP
                                  "controller.sample_period"});
 }
 
+TEST(ScenarioConditions, KinematicDiscretizationIsAChoiceOfTheSampledControllerOnly) {
+  const std::string period = "controller.sample_period=0.001";
+  EXPECT_FALSE(
+      parse_scenario(Text{}.str(), "s.yaml", {period}).controller.kinematic_discretization);
+  for (const auto& [name, value] : {std::pair{"zoh", KinematicDiscretization::zoh},
+                                    {"consistent", KinematicDiscretization::consistent},
+                                    {"euler", KinematicDiscretization::euler}}) {
+    const Scenario s =
+        parse_scenario(Text{}.str(), "s.yaml",
+                       {period, std::string("controller.kinematic_discretization=") + name});
+    EXPECT_EQ(s.controller.kinematic_discretization, value) << name;
+    // Written back as given.
+    EXPECT_NE(to_yaml(s).find(std::string("kinematic_discretization: ") + name), std::string::npos);
+  }
+  expect_one_problem_containing({period, "controller.kinematic_discretization=trapezoid"},
+                                {"controller.kinematic_discretization: expected zoh, consistent or "
+                                 "euler, got 'trapezoid'"});
+  expect_one_problem_containing({"controller.kinematic_discretization=zoh"},
+                                {"controller.kinematic_discretization: only allowed with "
+                                 "controller.sample_period"});
+}
+
+// Forward Euler of the filters of eq. (5) decays only for λ T_s < 2: just inside, on and just
+// outside the limit (T_s = 1 ms, λ = 1999.9, 2000 and 2000.1 rad/s); zoh and consistent have no
+// such limit.
+TEST(ScenarioConditions, EulerKinematicDiscretizationNeedsLambdaTimesThePeriodBelowTwo) {
+  const std::vector<std::string> euler = {"controller.sample_period=0.001",
+                                          "controller.kinematic_discretization=euler"};
+  auto with_cutoff = [&](const std::vector<std::string>& base, const char* cutoff) {
+    auto o = base;
+    o.push_back(std::string("controller.kinematic_filter_cutoff=") + cutoff);
+    return o;
+  };
+  EXPECT_TRUE(problems_of(Text{}.str(), with_cutoff(euler, "1999.9")).empty());
+  expect_one_problem_containing(with_cutoff(euler, "2000"),
+                                {"controller.kinematic_discretization: euler needs λ T_s < 2",
+                                 "= 2000 × 0.001 = 2", "sample_period < 0.001"});
+  expect_one_problem_containing(with_cutoff(euler, "2000.1"),
+                                {"controller.kinematic_discretization: euler needs λ T_s < 2"});
+  for (const char* other : {"zoh", "consistent"}) {
+    EXPECT_TRUE(
+        problems_of(Text{}.str(),
+                    with_cutoff({"controller.sample_period=0.001",
+                                 std::string("controller.kinematic_discretization=") + other},
+                                "2000.1"))
+            .empty())
+        << other;
+  }
+}
+
 TEST(ScenarioConditions, WallNormalIsNormalisedAndMustBeNonZero) {
   const std::vector<std::string> wall = {"environment.type=wall",
                                          "environment.point=[0.6, -0.4]",
