@@ -148,3 +148,68 @@ TEST(DigitalRun, ATooLongSamplePeriodReportsDivergedWithTheTime) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace e2e;
+
+// Test 1 at 1 kHz with ideal sensors, 20 s, through aic-sim with each discretization of eq. (5)
+// (docs/digital-controller.md): the default is the consistent scheme, whose kinematic estimate
+// ends within 2e-6 m of θk, against 2.7e-3 m with zoh and 5e-4 m with euler (measured; the bounds
+// leave a factor 2 to 4). The scheme is written back into the trace's scenario only when given.
+TEST(DigitalRun, EachKinematicDiscretizationEndsTest1WithTheEstimateItAllows) {
+  auto run_scheme = [](const std::string& scheme) {
+    const auto dir = temp_dir("discretization_" + (scheme.empty() ? "default" : scheme));
+    const auto out = (dir / "d.h5").string();
+    std::vector<std::string> args = {config("configs/paper/test1_unconstrained.yaml"),
+                                     "-o",
+                                     out,
+                                     "-q",
+                                     "--set",
+                                     "controller.sample_period=0.001",
+                                     "--set",
+                                     "output.content=summary"};
+    if (!scheme.empty()) {
+      args.push_back("--set");
+      args.push_back("controller.kinematic_discretization=" + scheme);
+    }
+    const auto r = run(args, dir);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const aic::io::TraceFile f(out);
+    const bool named =
+        f.string_attributes().at("scenario").find("kinematic_discretization") != std::string::npos;
+    EXPECT_EQ(named, !scheme.empty()) << scheme;
+    return std::max(summary(f, "kinematic_estimate_error", 0),
+                    summary(f, "kinematic_estimate_error", 1));
+  };
+  const double by_default = run_scheme("");
+  EXPECT_EQ(by_default, run_scheme("consistent"));
+  EXPECT_LT(by_default, 2e-6);
+  const double zoh = run_scheme("zoh");
+  EXPECT_GT(zoh, 1.3e-3);
+  EXPECT_LT(zoh, 5e-3);
+  const double euler = run_scheme("euler");
+  EXPECT_GT(euler, 2.5e-4);
+  EXPECT_LT(euler, 1e-3);
+}
+
+TEST(DigitalRun, AKinematicDiscretizationWithoutASamplePeriodOrAnUnstableEulerIsAnError) {
+  const auto dir = temp_dir("bad_discretization");
+  const auto r = run({config("configs/paper/test1_unconstrained.yaml"), "-o",
+                      (dir / "x.h5").string(), "--set", "controller.kinematic_discretization=zoh"},
+                     dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("controller.kinematic_discretization: only allowed with "
+                       "controller.sample_period"),
+            std::string::npos)
+      << r.err;
+  const auto e = run({config(kDigital1), "-o", (dir / "y.h5").string(), "--set",
+                      "controller.kinematic_discretization=euler", "--set",
+                      "controller.kinematic_filter_cutoff=2500"},
+                     dir);
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.err.find("euler needs λ T_s < 2"), std::string::npos) << e.err;
+  EXPECT_TRUE(produced_files(dir).empty());
+}
+
+}  // namespace

@@ -63,18 +63,21 @@ enum class KinematicDiscretization {
 //
 //   zoh:        x̄_{k+1} = x_k + e (x̄_k − x_k),       W̄_{k+1} = Y_k + e (W̄_k − Y_k),
 //               z_k = λ (x_k − x̄_k),                   W_k = W̄_k;
-//               each filter exact for its input held over [t_k, t_{k+1}]. Then
-//               W_k θk − z_k → −T (λ ẋ + ẍ)/2 + O(T²): W_k lags Y_k's hold, z the held x.
+//               each filter exact for its input held over [t_k, t_{k+1}]. With
+//               v_k = W_k θk − z_k (ẋ = Y_k θk): v_{k+1} = e v_k + (1 − e) ẋ_k − λ (x_{k+1} − x_k)
+//               = e v_k − λT² (λ ẋ + ẍ)/2 + O(T³), a mismatch of −T (λ ẋ + ẍ)/2 filtered by
+//               λ/(s + λ): v → −(λT/2) ẋ + O(T²) (W_k lags Y_k's hold, z the held x).
 //   euler:      x̄_{k+1} = x̄_k + λT (x_k − x̄_k),     W̄_{k+1} = W̄_k + λT (Y_k − W̄_k),
 //               z_k = λ (x_k − x̄_k),                   W_k = W̄_k  (stable for λT < 2);
-//               W_k θk − z_k → −T ẍ/2 + O(T²).
+//               v_{k+1} = (1 − λT) v_k − λT² ẍ/2 + O(T³): v → −(T/2) ż + O(T²).
 //   consistent: both filtered from the same interval, the exact update of λ/(s + λ) with, as
 //               its input over [t_k, t_{k+1}], the sampled increment of x for z and the
 //               trapezoid of Y_k for W_k:
 //                 z_{k+1} = e z_k + (1 − e) (x_{k+1} − x_k)/T,
 //                 W_{k+1} = e W_k + (1 − e) (Y_k + Y_{k+1})/2,       z_0 = 0, W_0 = 0.
 //               With v_k = W_k θk − z_k: v_{k+1} = e v_k + (1 − e) [(ẋ_k + ẋ_{k+1})/2
-//               − (x_{k+1} − x_k)/T] = e v_k + (1 − e) (T² x⃛/12 + O(T⁴)), so v = O(T²).
+//               − (x_{k+1} − x_k)/T] = e v_k + (1 − e) (T² x⃛/12 + O(T⁴)) (the trapezoid
+//               rule's error), so v → (T²/12) z̈ + O(T⁴).
 //               Realized with the zoh updates of x̄ and W̄ above, which hold the previous
 //               sample, and the outputs
 //                 z_k = ((1 − e)/T) (x_k − x̄_k),   W_k = ((1 + e) W̄_k + (1 − e) Y_k)/2,
