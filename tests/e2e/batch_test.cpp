@@ -12,7 +12,9 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "aic/runner/batch.hpp"
@@ -514,6 +516,41 @@ TEST(AicBatch, APointOutOfMemoryFailsThatPointOnlyOnTwoThreads) {
   const auto sim = run_with_memory_limit(AIC_SIM, {big, "--print-config"}, dir, kSmallMemoryKib);
   EXPECT_EQ(sim.exit_code, 1);
   EXPECT_EQ(sim.err, "aic-sim: out of memory\n");
+}
+
+// An exception that is no point's own (here from the source of points, as a points file changed
+// under the batch would throw) stops the batch: the points already taken finish and are
+// reported, none starts after it, and run_batch throws it from the calling thread once both
+// threads have ended.
+TEST(AicBatch, AnExceptionOutsideAPointStopsTheBatchAndIsThrownFromTheCallingThread) {
+  const auto dir = temp_dir("batch-source-throws");
+  std::mutex mutex;
+  int asked = 0;
+  const aic::runner::PointSource source = [&]() -> std::optional<aic::runner::BatchPoint> {
+    // Called by one thread at a time (run_batch's contract), so `asked` needs no lock.
+    if (++asked > 2) throw std::runtime_error("the points file changed");
+    return aic::runner::BatchPoint{dir / ("p" + std::to_string(asked)),
+                                   "hash",
+                                   config(kTest1),
+                                   {"simulation.duration=0.05", "output.content=summary"}};
+  };
+  std::vector<std::size_t> reported;
+  try {
+    aic::runner::run_batch(source, 2, nullptr,
+                           [&](std::size_t i, const aic::runner::BatchOutcome& o) {
+                             const std::lock_guard<std::mutex> lock(mutex);
+                             EXPECT_EQ(o.status, "completed") << o.message;
+                             reported.push_back(i);
+                           });
+    ADD_FAILURE() << "run_batch returned";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "the points file changed");
+  }
+  std::sort(reported.begin(), reported.end());
+  EXPECT_EQ(reported, (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(asked, 3) << "the source was asked again after it threw";
+  for (const char* p : {"p1", "p2"})
+    EXPECT_EQ(json_field(slurp(dir / p / "result.json"), "status"), "completed") << p;
 }
 
 }  // namespace

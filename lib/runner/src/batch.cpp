@@ -449,7 +449,12 @@ std::size_t run_batch(const PointSource& points, unsigned threads, const std::at
       {
         const std::lock_guard<std::mutex> lock(take);
         if (exhausted) return;
-        point = points();
+        try {
+          point = points();
+        } catch (...) {  // a source that failed is not asked again
+          exhausted = true;
+          throw;
+        }
         if (!point) {
           exhausted = true;
           return;
