@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "aic/model/planar2r.hpp"
@@ -146,6 +148,55 @@ TYPED_TEST(ArmModelTest, InverseKinematicsRejectsUnreachablePoints) {
   typename Arm::TaskVector far = Arm::TaskVector::Zero();
   far[0] = 2.0 * th.sum();
   EXPECT_FALSE(Arm::inverse_kinematics(far, th, Elbow::kPositive).has_value());
+}
+
+// The exact check of M(q; θd) over every q: its smallest determinant is det M at q2 = 0 and π,
+// the verdict agrees with M's eigenvalues over a grid of q2 away from the boundary, and the
+// boundary θd1 θd3 − θd3² − θd2² = 0 is refused (just inside, on, just outside).
+TYPED_TEST(ArmModelTest, InertiaDefinitenessIsExactOverEveryConfiguration) {
+  using Arm = TypeParam;
+  static_assert(aic::model::ExactInertiaCheck<Arm>);
+  auto with = [](double a, double b, double c) {
+    typename Arm::DynamicParameters th = Arm::DynamicParameters::Constant(1.0);
+    th.template head<3>() << a, b, c;
+    return th;
+  };
+  EXPECT_TRUE(Arm::inertia_definiteness(with(2.000000001, 1.0, 1.0)).everywhere());
+  EXPECT_FALSE(Arm::inertia_definiteness(with(2.0, 1.0, 1.0)).everywhere());
+  EXPECT_FALSE(Arm::inertia_definiteness(with(1.999999999, 1.0, 1.0)).everywhere());
+  EXPECT_EQ(Arm::inertia_definiteness(with(2.0, 1.0, 1.0)).smallest_determinant, 0.0);
+  // θd3 ≤ 0: negative definite with a positive determinant, and θd3 = 0 on its edge.
+  EXPECT_FALSE(Arm::inertia_definiteness(with(-4.0, 1.0, -1.0)).everywhere());
+  EXPECT_GT(Arm::inertia_definiteness(with(-4.0, 1.0, -1.0)).smallest_determinant, 0.0);
+  EXPECT_FALSE(Arm::inertia_definiteness(with(1.0, 0.0, 0.0)).everywhere());
+  EXPECT_TRUE(Arm::inertia_definiteness(with(1.0, 0.0, 1e-300)).everywhere());
+  // The estimate: positive definite at cos q2 = 0, singular at |cos q2| = 2/3.
+  const auto example = with(0.2, 0.15, 0.1);
+  EXPECT_FALSE(Arm::inertia_definiteness(example).everywhere());
+  EXPECT_NEAR(Arm::inertia(Arm::configure({0.3, 1.5707963267948966}), example).determinant(), 0.01,
+              1e-15);
+  EXPECT_NEAR(Arm::inertia(Arm::configure({0.3, std::acos(2.0 / 3.0)}), example).determinant(), 0.0,
+              1e-16);
+  for (int s = 0; s < this->kSamples; ++s) {
+    const auto th = this->random_dynamics();
+    const auto d = Arm::inertia_definiteness(th);
+    EXPECT_EQ(d.diagonal, Arm::inertia(Arm::configure({0.3, 0.0}), th)(1, 1));
+    for (double q2 : {0.0, 3.141592653589793}) {
+      const double det = Arm::inertia(Arm::configure({0.3, q2}), th).determinant();
+      EXPECT_NEAR(d.smallest_determinant, det, 1e-12 * (1.0 + std::fabs(det)));
+    }
+    if (std::fabs(d.smallest_determinant) < 1e-6 || std::fabs(d.diagonal) < 1e-6) continue;
+    double smallest_eigenvalue = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 126; ++i) {
+      const double q2 = -3.15 + 0.05 * i;
+      const Eigen::SelfAdjointEigenSolver<typename Arm::JointMatrix> eig(
+          Arm::inertia(Arm::configure({0.3, q2}), th));
+      smallest_eigenvalue = std::fmin(smallest_eigenvalue, eig.eigenvalues().minCoeff());
+    }
+    // Where it is not positive definite, M22 = θd3 < 0 at every q or det M < 0 at q2 = 0, which
+    // the grid holds (to 1e-15).
+    EXPECT_EQ(d.everywhere(), smallest_eigenvalue > 0.0) << th.transpose();
+  }
 }
 
 TEST(Planar2R, InertiaIsSymmetricPositiveDefiniteOverTheWorkspaceForTable1Parameters) {

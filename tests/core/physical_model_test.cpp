@@ -237,6 +237,43 @@ TEST(Table1, ReproducedFromTheReyesKellyPhysicalParameters) {
   EXPECT_EQ(horizontal, th.head<3>());
 }
 
+// The smallest det M over q of a physical arm, in physical terms (model/planar2r.hpp):
+// J2 (m1 lc1² + I1) + l1² [m2 m_p (l2 − lc2)² + (m2 + m_p)(I2 + I_p)], a sum of terms ≥ 0 that
+// is > 0 with the link inertias > 0; with I1 = I2 = 0, lc1 = 0 and no payload it is 0 (link 1 a
+// rod without inertia about its joint, link 2 a point mass: M is singular at q2 = 0).
+TEST(PhysicalInertia, SmallestDeterminantInPhysicalTerms) {
+  using Arm = aic::model::Planar2R;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.01, 2.0);
+  for (int s = 0; s < 200; ++s) {
+    PhysicalParameters a;
+    a.link_lengths = {u(rng), u(rng)};
+    a.link_masses = {u(rng), u(rng)};
+    a.centers_of_mass = {a.link_lengths[0] * u(rng) / 2.0, a.link_lengths[1] * u(rng) / 2.0};
+    a.link_inertias = {u(rng) * 0.1, u(rng) * 0.1};
+    a.payload_mass = s % 2 == 0 ? u(rng) : 0.0;
+    a.payload_inertia = s % 4 == 0 ? u(rng) * 0.01 : 0.0;
+    const double l1 = a.link_lengths[0], l2 = a.link_lengths[1];
+    const double m1 = a.link_masses[0], m2 = a.link_masses[1], mp = a.payload_mass;
+    const double lc1 = a.centers_of_mass[0], lc2 = a.centers_of_mass[1];
+    const double i1 = a.link_inertias[0], i2 = a.link_inertias[1], ip = a.payload_inertia;
+    const double j2 = m2 * lc2 * lc2 + i2 + mp * l2 * l2 + ip;
+    const double expected = j2 * (m1 * lc1 * lc1 + i1) +
+                            l1 * l1 * (m2 * mp * (l2 - lc2) * (l2 - lc2) + (m2 + mp) * (i2 + ip));
+    const auto d = Arm::inertia_definiteness(Arm::dynamic_parameters(a));
+    EXPECT_NEAR(d.smallest_determinant, expected, 1e-12 * expected);
+    EXPECT_TRUE(d.everywhere());
+  }
+  PhysicalParameters degenerate;
+  degenerate.link_lengths = {0.5, 0.5};
+  degenerate.link_masses = {1.0, 1.0};
+  degenerate.centers_of_mass = {0.0, 0.5};
+  degenerate.link_inertias = {0.0, 0.0};
+  const auto d = Arm::inertia_definiteness(Arm::dynamic_parameters(degenerate));
+  EXPECT_NEAR(d.smallest_determinant, 0.0, 1e-15);
+  EXPECT_FALSE(d.smallest_determinant > 1e-15);
+}
+
 // Every printed value of Table 1 lies within what the published values allow given their own
 // rounding (each within half a unit of its last printed digit; every formula increases with
 // every input, so the bounds are the formulas at the lower and the upper ends).

@@ -36,6 +36,23 @@ concept ArmModel = requires(const typename A::Configuration& k, const typename A
     } -> std::same_as<std::optional<typename A::JointVector>>;
 };
 
+// What an exact check of the positive definiteness of M(q; θd) over every q finds, for a model
+// that has one (`static InertiaDefiniteness inertia_definiteness(const DynamicParameters&)`):
+// M(q; θd) is positive definite for every q iff `diagonal` > 0 and `smallest_determinant` > 0.
+// The controller inverts M̂0 = M(q; θ̂d(0)) and the plant M(q; θd) at every instant; with such a
+// check the loader refuses a θ̂d(0) or θd that would make either singular anywhere, and the run
+// loop checks neither (closed_loop.hpp checks them at every step for a model without one).
+struct InertiaDefiniteness {
+  double diagonal = 0.0;  // the diagonal entry the criterion uses (M22 = θd3, planar2r)
+  double smallest_determinant = 0.0;  // min over q of det M(q; θd)
+  bool everywhere() const { return diagonal > 0.0 && smallest_determinant > 0.0; }
+};
+
+template <class A>
+concept ExactInertiaCheck = requires(const typename A::DynamicParameters& thd) {
+  { A::inertia_definiteness(thd) } -> std::same_as<InertiaDefiniteness>;
+};
+
 // Joint friction of Section 5: viscous plus asymmetric Coulomb,
 //   f_r,i = f_v,i q̇_i + f_c,i sign(q̇_i),  f_c,i = f_c+,i for q̇_i > 0 and f_c-,i for q̇_i < 0.
 // Unmodelled dynamics: it acts on the plant only, never inside the controller.

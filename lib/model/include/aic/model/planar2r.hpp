@@ -85,6 +85,23 @@ struct Planar2R {
     return m;
   }
 
+  // Positive definiteness of M(q; θd) for every q, exactly. det M = θd1 θd3 − θd3² − θd2² cos² q2
+  // (the off-diagonal terms 2 θd2 θd3 cos q2 cancel) is smallest at cos² q2 = 1, which q2 = 0 or
+  // π reaches. A symmetric 2×2 matrix is positive definite iff one diagonal entry and the
+  // determinant are > 0 (Sylvester's criterion, taken on M22 = θd3, which does not depend on q),
+  // so M(q; θd) is positive definite for every q iff
+  //   θd3 > 0  and  θd1 θd3 − θd3² − θd2² > 0.
+  // θd1 > 0 is not a third condition: it follows (θd1 > θd3 + θd2²/θd3 > 0), and so does
+  // M11 = θd1 + 2 θd2 cos q2 > 0. For an arm in physical form (physical.hpp) the smallest
+  // determinant is J2 (m1 lc1² + I1) + l1² [m2 m_p (l2 − lc2)² + (m2 + m_p)(I2 + I_p)], > 0 when
+  // the link inertias are.
+  // The two quantities of InertiaDefiniteness, as the loader's messages name them.
+  static constexpr const char* kInertiaDiagonal = "θd3";
+  static constexpr const char* kInertiaSmallestDeterminant = "θd1 θd3 − θd3² − θd2²";
+  static InertiaDefiniteness inertia_definiteness(const DynamicParameters& th) {
+    return {th[2], th[0] * th[2] - th[2] * th[2] - th[1] * th[1]};
+  }
+
   // C(q, q̇; θd) q̇, Section 5.
   static JointVector coriolis_times_velocity(const Configuration& k, const JointVector& qd,
                                              const DynamicParameters& th) {

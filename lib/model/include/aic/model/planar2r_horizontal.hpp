@@ -42,6 +42,12 @@ struct Planar2RHorizontal {
   static JointMatrix inertia(const Configuration& k, const DynamicParameters& th) {
     return Vertical::inertia(k, vertical(th));
   }
+  // The vertical arm's exact check: M is the same matrix of θd1..θd3.
+  static constexpr const char* kInertiaDiagonal = Vertical::kInertiaDiagonal;
+  static constexpr const char* kInertiaSmallestDeterminant = Vertical::kInertiaSmallestDeterminant;
+  static InertiaDefiniteness inertia_definiteness(const DynamicParameters& th) {
+    return Vertical::inertia_definiteness(vertical(th));
+  }
   static JointVector coriolis_times_velocity(const Configuration& k, const JointVector& qd,
                                              const DynamicParameters& th) {
     return Vertical::coriolis_times_velocity(k, qd, vertical(th));

@@ -62,4 +62,11 @@ std::optional<double> singular_relative_determinant(const Eigen::Matrix<double, 
   return std::nullopt;
 }
 
+// Whether two determinants of a matrix that moves continuously lie on opposite sides of zero
+// (or the second on it while the first is not): between them the matrix passed through a singular
+// one, however regular both ends are. A NaN is not judged (the divergence check's).
+inline bool opposite_signs(double before, double after) {
+  return (before > 0.0 && after <= 0.0) || (before < 0.0 && after >= 0.0);
+}
+
 }  // namespace aic::model

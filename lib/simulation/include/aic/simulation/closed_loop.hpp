@@ -155,10 +155,12 @@ class ClosedLoop {
     Signals sig;
     evaluate(t, desired(t), s, ds, sig);
   }
-  AIC_FLATTEN void derivative(double t, const path::PathSample& desired, const State& s,
-                              State& ds) const {
+  // The same, returning det Ĵ at (t, s): the run loop watches its sign over the RK4 stages.
+  AIC_FLATTEN double derivative(double t, const path::PathSample& desired, const State& s,
+                                State& ds) const {
     Signals sig;
     evaluate(t, desired, s, ds, sig);
+    return sig.law.estimated_jacobian.determinant();
   }
 
   // A matrix that the law inverts, found singular at an instant: its name and value.
@@ -169,13 +171,27 @@ class ClosedLoop {
   };
 
   // Whether a matrix the instant's law inverts is singular (model/singularity.hpp): Ĵ in eq.
-  // (16), and with the exact acceleration M − M̂ + M̂0 of the algebraic loop. A matrix with a
+  // (16), M̂0 and the plant's M for a model without an exact check of them over every q, and with
+  // the exact acceleration M − M̂ + M̂0 of the algebraic loop. A matrix with a
   // non-finite entry is not judged (its state is the divergence check's). For signals just
   // evaluated (the continuous loop's, or a sampled loop's, whose law is its last sample's).
   std::optional<Singularity> singular_matrix(const Signals& sig) const {
     const JointMatrix jacobian = sig.law.estimated_jacobian;
     if (const auto rj = model::singular_relative_determinant<n>(jacobian)) {
       return Singularity{"the estimated Jacobian \u0134 = J(q; \u03b8\u0302k)", jacobian, *rj};
+    }
+    if constexpr (!model::ExactInertiaCheck<Arm>) {
+      // The law inverts M̂0 (eqs. 17, 18) and the plant M at every instant; a model with an exact
+      // check over every q (model/arm_model.hpp) has both checked once, at load.
+      if (const auto ri = model::singular_relative_determinant<n>(sig.law.initial_inertia)) {
+        return Singularity{"the initial inertia estimate M\u0302\u2080 = M(q; \u03b8\u0302d(0))",
+                           sig.law.initial_inertia, *ri};
+      }
+      // At the plant's q (a sampled loop's law is at its last sample's measured q).
+      const JointMatrix plant_inertia = physical_.inertia(Arm::configure(sig.q));
+      if (const auto rp = model::singular_relative_determinant<n>(plant_inertia)) {
+        return Singularity{"the plant's inertia M(q; \u03b8d)", plant_inertia, *rp};
+      }
     }
     if (controller_.parameters().acceleration_source == control::AccelerationSource::kExact) {
       const JointMatrix loop = physical_.inertia(sig.law.configuration) - sig.law.acceleration_gain;

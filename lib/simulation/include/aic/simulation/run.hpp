@@ -14,6 +14,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "aic/simulation/closed_loop.hpp"
 #include "aic/simulation/rk4.hpp"
@@ -47,9 +48,14 @@ struct RunOptions {
   std::int64_t check_interval = 1024;  // steps between checks of the stop flag and progress
 };
 
-// Number of steps for a duration: the smallest N with N h ≥ duration (up to rounding).
+// Number of steps for a duration: the smallest N with N h ≥ duration (up to rounding). Checked
+// before the cast: none for a ratio that is not positive (or NaN), at most 2^62 for one too large
+// for the integer (the loader refuses more than 2^53 steps, scenario.cpp).
 inline std::int64_t step_count(double duration, double h) {
-  return static_cast<std::int64_t>(std::ceil(duration / h - 1e-9));
+  const double steps = std::ceil(duration / h - 1e-9);
+  if (!(steps > 0.0)) return 0;
+  if (!(steps < 0x1p62)) return std::int64_t{1} << 62;
+  return static_cast<std::int64_t>(steps);
 }
 
 struct RunResult {
@@ -113,11 +119,42 @@ class StageDerivative {
   explicit StageDerivative(LoopRef& loop) : loop_(loop) {}
   void operator()(double t, const typename Loop::State& y, typename Loop::State& dy) {
     if constexpr (requires { loop_.desired(t); }) {
-      loop_.derivative(t, desired(t), y, dy);
+      // The continuous loop: det Ĵ of every stage, against the step's start.
+      const double determinant = loop_.derivative(t, desired(t), y, dy);
+      if (model::opposite_signs(start_determinant_, determinant)) [[unlikely]] {
+        if (reference_ != nullptr && resolved(*reference_, y)) {
+          passage({start_determinant_, start_time_, determinant, t});
+        }
+      }
     } else {
       loop_.derivative(t, y, dy);
     }
   }
+
+  // The watch over det Ĵ. At every step's start the run loop shows det Ĵ there (`start`); a
+  // passage is a sign change (or a zero) from one step's start to the next, or, in the continuous
+  // loop, from the step's start to one of its stages: Ĵ went through a singular matrix between
+  // the two evaluations, where none fell. Only within a step that moved no joint by
+  // kResolvedJointStep or more: a larger move is no path the step resolved (a diverging run, whose
+  // stages jump by radians), and the divergence check reports it.
+  struct Passage {
+    double before, before_time, after, after_time;
+  };
+  // `s` the state at the step's start, `last` the one at the previous step's start.
+  void start(double determinant, double t, const typename Loop::State& s,
+             const typename Loop::State& last) {
+    if (model::opposite_signs(start_determinant_, determinant)) [[unlikely]] {
+      if (resolved(last, s)) passage({start_determinant_, start_time_, determinant, t});
+    }
+    start_determinant_ = determinant;
+    start_time_ = t;
+    reference_ = &s;
+  }
+  std::int64_t passages() const { return passages_; }
+  const Passage& first_passage() const { return first_passage_; }
+
+  static constexpr double kResolvedJointStep = 1.0;  // rad
+
   // dy = f(t, y) with the instant's signals.
   void evaluate(double t, const typename Loop::State& y, typename Loop::State& dy,
                 typename Loop::Signals& sig) {
@@ -137,10 +174,41 @@ class StageDerivative {
     return desired_;
   }
 
+  static bool resolved(const typename Loop::State& a, const typename Loop::State& b) {
+    constexpr int n = Loop::ArmModel::kJoints;
+    return ((a.template head<n>() - b.template head<n>()).cwiseAbs().array() < kResolvedJointStep)
+        .all();
+  }
+  void passage(const Passage& p) {
+    if (passages_ == 0) first_passage_ = p;
+    ++passages_;
+  }
+
   LoopRef& loop_;
+  double start_determinant_ = std::numeric_limits<double>::quiet_NaN();
+  double start_time_ = 0.0;
+  const typename Loop::State* reference_ = nullptr;  // the state at the step's start
+  std::int64_t passages_ = 0;
+  Passage first_passage_{};
   double time_ = std::numeric_limits<double>::quiet_NaN();
   path::PathSample desired_;
 };
+
+// The status message of a continuous run whose det Ĵ changed sign between two evaluations,
+// (before, at t0) and (after, at t1), in or after the step `step`; the trace ends at `end`.
+[[gnu::cold, gnu::noinline]] inline std::string passage_message(double before, double t0,
+                                                                double after, double t1,
+                                                                std::int64_t step, double end) {
+  std::ostringstream msg;
+  msg.precision(12);
+  msg << "the estimated Jacobian \u0134 = J(q; \u03b8\u0302k) passed through a singular matrix "
+         "between t = "
+      << t0 << " s and t = " << t1 << " s (step " << step << "): det \u0134 = " << before
+      << " at t = " << t0 << " s, " << after << " at t = " << t1
+      << " s; the law's torque is infinite in between (docs/model.md); the trace ends at t = "
+      << end << " s";
+  return msg.str();
+}
 
 // Loop: ClosedLoop<Arm> (const or not) or SampledLoop<Arm> (not const: it holds the torque).
 template <class LoopRef, RunObserver<std::remove_const_t<LoopRef>> Observer>
@@ -167,6 +235,13 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
       std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(kGrowthWindow / h)));
   State snapshot = state, older_snapshot = state;
   std::int64_t snapshot_step = 0, older_snapshot_step = 0;
+
+  // det Ĵ along the run (StageDerivative::see): the continuous loop ends `singular` at its first
+  // passage through a singular Ĵ, since the law's Ĵ⁻¹ went through infinity between two
+  // evaluations. A sampled controller holds Ĵ between samples and never evaluated the singular
+  // matrix: its passages are counted for the summary.
+  constexpr bool kContinuous =
+      std::is_same_v<std::remove_cvref_t<decltype(loop.continuous())>, Loop>;
 
   RunResult result;
   std::int64_t k = 0;
@@ -203,6 +278,7 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
       result.message = msg.str();
       break;
     }
+    f.start(sig.law.estimated_jacobian.determinant(), t, state, previous);
     if (k == next_sample) {
       observer.sample(state, sig);
       last_sampled = k;
@@ -211,6 +287,15 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
     summary.add_step(state, sig, h);
     previous = state;
     rk4.step_from(f, t, state, h, k1);
+    if (kContinuous && f.passages() != 0) [[unlikely]] {
+      // No step is taken across it: the trace ends at t, the step's start.
+      if (last_sampled != k) observer.sample(previous, sig);
+      state = previous;
+      const auto& at = f.first_passage();
+      result.status = RunStatus::kSingular;
+      result.message = passage_message(at.before, at.before_time, at.after, at.after_time, k, t);
+      break;
+    }
     if (!all_finite(state)) {
       int bad = 0;
       while (std::isfinite(state[bad])) ++bad;
@@ -257,6 +342,14 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   result.summary = summary.metrics(state, loop.continuous(), result.final_time,
                                    static_cast<double>(k), result.wall_time);
+  if constexpr (!kContinuous) {
+    result.summary.push_back({"singular_jacobian_passages",
+                              {static_cast<double>(f.passages())},
+                              true,
+                              "1",
+                              "sign changes of det J_hat between consecutive samples: the "
+                              "sampled controller stepped over a singular J_hat"});
+  }
   return result;
 }
 
