@@ -3,6 +3,7 @@
 # check the initial inertia matrices. The only component that links yaml-cpp and HDF5.
 add_library(aic_io
   src/scenario.cpp
+  src/validate.cpp
   src/trace_writer.cpp
   src/trace_reader.cpp)
 add_library(aic::io ALIAS aic_io)

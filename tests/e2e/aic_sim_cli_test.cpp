@@ -246,6 +246,21 @@ std::vector<BadCase> bad_cases() {
        {file("unreachable_start")},
        {"unreachable_start.yaml: arm.initial.task_position: [0.9, -0.9] is out of reach of the "
         "arm"}},
+      {"indefinite_initial_inertia_estimate",
+       {file("indefinite_initial_inertia_estimate")},
+       {"indefinite_initial_inertia_estimate.yaml:45:14: controller.initial_estimates.dynamic: "
+        "M̂0 = M(q; θ̂d(0)) is not positive definite for every q: planar2r needs θd3 > 0 and "
+        "θd1 θd3 − θd3² − θd2² > 0",
+        "got θd3 = 0.1 and θd1 θd3 − θd3² − θd2² = -0.012499999999999997 for θ̂d(0)"}},
+      {"sample_delay_too_long",
+       {file("sample_delay_too_long")},
+       {"sample_delay_too_long.yaml:49:17: controller.sample_delay: must be ≤ 1000000 samples",
+        "got 1000000000"}},
+      {"sample_period_longer_than_run",
+       {file("sample_period_longer_than_run")},
+       {"sample_period_longer_than_run.yaml:48:18: controller.sample_period: must be ≤ "
+        "simulation.duration = 20",
+        "got 1000"}},
       {"missing_file",
        {bad + "/no_such_scenario.yaml"},
        {"cannot open scenario file", "no_such_scenario.yaml"}},

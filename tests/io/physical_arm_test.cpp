@@ -215,8 +215,8 @@ TEST(PhysicalArm, RecordedDerivedValuesMustMatchThePhysicalOnes) {
       written, "w.yaml", {"arm.physical.link_masses=[23.902, 4.0]", "arm.physical.derived=null"}));
 }
 
-// M(q(0); θd) positive definite for a base-form arm. The edge is built at q2 = 0, where
-// cos q2 = 1 exactly: det M = θd1 θd3 − θd3² − θd2².
+// M(q; θd) positive definite for every q, for a base-form arm: the exact rule of planar2r,
+// θd3 > 0 and θd1 θd3 − θd3² − θd2² > 0, whatever q(0) is (joint_position [0.3, 0]).
 Text base_form(const std::string& dynamic) {
   Text t;
   t.lines.erase(t.lines.begin() + 1, t.lines.begin() + 6);
@@ -228,47 +228,72 @@ Text base_form(const std::string& dynamic) {
   return t;
 }
 
-TEST(PhysicalArm, TrueInertiaMatrixPositiveDefiniteAtTheEdge) {
-  // det = θd1 · 1 − 1 − 1 with θd2 = θd3 = 1: inside for θd1 > 2.
+constexpr const char* kRule =
+    "is not positive definite for every q: planar2r needs θd3 > 0 and θd1 θd3 − θd3² − θd2² > 0 "
+    "(the smallest det M over q), got ";
+
+TEST(PhysicalArm, TrueInertiaMatrixPositiveDefiniteForEveryQAtTheEdge) {
+  // θd1 θd3 − θd3² − θd2² = θd1 − 2 with θd2 = θd3 = 1: inside for θd1 > 2, on the edge at 2.
   EXPECT_TRUE(problems_of(base_form("[2.000000001, 1.0, 1.0, 38.465, 1.825]")).empty());
   EXPECT_EQ(problems_of(base_form("[2.0, 1.0, 1.0, 38.465, 1.825]")),
             (std::vector<std::string>{
-                "s.yaml:3:23: arm.dynamic_parameters: M(q(0); θd) at q(0) = [0.3, 0] rad = [[4, "
-                "2], [2, 1]] is not positive definite (M11 = 4, det = 0; both must be > 0): no "
-                "arm has such an inertia matrix (see the physical form, docs/model.md)"}));
+                "s.yaml:3:23: arm.dynamic_parameters: M(q; θd) " + std::string(kRule) +
+                "θd3 = 1 and θd1 θd3 − θd3² − θd2² = 0 for θd: the plant inverts M at every "
+                "instant, and no arm has such an inertia matrix (see the physical form, "
+                "docs/model.md)"}));
   const auto outside = problems_of(base_form("[1.999999999, 1.0, 1.0, 38.465, 1.825]"));
   ASSERT_EQ(outside.size(), 1u);
-  EXPECT_NE(outside[0].find("is not positive definite (M11 = 3.999999999, det = -1"),
+  EXPECT_NE(outside[0].find("got θd3 = 1 and θd1 θd3 − θd3² − θd2² = -1.0000000"),
             std::string::npos)
       << outside[0];
-  // A negative M11 with a positive determinant is caught too.
+  // A negative θd3 with a positive smallest determinant (M negative definite) is caught too.
   const auto negative = problems_of(base_form("[-4.0, 1.0, -1.0, 38.465, 1.825]"));
   ASSERT_EQ(negative.size(), 1u);
-  EXPECT_NE(negative[0].find("(M11 = -2, det = 2;"), std::string::npos) << negative[0];
+  EXPECT_NE(negative[0].find("got θd3 = -1 and θd1 θd3 − θd3² − θd2² = 2 for θd"),
+            std::string::npos)
+      << negative[0];
+  // The edge of θd3 itself: 0 is refused.
+  EXPECT_EQ(problems_of(base_form("[2.0, 0.0, 0.0, 38.465, 1.825]")).size(), 1u);
 }
 
-TEST(PhysicalArm, InitialEstimateInertiaMatrixPositiveDefiniteAtTheEdge) {
+TEST(PhysicalArm, InitialEstimateInertiaMatrixPositiveDefiniteForEveryQAtTheEdge) {
   const std::string key = "controller.initial_estimates.dynamic=";
-  EXPECT_TRUE(problems_of(base_form("[2.351, 0.084, 0.102, 38.465, 1.825]"),
-                          {key + "[2.000000001, 1.0, 1.0, 30.0, 1.0]"})
-                  .empty());
-  EXPECT_EQ(problems_of(base_form("[2.351, 0.084, 0.102, 38.465, 1.825]"),
-                        {key + "[2.0, 1.0, 1.0, 30.0, 1.0]"}),
+  const std::string arm = "[2.351, 0.084, 0.102, 38.465, 1.825]";
+  EXPECT_TRUE(problems_of(base_form(arm), {key + "[2.000000001, 1.0, 1.0, 30.0, 1.0]"}).empty());
+  EXPECT_EQ(problems_of(base_form(arm), {key + "[2.0, 1.0, 1.0, 30.0, 1.0]"}),
             (std::vector<std::string>{
                 "--set controller.initial_estimates.dynamic=[2.0, 1.0, 1.0, 30.0, 1.0]: "
-                "controller.initial_estimates.dynamic: M̂0 = M(q(0); θ̂d(0)) at q(0) = [0.3, 0] "
-                "rad = [[4, 2], [2, 1]] is not positive definite (M11 = 4, det = 0; both must be "
-                "> 0): the law inverts M̂0 (eqs. 17, 18) and it must be an arm's inertia matrix"}));
-  EXPECT_EQ(problems_of(base_form("[2.351, 0.084, 0.102, 38.465, 1.825]"),
-                        {key + "[1.999999999, 1.0, 1.0, 30.0, 1.0]"})
-                .size(),
-            1u);
-  // With a physical arm, q(0) comes from x(0) by the inverse kinematics with the derived θk.
-  const auto physical = problems_of(Text{}, {key + "[2.0, 0.15, -0.15, 30.0, 1.0]"});
-  ASSERT_EQ(physical.size(), 1u);
-  EXPECT_EQ(physical[0].rfind("--set " + key, 0), 0u) << physical[0];
-  EXPECT_NE(physical[0].find("at q(0) = [0, 1.5707963267948966] rad"), std::string::npos)
-      << physical[0];
+                "controller.initial_estimates.dynamic: M̂0 = M(q; θ̂d(0)) " +
+                std::string(kRule) +
+                "θd3 = 1 and θd1 θd3 − θd3² − θd2² = 0 for θ̂d(0): the law inverts M̂0 at every "
+                "step (eqs. 17, 18), so it must be an arm's inertia matrix at every q the run may "
+                "reach"}));
+  EXPECT_EQ(problems_of(base_form(arm), {key + "[1.999999999, 1.0, 1.0, 30.0, 1.0]"}).size(), 1u);
+  // Test 1 with θ̂d(0) = [0.2, 0.15, 0.1, 30, 1]: det M̂0 = 0.01 > 0 at q(0) (cos q2(0) = 0),
+  // which the check at q(0) passed; det M̂0 = 0.01 − 0.0225 cos² q2 vanishes at |cos q2| = 2/3.
+  const auto example = problems_of(Text{}, {key + "[0.2, 0.15, 0.1, 30, 1]"});
+  ASSERT_EQ(example.size(), 1u);
+  EXPECT_EQ(example[0].rfind("--set " + key, 0), 0u) << example[0];
+  EXPECT_NE(example[0].find("got θd3 = 0.1 and θd1 θd3 − θd3² − θd2² = -0.012499999999999997"),
+            std::string::npos)
+      << example[0];
+}
+
+// The horizontal arm has the same rule on its three parameters; a physical arm always passes
+// (its smallest determinant is a sum of positive terms, model/planar2r.hpp).
+TEST(PhysicalArm, HorizontalArmAndPhysicalFormUseTheSameRule) {
+  Text horizontal = base_form("[2.0, 1.0, 1.0]");
+  horizontal.lines.insert(horizontal.lines.begin() + 1, "  model: planar2r_horizontal");
+  const auto on = problems_of(horizontal, {"controller.adaptation.dynamic_gain=[1, 1, 1]",
+                                           "controller.initial_estimates.dynamic=[2.5, 1, 1]"});
+  ASSERT_EQ(on.size(), 1u) << ::testing::PrintToString(on);
+  EXPECT_NE(on[0].find("arm.dynamic_parameters: M(q; θd) is not positive definite for every q: "
+                       "planar2r_horizontal needs θd3 > 0"),
+            std::string::npos)
+      << on[0];
+  EXPECT_TRUE(problems_of(Text{}).empty());
+  // The smallest link inertias a physical arm may have still pass.
+  EXPECT_TRUE(problems_of(Text{}, {"arm.physical.link_inertias=[1e-9, 1e-9]"}).empty());
 }
 
 // Every shipped scenario still loads (their initial estimates included); the physical variants

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -406,6 +407,130 @@ TEST(ScenarioConditions, SampleDelayIsAWholeNonNegativeNumberOfSamplesAndNeedsAP
   expect_one_problem_containing({"controller.sample_delay=1"},
                                 {"controller.sample_delay: only allowed with "
                                  "controller.sample_period"});
+}
+
+// A sample period longer than the run never samples it after t = 0 (`sample_period: 1000`, a
+// rate written as a period, ran with 100 % saturation); 1e300 overflowed the decimation T_s / h.
+// The edges: T_s = duration is one sample, accepted; just above it and far above, refused.
+TEST(ScenarioConditions, SamplePeriodMustNotExceedTheDuration) {
+  EXPECT_TRUE(problems_of(Text{}.str(), {"controller.sample_period=20"}).empty());
+  expect_one_problem_containing({"controller.sample_period=20.0001"},
+                                {"--set controller.sample_period=20.0001: "
+                                 "controller.sample_period: must be ≤ simulation.duration = 20 (a "
+                                 "longer sample period never samples the run after t = 0; a rate "
+                                 "written as a period?), got 20.0001"});
+  expect_one_problem_containing(
+      {"controller.sample_period=1000"},
+      {"controller.sample_period: must be ≤ simulation.duration = 20", "got 1000"});
+  expect_one_problem_containing(
+      {"controller.sample_period=1e300"},
+      {"controller.sample_period: must be ≤ simulation.duration = 20", "got 1e+300"});
+  // A duration as huge as the period is refused for its step count instead.
+  expect_one_problem_containing(
+      {"controller.sample_period=1e300", "simulation.duration=1e300"},
+      {"simulation.time_step: simulation.duration / simulation.time_step = 1e+304 steps must be "
+       "≤ 2^53"});
+}
+
+// The step count, duration / time_step, is an integer of the run loop: at most 2^53 (just
+// inside, on, just outside), so that 1e300 s cannot overflow it.
+TEST(ScenarioConditions, StepCountIsAtMostTwoToThe53) {
+  // h = 1 s, so that the count is the duration, exactly.
+  const std::string h = "simulation.time_step=1";
+  EXPECT_TRUE(problems_of(Text{}.str(), {h, "simulation.duration=9007199254740991"}).empty());
+  EXPECT_TRUE(problems_of(Text{}.str(), {h, "simulation.duration=9007199254740992"}).empty());
+  expect_one_problem_containing(
+      {h, "simulation.duration=9007199254740994"},
+      {"--set simulation.time_step=1: simulation.time_step: simulation.duration / "
+       "simulation.time_step = 9.0072e+15 steps must be ≤ 2^53 = 9007199254740992 (the step "
+       "index counts in a 64-bit integer and times t = k h must be exact), got time_step 1 for "
+       "duration 9007199254740994"});
+  expect_one_problem_containing({"simulation.duration=1e300", "simulation.time_step=1e-300"},
+                                {"simulation.time_step: simulation.duration / "
+                                 "simulation.time_step = inf steps must be ≤ 2^53"});
+}
+
+// `sample_delay: 1000000000` allocated a pipeline of 16 GB (or died of std::bad_alloc). The
+// delay is fewer than the run's samples (20 s at 1 ms: 20000; 19999 inside, 20000 on the edge
+// and refused) and at most 10^6 whatever the run.
+TEST(ScenarioConditions, SampleDelayIsShorterThanTheRunAndBounded) {
+  const std::string period = "controller.sample_period=0.001";
+  EXPECT_TRUE(problems_of(Text{}.str(), {period, "controller.sample_delay=19999"}).empty());
+  expect_one_problem_containing(
+      {period, "controller.sample_delay=20000"},
+      {"--set controller.sample_delay=20000: controller.sample_delay: must be fewer than the "
+       "run's 20000 samples (simulation.duration 20 s at controller.sample_period 0.001 s): with "
+       "a delay of d samples the torque computed at t_k acts from t_{k+d}, so no torque computed "
+       "after t = 0 would ever act; got 20000"});
+  // A run that is not a whole number of samples has one more, partial, sample.
+  EXPECT_TRUE(
+      problems_of(Text{}.str(), {"simulation.duration=0.0025", period, "controller.sample_delay=2"})
+          .empty());
+  expect_one_problem_containing(
+      {"simulation.duration=0.0025", period, "controller.sample_delay=3"},
+      {"controller.sample_delay: must be fewer than the run's 3 samples"});
+  EXPECT_TRUE(problems_of(Text{}.str(),
+                          {"simulation.duration=2000", period, "controller.sample_delay=1000000"})
+                  .empty());
+  expect_one_problem_containing(
+      {"simulation.duration=2000", period, "controller.sample_delay=1000001"},
+      {"controller.sample_delay: must be ≤ 1000000 samples (a "
+       "computation delay longer than that has no physical meaning; "
+       "the delay pipeline holds d + 1 torques), got 1000001"});
+  expect_one_problem_containing(
+      {period, "controller.sample_delay=1000000000"},
+      {"controller.sample_delay: must be ≤ 1000000 samples", "got 1000000000"});
+}
+
+// The same rules without YAML: validate() on the parsed (or hand-built) structs names the key,
+// the values and the rule, and the loader's line is its message at the key's position.
+TEST(Validate, EveryRuleIsCallableWithoutYamlAndIsTheLoadersMessage) {
+  const Scenario good = parse_scenario(Text{}.str(), "s.yaml");
+  EXPECT_TRUE(validate(good).empty());
+  EXPECT_TRUE(validate(good.controller, good.arm.model, good.simulation).empty());
+  EXPECT_TRUE(validate(good.arm).empty());
+  EXPECT_TRUE(validate(good.simulation).empty());
+
+  Scenario s = good;
+  s.controller.derivative_gain = {1.5, 2000.0};  // condition (20): 1.5 ≤ M_d = 2
+  s.controller.initial_estimates.dynamic = {0.2, 0.15, 0.1, 30.0, 1.0};
+  s.controller.sample_period = 0.001;
+  s.controller.sample_delay = 20000;  // the run has 20000 samples
+  s.arm.dynamic_parameters = {2.0, 1.0, 1.0, 38.465, 1.825};
+  s.simulation.time_step = 30.0;  // longer than the run
+  const auto problems = validate(s);
+  std::vector<std::string> keys;
+  for (const auto& p : problems) keys.push_back(p.key);
+  EXPECT_EQ(keys,
+            (std::vector<std::string>{
+                "arm.dynamic_parameters", "controller.initial_estimates.dynamic",
+                "controller.derivative_gain", "simulation.time_step", "controller.sample_period"}))
+      << ::testing::PrintToString(keys);
+  EXPECT_EQ(problems[2].message,
+            "condition (20) min K_D > max M_d does not hold: min K_D = derivative_gain[0] = 1.5 "
+            "≤ max M_d = impedance.inertia[0] = 2");
+  EXPECT_EQ(problems[2].inputs, (std::vector<std::string>{"controller.derivative_gain",
+                                                          "controller.impedance.inertia"}));
+  // The loader reports the same message at the key's position.
+  const auto loaded = problems_of(Text{}.replace(19, "  derivative_gain: [1.5, 2000.0]"));
+  ASSERT_EQ(loaded.size(), 1u);
+  EXPECT_EQ(loaded[0], "s.yaml:19:20: controller.derivative_gain: " + problems[2].message);
+
+  // Just inside the delay's edge with a time step of the run's: the delay alone.
+  s = good;
+  s.controller.sample_period = 0.001;
+  s.controller.sample_delay = 19999;
+  EXPECT_TRUE(validate(s).empty());
+  s.controller.sample_delay = 20000;
+  ASSERT_EQ(validate(s).size(), 1u);
+  EXPECT_EQ(validate(s)[0].key, "controller.sample_delay");
+  s.controller.sample_delay = kMaxSampleDelay + 1;
+  s.simulation.duration = 2000.0;
+  ASSERT_EQ(validate(s).size(), 1u);
+  EXPECT_NE(validate(s)[0].message.find("must be ≤ 1000000 samples"), std::string::npos);
+  // A hand-built controller without any of the YAML's defaults: its lists are empty, and the
+  // rules that need them say nothing rather than reading past them.
+  EXPECT_TRUE(validate(Controller{}, ArmModel::planar2r, good.simulation).empty());
 }
 
 TEST(ScenarioConditions, WallNormalIsNormalisedAndMustBeNonZero) {

@@ -22,6 +22,7 @@
 #include "aic/model/planar2r_horizontal.hpp"
 #include "scenario_schema.hpp"
 #include "text.hpp"
+#include "validate_rules.hpp"
 
 namespace aic::io {
 
@@ -688,35 +689,6 @@ std::pair<std::vector<double>, std::vector<double>> derive_base_parameters(ArmMo
   return {theta_k, to_vector(model::Planar2R::dynamic_parameters(a))};
 }
 
-// Why M(q; θd) is not positive definite ("= [[..], [..]] is not positive definite (...)"), or
-// nothing when it is. Positive definite: M11 > 0 and det M > 0 (Sylvester's criterion).
-std::optional<std::string> not_positive_definite(ArmModel arm, const std::vector<double>& theta_d,
-                                                 const std::array<double, 2>& q) {
-  const auto k = model::Planar2R::configure({q[0], q[1]});
-  Eigen::Matrix2d m;
-  if (arm == ArmModel::planar2r_horizontal) {
-    m = model::Planar2RHorizontal::inertia(
-        k, model::Planar2RHorizontal::DynamicParameters(theta_d.data()));
-  } else {
-    m = model::Planar2R::inertia(k, model::Planar2R::DynamicParameters(theta_d.data()));
-  }
-  const double det = m.determinant();
-  if (m(0, 0) > 0.0 && det > 0.0) return std::nullopt;
-  return "= [[" + text::number(m(0, 0)) + ", " + text::number(m(0, 1)) + "], [" +
-         text::number(m(1, 0)) + ", " + text::number(m(1, 1)) +
-         "]] is not positive definite (M11 = " + text::number(m(0, 0)) +
-         ", det = " + text::number(det) + "; both must be > 0)";
-}
-
-std::optional<std::array<double, 2>> inverse_kinematics(const std::vector<double>& theta_k,
-                                                        const std::vector<double>& x, Elbow elbow) {
-  const auto q = model::Planar2R::inverse_kinematics(
-      {x.at(0), x.at(1)}, {theta_k.at(0), theta_k.at(1)},
-      elbow == Elbow::positive ? model::Elbow::kPositive : model::Elbow::kNegative);
-  if (!q) return std::nullopt;
-  return std::array<double, 2>{(*q)[0], (*q)[1]};
-}
-
 // ---- the semantic step: rules that relate several fields --------------------------------------
 
 class SemanticChecks {
@@ -870,55 +842,16 @@ class SemanticChecks {
     arm_parameters_derived_ = true;
   }
 
-  // M(q(0); θd) and M(q(0); θ̂d(0)) positive definite: the plant's inertia is (every physical arm
-  // has one), and the controller inverts M̂0 = M(q; θ̂d(0)) in eqs. (17)-(18). Only the initial
-  // estimate is checked: the adaptation may take θ̂d where M̂ is indefinite later (Test 2 does).
+  // M(q; θd) and M̂0 = M(q; θ̂d(0)) positive definite for every q (validate.cpp). A physical
+  // arm's θd is judged once derived; given with base parameters too, it is reported above.
   void inertia_matrices(const Scenario& s) {
-    if (!ok({"arm.model"})) return;
-    const std::optional<std::array<double, 2>> q0 = initial_joint_position(s);
-    if (!q0) return;
-    const std::string at = "at q(0) = " + text::list({(*q0)[0], (*q0)[1]}) + " rad";
-    const bool plant_given =
-        arm_parameters_derived_ ||
-        (reader_.present("arm.dynamic_parameters") && ok({"arm.dynamic_parameters"}));
-    if (plant_given && !s.arm.physical) {
-      if (auto why = not_positive_definite(s.arm.model, s.arm.dynamic_parameters, *q0)) {
-        add("arm.dynamic_parameters", "arm.dynamic_parameters",
-            "M(q(0); θd) " + at + " " + *why +
-                ": no arm has such an inertia matrix (see the physical form, docs/model.md)");
-      }
-    }
-    const char* estimate = "controller.initial_estimates.dynamic";
-    if (reader_.present(estimate) && ok({estimate})) {
-      if (auto why =
-              not_positive_definite(s.arm.model, s.controller.initial_estimates.dynamic, *q0)) {
-        add(estimate, estimate,
-            "M̂0 = M(q(0); θ̂d(0)) " + at + " " + *why +
-                ": the law inverts M̂0 (eqs. 17, 18) and it must be an arm's inertia matrix");
-      }
-    }
-  }
-
-  // q(0): the joint position, or the inverse kinematics of x(0) with the true θk; nothing when
-  // a key it needs failed or x(0) is out of reach (the run's check reports that).
-  std::optional<std::array<double, 2>> initial_joint_position(const Scenario& s) const {
-    const InitialState& init = s.arm.initial;
-    if (init.joint_position && ok({"arm.initial.joint_position"})) {
-      return std::array<double, 2>{(*init.joint_position)[0], (*init.joint_position)[1]};
-    }
-    const bool lengths = arm_parameters_derived_ || (reader_.present("arm.kinematic_parameters") &&
-                                                     ok({"arm.kinematic_parameters"}));
-    if (!init.task_position || !init.elbow || !lengths ||
-        !ok({"arm.initial.task_position", "arm.initial.elbow"})) {
-      return std::nullopt;
-    }
-    return inverse_kinematics(s.arm.kinematic_parameters, *init.task_position, *init.elbow);
+    if (arm_parameters_derived_ || !s.arm.physical) report(rules::plant_inertia(s.arm));
+    report(rules::initial_inertia(s.controller, s.arm.model));
   }
 
   bool arm_parameters_derived_ = false;
 
   void impedance(const Scenario& s) {
-    const Impedance& imp = s.controller.impedance;
     if (!reader_.present("controller.impedance")) return;
     const bool damping = reader_.present("controller.impedance.damping");
     const bool stiffness = reader_.present("controller.impedance.stiffness");
@@ -937,47 +870,10 @@ class SemanticChecks {
       parent_missing("controller.impedance", std::string("controller.impedance.") + absent,
                      std::string("required together with controller.impedance.") + given);
     }
-    if (imp.damping && imp.stiffness &&
-        ok({"controller.impedance.damping", "controller.impedance.stiffness",
-            "controller.impedance.inertia"})) {
-      // Condition (12): b_di ≥ sqrt(4 k_di m_di), a non-oscillating impedance filter.
-      std::string violations;
-      for (std::size_t i = 0; i < imp.inertia.size(); ++i) {
-        const double b = (*imp.damping)[i];
-        const double k = (*imp.stiffness)[i];
-        const double m = imp.inertia[i];
-        const double bound = std::sqrt(4.0 * k * m);
-        if (!(b >= bound)) {
-          const std::string idx = "[" + std::to_string(i) + "]";
-          violations += (violations.empty() ? "" : "; ") + std::string("b_d") + idx + " = " +
-                        text::number(b) + " < sqrt(4 k_d" + idx + " m_d" + idx + ") = sqrt(4 · " +
-                        text::number(k) + " · " + text::number(m) + ") = " + text::number(bound);
-        }
-      }
-      if (!violations.empty()) {
-        add("controller.impedance.damping", "controller.impedance.damping",
-            "condition (12) b_d,i ≥ sqrt(4 k_d,i m_d,i) does not hold: " + violations);
-      }
-    }
+    report(rules::condition_12(s.controller));
   }
 
-  void derivative_gain(const Controller& c) {
-    // Condition (20): min_i K_D,i > max_i M_d,i.
-    if (!reader_.present("controller.derivative_gain") ||
-        !reader_.present("controller.impedance.inertia") ||
-        !ok({"controller.derivative_gain", "controller.impedance.inertia"})) {
-      return;
-    }
-    const auto kd = std::min_element(c.derivative_gain.begin(), c.derivative_gain.end());
-    const auto md = std::max_element(c.impedance.inertia.begin(), c.impedance.inertia.end());
-    if (!(*kd > *md)) {
-      add("controller.derivative_gain", "controller.derivative_gain",
-          "condition (20) min K_D > max M_d does not hold: min K_D = derivative_gain[" +
-              std::to_string(kd - c.derivative_gain.begin()) + "] = " + text::number(*kd) +
-              " ≤ max M_d = impedance.inertia[" + std::to_string(md - c.impedance.inertia.begin()) +
-              "] = " + text::number(*md));
-    }
-  }
+  void derivative_gain(const Controller& c) { report(rules::condition_20(c)); }
 
   void acceleration(const Controller& c) {
     if (!reader_.present("controller.acceleration_source") ||
@@ -994,17 +890,7 @@ class SemanticChecks {
     }
   }
 
-  void simulation(const Simulation& s) {
-    if (!reader_.present("simulation.duration") || !reader_.present("simulation.time_step") ||
-        !ok({"simulation.duration", "simulation.time_step"})) {
-      return;
-    }
-    if (!(s.time_step <= s.duration)) {
-      add("simulation.time_step", "simulation.time_step",
-          "must be ≤ simulation.duration = " + text::number(s.duration) + ", got " +
-              text::number(s.time_step));
-    }
-  }
+  void simulation(const Simulation& s) { report(rules::steps(s)); }
 
   // Sensors sample at T_s; a noise on a differenced velocity has no meaning.
   void sensors(const Sensors& sn) {
@@ -1019,14 +905,8 @@ class SemanticChecks {
     }
   }
 
-  static std::string steps_text(double ratio) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", ratio);
-    return buf;
-  }
-
-  // The digital controller's keys: T_s = N h with N whole, the delay only with T_s, and the
-  // filtered acceleration (a sampled controller cannot know q̈).
+  // The digital controller's keys: the delay only with T_s; the rules of T_s and the delay are
+  // validate.cpp's.
   void sampling(const Controller& c, const Simulation& s) {
     const std::string period = "controller.sample_period";
     const std::string delay = "controller.sample_delay";
@@ -1034,23 +914,7 @@ class SemanticChecks {
       if (reader_.present(delay)) add(delay, delay, "only allowed with " + period);
       return;
     }
-    if (!ok({"controller.sample_period"}) || !c.sample_period) return;
-    if (reader_.present("controller.acceleration_source") &&
-        ok({"controller.acceleration_source"}) &&
-        c.acceleration_source != AccelerationSource::filtered) {
-      add(period, period,
-          "needs controller.acceleration_source filtered: a sampled controller cannot measure "
-          "the plant's joint acceleration");
-    }
-    if (!reader_.present("simulation.time_step") || !ok({"simulation.time_step"})) return;
-    const double ratio = *c.sample_period / s.time_step;
-    const double whole = std::round(ratio);
-    if (!(whole >= 1.0) || std::abs(ratio - whole) > 1e-9 * whole) {
-      add(period, period,
-          "must be a whole multiple of simulation.time_step = " + text::number(s.time_step) +
-              ", got " + text::number(*c.sample_period) + " (" + steps_text(ratio) +
-              " time steps)");
-    }
+    report(rules::sampling(c, s));
   }
 
   // The scale of the Tanh(P)D potential means nothing for PD.
@@ -1063,105 +927,35 @@ class SemanticChecks {
     add(path, path, "only allowed with controller.potential tanh_pd");
   }
 
-  // Bounds of the projection: both or neither of a pair, lower ≤ upper element by element, and
-  // the initial estimate within them (the projected law keeps θ̂ in the box it starts in).
+  // Bounds of the projection: both or neither of a pair here; lower ≤ upper and the initial
+  // estimate within them in validate.cpp.
   void robust_adaptation(const Controller& c) {
-    const RobustAdaptation& ra = c.robust_adaptation;
-    bounds("dynamic", ra.dynamic_lower_bound, ra.dynamic_upper_bound, c.initial_estimates.dynamic);
-    bounds("kinematic", ra.kinematic_lower_bound, ra.kinematic_upper_bound,
-           c.initial_estimates.kinematic);
-  }
-
-  // The σ-modification is a decay of rate σ Γ_i that the update of the estimates must resolve
-  // (docs/robust-adaptation.md): forward Euler once a sample needs σ Γ_i T_s < 2, the
-  // continuous loop's RK4 σ Γ_i h < 2.7853 (RK4's stability limit on the negative real axis).
-  // On or beyond the limit the leakage alone makes the estimate oscillate with a growing
-  // amplitude, whatever else the law does.
-  void leakage(const Controller& c, const Simulation& s) {
-    const RobustAdaptation& ra = c.robust_adaptation;
-    leakage_rate("dynamic", ra.dynamic_leakage, c.adaptation.dynamic_gain, c, s);
-    leakage_rate("kinematic", ra.kinematic_leakage, c.adaptation.kinematic_gain, c, s);
-  }
-
-  void leakage_rate(const std::string& which, const std::optional<double>& sigma,
-                    const std::vector<double>& gain, const Controller& c, const Simulation& s) {
-    const std::string path = "controller.robust_adaptation." + which + "_leakage";
-    const std::string gain_path = "controller.adaptation." + which + "_gain";
-    if (!reader_.present(path) || !sigma || !(*sigma > 0.0) ||
-        !ok({path.c_str(), gain_path.c_str(), "simulation.time_step",
-             "controller.sample_period"})) {
-      return;
-    }
-    const bool sampled = c.sample_period.has_value();
-    const double step = sampled ? *c.sample_period : s.time_step;
-    const double limit = sampled ? 2.0 : kRk4StabilityLimit;
-    std::size_t worst = 0;
-    for (std::size_t i = 1; i < gain.size(); ++i)
-      if (gain[i] > gain[worst]) worst = i;
-    if (gain.empty() || !(*sigma * gain[worst] * step >= limit)) return;
-    const std::string idx = "[" + std::to_string(worst) + "]";
-    const std::string symbol = sampled ? "T_s" : "h";
-    const std::string sub = which == "dynamic" ? "d" : "k";
-    const std::string estimate = "θ̂" + sub;
-    add(path, path,
-        "σ_" + sub + " Γ_" + sub + idx + " " + symbol + " = " +
-            text::number(*sigma * gain[worst] * step) + " must be < " + text::number(limit) +
-            (sampled ? " (forward Euler of the sampled controller, T_s = controller.sample_period)"
-                     : " (RK4 at h = simulation.time_step)") +
-            ": the leakage alone would make the estimate " + estimate + idx +
-            " oscillate with a growing amplitude (" + gain_path + idx + " = " +
-            text::number(gain[worst]) + "); take " + which + "_leakage < " +
-            text::number(limit / (gain[worst] * step)));
-  }
-
-  // |1 − x + x²/2 − x³/6 + x⁴/24| = 1 at x = 2.785293563405282...: RK4 on y' = −λ y decays for
-  // 0 < λh below it.
-  static constexpr double kRk4StabilityLimit = 2.785293563405282;
-
-  void bounds(const std::string& which, const std::optional<std::vector<double>>& lower,
-              const std::optional<std::vector<double>>& upper, const std::vector<double>& initial) {
-    const std::string section = "controller.robust_adaptation";
-    const std::string lower_path = section + "." + which + "_lower_bound";
-    const std::string upper_path = section + "." + which + "_upper_bound";
-    const bool has_lower = reader_.present(lower_path);
-    const bool has_upper = reader_.present(upper_path);
-    if (has_lower != has_upper) {
-      parent_missing(section, has_lower ? upper_path : lower_path,
-                     "required together with " + (has_lower ? lower_path : upper_path));
-      return;
-    }
-    if (!has_lower || !lower || !upper || !ok({lower_path.c_str(), upper_path.c_str()})) return;
-    std::string violations;
-    for (std::size_t i = 0; i < lower->size(); ++i) {
-      if ((*lower)[i] > (*upper)[i]) {
-        const std::string idx = "[" + std::to_string(i) + "]";
-        violations += (violations.empty() ? "" : "; ") + std::string("lower") + idx + " = " +
-                      text::number((*lower)[i]) + " > upper" + idx + " = " +
-                      text::number((*upper)[i]);
+    for (const std::string which : {"dynamic", "kinematic"}) {
+      const std::string section = "controller.robust_adaptation";
+      const std::string lower_path = section + "." + which + "_lower_bound";
+      const std::string upper_path = section + "." + which + "_upper_bound";
+      const bool has_lower = reader_.present(lower_path);
+      const bool has_upper = reader_.present(upper_path);
+      if (has_lower != has_upper) {
+        parent_missing(section, has_lower ? upper_path : lower_path,
+                       "required together with " + (has_lower ? lower_path : upper_path));
       }
     }
-    if (!violations.empty()) {
-      add(lower_path, lower_path, "must not exceed " + upper_path + ": " + violations);
-      return;
-    }
-    const std::string initial_path = "controller.initial_estimates." + which;
-    if (!reader_.present(initial_path) || !ok({initial_path.c_str()}) ||
-        initial.size() != lower->size()) {
-      return;
-    }
-    std::string outside;
-    for (std::size_t i = 0; i < initial.size(); ++i) {
-      if (!(initial[i] >= (*lower)[i] && initial[i] <= (*upper)[i])) {
-        const std::string idx = "[" + std::to_string(i) + "]";
-        outside += (outside.empty() ? "" : "; ") + which + idx + " = " + text::number(initial[i]) +
-                   " outside [" + text::number((*lower)[i]) + ", " + text::number((*upper)[i]) +
-                   "]";
+    report(rules::projection(c));
+  }
+
+  // The σ-modification's stability limit (validate.cpp).
+  void leakage(const Controller& c, const Simulation& s) { report(rules::leakage(c, s)); }
+
+  // The problems of a rule of validate.cpp, at their keys, except those computed from a key
+  // that failed to read (already reported, and its value is no value).
+  void report(const std::vector<Problem>& found) {
+    for (const Problem& p : found) {
+      if (std::any_of(p.inputs.begin(), p.inputs.end(),
+                      [&](const std::string& key) { return reader_.failed(key); })) {
+        continue;
       }
-    }
-    if (!outside.empty()) {
-      add(initial_path, initial_path,
-          "must lie within the projection bounds of " + section + " (" + which + "_lower_bound, " +
-              which + "_upper_bound): " + outside);
+      add(p.key, p.key, p.message);
     }
   }
 

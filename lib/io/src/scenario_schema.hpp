@@ -236,7 +236,8 @@ void describe(A& a, Arm& arm) {
                   Check::none,
                   Presence::conditional,
                   {},
-                  one_form});
+                  "exactly one form: kinematic_parameters with dynamic_parameters, or physical; "
+                  "M(q; θd) positive definite for every q (θd3 > 0, θd1 θd3 − θd3² − θd2² > 0)"});
   }
   a.section("physical", Presence::optional,
             "the arm's physical description, from which θk and θd are derived (docs/model.md); "
@@ -347,7 +348,14 @@ template <class A>
 void describe(A& a, InitialEstimates& e) {
   a.vector("kinematic", e.kinematic, Dim::kinematic,
            Spec{"θ̂k(0)", "m", "initial kinematic estimate", Check::positive});
-  a.vector("dynamic", e.dynamic, Dim::dynamic, Spec{"θ̂d(0)", "", "initial dynamic estimate"});
+  a.vector("dynamic", e.dynamic, Dim::dynamic,
+           Spec{"θ̂d(0)",
+                "",
+                "initial dynamic estimate",
+                Check::none,
+                Presence::required,
+                {},
+                "M(q; θ̂d(0)) positive definite for every q (θd3 > 0, θd1 θd3 − θd3² − θd2² > 0)"});
 }
 
 template <class A>
@@ -421,11 +429,13 @@ void describe(A& a, Controller& c) {
                "sample period of the digital controller: its law is evaluated on the samples at "
                "t_k = k T_s, its states advance once a sample, its torque is held in between",
                Check::positive, Presence::optional, "absent: the continuous controller",
-               "a whole multiple of simulation.time_step; needs acceleration_source filtered"});
+               "a whole multiple of simulation.time_step, ≤ simulation.duration; needs "
+               "acceleration_source filtered"});
   a.value("sample_delay", c.sample_delay,
           Spec{"d", "samples",
                "computation delay: the torque computed at t_k is applied from t_{k+d} (integer)",
-               Check::nonnegative, Presence::optional, "0", "only with sample_period"});
+               Check::nonnegative, Presence::optional, "0",
+               "only with sample_period; fewer than the run's samples and ≤ 1000000"});
   a.value("tanh_scale", c.tanh_scale,
           Spec{"s", "m",
                "scale of the Tanh(P)D potential: ∇U_P = K_P s tanh(ξ̃/s), "
@@ -475,7 +485,7 @@ void describe(A& a, Simulation& s) {
                Check::positive,
                Presence::required,
                {},
-               "time_step ≤ duration"});
+               "time_step ≤ duration; at most 2^53 steps (duration / time_step)"});
 }
 
 template <class A>

@@ -265,6 +265,37 @@ struct Scenario {
   bool operator==(const Scenario&) const = default;
 };
 
+// ---- the rules that relate several values, callable without YAML -----------------------------
+
+// One problem of a set of parameters: the key it is about, dotted as the loader names it
+// ("controller.derivative_gain"), and what is wrong, with the values and the rule
+// ("condition (20) min K_D > max M_d does not hold: ..."). `inputs` are the keys the rule read;
+// the loader reports the problem only when none of them failed to read, and prefixes
+// "FILE:LINE:COL: key: " to the message.
+struct Problem {
+  std::string key;
+  std::string message;
+  std::vector<std::string> inputs;
+  bool operator==(const Problem&) const = default;
+};
+
+// The most steps a run may take (2^53: every step index is then exact as a double) and the
+// longest computation delay, in samples (the delay pipeline holds d + 1 torques).
+inline constexpr double kMaxSteps = 9007199254740992.0;
+inline constexpr int kMaxSampleDelay = 1000000;
+
+// The arm: M(q; θd) positive definite for every q (the plant inverts it at every instant).
+std::vector<Problem> validate(const Arm& arm);
+// The integration: h ≤ duration, at most kMaxSteps steps.
+std::vector<Problem> validate(const Simulation& simulation);
+// The controller, for an arm model and an integration: conditions (12) and (20), M̂0 positive
+// definite for every q, the sampled controller's period and delay, the projection bounds and the
+// leakage's stability limit. The rules of which keys go together are the loader's.
+std::vector<Problem> validate(const Controller& controller, ArmModel model,
+                              const Simulation& simulation);
+// All of the above, in the order the loader reports them.
+std::vector<Problem> validate(const Scenario& scenario);
+
 // Reads, applies the overrides to, and validates a scenario file. Overrides are
 // "dotted.key=VALUE" with VALUE parsed as YAML; they may add keys the file lacks.
 // Throws ConfigError listing every problem found.

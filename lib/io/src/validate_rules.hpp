@@ -1,0 +1,31 @@
+// The rules that relate several values of a scenario, one function each: validate() (scenario.hpp)
+// composes them, and the loader calls each where it checks that part of the file, keeping its
+// messages in the order they always came. Every function judges the values only; which keys were
+// given is the loader's business (a Problem's inputs say which keys it was computed from).
+#pragma once
+
+#include <vector>
+
+#include "aic/io/scenario.hpp"
+
+namespace aic::io::rules {
+
+// M(q; θd) positive definite for every q, by the arm model's exact check.
+std::vector<Problem> plant_inertia(const Arm& arm);
+// M̂0 = M(q; θ̂d(0)) positive definite for every q.
+std::vector<Problem> initial_inertia(const Controller& c, ArmModel model);
+// Condition (12): b_d,i ≥ sqrt(4 k_d,i m_d,i).
+std::vector<Problem> condition_12(const Controller& c);
+// Condition (20): min K_D > max M_d.
+std::vector<Problem> condition_20(const Controller& c);
+// h ≤ duration, and at most 2^53 steps.
+std::vector<Problem> steps(const Simulation& s);
+// T_s: filtered acceleration, ≤ duration, a whole multiple of h; the delay shorter than the run
+// and at most kMaxSampleDelay.
+std::vector<Problem> sampling(const Controller& c, const Simulation& s);
+// The projection bounds: lower ≤ upper, the initial estimate within them.
+std::vector<Problem> projection(const Controller& c);
+// The σ-modification resolved by the update of the estimates.
+std::vector<Problem> leakage(const Controller& c, const Simulation& s);
+
+}  // namespace aic::io::rules
