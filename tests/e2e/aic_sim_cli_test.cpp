@@ -358,22 +358,44 @@ TEST(AicSimErrors, SingularExactAccelerationLoopEndsTheRunSingularWithItsTime) {
   const auto dir = temp_dir("singular-loop");
   const auto out = (dir / "out.h5").string();
   const auto r = run({config("configs/paper/test1_ideal.yaml"), "-o", out, "--quiet", "--set",
-                      "controller.adaptation.dynamic_gain=[200000.0, 0.007, 0.8, 200.0, 1.5]",
+                      "controller.adaptation.dynamic_gain=[1000000.0, 0.007, 0.8, 200.0, 1.5]",
                       "--set", "simulation.duration=2"},
                      dir);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("aic-sim: run singular: M \u2212 M\u0302 + M\u0302\u2080 of the "
-                       "exact-acceleration loop is singular at t = 0.7"),
+                       "exact-acceleration loop is singular at t = 0.0029 s"),
             std::string::npos)
       << r.err;
   const aic::io::TraceFile f(out);
   EXPECT_EQ(f.attribute("status"), "singular");
   const auto t = f.read("/time");
   ASSERT_GE(t.shape.at(0), 2u);
-  EXPECT_GT(t.values.back(), 0.7);
-  EXPECT_LT(t.values.back(), 0.8);
+  EXPECT_NEAR(t.values.back(), 0.0029, 1e-12);
   for (const char* name : {"/joint/position", "/joint/velocity", "/estimate/dynamic"})
     for (double v : f.read(name).values) EXPECT_TRUE(std::isfinite(v)) << name;
+}
+
+// With Γ_d1 = 2·10⁵ the arm swings through the stretched posture (det Ĵ from −1.4e-4 to +4.3e-6)
+// in the step from t = 0.3331 s, with Ĵ regular at both ends: the run ends there, singular.
+// Before the sign of det Ĵ was watched it stepped over the passage and went on until
+// M − M̂ + M̂0 became singular at t = 0.7522 s.
+TEST(AicSimErrors, PassageThroughASingularJacobianWithinAStepEndsTheRunSingular) {
+  const auto dir = temp_dir("singular-passage");
+  const auto out = (dir / "out.h5").string();
+  const auto r = run({config("configs/paper/test1_ideal.yaml"), "-o", out, "--quiet", "--set",
+                      "controller.adaptation.dynamic_gain=[200000.0, 0.007, 0.8, 200.0, 1.5]",
+                      "--set", "simulation.duration=2"},
+                     dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("aic-sim: run singular: the estimated Jacobian \u0134 = J(q; "
+                       "\u03b8\u0302k) passed through a singular matrix between t = 0.3331 s and "
+                       "t = 0.3332 s (step 3331)"),
+            std::string::npos)
+      << r.err;
+  const aic::io::TraceFile f(out);
+  EXPECT_EQ(f.attribute("status"), "singular");
+  const auto t = f.read("/time");
+  EXPECT_NEAR(t.values.back(), 0.3331, 1e-12);
 }
 
 TEST(AicSimErrors, InterruptLeavesAReadableTraceSayingInterrupted) {

@@ -450,13 +450,13 @@ class SingularAndPhysicalTraceFigures(unittest.TestCase):
         from aic_tools import plot_trace
         cls.pt = plot_trace
         cls.folder = common.scratch("plot-singular")
-        # A huge Γ_d1 drives M − M̂ + M̂0 of the exact-acceleration loop singular at t ≈ 0.75 s.
+        # A huge Γ_d1 drives M − M̂ + M̂0 of the exact-acceleration loop singular at t = 0.0029 s.
         cls.singular = os.path.join(cls.folder, "singular.h5")
         done = common.run([common.aic_sim(), os.path.join(common.SOURCE_DIR, "configs", "paper",
                                                           "test1_ideal.yaml"),
                            "-o", cls.singular, "--quiet", "--set", "simulation.duration=1",
                            "--set",
-                           "controller.adaptation.dynamic_gain=[200000.0, 0.007, 0.8, 200.0, 1.5]"])
+                           "controller.adaptation.dynamic_gain=[1000000.0, 0.007, 0.8, 200.0, 1.5]"])
         if done.returncode != 1:
             raise RuntimeError(f"the run did not end singular: {done.stderr}")
         cls.physical = simulate(cls.folder, os.path.join(common.SOURCE_DIR, "configs", "paper",

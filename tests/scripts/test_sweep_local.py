@@ -213,7 +213,7 @@ set:
   output.content: summary
 parameters:
   controller.adaptation.dynamic_gain:
-    values: [[2.0, 0.00007, 0.008, 2.0, 0.015], [200000.0, 0.007, 0.8, 200.0, 1.5]]
+    values: [[2.0, 0.00007, 0.008, 2.0, 0.015], [1000000.0, 0.007, 0.8, 200.0, 1.5]]
 """)
         done = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out, "-j", "2"],
                           env={"AIC_SIM": common.aic_sim()})
@@ -221,7 +221,7 @@ parameters:
         _, rows = common.read_table(os.path.join(out, "results.csv"))
         self.assertEqual([r["status"] for r in rows], ["completed", "singular"])
         self.assertEqual(rows[1]["exit_code"], "1")
-        self.assertIn("of the exact-acceleration loop is singular at t = 0.7",
+        self.assertIn("of the exact-acceleration loop is singular at t = 0.0029",
                       rows[1]["status_message"])
         self.assertIn("aic-sweep: 2/2 done, 0 diverged, 1 singular, 0 failed, 0 running, 0 left",
                       done.stderr)
