@@ -531,6 +531,18 @@ TEST(Validate, EveryRuleIsCallableWithoutYamlAndIsTheLoadersMessage) {
   // A hand-built controller without any of the YAML's defaults: its lists are empty, and the
   // rules that need them say nothing rather than reading past them.
   EXPECT_TRUE(validate(Controller{}, ArmModel::planar2r, good.simulation).empty());
+  Sensors sensors;
+  sensors.velocity_noise = 0.01;
+  EXPECT_TRUE(validate(sensors).empty());
+  sensors.joint_velocity = VelocitySensor::difference;
+  ASSERT_EQ(validate(sensors).size(), 1u);
+  EXPECT_EQ(validate(sensors)[0].key, "sensors.velocity_noise");
+  EXPECT_EQ(
+      problems_of(Text{}.str(),
+                  {"controller.sample_period=0.001", "sensors.joint_velocity=difference",
+                   "sensors.velocity_noise=0.01"}),
+      (std::vector<std::string>{"--set sensors.velocity_noise=0.01: sensors.velocity_noise: " +
+                                validate(sensors)[0].message}));
 }
 
 TEST(ScenarioConditions, WallNormalIsNormalisedAndMustBeNonZero) {

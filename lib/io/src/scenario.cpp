@@ -898,11 +898,7 @@ class SemanticChecks {
       add("sensors", "sensors",
           "only allowed with controller.sample_period (sensors sample at T_s)");
     }
-    if (reader_.present("sensors.velocity_noise") && sn.joint_velocity &&
-        *sn.joint_velocity == VelocitySensor::difference) {
-      add("sensors.velocity_noise", "sensors.velocity_noise",
-          "only allowed with sensors.joint_velocity measured");
-    }
+    report(rules::sensors(sn));
   }
 
   // The digital controller's keys: the delay only with T_s; the rules of T_s and the delay are

@@ -305,6 +305,16 @@ std::vector<Problem> sampling(const Controller& c, const Simulation& s) {
   return out;
 }
 
+std::vector<Problem> sensors(const Sensors& s) {
+  std::vector<Problem> out;
+  if (s.velocity_noise && s.joint_velocity && *s.joint_velocity == VelocitySensor::difference) {
+    out.push_back({"sensors.velocity_noise",
+                   "only allowed with sensors.joint_velocity measured",
+                   {"sensors.velocity_noise", "sensors.joint_velocity"}});
+  }
+  return out;
+}
+
 // Bounds of the projection: lower ≤ upper element by element, and the initial estimate within
 // them (the projected law keeps θ̂ in the box it starts in). That both or neither of a pair is
 // given is the loader's rule.
@@ -360,6 +370,10 @@ std::vector<Problem> validate(const Controller& controller, ArmModel model,
   return out;
 }
 
+std::vector<Problem> validate(const Sensors& sensors) {
+  return rules::sensors(sensors);
+}
+
 std::vector<Problem> validate(const Scenario& scenario) {
   std::vector<Problem> out = rules::plant_inertia(scenario.arm);
   append(out, rules::initial_inertia(scenario.controller, scenario.arm.model));
@@ -367,6 +381,7 @@ std::vector<Problem> validate(const Scenario& scenario) {
   append(out, rules::condition_20(scenario.controller));
   append(out, rules::steps(scenario.simulation));
   append(out, rules::sampling(scenario.controller, scenario.simulation));
+  append(out, rules::sensors(scenario.sensors));
   append(out, rules::projection(scenario.controller));
   append(out, rules::leakage(scenario.controller, scenario.simulation));
   return out;

@@ -25,6 +25,8 @@ std::vector<Problem> steps(const Simulation& s);
 std::vector<Problem> sampling(const Controller& c, const Simulation& s);
 // The projection bounds: lower ≤ upper, the initial estimate within them.
 std::vector<Problem> projection(const Controller& c);
+// A velocity noise only on a measured velocity (a differenced one has none of its own).
+std::vector<Problem> sensors(const Sensors& s);
 // The σ-modification resolved by the update of the estimates.
 std::vector<Problem> leakage(const Controller& c, const Simulation& s);
 

@@ -293,6 +293,8 @@ std::vector<Problem> validate(const Simulation& simulation);
 // leakage's stability limit. The rules of which keys go together are the loader's.
 std::vector<Problem> validate(const Controller& controller, ArmModel model,
                               const Simulation& simulation);
+// The sensors: a velocity noise only on a measured velocity.
+std::vector<Problem> validate(const Sensors& sensors);
 // All of the above, in the order the loader reports them.
 std::vector<Problem> validate(const Scenario& scenario);
 
