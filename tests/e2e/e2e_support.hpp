@@ -60,8 +60,9 @@ inline fs::path temp_dir(const std::string& name) {
   return d;
 }
 
-inline Result run(const std::vector<std::string>& args, const fs::path& dir) {
-  std::string cmd = quote(AIC_SIM);
+// `command` (already quoted) with `args`, its output in files of `dir`.
+inline Result run_shell(std::string cmd, const std::vector<std::string>& args,
+                        const fs::path& dir) {
   for (const auto& a : args) cmd += " " + quote(a);
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
   cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
@@ -71,6 +72,10 @@ inline Result run(const std::vector<std::string>& args, const fs::path& dir) {
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
+}
+
+inline Result run(const std::vector<std::string>& args, const fs::path& dir) {
+  return run_shell(quote(AIC_SIM), args, dir);
 }
 
 inline std::string config(const std::string& relative) {
@@ -82,16 +87,7 @@ inline std::string config(const std::string& relative) {
 inline Result run_with_memory_limit(const std::string& program,
                                     const std::vector<std::string>& args, const fs::path& dir,
                                     long kib) {
-  std::string cmd = "ulimit -v " + std::to_string(kib) + " && exec " + quote(program);
-  for (const auto& a : args) cmd += " " + quote(a);
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  return run_shell("ulimit -v " + std::to_string(kib) + " && exec " + quote(program), args, dir);
 }
 
 // A memory limit that a program starts under but that `big_scenario` does not fit in.
