@@ -356,6 +356,62 @@ class TraceFigureContents(unittest.TestCase):
         return [child for ax in figure.axes for child in ax.child_axes
                 if child.get_label() == "steady state"]
 
+    def test_every_figure_draws_the_columns_of_its_datasets(self):
+        """Each curve is its dataset's column, read here with h5py, on the axes and with the label
+        that name it: a figure that plotted another column, another dataset or the columns in
+        another order fails (the PNGs of TraceFigures would not show it)."""
+        import h5py
+        import numpy
+        names = ("time", "error/impedance", "error/tracking", "task/position", "task/desired",
+                 "estimate/kinematic", "estimate/dynamic", "contact/force",
+                 "control/torque_command", "control/torque", "lyapunov/V")
+        with h5py.File(self.ring, "r") as f:
+            data = {name: numpy.asarray(f[name][()], dtype=float) for name in names}
+        t = data["time"]
+        for name in names[1:-1]:  # columns that differ, or a swap could not show
+            columns = data[name].T
+            for i in range(1, len(columns)):
+                self.assertFalse(numpy.array_equal(columns[0], columns[i]), name)
+
+        def assert_curve(ax, x, y, label, figure):
+            for line in ax.get_lines():
+                if ((label is None or line.get_label() == label)
+                        and numpy.array_equal(numpy.asarray(line.get_xdata(), dtype=float), x)
+                        and numpy.array_equal(numpy.asarray(line.get_ydata(), dtype=float), y)):
+                    return
+            self.fail(f"{figure}: no curve {label or '(unlabelled)'} drawing these data on its "
+                      f"axes (curves: {[line.get_label() for line in ax.get_lines()]})")
+
+        axes = self.main_axes(self.figure(self.ring, "errors"))
+        for i in range(2):
+            assert_curve(axes[2 * i], t, data["error/impedance"][:, i], None, "errors")
+            assert_curve(axes[2 * i + 1], t, data["error/tracking"][:, i], None, "errors")
+        ax = self.main_axes(self.figure(self.ring, "path"))[0]
+        x, desired = data["task/position"], data["task/desired"]
+        assert_curve(ax, x[:, 0], x[:, 1], "end effector $x$", "path")
+        assert_curve(ax, desired[:, 0], desired[:, 1], "desired $x_d$", "path")
+        ax = self.main_axes(self.figure(self.ring, "kinematic_estimates"))[0]
+        for i in range(2):
+            assert_curve(ax, t, data["estimate/kinematic"][:, i],
+                         f"$\\hat{{\\theta}}_{{k{i + 1}}}$", "kinematic_estimates")
+        axes = self.main_axes(self.figure(self.ring, "dynamic_estimates"))
+        for i in range(5):
+            assert_curve(axes[i], t, data["estimate/dynamic"][:, i],
+                         f"$\\hat{{\\theta}}_{{d{i + 1}}}$", "dynamic_estimates")
+        ax = self.main_axes(self.figure(self.ring, "contact_force"))[0]
+        force = data["contact/force"]
+        for i in range(2):
+            assert_curve(ax, t, force[:, i], f"$f_{{e{i + 1}}}$", "contact_force")
+        assert_curve(ax, t, numpy.linalg.norm(force, axis=1), "$\\|f_e\\|$", "contact_force")
+        axes = self.main_axes(self.figure(self.ring, "torques"))
+        for i in range(2):
+            assert_curve(axes[i], t, data["control/torque_command"][:, i],
+                         f"commanded $\\tau_{i + 1}$, eq. (16)", "torques")
+            assert_curve(axes[i], t, data["control/torque"][:, i], f"applied $\\tau_{i + 1}$",
+                         "torques")
+        ax = self.main_axes(self.figure(self.ring, "lyapunov"))[0]
+        assert_curve(ax, t, data["lyapunov/V"].reshape(-1), None, "lyapunov")
+
     def test_units_are_typeset(self):
         self.assertEqual(self.pt.typeset_units("N m s^2/rad"), "N\u00b7m\u00b7s$^{2}$/rad")
         self.assertEqual(self.pt.typeset_units("rad/s^2"), "rad/s$^{2}$")
