@@ -33,6 +33,49 @@ class ReadTraceTest : public ::testing::Test {
   testing::TempDir dir_;
 };
 
+// Found by tests/fuzz/fuzz_trace: a dataset whose chunks were never written reads as its fill
+// value, so a file of a few KB could declare 2^29 rows and have read_trace allocate gigabytes
+// before the row count was compared with /time. Every value declared must be stored (at most
+// 1032 values' bytes per stored byte, deflate's limit), and rows x columns must be addressable.
+TEST_F(ReadTraceTest, RefusesADatasetThatDeclaresMoreValuesThanTheFileStores) {
+  const std::string file = write(make_trace(5));
+  {
+    H5::H5File h5(file, H5F_ACC_RDWR);
+    H5::DSetCreatPropList chunked;
+    const hsize_t chunk[2] = {64, 1};
+    chunked.setChunk(2, chunk);
+    const hsize_t huge[2] = {hsize_t{1} << 29, 1};
+    (void)h5.createDataSet("/a", H5::PredType::IEEE_F32LE, H5::DataSpace(2, huge), chunked);
+  }
+  EXPECT_EQ(error_of(file), file +
+                                ": dataset /a declares 536870912 values but the file stores 0 "
+                                "bytes of them (a damaged file)");
+  {
+    H5::H5File h5(file, H5F_ACC_RDWR);
+    h5.unlink("/a");
+    H5::DSetCreatPropList chunked;
+    const hsize_t chunk[2] = {64, 4};
+    chunked.setChunk(2, chunk);
+    const hsize_t past_addressing[2] = {hsize_t{1} << 62, 4};
+    (void)h5.createDataSet("/b", H5::PredType::IEEE_F64LE, H5::DataSpace(2, past_addressing),
+                           chunked);
+  }
+  EXPECT_EQ(error_of(file), file + ": dataset /b declares more values than can be addressed");
+  {
+    H5::H5File h5(file, H5F_ACC_RDWR);
+    h5.unlink("/b");
+    H5::Group summary = h5.openGroup("/summary");
+    H5::DSetCreatPropList chunked;
+    const hsize_t chunk = 64;
+    chunked.setChunk(1, &chunk);
+    const hsize_t huge = hsize_t{1} << 29;
+    (void)summary.createDataSet("big", H5::PredType::IEEE_F64LE, H5::DataSpace(1, &huge), chunked);
+  }
+  EXPECT_EQ(error_of(file), file +
+                                ": dataset /summary/big declares 536870912 values but the "
+                                "file stores 0 bytes of them (a damaged file)");
+}
+
 TEST_F(ReadTraceTest, ReadsAttributesTimeAndTraceDatasetsSortedByPath) {
   TraceSpec spec = make_trace(11);
   spec.status = "diverged";

@@ -725,5 +725,54 @@ TEST(TraceReader, ReadsAttributesDatasetsAndShapes) {
   EXPECT_THROW(open_trace(file.string() + ".absent"), IoError);
 }
 
+// Found by tests/fuzz/fuzz_trace: a file of a few KB declaring a dataset of 2^29 float32 values
+// whose chunks were never written (they read as the fill value) made read() allocate 4 GiB.
+// Every value declared must be stored (at most 1032 values' bytes per stored byte, deflate's
+// limit); just inside that, a chunk written as zeros and deflated, it reads.
+TEST(TraceReader, RefusesADatasetThatDeclaresMoreValuesThanTheFileStores) {
+  const fs::path file = fresh_folder("reader-unwritten") / "run.h5";
+  {
+    H5::H5File f(file.string(), H5F_ACC_TRUNC);
+    (void)f.createGroup("/a");
+    H5::DSetCreatPropList chunked;
+    const hsize_t chunk = 64;
+    chunked.setChunk(1, &chunk);
+    const hsize_t huge = hsize_t{1} << 29;
+    (void)f.createDataSet("/a/c", H5::PredType::IEEE_F32LE, H5::DataSpace(1, &huge), chunked);
+    const hsize_t past_addressing[2] = {hsize_t{1} << 62, 4};
+    H5::DSetCreatPropList chunked2;
+    const hsize_t chunk2[2] = {64, 4};
+    chunked2.setChunk(2, chunk2);
+    (void)f.createDataSet("/a/d", H5::PredType::IEEE_F64LE, H5::DataSpace(2, past_addressing),
+                          chunked2);
+    H5::DSetCreatPropList deflated;
+    const hsize_t block = 1 << 16;
+    deflated.setChunk(1, &block);
+    deflated.setDeflate(9);
+    const H5::DataSet zeros =
+        f.createDataSet("/a/zeros", H5::PredType::IEEE_F64LE, H5::DataSpace(1, &block), deflated);
+    const std::vector<double> values(block, 0.0);
+    zeros.write(values.data(), H5::PredType::NATIVE_DOUBLE);
+  }
+  const TraceFile trace = open_trace(file);
+  try {
+    (void)trace.read("/a/c");
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()), "trace '" + file.string() +
+                                         "': dataset '/a/c' declares 536870912 values but the "
+                                         "file stores 0 bytes of them (a damaged file)");
+  }
+  try {
+    (void)trace.read("/a/d");
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()), "trace '" + file.string() +
+                                         "': dataset '/a/d' declares more values than can be "
+                                         "addressed");
+  }
+  EXPECT_EQ(trace.read("/a/zeros").values, std::vector<double>(1 << 16, 0.0));
+}
+
 }  // namespace
 }  // namespace aic::io

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "aic/compare/error.hpp"
@@ -77,6 +78,27 @@ TraceAttributes read_attributes(const H5::H5File& h5, const std::string& file) {
   return attributes;
 }
 
+// The values a dataset declares must be stored in the file: one whose chunks were never written
+// reads as its fill value, so that a few bytes of a damaged file could declare terabytes to be
+// read into memory. Deflate packs at most 1032 bytes into one, the most the filters of an aic
+// trace achieve; rows * columns must not overflow either.
+void check_stored(const H5::DataSet& dataset, const std::string& path, const std::string& file,
+                  hsize_t rows, hsize_t columns) {
+  constexpr hsize_t kLargestDeflateRatio = 1032;
+  const hsize_t largest = std::numeric_limits<hsize_t>::max();
+  const hsize_t value_size = std::max<hsize_t>(1, dataset.getDataType().getSize());
+  if (columns != 0 && rows > largest / columns / value_size) {
+    throw Error(file + ": dataset " + path + " declares more values than can be addressed");
+  }
+  const hsize_t bytes = rows * columns * value_size;
+  const hsize_t stored = dataset.getStorageSize();
+  if (bytes / kLargestDeflateRatio > stored) {
+    throw Error(file + ": dataset " + path + " declares " + std::to_string(rows * columns) +
+                " values but the file stores " + std::to_string(stored) +
+                " bytes of them (a damaged file)");
+  }
+}
+
 TraceDataset read_dataset(const H5::DataSet& dataset, const std::string& path,
                           const std::string& file) {
   const H5T_class_t type_class = dataset.getTypeClass();
@@ -91,6 +113,7 @@ TraceDataset read_dataset(const H5::DataSet& dataset, const std::string& path,
   }
   hsize_t dims[2] = {0, 1};
   space.getSimpleExtentDims(dims);
+  check_stored(dataset, path, file, dims[0], dims[1]);
   TraceDataset result;
   result.path = path;
   result.rows = static_cast<std::size_t>(dims[0]);
@@ -133,7 +156,7 @@ void collect(const H5::Group& group, const std::string& prefix, const std::strin
 }
 
 // The /summary group's numeric datasets of rank 0 or 1; anything else there is skipped.
-std::vector<SummaryMetric> read_summary(const H5::H5File& h5) {
+std::vector<SummaryMetric> read_summary(const H5::H5File& h5, const std::string& file) {
   std::vector<SummaryMetric> out;
   if (!h5.nameExists("summary") || h5.childObjType("summary") != H5O_TYPE_GROUP) return out;
   const H5::Group group = h5.openGroup("summary");
@@ -148,6 +171,7 @@ std::vector<SummaryMetric> read_summary(const H5::H5File& h5) {
     if (rank > 1) continue;
     hsize_t size = 1;
     if (rank == 1) space.getSimpleExtentDims(&size);
+    check_stored(dataset, "/summary/" + name, file, size, 1);
     SummaryMetric metric;
     metric.name = name;
     metric.values.resize(static_cast<std::size_t>(size));
@@ -255,7 +279,7 @@ TraceFile read_trace(const std::string& file) {
     std::sort(datasets.begin(), datasets.end(),
               [](const TraceDataset& a, const TraceDataset& b) { return a.path < b.path; });
     trace.datasets = std::move(datasets);
-    trace.summary = read_summary(h5);
+    trace.summary = read_summary(h5, file);
   } catch (const H5::Exception& e) {
     throw Error(file + ": cannot read the HDF5 file: " + hdf5_reason(e));
   }

@@ -2,6 +2,7 @@
 #include <H5DSpublic.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "aic/io/trace.hpp"
 #include "hdf5_util.hpp"
@@ -114,9 +115,29 @@ DatasetData TraceFile::read(const std::string& path) const {
     const int rank = space.getSimpleExtentNdims();
     std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
     if (rank > 0) space.getSimpleExtentDims(dims.data());
+    // The values declared must be stored in the file: a dataset whose chunks were never written
+    // reads as its fill value, so a few bytes of a damaged file could declare terabytes. Deflate
+    // packs at most 1032 bytes into one, the most the filters of an aic trace achieve.
+    const hsize_t value_size = std::max<hsize_t>(1, dataset.getDataType().getSize());
+    const hsize_t largest =
+        std::numeric_limits<hsize_t>::max() / std::max<hsize_t>(sizeof(double), value_size);
+    hsize_t count = 1;
+    for (const hsize_t d : dims) {
+      if (d != 0 && count > largest / d) {
+        throw IoError("trace '" + path_.string() + "': dataset '" + path +
+                      "' declares more values than can be addressed");
+      }
+      count *= d;
+    }
+    const hsize_t stored = dataset.getStorageSize();
+    if (count * value_size / 1032 > stored) {
+      throw IoError("trace '" + path_.string() + "': dataset '" + path + "' declares " +
+                    std::to_string(count) + " values but the file stores " +
+                    std::to_string(stored) + " bytes of them (a damaged file)");
+    }
     DatasetData data;
     data.shape.assign(dims.begin(), dims.end());
-    data.values.resize(static_cast<std::size_t>(space.getSimpleExtentNpoints()));
+    data.values.resize(static_cast<std::size_t>(count));
     if (!data.values.empty()) dataset.read(data.values.data(), H5::PredType::NATIVE_DOUBLE);
     if (dataset.attrExists("units")) data.units = hdf5::read_string_attribute(dataset, "units");
     if (dataset.attrExists("description")) {
