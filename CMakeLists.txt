@@ -13,9 +13,21 @@ option(AIC_BUILD_TESTS "Build the test suite" ON)
 option(AIC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(AIC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AIC_SANITIZE_THREAD "Build with ThreadSanitizer (not with AIC_SANITIZE)" OFF)
+option(AIC_BUILD_FUZZERS
+       "Build the libFuzzer targets of tests/fuzz, everything with ASan+UBSan (clang only)" OFF)
 if(AIC_SANITIZE AND AIC_SANITIZE_THREAD)
   message(FATAL_ERROR "AIC_SANITIZE and AIC_SANITIZE_THREAD exclude each other: "
                       "ThreadSanitizer cannot run beside AddressSanitizer; use two build trees")
+endif()
+if(AIC_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AIC_BUILD_FUZZERS needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure a separate build tree with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  if(AIC_SANITIZE OR AIC_SANITIZE_THREAD)
+    message(FATAL_ERROR "AIC_BUILD_FUZZERS instruments with ASan+UBSan itself: leave "
+                        "AIC_SANITIZE and AIC_SANITIZE_THREAD off")
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -60,6 +72,13 @@ elseif(AIC_SANITIZE_THREAD)
     -Wno-error=maybe-uninitialized -Wno-tsan)
   target_link_options(aic_sanitizers INTERFACE -fsanitize=thread)
   target_compile_definitions(aic_sanitizers INTERFACE AIC_NO_FLATTEN)
+elseif(AIC_BUILD_FUZZERS)
+  # Every library the fuzz targets link is instrumented for ASan+UBSan and carries libFuzzer's
+  # coverage counters (fuzzer-no-link); the targets themselves link libFuzzer (tests/fuzz).
+  target_compile_options(aic_sanitizers INTERFACE
+    -fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(aic_sanitizers INTERFACE -fsanitize=address,undefined)
+  target_compile_definitions(aic_sanitizers INTERFACE AIC_NO_FLATTEN)
 endif()
 
 include(GNUInstallDirs)
@@ -71,6 +90,11 @@ if(AIC_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(AIC_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(AIC_BUILD_BENCHMARKS)

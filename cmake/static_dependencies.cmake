@@ -21,7 +21,7 @@ endfunction()
 
 # The programs carry the C++ runtime as well (apps/CMakeLists.txt), except in the sanitizer
 # builds, whose runtimes replace the allocator that libstdc++ would bring.
-if(AIC_STATIC_DEPENDENCIES AND NOT AIC_SANITIZE AND NOT AIC_SANITIZE_THREAD)
+if(AIC_STATIC_DEPENDENCIES AND NOT AIC_SANITIZE AND NOT AIC_SANITIZE_THREAD AND NOT AIC_BUILD_FUZZERS)
   set(AIC_STATIC_RUNTIME ON)
 else()
   set(AIC_STATIC_RUNTIME OFF)

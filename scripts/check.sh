@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing (Debian 12, as root), builds, runs every test, then
 # builds again with AddressSanitizer and UndefinedBehaviorSanitizer and runs every test once more,
-# then builds with ThreadSanitizer and runs the tests that run threads.
+# then builds with ThreadSanitizer and runs the tests that run threads, then builds the libFuzzer
+# targets with clang and runs each for a bounded time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -30,3 +31,14 @@ cmake --build build-tsan -j"$jobs" --target aic-sim aic-batch e2e_tests io_tests
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
   ctest --test-dir build-tsan --output-on-failure -j"$jobs" \
   -R '^(AicBatch|TraceWriter|AicSimCli|OutputFaults)\.'
+
+echo "== libFuzzer targets (clang, ASan + UBSan), each for a bounded time"
+# The scenario loader, the --set overrides, aic-batch's points file and the trace readers
+# (tests/fuzz): a clang build tree of their own, only the targets and the libraries they link.
+# Each fuzz.* test runs its target for AIC_FUZZ_SECONDS (30 s) from the seeds and fails on a
+# crash, leak, undefined behaviour, escaped exception or an input slower than 10 s; the input is
+# written to build-fuzz/tests/fuzz/artifacts/.
+cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DAIC_BUILD_FUZZERS=ON -DAIC_BUILD_TESTS=OFF -DAIC_BUILD_BENCHMARKS=OFF
+cmake --build build-fuzz -j"$jobs" --target fuzzers
+ctest --test-dir build-fuzz --output-on-failure -L fuzz -j"$jobs"

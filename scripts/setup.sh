@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs, from Debian 12's own packages, everything aic needs to build, test and plot.
-# Run as root (or with sudo). Packages already present are left as they are.
+# Run as root (or with sudo). Packages already present are left as they are. clang builds the
+# fuzz targets; libclang-rt-dev holds its libFuzzer and sanitizer runtimes, which clang only
+# recommends (through libclang-common-14-dev), so --no-install-recommends would leave them out.
 set -euo pipefail
 
 packages=(
@@ -9,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   python3 python3-h5py python3-numpy python3-matplotlib python3-yaml
   python3-xarray python3-h5netcdf dpkg-dev file
+  clang libclang-rt-dev
 )
 if [[ "${AIC_WITH_SLURM:-1}" == 1 ]]; then
   packages+=(slurm-wlm munge)

@@ -42,7 +42,7 @@ class TraceObserver {
         duration_(duration),
         time_series_(time_series),
         sampled_(sampled) {}
-  void sample(const Loop::State& s, const Loop::Signals& sig) {
+  void sample(const typename Loop::State& s, const typename Loop::Signals& sig) {
     if (time_series_) simulation::fill_trace_row<Arm>(loop_, s, sig, writer_.next_row(), sampled_);
   }
   void progress(double t) {

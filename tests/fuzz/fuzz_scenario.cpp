@@ -1,0 +1,33 @@
+// Fuzz target: the scenario loader on YAML text (aic-sim FILE reads a file the same way). Every
+// input either loads or is rejected with a ConfigError; a loaded scenario must also survive its
+// own round trip (to_yaml, then loading that), which --print-config and aic-batch --resolve rely
+// on.
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string_view>
+
+#include "aic/io/scenario.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  aic::io::Scenario scenario;
+  try {
+    scenario = aic::io::parse_scenario(text, "fuzz.yaml");
+  } catch (const aic::io::ConfigError&) {
+    return 0;
+  }
+  const std::string resolved = aic::io::to_yaml(scenario);
+  try {
+    if (!(aic::io::parse_scenario(resolved, "resolved.yaml") == scenario)) {
+      std::fprintf(stderr, "the resolved scenario reads back differently:\n%s\n", resolved.c_str());
+      std::abort();
+    }
+  } catch (const aic::io::ConfigError& e) {
+    std::fprintf(stderr, "the resolved scenario does not load: %s\n%s\n", e.what(),
+                 resolved.c_str());
+    std::abort();
+  }
+  return 0;
+}
