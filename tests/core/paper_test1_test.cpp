@@ -63,7 +63,10 @@ TEST(PaperTest1, Claim2KinematicEstimatesConvergeToTheTrueLinkLengths) {
 TEST(PaperTest1, Claim2DynamicEstimatesStayBoundedAwayFromTheTrueValues) {
   MaxAfter obs{15.0};
   const auto& r = test1_result(obs);
-  EXPECT_LT(obs.max_dynamic_estimate, 250.0);  // 118.6 is the largest |θ̂d,i| seen
+  // The largest |θ̂d,i| seen: 118.606 (θ̂d1 at t = 0.024 s), a peak that scales with Γ_d (Γ_d
+  // halved: 60.3, doubled: 235.3). ±2 %: builds move the estimates by about 1e-9 relative
+  // (tests/golden/tolerances.yaml), so only a change of the adaptation moves it this far.
+  EXPECT_NEAR(obs.max_dynamic_estimate, 118.606, 0.02 * 118.606);
   // They settle to values that depend on θ̂d(0), not to θd: θ̂d4 ends near 30, not 38.465.
   EXPECT_GT(std::fabs(metric(r, "final_dynamic_estimate", 3) - 38.465), 1.0);
 }

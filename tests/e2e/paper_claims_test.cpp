@@ -66,7 +66,9 @@ TEST(PaperTest1EndToEnd, Claim2KinematicEstimatesConvergeAndDynamicOnesStayBound
   const auto d = f.read("/estimate/dynamic").values;
   double largest = 0.0;
   for (double v : d) largest = std::max(largest, std::fabs(v));
-  EXPECT_LT(largest, 250.0);  // measured 118.6 (θ̂d1 during the first second)
+  // Measured 118.606 (θ̂d1 at t = 0.024 s), a peak that scales with Γ_d (halved: 60.3, doubled:
+  // 235.3). ±2 %: builds move the estimates by about 1e-9 relative (tests/golden/tolerances.yaml).
+  EXPECT_NEAR(largest, 118.606, 0.02 * 118.606);
   // Settled, not converged to θd: the last second moves θ̂d4 by less than 1 % while it stays
   // more than 5 N m away from the true 38.465 N m.
   const auto th4 = column(f.read("/estimate/dynamic"), 3);
@@ -105,10 +107,15 @@ TEST(PaperTest2EndToEnd, Claim4EndEffectorFollowsTheRingAndTheForceIsContinuous)
 
 TEST(PaperTest2EndToEnd, Claim5EstimatesStayBounded) {
   const auto& f = test2();
-  for (const char* d : {"/estimate/kinematic", "/estimate/dynamic"}) {
+  // The largest |θ̂| seen, measured: θ̂d1 = 1451.25 at t = 0.174 s (Γ_d1 = 30000; with Γ_d1
+  // doubled the run completes with 2061.6, with all of Γ_d doubled it diverges) and θ̂k1 = 0.7469 m
+  // at t = 0.414 s.
+  // ±2 %: builds move the estimates by about 1e-9 relative (tests/golden/tolerances.yaml).
+  for (const auto& [d, measured] :
+       {std::pair{"/estimate/kinematic", 0.74689}, std::pair{"/estimate/dynamic", 1451.25}}) {
     double largest = 0.0;
     for (double v : f.read(d).values) largest = std::max(largest, std::fabs(v));
-    EXPECT_LT(largest, 3000.0) << d;  // measured 1451 (θ̂d1 in the first second, Γ_d1 = 30000)
+    EXPECT_NEAR(largest, measured, 0.02 * measured) << d;
   }
   EXPECT_LT(summary(f, "kinematic_estimate_error_norm"), 0.02);  // measured 0.0118 m
 }
