@@ -61,7 +61,8 @@ inline constexpr long long kSupportedFormatVersion = 2;
 /// missing or unreadable, is not HDF5, has no `format` attribute equal to "aic-trace", has an
 /// unsupported format_version, has no /time or a /time that is empty, not finite or not strictly
 /// increasing, or has a trace dataset that is not numeric, not 1-D or 2-D, or whose row count is
-/// not the length of /time.
+/// not the length of /time, or a dataset (/summary's too) that declares more values than the
+/// file stores (more than 1032 bytes of values per stored byte, deflate's limit).
 [[nodiscard]] TraceFile read_trace(const std::string& file);
 
 /// Turns off HDF5's automatic printing of its error stack for the whole process; read_trace

@@ -234,7 +234,9 @@ class TraceFile {
   // dimension scales other than /time (column labels, the links of /time in each group) are
   // left out, as aic-compare leaves them out.
   std::vector<std::string> datasets() const;
-  // Any float dataset as float64, with its shape and units/description attributes.
+  // Any float dataset as float64, with its shape and units/description attributes. Throws
+  // IoError for a dataset that declares more values than the file stores (more than 1032 bytes
+  // of values per stored byte, deflate's limit: unwritten chunks of a damaged file).
   DatasetData read(const std::string& path) const;
 
  private:
