@@ -30,7 +30,8 @@ add_custom_target(fuzz_trace_seeds DEPENDS ${trace_seed_dir}/rows4.h5)
 
 # fuzz_NAME.cpp, its libraries and its seed folders (read recursively by libFuzzer).
 set(fuzz_scenario_libraries aic::io)
-set(fuzz_scenario_seeds ${PROJECT_SOURCE_DIR}/configs ${PROJECT_SOURCE_DIR}/tests/e2e/bad)
+set(fuzz_scenario_seeds ${PROJECT_SOURCE_DIR}/configs ${PROJECT_SOURCE_DIR}/tests/e2e/bad
+  ${CMAKE_CURRENT_SOURCE_DIR}/corpus/scenario)
 set(fuzz_set_libraries aic::io)
 set(fuzz_set_seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/set)
 set(fuzz_points_libraries aic::runner)

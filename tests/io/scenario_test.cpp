@@ -253,6 +253,22 @@ TEST(ScenarioLoading, YamlSyntaxErrorHasLineAndColumn) {
                                       "found"}));
 }
 
+// Found by tests/fuzz/fuzz_scenario: a document starting with a stray ',' made yaml-cpp 0.7's
+// LoadAll loop forever, adding a node each time (aic-sim hung and its memory grew). Just inside:
+// a ',' in a flow list or a plain scalar loads; on: a document that is ',' alone, first or after
+// others; a second document is still "one document expected".
+TEST(ScenarioLoading, AStrayCommaIsASyntaxErrorNotAnEndlessLoad) {
+  EXPECT_EQ(problems_of(","),
+            (std::vector<std::string>{"s.yaml:1:1: YAML syntax error: unexpected ','"}));
+  EXPECT_EQ(problems_of("arm: 1\n---\n, x\n"),
+            (std::vector<std::string>{"s.yaml:3:1: YAML syntax error: unexpected ','"}));
+  EXPECT_EQ(problems_of("arm: [1, 2]\n---\n- 1\n"),
+            (std::vector<std::string>{"s.yaml: expected one YAML document, got 2"}));
+  EXPECT_EQ(problems_of("a\n,\n"),
+            (std::vector<std::string>{"s.yaml:1:1: expected a map of sections (arm, environment, "
+                                      "path, controller, simulation, output), got 'a ,'"}));
+}
+
 TEST(ScenarioLoading, DocumentThatIsNotAMapIsAnError) {
   EXPECT_EQ(problems_of("- 1\n"),
             (std::vector<std::string>{"s.yaml:1:1: expected a map of sections (arm, environment, "

@@ -1,5 +1,6 @@
 #include "aic/io/scenario.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/LU>
@@ -1274,15 +1275,55 @@ Scenario parse_tree(YAML::Node root, Provenance& provenance,
   return scenario;
 }
 
+// Counts the documents of a YAML stream. YAML::LoadAll of yaml-cpp 0.7 (Debian 12's) never ends
+// on a document that starts with a stray ',': its parser leaves the token where it is and reports
+// the same empty document again, forever, one more node each time (jbeder/yaml-cpp#1040). A
+// document that starts where the previous one started is that case, and an error here.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  explicit DocumentCounter(const std::string& text) : text_(text) {}
+  std::size_t count() const { return count_; }
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (count_ > 0 && mark.pos == start_.pos) {
+      const std::size_t at = static_cast<std::size_t>(mark.pos);
+      throw YAML::ParserException(
+          mark, at < text_.size() ? "unexpected '" + text_.substr(at, 1) + "'" : "no progress");
+    }
+    start_ = mark;
+    ++count_;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+ private:
+  const std::string& text_;
+  std::size_t count_ = 0;
+  YAML::Mark start_;
+};
+
 YAML::Node load_yaml(std::string_view text, const std::string& source) {
   try {
-    std::vector<YAML::Node> documents = YAML::LoadAll(std::string(text));
-    if (documents.empty()) return YAML::Node();
-    if (documents.size() > 1) {
-      throw ConfigError(
-          {source + ": expected one YAML document, got " + std::to_string(documents.size())});
+    const std::string copy(text);
+    std::istringstream stream(copy);
+    YAML::Parser parser(stream);
+    DocumentCounter documents(copy);
+    while (parser.HandleNextDocument(documents)) {
     }
-    return documents.front();
+    if (documents.count() == 0) return YAML::Node();
+    if (documents.count() > 1) {
+      throw ConfigError(
+          {source + ": expected one YAML document, got " + std::to_string(documents.count())});
+    }
+    return YAML::Load(copy);
   } catch (const YAML::Exception& e) {
     std::string where = source;
     if (!e.mark.is_null()) {
