@@ -186,15 +186,16 @@ class SampledLoop {
 
   // The discrete state besides the controller block s_k of the state vector.
   struct Discrete {
-    Discrete(const SensorParameters<Arm>& p, double period, const model::Plant<Arm>& plant,
+    Discrete(const SensorParameters<Arm>& parameters, double period, const model::Plant<Arm>& plant,
              std::int64_t delay)
-        : sensors(p, period, plant), pipeline(static_cast<std::size_t>(delay + 1)) {
-      reset(p, period, plant);
+        : sensors(parameters, period, plant), pipeline(static_cast<std::size_t>(delay + 1)) {
+      reset(parameters, period, plant);
     }
     // The initial value, in place: the delay line keeps its size (no allocation). The law and
     // the sample are written whole by the first sample, before anything reads them.
-    void reset(const SensorParameters<Arm>& p, double period, const model::Plant<Arm>& plant) {
-      sensors = Sensors<Arm>(p, period, plant);
+    void reset(const SensorParameters<Arm>& parameters, double period,
+               const model::Plant<Arm>& plant) {
+      sensors = Sensors<Arm>(parameters, period, plant);
       for (auto& c : pipeline) c.setZero();
       head = 0;
       started = false;
