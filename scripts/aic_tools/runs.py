@@ -109,7 +109,7 @@ def remove_abandoned_temporaries(path):
         if not entry.startswith(prefix):
             continue
         digits, at, entry_host = entry[len(prefix):].partition("@")
-        if at and "." in digits:  # PATH.tmp-<pid>.<tid>@<host>: a thread of aic-batch
+        if "." in digits:  # PATH.tmp-<pid>.<tid>[@<host>]: a thread of aic-batch (result.json)
             digits, _, tid = digits.partition(".")
             if not tid.isdigit() or len(tid) > 9:
                 continue

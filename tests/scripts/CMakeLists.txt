@@ -35,6 +35,8 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} test_sweep_faults.py FullDisk -v TIMEOUT 180)
   aic_script_test(scripts.sweep_killed_with_sigkill_resumes_to_the_same_table
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_faults.KilledSweep TIMEOUT 300)
+  aic_script_test(scripts.sweep_resume_removes_a_killed_threads_result_json_temporary
+    COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_faults.AbandonedTemporaries TIMEOUT 60)
   aic_script_test(scripts.sweep_slurm_array_table_equals_local_table
     COMMAND ${AIC_PYTHON} test_sweep_slurm.py -v TIMEOUT 300 LABELS slurm)
   # One local cluster per machine: never two of these at once within a ctest run.

@@ -205,6 +205,28 @@ def wait_gone(pids, timeout=120):
             time.sleep(0.05)
 
 
+class AbandonedTemporaries(unittest.TestCase):
+    """aic-batch writes a point's result.json through `result.json.tmp-<pid>.<tid>` (no host):
+    a sweep killed while one is open leaves it, and the resume must remove it, whatever the
+    form, while a live process's file is left alone."""
+
+    def test_a_dead_threads_result_json_temporary_is_removed_a_live_ones_kept(self):
+        from aic_tools import runs
+        folder = common.scratch("abandoned")
+        ended = subprocess.Popen(["true"])
+        ended.wait()
+        path = os.path.join(folder, "result.json")
+        dead = [f"{path}.tmp-{ended.pid}.{ended.pid + 1}",
+                f"{path}.tmp-{ended.pid}.{ended.pid + 1}@{runs.host_name()}",
+                f"{path}.tmp-{ended.pid}"]
+        live = [f"{path}.tmp-{os.getppid()}.{os.getppid()}", f"{path}.tmp-{os.getppid()}"]
+        for name in dead + live:
+            open(name, "w").close()
+        removed = runs.remove_abandoned_temporaries(path)
+        self.assertEqual(sorted(removed), sorted(dead))
+        self.assertEqual(sorted(glob.glob(glob.escape(path) + ".tmp-*")), sorted(live))
+
+
 class KilledSweep(unittest.TestCase):
     """A sweep killed with SIGKILL, resumed, gives the table of an uninterrupted sweep: killed
     alone (its aic-sim runs go on as orphans while the resumed sweep reruns them) or with its
