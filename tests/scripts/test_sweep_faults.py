@@ -271,7 +271,17 @@ class KilledSweep(unittest.TestCase):
         self.assertEqual(resumed.returncode, 0, resumed.stderr)
         wait_gone(runs)  # orphans of the killed sweep finish too
         self.assertEqual(table_without_wall_time(out), table_without_wall_time(self.reference))
-        self.assertEqual(leftovers(out), [])
+        left = leftovers(out)
+        if left and not with_runs:
+            # An orphan of the sweep killed alone can die (SIGTERM of --stop-with-parent) while
+            # it writes a point's result.json after the resume's clean-up ran: only such a
+            # result.json temporary may be left, and the next resume removes it.
+            for path in left:
+                self.assertRegex(os.path.basename(path), r"^result\.json\.tmp-\d+\.\d+$")
+            again = sweep(self.spec, out, "-j", "2")
+            self.assertEqual(again.returncode, 0, again.stderr)
+            left = leftovers(out)
+        self.assertEqual(left, [])
 
     def test_sweep_killed_alone_then_resumed(self):
         self.killed_then_resumed("alone", with_runs=False)
