@@ -1,9 +1,9 @@
 // aic-batch: run many points of a sweep in one process, on a pool of threads. Each point is run
 // as aic-sim runs one scenario, into its own folder (log.txt, trace.h5, result.json).
 // Exit codes: 0 every point ran (whatever its status, a point whose files could not be written
-// included); 1 stopped before all points ran (SIGINT/SIGTERM, a full disk, or an error that is
-// no point's own, such as running out of memory: one line on stderr), or the HDF5 library was
-// left damaged; 2 usage error or unreadable points file.
+// included); 1 stopped before all points ran (SIGINT/SIGTERM, a closed standard output, a full
+// disk, or an error that is no point's own, such as running out of memory: one line on stderr), or
+// the HDF5 library was left damaged; 2 usage error or unreadable points file.
 #include <sys/prctl.h>
 #include <unistd.h>
 
@@ -27,6 +27,7 @@ namespace po = boost::program_options;
 namespace {
 
 std::atomic<bool> g_stop{false};
+std::atomic<bool> g_output_closed{false};
 extern "C" void on_signal(int) {
   g_stop.store(true);
 }
@@ -129,11 +130,17 @@ int run(int argc, char** argv) {
         for (char& c : message)
           if (c == '\n' || c == '\t') c = ' ';
         std::printf("%zu\t%s\t%s\n", i, o.status.c_str(), message.c_str());
-        std::fflush(stdout);
+        // Nobody reads the outcomes any more (the sweep that started this batch was killed, or
+        // the pipe was closed): stop as on SIGTERM; the points' own files are whole.
+        if (std::fflush(stdout) != 0) {
+          g_output_closed.store(true);
+          g_stop.store(true);
+        }
       });
   const bool stopped = g_stop.load() || ran < points.first;
   if (stopped)
-    std::cerr << "aic-batch: stopped after " << ran << " of " << points.first << " points\n";
+    std::cerr << "aic-batch: " << (g_output_closed.load() ? "standard output closed; " : "")
+              << "stopped after " << ran << " of " << points.first << " points\n";
   return stopped ? 1 : 0;
 }
 
@@ -142,6 +149,9 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   aic::io::silence_hdf5_errors();
   std::signal(SIGXFSZ, SIG_IGN);
+  // A closed standard output is an error of the write (handled where it is written), never a
+  // SIGPIPE that would end the process while another thread writes a point's files.
+  std::signal(SIGPIPE, SIG_IGN);
   const int code = aic::program::run_main("aic-batch", 1, [&] { return run(argc, argv); });
   // If HDF5 could not release a file it failed to close, the library would crash on it at exit:
   // end without running its exit handlers.

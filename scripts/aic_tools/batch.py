@@ -72,9 +72,6 @@ def execute(engine, out_dir, plan, indices, jobs, stop, quiet=False):
 
     points = os.path.join(out_dir, f"points-{os.getpid()}.tsv")
     runsmod.atomic_write(points, _points_text(out_dir, plan, todo), durable=False)  # removed below
-    for run in todo:  # left by an aic-sim or aic-batch killed with an earlier sweep
-        runsmod.remove_abandoned_temporaries(os.path.join(runsmod.run_folder(out_dir, run),
-                                                          "trace.h5"))
     command = [engine, points, "-j", str(jobs), "--stop-with-parent"]
     process = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True, bufsize=1,

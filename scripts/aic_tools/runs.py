@@ -457,6 +457,12 @@ def start_runs(out_dir, plan, indices, quiet, revision=None):
     line, with the rejected and skipped runs said. With `revision`, a result of a build of
     another source revision does not count (the run is to run again)."""
     runs = [plan["runs"][i] for i in indices]
+    # Left by an aic-sim or aic-batch killed with an earlier sweep, in every run's folder: a
+    # run that has its result may still hold the temporary of a process that died writing it.
+    for run in runs:
+        folder = run_folder(out_dir, run)
+        for name in ("result.json", "log.txt", "trace.h5"):
+            remove_abandoned_temporaries(os.path.join(folder, name))
     rejected = [run for run in runs if run["config_error"] is not None]
     todo = [run for run in runs
             if run["config_error"] is None and not is_done(out_dir, run, revision)]

@@ -279,6 +279,36 @@ TEST(AicBatch, SigtermKeepsFinishedPointsMarksRunningOnesInterruptedAndStartsNoM
       << slurp(dir / "stderr.txt");
 }
 
+// The sweep that reads aic-batch's output is killed (or a pipe is closed): the first outcome
+// it cannot print stops the batch as SIGTERM does, instead of a SIGPIPE that would end the
+// process while another thread writes a point's result.json and leave its temporary file.
+TEST(AicBatch, AClosedStandardOutputStopsTheBatchAsSigtermDoesAndLeavesNoTemporaryFile) {
+  const auto dir = temp_dir("batch-closed-output");
+  const std::string longer = "simulation.duration=5000";  // minutes of work: stopped long before
+  const auto points = write_points(dir, config(kTest1),
+                                   {{"short", {"simulation.duration=0.2"}},
+                                    {"long", {longer, "output.content=summary"}},
+                                    {"never1", {"simulation.duration=0.05"}},
+                                    {"never2", {"simulation.duration=0.05"}}});
+  // `true` has closed the pipe long before the first point (0.2 s of simulated time) ends.
+  const std::string cmd = "{ " + quote(AIC_BATCH) + " " + quote(points.string()) + " -j 2 2>" +
+                          quote((dir / "stderr.txt").string()) + " </dev/null; echo $? >" +
+                          quote((dir / "code").string()) + "; } | true";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(slurp(dir / "code"), "1\n") << "141 is a death by SIGPIPE";
+  EXPECT_EQ(json_field(slurp(dir / "short" / "result.json"), "status"), "completed");
+  const std::string result = slurp(dir / "long" / "result.json");
+  EXPECT_EQ(json_field(result, "status"), "interrupted") << result;
+  for (const char* p : {"never1", "never2"})
+    EXPECT_FALSE(fs::exists(dir / p)) << "a point started after the output closed";
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  EXPECT_NE(slurp(dir / "stderr.txt")
+                .find("aic-batch: standard output closed; stopped after 2 of 4 points"),
+            std::string::npos)
+      << slurp(dir / "stderr.txt");
+}
+
 TEST(AicBatch, BadPointsFileIsAUsageErrorNamingTheLine) {
   const auto dir = temp_dir("batch-badfile");
   { std::ofstream(dir / "points.tsv") << "# comment\nonly-a-folder\n"; }

@@ -10,6 +10,7 @@ why.
 import glob
 import os
 import resource
+import shutil
 import signal
 import subprocess
 import sys
@@ -272,16 +273,23 @@ class KilledSweep(unittest.TestCase):
         wait_gone(runs)  # orphans of the killed sweep finish too
         self.assertEqual(table_without_wall_time(out), table_without_wall_time(self.reference))
         left = leftovers(out)
-        if left and not with_runs:
-            # An orphan of the sweep killed alone can die (SIGTERM of --stop-with-parent) while
-            # it writes a point's result.json after the resume's clean-up ran: only such a
-            # result.json temporary may be left, and the next resume removes it.
-            for path in left:
-                self.assertRegex(os.path.basename(path), r"^result\.json\.tmp-\d+\.\d+$")
-            again = sweep(self.spec, out, "-j", "2")
-            self.assertEqual(again.returncode, 0, again.stderr)
-            left = leftovers(out)
         self.assertEqual(left, [])
+
+    def test_a_resume_with_nothing_to_run_removes_dead_processes_temporaries(self):
+        out = os.path.join(self.folder, "done")
+        shutil.copytree(self.reference, out)
+        ended = subprocess.Popen(["true"])
+        ended.wait()
+        folder = os.path.dirname(glob.glob(os.path.join(out, "runs", "0001-*", "result.json"))[0])
+        dead = [os.path.join(folder, f"{name}.tmp-{ended.pid}.{ended.pid}")
+                for name in ("result.json", "log.txt")]
+        for path in dead:
+            open(path, "w").close()
+        resumed = sweep(self.spec, out, "-j", "2")
+        self.assertEqual(resumed.returncode, 0, resumed.stderr)
+        self.assertIn("4 of 4 runs already have a result", resumed.stderr)
+        self.assertEqual(leftovers(out), [])
+        self.assertEqual(table_without_wall_time(out), table_without_wall_time(self.reference))
 
     def test_sweep_killed_alone_then_resumed(self):
         self.killed_then_resumed("alone", with_runs=False)
