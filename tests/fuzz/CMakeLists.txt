@@ -13,7 +13,7 @@ file(MAKE_DIRECTORY ${artifact_dir} ${scratch_dir})
 
 add_library(aic_fuzz_support STATIC fuzz_support.cpp)
 target_compile_definitions(aic_fuzz_support PUBLIC AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(aic_fuzz_support PRIVATE aic_warnings aic_sanitizers)
+target_link_libraries(aic_fuzz_support PRIVATE aic::io aic_warnings aic_sanitizers)
 
 # Seeds of fuzz_trace_bytes besides the golden traces: small files written at build time.
 add_executable(make_trace_seeds make_trace_seeds.cpp ${PROJECT_SOURCE_DIR}/tests/compare/trace_writer.cpp)

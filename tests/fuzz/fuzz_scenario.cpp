@@ -4,11 +4,10 @@
 // on.
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <string_view>
 
 #include "aic/io/scenario.hpp"
+#include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
@@ -18,16 +17,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const aic::io::ConfigError&) {
     return 0;
   }
-  const std::string resolved = aic::io::to_yaml(scenario);
-  try {
-    if (!(aic::io::parse_scenario(resolved, "resolved.yaml") == scenario)) {
-      std::fprintf(stderr, "the resolved scenario reads back differently:\n%s\n", resolved.c_str());
-      std::abort();
-    }
-  } catch (const aic::io::ConfigError& e) {
-    std::fprintf(stderr, "the resolved scenario does not load: %s\n%s\n", e.what(),
-                 resolved.c_str());
-    std::abort();
-  }
+  aic::fuzz::expect_round_trip(scenario);
   return 0;
 }

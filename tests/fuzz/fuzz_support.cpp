@@ -8,6 +8,8 @@
 #include <iterator>
 #include <sstream>
 
+#include "aic/io/scenario.hpp"
+
 namespace aic::fuzz {
 
 namespace {
@@ -52,6 +54,20 @@ std::string source_file(const std::string& relative) {
     std::abort();
   }
   return text.str();
+}
+
+void expect_round_trip(const io::Scenario& scenario) {
+  const std::string resolved = io::to_yaml(scenario);
+  try {
+    if (!(io::parse_scenario(resolved, "resolved.yaml") == scenario)) {
+      std::fprintf(stderr, "the resolved scenario reads back differently:\n%s\n", resolved.c_str());
+      std::abort();
+    }
+  } catch (const io::ConfigError& e) {
+    std::fprintf(stderr, "the resolved scenario does not load: %s\n%s\n", e.what(),
+                 resolved.c_str());
+    std::abort();
+  }
 }
 
 }  // namespace aic::fuzz

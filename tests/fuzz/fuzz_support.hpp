@@ -8,7 +8,15 @@
 #include <string>
 #include <vector>
 
+namespace aic::io {
+struct Scenario;
+}
+
 namespace aic::fuzz {
+
+// A loaded scenario survives its own round trip (to_yaml, then loading that, gives the same
+// scenario), which --print-config and aic-batch --resolve rely on; aborts with the text if not.
+void expect_round_trip(const io::Scenario& scenario);
 
 // A file in the temporary folder named after this process, holding `data` (rewritten at every
 // call). Removed at exit.
