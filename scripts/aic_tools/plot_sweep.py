@@ -5,6 +5,8 @@ import math
 
 import numpy
 
+from . import programs
+from .plot_trace import typeset_units
 from .plotting import pyplot, save
 
 
@@ -115,9 +117,8 @@ def _find_aic_sim(table):
             return path
     except (OSError, ValueError, AttributeError):
         pass
-    from . import runs
     try:
-        return runs.find_aic_sim(None)
+        return programs.find_aic_sim(None)
     except Exception:  # noqa: BLE001 - no aic-sim: plain labels
         return None
 
@@ -141,7 +142,6 @@ def _label(column, table=None):
     if index:
         text += f" [{index.group(1)}]"
     if unit:
-        from .plot_trace import typeset_units
         text += f" ({typeset_units(unit)})"
     return f"{text}: {column}"
 

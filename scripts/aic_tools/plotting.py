@@ -1,8 +1,8 @@
 """Matplotlib with the Agg backend (no display needed), and saving figures atomically."""
 
-import os
-
 import matplotlib
+
+from . import files
 
 matplotlib.use("Agg")
 
@@ -12,13 +12,11 @@ __all__ = ["pyplot", "save"]
 
 
 def save(figure, path, dpi=120):
-    """Saves a figure as PNG through a temporary file and a rename, then closes it."""
-    tmp = f"{path}.tmp-{os.getpid()}"
+    """Saves a figure as PNG through the temporary-file protocol (files.atomic_write), then
+    closes it."""
     try:
         figure.tight_layout()
-        figure.savefig(tmp, format="png", dpi=dpi)
-        os.replace(tmp, path)
+        files.atomic_write(path, lambda stream: figure.savefig(stream, format="png", dpi=dpi),
+                           durable=False, mode="wb")
     finally:
         pyplot.close(figure)
-        if os.path.exists(tmp):
-            os.unlink(tmp)

@@ -21,7 +21,8 @@ import subprocess
 import sys
 import time
 
-from . import runs as runsmod
+from . import files, folder
+from .errors import SweepError
 
 MAX_ARRAY_TASKS = 1000  # Slurm's default MaxArraySize is 1001 (indices 0-1000)
 
@@ -69,7 +70,7 @@ def write_scripts(out_dir, plan, pending, options):
     tasks = min(wanted, len(pending), MAX_ARRAY_TASKS)
     limit = max(1, min(options.limit, tasks))
     runs_file = os.path.join(slurm_dir, f"array-{number}.runs")
-    runsmod.atomic_write(runs_file, json.dumps({"runs": pending, "tasks": tasks}) + "\n")
+    files.atomic_write(runs_file, json.dumps({"runs": pending, "tasks": tasks}) + "\n")
     per_task = math.ceil(len(pending) / tasks)
     python, script = sys.executable, _script_path()
     out = os.path.abspath(out_dir)
@@ -96,7 +97,7 @@ def write_scripts(out_dir, plan, pending, options):
         "",
     ]
     array_script = os.path.join(slurm_dir, f"array-{number}.sbatch")
-    runsmod.atomic_write(array_script, "\n".join(lines))
+    files.atomic_write(array_script, "\n".join(lines))
     return number, array_script, tasks
 
 
@@ -119,7 +120,7 @@ def write_collect_script(out_dir, number, array_job, options):
         "",
     ]
     path = os.path.join(out_dir, "slurm", f"collect-{number}.sbatch")
-    runsmod.atomic_write(path, "\n".join(lines))
+    files.atomic_write(path, "\n".join(lines))
     return path
 
 
@@ -129,16 +130,16 @@ def sbatch(script):
         done = subprocess.run(["sbatch", "--parsable", script], capture_output=True, text=True,
                               stdin=subprocess.DEVNULL, timeout=120, start_new_session=True)
     except FileNotFoundError:
-        raise runsmod.SweepError("sbatch not found: Slurm's client commands must be on PATH") \
+        raise SweepError("sbatch not found: Slurm's client commands must be on PATH") \
             from None
     except subprocess.TimeoutExpired:
-        raise runsmod.SweepError(f"sbatch {script} did not answer within 120 s") from None
+        raise SweepError(f"sbatch {script} did not answer within 120 s") from None
     if done.returncode != 0:
-        raise runsmod.SweepError(f"sbatch {script} failed (exit code {done.returncode}): "
+        raise SweepError(f"sbatch {script} failed (exit code {done.returncode}): "
                                  f"{done.stderr.strip()}")
     job = done.stdout.strip().split(";")[0]
     if not job.isdigit():
-        raise runsmod.SweepError(f"sbatch {script}: unexpected answer {done.stdout.strip()!r}")
+        raise SweepError(f"sbatch {script}: unexpected answer {done.stdout.strip()!r}")
     return job
 
 
@@ -150,7 +151,7 @@ def jobs_alive(job_ids):
     if done.returncode != 0:
         if "Invalid job id" in done.stderr:
             return False  # purged from the controller: finished long ago
-        raise runsmod.SweepError(f"squeue failed (exit code {done.returncode}): "
+        raise SweepError(f"squeue failed (exit code {done.returncode}): "
                                  f"{done.stderr.strip()}")
     return bool(done.stdout.strip())
 
@@ -161,15 +162,15 @@ def scancel(job_ids):
 
 def record_jobs(out_dir, entry):
     path = os.path.join(out_dir, "slurm", "jobs.json")
-    jobs = runsmod.read_json(path) or []
+    jobs = files.read_json(path) or []
     jobs.append(entry)
-    runsmod.atomic_write(path, json.dumps(jobs, indent=1) + "\n")
+    files.atomic_write(path, json.dumps(jobs, indent=1) + "\n")
 
 
 def finished_since(out_dir, plan, indices, since):
     count = 0
     for i in indices:
-        path = os.path.join(runsmod.run_folder(out_dir, plan["runs"][i]), "result.json")
+        path = os.path.join(folder.run_folder(out_dir, plan["runs"][i]), "result.json")
         try:
             if os.path.getmtime(path) >= since:
                 count += 1

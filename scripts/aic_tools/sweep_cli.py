@@ -5,11 +5,10 @@ import os
 import sys
 import time
 
-from . import batch as batchmod
-from . import runs as runsmod
+from . import engine, files, folder, plan as planmod, programs, table, yamlio
 from . import slurm as slurmmod
 from . import spec as specmod
-from . import yamlio
+from .errors import SweepError
 
 EXIT_OK, EXIT_NOT_ALL_COMPLETED, EXIT_USAGE, EXIT_DISK_FULL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
@@ -152,8 +151,8 @@ def print_dry_run(sweep, lengths, aic_sim, jobs):
     """Lists the runs and checks each with aic-sim's own loader (--print-config), as the run
     would; returns how many aic-sim rejects."""
     points = sweep.points()
-    pairs = [runsmod.point_pairs(sweep, point, lengths) for point in points]
-    answers = runsmod.resolve_points(aic_sim, sweep.base, pairs, jobs)
+    pairs = [planmod.point_pairs(sweep, point, lengths) for point in points]
+    answers = programs.resolve_points(aic_sim, sweep.base, pairs, jobs)
     print(f"base: {sweep.base}")
     for key, value in sweep.fixed:
         print(f"set:  {key}={yamlio.flow(value)}")
@@ -183,17 +182,19 @@ def _exit_code(counts):
 def _report(out_dir, counts, quiet):
     if not quiet:
         sys.stderr.write(f"aic-sweep: {os.path.join(out_dir, 'results.csv')}: "
-                         f"{runsmod.describe_counts(counts)}\n")
+                         f"{table.describe_counts(counts)}\n")
 
 
 def _plan_unless_dry_run(args, jobs, stop):
     """The plan of the sweep the arguments describe, or the exit code after a dry run."""
     sweep = load_sweep(args)
-    aic_sim = runsmod.find_aic_sim(args.aic_sim)
+    aic_sim = programs.find_aic_sim(args.aic_sim)
     if args.dry_run:
-        rejected = print_dry_run(sweep, runsmod.check_base(sweep, aic_sim), aic_sim, jobs)
+        rejected = print_dry_run(sweep, planmod.check_base(sweep, aic_sim), aic_sim, jobs)
         return EXIT_USAGE if rejected else EXIT_OK
-    return runsmod.make_plan(sweep, aic_sim, args.output, jobs, stop)
+    plan = planmod.make_plan(sweep, aic_sim, args.output, jobs, stop)
+    engine.record_rejected(args.output, plan, jobs)  # their config_error result.json
+    return plan
 
 
 def command_run(args, stop):
@@ -201,9 +202,9 @@ def command_run(args, stop):
     if isinstance(plan, int):
         return plan
     out_dir = args.output
-    outcome = runsmod.execute(out_dir, plan, range(len(plan["runs"])), args.jobs, stop,
+    outcome = engine.execute(out_dir, plan, range(len(plan["runs"])), args.jobs, stop,
                               args.quiet)
-    counts = runsmod.write_table(out_dir, plan)
+    counts = table.write_table(out_dir, plan)
     _report(out_dir, counts, args.quiet)
     if outcome.interrupted:
         sys.stderr.write("aic-sweep: interrupted; run the same command again to finish the "
@@ -221,11 +222,11 @@ def command_slurm(args, stop):
     if isinstance(plan, int):
         return plan
     out_dir = args.output
-    revision = batchmod.plan_revision(plan)  # a run of another build is to do again
+    revision = engine.plan_revision(plan)  # a run of another build is to do again
     pending = [run["index"] for run in plan["runs"]
-               if run["config_error"] is None and not runsmod.is_done(out_dir, run, revision)]
+               if run["config_error"] is None and not folder.is_done(out_dir, run, revision)]
     if not pending:
-        counts = runsmod.write_table(out_dir, plan)
+        counts = table.write_table(out_dir, plan)
         sys.stderr.write("aic-sweep: every run already has a result; nothing to submit\n")
         _report(out_dir, counts, args.quiet)
         return _exit_code(counts)
@@ -237,7 +238,7 @@ def command_slurm(args, stop):
     array_job = slurmmod.sbatch(array_script)
     job_ids = [array_job]
     entry = {"submission": number, "array_job": array_job, "tasks": tasks,
-             "runs": len(pending), "submitted_utc": runsmod.utc_now()}
+             "runs": len(pending), "submitted_utc": files.utc_now()}
     if not args.no_collect_job:
         collect_script = slurmmod.write_collect_script(out_dir, number, array_job, args)
         entry["collect_job"] = slurmmod.sbatch(collect_script)
@@ -250,33 +251,33 @@ def command_slurm(args, stop):
         return EXIT_OK
     if not slurmmod.wait(out_dir, plan, job_ids, pending, since, stop, args.quiet):
         return EXIT_INTERRUPTED
-    counts = runsmod.write_table(out_dir, plan)
+    counts = table.write_table(out_dir, plan)
     _report(out_dir, counts, args.quiet)
     return _exit_code(counts)
 
 
 def command_collect(args, stop):
-    plan = runsmod.load_plan(args.output)
-    counts = runsmod.write_table(args.output, plan, from_traces=True)
+    plan = folder.load_plan(args.output)
+    counts = table.write_table(args.output, plan, from_traces=True)
     _report(args.output, counts, args.quiet)
     return _exit_code(counts)
 
 
 def command_task(args, stop):
-    plan = runsmod.load_plan(args.output)
-    listing = runsmod.read_json(args.runs_file)
+    plan = folder.load_plan(args.output)
+    listing = files.read_json(args.runs_file)
     if not isinstance(listing, dict) or "runs" not in listing or "tasks" not in listing:
-        raise runsmod.SweepError(f"{args.runs_file}: not a runs file of aic-sweep")
+        raise SweepError(f"{args.runs_file}: not a runs file of aic-sweep")
     if not 0 <= args.task < listing["tasks"]:
-        raise runsmod.SweepError(f"--task {args.task}: outside 0..{listing['tasks'] - 1}")
+        raise SweepError(f"--task {args.task}: outside 0..{listing['tasks'] - 1}")
     mine = slurmmod.chunk(listing["runs"], listing["tasks"], args.task)
     names = ", ".join(plan["runs"][i]["name"] for i in mine)
     print(f"task {args.task} of {listing['tasks']} on {os.uname().nodename}: runs {names}",
           flush=True)
-    outcome = runsmod.execute(args.output, plan, mine, args.jobs, stop, quiet=True)
+    outcome = engine.execute(args.output, plan, mine, args.jobs, stop, quiet=True)
     for i in mine:
         run = plan["runs"][i]
-        result = runsmod.read_result(args.output, run)
+        result = folder.read_result(args.output, run)
         print(f"{run['name']}: {result['status'] if result else 'not_run'}", flush=True)
     if outcome.interrupted:
         return EXIT_INTERRUPTED
@@ -291,17 +292,17 @@ def main(argv=None):
     args = parser.parse_args(argv)
     handlers = {"run": command_run, "slurm": command_slurm, "collect": command_collect,
                 "task": command_task}
-    with runsmod.StopRequest() as stop:
+    with engine.StopRequest() as stop:
         try:
             return handlers[args.command](args, stop)
-        except (specmod.SpecError, runsmod.SweepError, yamlio.YamlError) as error:
+        except (specmod.SpecError, SweepError, yamlio.YamlError) as error:
             sys.stderr.write(f"aic-sweep: error: {error}\n")
             return EXIT_USAGE
         except KeyboardInterrupt:
             sys.stderr.write("aic-sweep: interrupted before any run started\n")
             return EXIT_INTERRUPTED
         except OSError as error:
-            if not runsmod.is_disk_full(error):
+            if not files.is_disk_full(error):
                 raise
             # atomic_write leaves the previous file in place: results.csv is never half written.
             sys.stderr.write(f"aic-sweep: error: cannot write {error.filename or 'a file'}: "

@@ -134,7 +134,7 @@ class InstallTree(unittest.TestCase):
                 "lib/cmake/aic/aicTargets.cmake",
                 "share/aic/configs/paper/test1_unconstrained.yaml",
                 "share/aic/configs/sweeps/test1_kp_kd.yaml",
-                "share/aic/python/aic_tools/runs.py", "share/aic/python/aic_tools/plot_cli.py",
+                "share/aic/python/aic_tools/engine.py", "share/aic/python/aic_tools/plot_cli.py",
                 "share/doc/aic/README.md", "share/doc/aic/docs/hdf5-format.md"):
             self.assertTrue(os.path.isfile(os.path.join(self.prefix, relative)), relative)
         for program in PROGRAMS:

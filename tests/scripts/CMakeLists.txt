@@ -20,12 +20,16 @@ endfunction()
 
 aic_script_test(scripts.sweep_definition_is_strict_and_expands_values_ranges_and_samples
   COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_definition TIMEOUT 60)
+aic_script_test(scripts.aic_tools_modules_import_each_other_without_a_cycle
+  COMMAND ${AIC_PYTHON} -m unittest -v test_import_layers TIMEOUT 60)
 
 if(TARGET aic-sim)
   aic_script_test(scripts.sweep_2x2_gives_four_rows_and_resume_reruns_nothing
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.LocalGridAndResume TIMEOUT 180)
   aic_script_test(scripts.sweep_records_diverged_point_and_completes_the_others
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.DivergingPoint TIMEOUT 120)
+  aic_script_test(scripts.sweep_records_rejected_point_through_aic_batch
+    COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.RejectedPoint TIMEOUT 120)
   aic_script_test(scripts.sweep_ctrl_c_leaves_complete_table_and_resumes
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.Interrupt TIMEOUT 180)
   aic_script_test(scripts.sweep_file_size_limit_fails_one_point_and_resume_completes_it
@@ -35,7 +39,7 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} test_sweep_faults.py FullDisk -v TIMEOUT 180)
   aic_script_test(scripts.sweep_killed_with_sigkill_resumes_to_the_same_table
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_faults.KilledSweep TIMEOUT 300)
-  aic_script_test(scripts.sweep_resume_removes_a_killed_threads_result_json_temporary
+  aic_script_test(scripts.temporary_files_are_named_pid_tid_host_and_dead_ones_are_removed
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_faults.AbandonedTemporaries TIMEOUT 60)
   aic_script_test(scripts.sweep_slurm_array_table_equals_local_table
     COMMAND ${AIC_PYTHON} test_sweep_slurm.py -v TIMEOUT 300 LABELS slurm)

@@ -129,8 +129,8 @@ class WhichAicSim(unittest.TestCase):
 
     def setUp(self):
         import sys
-        from aic_tools import runs
-        self.runs = runs
+        from aic_tools import programs
+        self.programs = programs
         self.folder = common.scratch("which-aic-sim")
         import shutil
         self.addCleanup(shutil.rmtree, self.folder, True)
@@ -154,18 +154,32 @@ class WhichAicSim(unittest.TestCase):
         import sys
         sys.argv[0] = self.executable("prefix", "bin", "aic-sweep")
         beside = self.executable("prefix", "bin", "aic-sim")
-        self.assertEqual(self.runs.find_aic_sim(), beside)
+        self.assertEqual(self.programs.find_aic_sim(), beside)
         other = self.executable("elsewhere", "aic-sim")
         os.environ["AIC_SIM"] = other
-        self.assertEqual(self.runs.find_aic_sim(), other)  # AIC_SIM wins
-        self.assertEqual(self.runs.find_aic_sim(beside), beside)  # --aic-sim wins over it
+        self.assertEqual(self.programs.find_aic_sim(), other)  # AIC_SIM wins
+        self.assertEqual(self.programs.find_aic_sim(beside), beside)  # --aic-sim wins over it
 
     def test_checkout_script_runs_the_build_tree_aic_sim(self):
         import sys
         sys.argv[0] = self.executable("checkout", "scripts", "aic-sweep")
-        self.assertIsNone(self.runs.bundled_aic_sim())
+        self.assertIsNone(self.programs.bundled_aic_sim())
         built = self.executable("checkout", "build", "apps", "aic-sim", "aic-sim")
-        self.assertEqual(self.runs.find_aic_sim(), built)
+        self.assertEqual(self.programs.find_aic_sim(), built)
+
+    def test_the_engine_is_the_aic_batch_of_the_aic_sims_build(self):
+        from aic_tools.errors import SweepError
+        installed = self.executable("prefix", "bin", "aic-sim")
+        with self.assertRaises(SweepError) as raised:
+            self.programs.find_engine(installed)
+        self.assertIn(f"no aic-batch beside {installed} (looked for "
+                      f"{os.path.join(self.folder, 'prefix', 'bin', 'aic-batch')} and ",
+                      str(raised.exception))
+        beside = self.executable("prefix", "bin", "aic-batch")
+        self.assertEqual(self.programs.find_engine(installed), beside)
+        built = self.executable("build", "apps", "aic-sim", "aic-sim")
+        tree = self.executable("build", "apps", "aic-batch", "aic-batch")
+        self.assertEqual(self.programs.find_engine(built), tree)
 
 
 if __name__ == "__main__":

@@ -207,25 +207,55 @@ def wait_gone(pids, timeout=120):
 
 
 class AbandonedTemporaries(unittest.TestCase):
-    """aic-batch writes a point's result.json through `result.json.tmp-<pid>.<tid>` (no host):
-    a sweep killed while one is open leaves it, and the resume must remove it, whatever the
-    form, while a live process's file is left alone."""
+    """Every writer names its temporary `PATH.tmp-<pid>.<tid>@<host>` (aic-batch, aic-sim and
+    the sweep's own files alike): a sweep killed while one is open leaves it, and the resume must
+    remove it, in that form and the older ones (`PATH.tmp-<pid>@<host>`, `PATH.tmp-<pid>.<tid>`,
+    `PATH.tmp-<pid>`), while a live process's file, or another host's, is left alone."""
 
-    def test_a_dead_threads_result_json_temporary_is_removed_a_live_ones_kept(self):
-        from aic_tools import runs
+    def test_the_temporary_name_is_pid_thread_and_host(self):
+        import threading
+        from aic_tools import files
+        self.assertEqual(files.temporary_path("/a/b.json"),
+                         f"/a/b.json.tmp-{os.getpid()}.{threading.get_native_id()}@"
+                         f"{files.host_name()}")
+        self.assertNotIn("/", files.host_name())
+        self.assertNotIn("@", files.host_name())
+        self.assertEqual(files.temporary_owner("/a/b.json", "b.json.tmp-12.34@h", "h"), 12)
+        self.assertEqual(files.temporary_owner("/a/b.json", "b.json.tmp-12@h", "h"), 12)
+        self.assertEqual(files.temporary_owner("/a/b.json", "b.json.tmp-12.34", "h"), 12)
+        self.assertEqual(files.temporary_owner("/a/b.json", "b.json.tmp-12", "h"), 12)
+        for other in ("b.json.tmp-12.34@g", "b.json.tmp-12.x@h", "b.json.tmp-x", "b.json.tmp-",
+                      "b.json.tmp-0", "c.json.tmp-12", "b.json.tmp-12.34.56@h"):
+            self.assertIsNone(files.temporary_owner("/a/b.json", other, "h"), other)
+
+    def test_a_dead_processs_temporary_is_removed_a_live_ones_kept(self):
+        from aic_tools import files
         folder = common.scratch("abandoned")
         ended = subprocess.Popen(["true"])
         ended.wait()
         path = os.path.join(folder, "result.json")
-        dead = [f"{path}.tmp-{ended.pid}.{ended.pid + 1}",
-                f"{path}.tmp-{ended.pid}.{ended.pid + 1}@{runs.host_name()}",
+        host = files.host_name()
+        dead = [f"{path}.tmp-{ended.pid}.{ended.pid + 1}@{host}",
+                f"{path}.tmp-{ended.pid}.{ended.pid + 1}",
+                f"{path}.tmp-{ended.pid}@{host}",
                 f"{path}.tmp-{ended.pid}"]
-        live = [f"{path}.tmp-{os.getppid()}.{os.getppid()}", f"{path}.tmp-{os.getppid()}"]
+        live = [f"{path}.tmp-{os.getppid()}.{os.getppid()}@{host}",
+                f"{path}.tmp-{os.getppid()}.{os.getppid()}", f"{path}.tmp-{os.getppid()}",
+                f"{path}.tmp-{ended.pid}.{ended.pid}@another-{host}"]
         for name in dead + live:
             open(name, "w").close()
-        removed = runs.remove_abandoned_temporaries(path)
+        removed = files.remove_abandoned_temporaries(path)
         self.assertEqual(sorted(removed), sorted(dead))
         self.assertEqual(sorted(glob.glob(glob.escape(path) + ".tmp-*")), sorted(live))
+
+    def test_a_write_leaves_the_file_whole_and_no_temporary(self):
+        from aic_tools import files
+        folder = common.scratch("atomic")
+        path = os.path.join(folder, "table.csv")
+        files.atomic_write(path, "a,b\n")
+        files.atomic_write(path, lambda stream: stream.write(b"c,d\n"), mode="wb")
+        self.assertEqual(common.read_text(path), "c,d\n")
+        self.assertEqual(os.listdir(folder), ["table.csv"])
 
 
 class KilledSweep(unittest.TestCase):

@@ -198,6 +198,52 @@ class LocalGridAndResume(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(out, "results.csv")))
 
 
+class RejectedPoint(unittest.TestCase):
+    """A point whose scenario aic-sim rejects (K_D must be > 0) is recorded by aic-batch as a
+    config_error, in the result.json shape of every other point (its source revision
+    included, no summary); the others run; a rerun records it again only for another build."""
+
+    def test_rejected_point_is_recorded_by_aic_batch_and_not_again(self):
+        folder = common.scratch("rejected")
+        out = os.path.join(folder, "out")
+        sweep_file = grid_sweep(folder, kd_values=(1500.0, -1.0), duration=0.2)
+        done = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out, "-j", "2"],
+                          env={"AIC_SIM": common.aic_sim()})
+        self.assertEqual(done.returncode, 1, done.stderr)
+        self.assertIn("aic-sim rejects the scenario of 2 runs (config_error)", done.stderr)
+        _, rows = common.read_table(os.path.join(out, "results.csv"))
+        self.assertEqual([r["status"] for r in rows], ["completed", "config_error"] * 2)
+        self.assertEqual([r["exit_code"] for r in rows], ["0", "2"] * 2)
+        self.assertRegex(rows[1]["status_message"],
+                         rf"^--set {KD}=\[-1.0, -1.0\]: {KD}\[[01]\]: must be > 0, got -1$")
+        self.assertEqual(rows[1]["rms_tracking_error"], "")
+
+        def result(row):
+            with open(os.path.join(out, row["run_dir"], "result.json"), encoding="utf-8") as f:
+                return json.load(f)
+        completed, rejected = result(rows[0]), result(rows[1])
+        self.assertEqual(set(rejected), set(completed) - {"summary"})
+        self.assertEqual(rejected["source_revision"], completed["source_revision"])
+        self.assertTrue(rejected["source_revision"])
+        log = common.read_text(os.path.join(out, rows[1]["run_dir"], "log.txt"))
+        self.assertIn("run by aic-batch", log)
+        self.assertIn("must be > 0, got -1", log)
+        self.assertEqual(leftovers(out), [])
+
+        recorded = os.path.join(out, rows[1]["run_dir"], "result.json")
+        before = os.stat(recorded).st_mtime_ns
+        assert_final_runs_are_not_rerun(self, sweep_file, out)
+        self.assertEqual(os.stat(recorded).st_mtime_ns, before)
+        # A config_error of another build is recorded again, by this one.
+        rejected["source_revision"] = "0123456789ab"
+        with open(recorded, "w", encoding="utf-8") as stream:
+            json.dump(rejected, stream)
+        again = common.run([common.AIC_SWEEP, "run", sweep_file, "-o", out, "-q"],
+                           env={"AIC_SIM": common.aic_sim()})
+        self.assertEqual(again.returncode, 1, again.stderr)
+        self.assertEqual(result(rows[1])["source_revision"], completed["source_revision"])
+
+
 class SingularPoint(unittest.TestCase):
     """A point whose exact-acceleration loop becomes singular (a huge Γ_d1) is recorded as
     singular, counted apart in the progress line, and final: a rerun does not repeat it."""
