@@ -6,7 +6,7 @@ import math
 
 import numpy
 
-from . import yamlio
+from . import contact, yamlio
 
 COLUMNS = (
     ("rms_xi_last_quarter_mm", "RMS ξ̃, last quarter (mm)"),
@@ -23,8 +23,9 @@ COLUMNS = (
 
 
 def trace_metrics(path, contact_from=2.0):
-    """{column: value} of one trace. The contact fraction counts the logged samples with
-    ‖f_e‖ > 0 among those at t ≥ contact_from (NaN if the run ends before); the peaks, the
+    """{column: value} of one trace. The contact fraction counts the logged samples in contact
+    (penetration δ > 0, the rule of the C++ summary: contact.py) among those at t ≥ contact_from
+    (NaN if the run ends before); the peaks, the
     largest ‖ξ̃‖ (0.5 s ≤ t ≤ contact_from, and after) and the RMS torque after contact_from are
     over the logged samples; the RMS values and the saturation fraction are the /summary ones
     (accumulated at every RK4 step)."""
@@ -33,7 +34,7 @@ def trace_metrics(path, contact_from=2.0):
         status = f.attrs.get("status", "")
         status = status.decode() if isinstance(status, bytes) else str(status)
         time = f["/time"][()]
-        force = numpy.linalg.norm(f["/contact/force"][()], axis=1)
+        touching = contact.trace_inside(f, path)
         xi = (numpy.linalg.norm(f["/error/impedance"][()], axis=1) if "/error/impedance" in f
               else numpy.full(time.shape, math.nan))
         torque = f["/control/torque"][()]
@@ -44,7 +45,7 @@ def trace_metrics(path, contact_from=2.0):
                    ("rms_impedance_error_last_quarter", "rms_tracking_error_last_quarter",
                     "saturation_fraction")}
     after = time >= contact_from
-    contact = float(numpy.mean(force[after] > 0.0)) if numpy.any(after) else math.nan
+    in_contact = float(numpy.mean(touching[after])) if numpy.any(after) else math.nan
     tree = yamlio.loads(scenario.decode() if isinstance(scenario, bytes) else scenario, path)
     free = isinstance(tree, dict) and (tree.get("environment") or {}).get("type") == "free"
     transient = (time >= 0.5) & (time <= contact_from)
@@ -60,7 +61,7 @@ def trace_metrics(path, contact_from=2.0):
                                 if numpy.any(after) else [math.nan] * torque.shape[1]),
         "rms_xi_last_quarter_mm": 1e3 * float(summary["rms_impedance_error_last_quarter"]),
         "rms_x_last_quarter_mm": 1e3 * float(summary["rms_tracking_error_last_quarter"]),
-        "contact_after_2s": "free space" if free else 100.0 * contact,
+        "contact_after_2s": "free space" if free else 100.0 * in_contact,
         "peak_torque": [float(v) for v in numpy.max(applied, axis=0)],
         "peak_command": [float(v) for v in numpy.max(command, axis=0)],
         "saturation": 100.0 * float(summary["saturation_fraction"]),

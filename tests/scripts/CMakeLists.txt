@@ -56,6 +56,8 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.SweepTablePlots TIMEOUT 120)
   aic_script_test(scripts.xarray_opens_every_trace_group_indexed_by_time
     COMMAND ${AIC_PYTHON} -m unittest -v test_xarray TIMEOUT 120)
+  aic_script_test(scripts.contact_in_the_tables_is_penetration_as_in_the_summary
+    COMMAND ${AIC_PYTHON} -m unittest -v test_contact TIMEOUT 120)
   aic_script_test(scripts.baselines_hold_their_estimates_and_table_metrics_are_right
     COMMAND ${AIC_PYTHON} -m unittest -v test_baselines.FrozenEstimates
             test_baselines.TableMetrics TIMEOUT 120)
