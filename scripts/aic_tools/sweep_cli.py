@@ -48,7 +48,8 @@ def _add_definition(parser):
                         help="sweep folder (created; reused to resume)")
     parser.add_argument("--aic-sim", metavar="PATH",
                         help="aic-sim binary (default: $AIC_SIM, else the one beside this "
-                        "script or in its checkout's build/, else aic-sim on PATH)")
+                        "script or in its checkout's build/, else aic-sim on PATH); the "
+                        "aic-batch of its build runs the points")
     parser.add_argument("--dry-run", action="store_true",
                         help="list the runs and exit without running or writing anything")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress line")
@@ -78,7 +79,8 @@ def build_parser():
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
     run = commands.add_parser("run", help="run the sweep on this machine",
-                              description="Run every point with aic-sim, -j at a time, into "
+                              description="Run every point as aic-sim would, -j at a time in one "
+                              "aic-batch, into "
                               "OUT/runs/, and write OUT/results.csv.")
     _add_definition(run)
     run.add_argument("-j", "--jobs", type=_positive, default=_default_jobs(),
