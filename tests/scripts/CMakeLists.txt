@@ -28,6 +28,8 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.LocalGridAndResume TIMEOUT 180)
   aic_script_test(scripts.sweep_records_diverged_point_and_completes_the_others
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.DivergingPoint TIMEOUT 120)
+  aic_script_test(scripts.sweep_records_singular_point_counts_it_apart_and_keeps_it
+    COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.SingularPoint TIMEOUT 120)
   aic_script_test(scripts.sweep_records_rejected_point_through_aic_batch
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.RejectedPoint TIMEOUT 120)
   aic_script_test(scripts.sweep_ctrl_c_leaves_complete_table_and_resumes
@@ -50,6 +52,8 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.TraceFigures TIMEOUT 180)
   aic_script_test(scripts.plot_trace_draws_windows_limits_insets_titles_and_divergence
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.TraceFigureContents TIMEOUT 120)
+  aic_script_test(scripts.plot_trace_marks_a_singular_run_and_draws_a_physical_arm
+    COMMAND ${AIC_PYTHON} -m unittest -v test_plot.SingularAndPhysicalTraceFigures TIMEOUT 120)
   aic_script_test(scripts.plot_compare_overlays_traces_with_one_legend_entry_each
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.CompareFigures TIMEOUT 180)
   aic_script_test(scripts.plot_sweep_table_line_and_heat_map

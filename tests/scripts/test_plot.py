@@ -529,7 +529,8 @@ class SingularAndPhysicalTraceFigures(unittest.TestCase):
         trace = self.pt.load(self.singular)
         self.assertEqual(trace.status, "singular")
         self.assertIsNotNone(trace.diverged_at)
-        self.assertGreater(trace.diverged_at, 0.5)
+        self.assertGreater(trace.diverged_at, 0.002)  # 0.0029 s, the first sample it stops at
+        self.assertLess(trace.diverged_at, 0.004)
         figure = self.figure(self.singular, "errors")
         texts = [t.get_text() for ax in figure.axes for t in ax.texts]
         self.assertIn(f" singular at t = {trace.diverged_at:.6g} s", texts)
