@@ -2,7 +2,12 @@
 # uses only the arm model (header-only), to derive θk, θd from a physical description and to
 # check the initial inertia matrices. The only component that links yaml-cpp and HDF5.
 add_library(aic_io
-  src/scenario.cpp
+  src/scenario_loader.cpp
+  src/scenario_reader.cpp
+  src/scenario_rules.cpp
+  src/overrides.cpp
+  src/scenario_writer.cpp
+  src/scenario_reference.cpp
   src/validate.cpp
   src/trace_writer.cpp
   src/trace_reader.cpp)

@@ -64,12 +64,12 @@ typename Arm::JointVector initial_joint_position(const io::Scenario& s) {
                          : model::Elbow::kNegative;
   const auto q = Arm::inverse_kinematics(x, lengths, elbow);
   if (!q) {
+    const auto reach = Arm::reach(lengths);
     std::ostringstream msg;
     msg << "arm.initial.task_position: [" << x[0] << ", " << x[1]
         << "] is out of reach of the arm ("
-        << "distance " << x.norm()
-        << " m from the base; reachable: " << std::fabs(lengths[0] - lengths[1]) << " to "
-        << lengths.sum() << " m)";
+        << "distance " << x.norm() << " m from the base; reachable: " << reach.inner << " to "
+        << reach.outer << " m)";
     throw io::ConfigError({msg.str()});
   }
   return *q;

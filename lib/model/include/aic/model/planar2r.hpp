@@ -164,6 +164,14 @@ struct Planar2R {
     return JointVector{q1, q2};
   }
 
+  // The distances from the base that the tip reaches: the annulus |l1 − l2| ≤ ‖x‖ ≤ l1 + l2,
+  // where inverse_kinematics finds a configuration.
+  struct Reach {
+    double inner = 0.0;  // m
+    double outer = 0.0;  // m
+  };
+  static Reach reach(const KinematicParameters& th) { return {std::fabs(th[0] - th[1]), th.sum()}; }
+
   // θd from the physical description (the formulas are in physical.hpp).
   static DynamicParameters dynamic_parameters(const PhysicalParameters& a) {
     return dynamic_parameters_of(a);

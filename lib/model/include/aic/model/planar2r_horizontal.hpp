@@ -71,6 +71,8 @@ struct Planar2RHorizontal {
                                                        const KinematicParameters& th, Elbow elbow) {
     return Vertical::inverse_kinematics(x, th, elbow);
   }
+  using Reach = Vertical::Reach;
+  static Reach reach(const KinematicParameters& th) { return Vertical::reach(th); }
 
   // θd1..θd3 of the vertical arm's formulas (physical.hpp); the payload and the link masses enter
   // only through the inertia, gravity not at all.

@@ -1,0 +1,201 @@
+// The loader's entry points: a YAML file or text read, overridden (overrides.cpp), read by the
+// schema (scenario_reader.hpp) and checked (scenario_rules.cpp); the enum names.
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+#include "aic/io/scenario.hpp"
+#include "aic/model/planar2r.hpp"
+#include "aic/model/planar2r_horizontal.hpp"
+#include "overrides.hpp"
+#include "scenario_reader.hpp"
+#include "scenario_rules.hpp"
+#include "scenario_schema.hpp"
+
+namespace aic::io {
+
+namespace {
+
+std::string join_lines(const std::vector<std::string>& lines) {
+  std::string out;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (i > 0) out += '\n';
+    out += lines[i];
+  }
+  return out;
+}
+
+}  // namespace
+
+ConfigError::ConfigError(std::vector<std::string> problems)
+    : std::runtime_error(join_lines(problems)), problems_(std::move(problems)) {}
+
+namespace {
+
+// The vector lengths an arm model declares (aic/model/arm_model.hpp).
+template <class Model>
+ModelDimensions dimensions_of() {
+  return ModelDimensions{static_cast<std::size_t>(Model::kJoints),
+                         static_cast<std::size_t>(Model::kTask),
+                         static_cast<std::size_t>(Model::kKinematicParameters),
+                         static_cast<std::size_t>(Model::kDynamicParameters)};
+}
+
+}  // namespace
+
+ModelDimensions dimensions(ArmModel model) {
+  switch (model) {
+    case ArmModel::planar2r:
+      return dimensions_of<model::Planar2R>();
+    case ArmModel::planar2r_horizontal:
+      return dimensions_of<model::Planar2RHorizontal>();
+  }
+  throw std::logic_error("dimensions: unknown arm model");
+}
+
+namespace {
+
+template <class Enum, std::size_t N>
+std::string_view choice_name(const std::array<schema::Choice<Enum>, N>& table, Enum value) {
+  for (const auto& c : table) {
+    if (c.value == value) return c.name;
+  }
+  throw std::logic_error("scenario: enum value without a name");
+}
+
+}  // namespace
+
+std::string_view to_string(ArmModel value) {
+  return choice_name(schema::kArmModels, value);
+}
+std::string_view to_string(Elbow value) {
+  return choice_name(schema::kElbows, value);
+}
+std::string_view to_string(ContactLaw value) {
+  return choice_name(schema::kContactLaws, value);
+}
+std::string_view to_string(OutputContent value) {
+  return choice_name(schema::kOutputContents, value);
+}
+std::string_view to_string(Potential value) {
+  return choice_name(schema::kPotentials, value);
+}
+std::string_view to_string(AccelerationSource value) {
+  return choice_name(schema::kAccelerationSources, value);
+}
+
+namespace {
+
+using detail::apply_override;
+using detail::Provenance;
+using detail::ScenarioReader;
+
+Scenario parse_tree(YAML::Node root, Provenance& provenance,
+                    const std::vector<std::string>& overrides) {
+  std::vector<std::string> problems;
+  for (const std::string& text : overrides) apply_override(root, text, provenance, problems);
+  if (!problems.empty()) throw ConfigError(problems);
+  Scenario scenario;
+  ScenarioReader reader(provenance);
+  reader.read(root, scenario);
+  problems = reader.problems();
+  if (root.IsMap()) detail::check_rules(reader, problems, scenario);
+  if (!problems.empty()) throw ConfigError(problems);
+  return scenario;
+}
+
+// Counts the documents of a YAML stream. YAML::LoadAll of yaml-cpp 0.7 (Debian 12's) never ends
+// on a document that starts with a stray ',': its parser leaves the token where it is and reports
+// the same empty document again, forever, one more node each time (jbeder/yaml-cpp#1040). A
+// document that starts where the previous one started is that case, and an error here.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  explicit DocumentCounter(const std::string& text) : text_(text) {}
+  std::size_t count() const { return count_; }
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (count_ > 0 && mark.pos == start_.pos) {
+      const std::size_t at = static_cast<std::size_t>(mark.pos);
+      throw YAML::ParserException(
+          mark, at < text_.size() ? "unexpected '" + text_.substr(at, 1) + "'" : "no progress");
+    }
+    start_ = mark;
+    ++count_;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+ private:
+  const std::string& text_;
+  std::size_t count_ = 0;
+  YAML::Mark start_;
+};
+
+YAML::Node load_yaml(std::string_view text, const std::string& source) {
+  try {
+    const std::string copy(text);
+    std::istringstream stream(copy);
+    YAML::Parser parser(stream);
+    DocumentCounter documents(copy);
+    while (parser.HandleNextDocument(documents)) {
+    }
+    if (documents.count() == 0) return YAML::Node();
+    if (documents.count() > 1) {
+      throw ConfigError(
+          {source + ": expected one YAML document, got " + std::to_string(documents.count())});
+    }
+    return YAML::Load(copy);
+  } catch (const YAML::Exception& e) {
+    std::string where = source;
+    if (!e.mark.is_null()) {
+      where += ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
+    }
+    throw ConfigError({where + ": YAML syntax error: " + e.msg});
+  }
+}
+
+}  // namespace
+
+Scenario parse_scenario(std::string_view yaml_text, std::string_view source_name,
+                        const std::vector<std::string>& overrides) {
+  Provenance provenance{std::string(source_name), {}};
+  return parse_tree(load_yaml(yaml_text, provenance.source), provenance, overrides);
+}
+
+Scenario load_scenario(const std::filesystem::path& file,
+                       const std::vector<std::string>& overrides) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    throw ConfigError({"cannot open scenario file '" + name + "': is a directory"});
+  }
+  std::FILE* handle = std::fopen(name.c_str(), "rb");
+  if (handle == nullptr) {
+    throw ConfigError({"cannot open scenario file '" + name + "': " + std::strerror(errno)});
+  }
+  std::string text;
+  char buffer[8192];
+  std::size_t got = 0;
+  while ((got = std::fread(buffer, 1, sizeof buffer, handle)) > 0) text.append(buffer, got);
+  const bool read_error = std::ferror(handle) != 0;
+  std::fclose(handle);
+  if (read_error) throw ConfigError({"cannot read scenario file '" + name + "'"});
+  return parse_scenario(text, name, overrides);
+}
+
+}  // namespace aic::io

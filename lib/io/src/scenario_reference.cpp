@@ -1,0 +1,224 @@
+// The reference of every key (docs/scenario.md), walked from the schema.
+
+#include <sstream>
+#include <string>
+
+#include "aic/io/scenario.hpp"
+#include "scenario_reader.hpp"
+#include "scenario_schema.hpp"
+
+namespace aic::io {
+
+namespace {
+
+using detail::Check;
+using detail::Dim;
+using detail::dim_symbol;
+using detail::join_path;
+using detail::Presence;
+using detail::Spec;
+
+// Concatenation without temporaries (GCC 12 warns falsely about `"literal" + std::string`).
+std::string cat(std::initializer_list<std::string_view> parts) {
+  std::string out;
+  for (std::string_view p : parts) out.append(p);
+  return out;
+}
+
+class ScenarioDocumenter {
+ public:
+  // One heading and table per section (and per alternative of a variant), in declaration order.
+  std::string text() const {
+    std::ostringstream out;
+    for (const Table& t : tables_) {
+      out << "\n### `" << t.path << "`" << t.when << "\n\n";
+      if (!t.doc.empty()) out << t.doc << "\n\n";
+      out << "| key | type | presence | unit | symbol | check | meaning |\n"
+          << "|---|---|---|---|---|---|---|\n";
+      for (const std::string& r : t.rows) out << r;
+      if (t.rows.empty()) out << "| (no other keys) | | | | | | |\n";
+    }
+    return out.str();
+  }
+
+  void section(std::string_view key, Presence presence, std::string_view doc, const auto& body) {
+    path_.push_back(std::string(key));
+    const std::string kind =
+        presence == Presence::required ? "Required section" : "Optional section";
+    open_table(cat({kind, ": ", doc, "."}));
+    body();
+    path_.pop_back();
+    current_ = find_table(dotted(), "");
+  }
+
+  template <class T>
+  void value(std::string_view key, T&, const Spec& spec) {
+    row(key,
+        std::is_same_v<T, bool>  ? "bool"
+        : std::is_same_v<T, int> ? "integer"
+                                 : "number",
+        spec);
+  }
+  template <class T>
+  void value(std::string_view key, std::optional<T>&, const Spec& spec) {
+    T unused{};
+    value(key, unused, spec);
+  }
+  template <class V>
+  void vector(std::string_view key, V&, Dim dim, const Spec& spec) {
+    row(key, cat({"list of ", dim_symbol(dim), " numbers"}), spec);
+  }
+  void vector(std::string_view key, Vector2&, const Spec& spec) {
+    row(key, "list of 2 numbers", spec);
+  }
+  template <class E, std::size_t N>
+  void choice(std::string_view key, E&, const std::array<schema::Choice<E>, N>& table,
+              const Spec& spec) {
+    row(key, names(table), spec, docs(table));
+  }
+  template <class E, std::size_t N>
+  void choice(std::string_view key, std::optional<E>&,
+              const std::array<schema::Choice<E>, N>& table, const Spec& spec) {
+    row(key, names(table), spec, docs(table));
+  }
+  template <class... Ts, std::size_t N>
+  void variant(std::string_view key, std::variant<Ts...>&,
+               const std::array<schema::Alternative, N>& alternatives, const Spec& spec,
+               const auto& body) {
+    std::string list;
+    std::string doc;
+    for (const auto& a : alternatives) {
+      list += cat({list.empty() ? "" : " \\| ", "`", a.name, "`"});
+      doc += cat({doc.empty() ? "" : "; ", "`", a.name, "`: ", a.doc});
+    }
+    row(key, list, spec, doc + "; the other keys of this section depend on it");
+    const std::size_t parent = current_;
+    std::size_t i = 0;
+    (alternative<Ts>(key, alternatives[i++], body), ...);
+    current_ = parent;
+  }
+
+ private:
+  struct Table {
+    std::string path;
+    std::string when;
+    std::string doc;
+    std::vector<std::string> rows;
+  };
+
+  template <class T>
+  void alternative(std::string_view key, const schema::Alternative& a, const auto& body) {
+    T instance{};
+    tables_.push_back(
+        Table{dotted(), cat({" when `", key, ": ", a.name, "`"}), cat({a.doc, "."}), {}});
+    current_ = tables_.size() - 1;
+    body(instance);
+  }
+
+  std::size_t find_table(const std::string& path, const std::string& when) const {
+    for (std::size_t i = 0; i < tables_.size(); ++i) {
+      if (tables_[i].path == path && tables_[i].when == when) return i;
+    }
+    return tables_.size();
+  }
+
+  void open_table(const std::string& doc) {
+    tables_.push_back(Table{dotted(), "", doc, {}});
+    current_ = tables_.size() - 1;
+  }
+
+  template <class E, std::size_t N>
+  static std::string names(const std::array<schema::Choice<E>, N>& table) {
+    std::string s;
+    for (const auto& c : table) s += cat({s.empty() ? "" : " \\| ", "`", c.name, "`"});
+    return s;
+  }
+  template <class E, std::size_t N>
+  static std::string docs(const std::array<schema::Choice<E>, N>& table) {
+    std::string s;
+    for (const auto& c : table) {
+      s += cat({s.empty() ? "" : "; ", "`", c.name, "`: ", c.doc});
+    }
+    return s;
+  }
+
+  std::string dotted() const {
+    std::string p;
+    for (const auto& s : path_) p += cat({p.empty() ? "" : ".", s});
+    return p;
+  }
+
+  void row(std::string_view key, const std::string& type, const Spec& spec,
+           const std::string& extra = {}) {
+    std::string presence;
+    switch (spec.presence) {
+      case Presence::required:
+        presence = "required";
+        break;
+      case Presence::optional:
+        presence = cat({"optional, default ", spec.default_text});
+        break;
+      case Presence::conditional:
+        presence =
+            cat({"conditional", spec.default_text.empty() ? "" : ", default ", spec.default_text});
+        break;
+    }
+    std::string check;
+    switch (spec.check) {
+      case Check::none:
+        break;
+      case Check::positive:
+        check = "> 0";
+        break;
+      case Check::nonnegative:
+        check = "≥ 0";
+        break;
+      case Check::nonzero:
+        check = "≠ 0";
+        break;
+      case Check::nonzero_vector:
+        check = "not all zero";
+        break;
+      case Check::at_least_one:
+        check = "≥ 1";
+        break;
+      case Check::level_0_9:
+        check = "0 to 9";
+        break;
+    }
+    if (!spec.rule.empty()) check += cat({check.empty() ? "" : "; ", spec.rule});
+    std::string meaning(spec.doc);
+    if (!extra.empty()) meaning += cat({" (", extra, ")"});
+    tables_.at(current_).rows.push_back(
+        cat({"| `", join_path(dotted(), key), "` | ", type, " | ", presence, " | ", spec.unit,
+             " | ", spec.symbol, " | ", check, " | ", meaning, " |\n"}));
+  }
+
+  std::vector<Table> tables_;
+  std::size_t current_ = 0;
+  std::vector<std::string> path_;
+};
+
+}  // namespace
+
+std::string scenario_reference_markdown() {
+  Scenario scratch;
+  ScenarioDocumenter documenter;
+  schema::describe(documenter, scratch);
+  std::string models;
+  for (const auto& c : schema::kArmModels) {
+    const ModelDimensions d = dimensions(c.value);
+    if (!models.empty()) models += "; ";
+    models += std::string(c.name) + ": n = " + std::to_string(d.joints) +
+              ", m = " + std::to_string(d.task) + ", r = " + std::to_string(d.kinematic) +
+              ", p = " + std::to_string(d.dynamic);
+  }
+  return "List lengths: n joints, m task coordinates, r kinematic and p dynamic parameters of "
+         "the arm model (" +
+         models +
+         "). Lists of gains are the diagonals of diagonal matrices. Every number must be "
+         "finite.\n" +
+         documenter.text();
+}
+
+}  // namespace aic::io

@@ -1,0 +1,379 @@
+// The semantic step of the loader: the rules that relate several fields (which keys go together,
+// the arm's two forms, the derivation of θk, θd from a physical arm), reported at their keys.
+// The rules that judge values only are validate.cpp's (validate_rules.hpp); this file says where.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "aic/model/physical.hpp"
+#include "aic/model/planar2r.hpp"
+#include "aic/model/planar2r_horizontal.hpp"
+#include "scenario_rules.hpp"
+#include "text.hpp"
+#include "validate_rules.hpp"
+
+namespace aic::io::detail {
+
+namespace {
+
+// ---- the physics the loader needs: the derivation of θk, θd and the initial inertia -----------
+
+model::PhysicalParameters physical_parameters(const PhysicalArm& ph) {
+  model::PhysicalParameters a;
+  for (int i = 0; i < 2; ++i) {
+    const auto at = static_cast<std::size_t>(i);
+    a.link_lengths[i] = ph.link_lengths.at(at);
+    a.link_masses[i] = ph.link_masses.at(at);
+    a.centers_of_mass[i] = ph.centers_of_mass.at(at);
+    a.link_inertias[i] = ph.link_inertias.at(at);
+  }
+  if (ph.payload) {
+    a.payload_mass = ph.payload->mass;
+    a.payload_inertia = ph.payload->inertia;
+  }
+  a.gravity = ph.gravity.value_or(0.0);  // the horizontal arm has none
+  return a;
+}
+
+template <class V>
+std::vector<double> to_vector(const V& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+// θk and θd of the arm model from its physical description (the formulas: model/physical.hpp).
+std::pair<std::vector<double>, std::vector<double>> derive_base_parameters(ArmModel arm,
+                                                                           const PhysicalArm& ph) {
+  const model::PhysicalParameters a = physical_parameters(ph);
+  const std::vector<double> theta_k = to_vector(model::kinematic_parameters_of(a));
+  switch (arm) {
+    case ArmModel::planar2r_horizontal:
+      return {theta_k, to_vector(model::Planar2RHorizontal::dynamic_parameters(a))};
+    case ArmModel::planar2r:
+      break;
+  }
+  return {theta_k, to_vector(model::Planar2R::dynamic_parameters(a))};
+}
+
+// ---- the semantic step: rules that relate several fields --------------------------------------
+
+class SemanticChecks {
+ public:
+  SemanticChecks(const ScenarioReader& reader, std::vector<std::string>& problems)
+      : reader_(reader), problems_(problems) {}
+
+  void run(Scenario& s) {
+    friction(s.arm.friction);
+    initial_state();
+    arm_form(s.arm);
+    inertia_matrices(s);
+    impedance(s);
+    derivative_gain(s.controller);
+    acceleration(s.controller);
+    simulation(s.simulation);
+    sampling(s.controller, s.simulation);
+    kinematic_discretization(s.controller);
+    sensors(s.sensors);
+    potential_scale(s.controller);
+    robust_adaptation(s.controller);
+    leakage(s.controller, s.simulation);
+    if (auto* wall = std::get_if<Wall>(&s.environment)) normalise(wall->normal);
+  }
+
+ private:
+  bool ok(std::initializer_list<const char*> paths) const {
+    return std::none_of(paths.begin(), paths.end(),
+                        [&](const char* p) { return reader_.failed(p); });
+  }
+  void add(const std::string& where_path, const std::string& path, const std::string& message) {
+    problems_.push_back(reader_.location(where_path) + ": " + path + ": " + message);
+  }
+  void parent_missing(const std::string& parent, const std::string& path, const std::string& why) {
+    add(parent, path, "missing required key (" + why + ")");
+  }
+
+  void friction(const Friction& f) {
+    if (!f.enabled || !ok({"arm.friction.enabled"})) return;
+    for (const char* key : {"viscous", "coulomb_positive", "coulomb_negative"}) {
+      const std::string path = std::string("arm.friction.") + key;
+      if (!reader_.present(path)) {
+        parent_missing("arm.friction", path, "required when arm.friction.enabled is true");
+      }
+    }
+  }
+
+  void initial_state() {
+    const bool task = reader_.present("arm.initial.task_position");
+    const bool joint = reader_.present("arm.initial.joint_position");
+    const bool elbow = reader_.present("arm.initial.elbow");
+    if (!reader_.present("arm.initial")) return;  // reported missing already
+    if (!task && !joint) {
+      add("arm.initial", "arm.initial",
+          "exactly one of task_position and joint_position is required, got neither");
+    } else if (task && joint) {
+      add("arm.initial.joint_position", "arm.initial.joint_position",
+          "not allowed together with arm.initial.task_position (give exactly one of them)");
+    } else if (task && !elbow) {
+      parent_missing("arm.initial", "arm.initial.elbow", "required with arm.initial.task_position");
+    } else if (joint && elbow) {
+      add("arm.initial.elbow", "arm.initial.elbow",
+          "must be absent when arm.initial.joint_position is given");
+    }
+  }
+
+  // ---- the arm's two forms and its physical consistency ----
+
+  // Exactly one of the base form and the physical description; the physical one's rules
+  // (centres of mass on their links, gravity only for the vertical arm) and its derivation of
+  // θk, θd (aic/model/physical.hpp).
+  void arm_form(Arm& arm) {
+    if (!reader_.present("arm")) return;
+    const bool kinematic = reader_.present("arm.kinematic_parameters");
+    const bool dynamic = reader_.present("arm.dynamic_parameters");
+    const bool physical = reader_.present("arm.physical");
+    if (!physical) {
+      arm.physical.reset();
+      for (auto [given, key] : {std::pair{kinematic, "arm.kinematic_parameters"},
+                                std::pair{dynamic, "arm.dynamic_parameters"}}) {
+        if (!given) parent_missing("arm", key, "required unless arm.physical is given");
+      }
+      return;
+    }
+    for (auto [given, key] : {std::pair{kinematic, "arm.kinematic_parameters"},
+                              std::pair{dynamic, "arm.dynamic_parameters"}}) {
+      if (given) {
+        add(key, key,
+            "not allowed together with arm.physical (give the base parameters or the physical "
+            "description, not both)");
+      }
+    }
+    PhysicalArm& ph = *arm.physical;
+    if (!reader_.present("arm.physical.payload")) ph.payload.reset();
+    if (!reader_.present("arm.physical.derived.kinematic_parameters"))
+      ph.derived_kinematic_parameters.reset();
+    if (!reader_.present("arm.physical.derived.dynamic_parameters"))
+      ph.derived_dynamic_parameters.reset();
+    const bool model_ok = ok({"arm.model"});
+    const bool vertical = arm.model == ArmModel::planar2r;
+    if (model_ok && !vertical && reader_.present("arm.physical.gravity")) {
+      add("arm.physical.gravity", "arm.physical.gravity",
+          "must be absent for arm.model " + std::string(to_string(arm.model)) +
+              " (gravity is normal to the plane of motion)");
+    } else if (model_ok && vertical && !ph.gravity) {
+      ph.gravity = kStandardGravity;
+    }
+    bool consistent = true;
+    if (ok({"arm.physical.link_lengths", "arm.physical.centers_of_mass"}) &&
+        reader_.present("arm.physical.link_lengths") &&
+        reader_.present("arm.physical.centers_of_mass")) {
+      for (std::size_t i = 0; i < ph.link_lengths.size(); ++i) {
+        if (!(ph.centers_of_mass[i] <= ph.link_lengths[i])) {
+          std::string idx(1, '[');  // appended: GCC 12 warns falsely about "[" + std::string
+          idx += std::to_string(i);
+          idx += ']';
+          add("arm.physical.centers_of_mass", "arm.physical.centers_of_mass" + idx,
+              "must be ≤ arm.physical.link_lengths" + idx + " = " +
+                  text::number(ph.link_lengths[i]) +
+                  " (the centre of mass lies on its link), got " +
+                  text::number(ph.centers_of_mass[i]));
+          consistent = false;
+        }
+      }
+    }
+    const bool complete = reader_.present("arm.physical.link_lengths") &&
+                          reader_.present("arm.physical.link_masses") &&
+                          reader_.present("arm.physical.centers_of_mass") &&
+                          reader_.present("arm.physical.link_inertias");
+    const bool read =
+        ok({"arm.physical.link_lengths", "arm.physical.link_masses", "arm.physical.centers_of_mass",
+            "arm.physical.link_inertias", "arm.physical.gravity"}) &&
+        (!reader_.present("arm.physical.payload") ||
+         ok({"arm.physical.payload.mass", "arm.physical.payload.inertia"}));
+    if (!consistent || !complete || !read || !model_ok || kinematic || dynamic) {
+      return;
+    }
+    auto [theta_k, theta_d] = derive_base_parameters(arm.model, ph);
+    auto compare = [&](const std::optional<std::vector<double>>& given,
+                       const std::vector<double>& derived, const char* key) {
+      if (given && *given != derived) {
+        add(key, key,
+            "must equal what the physical values give, " + text::list(derived) + ", got " +
+                text::list(*given) +
+                " (it is written for the record; remove it to derive it again)");
+      }
+    };
+    compare(ph.derived_kinematic_parameters, theta_k, "arm.physical.derived.kinematic_parameters");
+    compare(ph.derived_dynamic_parameters, theta_d, "arm.physical.derived.dynamic_parameters");
+    ph.derived_kinematic_parameters = theta_k;
+    ph.derived_dynamic_parameters = theta_d;
+    arm.kinematic_parameters = std::move(theta_k);
+    arm.dynamic_parameters = std::move(theta_d);
+    arm_parameters_derived_ = true;
+  }
+
+  // M(q; θd) and M̂0 = M(q; θ̂d(0)) positive definite for every q (validate.cpp). A physical
+  // arm's θd is judged once derived; given with base parameters too, it is reported above.
+  void inertia_matrices(const Scenario& s) {
+    if (arm_parameters_derived_ || !s.arm.physical) report(rules::plant_inertia(s.arm));
+    report(rules::initial_inertia(s.controller, s.arm.model));
+  }
+
+  bool arm_parameters_derived_ = false;
+
+  void impedance(const Scenario& s) {
+    if (!reader_.present("controller.impedance")) return;
+    const bool damping = reader_.present("controller.impedance.damping");
+    const bool stiffness = reader_.present("controller.impedance.stiffness");
+    const bool free = std::holds_alternative<FreeSpace>(s.environment);
+    if (!free && reader_.present("environment.type") && ok({"environment.type"})) {
+      const std::string type = std::holds_alternative<Ring>(s.environment) ? "ring" : "wall";
+      for (auto [given, key] : {std::pair{damping, "damping"}, std::pair{stiffness, "stiffness"}}) {
+        if (!given) {
+          parent_missing("controller.impedance", std::string("controller.impedance.") + key,
+                         "required when environment.type is " + type);
+        }
+      }
+    } else if (damping != stiffness) {
+      const char* absent = damping ? "stiffness" : "damping";
+      const char* given = damping ? "damping" : "stiffness";
+      parent_missing("controller.impedance", std::string("controller.impedance.") + absent,
+                     std::string("required together with controller.impedance.") + given);
+    }
+    report(rules::condition_12(s.controller));
+  }
+
+  void derivative_gain(const Controller& c) { report(rules::condition_20(c)); }
+
+  void acceleration(const Controller& c) {
+    if (!reader_.present("controller.acceleration_source") ||
+        !ok({"controller.acceleration_source"})) {
+      return;
+    }
+    const std::string path = "controller.acceleration_filter_time_constant";
+    const bool given = reader_.present(path);
+    if (c.acceleration_source == AccelerationSource::filtered && !given) {
+      parent_missing("controller", path,
+                     "required when controller.acceleration_source is filtered");
+    } else if (c.acceleration_source == AccelerationSource::exact && given) {
+      add(path, path, "must be absent when controller.acceleration_source is exact");
+    }
+  }
+
+  void simulation(const Simulation& s) { report(rules::steps(s)); }
+
+  // Sensors sample at T_s; a noise on a differenced velocity has no meaning.
+  void sensors(const Sensors& sn) {
+    if (reader_.present("sensors") && !reader_.present("controller.sample_period")) {
+      add("sensors", "sensors",
+          "only allowed with controller.sample_period (sensors sample at T_s)");
+    }
+    report(rules::sensors(sn));
+  }
+
+  // The digital controller's keys: the delay only with T_s; the rules of T_s and the delay are
+  // validate.cpp's.
+  void sampling(const Controller& c, const Simulation& s) {
+    const std::string period = "controller.sample_period";
+    const std::string delay = "controller.sample_delay";
+    if (!reader_.present(period)) {
+      if (reader_.present(delay)) add(delay, delay, "only allowed with " + period);
+      return;
+    }
+    report(rules::sampling(c, s));
+  }
+
+  // The discretization of eq. (5) belongs to a sampled controller; forward Euler of the filter
+  // x̄' = λ (x − x̄) decays only for 0 < λ T_s < 2 (its multiplier is 1 − λ T_s).
+  void kinematic_discretization(const Controller& c) {
+    const std::string path = "controller.kinematic_discretization";
+    const std::string period = "controller.sample_period";
+    if (!reader_.present(path) || !ok({path.c_str()})) return;
+    if (!reader_.present(period)) {
+      add(path, path, "only allowed with " + period);
+      return;
+    }
+    if (!c.kinematic_discretization ||
+        *c.kinematic_discretization != KinematicDiscretization::euler || !c.sample_period ||
+        !ok({period.c_str(), "controller.kinematic_filter_cutoff"})) {
+      return;
+    }
+    const double product = c.kinematic_filter_cutoff * *c.sample_period;
+    if (!(product < 2.0)) {
+      add(path, path,
+          "euler needs λ T_s < 2 (forward Euler of the filters of eq. (5) decays only then), got "
+          "controller.kinematic_filter_cutoff × controller.sample_period = " +
+              text::number(c.kinematic_filter_cutoff) + " × " + text::number(*c.sample_period) +
+              " = " + text::number(product) + "; take zoh or consistent, or sample_period < " +
+              text::number(2.0 / c.kinematic_filter_cutoff));
+    }
+  }
+
+  // The scale of the Tanh(P)D potential means nothing for PD.
+  void potential_scale(const Controller& c) {
+    const std::string path = "controller.tanh_scale";
+    if (!reader_.present(path) || !reader_.present("controller.potential") ||
+        !ok({"controller.potential"}) || c.potential == Potential::tanh_pd) {
+      return;
+    }
+    add(path, path, "only allowed with controller.potential tanh_pd");
+  }
+
+  // Bounds of the projection: both or neither of a pair here; lower ≤ upper and the initial
+  // estimate within them in validate.cpp.
+  void robust_adaptation(const Controller& c) {
+    for (const std::string which : {"dynamic", "kinematic"}) {
+      const std::string section = "controller.robust_adaptation";
+      const std::string lower_path = section + "." + which + "_lower_bound";
+      const std::string upper_path = section + "." + which + "_upper_bound";
+      const bool has_lower = reader_.present(lower_path);
+      const bool has_upper = reader_.present(upper_path);
+      if (has_lower != has_upper) {
+        parent_missing(section, has_lower ? upper_path : lower_path,
+                       "required together with " + (has_lower ? lower_path : upper_path));
+      }
+    }
+    report(rules::projection(c));
+  }
+
+  // The σ-modification's stability limit (validate.cpp).
+  void leakage(const Controller& c, const Simulation& s) { report(rules::leakage(c, s)); }
+
+  // The problems of a rule of validate.cpp, at their keys, except those computed from a key
+  // that failed to read (already reported, and its value is no value).
+  void report(const std::vector<Problem>& found) {
+    for (const Problem& p : found) {
+      if (std::any_of(p.inputs.begin(), p.inputs.end(),
+                      [&](const std::string& key) { return reader_.failed(key); })) {
+        continue;
+      }
+      add(p.key, p.key, p.message);
+    }
+  }
+
+  // Unit length; a vector already of unit length (to rounding) is kept as it is, so that the
+  // written scenario reads back identically.
+  static void normalise(Vector2& v) {
+    const double squared = v[0] * v[0] + v[1] * v[1];
+    if (squared == 0.0 || std::abs(squared - 1.0) <= 4.0 * std::numeric_limits<double>::epsilon()) {
+      return;
+    }
+    const double norm = std::sqrt(squared);
+    v[0] /= norm;
+    v[1] /= norm;
+  }
+
+  const ScenarioReader& reader_;
+  std::vector<std::string>& problems_;
+};
+
+}  // namespace
+
+void check_rules(const ScenarioReader& reader, std::vector<std::string>& problems,
+                 Scenario& scenario) {
+  SemanticChecks(reader, problems).run(scenario);
+}
+
+}  // namespace aic::io::detail
