@@ -1,6 +1,8 @@
-# Scenario loading (YAML) and the HDF5 trace writer/reader. Data and files; of the physics it
-# uses only the arm model (header-only), to derive θk, θd from a physical description and to
-# check the initial inertia matrices. The only component that links yaml-cpp and HDF5.
+# Scenario loading (YAML) and the HDF5 trace writer/reader. Data and files. A scenario holds the
+# physics' own types (the environment, the path, the controller's choices: header-only, and they
+# know nothing of io); of the arm model it uses the derivation of θk, θd from a physical
+# description, the list lengths and the exact check of the inertia matrices. The only component
+# that links yaml-cpp and HDF5.
 add_library(aic_io
   src/scenario_loader.cpp
   src/scenario_reader.cpp
@@ -19,5 +21,6 @@ target_include_directories(aic_io
 target_compile_features(aic_io PUBLIC cxx_std_20)
 target_include_directories(aic_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(aic_io
-  PRIVATE ${AIC_YAML_CPP_LIBRARY} aic_model ${AIC_HDF5_LIBRARIES} $<BUILD_INTERFACE:aic_warnings>
+  PUBLIC aic_model aic_environment aic_path aic_control
+  PRIVATE ${AIC_YAML_CPP_LIBRARY} ${AIC_HDF5_LIBRARIES} $<BUILD_INTERFACE:aic_warnings>
   PUBLIC $<BUILD_INTERFACE:aic_sanitizers>)

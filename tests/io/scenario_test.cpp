@@ -72,11 +72,11 @@ TEST(ScenarioLoading, BaseScenarioIsValidAndDefaultsAreFilledIn) {
   EXPECT_EQ(s.arm.friction.viscous, (std::vector<double>{0.0, 0.0}));
   EXPECT_EQ(s.arm.friction.coulomb_positive, (std::vector<double>{0.0, 0.0}));
   EXPECT_EQ(s.arm.initial.joint_velocity, (std::vector<double>{0.0, 0.0}));
-  EXPECT_EQ(s.arm.initial.elbow, Elbow::positive);
+  EXPECT_EQ(s.arm.initial.elbow, model::Elbow::kPositive);
   EXPECT_FALSE(s.arm.initial.joint_position.has_value());
-  EXPECT_TRUE(std::holds_alternative<FreeSpace>(s.environment));
-  ASSERT_TRUE(std::holds_alternative<LissajousPath>(s.path));
-  EXPECT_EQ(std::get<LissajousPath>(s.path).frequencies, (Vector2{3.0, 2.0}));
+  EXPECT_TRUE(std::holds_alternative<environment::FreeSpace>(s.environment));
+  ASSERT_TRUE(std::holds_alternative<path::Lissajous>(s.path));
+  EXPECT_EQ(std::get<path::Lissajous>(s.path).frequencies, (Eigen::Vector2d{3.0, 2.0}));
   EXPECT_FALSE(s.controller.impedance.damping.has_value());
   EXPECT_EQ(s.controller.acceleration_filter_time_constant, 1.0 / 60.0);
   EXPECT_EQ(s.simulation.time_step, 1.0e-4);
@@ -198,12 +198,12 @@ TEST(ScenarioLoading, CircleStartAngleIsOptionalAndDefaultsToThePrintedForm) {
                                            "path.radius=0.25",    "path.angular_velocity=0.785",
                                            "path.amplitude=null", "path.frequencies=null"};
   const Scenario printed = parse_scenario(Text{}.str(), "s.yaml", circle);
-  ASSERT_TRUE(std::holds_alternative<CirclePath>(printed.path));
-  EXPECT_EQ(std::get<CirclePath>(printed.path).start_angle, 0.0);
+  ASSERT_TRUE(std::holds_alternative<path::Circle>(printed.path));
+  EXPECT_EQ(std::get<path::Circle>(printed.path).start_angle, 0.0);
   auto with_angle = circle;
   with_angle.push_back("path.start_angle=-1.5707963267948966");
   const Scenario bottom = parse_scenario(Text{}.str(), "s.yaml", with_angle);
-  EXPECT_EQ(std::get<CirclePath>(bottom.path).start_angle, -1.5707963267948966);
+  EXPECT_EQ(std::get<path::Circle>(bottom.path).start_angle, -1.5707963267948966);
   with_angle.back() = "path.start_angle=down";
   EXPECT_EQ(problems_of(Text{}.str(), with_angle),
             (std::vector<std::string>{
@@ -214,10 +214,11 @@ TEST(ScenarioLoading, CircleStartAngleIsOptionalAndDefaultsToThePrintedForm) {
 }
 
 TEST(ScenarioLoading, JacobianRateIsHeldUnlessTotalIsChosen) {
-  EXPECT_EQ(parse_scenario(Text{}.str(), "s.yaml").controller.jacobian_rate, JacobianRate::held);
+  EXPECT_EQ(parse_scenario(Text{}.str(), "s.yaml").controller.jacobian_rate,
+            control::JacobianRate::kHeld);
   EXPECT_EQ(parse_scenario(Text{}.insert_after(28, "  jacobian_rate: total").str(), "s.yaml")
                 .controller.jacobian_rate,
-            JacobianRate::total);
+            control::JacobianRate::kTotal);
   expect_problems(Text{}.insert_after(28, "  jacobian_rate: totl"),
                   {"s.yaml:29:18: controller.jacobian_rate: expected held or total, got 'totl' "
                    "(did you mean 'total'?)"});
@@ -329,8 +330,8 @@ TEST(ScenarioConditions, Condition12NamesTheComponentsAndValues) {
                                          .str(),
                                      "s.yaml");
   EXPECT_EQ(ok.controller.impedance.damping, (std::vector<double>{50.0, 50.0}));
-  ASSERT_TRUE(std::holds_alternative<Ring>(ok.environment));
-  EXPECT_EQ(std::get<Ring>(ok.environment).damping, 0.0);
+  ASSERT_TRUE(std::holds_alternative<environment::Ring>(ok.environment));
+  EXPECT_EQ(std::get<environment::Ring>(ok.environment).damping, 0.0);
 }
 
 TEST(ScenarioConditions, Condition20NamesTheOffendingGains) {
@@ -429,9 +430,10 @@ TEST(ScenarioConditions, KinematicDiscretizationIsAChoiceOfTheSampledControllerO
   const std::string period = "controller.sample_period=0.001";
   EXPECT_FALSE(
       parse_scenario(Text{}.str(), "s.yaml", {period}).controller.kinematic_discretization);
-  for (const auto& [name, value] : {std::pair{"zoh", KinematicDiscretization::zoh},
-                                    {"consistent", KinematicDiscretization::consistent},
-                                    {"euler", KinematicDiscretization::euler}}) {
+  for (const auto& [name, value] :
+       {std::pair{"zoh", control::KinematicDiscretization::kZeroOrderHold},
+        {"consistent", control::KinematicDiscretization::kConsistent},
+        {"euler", control::KinematicDiscretization::kForwardEuler}}) {
     const Scenario s =
         parse_scenario(Text{}.str(), "s.yaml",
                        {period, std::string("controller.kinematic_discretization=") + name});
@@ -620,11 +622,11 @@ TEST(ScenarioConditions, WallNormalIsNormalisedAndMustBeNonZero) {
                                          "controller.impedance.damping=[50, 50]",
                                          "controller.impedance.stiffness=[150, 150]"};
   const Scenario s = parse_scenario(Text{}.str(), "s.yaml", wall);
-  ASSERT_TRUE(std::holds_alternative<Wall>(s.environment));
-  const Wall& w = std::get<Wall>(s.environment);
+  ASSERT_TRUE(std::holds_alternative<environment::Wall>(s.environment));
+  const environment::Wall& w = std::get<environment::Wall>(s.environment);
   EXPECT_DOUBLE_EQ(w.normal[0], 0.6);
   EXPECT_DOUBLE_EQ(w.normal[1], 0.8);
-  EXPECT_EQ(w.law, ContactLaw::bilateral);
+  EXPECT_EQ(w.law, environment::ContactLaw::kBilateral);
   EXPECT_EQ(parse_scenario(to_yaml(s), "written"), s);
 
   std::vector<std::string> zero = wall;
@@ -658,11 +660,11 @@ TEST(ScenarioOverrides, OverridesCanSwitchTheEnvironmentAndAddItsKeys) {
                       "environment.radius=0.24", "environment.stiffness=5000",
                       "environment.law=bilateral", "controller.impedance.damping=[50,50]",
                       "controller.impedance.stiffness=[150,150]", "output.decimation=5"});
-  ASSERT_TRUE(std::holds_alternative<Ring>(s.environment));
-  const Ring& ring = std::get<Ring>(s.environment);
-  EXPECT_EQ(ring.center, (Vector2{0.5, -0.4}));
+  ASSERT_TRUE(std::holds_alternative<environment::Ring>(s.environment));
+  const environment::Ring& ring = std::get<environment::Ring>(s.environment);
+  EXPECT_EQ(ring.center, (Eigen::Vector2d{0.5, -0.4}));
   EXPECT_EQ(ring.radius, 0.24);
-  EXPECT_EQ(ring.law, ContactLaw::bilateral);
+  EXPECT_EQ(ring.law, environment::ContactLaw::kBilateral);
   EXPECT_EQ(s.output.decimation, 5);
   EXPECT_EQ(s.output.compression, 0);
 }
@@ -698,7 +700,7 @@ TEST(ScenarioOverrides, NullValueRemovesTheKey) {
       {"controller.acceleration_source=exact", "controller.acceleration_filter_time_constant=null",
        "arm.initial.task_position=~", "arm.initial.elbow=", "arm.initial.joint_position=[0.1, 0.2]",
        "no.such.key=null"});
-  EXPECT_EQ(s.controller.acceleration_source, AccelerationSource::exact);
+  EXPECT_EQ(s.controller.acceleration_source, control::AccelerationSource::kExact);
   EXPECT_FALSE(s.controller.acceleration_filter_time_constant.has_value());
   EXPECT_EQ(s.arm.initial.joint_position, (std::vector<double>{0.1, 0.2}));
   EXPECT_FALSE(s.arm.initial.task_position.has_value());

@@ -75,19 +75,19 @@ std::string_view choice_name(const std::array<schema::Choice<Enum>, N>& table, E
 std::string_view to_string(ArmModel value) {
   return choice_name(schema::kArmModels, value);
 }
-std::string_view to_string(Elbow value) {
+std::string_view to_string(model::Elbow value) {
   return choice_name(schema::kElbows, value);
 }
-std::string_view to_string(ContactLaw value) {
+std::string_view to_string(environment::ContactLaw value) {
   return choice_name(schema::kContactLaws, value);
 }
 std::string_view to_string(OutputContent value) {
   return choice_name(schema::kOutputContents, value);
 }
-std::string_view to_string(Potential value) {
+std::string_view to_string(control::Potential value) {
   return choice_name(schema::kPotentials, value);
 }
-std::string_view to_string(AccelerationSource value) {
+std::string_view to_string(control::AccelerationSource value) {
   return choice_name(schema::kAccelerationSources, value);
 }
 

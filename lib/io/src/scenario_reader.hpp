@@ -141,9 +141,9 @@ class ScenarioReader {
     if (read_list(key, parsed, length_of(dim, dims_), spec)) member = std::move(parsed);
   }
 
-  void vector(std::string_view key, Vector2& member, const Spec& spec) {
+  void vector(std::string_view key, Eigen::Vector2d& member, const Spec& spec) {
     std::vector<double> parsed;
-    if (read_list(key, parsed, 2, spec)) std::copy(parsed.begin(), parsed.end(), member.begin());
+    if (read_list(key, parsed, 2, spec)) member = Eigen::Vector2d(parsed[0], parsed[1]);
   }
 
   template <class Enum, std::size_t N>

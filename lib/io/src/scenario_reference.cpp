@@ -68,7 +68,7 @@ class ScenarioDocumenter {
   void vector(std::string_view key, V&, Dim dim, const Spec& spec) {
     row(key, cat({"list of ", dim_symbol(dim), " numbers"}), spec);
   }
-  void vector(std::string_view key, Vector2&, const Spec& spec) {
+  void vector(std::string_view key, Eigen::Vector2d&, const Spec& spec) {
     row(key, "list of 2 numbers", spec);
   }
   template <class E, std::size_t N>

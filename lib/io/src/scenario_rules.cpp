@@ -80,7 +80,7 @@ class SemanticChecks {
     potential_scale(s.controller);
     robust_adaptation(s.controller);
     leakage(s.controller, s.simulation);
-    if (auto* wall = std::get_if<Wall>(&s.environment)) normalise(wall->normal);
+    if (auto* wall = std::get_if<environment::Wall>(&s.environment)) normalise(wall->normal);
   }
 
  private:
@@ -227,9 +227,10 @@ class SemanticChecks {
     if (!reader_.present("controller.impedance")) return;
     const bool damping = reader_.present("controller.impedance.damping");
     const bool stiffness = reader_.present("controller.impedance.stiffness");
-    const bool free = std::holds_alternative<FreeSpace>(s.environment);
+    const bool free = std::holds_alternative<environment::FreeSpace>(s.environment);
     if (!free && reader_.present("environment.type") && ok({"environment.type"})) {
-      const std::string type = std::holds_alternative<Ring>(s.environment) ? "ring" : "wall";
+      const std::string type =
+          std::holds_alternative<environment::Ring>(s.environment) ? "ring" : "wall";
       for (auto [given, key] : {std::pair{damping, "damping"}, std::pair{stiffness, "stiffness"}}) {
         if (!given) {
           parent_missing("controller.impedance", std::string("controller.impedance.") + key,
@@ -254,10 +255,10 @@ class SemanticChecks {
     }
     const std::string path = "controller.acceleration_filter_time_constant";
     const bool given = reader_.present(path);
-    if (c.acceleration_source == AccelerationSource::filtered && !given) {
+    if (c.acceleration_source == control::AccelerationSource::kFiltered && !given) {
       parent_missing("controller", path,
                      "required when controller.acceleration_source is filtered");
-    } else if (c.acceleration_source == AccelerationSource::exact && given) {
+    } else if (c.acceleration_source == control::AccelerationSource::kExact && given) {
       add(path, path, "must be absent when controller.acceleration_source is exact");
     }
   }
@@ -296,8 +297,8 @@ class SemanticChecks {
       return;
     }
     if (!c.kinematic_discretization ||
-        *c.kinematic_discretization != KinematicDiscretization::euler || !c.sample_period ||
-        !ok({period.c_str(), "controller.kinematic_filter_cutoff"})) {
+        *c.kinematic_discretization != control::KinematicDiscretization::kForwardEuler ||
+        !c.sample_period || !ok({period.c_str(), "controller.kinematic_filter_cutoff"})) {
       return;
     }
     const double product = c.kinematic_filter_cutoff * *c.sample_period;
@@ -315,7 +316,7 @@ class SemanticChecks {
   void potential_scale(const Controller& c) {
     const std::string path = "controller.tanh_scale";
     if (!reader_.present(path) || !reader_.present("controller.potential") ||
-        !ok({"controller.potential"}) || c.potential == Potential::tanh_pd) {
+        !ok({"controller.potential"}) || c.potential == control::Potential::kTanhPd) {
       return;
     }
     add(path, path, "only allowed with controller.potential tanh_pd");
@@ -355,7 +356,7 @@ class SemanticChecks {
 
   // Unit length; a vector already of unit length (to rounding) is kept as it is, so that the
   // written scenario reads back identically.
-  static void normalise(Vector2& v) {
+  static void normalise(Eigen::Vector2d& v) {
     const double squared = v[0] * v[0] + v[1] * v[1];
     if (squared == 0.0 || std::abs(squared - 1.0) <= 4.0 * std::numeric_limits<double>::epsilon()) {
       return;

@@ -49,37 +49,40 @@ inline constexpr std::array<Choice<ArmModel>, 2> kArmModels{{
     {"planar2r_horizontal", ArmModel::planar2r_horizontal,
      "the same arm moving in a horizontal plane: no gravity, θd = [θd1, θd2, θd3]"},
 }};
-inline constexpr std::array<Choice<Elbow>, 2> kElbows{{
-    {"positive", Elbow::positive, "q2 > 0"},
-    {"negative", Elbow::negative, "q2 < 0"},
+inline constexpr std::array<Choice<model::Elbow>, 2> kElbows{{
+    {"positive", model::Elbow::kPositive, "q2 > 0"},
+    {"negative", model::Elbow::kNegative, "q2 < 0"},
 }};
-inline constexpr std::array<Choice<ContactLaw>, 2> kContactLaws{{
-    {"unilateral", ContactLaw::unilateral, "the surface only pushes; no force off the surface"},
-    {"bilateral", ContactLaw::bilateral,
+inline constexpr std::array<Choice<environment::ContactLaw>, 2> kContactLaws{{
+    {"unilateral", environment::ContactLaw::kUnilateral,
+     "the surface only pushes; no force off the surface"},
+    {"bilateral", environment::ContactLaw::kBilateral,
      "eq. (42) as printed; the force changes sign off the surface"},
 }};
-inline constexpr std::array<Choice<Potential>, 2> kPotentials{{
-    {"pd", Potential::pd, "U_P = ½ ξ̃ᵀ K_P ξ̃ (eq. 34)"},
-    {"tanh_pd", Potential::tanh_pd, "∇U_P = K_P tanh(ξ̃) (Remark 1)"},
+inline constexpr std::array<Choice<control::Potential>, 2> kPotentials{{
+    {"pd", control::Potential::kPd, "U_P = ½ ξ̃ᵀ K_P ξ̃ (eq. 34)"},
+    {"tanh_pd", control::Potential::kTanhPd, "∇U_P = K_P tanh(ξ̃) (Remark 1)"},
 }};
-inline constexpr std::array<Choice<AccelerationSource>, 2> kAccelerationSources{{
-    {"filtered", AccelerationSource::filtered, "α = s/(λ_a s + 1) q̇ (Section 5.1)"},
-    {"exact", AccelerationSource::exact, "the plant's q̈ (the stability proof's assumption)"},
+inline constexpr std::array<Choice<control::AccelerationSource>, 2> kAccelerationSources{{
+    {"filtered", control::AccelerationSource::kFiltered, "α = s/(λ_a s + 1) q̇ (Section 5.1)"},
+    {"exact", control::AccelerationSource::kExact,
+     "the plant's q̈ (the stability proof's assumption)"},
 }};
-inline constexpr std::array<Choice<JacobianRate>, 2> kJacobianRates{{
-    {"held", JacobianRate::held, "Ĵ̇ q̇ = J̇(q, q̇; θ̂k) q̇, the derivative along q̇ with θ̂k held"},
-    {"total", JacobianRate::total,
+inline constexpr std::array<Choice<control::JacobianRate>, 2> kJacobianRates{{
+    {"held", control::JacobianRate::kHeld,
+     "Ĵ̇ q̇ = J̇(q, q̇; θ̂k) q̇, the derivative along q̇ with θ̂k held"},
+    {"total", control::JacobianRate::kTotal,
      "Ĵ̇ q̇ = J̇(q, q̇; θ̂k) q̇ + Y_k(q, q̇) θ̂̇k, the total time derivative of Ĵ(q; θ̂k) with θ̂̇k "
      "of eq. (18)"},
 }};
-inline constexpr std::array<Choice<KinematicDiscretization>, 3> kKinematicDiscretizations{{
-    {"zoh", KinematicDiscretization::zoh,
+inline constexpr std::array<Choice<control::KinematicDiscretization>, 3> kKinematicDiscretizations{{
+    {"zoh", control::KinematicDiscretization::kZeroOrderHold,
      "each filter exact for its own input held over the sample: x̄_{k+1} = x_k + e (x̄_k − x_k), "
      "W_{k+1} = Y_k + e (W_k − Y_k), z_k = λ (x_k − x̄_k), e = e^{−λ T_s}; W_k θk − z = O(T_s)"},
-    {"consistent", KinematicDiscretization::consistent,
+    {"consistent", control::KinematicDiscretization::kConsistent,
      "both from the same sample interval: z_{k+1} = e z_k + (1 − e)(x_{k+1} − x_k)/T_s, "
      "W_{k+1} = e W_k + (1 − e)(Y_k + Y_{k+1})/2 (the trapezoid of Y_k); W_k θk − z = O(T_s²)"},
-    {"euler", KinematicDiscretization::euler,
+    {"euler", control::KinematicDiscretization::kForwardEuler,
      "forward Euler of both filters: x̄_{k+1} = x̄_k + λ T_s (x_k − x̄_k), "
      "W_{k+1} = W_k + λ T_s (Y_k − W_k); W_k θk − z = O(T_s); needs λ T_s < 2"},
 }};
@@ -267,10 +270,10 @@ void describe(A& a, Arm& arm) {
 inline constexpr std::string_view kLawDoc = "contact law";
 
 template <class A>
-void describe(A&, FreeSpace&) {}
+void describe(A&, environment::FreeSpace&) {}
 
 template <class A>
-void describe(A& a, Ring& r) {
+void describe(A& a, environment::Ring& r) {
   a.vector("center", r.center, Spec{"x_o", "m", "ring center"});
   a.value("radius", r.radius, Spec{"ρ_e", "m", "radius of the ring surface", Check::positive});
   a.value("stiffness", r.stiffness, Spec{"k_e", "N/m", "surface stiffness", Check::positive});
@@ -280,7 +283,7 @@ void describe(A& a, Ring& r) {
 }
 
 template <class A>
-void describe(A& a, Wall& w) {
+void describe(A& a, environment::Wall& w) {
   a.vector("point", w.point, Spec{"", "m", "a point on the wall surface"});
   a.vector("normal", w.normal,
            Spec{"n", "", "normal pointing from free space into the wall; normalised on loading",
@@ -292,7 +295,7 @@ void describe(A& a, Wall& w) {
 }
 
 template <class A>
-void describe(A& a, LissajousPath& p) {
+void describe(A& a, path::Lissajous& p) {
   a.vector("center", p.center, Spec{"x_o", "m", "center of the curve"});
   a.value("amplitude", p.amplitude, Spec{"ρ", "m", "amplitude", Check::positive});
   a.vector("frequencies", p.frequencies,
@@ -300,7 +303,7 @@ void describe(A& a, LissajousPath& p) {
 }
 
 template <class A>
-void describe(A& a, CirclePath& p) {
+void describe(A& a, path::Circle& p) {
   a.vector("center", p.center, Spec{"x_o", "m", "center of the circle"});
   a.value("radius", p.radius, Spec{"ρ", "m", "radius", Check::positive});
   a.value("angular_velocity", p.angular_velocity,
@@ -313,7 +316,7 @@ void describe(A& a, CirclePath& p) {
 }
 
 template <class A>
-void describe(A& a, SetpointPath& p) {
+void describe(A& a, path::SetPoint& p) {
   a.vector("position", p.position, Spec{"x_d", "m", "desired position"});
 }
 

@@ -61,8 +61,8 @@ class ScenarioWriter {
               const Spec& spec) {
     if (v) vector(key, *v, dim, spec);
   }
-  void vector(std::string_view key, const Vector2& v, const Spec& spec) {
-    line(std::string(key) + ": " + text::list(std::vector<double>(v.begin(), v.end()), true),
+  void vector(std::string_view key, const Eigen::Vector2d& v, const Spec& spec) {
+    line(std::string(key) + ": " + text::list(std::vector<double>{v[0], v[1]}, true),
          comment(spec));
   }
 

@@ -252,7 +252,7 @@ std::vector<Problem> sampling(const Controller& c, const Simulation& s) {
   const std::string period = "controller.sample_period";
   const std::string delay = "controller.sample_delay";
   const double tp = *c.sample_period;
-  if (c.acceleration_source != AccelerationSource::filtered) {
+  if (c.acceleration_source != control::AccelerationSource::kFiltered) {
     out.push_back({period,
                    "needs controller.acceleration_source filtered: a sampled controller cannot "
                    "measure the plant's joint acceleration",

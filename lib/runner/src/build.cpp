@@ -7,39 +7,13 @@
 namespace aic::runner {
 namespace {
 
-Eigen::Vector2d vec2(const io::Vector2& v) {
-  return {v[0], v[1]};
+// The plant's wall normal: the loader's unit normal, normalised once more as the plant has always
+// been given it (Eigen's normalized(); it may differ from the loader's in the last bit).
+environment::Environment plant_environment(const io::Scenario& s) {
+  environment::Environment env = s.environment;
+  if (auto* wall = std::get_if<environment::Wall>(&env)) wall->normal = wall->normal.normalized();
+  return env;
 }
-
-environment::ContactLaw law(io::ContactLaw l) {
-  return l == io::ContactLaw::unilateral ? environment::ContactLaw::kUnilateral
-                                         : environment::ContactLaw::kBilateral;
-}
-
-struct EnvironmentBuilder {
-  environment::Environment operator()(const io::FreeSpace&) const {
-    return environment::FreeSpace{};
-  }
-  environment::Environment operator()(const io::Ring& r) const {
-    return environment::Ring{vec2(r.center), r.radius, r.stiffness, r.damping, law(r.law)};
-  }
-  environment::Environment operator()(const io::Wall& w) const {
-    return environment::Wall{vec2(w.point), vec2(w.normal).normalized(), w.stiffness, w.damping,
-                             law(w.law)};
-  }
-};
-
-struct PathBuilder {
-  path::DesiredPath operator()(const io::LissajousPath& p) const {
-    return path::Lissajous{vec2(p.center), p.amplitude, vec2(p.frequencies)};
-  }
-  path::DesiredPath operator()(const io::CirclePath& p) const {
-    return path::Circle{vec2(p.center), p.radius, p.angular_velocity, p.start_angle};
-  }
-  path::DesiredPath operator()(const io::SetpointPath& p) const {
-    return path::SetPoint{vec2(p.position)};
-  }
-};
 
 }  // namespace
 
@@ -59,9 +33,7 @@ typename Arm::JointVector initial_joint_position(const io::Scenario& s) {
                                                                "arm.kinematic_parameters");
   const typename Arm::TaskVector x =
       fixed_vector<Arm::kTask>(init.task_position.value(), "arm.initial.task_position");
-  const auto elbow = init.elbow.value_or(io::Elbow::positive) == io::Elbow::positive
-                         ? model::Elbow::kPositive
-                         : model::Elbow::kNegative;
+  const model::Elbow elbow = init.elbow.value_or(model::Elbow::kPositive);
   const auto q = Arm::inverse_kinematics(x, lengths, elbow);
   if (!q) {
     const auto reach = Arm::reach(lengths);
@@ -96,8 +68,7 @@ simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
 
   const auto& c = s.controller;
   control::ControllerParameters<Arm> p;
-  p.potential =
-      c.potential == io::Potential::pd ? control::Potential::kPd : control::Potential::kTanhPd;
+  p.potential = c.potential;
   p.proportional_gain =
       fixed_vector<Arm::kTask>(c.proportional_gain, "controller.proportional_gain");
   p.derivative_gain = fixed_vector<Arm::kTask>(c.derivative_gain, "controller.derivative_gain");
@@ -119,13 +90,10 @@ simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
   p.kinematic_filter_weight = fixed_vector<Arm::kTask>(
       c.adaptation.kinematic_filter_weight, "controller.adaptation.kinematic_filter_weight");
   p.kinematic_filter_cutoff = c.kinematic_filter_cutoff;
-  p.acceleration_source = c.acceleration_source == io::AccelerationSource::filtered
-                              ? control::AccelerationSource::kFiltered
-                              : control::AccelerationSource::kExact;
+  p.acceleration_source = c.acceleration_source;
   // With the exact source the velocity filter is still integrated (its rate must be finite).
   p.acceleration_filter_time_constant = c.acceleration_filter_time_constant.value_or(1.0);
-  p.jacobian_rate = c.jacobian_rate == io::JacobianRate::held ? control::JacobianRate::kHeld
-                                                              : control::JacobianRate::kTotal;
+  p.jacobian_rate = c.jacobian_rate;
   p.initial_kinematic_estimate = fixed_vector<Arm::kKinematicParameters>(
       c.initial_estimates.kinematic, "controller.initial_estimates.kinematic");
   p.initial_dynamic_estimate = fixed_vector<Arm::kDynamicParameters>(
@@ -151,20 +119,12 @@ simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
   p.robust.kinematic.leakage = ra.kinematic_leakage.value_or(0.0);
   p.robust.dead_zone = ra.dead_zone.value_or(0.0);
 
-  return simulation::ClosedLoop<Arm>(plant, p, std::visit(EnvironmentBuilder{}, s.environment),
-                                     std::visit(PathBuilder{}, s.path));
+  return simulation::ClosedLoop<Arm>(plant, p, plant_environment(s), s.path);
 }
 
 control::KinematicDiscretization kinematic_discretization(const io::Scenario& s) {
-  switch (s.controller.kinematic_discretization.value_or(io::KinematicDiscretization::consistent)) {
-    case io::KinematicDiscretization::zoh:
-      return control::KinematicDiscretization::kZeroOrderHold;
-    case io::KinematicDiscretization::euler:
-      return control::KinematicDiscretization::kForwardEuler;
-    case io::KinematicDiscretization::consistent:
-      break;
-  }
-  return control::KinematicDiscretization::kConsistent;
+  return s.controller.kinematic_discretization.value_or(
+      control::KinematicDiscretization::kConsistent);
 }
 
 void check_scenario(const io::Scenario& s) {

@@ -38,6 +38,7 @@ inline ContactForce normal_force(double penetration, double penetration_rate, do
 // No environment: f_e ≡ 0 (Test 1).
 struct FreeSpace {
   ContactForce force(const Vector2& /*x*/, const Vector2& /*xd*/) const { return {}; }
+  bool operator==(const FreeSpace&) const = default;
 };
 
 // The ring of Test 2, eqs. (42)-(43): a circular surface of radius ρ_e about x_o, the arm moving
@@ -60,6 +61,7 @@ struct Ring {
     const Vector2 n = d / r;
     return normal_force(r - radius, n.dot(xd), stiffness, damping, law, n);
   }
+  bool operator==(const Ring&) const = default;
 };
 
 // A flat wall (half-plane). `normal` is the unit normal pointing from free space into the wall,
@@ -74,6 +76,7 @@ struct Wall {
   ContactForce force(const Vector2& x, const Vector2& xd) const {
     return normal_force(normal.dot(x - point), normal.dot(xd), stiffness, damping, law, normal);
   }
+  bool operator==(const Wall&) const = default;
 };
 
 using Environment = std::variant<FreeSpace, Ring, Wall>;

@@ -1,5 +1,7 @@
 // The scenario of one simulation run: arm, environment, desired path, controller gains,
-// integration settings and output settings. Plain values only; the physics code converts them.
+// integration settings and output settings. The environment, the path and the controller's
+// choices are the physics types themselves (aic/environment, aic/path, aic/control, aic/model);
+// the lists whose length depends on the arm model are plain vectors, fixed by the runner.
 // The keys, defaults, units and checks of every field are declared once, in scenario_schema.hpp
 // (library-internal), from which the loader, the YAML writer and docs/scenario.md follow.
 #pragma once
@@ -14,6 +16,13 @@
 #include <variant>
 #include <vector>
 
+#include "aic/control/adaptive_impedance.hpp"
+#include "aic/control/potential.hpp"
+#include "aic/control/sampled_controller.hpp"
+#include "aic/environment/contact.hpp"
+#include "aic/model/arm_model.hpp"
+#include "aic/path/desired_path.hpp"
+
 namespace aic::io {
 
 // Every problem found in a scenario, one line per problem:
@@ -27,9 +36,6 @@ class ConfigError : public std::runtime_error {
  private:
   std::vector<std::string> problems_;
 };
-
-// A planar coordinate pair (m), e.g. a point of the task space.
-using Vector2 = std::array<double, 2>;
 
 enum class ArmModel { planar2r, planar2r_horizontal };
 
@@ -53,12 +59,10 @@ struct Friction {
   bool operator==(const Friction&) const = default;
 };
 
-enum class Elbow { positive, negative };  // sign of q2 in the inverse kinematics
-
 // Exactly one of task_position (with elbow) or joint_position is set.
 struct InitialState {
   std::optional<std::vector<double>> task_position;   // x(0) [m] (m)
-  std::optional<Elbow> elbow;                         // set iff task_position is set
+  std::optional<model::Elbow> elbow;                  // set iff task_position is set
   std::optional<std::vector<double>> joint_position;  // q(0) [n] (rad)
   std::vector<double> joint_velocity;                 // q̇(0) [n] (rad/s), default zeros
   bool operator==(const InitialState&) const = default;
@@ -103,61 +107,6 @@ struct Arm {
   bool operator==(const Arm&) const = default;
 };
 
-enum class ContactLaw { unilateral, bilateral };  // eqs. (42)-(43): max(0, ·) or as printed
-
-struct FreeSpace {
-  bool operator==(const FreeSpace&) const = default;
-};
-
-// Ring surface of eqs. (42)-(43).
-struct Ring {
-  Vector2 center{};        // x_o (m)
-  double radius = 0.0;     // ρ_e (m)
-  double stiffness = 0.0;  // k_e (N/m)
-  double damping = 0.0;    // (N s/m)
-  ContactLaw law = ContactLaw::unilateral;
-  bool operator==(const Ring&) const = default;
-};
-
-// Flat wall: the half plane (x - point)·normal > 0 is inside the wall.
-struct Wall {
-  Vector2 point{};         // a point on the surface (m)
-  Vector2 normal{};        // unit normal from free space into the wall (normalised by the loader)
-  double stiffness = 0.0;  // (N/m)
-  double damping = 0.0;    // (N s/m)
-  ContactLaw law = ContactLaw::unilateral;
-  bool operator==(const Wall&) const = default;
-};
-
-using Environment = std::variant<FreeSpace, Ring, Wall>;
-
-// Lissajous curve of eq. (39).
-struct LissajousPath {
-  Vector2 center{};        // x_o (m)
-  double amplitude = 0.0;  // ρ (m)
-  Vector2 frequencies{};   // ω_a, ω_b (rad/s)
-  bool operator==(const LissajousPath&) const = default;
-};
-
-// Circle of eq. (41) with a start angle: x_d = x_o + ρ [cos(ωt - φ_0), -sin(ωt - φ_0)].
-struct CirclePath {
-  Vector2 center{};               // x_o (m)
-  double radius = 0.0;            // ρ (m)
-  double angular_velocity = 0.0;  // ω (rad/s)
-  double start_angle = 0.0;       // φ_0 (rad): polar angle of x_d(0) - x_o; 0 is (41) as printed
-  bool operator==(const CirclePath&) const = default;
-};
-
-// Constant desired position.
-struct SetpointPath {
-  Vector2 position{};  // x_d (m)
-  bool operator==(const SetpointPath&) const = default;
-};
-
-using Path = std::variant<LissajousPath, CirclePath, SetpointPath>;
-
-enum class Potential { pd, tanh_pd };  // U_P of Remark 1
-
 // Desired impedance M_d ẍ_fe + B_d ẋ_fe + K_d x_fe = f_e (diagonal matrices).
 struct Impedance {
   std::vector<double> inertia;                   // M_d [m] (kg)
@@ -172,16 +121,6 @@ struct Adaptation {
   std::vector<double> kinematic_filter_weight;  // Λ_k [m]
   bool operator==(const Adaptation&) const = default;
 };
-
-enum class AccelerationSource { filtered, exact };
-
-// Ĵ̇ q̇ in eq. (16): with θ̂k held, or the total derivative including Y_k(q, q̇) θ̂̇k.
-enum class JacobianRate { held, total };
-
-// How the sampled controller discretizes the filters of z and W_k, eq. (5)
-// (control/sampled_controller.hpp): each exact for its own input held, both from the same
-// sample interval (W_k θk = z to O(T_s²)), or forward Euler.
-enum class KinematicDiscretization { zoh, consistent, euler };
 
 struct InitialEstimates {
   std::vector<double> kinematic;  // θ̂k(0) [r] (m)
@@ -203,16 +142,16 @@ struct RobustAdaptation {
 };
 
 struct Controller {
-  Potential potential = Potential::pd;
+  control::Potential potential = control::Potential::kPd;
   std::vector<double> proportional_gain;  // K_P [m]
   std::vector<double> derivative_gain;    // K_D [m]
   Impedance impedance;
   Adaptation adaptation;
   double kinematic_filter_cutoff = 0.0;  // λ (rad/s), eq. (5)
-  AccelerationSource acceleration_source = AccelerationSource::filtered;
+  control::AccelerationSource acceleration_source = control::AccelerationSource::kFiltered;
   // λ_a (s) of α = s/(λ_a s + 1) q̇; set iff acceleration_source is filtered.
   std::optional<double> acceleration_filter_time_constant;
-  JacobianRate jacobian_rate = JacobianRate::held;
+  control::JacobianRate jacobian_rate = control::JacobianRate::kHeld;
   InitialEstimates initial_estimates;
   // T_s (s) of the sampled controller, a whole multiple of simulation.time_step; absent: the
   // continuous controller.
@@ -221,7 +160,7 @@ struct Controller {
   // only with sample_period; absent: 0.
   std::optional<int> sample_delay;
   // How the filters of eq. (5) are discretized; only with sample_period; absent: consistent.
-  std::optional<KinematicDiscretization> kinematic_discretization;
+  std::optional<control::KinematicDiscretization> kinematic_discretization;
   // s (m) of the Tanh(P)D potential, ∇U_P = K_P s tanh(ξ̃/s); only with potential tanh_pd;
   // absent: 1 m, the form as printed.
   std::optional<double> tanh_scale;
@@ -263,8 +202,9 @@ struct Output {
 
 struct Scenario {
   Arm arm;
-  Environment environment;
-  Path path;
+  // The wall's normal is of unit length (the loader normalises it).
+  aic::environment::Environment environment;
+  aic::path::DesiredPath path;
   Controller controller;
   Sensors sensors;
   Simulation simulation;
@@ -325,10 +265,10 @@ std::string scenario_reference_markdown();
 
 // Names as written in the scenario files.
 std::string_view to_string(ArmModel value);
-std::string_view to_string(Elbow value);
-std::string_view to_string(ContactLaw value);
+std::string_view to_string(model::Elbow value);
+std::string_view to_string(environment::ContactLaw value);
 std::string_view to_string(OutputContent value);
-std::string_view to_string(Potential value);
-std::string_view to_string(AccelerationSource value);
+std::string_view to_string(control::Potential value);
+std::string_view to_string(control::AccelerationSource value);
 
 }  // namespace aic::io

@@ -28,6 +28,7 @@ struct Lissajous {
     return {center + amplitude * Vector2{sa, sb}, amplitude * Vector2{wa * ca, wb * cb},
             -amplitude * Vector2{wa * wa * sa, wb * wb * sb}};
   }
+  bool operator==(const Lissajous&) const = default;
 };
 
 // Circle of Test 2, eq. (41), with a start angle φ_0:
@@ -48,12 +49,14 @@ struct Circle {
     return {center + radius * Vector2{c, -s}, radius * w * Vector2{-s, -c},
             radius * w * w * Vector2{-c, s}};
   }
+  bool operator==(const Circle&) const = default;
 };
 
 // A constant set point (regulation).
 struct SetPoint {
   Vector2 position = Vector2::Zero();
   PathSample sample(double /*t*/) const { return {position, Vector2::Zero(), Vector2::Zero()}; }
+  bool operator==(const SetPoint&) const = default;
 };
 
 using DesiredPath = std::variant<Lissajous, Circle, SetPoint>;
