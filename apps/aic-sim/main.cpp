@@ -61,7 +61,9 @@ int run(int argc, char** argv) {
       "print-config", "print the fully resolved scenario as YAML and exit")(
       "print-schema",
       "print the scenario reference (every key with type, unit, symbol, check) as Markdown "
-      "and exit")("quiet,q", "print nothing but errors")("help,h", "show this help")(
+      "and exit")("format", po::value<std::string>(),
+                  "with --print-schema: markdown (the default) or json (one object keyed by "
+                  "dotted key)")("quiet,q", "print nothing but errors")("help,h", "show this help")(
       "version", "show the version");
   po::options_description hidden;
   hidden.add_options()("scenario", po::value<std::vector<std::string>>(), "scenario file");
@@ -86,8 +88,22 @@ int run(int argc, char** argv) {
     std::cout << visible << "\n";
     return kCompleted;
   }
+  if (vm.count("format") && !vm.count("print-schema")) {
+    std::cerr << "aic-sim: the option '--format' goes with '--print-schema' (see aic-sim --help)\n";
+    return kUsage;
+  }
   if (vm.count("print-schema")) {
-    std::cout << aic::io::scenario_reference_markdown();
+    const std::string format =
+        vm.count("format") ? vm["format"].as<std::string>() : std::string("markdown");
+    if (format == "markdown") {
+      std::cout << aic::io::scenario_reference_markdown();
+    } else if (format == "json") {
+      std::cout << aic::io::scenario_reference_json();
+    } else {
+      std::cerr << "aic-sim: --format takes markdown or json, got '" << format
+                << "' (see aic-sim --help)\n";
+      return kUsage;
+    }
     return kCompleted;
   }
   if (vm.count("version")) {

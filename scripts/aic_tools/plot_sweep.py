@@ -76,24 +76,24 @@ def _sorted_values(rows, column):
 
 
 def _schema_rows(aic_sim):
-    """{key: (unit, symbol)} from `aic-sim --print-schema`, the scenario reference generated
-    from the schema that declares every key; {} when aic-sim cannot be found or run."""
-    import re
+    """{key: (unit, symbol)} from `aic-sim --print-schema --format json`, the scenario
+    reference generated from the schema that declares every key; {} when aic-sim cannot be
+    found or run, or prints no such reference."""
+    import json
     import subprocess
     try:
-        done = subprocess.run([aic_sim, "--print-schema"], capture_output=True, text=True,
-                              timeout=30, stdin=subprocess.DEVNULL)
+        done = subprocess.run([aic_sim, "--print-schema", "--format", "json"],
+                              capture_output=True, text=True, timeout=30,
+                              stdin=subprocess.DEVNULL)
     except (OSError, subprocess.SubprocessError):
         return {}
     if done.returncode != 0:
         return {}
-    rows = {}
-    for line in done.stdout.splitlines():
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        match = re.fullmatch(r"`([^`]+)`", cells[0]) if len(cells) >= 7 else None
-        if match and match.group(1) not in rows:
-            rows[match.group(1)] = (cells[3], cells[4])
-    return rows
+    try:
+        keys = json.loads(done.stdout)["keys"]
+        return {key: (keys[key]["unit"], keys[key]["symbol"]) for key in keys}
+    except (ValueError, KeyError, TypeError):
+        return {}
 
 
 def _mathtext(symbol):

@@ -164,6 +164,35 @@ TEST(AicSimCli, PrintSchemaPrintsTheGeneratedReferenceAndWritesNothing) {
   EXPECT_TRUE(produced_files(dir).empty());
 }
 
+// --print-schema --format json prints the same reference as one JSON object (its keys and
+// symbols are compared with the Markdown in tests/io and tests/scripts); --format alone, or
+// with another name, is a usage error.
+TEST(AicSimCli, PrintSchemaFormatJsonPrintsTheJsonReferenceAndFormatNeedsPrintSchema) {
+  const auto dir = temp_dir("schema-json");
+  const auto json = run({"--print-schema", "--format", "json"}, dir);
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_EQ(json.out, aic::io::scenario_reference_json());
+  EXPECT_NE(
+      json.out.find("\n    \"controller.proportional_gain\": {\"type\": \"list of m numbers\", "
+                    "\"symbol\": \"K_P\", \"unit\": \"N/m\", \"presence\": \"required\", "
+                    "\"default\": null, "),
+      std::string::npos);
+  const auto markdown = run({"--print-schema", "--format", "markdown"}, dir);
+  ASSERT_EQ(markdown.exit_code, 0) << markdown.err;
+  EXPECT_EQ(markdown.out, aic::io::scenario_reference_markdown());
+  const auto alone = run({"--format", "json"}, dir);
+  EXPECT_EQ(alone.exit_code, 2);
+  EXPECT_EQ(alone.out, "");
+  EXPECT_NE(alone.err.find("'--format' goes with '--print-schema'"), std::string::npos)
+      << alone.err;
+  const auto other = run({"--print-schema", "--format", "html"}, dir);
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_EQ(other.out, "");
+  EXPECT_NE(other.err.find("--format takes markdown or json, got 'html'"), std::string::npos)
+      << other.err;
+  EXPECT_TRUE(produced_files(dir).empty());
+}
+
 // The summary says "no contact" in free space instead of a NaN force range, and gives the
 // range once the end effector has touched the ring.
 TEST(AicSimCli, SummarySaysNoContactInFreeSpaceAndTheForceRangeOnTheRing) {

@@ -75,5 +75,59 @@ TEST(ScenarioReference, EveryWrittenKeyIsDocumented) {
   }
 }
 
+// The JSON reference (aic-sim --print-schema --format json) comes from the same walk as the
+// Markdown one: every key of a Markdown row has one entry, with the same symbol and unit (a key
+// of several alternatives once), and no other. That the JSON parses is tested from Python
+// (tests/scripts/test_schema_json.py).
+TEST(ScenarioReference, JsonHoldsEveryMarkdownKeyWithItsSymbolAndUnit) {
+  const std::string json = scenario_reference_json();
+  ASSERT_EQ(json.rfind("{\n  \"schema_version\": 1,\n  \"keys\": {\n", 0), 0u) << json;
+  std::istringstream lines(scenario_reference_markdown());
+  const std::regex row(R"(^\| `([^`]+)` \|(.*)$)");
+  std::size_t rows = 0;
+  std::set<std::string> seen;
+  for (std::string line; std::getline(lines, line);) {
+    std::smatch m;
+    if (!std::regex_match(line, m, row)) continue;
+    ++rows;
+    // The cells after the key: type (whose choices are written `a` \| `b`), presence, unit,
+    // symbol.
+    std::vector<std::string> cells;
+    std::string cell;
+    const std::string rest = m[2].str();
+    for (std::size_t i = 0; i < rest.size(); ++i) {
+      if (rest[i] == '\\' && i + 1 < rest.size() && rest[i + 1] == '|') {
+        cell += "\\|";
+        ++i;
+      } else if (rest[i] == '|') {
+        cells.push_back(cell.substr(1, cell.size() - 2));  // the cell's padding
+        cell.clear();
+      } else {
+        cell += rest[i];
+      }
+    }
+    ASSERT_GE(cells.size(), 4u) << line;
+    const std::string key = m[1].str();
+    const std::string entry = "\n    \"" + key + "\": {\"type\": ";
+    const std::size_t at = json.find(entry);
+    ASSERT_NE(at, std::string::npos) << key << " has no JSON entry";
+    EXPECT_EQ(json.find(entry, at + 1), std::string::npos) << key << " twice";
+    const std::size_t end = json.find('\n', at + 1);
+    const std::string text = json.substr(at, end - at);
+    EXPECT_NE(text.find("\"symbol\": \"" + cells[3] + "\", \"unit\": \"" + cells[2] + "\""),
+              std::string::npos)
+        << key << ": " << line << "\n"
+        << text;
+    seen.insert(key);
+  }
+  EXPECT_GT(rows, 50u);
+  std::size_t entries = 0;
+  for (std::size_t at = json.find("\n    \""); at != std::string::npos;
+       at = json.find("\n    \"", at + 1)) {
+    ++entries;
+  }
+  EXPECT_EQ(entries, seen.size()) << "the JSON has keys the Markdown lacks";
+}
+
 }  // namespace
 }  // namespace aic::io

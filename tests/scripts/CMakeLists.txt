@@ -50,6 +50,8 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.CompareFigures TIMEOUT 180)
   aic_script_test(scripts.plot_sweep_table_line_and_heat_map
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.SweepTablePlots TIMEOUT 120)
+  aic_script_test(scripts.schema_json_holds_every_reference_key_and_plot_sweep_reads_it
+    COMMAND ${AIC_PYTHON} -m unittest -v test_schema_json TIMEOUT 60)
   aic_script_test(scripts.xarray_opens_every_trace_group_indexed_by_time
     COMMAND ${AIC_PYTHON} -m unittest -v test_xarray TIMEOUT 120)
   aic_script_test(scripts.baselines_hold_their_estimates_and_table_metrics_are_right

@@ -62,6 +62,8 @@ bool is_plain_scalar(const YAML::Node& node) {
   return node.IsScalar() && node.Tag() != "!";  // "!" marks a quoted scalar
 }
 
+namespace {
+
 // "got ...", saying when a quoted scalar is a number written as a string and how to write it.
 std::string describe_non_number(const YAML::Node& node) {
   if (node.IsScalar() && !is_plain_scalar(node)) {
@@ -75,6 +77,8 @@ std::string describe_non_number(const YAML::Node& node) {
   }
   return describe_node(node);
 }
+
+}  // namespace
 
 // A finite double from a plain YAML scalar. Returns an error text on failure.
 std::optional<std::string> parse_double(const YAML::Node& node, double& out) {
@@ -157,6 +161,8 @@ std::optional<std::string> check_value(Check check, double v) {
   return std::nullopt;
 }
 
+namespace {
+
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -171,6 +177,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   }
   return row[b.size()];
 }
+
+}  // namespace
 
 // The nearest candidate, if reasonably close (at most a third of the longer name, at least 1).
 std::optional<std::string_view> nearest(std::string_view key,

@@ -1,11 +1,15 @@
-// The reference of every key (docs/scenario.md), walked from the schema.
+// The reference of every key, walked from the schema once: as Markdown (docs/scenario.md,
+// aic-sim --print-schema) and as JSON (aic-sim --print-schema --format json), the same rows.
 
+#include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "aic/io/scenario.hpp"
 #include "scenario_reader.hpp"
 #include "scenario_schema.hpp"
+#include "text.hpp"
 
 namespace aic::io {
 
@@ -27,6 +31,30 @@ std::string cat(std::initializer_list<std::string_view> parts) {
 
 class ScenarioDocumenter {
  public:
+  // One key as the JSON reference gives it (the same values as its Markdown row).
+  struct Key {
+    std::string key;
+    std::string type;
+    std::string symbol;
+    std::string unit;
+    std::string presence;
+    std::optional<std::string> default_text;
+    std::string doc;
+    std::vector<std::string_view> choices;  // only for a choice of names
+  };
+
+  // Every key once, in schema order; a key of several alternatives of a variant (e.g.
+  // environment.stiffness of ring and wall) as its first one declares it.
+  std::vector<Key> keys() const {
+    std::vector<Key> unique;
+    for (const Key& k : keys_) {
+      bool seen = false;
+      for (const Key& u : unique) seen = seen || u.key == k.key;
+      if (!seen) unique.push_back(k);
+    }
+    return unique;
+  }
+
   // One heading and table per section (and per alternative of a variant), in declaration order.
   std::string text() const {
     std::ostringstream out;
@@ -74,12 +102,12 @@ class ScenarioDocumenter {
   template <class E, std::size_t N>
   void choice(std::string_view key, E&, const std::array<schema::Choice<E>, N>& table,
               const Spec& spec) {
-    row(key, names(table), spec, docs(table));
+    row(key, names(table), spec, docs(table), choice_names(table));
   }
   template <class E, std::size_t N>
   void choice(std::string_view key, std::optional<E>&,
               const std::array<schema::Choice<E>, N>& table, const Spec& spec) {
-    row(key, names(table), spec, docs(table));
+    row(key, names(table), spec, docs(table), choice_names(table));
   }
   template <class... Ts, std::size_t N>
   void variant(std::string_view key, std::variant<Ts...>&,
@@ -87,11 +115,13 @@ class ScenarioDocumenter {
                const auto& body) {
     std::string list;
     std::string doc;
+    std::vector<std::string_view> choices;
     for (const auto& a : alternatives) {
       list += cat({list.empty() ? "" : " \\| ", "`", a.name, "`"});
       doc += cat({doc.empty() ? "" : "; ", "`", a.name, "`: ", a.doc});
+      choices.push_back(a.name);
     }
-    row(key, list, spec, doc + "; the other keys of this section depend on it");
+    row(key, list, spec, doc + "; the other keys of this section depend on it", choices);
     const std::size_t parent = current_;
     std::size_t i = 0;
     (alternative<Ts>(key, alternatives[i++], body), ...);
@@ -134,6 +164,12 @@ class ScenarioDocumenter {
     return s;
   }
   template <class E, std::size_t N>
+  static std::vector<std::string_view> choice_names(const std::array<schema::Choice<E>, N>& table) {
+    std::vector<std::string_view> out;
+    for (const auto& c : table) out.push_back(c.name);
+    return out;
+  }
+  template <class E, std::size_t N>
   static std::string docs(const std::array<schema::Choice<E>, N>& table) {
     std::string s;
     for (const auto& c : table) {
@@ -149,18 +185,22 @@ class ScenarioDocumenter {
   }
 
   void row(std::string_view key, const std::string& type, const Spec& spec,
-           const std::string& extra = {}) {
+           const std::string& extra = {}, const std::vector<std::string_view>& choices = {}) {
     std::string presence;
+    std::string presence_name;
     switch (spec.presence) {
       case Presence::required:
         presence = "required";
+        presence_name = "required";
         break;
       case Presence::optional:
         presence = cat({"optional, default ", spec.default_text});
+        presence_name = "optional";
         break;
       case Presence::conditional:
         presence =
             cat({"conditional", spec.default_text.empty() ? "" : ", default ", spec.default_text});
+        presence_name = "conditional";
         break;
     }
     std::string check;
@@ -189,22 +229,34 @@ class ScenarioDocumenter {
     if (!spec.rule.empty()) check += cat({check.empty() ? "" : "; ", spec.rule});
     std::string meaning(spec.doc);
     if (!extra.empty()) meaning += cat({" (", extra, ")"});
+    const std::string dotted_key = join_path(dotted(), key);
     tables_.at(current_).rows.push_back(
-        cat({"| `", join_path(dotted(), key), "` | ", type, " | ", presence, " | ", spec.unit,
-             " | ", spec.symbol, " | ", check, " | ", meaning, " |\n"}));
+        cat({"| `", dotted_key, "` | ", type, " | ", presence, " | ", spec.unit, " | ", spec.symbol,
+             " | ", check, " | ", meaning, " |\n"}));
+    std::optional<std::string> default_text;
+    if (!spec.default_text.empty()) default_text = std::string(spec.default_text);
+    keys_.push_back(Key{dotted_key, choices.empty() ? type : std::string("choice"),
+                        std::string(spec.symbol), std::string(spec.unit), presence_name,
+                        default_text, meaning, choices});
   }
 
   std::vector<Table> tables_;
+  std::vector<Key> keys_;
   std::size_t current_ = 0;
   std::vector<std::string> path_;
 };
 
-}  // namespace
-
-std::string scenario_reference_markdown() {
+ScenarioDocumenter walk() {
   Scenario scratch;
   ScenarioDocumenter documenter;
   schema::describe(documenter, scratch);
+  return documenter;
+}
+
+}  // namespace
+
+std::string scenario_reference_markdown() {
+  const ScenarioDocumenter documenter = walk();
   std::string models;
   for (const auto& c : schema::kArmModels) {
     const ModelDimensions d = dimensions(c.value);
@@ -219,6 +271,31 @@ std::string scenario_reference_markdown() {
          "). Lists of gains are the diagonals of diagonal matrices. Every number must be "
          "finite.\n" +
          documenter.text();
+}
+
+std::string scenario_reference_json() {
+  using text::json_string;
+  std::string out = "{\n  \"schema_version\": 1,\n  \"keys\": {";
+  const std::vector<ScenarioDocumenter::Key> keys = walk().keys();
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const ScenarioDocumenter::Key& k = keys[i];
+    out += i == 0 ? "\n    " : ",\n    ";
+    out += json_string(k.key) + ": {\"type\": " + json_string(k.type) +
+           ", \"symbol\": " + json_string(k.symbol) + ", \"unit\": " + json_string(k.unit) +
+           ", \"presence\": " + json_string(k.presence) +
+           ", \"default\": " + (k.default_text ? json_string(*k.default_text) : "null") +
+           ", \"doc\": " + json_string(k.doc);
+    if (!k.choices.empty()) {
+      out += ", \"choices\": [";
+      for (std::size_t c = 0; c < k.choices.size(); ++c) {
+        if (c > 0) out += ", ";
+        out += json_string(k.choices[c]);
+      }
+      out += "]";
+    }
+    out += "}";
+  }
+  return out + "\n  }\n}\n";
 }
 
 }  // namespace aic::io

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <charconv>
+#include <cstdio>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -37,6 +39,37 @@ inline std::string list(const std::vector<double>& values, bool yaml = false) {
     out += yaml ? yaml_number(values[i]) : number(values[i]);
   }
   return out + "]";
+}
+
+// A JSON string literal: quoted, with '"', '\\' and the control characters escaped (UTF-8 is
+// written as it is).
+inline std::string json_string(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buffer[8];
+          std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(c));
+          out += buffer;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + '"';
 }
 
 }  // namespace aic::io::text

@@ -263,6 +263,12 @@ std::string to_yaml(const Scenario& scenario);
 // the same declarations as the loader; docs/scenario.md embeds it.
 std::string scenario_reference_markdown();
 
+// The same reference as one JSON object, from the same walk of the schema:
+// {"schema_version": 1, "keys": {"DOTTED.KEY": {"type", "symbol", "unit", "presence"
+// (required | optional | conditional), "default" (text or null), "doc", "choices" (names, only
+// for a choice)}, ...}} in schema order, each key once.
+std::string scenario_reference_json();
+
 // Names as written in the scenario files.
 std::string_view to_string(ArmModel value);
 std::string_view to_string(model::Elbow value);
