@@ -20,6 +20,7 @@
 #include "aic/compare/report.hpp"
 #include "aic/compare/tolerance.hpp"
 #include "aic/compare/trace.hpp"
+#include "aic/io/trace.hpp"
 #include "aic/program/errors.hpp"
 
 namespace po = boost::program_options;
@@ -151,7 +152,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  cmp::silence_hdf5_errors();
+  aic::io::silence_hdf5_errors();
   // Errors are one line, "aic-compare: error: WHAT" (out of memory included), and exit status 2;
   // a bad option adds where to look.
   return aic::program::run_main("aic-compare: error", kExitError, [&] {

@@ -1,5 +1,6 @@
 # Regression comparison of two aic-trace HDF5 files: reading, tolerances, the comparison on the
-# reference's time grid and the text/JSON reports. HDF5 and yaml-cpp stay private.
+# reference's time grid and the text/JSON reports. Traces are read with aic::io's TraceFile;
+# yaml-cpp stays private.
 add_library(aic_compare
   src/compare.cpp
   src/report.cpp
@@ -9,8 +10,6 @@ add_library(aic_compare
 add_library(aic::compare ALIAS aic_compare)
 target_include_directories(aic_compare PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(aic_compare SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(aic_compare PRIVATE ${HDF5_CXX_DEFINITIONS})
-target_link_libraries(aic_compare PRIVATE ${AIC_HDF5_LIBRARIES} ${AIC_YAML_CPP_LIBRARY} $<BUILD_INTERFACE:aic_warnings>
+target_link_libraries(aic_compare PRIVATE aic_io ${AIC_YAML_CPP_LIBRARY} $<BUILD_INTERFACE:aic_warnings>
   PUBLIC $<BUILD_INTERFACE:aic_sanitizers>)
 target_compile_features(aic_compare PUBLIC cxx_std_20)

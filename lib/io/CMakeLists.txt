@@ -5,7 +5,11 @@ add_library(aic_io
   src/scenario.cpp
   src/validate.cpp
   src/trace_writer.cpp
-  src/trace_reader.cpp)
+  src/trace_writer_thread.cpp
+  src/trace_dimension_scales.cpp
+  src/temporary_file.cpp
+  src/trace_reader.cpp
+  src/text.cpp)
 add_library(aic::io ALIAS aic_io)
 target_include_directories(aic_io
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -15,4 +19,4 @@ target_compile_features(aic_io PUBLIC cxx_std_20)
 target_include_directories(aic_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(aic_io
   PRIVATE ${AIC_YAML_CPP_LIBRARY} aic_model ${AIC_HDF5_LIBRARIES} $<BUILD_INTERFACE:aic_warnings>
-  PUBLIC $<BUILD_INTERFACE:aic_sanitizers>)
+  PUBLIC aic_simulation $<BUILD_INTERFACE:aic_sanitizers>)

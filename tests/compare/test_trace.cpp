@@ -7,6 +7,7 @@
 
 #include "aic/compare/error.hpp"
 #include "aic/compare/trace.hpp"
+#include "aic/simulation/trace_format.hpp"
 #include "trace_writer.hpp"
 
 namespace aic::compare {
@@ -135,22 +136,27 @@ TEST_F(ReadTraceTest, OtherFormatIsNotATrace) {
             file + ": not an aic-trace file (format is 'something-else', expected 'aic-trace')");
 }
 
+// The version the runner writes (simulation::kTraceFormatVersion) is the newest read; one past
+// it, and one before the oldest, are refused.
 TEST_F(ReadTraceTest, UnsupportedFormatVersionIsAnError) {
+  ASSERT_EQ(simulation::kTraceFormatVersion, 2);
+  ASSERT_EQ(simulation::kOldestTraceFormatVersion, 1);
   TraceSpec spec = make_trace(5);
-  spec.format_version = 3;
+  spec.format_version = simulation::kTraceFormatVersion + 1;
   const std::string file = write(spec);
   EXPECT_EQ(error_of(file), file +
                                 ": unsupported format_version 3 (this aic-compare reads "
                                 "versions 1 to 2)");
-  spec.format_version = 0;
+  spec.format_version = simulation::kOldestTraceFormatVersion - 1;
   const std::string old = write(spec);
   EXPECT_EQ(error_of(old), old +
                                ": unsupported format_version 0 (this aic-compare reads "
                                "versions 1 to 2)");
 }
 
-TEST_F(ReadTraceTest, BothFormatVersionsAreRead) {
-  for (long long version : {1LL, 2LL}) {
+TEST_F(ReadTraceTest, EveryFormatVersionFromTheOldestToTheWrittenOneIsRead) {
+  for (long long version = simulation::kOldestTraceFormatVersion;
+       version <= simulation::kTraceFormatVersion; ++version) {
     TraceSpec spec = make_trace(5);
     spec.format_version = version;
     EXPECT_EQ(read_trace(write(spec)).attributes.format_version, version);
@@ -203,6 +209,53 @@ TEST_F(ReadTraceTest, ThreeDimensionalDatasetIsAnError) {
   }
   EXPECT_EQ(error_of(file),
             file + ": dataset /cube has rank 3 (a trace is N or N x k, time along the first axis)");
+}
+
+TEST_F(ReadTraceTest, IntegerDatasetIsReadAsNumbersAndAStringDatasetIsNotNumeric) {
+  const std::string file = write(make_trace(3));
+  {
+    H5::H5File h5(file, H5F_ACC_RDWR);
+    const hsize_t rows = 3;
+    const int counts[3] = {1, 2, 3};
+    h5.createDataSet("counts", H5::PredType::STD_I32LE, H5::DataSpace(1, &rows))
+        .write(counts, H5::PredType::NATIVE_INT);
+  }
+  const TraceFile trace = read_trace(file);
+  const TraceDataset* counts = trace.find("/counts");
+  ASSERT_NE(counts, nullptr);
+  EXPECT_EQ(counts->values, (std::vector<double>{1.0, 2.0, 3.0}));
+  {
+    H5::H5File h5(file, H5F_ACC_RDWR);
+    const hsize_t rows = 3;
+    const H5::StrType text(H5::PredType::C_S1, 4);
+    const char labels[3][4] = {"abc", "def", "ghi"};
+    h5.createDataSet("labels", text, H5::DataSpace(1, &rows)).write(labels, text);
+  }
+  EXPECT_EQ(error_of(file), file + ": dataset /labels is not numeric");
+}
+
+TEST_F(ReadTraceTest, RootAttributesOfTheWrongTypeAreErrors) {
+  const std::string file = write(make_trace(3));
+  {
+    H5::H5File h5(file, H5F_ACC_RDWR);
+    h5.removeAttr("status");
+    const double one = 1.0;
+    h5.createAttribute("status", H5::PredType::IEEE_F64LE, H5::DataSpace(H5S_SCALAR))
+        .write(H5::PredType::NATIVE_DOUBLE, &one);
+  }
+  EXPECT_EQ(error_of(file), file + ": root attribute 'status' is not a string");
+  {
+    H5::H5File h5(file, H5F_ACC_RDWR);
+    h5.removeAttr("format_version");
+    const H5::StrType text(H5::PredType::C_S1, 2);
+    h5.createAttribute("format_version", text, H5::DataSpace(H5S_SCALAR)).write(text, "2");
+  }
+  EXPECT_EQ(error_of(file), file + ": the root attribute 'format_version' is not an integer");
+  {
+    H5::H5File h5(file, H5F_ACC_RDWR);
+    h5.removeAttr("format_version");
+  }
+  EXPECT_EQ(error_of(file), file + ": the root attribute 'format_version' is missing");
 }
 
 }  // namespace

@@ -211,7 +211,6 @@ std::string path_name(FuzzedDataProvider& in) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  aic::compare::silence_hdf5_errors();
   aic::io::silence_hdf5_errors();
   return 0;
 }

@@ -10,7 +10,6 @@
 #include "fuzz_trace_readers.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  aic::compare::silence_hdf5_errors();
   aic::io::silence_hdf5_errors();
   return 0;
 }

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "aic/io/trace.hpp"
@@ -281,9 +282,18 @@ TEST(TraceWriter, TemporaryFileIsRenamedOnClose) {
   TraceWriter writer(file, test_channels(), {});
   const fs::path temporary = writer.temporary_path();
   EXPECT_EQ(temporary, temporary_path_for(file));
-  const std::string prefix = file.string() + ".tmp-" + std::to_string(::getpid()) + "@";
+  // `<final>.tmp-<pid>.<tid>@<host>`, on the main thread too (its tid is the pid).
+  const std::string prefix =
+      file.string() + ".tmp-" + std::to_string(::getpid()) + "." + std::to_string(::gettid()) + "@";
   EXPECT_EQ(temporary.string().substr(0, prefix.size()), prefix);
   EXPECT_GT(temporary.string().size(), prefix.size());  // the host name follows
+  EXPECT_EQ(temporary.string().find('@', prefix.size()), std::string::npos);
+  // Another thread of the process has another name: its own thread id.
+  fs::path other;
+  std::thread([&] { other = temporary_path_for(file); }).join();
+  EXPECT_NE(other, temporary);
+  EXPECT_EQ(other.string().substr(other.string().find('@')),
+            temporary.string().substr(temporary.string().find('@')));
   EXPECT_TRUE(fs::exists(temporary));
   EXPECT_FALSE(fs::exists(file));
   write_rows(writer, 3);
@@ -385,11 +395,16 @@ TEST(TraceWriter, AbandonedTemporariesOfEndedProcessesOnThisHostAreRemovedAndNoO
   const std::string host = own.substr(own.find('@') + 1);
   const std::string dead = std::to_string(ended_process());
   const std::string live = "1";  // init runs as long as the machine does
-  const std::vector<std::string> removed = {"run.h5.tmp-" + dead + "@" + host,
-                                            "run.h5.tmp-" + dead + ".4242@" + host,
-                                            "run.h5.tmp-" + dead};
+  // The agreed form and the three older ones.
+  const std::vector<std::string> removed = {"run.h5.tmp-" + dead + ".4242@" + host,
+                                            "run.h5.tmp-" + dead + "@" + host,
+                                            "run.h5.tmp-" + dead + ".4242", "run.h5.tmp-" + dead};
   const std::vector<std::string> kept = {"run.h5.tmp-" + live + "@" + host,
                                          "run.h5.tmp-" + live,
+                                         "run.h5.tmp-" + live + ".4242",
+                                         "run.h5.tmp-" + dead + ".4242@another-host",
+                                         "run.h5.tmp-" + dead + ".4242x",
+                                         "run.h5.tmp-" + dead + ".",
                                          "run.h5.tmp-" + live + ".4242@" + host,
                                          "run.h5.tmp-" + dead + ".4242x@" + host,
                                          "run.h5.tmp-" + dead + ".@" + host,
@@ -416,6 +431,29 @@ TEST(TraceWriter, AbandonedTemporariesOfEndedProcessesOnThisHostAreRemovedAndNoO
   TraceWriter writer(file, test_channels(), {});
   EXPECT_FALSE(fs::exists(folder / removed[0]));
   for (const auto& name : kept) EXPECT_TRUE(fs::exists(folder / name)) << name;
+}
+
+// aic-batch's log.txt and result.json go through the same protocol as a trace.
+TEST(WriteAtomically, ReplacesTheFileThroughATemporaryAndRemovesAbandonedOnes) {
+  const fs::path folder = fresh_folder("write_atomically");
+  const fs::path file = folder / "result.json";
+  const std::string own = temporary_path_for(file).filename().string();
+  const std::string host = own.substr(own.find('@') + 1);
+  const std::string abandoned = "result.json.tmp-" + std::to_string(ended_process()) + ".7@" + host;
+  const std::string live = "result.json.tmp-1.7@" + host;
+  std::ofstream(folder / abandoned) << "x";
+  std::ofstream(folder / live) << "x";
+  std::ofstream(file) << "old";
+  ASSERT_EQ(write_atomically(file, "{\"status\": \"completed\"}\n"), 0);
+  std::ifstream in(file);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "{\"status\": \"completed\"}\n");
+  EXPECT_FALSE(fs::exists(folder / abandoned));
+  EXPECT_TRUE(fs::exists(folder / live));
+  EXPECT_FALSE(fs::exists(folder / own));
+  // A folder that is gone: the operating system's error, nothing written.
+  EXPECT_EQ(write_atomically(folder / "gone" / "result.json", "x"), ENOENT);
+  EXPECT_FALSE(fs::exists(folder / "gone"));
 }
 
 // Lowers the file-size limit of this process for one scope, with SIGXFSZ ignored so that a
@@ -720,9 +758,14 @@ TEST(TraceReader, ReadsAttributesDatasetsAndShapes) {
     trace.read("/nothing");
     FAIL() << "no error";
   } catch (const IoError& e) {
-    EXPECT_EQ(std::string(e.what()), "trace '" + file.string() + "': no dataset '/nothing'");
+    EXPECT_EQ(std::string(e.what()), file.string() + ": no dataset /nothing");
   }
-  EXPECT_THROW(open_trace(file.string() + ".absent"), IoError);
+  try {
+    (void)open_trace(file.string() + ".absent");
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() + ".absent: no such file");
+  }
 }
 
 // Found by tests/fuzz/fuzz_trace: a file of a few KB declaring a dataset of 2^29 float32 values
@@ -759,16 +802,16 @@ TEST(TraceReader, RefusesADatasetThatDeclaresMoreValuesThanTheFileStores) {
     (void)trace.read("/a/c");
     FAIL() << "no error";
   } catch (const IoError& e) {
-    EXPECT_EQ(std::string(e.what()), "trace '" + file.string() +
-                                         "': dataset '/a/c' declares 536870912 values but the "
+    EXPECT_EQ(std::string(e.what()), file.string() +
+                                         ": dataset /a/c declares 536870912 values but the "
                                          "file stores 0 bytes of them (a damaged file)");
   }
   try {
     (void)trace.read("/a/d");
     FAIL() << "no error";
   } catch (const IoError& e) {
-    EXPECT_EQ(std::string(e.what()), "trace '" + file.string() +
-                                         "': dataset '/a/d' declares more values than can be "
+    EXPECT_EQ(std::string(e.what()), file.string() +
+                                         ": dataset /a/d declares more values than can be "
                                          "addressed");
   }
   EXPECT_EQ(trace.read("/a/zeros").values, std::vector<double>(1 << 16, 0.0));

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "aic/io/text.hpp"
+
 namespace aic::compare {
 
 namespace {
@@ -96,40 +98,11 @@ void describe_file(std::vector<std::vector<std::string>>& rows, const char* role
 // JSON -----------------------------------------------------------------------------------------
 
 std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char ch : text) {
-    const auto u = static_cast<unsigned char>(ch);
-    switch (ch) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (u < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(u));
-          out += buffer;
-        } else {
-          out += ch;
-        }
-    }
-  }
-  return out + "\"";
+  return io::json_string(text);
 }
 
 std::string json_string(const std::optional<std::string>& text) {
-  return text ? json_string(*text) : std::string("null");
+  return text ? io::json_string(*text) : std::string("null");
 }
 
 std::string json_number(double value) {

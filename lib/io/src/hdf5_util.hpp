@@ -69,25 +69,20 @@ inline std::string message(const H5::Exception& e) {
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &innermost);
   H5Eclear2(H5E_DEFAULT);
   if (!innermost.empty() && innermost != detail) detail += ": " + innermost;
+  for (char& c : detail)
+    if (c == '\n') c = ' ';  // one line
   return detail;
 }
 
-// Whether an object exists at an absolute path (every parent must exist for a true answer).
-inline bool exists(const H5::H5File& file, const std::string& path) {
+// Whether a link exists at the absolute path `path` of the file (or group) `location`: every
+// parent must exist for a true answer.
+inline bool link_exists(hid_t location, const std::string& path) {
   std::size_t slash = path.find('/', 1);
   while (true) {
-    const std::string prefix = path.substr(0, slash);
-    if (H5Lexists(file.getId(), prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (H5Lexists(location, path.substr(0, slash).c_str(), H5P_DEFAULT) <= 0) return false;
     if (slash == std::string::npos) return true;
     slash = path.find('/', slash + 1);
   }
-}
-
-inline std::string read_string_attribute(const H5::H5Object& object, const std::string& name) {
-  H5::Attribute attribute = object.openAttribute(name);
-  std::string value;
-  attribute.read(attribute.getStrType(), value);
-  return value;
 }
 
 }  // namespace aic::io::hdf5

@@ -1,97 +1,34 @@
-#include <H5Cpp.h>
-#include <H5DSpublic.h>
+// TraceWriter: the HDF5 writing of a trace (the datasets, their rows, the attributes, /summary,
+// the close and the discarding of a failed file). The writing thread is trace_writer_thread.cpp,
+// the dimension scales trace_dimension_scales.cpp, the temporary file's name and clean-up
+// temporary_file.cpp.
 #include <fcntl.h>
+#include <hdf5.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <atomic>
-#include <cctype>
 #include <cerrno>
-#include <condition_variable>
-#include <csignal>
 #include <cstddef>
-#include <cstring>
-#include <exception>
-#include <fstream>
-#include <iterator>
-#include <map>
-#include <mutex>
 #include <set>
 #include <system_error>
-#include <thread>
 
+#include "aic/io/temporary_file.hpp"
+#include "aic/io/text.hpp"
 #include "aic/io/trace.hpp"
 #include "hdf5_util.hpp"
+#include "trace_writer_internal.hpp"
 
 namespace aic::io {
-
-// The writer uses HDF5's C API: it decides when each object is closed, and closing never prints
-// (the C++ API's destructors print to stderr when a close fails).
-struct TraceWriter::Hdf5 {
-  hid_t file = H5I_INVALID_HID;
-  std::vector<hid_t> datasets;
-  // A direct chunk write that failed: HDF5 had allocated its space in the file, so the file's
-  // end of allocation (EOA) lies beyond the last byte its driver wrote (EOF), and no record of
-  // the chunk is left to write it again at close, as a chunk of the cache is. The close would
-  // then ask the driver to extend the file to the EOA, which the descriptor pointed at
-  // /dev/null refuses (EINVAL): the file could not be released. discard() writes the chunk
-  // again to /dev/null, which allocates and writes a new chunk at the end, bringing the EOF to
-  // the EOA.
-  hid_t unwritten_dataset = H5I_INVALID_HID;
-  hsize_t unwritten_offset[2] = {0, 0};
-  const double* unwritten_data = nullptr;
-  std::size_t unwritten_bytes = 0;
-};
-
-// WriterOptions::background: the caller fills one buffer of rows while the thread writes the
-// other. The thread is the only one to call HDF5 while it writes (the caller's other operations
-// first drain it), and it writes in the order the rows came, so the file is the one the caller's
-// thread would have written. A failure is kept and rethrown to the caller at its next operation.
-struct TraceWriter::Background {
-  std::thread thread;
-  std::mutex mutex;
-  std::condition_variable work;    // a buffer was given, or the thread is to end
-  std::condition_variable idle;    // the given buffer is written
-  std::unique_ptr<double[]> rows;  // the buffer given to the thread, else the free one
-  std::size_t count = 0;           // its rows
-  std::size_t first = 0;           // the trace's row of its first
-  bool pending = false;            // given and not yet written
-  bool stop = false;
-  std::exception_ptr error;  // the failure of a write; nothing is written after it
-};
 
 namespace {
 
 std::atomic<bool> g_hdf5_damaged{false};
 
-// The folder that will hold `path`, for the writability check.
-std::filesystem::path folder_of(const std::filesystem::path& path) {
-  std::filesystem::path parent = path.parent_path();
-  return parent.empty() ? std::filesystem::path(".") : parent;
-}
-
-std::string host_name() {
-  char name[256] = {};
-  if (::gethostname(name, sizeof name - 1) != 0 || name[0] == '\0') return "localhost";
-  std::string host(name);
-  for (char& c : host)
-    if (c == '/' || c == '@') c = '_';
-  return host;
-}
-
-// "No space left on device" -> "no space left on device".
-std::string reason_of(int error_number) {
-  std::string reason = std::strerror(error_number);
-  if (!reason.empty())
-    reason[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(reason[0])));
-  return reason;
-}
-
 // The reason of an HDF5 failure: the operating system's when the driver reported an errno,
 // else HDF5's innermost message.
 std::string reason_of(const hdf5::Failure& failure) {
-  if (failure.error_number != 0) return reason_of(failure.error_number);
+  if (failure.error_number != 0) return os_reason(failure.error_number);
   if (!failure.innermost.empty()) return "HDF5: " + failure.innermost;
   return "HDF5 reported an error without a reason";
 }
@@ -146,20 +83,11 @@ bool write_integer_attribute(hid_t object, const std::string& name, std::int64_t
   return ok;
 }
 
-bool link_exists(hid_t file, const std::string& path) {
-  std::size_t slash = path.find('/', 1);
-  while (true) {
-    if (H5Lexists(file, path.substr(0, slash).c_str(), H5P_DEFAULT) <= 0) return false;
-    if (slash == std::string::npos) return true;
-    slash = path.find('/', slash + 1);
-  }
-}
-
 bool ensure_groups(hid_t file, const std::string& path) {
   std::size_t slash = path.find('/', 1);
   while (slash != std::string::npos) {
     const std::string group = path.substr(0, slash);
-    if (!link_exists(file, group)) {
+    if (!hdf5::link_exists(file, group)) {
       const hid_t id = H5Gcreate2(file, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
       if (id < 0 || H5Gclose(id) < 0) return false;
     }
@@ -205,39 +133,6 @@ hid_t create_channel(hid_t file, const ChannelSpec& c, const WriterOptions& opti
     return H5I_INVALID_HID;
   }
   return dataset;
-}
-
-// `pid`, `pid@host` or `pid.tid@host` after ".tmp-": the pid, and whether the file is this
-// host's.
-bool parse_temporary_suffix(const std::string& suffix, const std::string& host, long& pid) {
-  const std::size_t at = suffix.find('@');
-  std::string digits = suffix.substr(0, at);
-  if (const std::size_t dot = digits.find('.');
-      dot != std::string::npos && at != std::string::npos) {
-    const std::string tid = digits.substr(dot + 1);
-    if (tid.empty() || tid.size() > 9 ||
-        !std::all_of(tid.begin(), tid.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-      return false;
-    }
-    digits.resize(dot);
-  }
-  if (digits.empty() || digits.size() > 9 ||
-      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-    return false;
-  }
-  if (at != std::string::npos && suffix.substr(at + 1) != host) return false;
-  pid = std::stol(digits);
-  return pid > 0;
-}
-
-// True when no process `pid` runs: it does not exist (kill(pid, 0) fails with ESRCH; EPERM means
-// another user's live process), or it is a zombie that has exited and waits to be reaped.
-bool process_ended(long pid) {
-  if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) return true;
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
-  const std::size_t end_of_name = text.rfind(')');
-  return end_of_name != std::string::npos && text.compare(end_of_name, 4, ") Z ") == 0;
 }
 
 // Copies `columns` values of each of `rows` rows, `stride` values apart, into `block`, row after
@@ -298,45 +193,6 @@ bool hdf5_left_damaged() noexcept {
   return g_hdf5_damaged.load();
 }
 
-std::filesystem::path temporary_path_for(const std::filesystem::path& final_path) {
-  std::filesystem::path temporary = final_path;
-  // A thread other than the main one adds its thread id: two threads of one process never
-  // share a temporary name.
-  const pid_t pid = ::getpid(), tid = ::gettid();
-  // Appended piece by piece: GCC 12 finds a false overlap (-Wrestrict) in the one expression.
-  std::string suffix = ".tmp-" + std::to_string(pid);
-  if (tid != pid) {
-    suffix += '.';
-    suffix += std::to_string(tid);
-  }
-  suffix += '@';
-  suffix += host_name();
-  temporary += suffix;
-  return temporary;
-}
-
-std::vector<std::filesystem::path> remove_abandoned_temporaries(
-    const std::filesystem::path& final_path) {
-  std::vector<std::filesystem::path> removed;
-  const std::string prefix = final_path.filename().string() + ".tmp-";
-  const std::string host = host_name();
-  std::error_code ec;
-  std::filesystem::directory_iterator it(folder_of(final_path), ec);
-  for (; !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
-    long pid = 0;
-    if (!parse_temporary_suffix(name.substr(prefix.size()), host, pid)) continue;
-    std::error_code status_ec;
-    if (!std::filesystem::is_regular_file(it->symlink_status(status_ec))) continue;
-    // Only a process that no longer runs is known not to write it any more.
-    if (pid == ::getpid() || !process_ended(pid)) continue;
-    std::error_code remove_ec;
-    if (std::filesystem::remove(it->path(), remove_ec)) removed.push_back(it->path());
-  }
-  return removed;
-}
-
 namespace {
 
 void validate_channels(const std::vector<ChannelSpec>& channels, const std::string& file) {
@@ -394,7 +250,7 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
   }
   if (::access(folder.c_str(), W_OK | X_OK) != 0) {
     throw OutputPathError("cannot write trace '" + name + "': folder '" + folder.string() +
-                          "' is not writable: " + reason_of(errno));
+                          "' is not writable: " + os_reason(errno));
   }
   // The rename at the end replaces a file, never a folder or a device.
   const std::filesystem::file_status existing = std::filesystem::symlink_status(final_path_, ec);
@@ -450,15 +306,7 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
     if (dataset < 0) fail("creating dataset " + c.path);
     hdf5_->datasets.push_back(dataset);
   }
-  if (options_.background) {
-    background_ = std::make_unique<Background>();
-    background_->rows = std::make_unique_for_overwrite<double[]>(buffer_rows_ * row_size_);
-    try {
-      background_->thread = std::thread([this] { write_in_background(); });
-    } catch (const std::system_error&) {
-      background_.reset();  // no thread to be had: the rows are written here
-    }
-  }
+  if (options_.background) start_background();
 }
 
 TraceWriter::~TraceWriter() {
@@ -509,7 +357,7 @@ void TraceWriter::fail(const std::string& doing) {
   discard();
   closed_ = true;
   if (folder_gone) {
-    throw WriteError("cannot write trace '" + final_path_.string() + "': " + reason_of(ENOENT) +
+    throw WriteError("cannot write trace '" + final_path_.string() + "': " + os_reason(ENOENT) +
                          " (the folder '" + folder.string() + "' was removed during the run)",
                      ENOENT);
   }
@@ -572,84 +420,6 @@ void TraceWriter::write_rows(const double* rows, std::size_t count, std::size_t 
     write_through_cache(rows, count, first);
     datasets_flushed_ = true;
   }
-}
-
-void TraceWriter::hand_off() {
-  Background& bg = *background_;
-  const std::unique_lock<std::mutex> lock = background_idle();
-  std::swap(buffer_, bg.rows);
-  bg.count = buffered_;
-  bg.first = rows_written_;
-  bg.pending = true;
-  rows_written_ += buffered_;
-  buffered_ = 0;
-  bg.work.notify_one();
-}
-
-void TraceWriter::write_in_background() {
-  {
-    const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
-    hdf5::silence_errors();  // per thread
-  }
-  Background& bg = *background_;
-  std::unique_lock<std::mutex> lock(bg.mutex);
-  for (;;) {
-    bg.work.wait(lock, [&bg] { return bg.pending || bg.stop; });
-    if (!bg.pending) return;
-    lock.unlock();
-    std::exception_ptr error;
-    try {
-      write_rows(bg.rows.get(), bg.count, bg.first, false);
-      start_writeback();
-    } catch (...) {
-      error = std::current_exception();  // fail() has discarded the file
-    }
-    lock.lock();
-    bg.error = error;
-    bg.pending = false;
-    bg.idle.notify_all();
-    if (error) return;
-  }
-}
-
-// Asks the kernel to start writing the file's pages to the disk, without waiting. Replacing a
-// file by renaming another over it makes ext4 write the new file's pages out first (its
-// auto_da_alloc), and the rename waits for that; begun on the writing thread as the rows come, it
-// is mostly done by then. A hint: a failure is met by the writes and the close.
-void TraceWriter::start_writeback() {
-  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
-  void* handle = nullptr;
-  if (H5Fget_vfd_handle(hdf5_->file, H5P_DEFAULT, &handle) >= 0 && handle != nullptr) {
-    ::sync_file_range(*static_cast<int*>(handle), 0, 0, SYNC_FILE_RANGE_WRITE);
-  } else {
-    H5Eclear2(H5E_DEFAULT);
-  }
-}
-
-std::unique_lock<std::mutex> TraceWriter::background_idle() {
-  Background& bg = *background_;
-  std::unique_lock<std::mutex> lock(bg.mutex);
-  bg.idle.wait(lock, [&bg] { return !bg.pending; });
-  if (bg.error) {
-    const std::exception_ptr error = bg.error;
-    lock.unlock();
-    std::rethrow_exception(error);
-  }
-  return lock;
-}
-
-void TraceWriter::drain() {
-  if (background_) background_idle();
-}
-
-void TraceWriter::stop_background() noexcept {
-  if (!background_ || !background_->thread.joinable()) return;
-  {
-    const std::lock_guard<std::mutex> lock(background_->mutex);
-    background_->stop = true;  // after what it was given
-  }
-  background_->work.notify_one();
-  background_->thread.join();
 }
 
 void TraceWriter::throw_closed() {
@@ -742,7 +512,7 @@ void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
   }
   const hid_t file = hdf5_->file;
   // A /summary created now holds only this call's entries: no need to ask HDF5 for each.
-  const bool existed = link_exists(file, "/summary");
+  const bool existed = hdf5::link_exists(file, "/summary");
   if (!existed) {
     const hid_t group = H5Gcreate2(file, "/summary", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (group < 0 || H5Gclose(group) < 0) fail("creating group /summary");
@@ -750,7 +520,7 @@ void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
   std::set<std::string> names;
   for (const SummaryEntry& entry : entries) {
     const std::string path = "/summary/" + entry.name;
-    if (!names.insert(entry.name).second || (existed && link_exists(file, path))) {
+    if (!names.insert(entry.name).second || (existed && hdf5::link_exists(file, path))) {
       throw IoError("trace '" + final_path_.string() + "': summary entry '" + entry.name +
                     "' written twice");
     }
@@ -813,223 +583,12 @@ void TraceWriter::close(std::string_view status, std::string_view message) {
             : "the folder '" + folder.string() + "' was removed during the run";
     discard();
     closed_ = true;
-    throw WriteError("cannot write trace '" + final_path_.string() + "': " + reason_of(ec.value()) +
+    throw WriteError("cannot write trace '" + final_path_.string() + "': " + os_reason(ec.value()) +
                          " (" + note + ")",
                      ec.value());
   }
   created_ = false;
   closed_ = true;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Dimension scales (H5DS, the HDF5 high-level library), for netCDF-4 readers.
-
-namespace {
-
-std::string group_of(const std::string& path) {
-  const std::size_t slash = path.rfind('/');
-  return slash == 0 ? std::string("/") : path.substr(0, slash);
-}
-
-std::string child(const std::string& group, const std::string& name) {
-  return group == "/" ? "/" + name : group + "/" + name;
-}
-
-bool valid_name(const std::string& name) {
-  return !name.empty() && name.find('/') == std::string::npos && name != "." && name != "..";
-}
-
-// Which scales are attached to which axis of which channel, in the order they were attached.
-struct Attachments {
-  explicit Attachments(std::size_t channels) : of_channel(channels) {}
-  void attach(std::size_t channel, int axis, const std::string& scale) {
-    auto& on_axis = of_channel[channel][static_cast<std::size_t>(axis)];
-    if (std::find(on_axis.begin(), on_axis.end(), scale) != on_axis.end()) return;  // as H5DS
-    on_axis.push_back(scale);
-    auto& list = of_scale[scale];
-    list.emplace_back(channel, axis);
-  }
-  std::vector<std::array<std::vector<std::string>, 2>> of_channel;  // scale paths of axes 0, 1
-  // scale path -> (channel, axis); a std::map, so in the order of the paths, as the scales are
-  // independent of one another.
-  std::map<std::string, std::vector<std::pair<std::size_t, int>>> of_scale;
-};
-
-// DIMENSION_LIST of a dataset of `rank` axes: for each axis the object references of its scales
-// (a variable-length sequence of H5T_STD_REF_OBJ), as H5DSattach_scale writes it. Nothing when no
-// scale is attached.
-bool write_dimension_list(hid_t file, hid_t dataset, int rank,
-                          const std::array<std::vector<std::string>, 2>& scales) {
-  if (scales[0].empty() && scales[1].empty()) return true;
-  std::array<std::vector<hobj_ref_t>, 2> refs;
-  std::array<hvl_t, 2> lists{};
-  for (std::size_t a = 0; a < static_cast<std::size_t>(rank); ++a) {
-    refs[a].resize(scales[a].size());
-    for (std::size_t k = 0; k < scales[a].size(); ++k) {
-      if (H5Rcreate(&refs[a][k], file, scales[a][k].c_str(), H5R_OBJECT, -1) < 0) return false;
-    }
-    lists[a].len = refs[a].size();
-    lists[a].p = refs[a].empty() ? nullptr : refs[a].data();
-  }
-  const hsize_t count[1] = {static_cast<hsize_t>(rank)};
-  const hid_t type = H5Tvlen_create(H5T_STD_REF_OBJ);
-  const hid_t space = H5Screate_simple(1, count, nullptr);
-  const hid_t attribute = type >= 0 && space >= 0 ? H5Acreate2(dataset, DIMENSION_LIST, type, space,
-                                                               H5P_DEFAULT, H5P_DEFAULT)
-                                                  : H5I_INVALID_HID;
-  bool ok = attribute >= 0 && H5Awrite(attribute, type, lists.data()) >= 0;
-  if (attribute >= 0) ok = H5Aclose(attribute) >= 0 && ok;
-  if (space >= 0) H5Sclose(space);
-  if (type >= 0) H5Tclose(type);
-  return ok;
-}
-
-// REFERENCE_LIST of a scale: the datasets it is attached to and the axis of each (a compound of
-// "dataset", H5T_STD_REF_OBJ, and "dimension", a native int), as H5DSattach_scale writes it.
-bool write_reference_list(hid_t file, const std::string& scale,
-                          const std::vector<std::pair<std::string, int>>& datasets) {
-  struct Entry {
-    hobj_ref_t dataset;
-    int dimension;
-  };
-  std::vector<Entry> entries(datasets.size());
-  for (std::size_t k = 0; k < datasets.size(); ++k) {
-    if (H5Rcreate(&entries[k].dataset, file, datasets[k].first.c_str(), H5R_OBJECT, -1) < 0)
-      return false;
-    entries[k].dimension = datasets[k].second;
-  }
-  const hsize_t count[1] = {entries.size()};
-  const hid_t type = H5Tcreate(H5T_COMPOUND, sizeof(Entry));
-  bool ok = type >= 0 &&
-            H5Tinsert(type, "dataset", offsetof(Entry, dataset), H5T_STD_REF_OBJ) >= 0 &&
-            H5Tinsert(type, "dimension", offsetof(Entry, dimension), H5T_NATIVE_INT) >= 0;
-  const hid_t space = ok ? H5Screate_simple(1, count, nullptr) : H5I_INVALID_HID;
-  const hid_t target = space >= 0 ? H5Dopen2(file, scale.c_str(), H5P_DEFAULT) : H5I_INVALID_HID;
-  const hid_t attribute =
-      target >= 0 ? H5Acreate2(target, REFERENCE_LIST, type, space, H5P_DEFAULT, H5P_DEFAULT)
-                  : H5I_INVALID_HID;
-  ok = attribute >= 0 && H5Awrite(attribute, type, entries.data()) >= 0;
-  if (attribute >= 0) ok = H5Aclose(attribute) >= 0 && ok;
-  if (target >= 0) ok = H5Dclose(target) >= 0 && ok;
-  if (space >= 0) H5Sclose(space);
-  if (type >= 0) H5Tclose(type);
-  return ok;
-}
-
-// A 1-D dataset of UTF-8 labels at `path`, made a dimension scale named `dimension`.
-bool write_label_scale(hid_t file, const std::string& path, const std::string& dimension,
-                       const std::vector<std::string>& labels) {
-  const hid_t type = H5Tcopy(H5T_C_S1);
-  if (type < 0) return false;
-  const hsize_t count[1] = {labels.size()};
-  bool ok = H5Tset_size(type, H5T_VARIABLE) >= 0 && H5Tset_cset(type, H5T_CSET_UTF8) >= 0;
-  const hid_t space = ok ? H5Screate_simple(1, count, nullptr) : H5I_INVALID_HID;
-  const hid_t scale = space >= 0 ? H5Dcreate2(file, path.c_str(), type, space, H5P_DEFAULT,
-                                              H5P_DEFAULT, H5P_DEFAULT)
-                                 : H5I_INVALID_HID;
-  std::vector<const char*> text;
-  for (const std::string& label : labels) text.push_back(label.c_str());
-  // Strings are converted on the way to the file through a buffer that HDF5 allocates and
-  // zeroes for every write, 1 MiB unless told: for a few labels that zeroing was a third of the
-  // cost of a short run's trace. A few kilobytes hold them.
-  const hid_t transfer = H5Pcreate(H5P_DATASET_XFER);
-  ok = transfer >= 0 && H5Pset_buffer(transfer, 16 * 1024, nullptr, nullptr) >= 0;
-  ok = ok && scale >= 0 && H5Dwrite(scale, type, H5S_ALL, H5S_ALL, transfer, text.data()) >= 0 &&
-       H5DSset_scale(scale, dimension.c_str()) >= 0;
-  if (transfer >= 0) H5Pclose(transfer);
-  if (scale >= 0) ok = H5Dclose(scale) >= 0 && ok;
-  if (space >= 0) H5Sclose(space);
-  H5Tclose(type);
-  return ok;
-}
-
-}  // namespace
-
-void TraceWriter::add_dimension_scales(const std::string& time_channel,
-                                       const std::vector<ColumnAxis>& axes) {
-  drain();
-  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
-  if (closed_) throw_closed();
-  const std::string file = temporary_path_.string();
-  auto index_of = [this, &file](const std::string& path) {
-    for (std::size_t i = 0; i < channels_.size(); ++i) {
-      if (channels_[i].path == path) return i;
-    }
-    throw IoError("trace '" + file + "': dimension scales: no channel '" + path + "'");
-  };
-  const std::size_t time_index = index_of(time_channel);
-  if (channels_[time_index].vector_valued) {
-    throw IoError("trace '" + file + "': dimension scales: time channel '" + time_channel +
-                  "' must be 1-D");
-  }
-  if (rows() != 0) {
-    throw IoError("trace '" + file + "': dimension scales must be added before the first row");
-  }
-  const std::string time_name = time_channel.substr(time_channel.rfind('/') + 1);
-  datasets_flushed_ = false;  // (rows() == 0: no flush came yet)
-  const hid_t time = hdf5_->datasets[time_index];
-  if (H5DSset_scale(time, time_name.c_str()) < 0) {
-    fail("adding dimension scales at " + time_channel);
-  }
-  // The attachments, written at the end as one DIMENSION_LIST a channel and one REFERENCE_LIST
-  // a scale, what H5DSattach_scale writes (the names and types of H5DS, so that any reader of
-  // dimension scales reads them), without its reading and rewriting of both for each attachment.
-  Attachments attachments(channels_.size());
-  std::set<std::string> linked{group_of(time_channel)};
-  for (std::size_t i = 0; i < channels_.size(); ++i) {
-    if (i == time_index) continue;
-    attachments.attach(i, 0, time_channel);
-    const std::string group = group_of(channels_[i].path);
-    if (!linked.insert(group).second) continue;
-    const std::string link = child(group, time_name);
-    if (link_exists(hdf5_->file, link)) {
-      throw IoError("trace '" + file + "': dimension scales: '" + link +
-                    "' is already taken (the time axis is linked there)");
-    }
-    if (H5Lcreate_hard(hdf5_->file, time_channel.c_str(), hdf5_->file, link.c_str(), H5P_DEFAULT,
-                       H5P_DEFAULT) < 0) {
-      fail("adding dimension scales at " + link);
-    }
-  }
-  std::map<std::string, std::vector<std::string>> created;  // scale path -> labels
-  for (const ColumnAxis& axis : axes) {
-    const std::size_t i = index_of(axis.channel);
-    const std::string where = "trace '" + file + "': dimension '" + axis.dimension +
-                              "' of channel '" + axis.channel + "': ";
-    if (!valid_name(axis.dimension)) throw IoError(where + "not a valid name");
-    if (!channels_[i].vector_valued || axis.labels.size() != channels_[i].columns) {
-      throw IoError(where + std::to_string(axis.labels.size()) + " labels for " +
-                    std::to_string(channels_[i].vector_valued ? channels_[i].columns : 0) +
-                    " columns");
-    }
-    const std::string path = child(group_of(axis.channel), axis.dimension);
-    auto found = created.find(path);
-    if (found != created.end()) {
-      if (found->second != axis.labels) {
-        throw IoError(where + "other labels than another channel of the group");
-      }
-    } else {
-      if (link_exists(hdf5_->file, path)) throw IoError(where + "'" + path + "' is taken");
-      if (!write_label_scale(hdf5_->file, path, axis.dimension, axis.labels)) {
-        fail("adding dimension scales at " + path);
-      }
-      created.emplace(path, axis.labels);
-    }
-    attachments.attach(i, 1, path);
-  }
-  for (std::size_t i = 0; i < channels_.size(); ++i) {
-    if (!write_dimension_list(hdf5_->file, hdf5_->datasets[i], channels_[i].vector_valued ? 2 : 1,
-                              attachments.of_channel[i])) {
-      fail("adding dimension scales at " + channels_[i].path);
-    }
-  }
-  for (const auto& [scale, channels] : attachments.of_scale) {
-    std::vector<std::pair<std::string, int>> list;
-    for (const auto& [i, axis] : channels) list.emplace_back(channels_[i].path, axis);
-    if (!write_reference_list(hdf5_->file, scale, list)) {
-      fail("adding dimension scales at " + scale);
-    }
-  }
 }
 
 }  // namespace aic::io

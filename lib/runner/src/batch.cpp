@@ -1,6 +1,5 @@
 #include "aic/runner/batch.hpp"
 
-#include <fcntl.h>
 #include <malloc.h>
 #include <sched.h>
 #include <unistd.h>
@@ -27,6 +26,8 @@
 #include <vector>
 
 #include "aic/io/scenario.hpp"
+#include "aic/io/temporary_file.hpp"
+#include "aic/io/text.hpp"
 #include "aic/io/trace.hpp"
 #include "aic/program/errors.hpp"
 #include "aic/runner/runner.hpp"
@@ -34,46 +35,8 @@
 namespace aic::runner {
 namespace {
 
-std::string utc_now() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S+00:00", &tm);
-  return buf;
-}
-
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
+using io::json_string;
+using io::utc_now;
 
 }  // namespace
 
@@ -123,34 +86,8 @@ std::string quoted(const std::string& word) {
   return out + "'";
 }
 
-// The operating system's reason for `error`, as aic-sim words it ("no space left on device").
-std::string os_reason(int error) {
-  std::string reason = std::strerror(error);
-  if (!reason.empty())
-    reason[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(reason[0])));
-  return reason;
-}
-
-// Writes `text` to `path` through a temporary file and a rename. Returns 0, or the operating
-// system's error number (the temporary file removed; `path` keeps its previous content).
-int write_atomically(const std::filesystem::path& path, const std::string& text) {
-  std::filesystem::path temporary = path;
-  temporary += ".tmp-" + std::to_string(::getpid()) + "." + std::to_string(::gettid());
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  int error = fd < 0 ? errno : 0;
-  for (std::size_t written = 0; error == 0 && written < text.size();) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0 && errno != EINTR) error = errno;
-    if (n > 0) written += static_cast<std::size_t>(n);
-  }
-  if (fd >= 0 && ::close(fd) != 0 && error == 0) error = errno;
-  if (error == 0 && ::rename(temporary.c_str(), path.c_str()) != 0) error = errno;
-  if (error != 0 && fd >= 0) {
-    std::error_code ec;
-    std::filesystem::remove(temporary, ec);
-  }
-  return error;
-}
+using io::os_reason;
+using io::write_atomically;
 
 bool is_disk_full(int error) {
   return error == ENOSPC || error == EDQUOT;

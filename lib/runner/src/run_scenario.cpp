@@ -3,30 +3,13 @@
 #include <cstdio>
 #include <ctime>
 
+#include "aic/io/text.hpp"
 #include "aic/io/trace.hpp"
 #include "aic/runner/runner.hpp"
 #include "aic/simulation/trace.hpp"
 
 namespace aic::runner {
 namespace {
-
-std::string utc_now() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-template <model::ArmModel Arm>
-std::vector<io::ChannelSpec> channel_specs(bool sampled) {
-  std::vector<io::ChannelSpec> specs;
-  for (const auto& c : simulation::trace_channels<Arm>(sampled))
-    specs.push_back(
-        {c.path, static_cast<std::size_t>(c.columns), c.vector_valued, c.units, c.description});
-  return specs;
-}
 
 // Streams every logged sample into the trace file.
 template <model::ArmModel Arm>
@@ -94,19 +77,17 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
   const bool time_series = scenario.output.content == io::OutputContent::traces;
   const bool sampled = scenario.controller.sample_period.has_value();
   io::TraceWriter writer(
-      output, time_series ? channel_specs<Arm>(sampled) : std::vector<io::ChannelSpec>{}, options);
-  if (time_series) {
-    std::vector<io::ColumnAxis> axes;
-    for (const auto& a : simulation::trace_column_axes<Arm>(sampled))
-      axes.push_back({a.channel, a.dimension, a.labels});
-    writer.add_dimension_scales("/time", axes);
-  }
+      output,
+      time_series ? simulation::trace_channels<Arm>(sampled) : std::vector<simulation::Channel>{},
+      options);
+  if (time_series)
+    writer.add_dimension_scales("/time", simulation::trace_column_axes<Arm>(sampled));
   writer.set_attribute("format", std::string("aic-trace"));
   writer.set_attribute("format_version", simulation::kTraceFormatVersion);
   writer.set_attribute("software_version", software_version());
   writer.set_attribute("source_revision", source_revision());
   writer.set_attribute("scenario", io::to_yaml(scenario));
-  writer.set_attribute("created_utc", utc_now());
+  writer.set_attribute("created_utc", io::utc_now());
 
   simulation::RunOptions run;
   run.duration = scenario.simulation.duration;
@@ -125,10 +106,7 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
     report.result = simulation::simulate(loop, loop.initial_state(q0, qd0), run, observer, stop);
   }
 
-  std::vector<io::SummaryEntry> summary;
-  for (const auto& m : report.result.summary)
-    summary.push_back({m.name, m.values, m.scalar, m.units, m.description});
-  writer.write_summary(summary);
+  writer.write_summary(report.result.summary);
   writer.close(simulation::to_string(report.result.status), report.result.message);
   report.output = writer.final_path();
   return report;

@@ -52,21 +52,16 @@ struct TraceFile {
   [[nodiscard]] const TraceDataset* find(const std::string& path) const;
 };
 
-/// The format_versions this reader understands: 1, and 2 (which adds the /sensor/ channels of a
-/// sampled controller's runs; docs/hdf5-format.md).
-inline constexpr long long kOldestFormatVersion = 1;
-inline constexpr long long kSupportedFormatVersion = 2;
-
-/// Reads an aic-trace file. Throws Error, naming the file and the reason, when the file is
-/// missing or unreadable, is not HDF5, has no `format` attribute equal to "aic-trace", has an
-/// unsupported format_version, has no /time or a /time that is empty, not finite or not strictly
-/// increasing, or has a trace dataset that is not numeric, not 1-D or 2-D, or whose row count is
-/// not the length of /time, or a dataset (/summary's too) that declares more values than the
-/// file stores (more than 1032 bytes of values per stored byte, deflate's limit).
+/// Reads an aic-trace file through io::TraceFile, the one reader of trace files. Throws Error,
+/// naming the file and the reason, when the file is missing or unreadable, is not HDF5, has no
+/// `format` attribute equal to "aic-trace", has a format_version other than
+/// simulation::kOldestTraceFormatVersion to simulation::kTraceFormatVersion
+/// (aic/simulation/trace_format.hpp, the version the runner writes), has no /time or a /time that
+/// is empty, not finite or not strictly increasing, or has a trace dataset that is not numeric,
+/// not 1-D or 2-D, or whose row count is not the length of /time, or a dataset (/summary's too)
+/// that declares more values than the file stores (more than 1032 bytes of values per stored
+/// byte, deflate's limit). HDF5's own printing of errors is turned off
+/// (io::silence_hdf5_errors).
 [[nodiscard]] TraceFile read_trace(const std::string& file);
-
-/// Turns off HDF5's automatic printing of its error stack for the whole process; read_trace
-/// reports HDF5's reason in its Error instead. aic-compare calls it first.
-void silence_hdf5_errors() noexcept;
 
 }  // namespace aic::compare

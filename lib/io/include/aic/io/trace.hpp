@@ -15,6 +15,9 @@
 #include <string_view>
 #include <vector>
 
+#include "aic/io/temporary_file.hpp"
+#include "aic/simulation/trace_format.hpp"
+
 namespace aic::io {
 
 // A file-system or HDF5 failure; the message names the file (and dataset) and the reason.
@@ -54,37 +57,11 @@ void silence_hdf5_errors() noexcept;
 // library shuts down at exit, so a program should end with std::_Exit after reporting the error.
 bool hdf5_left_damaged() noexcept;
 
-// The temporary file a writer of `final_path` uses: `<final>.tmp-<pid>@<host>` on the process's
-// main thread, `<final>.tmp-<pid>.<tid>@<host>` on any other thread (aic-batch's workers).
-std::filesystem::path temporary_path_for(const std::filesystem::path& final_path);
-
-// Removes the temporary files of `final_path` left by writers that no longer run (killed with
-// SIGKILL, or the machine stopped): `<final>.tmp-<pid>@<host>` of this host whose process does
-// not exist (kill(pid, 0) fails with ESRCH) or is a zombie (`<final>.tmp-<pid>.<tid>@<host>`
-// likewise), and the older `<final>.tmp-<pid>`
-// form likewise. A live process's file, or another host's, is never touched. Returns the files
-// removed.
-std::vector<std::filesystem::path> remove_abandoned_temporaries(
-    const std::filesystem::path& final_path);
-
-// One dataset of the trace, e.g. {"/joint/position", 2, true, "rad", "joint position q"}.
-struct ChannelSpec {
-  std::string path;           // absolute dataset path; intermediate groups are created
-  std::size_t columns = 1;    // values per row
-  bool vector_valued = true;  // true: N×columns dataset; false: 1-D dataset of N (columns == 1)
-  std::string units;
-  std::string description;
-};
-
-// A labelled column axis of one channel: the string dataset `<channel's group>/<dimension>`
-// holds `labels` (one per column) and is attached to the channel's axis 1 as an HDF5 dimension
-// scale, e.g. {"/error/impedance", "task_axis", {"x1", "x2"}}. Channels of one group that name
-// the same dimension share the dataset (their labels must be the same).
-struct ColumnAxis {
-  std::string channel;
-  std::string dimension;
-  std::vector<std::string> labels;
-};
+// The trace's channels, column axes and summary metrics are the simulation's own structs
+// (aic/simulation/trace_format.hpp, plain data): what a run declares is what is written.
+using ChannelSpec = simulation::Channel;
+using ColumnAxis = simulation::ColumnAxis;
+using SummaryEntry = simulation::Metric;
 
 struct WriterOptions {
   std::size_t chunk_rows = 1024;     // rows per HDF5 chunk (≥ 1)
@@ -94,15 +71,6 @@ struct WriterOptions {
   // Write the rows on a thread of the writer's own, so that the caller does not wait for HDF5
   // and the file system (aic-sim when it may use more than one core). The file is the same.
   bool background = false;
-};
-
-// One dataset of the /summary group: shape () when scalar (values.size() == 1), else (k).
-struct SummaryEntry {
-  std::string name;
-  std::vector<double> values;
-  bool scalar = true;
-  std::string units;
-  std::string description;
 };
 
 // Writes to temporary_path_for(final) and renames it to `<final>` on close(). Not copyable.
@@ -169,6 +137,7 @@ class TraceWriter {
   void write_rows(const double* rows, std::size_t count, std::size_t first, bool last);
   void write_direct(const double* rows, std::size_t count, std::size_t first, bool last);
   void write_through_cache(const double* rows, std::size_t count, std::size_t first);
+  void start_background();     // WriterOptions::background: starts the writing thread
   void hand_off();             // the full buffer to the writing thread, which gives a free one
   void write_in_background();  // the writing thread's loop
   void start_writeback();      // the kernel starts writing the file's pages out
@@ -204,6 +173,13 @@ class TraceWriter {
   std::unique_ptr<Background> background_;
 };
 
+// A dataset's shape ({} for a scalar) and whether it holds numbers (float or integer), known
+// without reading its values.
+struct DatasetLayout {
+  std::vector<std::size_t> shape;
+  bool numeric = false;
+};
+
 // A dataset read back: values in row-major order and the dataset's shape ({} for a scalar).
 struct DatasetData {
   std::vector<double> values;
@@ -212,31 +188,40 @@ struct DatasetData {
   std::string description;  // the `description` attribute, empty if absent
 };
 
-// A trace file opened for reading. Throws IoError naming the file and dataset on failure.
+// A trace file opened for reading: the one reader of the HDF5 files TraceWriter writes (what
+// aic-compare reads goes through it too: aic::compare::read_trace checks the aic-trace format
+// on top). Every failure is an IoError whose message starts with the file's name, e.g.
+// "run.h5: not an HDF5 file", "run.h5: dataset /a is not numeric".
 class TraceFile {
  public:
+  // Throws IoError when the file is missing, a folder, unreadable or not HDF5, or a root
+  // attribute cannot be read.
   explicit TraceFile(const std::filesystem::path& path);
   TraceFile(TraceFile&&) noexcept;
   TraceFile& operator=(TraceFile&&) noexcept;
   ~TraceFile();
 
   const std::filesystem::path& path() const noexcept { return path_; }
-  // Root attributes: strings and integers.
+  // Root attributes: strings (trailing NULs of fixed-length strings removed) and scalar
+  // integers. A root attribute of another type is in neither, but has_attribute() is true.
   const std::map<std::string, std::string>& string_attributes() const noexcept { return strings_; }
   const std::map<std::string, std::int64_t>& integer_attributes() const noexcept {
     return integers_;
   }
   // A string root attribute; throws IoError if it is absent.
   std::string attribute(const std::string& name) const;
+  bool has_attribute(const std::string& name) const;
 
   bool has_dataset(const std::string& path) const;
   // Absolute paths of the datasets in the file, sorted: the traces, /time and /summary/*. The
   // dimension scales other than /time (column labels, the links of /time in each group) are
   // left out, as aic-compare leaves them out.
   std::vector<std::string> datasets() const;
-  // Any float dataset as float64, with its shape and units/description attributes. Throws
-  // IoError for a dataset that declares more values than the file stores (more than 1032 bytes
-  // of values per stored byte, deflate's limit: unwritten chunks of a damaged file).
+  DatasetLayout layout(const std::string& path) const;
+  // Any numeric dataset as float64, with its shape and units/description attributes (string
+  // attributes; empty when absent or of another type). Throws IoError for a dataset that is
+  // absent or not numeric, or that declares more values than the file stores (more than 1032
+  // bytes of values per stored byte, deflate's limit: unwritten chunks of a damaged file).
   DatasetData read(const std::string& path) const;
 
  private:

@@ -9,16 +9,9 @@
 #include <vector>
 
 #include "aic/simulation/closed_loop.hpp"
+#include "aic/simulation/trace_format.hpp"  // Metric
 
 namespace aic::simulation {
-
-struct Metric {
-  std::string name;
-  std::vector<double> values;
-  bool scalar = true;
-  std::string units;
-  std::string description;
-};
 
 template <model::ArmModel Arm>
 class SummaryAccumulator {

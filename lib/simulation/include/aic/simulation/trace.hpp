@@ -9,20 +9,9 @@
 #include <vector>
 
 #include "aic/simulation/closed_loop.hpp"
+#include "aic/simulation/trace_format.hpp"
 
 namespace aic::simulation {
-
-struct Channel {
-  std::string path;
-  int columns = 1;
-  bool vector_valued = true;  // false: one value per sample (a 1-D dataset)
-  std::string units;
-  std::string description;
-};
-
-// The trace format version these channels make (docs/hdf5-format.md). Version 2 adds the
-// /sensor/ channels of a sampled controller's runs.
-inline constexpr std::int64_t kTraceFormatVersion = 2;
 
 // `sampled`: a sampled controller's run, which also logs what it measured (/sensor/...).
 template <model::ArmModel Arm>
@@ -60,14 +49,8 @@ std::vector<Channel> trace_channels(bool sampled = false) {
   return channels;
 }
 
-// A labelled column axis of a channel (netCDF readers show the labels as a coordinate): joints
-// q1..qn, task axes x1..xm, parameters theta_k1..theta_kr and theta_d1..theta_dp (Table 1).
-struct ColumnAxis {
-  std::string channel;
-  std::string dimension;
-  std::vector<std::string> labels;
-};
-
+// The labelled column axes of the channels: joints q1..qn, task axes x1..xm, parameters
+// theta_k1..theta_kr and theta_d1..theta_dp (Table 1).
 template <model::ArmModel Arm>
 std::vector<ColumnAxis> trace_column_axes(bool sampled = false) {
   auto names = [](const std::string& stem, int count) {
