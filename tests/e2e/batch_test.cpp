@@ -14,6 +14,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <regex>
 #include <stdexcept>
 #include <thread>
 
@@ -181,6 +182,11 @@ TEST(AicBatch, PointsGiveTheTracesOfAicSimWhateverTheThreads) {
       EXPECT_EQ(json_field(result, "exit_code"), "0");
       EXPECT_EQ(json_field(result, "hash"), "hash-" + p.folder);
       EXPECT_NE(json_field(result, "source_revision"), "<absent>");
+      // One timestamp form, ISO 8601 in UTC with Z: result.json's and the trace's.
+      const std::regex utc(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)");
+      EXPECT_TRUE(std::regex_match(json_field(result, "started_utc"), utc)) << result;
+      EXPECT_TRUE(std::regex_match(
+          aic::io::TraceFile(sub / p.folder / "trace.h5").attribute("created_utc"), utc));
       expect_same_trace(dir / (p.folder + ".h5"), sub / p.folder / "trace.h5");
       expect_summary_of_trace(result, sub / p.folder / "trace.h5");
       // Nothing but the three files: no temporary left.
