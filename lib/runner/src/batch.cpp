@@ -35,8 +35,11 @@
 namespace aic::runner {
 namespace {
 
+// One form of each for every file aic writes (aic/io/text.hpp, aic/io/temporary_file.hpp).
 using io::json_string;
+using io::os_reason;
 using io::utc_now;
+using io::write_atomically;
 
 }  // namespace
 
@@ -85,9 +88,6 @@ std::string quoted(const std::string& word) {
   for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
-
-using io::os_reason;
-using io::write_atomically;
 
 bool is_disk_full(int error) {
   return error == ENOSPC || error == EDQUOT;

@@ -1,7 +1,5 @@
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 
 #include "aic/io/text.hpp"
 #include "aic/io/trace.hpp"
