@@ -1,8 +1,9 @@
 # Scenario loading (YAML) and the HDF5 trace writer/reader. Data and files. A scenario holds the
 # physics' own types (the environment, the path, the controller's choices: header-only, and they
 # know nothing of io); of the arm model it uses the derivation of θk, θd from a physical
-# description, the list lengths and the exact check of the inertia matrices. The only component
-# that links yaml-cpp and HDF5.
+# description, the list lengths and the exact check of the inertia matrices; of the simulation, the
+# trace's channels, metrics and format version (trace_format.hpp). The only component that links
+# yaml-cpp and HDF5.
 add_library(aic_io
   src/scenario_loader.cpp
   src/scenario_reader.cpp
@@ -12,7 +13,11 @@ add_library(aic_io
   src/scenario_reference.cpp
   src/validate.cpp
   src/trace_writer.cpp
-  src/trace_reader.cpp)
+  src/trace_writer_thread.cpp
+  src/trace_dimension_scales.cpp
+  src/temporary_file.cpp
+  src/trace_reader.cpp
+  src/text.cpp)
 add_library(aic::io ALIAS aic_io)
 target_include_directories(aic_io
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -21,6 +26,6 @@ target_include_directories(aic_io
 target_compile_features(aic_io PUBLIC cxx_std_20)
 target_include_directories(aic_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(aic_io
-  PUBLIC aic_model aic_environment aic_path aic_control
+  PUBLIC aic_model aic_environment aic_path aic_control aic_simulation
   PRIVATE ${AIC_YAML_CPP_LIBRARY} ${AIC_HDF5_LIBRARIES} $<BUILD_INTERFACE:aic_warnings>
   PUBLIC $<BUILD_INTERFACE:aic_sanitizers>)

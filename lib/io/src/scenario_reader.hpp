@@ -17,7 +17,7 @@
 
 #include "aic/io/scenario.hpp"
 #include "scenario_schema.hpp"
-#include "text.hpp"
+#include "number_text.hpp"
 
 namespace aic::io::detail {
 

@@ -7,9 +7,10 @@
 #include <vector>
 
 #include "aic/io/scenario.hpp"
+#include "aic/io/text.hpp"
+#include "number_text.hpp"
 #include "scenario_reader.hpp"
 #include "scenario_schema.hpp"
-#include "text.hpp"
 
 namespace aic::io {
 
@@ -274,7 +275,6 @@ std::string scenario_reference_markdown() {
 }
 
 std::string scenario_reference_json() {
-  using text::json_string;
   std::string out = "{\n  \"schema_version\": 1,\n  \"keys\": {";
   const std::vector<ScenarioDocumenter::Key> keys = walk().keys();
   for (std::size_t i = 0; i < keys.size(); ++i) {

@@ -12,8 +12,8 @@
 #include "aic/model/physical.hpp"
 #include "aic/model/planar2r.hpp"
 #include "aic/model/planar2r_horizontal.hpp"
+#include "number_text.hpp"
 #include "scenario_rules.hpp"
-#include "text.hpp"
 #include "validate_rules.hpp"
 
 namespace aic::io::detail {

@@ -4,9 +4,9 @@
 #include <string>
 
 #include "aic/io/scenario.hpp"
+#include "number_text.hpp"
 #include "scenario_reader.hpp"
 #include "scenario_schema.hpp"
-#include "text.hpp"
 
 namespace aic::io {
 

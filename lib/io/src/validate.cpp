@@ -12,7 +12,7 @@
 #include "aic/io/scenario.hpp"
 #include "aic/model/planar2r.hpp"
 #include "aic/model/planar2r_horizontal.hpp"
-#include "text.hpp"
+#include "number_text.hpp"
 #include "validate_rules.hpp"
 
 namespace aic::io {
