@@ -22,6 +22,29 @@ struct Recorder {
   void progress(double) {}
 };
 
+// Eq. (7) solved for q̈ (physical_plant.hpp), the one place every loop's plant goes through: the
+// acceleration satisfies M q̈ = τ − passive, and with a torque affine in q̈, τ = τ_0 + D q̈, it
+// satisfies M q̈ = τ_0 + D q̈ − passive; with D = 0 the two forms agree.
+TEST(PhysicalPlant, AccelerationSolvesEquation7WithTheTorqueGivenOrAffineInIt) {
+  using Plant = simulation::PhysicalPlant<Arm>;
+  const Plant plant(simulation::paper::plant(), simulation::paper::test2_ring());
+  const Arm::JointVector q{0.3, -1.2}, qd{0.4, -0.7}, torque{20.0, -3.0};
+  const auto k = Arm::configure(q);
+  const Arm::Jacobian jac = Arm::jacobian(k, plant.plant().kinematic_parameters);
+  const environment::ContactForce contact{Eigen::Vector2d{-4.0, 7.0}, true, true};
+  const Arm::JointMatrix m = plant.inertia(k);
+  const Arm::JointVector passive = plant.passive_torque(k, qd, jac, contact);
+  const Arm::JointVector qdd = Plant::acceleration(m, torque, passive);
+  EXPECT_LT((m * qdd - (torque - passive)).norm(), 1e-12 * torque.norm());
+
+  Arm::JointMatrix gain;
+  gain << 0.8, -0.1, -0.1, 0.05;
+  const Arm::JointVector qdd_affine = Plant::acceleration(m, gain, torque, passive);
+  EXPECT_LT((m * qdd_affine - (torque + gain * qdd_affine - passive)).norm(),
+            1e-12 * torque.norm());
+  EXPECT_EQ(Plant::acceleration(m, Arm::JointMatrix::Zero(), torque, passive), qdd);
+}
+
 TEST(ClosedLoop, InitialStateStartsAtTheRequestedPostureWithZeroFilteredKinematics) {
   const Loop loop = simulation::paper::test1();
   const auto q0 = simulation::paper::test1_initial_joints();

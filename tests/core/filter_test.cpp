@@ -2,6 +2,7 @@
 // integrated on its own, with measurements given as functions of time.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 
@@ -79,6 +80,34 @@ TEST(ImpedanceFilter, StepResponseMatchesTheOverdampedSecondOrderClosedForm) {
       EXPECT_NEAR(s[L::kImpedanceOffset + i], force[i] * unit, 1e-10) << "t = " << t;
       EXPECT_NEAR(s[L::kImpedanceOffsetRate + i], force[i] * unit_rate, 1e-9) << "t = " << t;
     }
+  }
+}
+
+// The two forms of eq. (11) that impedance_filter.hpp gives, the acceleration the continuous
+// controller integrates and each axis's state-space form that the sampled controller
+// discretizes, are the same equation: A [x_fe; ẋ_fe] + b f_e = [ẋ_fe; ẍ_fe], with B_d, K_d zero
+// (Test 1, free space), at Test 2's values and per axis apart.
+TEST(ImpedanceFilter, StateSpaceFormOfEachAxisIsTheAccelerationOfTheFilter) {
+  using Filter = aic::control::ImpedanceFilter<2>;
+  const Eigen::Vector2d offset{0.012, -0.003}, rate{-0.2, 0.05}, force{3.0, -1.5};
+  for (const auto& [inertia, damping, stiffness] :
+       {std::array{Eigen::Vector2d{2.0, 2.0}, Eigen::Vector2d{0.0, 0.0}, Eigen::Vector2d{0.0, 0.0}},
+        std::array{Eigen::Vector2d{2.0, 2.0}, Eigen::Vector2d{50.0, 50.0},
+                   Eigen::Vector2d{150.0, 150.0}},
+        std::array{Eigen::Vector2d{1.5, 3.0}, Eigen::Vector2d{20.0, 70.0},
+                   Eigen::Vector2d{90.0, 400.0}}}) {
+    const Filter filter(inertia, damping, stiffness);
+    const Eigen::Vector2d acceleration = filter.acceleration(force, offset, rate);
+    for (int i = 0; i < 2; ++i) {
+      const Filter::Axis axis = filter.axis(i);
+      const Eigen::Vector2d d = axis.a * Eigen::Vector2d{offset[i], rate[i]} + axis.b * force[i];
+      EXPECT_EQ(d[0], rate[i]) << "axis " << i;
+      EXPECT_NEAR(d[1], acceleration[i], 1e-12 * std::abs(acceleration[i])) << "axis " << i;
+      EXPECT_EQ(axis.a(0, 0), 0.0);
+      EXPECT_EQ(axis.a(0, 1), 1.0);
+      EXPECT_EQ(axis.b[0], 0.0);
+    }
+    EXPECT_EQ(filter.inverse_inertia(), Eigen::Vector2d(inertia.cwiseInverse()));
   }
 }
 

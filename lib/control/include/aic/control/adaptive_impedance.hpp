@@ -19,6 +19,7 @@
 #include <Eigen/LU>
 
 #include "aic/control/first_order.hpp"
+#include "aic/control/impedance_filter.hpp"
 #include "aic/control/potential.hpp"
 #include "aic/control/robust_adaptation.hpp"
 #include "aic/model/arm_model.hpp"
@@ -142,15 +143,17 @@ class AdaptiveImpedanceController {
   explicit AdaptiveImpedanceController(const Parameters& params)
       : params_(params),
         kinematic_filter_(params.kinematic_filter_cutoff),
-        velocity_filter_(params.acceleration_filter_time_constant) {
-    inv_inertia_ = params_.impedance_inertia.cwiseInverse();
-  }
+        velocity_filter_(params.acceleration_filter_time_constant),
+        impedance_filter_(params.impedance_inertia, params.impedance_damping,
+                          params.impedance_stiffness) {}
 
   const Parameters& parameters() const { return params_; }
   // λ/(s + λ) of eq. (5), for the position filter of z and for W_k.
   const CutoffLowPass& kinematic_filter() const { return kinematic_filter_; }
   // 1/(λ_a s + 1), whose rate is α.
   const TimeConstantLowPass& velocity_filter() const { return velocity_filter_; }
+  // F(s) of eq. (11).
+  const ImpedanceFilter<m>& impedance_filter() const { return impedance_filter_; }
 
   // Initial controller state: θ̂(0) from the parameters, zero impedance filter and W_k, z(0) = 0
   // (the position low-pass starts at x(0)), α(0) = 0 (the velocity low-pass starts at q̇(0)).
@@ -187,8 +190,7 @@ class AdaptiveImpedanceController {
 
     // Impedance filter F(s) = [s² M_d + s B_d + K_d]⁻¹ acting on f_e, eq. (11).
     law.impedance_offset_acceleration =
-        inv_inertia_.cwiseProduct(y.contact_force - params_.impedance_damping.cwiseProduct(xd_fe) -
-                                  params_.impedance_stiffness.cwiseProduct(x_fe));
+        impedance_filter_.acceleration(y.contact_force, x_fe, xd_fe);
 
     law.estimated_jacobian = Arm::jacobian(k, theta_k);
     // Impedance error, eq. (10), and its estimated rate ζ̂ (text after eq. 18).
@@ -198,10 +200,10 @@ class AdaptiveImpedanceController {
     law.potential_gradient = potential_gradient<m>(params_.potential, params_.proportional_gain,
                                                    law.impedance_error, params_.tanh_scale);
     // Eq. (19).
-    law.command_acceleration =
-        ref.acceleration - law.impedance_offset_acceleration +
-        inv_inertia_.cwiseProduct(law.potential_gradient +
-                                  params_.derivative_gain.cwiseProduct(law.impedance_error_rate));
+    law.command_acceleration = ref.acceleration - law.impedance_offset_acceleration +
+                               impedance_filter_.inverse_inertia().cwiseProduct(
+                                   law.potential_gradient +
+                                   params_.derivative_gain.cwiseProduct(law.impedance_error_rate));
 
     law.initial_inertia = Arm::inertia(k, params_.initial_dynamic_estimate);
     kinematic_adaptation(y, s, w_k, z, law);
@@ -241,23 +243,20 @@ class AdaptiveImpedanceController {
     const auto& k = law.configuration;
     const Eigen::Map<const RegressorFilter> w_k(s.data() + Layout::kRegressorFilter);
 
-    // Eq. (17): θ̂d' = Γ_d Φ_dᵀ M_d [ξ̃ + ζ̂] = Γ_d Y_dᵀ ω.
+    // Eq. (17): θ̂d' = Γ_d Φ_dᵀ M_d [ξ̃ + ζ̂] = Γ_d Y_dᵀ ω, switched off inside a dead zone.
     const typename Arm::DynamicRegressor y_d = Arm::dynamic_regressor(k, y.qd, qdd);
-    if (!params_.robust.any()) {
-      ds.template segment<p>(Layout::kDynamicEstimate) =
+    DynamicParameters rate = DynamicParameters::Zero();
+    if (law.adapting) {
+      rate =
           params_.dynamic_adaptation_gain.cwiseProduct(y_d.transpose() * law.adaptation_direction);
-    } else {
-      // With the options of robust_adaptation.hpp: dead zone, σ-modification, projection.
-      DynamicParameters rate = DynamicParameters::Zero();
-      if (law.adapting) {
-        rate = params_.dynamic_adaptation_gain.cwiseProduct(y_d.transpose() *
-                                                            law.adaptation_direction);
-      }
+    }
+    if (params_.robust.any()) {
+      // With the options of robust_adaptation.hpp: σ-modification, projection.
       robust_rate<p>(params_.robust.dynamic, params_.dynamic_adaptation_gain,
                      s.template segment<p>(Layout::kDynamicEstimate),
                      params_.initial_dynamic_estimate, rate);
-      ds.template segment<p>(Layout::kDynamicEstimate) = rate;
     }
+    ds.template segment<p>(Layout::kDynamicEstimate) = rate;
 
     // Eq. (18), computed in phase one.
     ds.template segment<r>(Layout::kKinematicEstimate) = law.kinematic_estimate_rate;
@@ -346,32 +345,32 @@ class AdaptiveImpedanceController {
     law.adaptation_direction = law.initial_inertia.inverse().transpose() *
                                (law.estimated_jacobian.transpose() * weighted_error);
 
-    // Eq. (18): θ̂k' = Γ_k [Φ_eᵀ M_d [ξ̃ + ζ̂] − W_kᵀ Λ_k (W_k θ̂k − z)].
+    // With the options of robust_adaptation.hpp, the dead zone on ε = ξ̃ + ζ̂ switches off the
+    // ε-driven terms of (17) and (18); without them it is always outside.
+    const bool robust = params_.robust.any();
+    law.adapting =
+        !robust || adapts_outside_dead_zone<m>(params_.robust.dead_zone,
+                                               law.impedance_error + law.impedance_error_rate);
+
+    // Eq. (18): θ̂k' = Γ_k [Φ_eᵀ M_d [ξ̃ + ζ̂] − W_kᵀ Λ_k (W_k θ̂k − z)], the ε-driven term added
+    // to the negated prediction term (in IEEE arithmetic −b + a is a − b, bit for bit).
     const typename Arm::ContactRegressor y_e = Arm::contact_regressor(k, y.contact_force);
     const TaskVector prediction_error = w_k * theta_k - z;
-    if (!params_.robust.any()) {
-      law.adapting = true;
-      law.kinematic_estimate_rate = params_.kinematic_adaptation_gain.cwiseProduct(
-          y_e.transpose() * law.adaptation_direction -
-          w_k.transpose() * params_.kinematic_filter_weight.cwiseProduct(prediction_error));
-      return;
-    }
-    // With the options of robust_adaptation.hpp: the dead zone on ε = ξ̃ + ζ̂ switches off the
-    // ε-driven term, then σ-modification and projection.
-    law.adapting = adapts_outside_dead_zone<m>(params_.robust.dead_zone,
-                                               law.impedance_error + law.impedance_error_rate);
     KinematicParameters gradient =
         -(w_k.transpose() * params_.kinematic_filter_weight.cwiseProduct(prediction_error));
     if (law.adapting) gradient += y_e.transpose() * law.adaptation_direction;
     law.kinematic_estimate_rate = params_.kinematic_adaptation_gain.cwiseProduct(gradient);
-    robust_rate<r>(params_.robust.kinematic, params_.kinematic_adaptation_gain, theta_k,
-                   params_.initial_kinematic_estimate, law.kinematic_estimate_rate);
+    if (robust) {
+      // σ-modification and projection.
+      robust_rate<r>(params_.robust.kinematic, params_.kinematic_adaptation_gain, theta_k,
+                     params_.initial_kinematic_estimate, law.kinematic_estimate_rate);
+    }
   }
 
   Parameters params_;
   CutoffLowPass kinematic_filter_;
   TimeConstantLowPass velocity_filter_;
-  TaskVector inv_inertia_;  // M_d⁻¹
+  ImpedanceFilter<m> impedance_filter_;
 };
 
 }  // namespace aic::control

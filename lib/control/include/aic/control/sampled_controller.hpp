@@ -9,7 +9,7 @@
 //   (zero-order hold): y_{k+1} = u_k + e^{−c T_s} (y_k − u_k) (first_order.hpp);
 // - the impedance filter F(s) = [s² M_d + s B_d + K_d]⁻¹ of eq. (11), per axis, exactly with f_e
 //   held: [x_fe; ẋ_fe]_{k+1} = Φ [x_fe; ẋ_fe]_k + Γ f_e,k with Φ = e^{A T_s},
-//   Γ = ∫_0^{T_s} e^{A s} ds b, A = [[0, 1], [−K_d/M_d, −B_d/M_d]], b = [0; 1/M_d];
+//   Γ = ∫_0^{T_s} e^{A s} ds b, A and b the axis's state-space form (impedance_filter.hpp);
 // - the adaptation laws, eq. (17) for θ̂d and eq. (18) for θ̂k, by forward Euler:
 //   θ̂_{k+1} = θ̂_k + T_s θ̂̇(t_k), with the rates the continuous law returns at the samples
 //   (with the robust options of robust_adaptation.hpp when they are on; with projection,
@@ -187,15 +187,13 @@ class SampledController {
       : controller_(controller),
         period_(period),
         kinematics_(kinematics, controller.kinematic_filter().cutoff(), period) {
-    const auto& prm = controller.parameters();
     velocity_decay_ = controller.velocity_filter().decay(period);
     for (int i = 0; i < m; ++i) {
       // Van Loan: e^{[[A, b], [0, 0]] T} = [[Φ, Γ], [0, 1]].
+      const auto axis = controller.impedance_filter().axis(i);
       Eigen::Matrix3d aug = Eigen::Matrix3d::Zero();
-      aug(0, 1) = 1.0;
-      aug(1, 0) = -prm.impedance_stiffness[i] / prm.impedance_inertia[i];
-      aug(1, 1) = -prm.impedance_damping[i] / prm.impedance_inertia[i];
-      aug(1, 2) = 1.0 / prm.impedance_inertia[i];
+      aug.template topLeftCorner<2, 2>() = axis.a;
+      aug.template block<2, 1>(0, 2) = axis.b;
       const Eigen::Matrix3d e = matrix_exponential<3>(aug * period);
       impedance_[i].transition = e.template topLeftCorner<2, 2>();
       impedance_[i].input = e.template block<2, 1>(0, 2);

@@ -137,15 +137,16 @@ class ClosedLoop {
       sig.acceleration_used = law.filtered_acceleration;
       sig.torque_command = Controller::command(law, sig.acceleration_used);
       sig.saturated = physical_.saturate(sig.torque_command, sig.torque);
-      sig.acceleration = inertia.inverse() * (sig.torque - passive);
+      sig.acceleration = physical_.acceleration(inertia, sig.torque, passive);
     } else {
       // The algebraic loop τ = τ_0 + (M̂ − M̂0) q̈,  M q̈ = τ − passive, solved exactly:
       // (M − M̂ + M̂0) q̈ = τ_0 − passive. When saturation clips τ, the plant's q̈ is recomputed
       // from the clipped torque and the controller keeps using it.
-      sig.acceleration = (inertia - law.acceleration_gain).inverse() * (law.torque_base - passive);
+      sig.acceleration =
+          physical_.acceleration(inertia, law.acceleration_gain, law.torque_base, passive);
       sig.torque_command = Controller::command(law, sig.acceleration);
       sig.saturated = physical_.saturate(sig.torque_command, sig.torque);
-      if (sig.saturated) sig.acceleration = inertia.inverse() * (sig.torque - passive);
+      if (sig.saturated) sig.acceleration = physical_.acceleration(inertia, sig.torque, passive);
       sig.acceleration_used = sig.acceleration;
     }
 

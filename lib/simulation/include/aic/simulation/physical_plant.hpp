@@ -49,6 +49,21 @@ class PhysicalPlant {
            plant_.friction.torque(qd) + jac.transpose() * contact.force;
   }
 
+  // Eq. (7) solved for the joint acceleration: q̈ = M⁻¹ (τ − passive), with M = inertia(k) and
+  // passive = passive_torque(…) at the same (q, q̇). Every loop's plant goes through it.
+  static JointVector acceleration(const JointMatrix& inertia, const JointVector& torque,
+                                  const JointVector& passive) {
+    return inertia.inverse() * (torque - passive);
+  }
+
+  // Eq. (7) with a torque affine in q̈, τ = τ_0 + D q̈ (the law of eq. (16) with δ_M = D q̈ of
+  // eq. (25), when the controller uses the exact q̈): M q̈ = τ_0 + D q̈ − passive, solved as
+  // q̈ = (M − D)⁻¹ (τ_0 − passive).
+  static JointVector acceleration(const JointMatrix& inertia, const JointMatrix& torque_gain,
+                                  const JointVector& torque_base, const JointVector& passive) {
+    return (inertia - torque_gain).inverse() * (torque_base - passive);
+  }
+
   // τ applied = the command clipped to the torque limits (when saturation is on); true if clipped.
   bool saturate(const JointVector& command, JointVector& torque) const {
     torque = command;

@@ -180,8 +180,8 @@ class SampledLoop {
   // q̈ under the held torque.
   JointVector joint_acceleration(const Reading& here) const {
     const auto& plant = parts_.physical_plant();
-    return plant.inertia(here.k).inverse() *
-           (discrete_.torque - plant.passive_torque(here.k, here.qd, here.jac, here.contact));
+    return plant.acceleration(plant.inertia(here.k), discrete_.torque,
+                              plant.passive_torque(here.k, here.qd, here.jac, here.contact));
   }
 
   // The discrete state besides the controller block s_k of the state vector.

@@ -101,6 +101,9 @@ class SummaryAccumulator {
     const Eigen::Matrix<double, p, 1> th_d =
         final_state.template segment<p>(c + L::kDynamicEstimate);
     const Eigen::Matrix<double, r, 1> err_k = (th_k - loop.plant().kinematic_parameters).cwiseAbs();
+    // ‖θ̂k − θk‖, a NaN written as the one quiet NaN: the compiler may square the differences
+    // without their absolute value (the same number), which leaves a NaN's sign bit to the build.
+    const double err_k_norm = err_k.norm();
     auto vec = [](const auto& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
     std::vector<Metric> out;
     out.push_back({"rms_impedance_error",
@@ -135,7 +138,7 @@ class SummaryAccumulator {
     out.push_back({"kinematic_estimate_error", vec(err_k), false, "m",
                    "abs(theta_k_hat - theta_k) at the end"});
     out.push_back({"kinematic_estimate_error_norm",
-                   {err_k.norm()},
+                   {std::isnan(err_k_norm) ? nan : err_k_norm},
                    true,
                    "m",
                    "|theta_k_hat - theta_k| at the end"});
