@@ -79,8 +79,8 @@ struct NoTrace {
 void BM_Test1WholeRunBare(benchmark::State& state) {
   const Loop loop = simulation::paper::test1();
   simulation::RunOptions opt;
-  opt.duration = 20.0;
-  opt.time_step = 1e-4;
+  opt.duration = simulation::paper::kTest1Duration;
+  opt.time_step = simulation::paper::kTest1TimeStep;
   opt.decimation = 10;
   NoTrace obs;
   for (auto _ : state) {
@@ -96,8 +96,8 @@ BENCHMARK(BM_Test1WholeRunBare)->Unit(benchmark::kMillisecond);
 void BM_Test1WholeRunBareDigital1kHz(benchmark::State& state) {
   const Loop loop = simulation::paper::test1();
   simulation::RunOptions opt;
-  opt.duration = 20.0;
-  opt.time_step = 1e-4;
+  opt.duration = simulation::paper::kTest1Duration;
+  opt.time_step = simulation::paper::kTest1TimeStep;
   opt.decimation = 10;
   NoTrace obs;
   for (auto _ : state) {

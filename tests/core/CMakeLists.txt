@@ -22,3 +22,12 @@ if(NOT AIC_SANITIZE)
   target_link_libraries(core_allocation_tests PRIVATE aic::core GTest::gtest_main aic_warnings)
   gtest_discover_tests(core_allocation_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 endif()
+
+# The shipped paper scenarios, simulation/paper_tests.hpp and the benchmark's yardstick hold the
+# same values. Its own binary: it loads the scenarios through aic::runner (YAML and HDF5).
+add_executable(core_paper_parameters_tests paper_parameters_test.cpp)
+target_link_libraries(core_paper_parameters_tests PRIVATE aic::runner aic::core GTest::gtest_main
+  aic_warnings aic_sanitizers)
+target_include_directories(core_paper_parameters_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench/core)
+target_compile_definitions(core_paper_parameters_tests PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(core_paper_parameters_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)

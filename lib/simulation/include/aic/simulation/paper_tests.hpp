@@ -1,5 +1,7 @@
 #pragma once
-// The paper's two tests of Section 5, built in code (the same values as configs/paper/*.yaml).
+// The paper's two tests of Section 5, built in code: the same values as the shipped scenarios
+// configs/paper/test1_unconstrained.yaml and test2_ring_contact.yaml, field by field, which
+// tests/core/paper_parameters_test.cpp checks (and the benchmark's yardstick against Test 1).
 // Used by the test suite and the benchmarks.
 
 #include <numbers>
@@ -10,6 +12,12 @@
 namespace aic::simulation::paper {
 
 using Arm = model::Planar2R;
+
+// The run of each test (the paper leaves both open; the scenarios' choices).
+inline constexpr double kTest1Duration = 20.0;  // s
+inline constexpr double kTest1TimeStep = 1e-4;  // RK4 step h (s)
+inline constexpr double kTest2Duration = 24.0;  // s
+inline constexpr double kTest2TimeStep = 5e-5;  // RK4 step h (s)
 
 inline model::Plant<Arm> plant() {
   model::Plant<Arm> plant;
