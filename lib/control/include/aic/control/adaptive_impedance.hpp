@@ -245,10 +245,12 @@ class AdaptiveImpedanceController {
 
     // Eq. (17): θ̂d' = Γ_d Φ_dᵀ M_d [ξ̃ + ζ̂] = Γ_d Y_dᵀ ω, switched off inside a dead zone.
     const typename Arm::DynamicRegressor y_d = Arm::dynamic_regressor(k, y.qd, qdd);
-    DynamicParameters rate = DynamicParameters::Zero();
+    auto rate = ds.template segment<p>(Layout::kDynamicEstimate);
     if (law.adapting) {
       rate =
           params_.dynamic_adaptation_gain.cwiseProduct(y_d.transpose() * law.adaptation_direction);
+    } else {
+      rate.setZero();
     }
     if (params_.robust.any()) {
       // With the options of robust_adaptation.hpp: σ-modification, projection.
@@ -256,7 +258,6 @@ class AdaptiveImpedanceController {
                      s.template segment<p>(Layout::kDynamicEstimate),
                      params_.initial_dynamic_estimate, rate);
     }
-    ds.template segment<p>(Layout::kDynamicEstimate) = rate;
 
     // Eq. (18), computed in phase one.
     ds.template segment<r>(Layout::kKinematicEstimate) = law.kinematic_estimate_rate;

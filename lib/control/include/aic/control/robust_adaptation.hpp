@@ -64,11 +64,10 @@ bool adapts_outside_dead_zone(double dead_zone, const Eigen::Matrix<double, M, 1
 
 // σ-modification and projection of a rate `rate` = Γ g (the dead zone already applied):
 // rate − σ Γ (θ̂ − θ̂0), then projected onto the box at θ̂.
-template <int N>
+template <int N, class Rate>
 void robust_rate(const RobustLaw<N>& law, const Eigen::Matrix<double, N, 1>& gain,
                  const Eigen::Matrix<double, N, 1>& estimate,
-                 const Eigen::Matrix<double, N, 1>& initial_estimate,
-                 Eigen::Matrix<double, N, 1>& rate) {
+                 const Eigen::Matrix<double, N, 1>& initial_estimate, Rate&& rate) {
   if (law.leakage > 0.0) rate -= law.leakage * gain.cwiseProduct(estimate - initial_estimate);
   if (!law.project) return;
   for (int i = 0; i < N; ++i) {
