@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "aic/io/scenario.hpp"
-#include "scenario_schema.hpp"
 #include "number_text.hpp"
+#include "scenario_schema.hpp"
 
 namespace aic::io::detail {
 
