@@ -24,8 +24,8 @@ COLUMNS = (
 
 def trace_metrics(path, contact_from=2.0):
     """{column: value} of one trace. The contact fraction counts the logged samples in contact
-    (penetration δ > 0, the rule of the C++ summary: contact.py) among those at t ≥ contact_from
-    (NaN if the run ends before); the peaks, the
+    (the trace's /contact/inside, penetration δ > 0 as the C++ summary counts it: contact.py)
+    among those at t ≥ contact_from (NaN if the run ends before); the peaks, the
     largest ‖ξ̃‖ (0.5 s ≤ t ≤ contact_from, and after) and the RMS torque after contact_from are
     over the logged samples; the RMS values and the saturation fraction are the /summary ones
     (accumulated at every RK4 step)."""

@@ -38,6 +38,7 @@ TEST(AicSimFile, HoldsEveryDatasetOfTheFormatWithItsShapeUnitsAndDescription) {
       {"/estimate/kinematic", {n, 2}},
       {"/estimate/dynamic", {n, 5}},
       {"/contact/force", {n, 2}},
+      {"/contact/inside", {n}},
       {"/control/torque_command", {n, 2}},
       {"/control/torque", {n, 2}},
       {"/lyapunov/V", {n}},
@@ -53,7 +54,7 @@ TEST(AicSimFile, HoldsEveryDatasetOfTheFormatWithItsShapeUnitsAndDescription) {
   EXPECT_DOUBLE_EQ(t.front(), 0.0);
   EXPECT_NEAR(t.back(), 0.5, 1e-12);
   EXPECT_EQ(f.attribute("format"), "aic-trace");
-  EXPECT_EQ(f.integer_attributes().at("format_version"), 2);
+  EXPECT_EQ(f.integer_attributes().at("format_version"), 3);
   EXPECT_EQ(f.attribute("status"), "completed");
   EXPECT_EQ(f.attribute("status_message"), "");
   EXPECT_FALSE(f.attribute("software_version").empty());

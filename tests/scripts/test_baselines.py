@@ -70,17 +70,18 @@ class FrozenEstimates(unittest.TestCase):
 
 
 class TableMetrics(unittest.TestCase):
-    def write_trace(self, path, time, force, environment="ring", position=None):
+    def write_trace(self, path, time, force, environment="ring", inside=None):
         import h5py
         import numpy
         ring = "  center: [0.0, 0.0]\n  radius: 1.0\n" if environment == "ring" else ""
         with h5py.File(path, "w") as f:
             f.attrs["status"] = "completed"
+            f.attrs["format_version"] = 3
             f.attrs["scenario"] = f"environment:\n  type: {environment}\n{ring}"
             f["/time"] = time
             f["/contact/force"] = force
-            f["/task/position"] = (position if position is not None
-                                   else numpy.zeros((time.size, 2)))
+            f["/contact/inside"] = (inside if inside is not None
+                                    else numpy.zeros(time.size)).astype(numpy.float64)
             f["/error/impedance"] = numpy.column_stack([time * 1e-3, numpy.zeros_like(time)])
             f["/control/torque"] = numpy.column_stack([numpy.sin(time) * 150.0, -time])
             f["/control/torque_command"] = numpy.column_stack([time * 1000.0, -time])
@@ -93,20 +94,18 @@ class TableMetrics(unittest.TestCase):
         from aic_tools import metrics
         folder = common.scratch("baselines-metrics")
         time = numpy.linspace(0.0, 4.0, 9)  # 0, 0.5, ..., 4: t = 2 s is sample 4
-        # Contact is penetration δ = ‖x‖ − 1 > 0 into the unit ring, whatever the force says
-        # (the rule of the C++ summary): a force off the surface (the bilateral law) or none
-        # inside it (the unilateral law's damper) does not change it.
-        radius = numpy.array([0.5, 0.5, 0.5, 1.5, 1.0 + 1e-12, 1.0, 1.0 - 1e-12, 0.0, 1.25])
-        position = numpy.column_stack([radius * numpy.cos(time), radius * numpy.sin(time)])
+        # Contact is the trace's /contact/inside (penetration δ > 0, written by aic-sim by the
+        # rule of the C++ summary), whatever the force says: a force off the surface (the
+        # bilateral law) or none inside it (the unilateral law's damper) does not change it.
+        inside = numpy.array([0, 0, 0, 1, 1, 0, 0, 0, 1])
         force = numpy.zeros((9, 2))
-        force[4, 0] = 0.0   # at exactly 2 s, 1e-12 m into the surface: counted
-        force[3, 1] = 5.0   # at 1.5 s, in the surface: before 2 s, not counted
-        force[5, 0] = 3.0   # on the surface (δ = 0): not counted
-        force[6, 0] = -1.0  # 1e-12 m short of it, a bilateral force: not counted
-        force[7, 0] = 2.0   # at the ring's centre (no normal): not counted
-        force[8, 1] = 0.0   # at 4 s, δ = 0.25 with no force: counted
+        force[4, 0] = 0.0   # at exactly 2 s, inside: counted
+        force[3, 1] = 5.0   # at 1.5 s, inside: before 2 s, not counted
+        force[5, 0] = 3.0   # on the surface (δ = 0), a force: not counted
+        force[6, 0] = -1.0  # short of it, a bilateral force: not counted
+        force[8, 1] = 0.0   # at 4 s, inside with no force: counted
         trace = os.path.join(folder, "ring.h5")
-        self.write_trace(trace, time, force, position=position)
+        self.write_trace(trace, time, force, inside=inside)
         values = metrics.trace_metrics(trace)
         self.assertAlmostEqual(values["contact_after_2s"], 100.0 * 2 / 5)
         self.assertAlmostEqual(values["rms_xi_last_quarter_mm"], 1.25)

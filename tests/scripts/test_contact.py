@@ -1,6 +1,7 @@
-"""Contact in the Python tables is the C++ summary's: penetration δ > 0 (aic_tools/contact.py),
-checked at the edges of the ring and the wall, and against the summary's contact_fraction of
-real runs (the bilateral ring, whose force is non-zero off the surface too, and the wall)."""
+"""Contact in the Python tables is the C++ summary's: the trace's /contact/inside (penetration
+δ > 0, written by aic-sim; aic_tools/contact.py reads it), checked against the summary's
+contact_fraction of real runs (the bilateral ring, whose force is non-zero off the surface too,
+and the wall); a trace of an older format is refused with the reason."""
 
 import os
 import unittest
@@ -11,30 +12,17 @@ import common
 from aic_tools import contact
 
 
-class Edges(unittest.TestCase):
-    def test_ring_just_short_of_on_and_into_the_surface(self):
-        ring = {"type": "ring", "center": [0.5, -0.4], "radius": 0.25}
-        e = 1e-9
-        x = numpy.array([[0.75 - e, -0.4], [0.75, -0.4], [0.75 + e, -0.4], [0.5, -0.4 - 0.3],
-                         [0.5, -0.4], [0.5, -0.4 + 1e-13]])
-        self.assertEqual(contact.inside(ring, x).tolist(),
-                         [False, False, True, True, False, False])
-        numpy.testing.assert_allclose(contact.penetration(ring, x[:4]), [-e, 0.0, e, 0.05],
-                                      atol=1e-15)
-        self.assertTrue(numpy.isnan(contact.penetration(ring, x[4:])).all())  # the centre
-
-    def test_wall_normal_is_normalised_and_the_sign_is_into_the_wall(self):
-        wall = {"type": "wall", "point": [0.6, 0.0], "normal": [2.0, 0.0]}
-        e = 1e-9
-        x = numpy.array([[0.6 - e, 1.0], [0.6, -1.0], [0.6 + e, 0.0], [0.7, 0.3]])
-        self.assertEqual(contact.inside(wall, x).tolist(), [False, False, True, True])
-        numpy.testing.assert_allclose(contact.penetration(wall, x), [-e, 0.0, e, 0.1],
-                                      atol=1e-15)
-
-    def test_free_space_is_never_in_contact_and_an_unknown_type_is_an_error(self):
-        self.assertFalse(contact.inside({"type": "free"}, numpy.ones((3, 2))).any())
-        with self.assertRaisesRegex(ValueError, "environment.type 'box'"):
-            contact.inside({"type": "box"}, numpy.ones((1, 2)))
+class OlderTraces(unittest.TestCase):
+    def test_a_trace_without_the_flag_is_an_error_naming_it_and_its_version(self):
+        import h5py
+        path = os.path.join(common.scratch("contact-v2"), "v2.h5")
+        with h5py.File(path, "w") as trace:
+            trace.attrs["format_version"] = 2
+            trace["/time"] = numpy.zeros(3)
+        with h5py.File(path, "r") as trace:
+            with self.assertRaisesRegex(ValueError, r"v2\.h5: no /contact/inside dataset "
+                                                    r"\(a trace of format version 2;"):
+                contact.trace_inside(trace, path)
 
 
 class SameAsTheSummary(unittest.TestCase):

@@ -12,7 +12,7 @@ GROUPS = {
     "task": {"position": "task_axis", "desired": "task_axis", "impedance_offset": "task_axis"},
     "error": {"impedance": "task_axis", "tracking": "task_axis"},
     "estimate": {"kinematic": "kinematic_parameter", "dynamic": "dynamic_parameter"},
-    "contact": {"force": "task_axis"},
+    "contact": {"force": "task_axis", "inside": None},
     "control": {"torque_command": "joint", "torque": "joint"},
     "lyapunov": {"V": None},
 }

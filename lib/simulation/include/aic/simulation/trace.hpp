@@ -34,6 +34,9 @@ std::vector<Channel> trace_channels(bool sampled = false) {
       {"/estimate/dynamic", p, true, Arm::kDynamicParameterUnits,
        "dynamic parameter estimates theta_d_hat, eq. (17)"},
       {"/contact/force", m, true, "N", "force f_e the end effector exerts on the environment"},
+      {"/contact/inside", 1, false, "1",
+       "1 while the end effector is inside the surface (penetration > 0: the contact that the "
+       "summary's contact metrics count, for either law), else 0"},
       {"/control/torque_command", n, true, "N m", "commanded torque tau, eq. (16)"},
       {"/control/torque", n, true, "N m", "torque applied to the plant (after saturation)"},
       {"/lyapunov/V", 1, false, "J (mixed)", "Lyapunov function V, eq. (31)"},
@@ -105,6 +108,7 @@ void fill_trace_row(const ClosedLoop<Arm>& loop, const typename ClosedLoop<Arm>:
   put(s.template segment<Loop::r>(Loop::kController + L::kKinematicEstimate));
   put(s.template segment<Loop::p>(Loop::kController + L::kDynamicEstimate));
   put(sig.contact.force);
+  row[i++] = sig.contact.inside ? 1.0 : 0.0;
   put(sig.torque_command);
   put(sig.torque);
   row[i++] = loop.lyapunov(s, sig);
