@@ -169,7 +169,7 @@ def record_rejected(out_dir, plan, jobs):
             todo.append(run)
     if not todo:
         return 0
-    remove_abandoned_temporaries(out_dir, todo)
+    # aic-batch removes the abandoned temporaries of each file it writes (io::write_atomically).
     points = _points_file(out_dir, plan, todo)
     try:
         done = subprocess.run([engine, points, "-j", str(jobs), "--stop-with-parent"],

@@ -148,5 +148,5 @@ def read_json(path):
 
 
 def utc_now():
-    """The time now as aic-batch writes it: 2026-01-31T12:00:00+00:00."""
-    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+    """The time now as aic-batch and aic-sim write it (io::utc_now): 2026-01-31T12:00:00Z."""
+    return datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
