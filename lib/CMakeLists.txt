@@ -35,7 +35,7 @@ add_library(aic_core INTERFACE)
 add_library(aic::core ALIAS aic_core)
 target_link_libraries(aic_core INTERFACE aic_simulation)
 
-foreach(component io runner compare)
+foreach(component chain io runner compare)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
