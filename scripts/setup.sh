@@ -3,12 +3,16 @@
 # Run as root (or with sudo). Packages already present are left as they are. clang builds the
 # fuzz targets; libclang-rt-dev holds its libFuzzer and sanitizer runtimes, which clang only
 # recommends (through libclang-common-14-dev), so --no-install-recommends would leave them out.
+# liburdfdom-dev reads URDF arms (lib/chain), with TinyXML (libtinyxml-dev, the parser urdfdom is
+# built on) for the lines of elements and console_bridge for urdfdom's messages; liborocos-kdl-dev
+# is the tests' independent kinematics and dynamics (tests/chain).
 set -euo pipefail
 
 packages=(
   g++ cmake make git pkg-config clang-format
   libeigen3-dev libyaml-cpp-dev libhdf5-dev hdf5-tools libboost-program-options-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
+  liburdfdom-dev libtinyxml-dev libconsole-bridge-dev liborocos-kdl-dev
   python3 python3-h5py python3-numpy python3-matplotlib python3-yaml
   python3-xarray python3-h5netcdf dpkg-dev file
   clang libclang-rt-dev

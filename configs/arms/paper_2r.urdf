@@ -11,15 +11,16 @@
      Section 5's, as configs/paper/*.yaml give them. URDF holds one Coulomb friction per joint:
      joint 2's is 1.734 N m in both directions; joint 1's measured values differ by direction
      (7.17 N m for positive and 8.049 N m for negative velocity, arm.friction in the scenarios),
-     and the file gives their mean, 7.6095 N m. -->
+     and the file gives their mean, 7.6095 N m. Continuous joints: planar2r has no joint range.
+     URDF requires a velocity limit beside the effort; aic does not use it (100 rad/s here). -->
 <robot name="paper_2r">
   <link name="base"/>
-  <joint name="shoulder" type="revolute">
+  <joint name="shoulder" type="continuous">
     <parent link="base"/>
     <child link="link1"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit effort="150.0" velocity="100.0" lower="-3.141592653589793" upper="3.141592653589793"/>
+    <limit effort="150.0" velocity="100.0"/>
     <dynamics damping="2.288" friction="7.6095"/>
   </joint>
   <link name="link1">
@@ -29,12 +30,12 @@
       <inertia ixx="1.266" ixy="0" ixz="0" iyy="0" iyz="0" izz="1.266"/>
     </inertial>
   </link>
-  <joint name="elbow" type="revolute">
+  <joint name="elbow" type="continuous">
     <parent link="link1"/>
     <child link="link2"/>
     <origin xyz="0 -0.45 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit effort="15.0" velocity="100.0" lower="-3.141592653589793" upper="3.141592653589793"/>
+    <limit effort="15.0" velocity="100.0"/>
     <dynamics damping="0.175" friction="1.734"/>
   </joint>
   <link name="link2">

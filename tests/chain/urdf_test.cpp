@@ -51,8 +51,8 @@ TEST(PaperUrdf, LengthsMassesInertiasLimitsAndFrictionAsDocsModelMd) {
   const Joint& j2 = chain.joints[1];
   EXPECT_EQ(j1.name, "shoulder");
   EXPECT_EQ(j2.name, "elbow");
-  EXPECT_EQ(j1.where, kArms + "paper_2r.urdf:17");
-  EXPECT_EQ(j2.where, kArms + "paper_2r.urdf:32");
+  EXPECT_EQ(j1.where, kArms + "paper_2r.urdf:18");
+  EXPECT_EQ(j2.where, kArms + "paper_2r.urdf:33");
   EXPECT_TRUE(j1.offset.empty());  // joint 1 at the base origin
   ASSERT_EQ(j2.offset.size(), 1u);
   EXPECT_EQ(j2.offset[0].name, "elbow");
@@ -363,6 +363,14 @@ TEST(PumaUrdf, SameKinematicsAndTorquesAsItsDhTable) {
         1e-15);
     EXPECT_LT((urdf.joints[i].inertial.inertia - dh.joints[i].inertial.inertia).norm(), 1e-14);
   }
+  // Friction at the link side (B G², mean |Tc| |G|); no torque limits (continuous joints).
+  const double damping[] = {5.801822, 9.496869, 3.980426},
+               friction[] = {25.983607, 10.619777, 6.364197};
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(urdf.joints[i].damping, damping[i]);
+    EXPECT_EQ(urdf.joints[i].friction, friction[i]);
+    EXPECT_FALSE(urdf.joints[i].effort_limit);
+  }
   std::vector<std::string> tip_names;
   for (const Length& l : urdf.tip) tip_names.push_back(l.name);
   EXPECT_EQ(tip_names, (std::vector<std::string>{"wrist.x", "wrist.y"}));
@@ -442,15 +450,24 @@ TEST(UrdfErrors, BranchOfMovingJoints) {
       "  <link name=\"l3\"/>\n"   // 10
       "  <joint name=\"j3\" type=\"continuous\"><parent link=\"l1b\"/><child link=\"l3\"/>"
       "</joint>\n";  // 11
+  // Two moving joints on one link.
+  EXPECT_EQ(error_of(two_link(j2,
+                              "  <link name=\"l3\"/>\n"
+                              "  <joint name=\"j3\" type=\"continuous\"><parent "
+                              "link=\"l1\"/><child link=\"l3\"/></joint>\n")),
+            "arm.urdf:9: joint 'j3' branches the chain: its parent link 'l1' and the parent link "
+            "'l1' of the moving joint 'j2' (line 7) are one rigid link; " +
+                std::string(kAccepts));
   const std::string message = error_of(two_link(j2, extra));
-  // urdfdom orders a link's child joints by name: f (then j3 through it) or j2 comes first.
+  // Either of the two moving joints is the one named as the branch, as urdfdom orders a link's
+  // child joints; both are named with their lines.
   EXPECT_TRUE(message ==
-                  "arm.urdf:11: joint 'j3' branches the chain: link 'l1b' already carries "
-                  "the moving joint 'j2' (line 7) on the same rigid link; " +
+                  "arm.urdf:11: joint 'j3' branches the chain: its parent link 'l1b' and the "
+                  "parent link 'l1' of the moving joint 'j2' (line 7) are one rigid link; " +
                       std::string(kAccepts) ||
               message ==
-                  "arm.urdf:7: joint 'j2' branches the chain: link 'l1' already carries "
-                  "the moving joint 'j3' (line 11) on the same rigid link; " +
+                  "arm.urdf:7: joint 'j2' branches the chain: its parent link 'l1' and the parent "
+                  "link 'l1b' of the moving joint 'j3' (line 11) are one rigid link; " +
                       std::string(kAccepts))
       << message;
 }
@@ -523,16 +540,45 @@ TEST(UrdfErrors, MissingMalformedAndRefusedFiles) {
   EXPECT_NE(message.find(kAccepts), std::string::npos) << message;
 }
 
+TEST(UrdfLimits, AnEffortLimitOnlyWhenTheEffortIsPositive) {
+  const auto effort = [](const std::string& value) {
+    return read_urdf_string(
+               two_link("  <joint name=\"j2\" type=\"continuous\"><parent link=\"l1\"/>"
+                        "<child link=\"l2\"/><limit effort=\"" +
+                        value +
+                        "\" velocity=\"1\"/><dynamics damping=\"0.5\" "
+                        "friction=\"0.25\"/></joint>"),
+               "arm.urdf")
+        .joints[1];
+  };
+  EXPECT_EQ(effort("1e-12").effort_limit, 1e-12);  // just above 0: a limit
+  EXPECT_FALSE(effort("0").effort_limit);          // 0: none (URDF's "not given")
+  EXPECT_DOUBLE_EQ(effort("0").damping, 0.5);
+  EXPECT_DOUBLE_EQ(effort("0").friction, 0.25);
+  // A continuous joint without <limit>: none, no friction.
+  const Joint j = read_urdf_string(two_link("  <joint name=\"j2\" type=\"continuous\"><parent "
+                                            "link=\"l1\"/><child link=\"l2\"/></joint>"),
+                                   "arm.urdf")
+                      .joints[1];
+  EXPECT_FALSE(j.effort_limit);
+  EXPECT_EQ(j.damping, 0.0);
+  EXPECT_EQ(j.friction, 0.0);
+}
+
 TEST(UrdfErrors, NegativeMass) {
-  const std::string text =
-      "<robot name=\"r\">\n"
-      "  <link name=\"base\"/>\n"
-      "  <joint name=\"j1\" type=\"continuous\"><parent link=\"base\"/><child link=\"l1\"/>"
-      "</joint>\n"
-      "  <link name=\"l1\"><inertial><mass value=\"-1\"/><inertia ixx=\"1\" ixy=\"0\" "
-      "ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n"
-      "</robot>\n";
-  EXPECT_EQ(error_of(text), "arm.urdf:4: link 'l1': the mass must be >= 0 kg, got -1");
+  const auto with_mass = [](const std::string& mass) {
+    return std::string(
+               "<robot name=\"r\">\n  <link name=\"base\"/>\n"
+               "  <joint name=\"j1\" type=\"continuous\"><parent link=\"base\"/>"
+               "<child link=\"l1\"/></joint>\n  <link name=\"l1\"><inertial><mass "
+               "value=\"")
+        .append(mass)
+        .append(
+            "\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" "
+            "izz=\"1\"/></inertial></link>\n</robot>\n");
+  };
+  EXPECT_EQ(error_of(with_mass("-1")), "arm.urdf:4: link 'l1': the mass must be >= 0 kg, got -1");
+  EXPECT_EQ(error_of(with_mass("0")), "no error");  // on the limit: accepted
 }
 
 }  // namespace

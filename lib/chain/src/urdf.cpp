@@ -255,12 +255,14 @@ class Reader {
       }
       // One moving joint per rigid group: the chain is serial.
       if (auto other = moving_child_.find(place.group); other != moving_child_.end()) {
+        const auto& [other_joint, other_parent] = other->second;
         throw std::invalid_argument(
-            at_joint(joint->name) + "joint '" + joint->name + "' branches the chain: link '" +
-            link->name + "' already carries the moving joint '" + other->second + "' (line " +
-            cat(joint_line(other->second)) + ") on the same rigid link; " + kAccepts);
+            cat(at_joint(joint->name), "joint '", joint->name,
+                "' branches the chain: its parent link '", link->name, "' and the parent link '",
+                other_parent, "' of the moving joint '", other_joint, "' (line ",
+                joint_line(other_joint), ") are one rigid link; ", kAccepts));
       }
-      moving_child_.emplace(place.group, joint->name);
+      moving_child_.emplace(place.group, std::pair(joint->name, link->name));
       Eigen::Vector3d axis = vector(joint->axis);
       if (!(axis.norm() > 0.0)) {
         throw std::invalid_argument(at_joint(joint->name) + "joint '" + joint->name +
@@ -340,9 +342,10 @@ class Reader {
   Lines lines_;
   urdf::ModelInterfaceSharedPtr model_;
   Chain chain_;
-  std::vector<Accumulated> accumulated_;             // per group: 0 the base, i joint i
-  std::map<std::string, Place> places_;              // every link reached
-  std::map<std::size_t, std::string> moving_child_;  // group -> the moving joint it carries
+  std::vector<Accumulated> accumulated_;  // per group: 0 the base, i joint i
+  std::map<std::string, Place> places_;   // every link reached
+  std::map<std::size_t, std::pair<std::string, std::string>> moving_child_;  // group -> the
+  // moving joint it carries and that joint's parent link
 };
 
 }  // namespace
