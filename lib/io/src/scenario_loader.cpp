@@ -56,8 +56,10 @@ ModelDimensions dimensions(ArmModel model) {
       return dimensions_of<model::Planar2R>();
     case ArmModel::planar2r_horizontal:
       return dimensions_of<model::Planar2RHorizontal>();
+    case ArmModel::serial:
+      break;
   }
-  throw std::logic_error("dimensions: unknown arm model");
+  throw std::logic_error("dimensions: a serial arm's follow from its description");
 }
 
 namespace {
@@ -171,10 +173,19 @@ YAML::Node load_yaml(std::string_view text, const std::string& source) {
 
 }  // namespace
 
+namespace {
+
+Scenario parse_in(std::string_view yaml_text, std::string_view source_name,
+                  std::filesystem::path folder, const std::vector<std::string>& overrides) {
+  Provenance provenance{std::string(source_name), std::move(folder), {}};
+  return parse_tree(load_yaml(yaml_text, provenance.source), provenance, overrides);
+}
+
+}  // namespace
+
 Scenario parse_scenario(std::string_view yaml_text, std::string_view source_name,
                         const std::vector<std::string>& overrides) {
-  Provenance provenance{std::string(source_name), {}};
-  return parse_tree(load_yaml(yaml_text, provenance.source), provenance, overrides);
+  return parse_in(yaml_text, source_name, {}, overrides);
 }
 
 Scenario load_scenario(const std::filesystem::path& file,
@@ -195,7 +206,7 @@ Scenario load_scenario(const std::filesystem::path& file,
   const bool read_error = std::ferror(handle) != 0;
   std::fclose(handle);
   if (read_error) throw ConfigError({"cannot read scenario file '" + name + "'"});
-  return parse_scenario(text, name, overrides);
+  return parse_in(text, name, file.parent_path(), overrides);
 }
 
 }  // namespace aic::io

@@ -19,6 +19,8 @@ std::size_t length_of(Dim dim, const ModelDimensions& d) {
       return d.kinematic;
     case Dim::dynamic:
       return d.dynamic;
+    case Dim::space:
+      return 3;
   }
   return 0;
 }
@@ -33,6 +35,8 @@ std::string_view dim_symbol(Dim dim) {
       return "r";
     case Dim::dynamic:
       return "p";
+    case Dim::space:
+      return "3";
   }
   return "?";
 }

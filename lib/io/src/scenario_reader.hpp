@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <set>
@@ -18,6 +19,7 @@
 #include "aic/io/scenario.hpp"
 #include "number_text.hpp"
 #include "scenario_schema.hpp"
+#include "serial_description.hpp"
 
 namespace aic::io::detail {
 
@@ -34,6 +36,9 @@ std::string_view dim_symbol(Dim dim);
 // Where each part of the tree came from: the file (marks) or a --set override.
 struct Provenance {
   std::string source;
+  // The folder a relative file named in the scenario (arm.description.urdf) is relative to: the
+  // scenario file's; empty: the working folder.
+  std::filesystem::path folder;
   // (dotted path written or created by an override, the override's text), in order applied.
   std::vector<std::pair<std::string, std::string>> overridden;
 
@@ -127,10 +132,11 @@ class ScenarioReader {
 
   void vector(std::string_view key, std::vector<double>& member, Dim dim, const Spec& spec) {
     std::vector<double> parsed;
-    const std::size_t length = length_of(dim, dims_);
+    const std::size_t length = list_length(dim);
     if (read_list(key, parsed, length, spec)) {
       member = std::move(parsed);
-    } else if (!present_.count(child_path(key)) && spec.default_text == "zeros") {
+    } else if (!present_.count(child_path(key)) && spec.default_text == "zeros" &&
+               length != kAnyLength) {
       member.assign(length, 0.0);
     }
   }
@@ -138,7 +144,13 @@ class ScenarioReader {
   void vector(std::string_view key, std::optional<std::vector<double>>& member, Dim dim,
               const Spec& spec) {
     std::vector<double> parsed;
-    if (read_list(key, parsed, length_of(dim, dims_), spec)) member = std::move(parsed);
+    if (read_list(key, parsed, list_length(dim), spec)) member = std::move(parsed);
+  }
+
+  // The derived lists of a description, whose definitions only the writer writes.
+  void vector(std::string_view key, std::optional<std::vector<double>>& member, Dim dim,
+              const Spec& spec, const std::vector<std::string>&) {
+    vector(key, member, dim, spec);
   }
 
   void vector(std::string_view key, Eigen::Vector2d& member, const Spec& spec) {
@@ -153,9 +165,41 @@ class ScenarioReader {
     choice(key, parsed, table, spec);
     if (parsed) {
       member = *parsed;
-      if constexpr (std::is_same_v<Enum, ArmModel>) dims_ = dimensions(*parsed);
+      if constexpr (std::is_same_v<Enum, ArmModel>) {
+        if (*parsed != ArmModel::serial) dims_ = dimensions(*parsed);
+      }
     }
   }
+
+  // The list lengths of the arm just read: a serial arm's from its description (the URDF read
+  // and the model derived here, once). When the description cannot give them, lists of any
+  // length are taken, so that only the description's own problem is reported.
+  void dimensions(Arm& arm) {
+    if (arm.model != ArmModel::serial) return;
+    dims_known_ = false;
+    const std::string path = "arm.description.urdf";
+    if (!arm.description || !present(path) || failed(path)) return;
+    SerialDescription& d = *arm.description;
+    if (!present("arm.description.gravity")) d.gravity = {0.0, 0.0, -kStandardGravity};
+    if (!present("arm.description.tip")) d.tip.reset();
+    std::filesystem::path file(d.urdf);
+    if (file.is_relative() && !provenance_.override_of(path)) file = provenance_.folder / file;
+    d.urdf = std::filesystem::absolute(file).lexically_normal().string();
+    try {
+      SerialDerivation derived = derive_serial(d);
+      dims_ = derived.dimensions;
+      dims_known_ = true;
+      serial_ = std::move(derived);
+      d.chain = serial_->chain;
+      d.kinematic_parameter_definitions = serial_->kinematic_definitions;
+      d.dynamic_parameter_definitions = serial_->dynamic_definitions;
+    } catch (const std::exception& e) {
+      problems_.push_back(location(path) + ": " + path + ": " + e.what());
+      failed_.insert(path);
+    }
+  }
+  // What the description derived, when it did.
+  const std::optional<SerialDerivation>& serial() const { return serial_; }
 
   template <class Enum, std::size_t N>
   void choice(std::string_view key, std::optional<Enum>& member,
@@ -228,6 +272,12 @@ class ScenarioReader {
     ((index == I ? (v.template emplace<I>(), 0) : 0), ...);
   }
 
+  // A list's length, or any when a serial arm's description could not give the arm's lengths.
+  static constexpr std::size_t kAnyLength = static_cast<std::size_t>(-1);
+  std::size_t list_length(Dim dim) const {
+    return dims_known_ || dim == Dim::space ? length_of(dim, dims_) : kAnyLength;
+  }
+
   std::string child_path(std::string_view key) const { return join_path(frames_.back().path, key); }
 
   // The first value under `key` in the current map (and declare the key as valid here).
@@ -289,6 +339,12 @@ class ScenarioReader {
   std::optional<std::string> parse(const YAML::Node& node, bool& out) {
     return parse_bool(node, out);
   }
+  std::optional<std::string> parse(const YAML::Node& node, std::string& out) {
+    if (!node.IsScalar() || node.Scalar().empty())
+      return "expected a name, got " + describe_node(node);
+    out = node.Scalar();
+    return std::nullopt;
+  }
 
   template <class T>
   bool read_scalar(std::string_view key, T& out, const Spec& spec) {
@@ -299,7 +355,7 @@ class ScenarioReader {
       fail(path, mark_of(*node), *error);
       return false;
     }
-    if constexpr (!std::is_same_v<T, bool>) {
+    if constexpr (!std::is_same_v<T, bool> && !std::is_same_v<T, std::string>) {
       if (auto error = check_value(spec.check, static_cast<double>(out))) {
         fail(path, mark_of(*node), *error);
         return false;
@@ -313,7 +369,9 @@ class ScenarioReader {
     const std::string path = child_path(key);
     const std::optional<YAML::Node> node = lookup(key, spec);
     if (!node) return false;
-    const std::string expected = "expected a list of " + std::to_string(length) + " numbers, got ";
+    const std::string expected =
+        length == kAnyLength ? std::string("expected a list of numbers, got ")
+                             : "expected a list of " + std::to_string(length) + " numbers, got ";
     if (!node->IsSequence()) {
       std::string hint;
       if (is_plain_scalar(*node) && length > 1) {
@@ -325,10 +383,11 @@ class ScenarioReader {
       fail(path, mark_of(*node), expected + describe_node(*node) + hint);
       return false;
     }
-    if (node->size() != length) {
+    if (node->size() != length && length != kAnyLength) {
       fail(path, mark_of(*node), expected + std::to_string(node->size()) + " values");
       return false;
     }
+    if (length == kAnyLength) length = node->size();
     bool ok = true;
     out.assign(length, 0.0);
     for (std::size_t i = 0; i < length; ++i) {
@@ -414,6 +473,8 @@ class ScenarioReader {
 
   const Provenance& provenance_;
   ModelDimensions dims_ = dimensions(ArmModel::planar2r);
+  bool dims_known_ = true;
+  std::optional<SerialDerivation> serial_;
   std::vector<Frame> frames_;
   YAML::Mark last_key_mark_ = YAML::Mark::null_mark();
   std::vector<std::string> problems_;

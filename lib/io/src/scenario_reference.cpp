@@ -83,9 +83,10 @@ class ScenarioDocumenter {
   template <class T>
   void value(std::string_view key, T&, const Spec& spec) {
     row(key,
-        std::is_same_v<T, bool>  ? "bool"
-        : std::is_same_v<T, int> ? "integer"
-                                 : "number",
+        std::is_same_v<T, bool>          ? "bool"
+        : std::is_same_v<T, int>         ? "integer"
+        : std::is_same_v<T, std::string> ? "text"
+                                         : "number",
         spec);
   }
   template <class T>
@@ -97,6 +98,12 @@ class ScenarioDocumenter {
   void vector(std::string_view key, V&, Dim dim, const Spec& spec) {
     row(key, cat({"list of ", dim_symbol(dim), " numbers"}), spec);
   }
+  template <class V>
+  void vector(std::string_view key, V& v, Dim dim, const Spec& spec,
+              const std::vector<std::string>&) {
+    vector(key, v, dim, spec);
+  }
+  void dimensions(Arm&) {}
   void vector(std::string_view key, Eigen::Vector2d&, const Spec& spec) {
     row(key, "list of 2 numbers", spec);
   }

@@ -134,6 +134,20 @@ class SemanticChecks {
     const bool kinematic = reader_.present("arm.kinematic_parameters");
     const bool dynamic = reader_.present("arm.dynamic_parameters");
     const bool physical = reader_.present("arm.physical");
+    const bool serial = arm.model == ArmModel::serial && ok({"arm.model"});
+    if (serial) {
+      serial_form(arm, kinematic, dynamic, physical);
+      return;
+    }
+    if (reader_.present("arm.description")) {
+      add("arm.description", "arm.description",
+          "only allowed with arm.model serial (the closed-form models' parameters are "
+          "arm.kinematic_parameters and arm.dynamic_parameters, or arm.physical)");
+    }
+    arm.description.reset();
+    if (!reader_.present("arm.torque_limits")) {
+      parent_missing("arm", "arm.torque_limits", "required unless arm.model is serial");
+    }
     if (!physical) {
       arm.physical.reset();
       for (auto [given, key] : {std::pair{kinematic, "arm.kinematic_parameters"},
@@ -214,11 +228,83 @@ class SemanticChecks {
     arm_parameters_derived_ = true;
   }
 
+  // A serial arm: its description, and θk, θd, the torque limits and the friction from its file
+  // (the derivation ran when the reader read the description, scenario_reader.hpp).
+  void serial_form(Arm& arm, bool kinematic, bool dynamic, bool physical) {
+    for (auto [given, key] : {std::pair{kinematic, "arm.kinematic_parameters"},
+                              std::pair{dynamic, "arm.dynamic_parameters"},
+                              std::pair{physical, "arm.physical"}}) {
+      if (given) {
+        add(key, key,
+            "not allowed with arm.model serial (θk and θd are derived from arm.description)");
+      }
+    }
+    arm.physical.reset();
+    if (!reader_.present("arm.description")) {
+      parent_missing("arm", "arm.description", "required when arm.model is serial");
+      arm.description.reset();
+      return;
+    }
+    SerialDescription& d = *arm.description;
+    if (!reader_.present("arm.description.derived.kinematic_parameters"))
+      d.derived_kinematic_parameters.reset();
+    if (!reader_.present("arm.description.derived.dynamic_parameters"))
+      d.derived_dynamic_parameters.reset();
+    const auto& derived = reader_.serial();
+    if (!derived || kinematic || dynamic || physical) return;
+    auto compare = [&](const std::optional<std::vector<double>>& given,
+                       const std::vector<double>& values, const char* key) {
+      if (given && *given != values) {
+        add(key, key,
+            "must equal what the URDF gives, " + text::list(values) + ", got " +
+                text::list(*given) +
+                " (it is written for the record; remove it to derive it again)");
+      }
+    };
+    compare(d.derived_kinematic_parameters, derived->kinematic_parameters,
+            "arm.description.derived.kinematic_parameters");
+    compare(d.derived_dynamic_parameters, derived->dynamic_parameters,
+            "arm.description.derived.dynamic_parameters");
+    d.derived_kinematic_parameters = derived->kinematic_parameters;
+    d.derived_dynamic_parameters = derived->dynamic_parameters;
+    arm.kinematic_parameters = derived->kinematic_parameters;
+    arm.dynamic_parameters = derived->dynamic_parameters;
+    arm_parameters_derived_ = true;
+    const chain::Chain& c = *derived->chain;
+    if (!reader_.present("arm.torque_limits")) {
+      std::vector<double> limits;
+      std::string without;
+      for (const chain::Joint& j : c.joints) {
+        if (j.effort_limit) {
+          limits.push_back(*j.effort_limit);
+        } else {
+          without += (without.empty() ? "" : ", ") + j.name + " (" + j.where + ")";
+        }
+      }
+      if (without.empty()) {
+        arm.torque_limits = std::move(limits);
+      } else {
+        parent_missing("arm", "arm.torque_limits",
+                       "the URDF gives no <limit effort> for " + without);
+      }
+    }
+    if (!reader_.present("arm.friction")) {
+      Friction f;
+      for (const chain::Joint& j : c.joints) {
+        f.viscous.push_back(j.damping);
+        f.coulomb_positive.push_back(j.friction);
+        f.coulomb_negative.push_back(j.friction);
+        f.enabled = f.enabled || j.damping != 0.0 || j.friction != 0.0;
+      }
+      if (f.enabled) arm.friction = std::move(f);
+    }
+  }
+
   // M(q; θd) and M̂0 = M(q; θ̂d(0)) positive definite for every q (validate.cpp). A physical
   // arm's θd is judged once derived; given with base parameters too, it is reported above.
   void inertia_matrices(const Scenario& s) {
     if (arm_parameters_derived_ || !s.arm.physical) report(rules::plant_inertia(s.arm));
-    report(rules::initial_inertia(s.controller, s.arm.model));
+    report(rules::initial_inertia(s.controller, s.arm));
   }
 
   bool arm_parameters_derived_ = false;

@@ -20,7 +20,7 @@ enum class Presence { required, optional, conditional };
 enum class Check { none, positive, nonnegative, nonzero, nonzero_vector, at_least_one, level_0_9 };
 
 // Length of a list, in terms of the arm model's dimensions.
-enum class Dim { joints, task, kinematic, dynamic };
+enum class Dim { joints, task, kinematic, dynamic, space };  // space: 3, a base-frame vector
 
 struct Spec {
   std::string_view symbol;  // paper symbol, e.g. "K_P"
@@ -44,10 +44,13 @@ struct Alternative {
   std::string_view doc;
 };
 
-inline constexpr std::array<Choice<ArmModel>, 2> kArmModels{{
+inline constexpr std::array<Choice<ArmModel>, 3> kArmModels{{
     {"planar2r", ArmModel::planar2r, "2-DOF direct-drive planar arm of Table 1 (q = 0 hangs down)"},
     {"planar2r_horizontal", ArmModel::planar2r_horizontal,
      "the same arm moving in a horizontal plane: no gravity, θd = [θd1, θd2, θd3]"},
+    {"serial", ArmModel::serial,
+     "a planar chain of 2 revolute joints read from a URDF file (arm.description; docs/arms.md), "
+     "θk and θd derived from it (docs/arm_derivation.md)"},
 }};
 inline constexpr std::array<Choice<model::Elbow>, 2> kElbows{{
     {"positive", model::Elbow::kPositive, "q2 > 0"},
@@ -168,6 +171,8 @@ template <class A>
 void describe(A& a, Payload& p);
 template <class A>
 void describe(A& a, PhysicalArm& ph);
+template <class A>
+void describe(A& a, SerialDescription& d);
 
 // An optional section held in a std::optional: the reader fills a value (the semantic step
 // drops it when the section is absent), the writer writes it only when set.
@@ -227,14 +232,53 @@ void describe(A& a, PhysicalArm& ph) {
 }
 
 template <class A>
+void describe(A& a, SerialDescription& d) {
+  a.value("urdf", d.urdf,
+          Spec{"", "", "the URDF file of the chain, relative to the scenario file's folder"});
+  a.value("tip", d.tip,
+          Spec{"", "", "the link the tip is on (the last moving link or a link fixed to it)",
+               Check::none, Presence::optional, "the end of the chain"});
+  a.value("split_axes", d.split_axes,
+          Spec{"", "",
+               "one kinematic parameter per nonzero component of a joint's origin instead of one "
+               "per joint",
+               Check::none, Presence::optional, "false"});
+  a.vector("gravity", d.gravity, Dim::space,
+           Spec{"g", "m/s²", "gravitational acceleration in the URDF's base frame", Check::none,
+                Presence::optional, "[0, 0, -9.81]"});
+  a.section(
+      "derived", Presence::optional,
+      "output only: the base parameters the file gives (docs/arm_derivation.md), written with "
+      "their definitions by the resolved scenario (aic-sim --print-config) for the record; a "
+      "file that gives them must give exactly these values",
+      [&] {
+        a.vector("kinematic_parameters", d.derived_kinematic_parameters, Dim::kinematic,
+                 Spec{"θk", "m", "derived kinematic parameters, the chain's lengths", Check::none,
+                      Presence::optional, "derived"},
+                 d.kinematic_parameter_definitions);
+        a.vector("dynamic_parameters", d.derived_dynamic_parameters, Dim::dynamic,
+                 Spec{"θd", "N m s²/rad, N m", "derived dynamic parameters", Check::none,
+                      Presence::optional, "derived"},
+                 d.dynamic_parameter_definitions);
+      });
+}
+
+template <class A>
 void describe(A& a, Arm& arm) {
   a.choice("model", arm.model, kArmModels,
            Spec{"", "", "arm model; fixes the lengths n, m, r, p of the lists", Check::none,
                 Presence::optional, "planar2r"});
+  a.section("description", Presence::conditional,
+            "the arm's file, for arm.model serial; its chain fixes n, m, r, p; rule: required "
+            "for arm.model serial, not allowed otherwise",
+            [&] { describe_optional(a, arm.description); });
+  // The list lengths of a serial arm follow from its description, read just above.
+  a.dimensions(arm);
   constexpr std::string_view one_form =
-      "exactly one form: kinematic_parameters with dynamic_parameters, or physical";
-  // A physical arm's resolved scenario records its base parameters under physical.derived.
-  if (!(kWrites<A> && arm.physical)) {
+      "exactly one form: kinematic_parameters with dynamic_parameters, or physical (or, for "
+      "arm.model serial, neither: they are derived from arm.description)";
+  // A physical or serial arm's resolved scenario records its base parameters under derived.
+  if (!(kWrites<A> && (arm.physical || arm.description))) {
     a.vector("kinematic_parameters", arm.kinematic_parameters, Dim::kinematic,
              Spec{"θk",
                   "m",
@@ -258,10 +302,15 @@ void describe(A& a, Arm& arm) {
             "rule: given instead of arm.kinematic_parameters and arm.dynamic_parameters, never "
             "with them",
             [&] { describe_optional(a, arm.physical); });
-  a.section("friction", Presence::optional, "plant friction; absent: disabled",
+  a.section("friction", Presence::optional,
+            "plant friction; absent: disabled (arm.model serial: the URDF's <dynamics> damping "
+            "and friction, when it gives any)",
             [&] { describe(a, arm.friction); });
   a.vector("torque_limits", arm.torque_limits, Dim::joints,
-           Spec{"T", "N m", "actuator torque limits", Check::positive});
+           Spec{"T", "N m", "actuator torque limits", Check::positive, Presence::conditional,
+                {},
+                "required, except for arm.model serial when the URDF gives every joint's "
+                "<limit effort>"});
   a.value("saturate_torque", arm.saturate_torque, Spec{"", "", "clip τ to ±T before the plant"});
   a.section("initial", Presence::required, "initial state of the arm",
             [&] { describe(a, arm.initial); });

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "aic/io/scenario.hpp"
+#include "aic/io/text.hpp"
 #include "number_text.hpp"
 #include "scenario_reader.hpp"
 #include "scenario_schema.hpp"
@@ -49,6 +50,9 @@ class ScenarioWriter {
   void value(std::string_view key, bool v, const Spec& spec) {
     line(std::string(key) + ": " + (v ? "true" : "false"), comment(spec));
   }
+  void value(std::string_view key, const std::string& v, const Spec& spec) {
+    line(std::string(key) + ": " + json_string(v), comment(spec));  // a YAML quoted scalar
+  }
   template <class T>
   void value(std::string_view key, const std::optional<T>& v, const Spec& spec) {
     if (v) value(key, *v, spec);
@@ -61,10 +65,19 @@ class ScenarioWriter {
               const Spec& spec) {
     if (v) vector(key, *v, dim, spec);
   }
+  // A derived list with the definition of each value, written as comments above it.
+  void vector(std::string_view key, const std::optional<std::vector<double>>& v, Dim dim,
+              const Spec& spec, const std::vector<std::string>& definitions) {
+    if (!v) return;
+    for (const std::string& d : definitions) line("# " + d, "");
+    vector(key, *v, dim, spec);
+  }
   void vector(std::string_view key, const Eigen::Vector2d& v, const Spec& spec) {
     line(std::string(key) + ": " + text::list(std::vector<double>{v[0], v[1]}, true),
          comment(spec));
   }
+
+  void dimensions(const Arm&) {}
 
   template <class Enum, std::size_t N>
   void choice(std::string_view key, Enum v, const std::array<schema::Choice<Enum>, N>& table,

@@ -13,6 +13,7 @@
 #include "aic/model/planar2r.hpp"
 #include "aic/model/planar2r_horizontal.hpp"
 #include "number_text.hpp"
+#include "serial_description.hpp"
 #include "validate_rules.hpp"
 
 namespace aic::io {
@@ -52,11 +53,17 @@ std::optional<std::string> not_positive_definite_everywhere(const std::vector<do
          text::number(d.smallest_determinant) + " for " + std::string(symbol);
 }
 
-std::optional<std::string> not_positive_definite_everywhere(ArmModel arm,
+std::optional<std::string> not_positive_definite_everywhere(const Arm& a,
                                                             const std::vector<double>& theta_d,
                                                             std::string_view symbol) {
+  const ArmModel arm = a.model;
+  if (arm == ArmModel::serial) {
+    if (!a.description || !a.description->chain) return std::nullopt;
+    return detail::serial_not_positive_definite(*a.description, theta_d, symbol);
+  }
   if (theta_d.size() != dynamic_count(arm)) return std::nullopt;
   switch (arm) {
+    case ArmModel::serial:
     case ArmModel::planar2r_horizontal:
       return not_positive_definite_everywhere<model::Planar2RHorizontal>(theta_d, symbol);
     case ArmModel::planar2r:
@@ -150,9 +157,12 @@ namespace rules {
 // adaptation takes θ̂d where M̂ is indefinite, and nothing there is inverted).
 std::vector<Problem> plant_inertia(const Arm& arm) {
   std::vector<Problem> out;
-  if (auto why = not_positive_definite_everywhere(arm.model, arm.dynamic_parameters,
-                                                  arm.physical ? "the derived θd" : "θd")) {
-    const std::string key = arm.physical ? "arm.physical" : "arm.dynamic_parameters";
+  const bool derived = arm.physical || arm.description;
+  if (auto why = not_positive_definite_everywhere(arm, arm.dynamic_parameters,
+                                                  derived ? "the derived θd" : "θd")) {
+    const std::string key = arm.physical      ? "arm.physical"
+                            : arm.description ? "arm.description"
+                                              : "arm.dynamic_parameters";
     out.push_back({key,
                    "M(q; θd) " + *why +
                        ": the plant inverts M at every instant, and no arm has such an inertia "
@@ -162,10 +172,10 @@ std::vector<Problem> plant_inertia(const Arm& arm) {
   return out;
 }
 
-std::vector<Problem> initial_inertia(const Controller& c, ArmModel model) {
+std::vector<Problem> initial_inertia(const Controller& c, const Arm& arm) {
   std::vector<Problem> out;
   const std::string key = "controller.initial_estimates.dynamic";
-  if (auto why = not_positive_definite_everywhere(model, c.initial_estimates.dynamic, "θ̂d(0)")) {
+  if (auto why = not_positive_definite_everywhere(arm, c.initial_estimates.dynamic, "θ̂d(0)")) {
     out.push_back({key,
                    "M̂0 = M(q; θ̂d(0)) " + *why +
                        ": the law inverts M̂0 at every step (eqs. 17, 18), so it must be an arm's "
@@ -361,7 +371,9 @@ std::vector<Problem> validate(const Simulation& simulation) {
 
 std::vector<Problem> validate(const Controller& controller, ArmModel model,
                               const Simulation& simulation) {
-  std::vector<Problem> out = rules::initial_inertia(controller, model);
+  Arm arm;  // without a description, a serial arm's M̂0 is not judged here
+  arm.model = model;
+  std::vector<Problem> out = rules::initial_inertia(controller, arm);
   append(out, rules::condition_12(controller));
   append(out, rules::condition_20(controller));
   append(out, rules::sampling(controller, simulation));
@@ -376,7 +388,7 @@ std::vector<Problem> validate(const Sensors& sensors) {
 
 std::vector<Problem> validate(const Scenario& scenario) {
   std::vector<Problem> out = rules::plant_inertia(scenario.arm);
-  append(out, rules::initial_inertia(scenario.controller, scenario.arm.model));
+  append(out, rules::initial_inertia(scenario.controller, scenario.arm));
   append(out, rules::condition_12(scenario.controller));
   append(out, rules::condition_20(scenario.controller));
   append(out, rules::steps(scenario.simulation));

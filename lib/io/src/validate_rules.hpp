@@ -13,7 +13,7 @@ namespace aic::io::rules {
 // M(q; θd) positive definite for every q, by the arm model's exact check.
 std::vector<Problem> plant_inertia(const Arm& arm);
 // M̂0 = M(q; θ̂d(0)) positive definite for every q.
-std::vector<Problem> initial_inertia(const Controller& c, ArmModel model);
+std::vector<Problem> initial_inertia(const Controller& c, const Arm& arm);
 // Condition (12): b_d,i ≥ sqrt(4 k_d,i m_d,i).
 std::vector<Problem> condition_12(const Controller& c);
 // Condition (20): min K_D > max M_d.

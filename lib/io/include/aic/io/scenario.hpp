@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,7 @@
 #include <variant>
 #include <vector>
 
+#include "aic/chain/chain.hpp"
 #include "aic/control/adaptive_impedance.hpp"
 #include "aic/control/potential.hpp"
 #include "aic/control/sampled_controller.hpp"
@@ -37,17 +39,17 @@ class ConfigError : public std::runtime_error {
   std::vector<std::string> problems_;
 };
 
-enum class ArmModel { planar2r, planar2r_horizontal };
+enum class ArmModel { planar2r, planar2r_horizontal, serial };
 
 // Vector lengths of an arm model: n joints, m task coordinates, r kinematic and p dynamic
-// parameters.
+// parameters. A serial arm's come from its description (dimensions(const Arm&)).
 struct ModelDimensions {
   std::size_t joints = 0;     // n
   std::size_t task = 0;       // m
   std::size_t kinematic = 0;  // r
   std::size_t dynamic = 0;    // p
 };
-ModelDimensions dimensions(ArmModel model);
+ModelDimensions dimensions(ArmModel model);  // the closed-form models; not serial
 
 // Friction of the plant only (unmodelled by the controller). When disabled, the coefficients
 // are zeros.
@@ -93,8 +95,36 @@ struct PhysicalArm {
 
 inline constexpr double kStandardGravity = 9.81;  // m/s², the value Table 1 was computed with
 
+// A serial arm described by a URDF file (docs/arms.md); its θk and θd are derived from the file
+// by the generic model (aic/chain/serial_arm.hpp, docs/arm_derivation.md).
+struct SerialDescription {
+  // The URDF file. As read: relative to the scenario file's folder (or to the working folder for
+  // text without a file); the loader makes it absolute, which the resolved scenario records.
+  std::string urdf;
+  std::optional<std::string> tip;  // the tip link; absent: the end of the chain
+  bool split_axes = false;         // one length per nonzero component of a joint offset
+  std::vector<double> gravity;     // (m/s²) in the URDF's base frame; absent: [0, 0, -9.81]
+  // θk and θd derived from the file: written by the resolved scenario for the record; a file
+  // that gives them must give the values the URDF derives.
+  std::optional<std::vector<double>> derived_kinematic_parameters;  // θk [r] (m)
+  std::optional<std::vector<double>> derived_dynamic_parameters;    // θd [p]
+  // Filled by the loader, not read: the chain the file describes, and what θk and θd are
+  // (names, with units; written as comments by the resolved scenario).
+  std::shared_ptr<const chain::Chain> chain;
+  std::vector<std::string> kinematic_parameter_definitions;
+  std::vector<std::string> dynamic_parameter_definitions;
+  // Two descriptions are the same when they say the same; the loaded chain follows from them.
+  bool operator==(const SerialDescription& o) const {
+    return urdf == o.urdf && tip == o.tip && split_axes == o.split_axes && gravity == o.gravity &&
+           derived_kinematic_parameters == o.derived_kinematic_parameters &&
+           derived_dynamic_parameters == o.derived_dynamic_parameters;
+  }
+};
+
 struct Arm {
   ArmModel model = ArmModel::planar2r;
+  // The arm's file, for arm.model serial (and only then).
+  std::optional<SerialDescription> description;
   // The base parameters the plant uses: as given, or derived from `physical` by the loader.
   std::vector<double> kinematic_parameters;  // θk [r] (m)
   std::vector<double> dynamic_parameters;    // θd [p]
@@ -246,12 +276,15 @@ std::vector<Problem> validate(const Sensors& sensors);
 std::vector<Problem> validate(const Scenario& scenario);
 
 // Reads, applies the overrides to, and validates a scenario file. Overrides are
-// "dotted.key=VALUE" with VALUE parsed as YAML; they may add keys the file lacks.
+// "dotted.key=VALUE" with VALUE parsed as YAML; they may add keys the file lacks. A relative file
+// named in the scenario (arm.description.urdf) is relative to the file's folder (to the working
+// folder when an override gives it).
 // Throws ConfigError listing every problem found.
 Scenario load_scenario(const std::filesystem::path& file,
                        const std::vector<std::string>& overrides = {});
 
-// The same from YAML text; source_name is used in place of the file name in messages.
+// The same from YAML text; source_name is used in place of the file name in messages, and a
+// relative file named in the text is relative to the working folder.
 Scenario parse_scenario(std::string_view yaml_text, std::string_view source_name,
                         const std::vector<std::string>& overrides = {});
 

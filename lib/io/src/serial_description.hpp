@@ -1,0 +1,42 @@
+// A serial arm's description (arm.description): its URDF read into a chain and the generic model
+// derived from it, for the loader's list lengths and the derived θk, θd.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "aic/io/scenario.hpp"
+
+namespace aic::io::detail {
+
+// The longest chain a scenario runs: the environments and paths are planar (m = 2), and a chain
+// of n joints has a task of n coordinates.
+inline constexpr std::size_t kSerialJoints = 2;
+
+struct SerialDerivation {
+  ModelDimensions dimensions;
+  std::vector<double> kinematic_parameters;  // θk of the file
+  std::vector<double> dynamic_parameters;    // θd of the file
+  std::vector<std::string> kinematic_definitions;  // "θk1 = elbow (m)"
+  std::vector<std::string> dynamic_definitions;    // "θd2 = l_elbow·h2x (N m s²/rad)"
+  std::shared_ptr<const chain::Chain> chain;
+};
+
+// The gravity a description gives, or its default [0, 0, -g].
+Eigen::Vector3d gravity_of(const SerialDescription& d);
+
+// Reads d.urdf (already absolute) and derives the model. Throws std::invalid_argument with what
+// is wrong and where in the file (the readers' and the derivation's messages).
+SerialDerivation derive_serial(const SerialDescription& d);
+
+// Why M(q; θd) of the description's chain is not positive definite, or nothing when it is at
+// every q of a grid of kInertiaGrid angles per joint (a serial arm has no exact check over every
+// q; the run loop checks each step). `symbol` names θd in the message.
+inline constexpr int kInertiaGrid = 72;  // every 5°
+std::optional<std::string> serial_not_positive_definite(const SerialDescription& d,
+                                                        const std::vector<double>& theta_d,
+                                                        std::string_view symbol);
+
+}  // namespace aic::io::detail
