@@ -35,7 +35,7 @@ add_library(aic_core INTERFACE)
 add_library(aic::core ALIAS aic_core)
 target_link_libraries(aic_core INTERFACE aic_simulation)
 
-foreach(component io runner compare)
+foreach(component chain io runner compare)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
@@ -45,7 +45,7 @@ endforeach()
 # aic::path, aic::control, aic::simulation, aic::core (header-only physics), aic::io,
 # aic::runner and aic::compare (static libraries). See README, "Installing".
 set(AIC_EXPORTED aic_model aic_environment aic_path aic_control aic_simulation aic_core)
-foreach(component io runner compare)
+foreach(component chain io runner compare)
   if(TARGET aic_${component})
     list(APPEND AIC_EXPORTED aic_${component})
   endif()
@@ -57,6 +57,6 @@ endforeach()
 install(TARGETS ${AIC_EXPORTED} EXPORT aicTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-foreach(component model environment path control simulation io runner compare)
+foreach(component model environment path control simulation chain io runner compare)
   install(DIRECTORY ${component}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()

@@ -1,0 +1,389 @@
+#pragma once
+// A serial arm of N revolute joints (N = 2 or 3, task m = N) derived from a Chain
+// (aic/chain/chain.hpp): the object-model contract of the controller (the arm's M, C q̇, g, the
+// regressors Y_d, Y_k, Y_e, kinematics and inverse kinematics). Constructed once (any cost: the
+// derivation of docs/arm_derivation.md, aic/chain/derivation.hpp); every member function after
+// that is const and allocates nothing.
+//
+// θd holds no length of the chain as a separate factor of Y_d: each θd_k is a polynomial of the
+// inertial symbols, the lengths and g (dynamic_parameter_formula), and Y_d(q, q̇, q̈) depends on
+// q, q̇, q̈ and the structure only. For the paper's arm it is Table 1's θd, in its order.
+// θk: the lengths of joints 2..N and of the tip, x = x0 + W(q) θk (x0: the first joint's origin,
+// known structure).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "aic/chain/chain.hpp"
+#include "aic/chain/derivation.hpp"
+#include "aic/model/arm_model.hpp"
+
+namespace aic::chain {
+
+// The bounds of θk and θd of any chain of up to 3 joints. θk: each of the three offsets that
+// enter it (joints 2, 3 and the tip) spans at most the three directions of space. θd: the largest
+// count the derivation gives, reached by a generic spatial 3-joint chain (random axes, rotations,
+// three lengths in random directions per offset, every inertial parameter nonzero, gravity in a
+// random direction): tests/chain/serial_arm_test.cpp states and checks it.
+inline constexpr int kMaxChainKinematicParameters = 9;
+inline constexpr int kMaxChainDynamicParameters = 25;
+
+template <int N>
+class SerialArm {
+  static_assert(N == 2 || N == 3, "SerialArm<N>: N = 2 or 3 joints");
+
+ public:
+  static constexpr int kJoints = N;
+  static constexpr int kTask = N;
+  static constexpr int kKinematicParameters = Eigen::Dynamic;
+  static constexpr int kDynamicParameters = Eigen::Dynamic;
+  static constexpr int kMaxKinematicParameters = kMaxChainKinematicParameters;
+  static constexpr int kMaxDynamicParameters = kMaxChainDynamicParameters;
+  static constexpr int kBasis = N == 2 ? 25 : 125;  // 5^N products of per-joint factors
+
+  using JointVector = Eigen::Matrix<double, kJoints, 1>;
+  using TaskVector = Eigen::Matrix<double, kTask, 1>;
+  using JointMatrix = Eigen::Matrix<double, kJoints, kJoints>;
+  using Jacobian = Eigen::Matrix<double, kTask, kJoints>;
+  using KinematicParameters =
+      Eigen::Matrix<double, kKinematicParameters, 1, 0, kMaxKinematicParameters, 1>;
+  using DynamicParameters =
+      Eigen::Matrix<double, kDynamicParameters, 1, 0, kMaxDynamicParameters, 1>;
+  using DynamicRegressor =
+      Eigen::Matrix<double, kJoints, kDynamicParameters, 0, kJoints, kMaxDynamicParameters>;
+  using ContactRegressor =
+      Eigen::Matrix<double, kJoints, kKinematicParameters, 0, kJoints, kMaxKinematicParameters>;
+  using KinematicRegressor =
+      Eigen::Matrix<double, kTask, kKinematicParameters, 0, kTask, kMaxKinematicParameters>;
+
+  // The per-q data: the basis functions the model's terms use, the base-frame joint axes and the
+  // columns of W(q) (each length's direction in the base frame).
+  struct Configuration {
+    std::array<double, kBasis> phi;
+    Eigen::Matrix<double, 3, N> axes;                     // z_i, base frame
+    Eigen::Matrix<double, 3, kMaxKinematicParameters> w;  // W(q) columns, base frame
+  };
+
+  // Derives the model from `chain` with gravity (m/s², base frame). Throws std::invalid_argument
+  // (derivation.hpp says for what).
+  SerialArm(const Chain& chain, const Eigen::Vector3d& gravity)
+      : chain_(chain),
+        d_(derive(chain, gravity, N, kMaxKinematicParameters, kMaxDynamicParameters)),
+        name_(chain.source.empty() ? std::string("chain") : chain.source) {
+    r_ = static_cast<int>(d_.lengths.size());
+    p_ = static_cast<int>(d_.parameters.size());
+    for (int i = 0; i < N; ++i) {
+      axis_[static_cast<std::size_t>(i)] = d_.axes[static_cast<std::size_t>(i)];
+      rotation_[static_cast<std::size_t>(i)] = d_.rotations[static_cast<std::size_t>(i)];
+    }
+    for (int k = 0; k < r_; ++k) {
+      frame_[static_cast<std::size_t>(k)] = d_.lengths[static_cast<std::size_t>(k)].frame;
+      direction_[static_cast<std::size_t>(k)] = d_.lengths[static_cast<std::size_t>(k)].direction;
+    }
+    for (int i = 0; i < kTask; ++i)
+      task_[static_cast<std::size_t>(i)] = d_.task_axes[static_cast<std::size_t>(i)];
+    for (const auto& f : d_.basis) {
+      std::array<int, N> a{};
+      for (int i = 0; i < N; ++i) a[static_cast<std::size_t>(i)] = f[static_cast<std::size_t>(i)];
+      basis_.push_back(a);
+    }
+    for (int k = 0; k < p_; ++k) {
+      units_.push_back(d_.parameter_is_gravity[static_cast<std::size_t>(k)] ? "N m" : "N m s²/rad");
+      names_.push_back("θd" + std::to_string(k + 1));
+    }
+    for (const auto& l : d_.lengths) kinematic_names_.push_back(l.name);
+    need_double_angle_ = false;
+    for (const auto& f : basis_)
+      for (int x : f) need_double_angle_ = need_double_angle_ || x >= 3;
+  }
+
+  int kinematic_parameter_count() const { return r_; }
+  int dynamic_parameter_count() const { return p_; }
+  std::string_view name() const { return name_; }
+  const Chain& chain() const { return chain_; }
+  const Derivation& derivation() const { return d_; }
+
+  // θd and θk of a chain with this model's structure (the true plant, or a nominal description);
+  // std::invalid_argument saying what differs otherwise.
+  DynamicParameters dynamic_parameters(const Chain& c) const {
+    const auto v = dynamic_parameter_values(d_, c);
+    DynamicParameters th(p_);
+    for (int k = 0; k < p_; ++k) th[k] = v[static_cast<std::size_t>(k)];
+    return th;
+  }
+  KinematicParameters kinematic_parameters(const Chain& c) const {
+    const auto v = kinematic_parameter_values(d_, c);
+    KinematicParameters th(r_);
+    for (int k = 0; k < r_; ++k) th[k] = v[static_cast<std::size_t>(k)];
+    return th;
+  }
+  // "θd2", "θd2 = l_elbow·h2x" (h: first moment m c, J: inertia about the joint frame's origin,
+  // both in the joint frame), "N m s²/rad" or "N m"; θk: the lengths' names, in m.
+  const std::vector<std::string>& dynamic_parameter_names() const { return names_; }
+  const std::string& dynamic_parameter_formula(int k) const {
+    return d_.parameter_formulas[static_cast<std::size_t>(k)];
+  }
+  const std::vector<std::string>& dynamic_parameter_units() const { return units_; }
+  const std::vector<std::string>& kinematic_parameter_names() const { return kinematic_names_; }
+  // The base-frame coordinates of the tip that form the task x.
+  std::array<int, kTask> task_axes() const { return task_; }
+
+  Configuration configure(const JointVector& q) const {
+    Configuration k;
+    std::array<std::array<double, kFactors>, N> f;
+    for (int i = 0; i < N; ++i) {
+      auto& fi = f[static_cast<std::size_t>(i)];
+      const double c = std::cos(q[i]), s = std::sin(q[i]);
+      fi[0] = 1.0;
+      fi[1] = c;
+      fi[2] = s;
+      if (need_double_angle_) {
+        fi[3] = c * c - s * s;
+        fi[4] = 2.0 * s * c;
+      }
+    }
+    for (std::size_t b = 0; b < basis_.size(); ++b) {
+      double v = f[0][static_cast<std::size_t>(basis_[b][0])];
+      for (int i = 1; i < N; ++i)
+        v *= f[static_cast<std::size_t>(i)]
+              [static_cast<std::size_t>(basis_[b][static_cast<std::size_t>(i)])];
+      k.phi[b] = v;
+    }
+    // Frames: Q_i = Q_{i-1} R_i Rot(a_i, q_i) (Rodrigues), z_i = Q_i a_i.
+    std::array<Eigen::Matrix3d, N> frames;
+    Eigen::Matrix3d qprev = Eigen::Matrix3d::Identity();
+    for (int i = 0; i < N; ++i) {
+      const auto& a = axis_[static_cast<std::size_t>(i)];
+      const double c = f[static_cast<std::size_t>(i)][1], s = f[static_cast<std::size_t>(i)][2];
+      Eigen::Matrix3d rot;
+      const double t = 1.0 - c;
+      rot << c + t * a[0] * a[0], t * a[0] * a[1] - s * a[2], t * a[0] * a[2] + s * a[1],  //
+          t * a[0] * a[1] + s * a[2], c + t * a[1] * a[1], t * a[1] * a[2] - s * a[0],     //
+          t * a[0] * a[2] - s * a[1], t * a[1] * a[2] + s * a[0], c + t * a[2] * a[2];
+      const Eigen::Matrix3d qr =
+          (i == 0 ? rotation_[0] : Eigen::Matrix3d(qprev * rotation_[static_cast<std::size_t>(i)]));
+      k.axes.col(i) = qr * a;
+      qprev = qr * rot;
+      frames[static_cast<std::size_t>(i)] = qprev;
+    }
+    for (int j = 0; j < r_; ++j)
+      k.w.col(j) = frames[static_cast<std::size_t>(frame_[static_cast<std::size_t>(j)])] *
+                   direction_[static_cast<std::size_t>(j)];
+    return k;
+  }
+
+  // x = K(q; θk) = x0 + W(q) θk, eq. (1).
+  TaskVector forward_kinematics(const Configuration& k, const KinematicParameters& th) const {
+    Eigen::Vector3d x = d_.base_offset;
+    for (int j = 0; j < r_; ++j) x += th[j] * k.w.col(j);
+    return project(x);
+  }
+
+  // J(q; θk) = ∂K/∂q: column i = Σ_{lengths moved by joint i} θk_j z_i × w_j.
+  Jacobian jacobian(const Configuration& k, const KinematicParameters& th) const {
+    Jacobian jac;
+    Eigen::Vector3d beyond = Eigen::Vector3d::Zero();  // Σ θk_j w_j over lengths in frames ≥ i
+    int j = r_ - 1;
+    for (int i = N - 1; i >= 0; --i) {
+      for (; j >= 0 && frame_[static_cast<std::size_t>(j)] >= i; --j) beyond += th[j] * k.w.col(j);
+      jac.col(i) = project(k.axes.col(i).cross(beyond));
+    }
+    return jac;
+  }
+
+  // J̇(q, q̇; θk) q̇ with θk held constant, eq. (3): Σ_j θk_j (ω̇_f × w_j + ω_f × (ω_f × w_j)),
+  // ω_f = Σ_{i ≤ f} z_i q̇_i the angular velocity of frame f, ω̇_f = Σ_{i ≤ f} (ω_{i-1} × z_i) q̇_i.
+  TaskVector jacobian_derivative_times_velocity(const Configuration& k, const JointVector& qd,
+                                                const KinematicParameters& th) const {
+    std::array<Eigen::Vector3d, N> omega, omega_dot;
+    Eigen::Vector3d w = Eigen::Vector3d::Zero(), wd = Eigen::Vector3d::Zero();
+    for (int i = 0; i < N; ++i) {
+      wd += w.cross(k.axes.col(i)) * qd[i];
+      w += k.axes.col(i) * qd[i];
+      omega[static_cast<std::size_t>(i)] = w;
+      omega_dot[static_cast<std::size_t>(i)] = wd;
+    }
+    Eigen::Vector3d a = Eigen::Vector3d::Zero();
+    for (int j = 0; j < r_; ++j) {
+      const auto f = static_cast<std::size_t>(frame_[static_cast<std::size_t>(j)]);
+      const Eigen::Vector3d v = k.w.col(j);
+      a += th[j] * (omega_dot[f].cross(v) + omega[f].cross(omega[f].cross(v)));
+    }
+    return project(a);
+  }
+
+  // Y_k(q, q̇) with Y_k θk = J q̇ = ẋ, Property 1 / eq. (4): column j = ω_f × w_j.
+  KinematicRegressor kinematic_regressor(const Configuration& k, const JointVector& qd) const {
+    KinematicRegressor y(kTask, r_);
+    std::array<Eigen::Vector3d, N> omega;
+    Eigen::Vector3d w = Eigen::Vector3d::Zero();
+    for (int i = 0; i < N; ++i) {
+      w += k.axes.col(i) * qd[i];
+      omega[static_cast<std::size_t>(i)] = w;
+    }
+    for (int j = 0; j < r_; ++j)
+      y.col(j) = project(omega[static_cast<std::size_t>(frame_[static_cast<std::size_t>(j)])].cross(
+          Eigen::Vector3d(k.w.col(j))));
+    return y;
+  }
+
+  // Y_e(q, f) with Y_e θk = Jᵀ f, Property 4 / eq. (9): entry (i, j) = f · (z_i × w_j) for the
+  // joints i that move length j.
+  ContactRegressor contact_regressor(const Configuration& k, const TaskVector& f) const {
+    ContactRegressor y(kJoints, r_);
+    Eigen::Vector3d f3 = Eigen::Vector3d::Zero();
+    for (int i = 0; i < kTask; ++i) f3[task_[static_cast<std::size_t>(i)]] = f[i];
+    for (int j = 0; j < r_; ++j) {
+      const Eigen::Vector3d fw =
+          Eigen::Vector3d(k.w.col(j)).cross(f3);  // z · (w × f) = f · (z × w)
+      for (int i = 0; i < N; ++i)
+        y(i, j) = i <= frame_[static_cast<std::size_t>(j)] ? k.axes.col(i).dot(fw) : 0.0;
+    }
+    return y;
+  }
+
+  // M(q; θd) = Σ θd_k M̃_k(q).
+  JointMatrix inertia(const Configuration& k, const DynamicParameters& th) const {
+    JointMatrix m = JointMatrix::Zero();
+    for (const Term& t : d_.inertia_terms)
+      m(t.row, t.col) += t.coefficient * k.phi[static_cast<std::size_t>(t.slot)] * th[t.parameter];
+    for (int r = 0; r < N; ++r)
+      for (int c = 0; c < r; ++c) m(r, c) = m(c, r);
+    return m;
+  }
+
+  // C(q, q̇; θd) q̇ from the Christoffel symbols of M: Ṁ q̇ − ½ [q̇ᵀ ∂M/∂q_i q̇]_i.
+  JointVector coriolis_times_velocity(const Configuration& k, const JointVector& qd,
+                                      const DynamicParameters& th) const {
+    JointVector out = JointVector::Zero();
+    for (const Term& t : d_.inertia_derivative_terms)
+      add_christoffel(
+          out, t, t.coefficient * k.phi[static_cast<std::size_t>(t.slot)] * th[t.parameter], qd);
+    return out;
+  }
+
+  // g(q; θd) = Σ θd_k g̃_k(q).
+  JointVector gravity(const Configuration& k, const DynamicParameters& th) const {
+    JointVector out = JointVector::Zero();
+    for (const Term& t : d_.gravity_terms)
+      out[t.row] += t.coefficient * k.phi[static_cast<std::size_t>(t.slot)] * th[t.parameter];
+    return out;
+  }
+
+  // Y_d(q, q̇, q̈) with Y_d θd = M q̈ + C q̇ + g, Property 3 / eq. (8): column k = M̃_k q̈ +
+  // C̃_k q̇ + g̃_k.
+  DynamicRegressor dynamic_regressor(const Configuration& k, const JointVector& qd,
+                                     const JointVector& qdd) const {
+    DynamicRegressor y = DynamicRegressor::Zero(kJoints, p_);
+    for (const Term& t : d_.inertia_terms) {
+      const double v = t.coefficient * k.phi[static_cast<std::size_t>(t.slot)];
+      y(t.row, t.parameter) += v * qdd[t.col];
+      if (t.row != t.col) y(t.col, t.parameter) += v * qdd[t.row];
+    }
+    for (const Term& t : d_.inertia_derivative_terms) {
+      JointVector col = JointVector::Zero();
+      add_christoffel(col, t, t.coefficient * k.phi[static_cast<std::size_t>(t.slot)], qd);
+      y.col(t.parameter) += col;
+    }
+    for (const Term& t : d_.gravity_terms)
+      y(t.row, t.parameter) += t.coefficient * k.phi[static_cast<std::size_t>(t.slot)];
+    return y;
+  }
+
+  // The configuration reaching x whose last joint angle has the elbow's sign (angles wrapped to
+  // (−π, π]), by damped Newton iterations from several starting points; nothing when none
+  // converges to such a configuration.
+  std::optional<JointVector> inverse_kinematics(const TaskVector& x, const KinematicParameters& th,
+                                                model::Elbow elbow) const {
+    const double sign = elbow == model::Elbow::kPositive ? 1.0 : -1.0;
+    const double scale = th.cwiseAbs().sum() + d_.base_offset.norm() + x.norm();
+    const double tolerance = 1e-13 * scale;
+    constexpr std::array<double, 3> kFirst{0.3, 2.4, -1.8};
+    constexpr std::array<double, 3> kLast{1.2, 2.6, 0.4};
+    const int seeds = N == 2 ? 9 : 27;
+    for (int s = 0; s < seeds; ++s) {
+      JointVector q;
+      int code = s;
+      for (int i = 0; i < N - 1; ++i) {
+        q[i] = kFirst[static_cast<std::size_t>(code % 3)];
+        code /= 3;
+      }
+      q[N - 1] = sign * kLast[static_cast<std::size_t>(code % 3)];
+      bool converged = false;
+      for (int it = 0; it < 100; ++it) {
+        const Configuration k = configure(q);
+        const TaskVector r = x - forward_kinematics(k, th);
+        if (r.norm() <= tolerance) {
+          converged = true;
+          break;
+        }
+        const Jacobian j = jacobian(k, th);
+        const double lambda2 = 1e-10 * scale * scale;
+        const JointVector dq =
+            j.transpose() *
+            (j * j.transpose() + lambda2 * Eigen::Matrix<double, kTask, kTask>::Identity())
+                .inverse() *
+            r;
+        const double step = dq.norm();
+        q += step > 0.5 ? JointVector(dq * (0.5 / step)) : dq;
+      }
+      if (!converged) continue;
+      for (int i = 0; i < N; ++i) q[i] = wrap(q[i]);
+      if (sign * q[N - 1] >= -1e-9) return q;
+    }
+    return std::nullopt;
+  }
+
+ private:
+  static double wrap(double a) {
+    double w = std::remainder(a, 2.0 * std::numbers::pi);  // [−π, π]
+    if (w <= -std::numbers::pi) w += 2.0 * std::numbers::pi;
+    return w;
+  }
+
+  TaskVector project(const Eigen::Vector3d& v) const {
+    TaskVector t;
+    for (int i = 0; i < kTask; ++i) t[i] = v[task_[static_cast<std::size_t>(i)]];
+    return t;
+  }
+
+  // One term v of ∂M(row, col)/∂q_joint in C q̇ = Ṁ q̇ − ½ [q̇ᵀ ∂M/∂q_i q̇]_i (M symmetric; the
+  // term stands for both (row, col) and (col, row)).
+  static void add_christoffel(JointVector& out, const Term& t, double v, const JointVector& qd) {
+    const double vj = v * qd[t.joint];
+    out[t.row] += vj * qd[t.col];
+    if (t.row != t.col) {
+      out[t.col] += vj * qd[t.row];
+      out[t.joint] -= v * qd[t.row] * qd[t.col];
+    } else {
+      out[t.joint] -= 0.5 * v * qd[t.row] * qd[t.row];
+    }
+  }
+
+  Chain chain_;
+  Derivation d_;
+  std::string name_;
+  int r_ = 0;
+  int p_ = 0;
+  std::array<Eigen::Vector3d, N> axis_;
+  std::array<Eigen::Matrix3d, N> rotation_;
+  std::array<int, kMaxKinematicParameters> frame_{};
+  std::array<Eigen::Vector3d, kMaxKinematicParameters> direction_;
+  std::array<int, kTask> task_{};
+  std::vector<std::array<int, N>> basis_;
+  std::vector<std::string> names_, units_, kinematic_names_;
+  bool need_double_angle_ = false;
+};
+
+extern template class SerialArm<2>;
+extern template class SerialArm<3>;
+
+}  // namespace aic::chain
