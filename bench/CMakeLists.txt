@@ -1,4 +1,4 @@
-foreach(suite core io runner)
+foreach(suite core chain io runner)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

@@ -66,10 +66,13 @@ class SerialArm {
 
   // The per-q data: the basis functions the model's terms use, the base-frame joint axes and the
   // columns of W(q) (each length's direction in the base frame).
+  // A planar chain (N = 2) turns every length's direction by φ_f = Σ_{i ≤ f} σ_i q_i about the
+  // plane's normal (σ_i = ±1: joint i's axis along or against it), so its W(q) columns are kept
+  // in the task's two coordinates and the axes are not needed.
   struct Configuration {
     std::array<double, kBasis> phi;
-    Eigen::Matrix<double, 3, N> axes;                     // z_i, base frame
-    Eigen::Matrix<double, 3, kMaxKinematicParameters> w;  // W(q) columns, base frame
+    Eigen::Matrix<double, 3, N> axes;                         // z_i, base frame (N = 3)
+    Eigen::Matrix<double, kTask, kMaxKinematicParameters> w;  // W(q) columns, task coordinates
   };
 
   // Derives the model from `chain` with gravity (m/s², base frame). Throws std::invalid_argument
@@ -84,9 +87,38 @@ class SerialArm {
       axis_[static_cast<std::size_t>(i)] = d_.axes[static_cast<std::size_t>(i)];
       rotation_[static_cast<std::size_t>(i)] = d_.rotations[static_cast<std::size_t>(i)];
     }
+    for (int i = 0; i < N; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      axis_in_previous_[iu] = rotation_[iu] * axis_[iu];
+      rotation_is_identity_[iu] = rotation_[iu] == Eigen::Matrix3d::Identity();
+      axis_code_[iu] = -1;
+      for (int c = 0; c < 3; ++c) {
+        if (axis_[iu] == Eigen::Vector3d::Unit(c)) axis_code_[iu] = c;
+        if (axis_[iu] == -Eigen::Vector3d::Unit(c)) axis_code_[iu] = c + 3;
+      }
+      first_length_[iu] = r_;
+      for (int m = r_ - 1; m >= 0; --m)
+        if (d_.lengths[static_cast<std::size_t>(m)].frame >= i) first_length_[iu] = m;
+    }
     for (int k = 0; k < r_; ++k) {
       frame_[static_cast<std::size_t>(k)] = d_.lengths[static_cast<std::size_t>(k)].frame;
       direction_[static_cast<std::size_t>(k)] = d_.lengths[static_cast<std::size_t>(k)].direction;
+    }
+    if constexpr (N == 2) {
+      // σ_i and the directions at q = 0 in the task's coordinates (the chain is planar:
+      // derivation.cpp refused it otherwise).
+      const int normal = 3 - d_.task_axes[0] - d_.task_axes[1];
+      Eigen::Matrix<double, 3, N> axes;
+      Eigen::Matrix<double, 3, kMaxKinematicParameters> w;
+      base_vectors({1.0, 1.0}, {0.0, 0.0}, axes, w);
+      for (int i = 0; i < N; ++i)
+        sigma_[static_cast<std::size_t>(i)] = axes(normal, i) > 0.0 ? 1.0 : -1.0;
+      for (int m = 0; m < r_; ++m)
+        planar_direction_[static_cast<std::size_t>(m)] = {w(d_.task_axes[0], m),
+                                                          w(d_.task_axes[1], m)};
+      base_offset_task_ = {d_.base_offset[d_.task_axes[0]], d_.base_offset[d_.task_axes[1]]};
+    } else {
+      base_offset_task_ = d_.base_offset;
     }
     for (int i = 0; i < kTask; ++i)
       task_[static_cast<std::size_t>(i)] = d_.task_axes[static_cast<std::size_t>(i)];
@@ -157,81 +189,101 @@ class SerialArm {
               [static_cast<std::size_t>(basis_[b][static_cast<std::size_t>(i)])];
       k.phi[b] = v;
     }
-    // Frames: Q_i = Q_{i-1} R_i Rot(a_i, q_i) (Rodrigues), z_i = Q_i a_i.
-    std::array<Eigen::Matrix3d, N> frames;
-    Eigen::Matrix3d qprev = Eigen::Matrix3d::Identity();
-    for (int i = 0; i < N; ++i) {
-      const auto& a = axis_[static_cast<std::size_t>(i)];
-      const double c = f[static_cast<std::size_t>(i)][1], s = f[static_cast<std::size_t>(i)][2];
-      Eigen::Matrix3d rot;
-      const double t = 1.0 - c;
-      rot << c + t * a[0] * a[0], t * a[0] * a[1] - s * a[2], t * a[0] * a[2] + s * a[1],  //
-          t * a[0] * a[1] + s * a[2], c + t * a[1] * a[1], t * a[1] * a[2] - s * a[0],     //
-          t * a[0] * a[2] - s * a[1], t * a[1] * a[2] + s * a[0], c + t * a[2] * a[2];
-      const Eigen::Matrix3d qr =
-          (i == 0 ? rotation_[0] : Eigen::Matrix3d(qprev * rotation_[static_cast<std::size_t>(i)]));
-      k.axes.col(i) = qr * a;
-      qprev = qr * rot;
-      frames[static_cast<std::size_t>(i)] = qprev;
+    if constexpr (N == 2) {
+      // cos, sin of φ_1 = σ_1 q_1 and φ_2 = φ_1 + σ_2 q_2 by angle addition.
+      const double c1 = f[0][1], s1 = sigma_[0] * f[0][2];
+      const double c2 = f[1][1], s2 = sigma_[1] * f[1][2];
+      const std::array<double, 2> cf{c1, c1 * c2 - s1 * s2}, sf{s1, s1 * c2 + c1 * s2};
+      for (int m = 0; m < r_; ++m) {
+        const auto fm = static_cast<std::size_t>(frame_[static_cast<std::size_t>(m)]);
+        const auto& w0 = planar_direction_[static_cast<std::size_t>(m)];
+        k.w(0, m) = cf[fm] * w0[0] - sf[fm] * w0[1];
+        k.w(1, m) = sf[fm] * w0[0] + cf[fm] * w0[1];
+      }
+    } else {
+      std::array<double, N> c, sn;
+      for (int i = 0; i < N; ++i)
+        c[static_cast<std::size_t>(i)] = f[static_cast<std::size_t>(i)][1],
+        sn[static_cast<std::size_t>(i)] = f[static_cast<std::size_t>(i)][2];
+      base_vectors(c, sn, k.axes, k.w);
     }
-    for (int j = 0; j < r_; ++j)
-      k.w.col(j) = frames[static_cast<std::size_t>(frame_[static_cast<std::size_t>(j)])] *
-                   direction_[static_cast<std::size_t>(j)];
     return k;
   }
 
   // x = K(q; θk) = x0 + W(q) θk, eq. (1).
   TaskVector forward_kinematics(const Configuration& k, const KinematicParameters& th) const {
-    Eigen::Vector3d x = d_.base_offset;
+    TaskVector x = base_offset_task_;
     for (int j = 0; j < r_; ++j) x += th[j] * k.w.col(j);
-    return project(x);
+    return x;
   }
 
-  // J(q; θk) = ∂K/∂q: column i = Σ_{lengths moved by joint i} θk_j z_i × w_j.
+  // J(q; θk) = ∂K/∂q: column i = Σ_{lengths j moved by joint i} θk_j z_i × w_j.
   Jacobian jacobian(const Configuration& k, const KinematicParameters& th) const {
     Jacobian jac;
-    Eigen::Vector3d beyond = Eigen::Vector3d::Zero();  // Σ θk_j w_j over lengths in frames ≥ i
+    TaskVector beyond = TaskVector::Zero();  // Σ θk_j w_j over the lengths of frames ≥ i
     int j = r_ - 1;
     for (int i = N - 1; i >= 0; --i) {
       for (; j >= 0 && frame_[static_cast<std::size_t>(j)] >= i; --j) beyond += th[j] * k.w.col(j);
-      jac.col(i) = project(k.axes.col(i).cross(beyond));
+      if constexpr (N == 2)
+        jac.col(i) = sigma_[static_cast<std::size_t>(i)] * perp(beyond);
+      else
+        jac.col(i) = k.axes.col(i).cross(beyond);
     }
     return jac;
   }
 
   // J̇(q, q̇; θk) q̇ with θk held constant, eq. (3): Σ_j θk_j (ω̇_f × w_j + ω_f × (ω_f × w_j)),
-  // ω_f = Σ_{i ≤ f} z_i q̇_i the angular velocity of frame f, ω̇_f = Σ_{i ≤ f} (ω_{i-1} × z_i) q̇_i.
+  // ω_f = Σ_{i ≤ f} z_i q̇_i the angular velocity of frame f, ω̇_f = Σ_{i ≤ f} (ω_{i-1} × z_i) q̇_i
+  // (zero for a planar chain, whose ω_f × (ω_f × w_j) is −ω_f² w_j).
   TaskVector jacobian_derivative_times_velocity(const Configuration& k, const JointVector& qd,
                                                 const KinematicParameters& th) const {
-    std::array<Eigen::Vector3d, N> omega, omega_dot;
-    Eigen::Vector3d w = Eigen::Vector3d::Zero(), wd = Eigen::Vector3d::Zero();
-    for (int i = 0; i < N; ++i) {
-      wd += w.cross(k.axes.col(i)) * qd[i];
-      w += k.axes.col(i) * qd[i];
-      omega[static_cast<std::size_t>(i)] = w;
-      omega_dot[static_cast<std::size_t>(i)] = wd;
+    if constexpr (N == 2) {
+      const double w1 = sigma_[0] * qd[0], w2 = w1 + sigma_[1] * qd[1];
+      const std::array<double, 2> sq{w1 * w1, w2 * w2};
+      TaskVector a = TaskVector::Zero();
+      for (int j = 0; j < r_; ++j)
+        a -= (th[j] * sq[static_cast<std::size_t>(frame_[static_cast<std::size_t>(j)])]) *
+             k.w.col(j);
+      return a;
+    } else {
+      std::array<Eigen::Vector3d, N> omega, omega_dot;
+      Eigen::Vector3d w = Eigen::Vector3d::Zero(), wd = Eigen::Vector3d::Zero();
+      for (int i = 0; i < N; ++i) {
+        wd += w.cross(k.axes.col(i)) * qd[i];
+        w += k.axes.col(i) * qd[i];
+        omega[static_cast<std::size_t>(i)] = w;
+        omega_dot[static_cast<std::size_t>(i)] = wd;
+      }
+      Eigen::Vector3d a = Eigen::Vector3d::Zero();
+      for (int j = 0; j < r_; ++j) {
+        const auto f = static_cast<std::size_t>(frame_[static_cast<std::size_t>(j)]);
+        const Eigen::Vector3d v = k.w.col(j);
+        a += th[j] * (omega_dot[f].cross(v) + omega[f].cross(omega[f].cross(v)));
+      }
+      return a;
     }
-    Eigen::Vector3d a = Eigen::Vector3d::Zero();
-    for (int j = 0; j < r_; ++j) {
-      const auto f = static_cast<std::size_t>(frame_[static_cast<std::size_t>(j)]);
-      const Eigen::Vector3d v = k.w.col(j);
-      a += th[j] * (omega_dot[f].cross(v) + omega[f].cross(omega[f].cross(v)));
-    }
-    return project(a);
   }
 
   // Y_k(q, q̇) with Y_k θk = J q̇ = ẋ, Property 1 / eq. (4): column j = ω_f × w_j.
   KinematicRegressor kinematic_regressor(const Configuration& k, const JointVector& qd) const {
     KinematicRegressor y(kTask, r_);
-    std::array<Eigen::Vector3d, N> omega;
-    Eigen::Vector3d w = Eigen::Vector3d::Zero();
-    for (int i = 0; i < N; ++i) {
-      w += k.axes.col(i) * qd[i];
-      omega[static_cast<std::size_t>(i)] = w;
+    if constexpr (N == 2) {
+      const double w1 = sigma_[0] * qd[0];
+      const std::array<double, 2> omega{w1, w1 + sigma_[1] * qd[1]};
+      for (int j = 0; j < r_; ++j)
+        y.col(j) =
+            omega[static_cast<std::size_t>(frame_[static_cast<std::size_t>(j)])] * perp(k.w.col(j));
+    } else {
+      std::array<Eigen::Vector3d, N> omega;
+      Eigen::Vector3d w = Eigen::Vector3d::Zero();
+      for (int i = 0; i < N; ++i) {
+        w += k.axes.col(i) * qd[i];
+        omega[static_cast<std::size_t>(i)] = w;
+      }
+      for (int j = 0; j < r_; ++j)
+        y.col(j) = omega[static_cast<std::size_t>(frame_[static_cast<std::size_t>(j)])].cross(
+            Eigen::Vector3d(k.w.col(j)));
     }
-    for (int j = 0; j < r_; ++j)
-      y.col(j) = project(omega[static_cast<std::size_t>(frame_[static_cast<std::size_t>(j)])].cross(
-          Eigen::Vector3d(k.w.col(j))));
     return y;
   }
 
@@ -239,13 +291,19 @@ class SerialArm {
   // joints i that move length j.
   ContactRegressor contact_regressor(const Configuration& k, const TaskVector& f) const {
     ContactRegressor y(kJoints, r_);
-    Eigen::Vector3d f3 = Eigen::Vector3d::Zero();
-    for (int i = 0; i < kTask; ++i) f3[task_[static_cast<std::size_t>(i)]] = f[i];
     for (int j = 0; j < r_; ++j) {
-      const Eigen::Vector3d fw =
-          Eigen::Vector3d(k.w.col(j)).cross(f3);  // z · (w × f) = f · (z × w)
-      for (int i = 0; i < N; ++i)
-        y(i, j) = i <= frame_[static_cast<std::size_t>(j)] ? k.axes.col(i).dot(fw) : 0.0;
+      if constexpr (N == 2) {
+        const double e = f.dot(perp(k.w.col(j)));
+        for (int i = 0; i < N; ++i)
+          y(i, j) = i <= frame_[static_cast<std::size_t>(j)]
+                        ? sigma_[static_cast<std::size_t>(i)] * e
+                        : 0.0;
+      } else {
+        const Eigen::Vector3d fw =
+            Eigen::Vector3d(k.w.col(j)).cross(f);  // z · (w × f) = f · (z × w)
+        for (int i = 0; i < N; ++i)
+          y(i, j) = i <= frame_[static_cast<std::size_t>(j)] ? k.axes.col(i).dot(fw) : 0.0;
+      }
     }
     return y;
   }
@@ -289,9 +347,15 @@ class SerialArm {
       if (t.row != t.col) y(t.col, t.parameter) += v * qdd[t.row];
     }
     for (const Term& t : d_.inertia_derivative_terms) {
-      JointVector col = JointVector::Zero();
-      add_christoffel(col, t, t.coefficient * k.phi[static_cast<std::size_t>(t.slot)], qd);
-      y.col(t.parameter) += col;
+      const double v = t.coefficient * k.phi[static_cast<std::size_t>(t.slot)];
+      const double vj = v * qd[t.joint];
+      y(t.row, t.parameter) += vj * qd[t.col];
+      if (t.row != t.col) {
+        y(t.col, t.parameter) += vj * qd[t.row];
+        y(t.joint, t.parameter) -= v * qd[t.row] * qd[t.col];
+      } else {
+        y(t.joint, t.parameter) -= 0.5 * v * qd[t.row] * qd[t.row];
+      }
     }
     for (const Term& t : d_.gravity_terms)
       y(t.row, t.parameter) += t.coefficient * k.phi[static_cast<std::size_t>(t.slot)];
@@ -349,10 +413,44 @@ class SerialArm {
     return w;
   }
 
-  TaskVector project(const Eigen::Vector3d& v) const {
-    TaskVector t;
-    for (int i = 0; i < kTask; ++i) t[i] = v[task_[static_cast<std::size_t>(i)]];
-    return t;
+  // The base-frame vectors: the direction u of a length of frame f is Q_f u with
+  // Q_f = R_1 Rot(a_1, q_1) ⋯ R_f Rot(a_f, q_f), the axis z_i = Q_{i-1} R_i a_i; applied from
+  // the last joint to the first, each vector only through the joints that move it.
+  void base_vectors(const std::array<double, N>& c, const std::array<double, N>& s,
+                    Eigen::Matrix<double, 3, N>& axes,
+                    Eigen::Matrix<double, 3, kMaxKinematicParameters>& w) const {
+    for (int m = 0; m < r_; ++m) w.col(m) = direction_[static_cast<std::size_t>(m)];
+    for (int i = 0; i < N; ++i) axes.col(i) = axis_in_previous_[static_cast<std::size_t>(i)];
+    for (int j = N - 1; j >= 0; --j) {
+      const auto ju = static_cast<std::size_t>(j);
+      for (int m = first_length_[ju]; m < r_; ++m) w.col(m) = rotate(j, c[ju], s[ju], w.col(m));
+      for (int i = j + 1; i < N; ++i) axes.col(i) = rotate(j, c[ju], s[ju], axes.col(i));
+    }
+  }
+
+  // R_j Rot(a_j, q_j) v (Rodrigues; a plane rotation when a_j is a coordinate axis).
+  Eigen::Vector3d rotate(int j, double c, double s, const Eigen::Vector3d& v) const {
+    const auto ju = static_cast<std::size_t>(j);
+    Eigen::Vector3d r;
+    const int code = axis_code_[ju];
+    if (code >= 0) {
+      const int a = code % 3, b = (a + 1) % 3, e = (a + 2) % 3;
+      const double ss = code < 3 ? s : -s;
+      r[a] = v[a];
+      r[b] = c * v[b] - ss * v[e];
+      r[e] = ss * v[b] + c * v[e];
+    } else {
+      const Eigen::Vector3d& ax = axis_[ju];
+      r = c * v + s * ax.cross(v) + ((1.0 - c) * ax.dot(v)) * ax;
+    }
+    if (rotation_is_identity_[ju]) return r;
+    return rotation_[ju] * r;
+  }
+
+  // e_normal × v in the plane's right-handed coordinates (N = 2): (a, b) → (−b, a).
+  template <class V>
+  static TaskVector perp(const V& v) {
+    return TaskVector(-v[1], v[0]);
   }
 
   // One term v of ∂M(row, col)/∂q_joint in C q̇ = Ṁ q̇ − ½ [q̇ᵀ ∂M/∂q_i q̇]_i (M symmetric; the
@@ -375,6 +473,13 @@ class SerialArm {
   int p_ = 0;
   std::array<Eigen::Vector3d, N> axis_;
   std::array<Eigen::Matrix3d, N> rotation_;
+  std::array<Eigen::Vector3d, N> axis_in_previous_;  // R_i a_i
+  std::array<bool, N> rotation_is_identity_{};
+  std::array<int, N> axis_code_{};     // c for a = e_c, c + 3 for a = −e_c, −1 otherwise
+  std::array<int, N> first_length_{};  // the first length whose frame is ≥ i (lengths ascend)
+  std::array<double, N> sigma_{};      // N = 2: ±1, joint i's axis along or against the normal
+  std::array<std::array<double, 2>, kMaxKinematicParameters> planar_direction_{};  // N = 2
+  TaskVector base_offset_task_ = TaskVector::Zero();
   std::array<int, kMaxKinematicParameters> frame_{};
   std::array<Eigen::Vector3d, kMaxKinematicParameters> direction_;
   std::array<int, kTask> task_{};
