@@ -29,8 +29,8 @@ TEST(PhysicalPlant, AccelerationSolvesEquation7WithTheTorqueGivenOrAffineInIt) {
   using Plant = simulation::PhysicalPlant<Arm>;
   const Plant plant(simulation::paper::plant(), simulation::paper::test2_ring());
   const Arm::JointVector q{0.3, -1.2}, qd{0.4, -0.7}, torque{20.0, -3.0};
-  const auto k = Arm::configure(q);
-  const Arm::Jacobian jac = Arm::jacobian(k, plant.plant().kinematic_parameters);
+  const auto k = Arm{}.configure(q);
+  const Arm::Jacobian jac = Arm{}.jacobian(k, plant.plant().kinematic_parameters);
   const environment::ContactForce contact{Eigen::Vector2d{-4.0, 7.0}, true, true};
   const Arm::JointMatrix m = plant.inertia(k);
   const Arm::JointVector passive = plant.passive_torque(k, qd, jac, contact);
@@ -72,15 +72,15 @@ TEST(ClosedLoop, ExactAccelerationSolvesTheAlgebraicLoopOfTorqueAndAcceleration)
   Loop::Signals sig;
   loop.evaluate(0.3, s, ds, sig);
   // τ = τ_0 + (M̂ − M̂0) q̈ (eqs. 16, 25) and M q̈ + C q̇ + g + f_r + Jᵀ f_e = τ (eq. 7).
-  const auto k = Arm::configure(sig.q);
+  const auto k = Arm{}.configure(sig.q);
   const auto& th = plant.dynamic_parameters;
   const Arm::JointVector torque =
       sig.law.torque_base + sig.law.acceleration_gain * sig.acceleration;
   EXPECT_LT((torque - sig.torque).norm(), 1e-9 * torque.norm());
   const Arm::JointVector residual =
-      Arm::inertia(k, th) * sig.acceleration + Arm::coriolis_times_velocity(k, sig.qd, th) +
-      Arm::gravity(k, th) + plant.friction.torque(sig.qd) +
-      Arm::jacobian(k, plant.kinematic_parameters).transpose() * sig.contact.force - sig.torque;
+      Arm{}.inertia(k, th) * sig.acceleration + Arm{}.coriolis_times_velocity(k, sig.qd, th) +
+      Arm{}.gravity(k, th) + plant.friction.torque(sig.qd) +
+      Arm{}.jacobian(k, plant.kinematic_parameters).transpose() * sig.contact.force - sig.torque;
   EXPECT_LT(residual.norm(), 1e-9 * sig.torque.norm());
   EXPECT_EQ(sig.acceleration_used, sig.acceleration);
 }
@@ -129,8 +129,8 @@ TEST(ClosedLoop, TotalJacobianRateIsTheTimeDerivativeOfTheEstimatedJacobianAlong
   constexpr double h = 5e-5;  // Test 2's step
   using L = Loop::ControllerLayout;
   auto estimated_jacobian = [](const Loop::State& s) {
-    return Arm::jacobian(Arm::configure(s.segment<2>(Loop::kJointPosition)),
-                         s.segment<2>(Loop::kController + L::kKinematicEstimate));
+    return Arm{}.jacobian(Arm{}.configure(s.segment<2>(Loop::kJointPosition)),
+                          s.segment<2>(Loop::kController + L::kKinematicEstimate));
   };
   simulation::Rk4<Loop::State> rk4;
   auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
@@ -150,10 +150,10 @@ TEST(ClosedLoop, TotalJacobianRateIsTheTimeDerivativeOfTheEstimatedJacobianAlong
       loop.evaluate(t, current, ds, sig);
       const Arm::TaskVector difference =
           (estimated_jacobian(next) - estimated_jacobian(previous)) / (2.0 * h) * sig.qd;
-      const Arm::TaskVector held = Arm::jacobian_derivative_times_velocity(
-          Arm::configure(sig.q), sig.qd,
+      const Arm::TaskVector held = Arm{}.jacobian_derivative_times_velocity(
+          Arm{}.configure(sig.q), sig.qd,
           current.segment<2>(Loop::kController + L::kKinematicEstimate));
-      const Arm::TaskVector rate_term = Arm::kinematic_regressor(Arm::configure(sig.q), sig.qd) *
+      const Arm::TaskVector rate_term = Arm{}.kinematic_regressor(Arm{}.configure(sig.q), sig.qd) *
                                         ds.segment<2>(Loop::kController + L::kKinematicEstimate);
       EXPECT_EQ(sig.law.jacobian_rate_times_velocity, held + rate_term) << "t = " << t;
       largest_rate_term = std::max(largest_rate_term, rate_term.norm());
@@ -353,7 +353,7 @@ TYPED_TEST_SUITE(TraceRow, TraceArmModels);
 TYPED_TEST(TraceRow, FillsExactlyTheDeclaredChannelColumnsInOrder) {
   using L = aic::simulation::ClosedLoop<TypeParam>;
   std::size_t columns = 0, kinematic_offset = 0;
-  for (const auto& c : aic::simulation::trace_channels<TypeParam>()) {
+  for (const auto& c : aic::simulation::trace_channels(TypeParam{})) {
     if (c.path == "/estimate/kinematic") kinematic_offset = columns;
     columns += static_cast<std::size_t>(c.columns);
   }

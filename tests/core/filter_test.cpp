@@ -138,7 +138,7 @@ TEST(FilteredKinematics, RegressorFilterIsTheFirstOrderFilteredYk) {
     return m;
   };
   const Block s0 = c.initial_state(y(0).x, y(0).qd);
-  const auto yk = Arm::kinematic_regressor(Arm::configure(y(0).q), y(0).qd);
+  const auto yk = Arm{}.kinematic_regressor(Arm{}.configure(y(0).q), y(0).qd);
   for (double t : {0.05, 0.5}) {
     const Block s = integrate(c, s0, y, t);
     const Eigen::Map<const Eigen::Matrix2d> w(s.data() + L::kRegressorFilter);

@@ -33,10 +33,10 @@ Arm::JointVector qd_at(double t) {
   return {1.0 * std::cos(2.0 * t), 1.2 * std::cos(3.0 * t + 0.3)};
 }
 Arm::TaskVector x_at(double t) {
-  return Arm::forward_kinematics(Arm::configure(q_at(t)), kTheta);
+  return Arm{}.forward_kinematics(Arm{}.configure(q_at(t)), kTheta);
 }
 Controller::RegressorFilter y_at(double t) {
-  return Arm::kinematic_regressor(Arm::configure(q_at(t)), qd_at(t));
+  return Arm{}.kinematic_regressor(Arm{}.configure(q_at(t)), qd_at(t));
 }
 
 // The filters run along the motion at period T for `duration`: the largest |W_k θk − z_k| after

@@ -53,9 +53,9 @@ Trajectory run(const Loop& loop, double duration, double h) {
     loop.evaluate(t, s, ds, sig);
     out.v.push_back(loop.lyapunov(s, sig));
     out.claimed.push_back(loop.lyapunov_rate_claimed(s, sig));
-    const auto cfg = Arm::configure(sig.q);
+    const auto cfg = Arm{}.configure(sig.q);
     const Arm::JointMatrix m =
-        Arm::inertia(cfg, loop.plant().dynamic_parameters) - sig.law.acceleration_gain;
+        Arm{}.inertia(cfg, loop.plant().dynamic_parameters) - sig.law.acceleration_gain;
     out.min_loop_eigenvalue =
         std::min(out.min_loop_eigenvalue,
                  Eigen::SelfAdjointEigenSolver<Arm::JointMatrix>(m).eigenvalues().minCoeff());

@@ -56,10 +56,11 @@ TYPED_TEST(ArmModelTest, DynamicRegressorTimesParametersEqualsInverseDynamics) {
     const auto q = this->random_joints(3.2), qd = this->random_joints(5.0),
                qdd = this->random_joints(20.0);
     const auto th = this->random_dynamics();
-    const auto k = Arm::configure(q);
-    const typename Arm::JointVector lhs = Arm::dynamic_regressor(k, qd, qdd) * th;
-    const typename Arm::JointVector rhs =
-        Arm::inertia(k, th) * qdd + Arm::coriolis_times_velocity(k, qd, th) + Arm::gravity(k, th);
+    const auto k = Arm{}.configure(q);
+    const typename Arm::JointVector lhs = Arm{}.dynamic_regressor(k, qd, qdd) * th;
+    const typename Arm::JointVector rhs = Arm{}.inertia(k, th) * qdd +
+                                          Arm{}.coriolis_times_velocity(k, qd, th) +
+                                          Arm{}.gravity(k, th);
     EXPECT_LT((lhs - rhs).norm(), 1e-11 * (1.0 + rhs.norm())) << "sample " << s;
   }
 }
@@ -70,9 +71,9 @@ TYPED_TEST(ArmModelTest, ContactRegressorTimesKinematicParametersEqualsJacobianT
     const auto q = this->random_joints(3.2);
     const auto f = this->random_task(100.0);
     const auto th = this->random_kinematics();
-    const auto k = Arm::configure(q);
-    const typename Arm::JointVector lhs = Arm::contact_regressor(k, f) * th;
-    const typename Arm::JointVector rhs = Arm::jacobian(k, th).transpose() * f;
+    const auto k = Arm{}.configure(q);
+    const typename Arm::JointVector lhs = Arm{}.contact_regressor(k, f) * th;
+    const typename Arm::JointVector rhs = Arm{}.jacobian(k, th).transpose() * f;
     EXPECT_LT((lhs - rhs).norm(), 1e-12 * (1.0 + rhs.norm())) << "sample " << s;
   }
 }
@@ -82,9 +83,9 @@ TYPED_TEST(ArmModelTest, KinematicRegressorTimesKinematicParametersEqualsTaskVel
   for (int s = 0; s < this->kSamples; ++s) {
     const auto q = this->random_joints(3.2), qd = this->random_joints(5.0);
     const auto th = this->random_kinematics();
-    const auto k = Arm::configure(q);
-    const typename Arm::TaskVector lhs = Arm::kinematic_regressor(k, qd) * th;
-    const typename Arm::TaskVector rhs = Arm::jacobian(k, th) * qd;
+    const auto k = Arm{}.configure(q);
+    const typename Arm::TaskVector lhs = Arm{}.kinematic_regressor(k, qd) * th;
+    const typename Arm::TaskVector rhs = Arm{}.jacobian(k, th) * qd;
     EXPECT_LT((lhs - rhs).norm(), 1e-12 * (1.0 + rhs.norm())) << "sample " << s;
   }
 }
@@ -100,11 +101,11 @@ TYPED_TEST(ArmModelTest, JacobianMatchesCentralDifferencesOfForwardKinematics) {
       auto qp = q, qm = q;
       qp[j] += h;
       qm[j] -= h;
-      fd.col(j) = (Arm::forward_kinematics(Arm::configure(qp), th) -
-                   Arm::forward_kinematics(Arm::configure(qm), th)) /
+      fd.col(j) = (Arm{}.forward_kinematics(Arm{}.configure(qp), th) -
+                   Arm{}.forward_kinematics(Arm{}.configure(qm), th)) /
                   (2 * h);
     }
-    EXPECT_LT((fd - Arm::jacobian(Arm::configure(q), th)).norm(), 1e-8) << "sample " << s;
+    EXPECT_LT((fd - Arm{}.jacobian(Arm{}.configure(q), th)).norm(), 1e-8) << "sample " << s;
   }
 }
 
@@ -116,10 +117,10 @@ TYPED_TEST(ArmModelTest, JacobianDerivativeTimesVelocityMatchesFiniteDifferenceA
     const auto th = this->random_kinematics();
     // d/dt J(q(t)) q̇ with q(t) = q + t q̇ and q̇ held.
     const typename Arm::TaskVector fd =
-        (Arm::jacobian(Arm::configure(typename Arm::JointVector(q + h * qd)), th) -
-         Arm::jacobian(Arm::configure(typename Arm::JointVector(q - h * qd)), th)) *
+        (Arm{}.jacobian(Arm{}.configure(typename Arm::JointVector(q + h * qd)), th) -
+         Arm{}.jacobian(Arm{}.configure(typename Arm::JointVector(q - h * qd)), th)) *
         qd / (2 * h);
-    const auto exact = Arm::jacobian_derivative_times_velocity(Arm::configure(q), qd, th);
+    const auto exact = Arm{}.jacobian_derivative_times_velocity(Arm{}.configure(q), qd, th);
     EXPECT_LT((fd - exact).norm(), 1e-6 * (1.0 + exact.norm())) << "sample " << s;
   }
 }
@@ -131,10 +132,10 @@ TYPED_TEST(ArmModelTest, InverseKinematicsRoundTripsForBothElbows) {
     for (Elbow elbow : {Elbow::kPositive, Elbow::kNegative}) {
       auto q = this->random_joints(3.0);
       q[Arm::kJoints - 1] = (elbow == Elbow::kPositive ? 1.0 : -1.0) * this->uniform(0.05, 3.0);
-      const auto x = Arm::forward_kinematics(Arm::configure(q), th);
-      const auto solved = Arm::inverse_kinematics(x, th, elbow);
+      const auto x = Arm{}.forward_kinematics(Arm{}.configure(q), th);
+      const auto solved = Arm{}.inverse_kinematics(x, th, elbow);
       ASSERT_TRUE(solved.has_value()) << "sample " << s;
-      const auto x2 = Arm::forward_kinematics(Arm::configure(*solved), th);
+      const auto x2 = Arm{}.forward_kinematics(Arm{}.configure(*solved), th);
       EXPECT_LT((x2 - x).norm(), 1e-10) << "sample " << s;
       const double q_last = (*solved)[Arm::kJoints - 1];
       EXPECT_EQ(q_last > 0.0, elbow == Elbow::kPositive) << "sample " << s;
@@ -147,7 +148,7 @@ TYPED_TEST(ArmModelTest, InverseKinematicsRejectsUnreachablePoints) {
   const auto th = this->random_kinematics();
   typename Arm::TaskVector far = Arm::TaskVector::Zero();
   far[0] = 2.0 * th.sum();
-  EXPECT_FALSE(Arm::inverse_kinematics(far, th, Elbow::kPositive).has_value());
+  EXPECT_FALSE(Arm{}.inverse_kinematics(far, th, Elbow::kPositive).has_value());
 }
 
 // The exact check of M(q; θd) over every q: its smallest determinant is det M at q2 = 0 and π,
@@ -161,28 +162,28 @@ TYPED_TEST(ArmModelTest, InertiaDefinitenessIsExactOverEveryConfiguration) {
     th.template head<3>() << a, b, c;
     return th;
   };
-  EXPECT_TRUE(Arm::inertia_definiteness(with(2.000000001, 1.0, 1.0)).everywhere());
-  EXPECT_FALSE(Arm::inertia_definiteness(with(2.0, 1.0, 1.0)).everywhere());
-  EXPECT_FALSE(Arm::inertia_definiteness(with(1.999999999, 1.0, 1.0)).everywhere());
-  EXPECT_EQ(Arm::inertia_definiteness(with(2.0, 1.0, 1.0)).smallest_determinant, 0.0);
+  EXPECT_TRUE(Arm{}.inertia_definiteness(with(2.000000001, 1.0, 1.0)).everywhere());
+  EXPECT_FALSE(Arm{}.inertia_definiteness(with(2.0, 1.0, 1.0)).everywhere());
+  EXPECT_FALSE(Arm{}.inertia_definiteness(with(1.999999999, 1.0, 1.0)).everywhere());
+  EXPECT_EQ(Arm{}.inertia_definiteness(with(2.0, 1.0, 1.0)).smallest_determinant, 0.0);
   // θd3 ≤ 0: negative definite with a positive determinant, and θd3 = 0 on its edge.
-  EXPECT_FALSE(Arm::inertia_definiteness(with(-4.0, 1.0, -1.0)).everywhere());
-  EXPECT_GT(Arm::inertia_definiteness(with(-4.0, 1.0, -1.0)).smallest_determinant, 0.0);
-  EXPECT_FALSE(Arm::inertia_definiteness(with(1.0, 0.0, 0.0)).everywhere());
-  EXPECT_TRUE(Arm::inertia_definiteness(with(1.0, 0.0, 1e-300)).everywhere());
+  EXPECT_FALSE(Arm{}.inertia_definiteness(with(-4.0, 1.0, -1.0)).everywhere());
+  EXPECT_GT(Arm{}.inertia_definiteness(with(-4.0, 1.0, -1.0)).smallest_determinant, 0.0);
+  EXPECT_FALSE(Arm{}.inertia_definiteness(with(1.0, 0.0, 0.0)).everywhere());
+  EXPECT_TRUE(Arm{}.inertia_definiteness(with(1.0, 0.0, 1e-300)).everywhere());
   // The estimate: positive definite at cos q2 = 0, singular at |cos q2| = 2/3.
   const auto example = with(0.2, 0.15, 0.1);
-  EXPECT_FALSE(Arm::inertia_definiteness(example).everywhere());
-  EXPECT_NEAR(Arm::inertia(Arm::configure({0.3, 1.5707963267948966}), example).determinant(), 0.01,
-              1e-15);
-  EXPECT_NEAR(Arm::inertia(Arm::configure({0.3, std::acos(2.0 / 3.0)}), example).determinant(), 0.0,
-              1e-16);
+  EXPECT_FALSE(Arm{}.inertia_definiteness(example).everywhere());
+  EXPECT_NEAR(Arm{}.inertia(Arm{}.configure({0.3, 1.5707963267948966}), example).determinant(),
+              0.01, 1e-15);
+  EXPECT_NEAR(Arm{}.inertia(Arm{}.configure({0.3, std::acos(2.0 / 3.0)}), example).determinant(),
+              0.0, 1e-16);
   for (int s = 0; s < this->kSamples; ++s) {
     const auto th = this->random_dynamics();
-    const auto d = Arm::inertia_definiteness(th);
-    EXPECT_EQ(d.diagonal, Arm::inertia(Arm::configure({0.3, 0.0}), th)(1, 1));
+    const auto d = Arm{}.inertia_definiteness(th);
+    EXPECT_EQ(d.diagonal, Arm{}.inertia(Arm{}.configure({0.3, 0.0}), th)(1, 1));
     for (double q2 : {0.0, 3.141592653589793}) {
-      const double det = Arm::inertia(Arm::configure({0.3, q2}), th).determinant();
+      const double det = Arm{}.inertia(Arm{}.configure({0.3, q2}), th).determinant();
       EXPECT_NEAR(d.smallest_determinant, det, 1e-12 * (1.0 + std::fabs(det)));
     }
     if (std::fabs(d.smallest_determinant) < 1e-6 || std::fabs(d.diagonal) < 1e-6) continue;
@@ -190,7 +191,7 @@ TYPED_TEST(ArmModelTest, InertiaDefinitenessIsExactOverEveryConfiguration) {
     for (int i = 0; i <= 126; ++i) {
       const double q2 = -3.15 + 0.05 * i;
       const Eigen::SelfAdjointEigenSolver<typename Arm::JointMatrix> eig(
-          Arm::inertia(Arm::configure({0.3, q2}), th));
+          Arm{}.inertia(Arm{}.configure({0.3, q2}), th));
       smallest_eigenvalue = std::fmin(smallest_eigenvalue, eig.eigenvalues().minCoeff());
     }
     // Where it is not positive definite, M22 = θd3 < 0 at every q or det M < 0 at q2 = 0, which
@@ -204,7 +205,7 @@ TEST(Planar2R, InertiaIsSymmetricPositiveDefiniteOverTheWorkspaceForTable1Parame
   Arm::DynamicParameters th;
   th << 2.351, 0.084, 0.102, 38.465, 1.825;
   for (double q2 = -3.14159; q2 <= 3.14159; q2 += 0.01) {
-    const auto m = Arm::inertia(Arm::configure({0.3, q2}), th);
+    const auto m = Arm{}.inertia(Arm{}.configure({0.3, q2}), th);
     EXPECT_DOUBLE_EQ(m(0, 1), m(1, 0));
     const Eigen::SelfAdjointEigenSolver<Arm::JointMatrix> eig(m);
     EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0) << "q2 = " << q2;
@@ -213,7 +214,7 @@ TEST(Planar2R, InertiaIsSymmetricPositiveDefiniteOverTheWorkspaceForTable1Parame
 
 TEST(Planar2R, HangsStraightDownAtZeroConfiguration) {
   using Arm = aic::model::Planar2R;
-  const auto x = Arm::forward_kinematics(Arm::configure({0.0, 0.0}), {0.45, 0.45});
+  const auto x = Arm{}.forward_kinematics(Arm{}.configure({0.0, 0.0}), {0.45, 0.45});
   EXPECT_NEAR(x[0], 0.0, 1e-15);
   EXPECT_NEAR(x[1], -0.9, 1e-15);
 }

@@ -134,12 +134,12 @@ void expect_same_test(const std::string& file, const Loop& expected,
                       const Arm::JointVector& expected_q0, double duration, double time_step) {
   SCOPED_TRACE(file);
   const io::Scenario scenario = io::load_scenario(config(file));
-  const Loop actual = runner::build_closed_loop<Arm>(scenario);
+  const Loop actual = runner::build_closed_loop(Arm{}, scenario);
   expect_same_plant(expected.plant(), actual.plant());
   expect_same_controller(expected.controller().parameters(), actual.controller().parameters());
   expect_same_path(expected.desired_path(), actual.desired_path());
   expect_same_environment(expected.environment(), actual.environment());
-  expect_same(expected_q0, runner::initial_joint_position<Arm>(scenario), "arm.initial (q0)");
+  expect_same(expected_q0, runner::initial_joint_position(Arm{}, scenario), "arm.initial (q0)");
   EXPECT_EQ(scenario.simulation.duration, duration) << "simulation.duration";
   EXPECT_EQ(scenario.simulation.time_step, time_step) << "simulation.time_step";
 }

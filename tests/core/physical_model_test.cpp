@@ -146,16 +146,16 @@ TYPED_TEST(PhysicalModelTest, DerivedParametersSatisfyTheRegressorIdentityOfTheB
     const auto th = Arm::dynamic_parameters(a);
     const Eigen::Vector2d q = this->random_vector(3.2), qd = this->random_vector(5.0),
                           qdd = this->random_vector(20.0);
-    const auto k = Arm::configure(q);
+    const auto k = Arm{}.configure(q);
     const Eigen::Vector2d expected = this->textbook_torque(a, q, qd, qdd);
-    const Eigen::Vector2d got = Arm::dynamic_regressor(k, qd, qdd) * th;
+    const Eigen::Vector2d got = Arm{}.dynamic_regressor(k, qd, qdd) * th;
     EXPECT_LT((got - expected).norm(), 1e-7 * (1.0 + expected.norm())) << "sample " << s;
     // And term by term: M, C q̇ and g of the model at θd against the bodies'.
-    EXPECT_LT((Arm::inertia(k, th) - textbook_inertia(a, q)).norm(), 1e-12 * (1.0 + th.norm()));
-    EXPECT_LT((Arm::coriolis_times_velocity(k, qd, th) - textbook_coriolis(a, q, qd)).norm(),
+    EXPECT_LT((Arm{}.inertia(k, th) - textbook_inertia(a, q)).norm(), 1e-12 * (1.0 + th.norm()));
+    EXPECT_LT((Arm{}.coriolis_times_velocity(k, qd, th) - textbook_coriolis(a, q, qd)).norm(),
               1e-7 * (1.0 + th.norm()) * qd.squaredNorm());
     if constexpr (kVertical<Arm>) {
-      EXPECT_LT((Arm::gravity(k, th) - textbook_gravity(a, q)).norm(), 1e-12 * (1.0 + th.norm()));
+      EXPECT_LT((Arm{}.gravity(k, th) - textbook_gravity(a, q)).norm(), 1e-12 * (1.0 + th.norm()));
     }
   }
 }
@@ -173,7 +173,7 @@ TYPED_TEST(PhysicalModelTest, EachDerivedParameterEqualsTheOneIdentifiedFromTheB
     for (int s = 0; s < samples; ++s) {
       const Eigen::Vector2d q = this->random_vector(3.2), qd = this->random_vector(5.0),
                             qdd = this->random_vector(20.0);
-      y.template middleRows<2>(2 * s) = Arm::dynamic_regressor(Arm::configure(q), qd, qdd);
+      y.template middleRows<2>(2 * s) = Arm{}.dynamic_regressor(Arm{}.configure(q), qd, qdd);
       tau.template segment<2>(2 * s) = this->textbook_torque(a, q, qd, qdd);
     }
     const Eigen::Matrix<double, p, 1> identified = y.colPivHouseholderQr().solve(tau);
@@ -193,10 +193,11 @@ TYPED_TEST(PhysicalModelTest, DerivedKinematicParametersPlaceTheTip) {
     const PhysicalParameters a = this->random_arm(true);
     const Eigen::Vector2d q = this->random_vector(3.2);
     const Body tip = bodies(a)[2];
-    EXPECT_LT((Arm::forward_kinematics(Arm::configure(q), aic::model::kinematic_parameters_of(a)) -
-               position(tip, a, q))
-                  .norm(),
-              1e-14);
+    EXPECT_LT(
+        (Arm{}.forward_kinematics(Arm{}.configure(q), aic::model::kinematic_parameters_of(a)) -
+         position(tip, a, q))
+            .norm(),
+        1e-14);
   }
 }
 
@@ -260,7 +261,7 @@ TEST(PhysicalInertia, SmallestDeterminantInPhysicalTerms) {
     const double j2 = m2 * lc2 * lc2 + i2 + mp * l2 * l2 + ip;
     const double expected = j2 * (m1 * lc1 * lc1 + i1) +
                             l1 * l1 * (m2 * mp * (l2 - lc2) * (l2 - lc2) + (m2 + mp) * (i2 + ip));
-    const auto d = Arm::inertia_definiteness(Arm::dynamic_parameters(a));
+    const auto d = Arm{}.inertia_definiteness(Arm::dynamic_parameters(a));
     EXPECT_NEAR(d.smallest_determinant, expected, 1e-12 * expected);
     EXPECT_TRUE(d.everywhere());
   }
@@ -269,7 +270,7 @@ TEST(PhysicalInertia, SmallestDeterminantInPhysicalTerms) {
   degenerate.link_masses = {1.0, 1.0};
   degenerate.centers_of_mass = {0.0, 0.5};
   degenerate.link_inertias = {0.0, 0.0};
-  const auto d = Arm::inertia_definiteness(Arm::dynamic_parameters(degenerate));
+  const auto d = Arm{}.inertia_definiteness(Arm::dynamic_parameters(degenerate));
   EXPECT_NEAR(d.smallest_determinant, 0.0, 1e-15);
   EXPECT_FALSE(d.smallest_determinant > 1e-15);
 }

@@ -100,9 +100,9 @@ TEST(SampledLoop, DelayOnAFrozenSetPointIsAShiftOfTheUndelayedSequence) {
   c.initial_dynamic_estimate = simulation::paper::plant().dynamic_parameters;
   c.initial_kinematic_estimate = simulation::paper::plant().kinematic_parameters;
   const auto q0 = simulation::paper::test1_initial_joints();
-  const auto k0 = Arm::configure(q0);
+  const auto k0 = Arm{}.configure(q0);
   const Arm::TaskVector x0 =
-      Arm::forward_kinematics(k0, simulation::paper::plant().kinematic_parameters);
+      Arm{}.forward_kinematics(k0, simulation::paper::plant().kinematic_parameters);
   const Loop parts(simulation::paper::plant(), c, environment::FreeSpace{}, path::SetPoint{x0});
   auto sequence = [&](std::int64_t d) {
     Sampled loop(parts, kStep, 10, d);
@@ -268,11 +268,11 @@ TEST(Sensors, IdealSensorsReadTheTrueSignals) {
   Sensors<Arm> s(SensorParameters<Arm>{}, 1e-3, plant);
   const Arm::JointVector q{0.3, -1.1}, qd{0.2, 0.4};
   const Arm::TaskVector f{1.5, -2.0};
-  const auto y = s.sample(q, qd, f);
+  const auto y = s.sample(plant.arm, q, qd, f);
   EXPECT_EQ(y.q, q);
   EXPECT_EQ(y.qd, qd);
   EXPECT_EQ(y.contact_force, f);
-  EXPECT_EQ(y.x, Arm::forward_kinematics(Arm::configure(q), plant.kinematic_parameters));
+  EXPECT_EQ(y.x, plant.arm.forward_kinematics(plant.arm.configure(q), plant.kinematic_parameters));
 }
 
 TEST(Sensors, EncoderAndForceQuantizationAndTheDifferencedVelocity) {
@@ -286,8 +286,8 @@ TEST(Sensors, EncoderAndForceQuantizationAndTheDifferencedVelocity) {
   Sensors<Arm> s(p, period, plant);
   const double quantum = 2.0 * std::numbers::pi / 1000.0;
   const Arm::JointVector q0{0.3001, -1.1}, q1{0.3101, -1.0995};
-  const auto y0 = s.sample(q0, Arm::JointVector::Zero(), Arm::TaskVector{1.0, 1.3});
-  const auto y1 = s.sample(q1, Arm::JointVector::Zero(), Arm::TaskVector{1.0, 1.3});
+  const auto y0 = s.sample(plant.arm, q0, Arm::JointVector::Zero(), Arm::TaskVector{1.0, 1.3});
+  const auto y1 = s.sample(plant.arm, q1, Arm::JointVector::Zero(), Arm::TaskVector{1.0, 1.3});
   for (const auto& [y, q] : {std::pair{y0, q0}, std::pair{y1, q1}}) {
     for (int i = 0; i < 2; ++i) {
       EXPECT_DOUBLE_EQ(y.q[i], quantum * std::round(y.q[i] / quantum));

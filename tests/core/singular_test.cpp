@@ -44,7 +44,7 @@ constexpr double kThreshold = model::kSingularRelativeDeterminant;
 TEST(Singular, ThresholdOnTheRelativeDeterminantOfTheEstimatedJacobian) {
   const Loop loop = simulation::paper::test1();
   Loop::Signals sig;
-  sig.law.configuration = Arm::configure(simulation::paper::test1_initial_joints());
+  sig.law.configuration = Arm{}.configure(simulation::paper::test1_initial_joints());
   for (double rho : {kThreshold * (1.0 + 1e-9), kThreshold * 2.0, 0.5}) {
     sig.law.estimated_jacobian = with_relative_determinant(rho);
     EXPECT_NEAR(model::relative_determinant<2>(sig.law.estimated_jacobian), rho, 1e-14 * rho);
@@ -120,7 +120,7 @@ TEST(Singular, ThresholdOnTheExactAccelerationLoopMatrixOnlyInThatMode) {
                    simulation::paper::test1_path());
   const Loop filtered = simulation::paper::test1();
   Loop::Signals sig;
-  sig.law.configuration = Arm::configure(simulation::paper::test1_initial_joints());
+  sig.law.configuration = Arm{}.configure(simulation::paper::test1_initial_joints());
   sig.law.estimated_jacobian = Eigen::Matrix2d::Identity();
   const Eigen::Matrix2d m = exact.physical_plant().inertia(sig.law.configuration);
   // D = M̂ − M̂0 chosen so that M − D has the wanted relative determinant.
@@ -327,9 +327,9 @@ TEST(SingularPassage, WithoutAnExactCheckTheInitialAndPlantInertiaAreCheckedAtRu
   auto signals_for = [&]<class L>(std::type_identity<L>, double q2) {
     typename L::Signals sig;
     sig.q = Eigen::Vector2d(0.3, q2);
-    sig.law.configuration = Arm::configure(sig.q);
+    sig.law.configuration = Arm{}.configure(sig.q);
     sig.law.estimated_jacobian = Eigen::Matrix2d::Identity();
-    sig.law.initial_inertia = Arm::inertia(sig.law.configuration, c.initial_dynamic_estimate);
+    sig.law.initial_inertia = Arm{}.inertia(sig.law.configuration, c.initial_dynamic_estimate);
     return sig;
   };
   auto signals_at = [&](double q2) { return signals_for(std::type_identity<OtherLoop>{}, q2); };
@@ -348,7 +348,7 @@ TEST(SingularPassage, WithoutAnExactCheckTheInitialAndPlantInertiaAreCheckedAtRu
   const OtherLoop flawed(singular_plant, regular, environment::FreeSpace{},
                          simulation::paper::test1_path());
   auto sig = signals_at(0.0);
-  sig.law.initial_inertia = Arm::inertia(sig.law.configuration, regular.initial_dynamic_estimate);
+  sig.law.initial_inertia = Arm{}.inertia(sig.law.configuration, regular.initial_dynamic_estimate);
   const auto p = flawed.singular_matrix(sig);
   ASSERT_TRUE(p.has_value());
   EXPECT_NE(std::string(p->matrix).find("plant's inertia"), std::string::npos) << p->matrix;

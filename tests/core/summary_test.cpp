@@ -27,7 +27,7 @@ const std::vector<double>& metric(const std::vector<simulation::Metric>& ms,
 // Steps of h = 0.1 s with the contact state, the estimates and the torques chosen per step.
 struct Feed {
   Loop loop = simulation::paper::test2();
-  simulation::SummaryAccumulator<Arm> acc{1.0, loop.plant().kinematic_parameters};
+  simulation::SummaryAccumulator<Arm> acc{1.0, loop.plant()};
   Loop::State s = Loop::State::Zero();
   Loop::Signals sig;
   double t = 0;

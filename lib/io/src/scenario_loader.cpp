@@ -39,13 +39,14 @@ ConfigError::ConfigError(std::vector<std::string> problems)
 
 namespace {
 
-// The vector lengths an arm model declares (aic/model/arm_model.hpp).
+// The vector lengths an arm model declares (aic/model/arm_model.hpp): n and m of its type, r and
+// p of the model object (its run-time counts).
 template <class Model>
-ModelDimensions dimensions_of() {
+ModelDimensions dimensions_of(const Model& arm) {
   return ModelDimensions{static_cast<std::size_t>(Model::kJoints),
                          static_cast<std::size_t>(Model::kTask),
-                         static_cast<std::size_t>(Model::kKinematicParameters),
-                         static_cast<std::size_t>(Model::kDynamicParameters)};
+                         static_cast<std::size_t>(arm.kinematic_parameter_count()),
+                         static_cast<std::size_t>(arm.dynamic_parameter_count())};
 }
 
 }  // namespace
@@ -53,9 +54,9 @@ ModelDimensions dimensions_of() {
 ModelDimensions dimensions(ArmModel model) {
   switch (model) {
     case ArmModel::planar2r:
-      return dimensions_of<model::Planar2R>();
+      return dimensions_of(model::Planar2R{});
     case ArmModel::planar2r_horizontal:
-      return dimensions_of<model::Planar2RHorizontal>();
+      return dimensions_of(model::Planar2RHorizontal{});
   }
   throw std::logic_error("dimensions: unknown arm model");
 }

@@ -39,14 +39,16 @@ std::size_t dynamic_count(ArmModel model) {
 // Why M(q; θd) is not positive definite for every q, or nothing when it is: the arm model's exact
 // check (inertia_definiteness, e.g. aic/model/planar2r.hpp), whose rule and quantities it names.
 template <class Arm>
-std::optional<std::string> not_positive_definite_everywhere(const std::vector<double>& theta_d,
+std::optional<std::string> not_positive_definite_everywhere(const Arm& arm,
+                                                            const std::vector<double>& theta_d,
                                                             std::string_view symbol) {
-  const model::InertiaDefiniteness d =
-      Arm::inertia_definiteness(typename Arm::DynamicParameters(theta_d.data()));
+  const typename Arm::DynamicParameters th = Eigen::Map<const typename Arm::DynamicParameters>(
+      theta_d.data(), static_cast<Eigen::Index>(theta_d.size()));
+  const model::InertiaDefiniteness d = arm.inertia_definiteness(th);
   if (d.everywhere()) return std::nullopt;
   const std::string diagonal = Arm::kInertiaDiagonal;
   const std::string smallest = Arm::kInertiaSmallestDeterminant;
-  return "is not positive definite for every q: " + std::string(Arm::kName) + " needs " + diagonal +
+  return "is not positive definite for every q: " + std::string(arm.name()) + " needs " + diagonal +
          " > 0 and " + smallest + " > 0 (the smallest det M over q), got " + diagonal + " = " +
          text::number(d.diagonal) + " and " + smallest + " = " +
          text::number(d.smallest_determinant) + " for " + std::string(symbol);
@@ -58,11 +60,11 @@ std::optional<std::string> not_positive_definite_everywhere(ArmModel arm,
   if (theta_d.size() != dynamic_count(arm)) return std::nullopt;
   switch (arm) {
     case ArmModel::planar2r_horizontal:
-      return not_positive_definite_everywhere<model::Planar2RHorizontal>(theta_d, symbol);
+      return not_positive_definite_everywhere(model::Planar2RHorizontal{}, theta_d, symbol);
     case ArmModel::planar2r:
       break;
   }
-  return not_positive_definite_everywhere<model::Planar2R>(theta_d, symbol);
+  return not_positive_definite_everywhere(model::Planar2R{}, theta_d, symbol);
 }
 
 // |1 − x + x²/2 − x³/6 + x⁴/24| = 1 at x = 2.785293563405282...: RK4 on y' = −λ y decays for

@@ -25,35 +25,43 @@ std::string source_revision() {
 }
 
 template <model::ArmModel Arm>
-typename Arm::JointVector initial_joint_position(const io::Scenario& s) {
+typename Arm::JointVector initial_joint_position(const Arm& arm, const io::Scenario& s) {
   const auto& init = s.arm.initial;
   if (init.joint_position)
     return fixed_vector<Arm::kJoints>(*init.joint_position, "arm.initial.joint_position");
-  const auto lengths = fixed_vector<Arm::kKinematicParameters>(s.arm.kinematic_parameters,
-                                                               "arm.kinematic_parameters");
+  const int r = arm.kinematic_parameter_count();
+  const auto lengths = sized_vector<typename Arm::KinematicParameters>(
+      s.arm.kinematic_parameters, r, "arm.kinematic_parameters");
   const typename Arm::TaskVector x =
       fixed_vector<Arm::kTask>(init.task_position.value(), "arm.initial.task_position");
   const model::Elbow elbow = init.elbow.value_or(model::Elbow::kPositive);
-  const auto q = Arm::inverse_kinematics(x, lengths, elbow);
+  const auto q = arm.inverse_kinematics(x, lengths, elbow);
   if (!q) {
-    const auto reach = Arm::reach(lengths);
     std::ostringstream msg;
     msg << "arm.initial.task_position: [" << x[0] << ", " << x[1]
         << "] is out of reach of the arm ("
-        << "distance " << x.norm() << " m from the base; reachable: " << reach.inner << " to "
-        << reach.outer << " m)";
+        << "distance " << x.norm() << " m from the base";
+    if constexpr (requires { arm.reach(lengths); }) {
+      const auto reach = arm.reach(lengths);
+      msg << "; reachable: " << reach.inner << " to " << reach.outer << " m";
+    }
+    msg << ")";
     throw io::ConfigError({msg.str()});
   }
   return *q;
 }
 
 template <model::ArmModel Arm>
-simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
-  model::Plant<Arm> plant;
-  plant.kinematic_parameters = fixed_vector<Arm::kKinematicParameters>(s.arm.kinematic_parameters,
-                                                                       "arm.kinematic_parameters");
+simulation::ClosedLoop<Arm> build_closed_loop(const Arm& arm, const io::Scenario& s) {
+  using KinematicParameters = typename Arm::KinematicParameters;
+  using DynamicParameters = typename Arm::DynamicParameters;
+  const int r = arm.kinematic_parameter_count();
+  const int pc = arm.dynamic_parameter_count();
+  model::Plant<Arm> plant{arm};
+  plant.kinematic_parameters =
+      sized_vector<KinematicParameters>(s.arm.kinematic_parameters, r, "arm.kinematic_parameters");
   plant.dynamic_parameters =
-      fixed_vector<Arm::kDynamicParameters>(s.arm.dynamic_parameters, "arm.dynamic_parameters");
+      sized_vector<DynamicParameters>(s.arm.dynamic_parameters, pc, "arm.dynamic_parameters");
   plant.friction.enabled = s.arm.friction.enabled;
   if (s.arm.friction.enabled) {
     plant.friction.viscous =
@@ -67,7 +75,7 @@ simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
   plant.saturate_torque = s.arm.saturate_torque;
 
   const auto& c = s.controller;
-  control::ControllerParameters<Arm> p;
+  control::ControllerParameters<Arm> p{arm};
   p.potential = c.potential;
   p.proportional_gain =
       fixed_vector<Arm::kTask>(c.proportional_gain, "controller.proportional_gain");
@@ -83,10 +91,10 @@ simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
       c.impedance.stiffness
           ? fixed_vector<Arm::kTask>(*c.impedance.stiffness, "controller.impedance.stiffness")
           : Arm::TaskVector::Zero().eval();
-  p.dynamic_adaptation_gain = fixed_vector<Arm::kDynamicParameters>(
-      c.adaptation.dynamic_gain, "controller.adaptation.dynamic_gain");
-  p.kinematic_adaptation_gain = fixed_vector<Arm::kKinematicParameters>(
-      c.adaptation.kinematic_gain, "controller.adaptation.kinematic_gain");
+  p.dynamic_adaptation_gain = sized_vector<DynamicParameters>(c.adaptation.dynamic_gain, pc,
+                                                              "controller.adaptation.dynamic_gain");
+  p.kinematic_adaptation_gain = sized_vector<KinematicParameters>(
+      c.adaptation.kinematic_gain, r, "controller.adaptation.kinematic_gain");
   p.kinematic_filter_weight = fixed_vector<Arm::kTask>(
       c.adaptation.kinematic_filter_weight, "controller.adaptation.kinematic_filter_weight");
   p.kinematic_filter_cutoff = c.kinematic_filter_cutoff;
@@ -94,26 +102,26 @@ simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& s) {
   // With the exact source the velocity filter is still integrated (its rate must be finite).
   p.acceleration_filter_time_constant = c.acceleration_filter_time_constant.value_or(1.0);
   p.jacobian_rate = c.jacobian_rate;
-  p.initial_kinematic_estimate = fixed_vector<Arm::kKinematicParameters>(
-      c.initial_estimates.kinematic, "controller.initial_estimates.kinematic");
-  p.initial_dynamic_estimate = fixed_vector<Arm::kDynamicParameters>(
-      c.initial_estimates.dynamic, "controller.initial_estimates.dynamic");
+  p.initial_kinematic_estimate = sized_vector<KinematicParameters>(
+      c.initial_estimates.kinematic, r, "controller.initial_estimates.kinematic");
+  p.initial_dynamic_estimate = sized_vector<DynamicParameters>(
+      c.initial_estimates.dynamic, pc, "controller.initial_estimates.dynamic");
   p.tanh_scale = c.tanh_scale.value_or(1.0);
   // Robust adaptation options, each off when its keys are absent.
   const auto& ra = c.robust_adaptation;
   if (ra.dynamic_lower_bound && ra.dynamic_upper_bound) {
     p.robust.dynamic.project = true;
-    p.robust.dynamic.lower = fixed_vector<Arm::kDynamicParameters>(
-        *ra.dynamic_lower_bound, "controller.robust_adaptation.dynamic_lower_bound");
-    p.robust.dynamic.upper = fixed_vector<Arm::kDynamicParameters>(
-        *ra.dynamic_upper_bound, "controller.robust_adaptation.dynamic_upper_bound");
+    p.robust.dynamic.lower = sized_vector<DynamicParameters>(
+        *ra.dynamic_lower_bound, pc, "controller.robust_adaptation.dynamic_lower_bound");
+    p.robust.dynamic.upper = sized_vector<DynamicParameters>(
+        *ra.dynamic_upper_bound, pc, "controller.robust_adaptation.dynamic_upper_bound");
   }
   if (ra.kinematic_lower_bound && ra.kinematic_upper_bound) {
     p.robust.kinematic.project = true;
-    p.robust.kinematic.lower = fixed_vector<Arm::kKinematicParameters>(
-        *ra.kinematic_lower_bound, "controller.robust_adaptation.kinematic_lower_bound");
-    p.robust.kinematic.upper = fixed_vector<Arm::kKinematicParameters>(
-        *ra.kinematic_upper_bound, "controller.robust_adaptation.kinematic_upper_bound");
+    p.robust.kinematic.lower = sized_vector<KinematicParameters>(
+        *ra.kinematic_lower_bound, r, "controller.robust_adaptation.kinematic_lower_bound");
+    p.robust.kinematic.upper = sized_vector<KinematicParameters>(
+        *ra.kinematic_upper_bound, r, "controller.robust_adaptation.kinematic_upper_bound");
   }
   p.robust.dynamic.leakage = ra.dynamic_leakage.value_or(0.0);
   p.robust.kinematic.leakage = ra.kinematic_leakage.value_or(0.0);
@@ -128,18 +136,19 @@ control::KinematicDiscretization kinematic_discretization(const io::Scenario& s)
 }
 
 void check_scenario(const io::Scenario& s) {
-  with_arm_model(s, [&s]<class Arm>(Arm) {
-    (void)build_closed_loop<Arm>(s);
-    (void)initial_joint_position<Arm>(s);
+  with_arm_model(s, [&s](const auto& arm) {
+    (void)build_closed_loop(arm, s);
+    (void)initial_joint_position(arm, s);
   });
 }
 
 template simulation::ClosedLoop<model::Planar2R> build_closed_loop<model::Planar2R>(
-    const io::Scenario&);
+    const model::Planar2R&, const io::Scenario&);
 template simulation::ClosedLoop<model::Planar2RHorizontal>
-build_closed_loop<model::Planar2RHorizontal>(const io::Scenario&);
-template model::Planar2R::JointVector initial_joint_position<model::Planar2R>(const io::Scenario&);
+build_closed_loop<model::Planar2RHorizontal>(const model::Planar2RHorizontal&, const io::Scenario&);
+template model::Planar2R::JointVector initial_joint_position<model::Planar2R>(
+    const model::Planar2R&, const io::Scenario&);
 template model::Planar2RHorizontal::JointVector initial_joint_position<model::Planar2RHorizontal>(
-    const io::Scenario&);
+    const model::Planar2RHorizontal&, const io::Scenario&);
 
 }  // namespace aic::runner

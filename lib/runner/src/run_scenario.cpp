@@ -24,7 +24,7 @@ class TraceObserver {
         time_series_(time_series),
         sampled_(sampled) {}
   void sample(const typename Loop::State& s, const typename Loop::Signals& sig) {
-    if (time_series_) simulation::fill_trace_row<Arm>(loop_, s, sig, writer_.next_row(), sampled_);
+    if (time_series_) simulation::fill_trace_row(loop_, s, sig, writer_.next_row(), sampled_);
   }
   void progress(double t) {
     if (progress_) progress_(t, duration_);
@@ -54,12 +54,12 @@ simulation::SensorParameters<Arm> sensor_parameters(const io::Sensors& s) {
 }
 
 template <model::ArmModel Arm>
-RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& output,
-                    const std::atomic<bool>* stop, const ProgressCallback& progress,
-                    bool write_in_background) {
+RunReport run_model(const Arm& arm, const io::Scenario& scenario,
+                    const std::filesystem::path& output, const std::atomic<bool>* stop,
+                    const ProgressCallback& progress, bool write_in_background) {
   // Everything that can reject the scenario happens before the output file exists.
-  const simulation::ClosedLoop<Arm> loop = build_closed_loop<Arm>(scenario);
-  const typename Arm::JointVector q0 = initial_joint_position<Arm>(scenario);
+  const simulation::ClosedLoop<Arm> loop = build_closed_loop(arm, scenario);
+  const typename Arm::JointVector q0 = initial_joint_position(arm, scenario);
   const typename Arm::JointVector qd0 =
       fixed_vector<Arm::kJoints>(scenario.arm.initial.joint_velocity, "arm.initial.joint_velocity");
 
@@ -76,10 +76,10 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
   const bool sampled = scenario.controller.sample_period.has_value();
   io::TraceWriter writer(
       output,
-      time_series ? simulation::trace_channels<Arm>(sampled) : std::vector<simulation::Channel>{},
+      time_series ? simulation::trace_channels(arm, sampled) : std::vector<simulation::Channel>{},
       options);
   if (time_series)
-    writer.add_dimension_scales("/time", simulation::trace_column_axes<Arm>(sampled));
+    writer.add_dimension_scales("/time", simulation::trace_column_axes(arm, sampled));
   writer.set_attribute("format", std::string("aic-trace"));
   writer.set_attribute("format_version", simulation::kTraceFormatVersion);
   writer.set_attribute("software_version", software_version());
@@ -115,8 +115,8 @@ RunReport run_model(const io::Scenario& scenario, const std::filesystem::path& o
 RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path& output,
                        const std::atomic<bool>* stop, const ProgressCallback& progress,
                        bool write_in_background) {
-  return with_arm_model(scenario, [&]<class Arm>(Arm) {
-    return run_model<Arm>(scenario, output, stop, progress, write_in_background);
+  return with_arm_model(scenario, [&](const auto& arm) {
+    return run_model(arm, scenario, output, stop, progress, write_in_background);
   });
 }
 

@@ -19,9 +19,10 @@ int main(int argc, char** argv) {
         aic::runner::run_scenario(scenario, argv[2], nullptr, nullptr);
     std::printf("%s", aic::runner::format_summary(report).c_str());
     using Arm = aic::model::Planar2R;
+    const Arm arm;
     const Arm::KinematicParameters lengths(0.45, 0.45);
     const Arm::TaskVector x =
-        Arm::forward_kinematics(Arm::configure(Arm::JointVector(0.0, 0.0)), lengths);
+        arm.forward_kinematics(arm.configure(Arm::JointVector(0.0, 0.0)), lengths);
     std::printf("x(q = 0) = [%.3f, %.3f] m\n", x[0], x[1]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "consumer: %s\n", e.what());

@@ -17,6 +17,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <stdexcept>
+#include <string>
 
 #include "aic/control/first_order.hpp"
 #include "aic/control/impedance_filter.hpp"
@@ -38,12 +40,17 @@ enum class JacobianRate {
   kTotal,  // Ĵ̇ q̇ = J̇(q, q̇; θ̂k) q̇ + Y_k(q, q̇) θ̂̇k, with θ̂̇k of eq. (18)
 };
 
+// The controller's parameters, with the arm model it computes with (a copy, by value: the
+// controller knows the arm's structure, only its parameters are estimated). The arm is the first
+// member, so `ControllerParameters<Arm>{arm}` builds them for a model without a default
+// constructor; the parameter vectors start at zero with the arm's counts.
 template <model::ArmModel Arm>
 struct ControllerParameters {
   using TaskVector = typename Arm::TaskVector;
   using KinematicParameters = typename Arm::KinematicParameters;
   using DynamicParameters = typename Arm::DynamicParameters;
 
+  Arm arm{};
   Potential potential = Potential::kPd;
   double tanh_scale = 1.0;  // s (m) of the Tanh(P)D potential; 1 m is the form as printed
   TaskVector proportional_gain = TaskVector::Zero();    // K_P (diagonal)
@@ -51,33 +58,43 @@ struct ControllerParameters {
   TaskVector impedance_inertia = TaskVector::Ones();    // M_d (diagonal)
   TaskVector impedance_damping = TaskVector::Zero();    // B_d (diagonal), condition (12)
   TaskVector impedance_stiffness = TaskVector::Zero();  // K_d (diagonal)
-  DynamicParameters dynamic_adaptation_gain = DynamicParameters::Zero();        // Γ_d (diagonal)
-  KinematicParameters kinematic_adaptation_gain = KinematicParameters::Zero();  // Γ_k (diagonal)
-  TaskVector kinematic_filter_weight = TaskVector::Zero();                      // Λ_k (diagonal)
-  double kinematic_filter_cutoff = 1.0;  // λ (rad/s), eq. (5)
+  DynamicParameters dynamic_adaptation_gain =
+      model::zero_parameters<DynamicParameters>(arm.dynamic_parameter_count());  // Γ_d (diagonal)
+  KinematicParameters kinematic_adaptation_gain =
+      model::zero_parameters<KinematicParameters>(arm.kinematic_parameter_count());  // Γ_k (diag.)
+  TaskVector kinematic_filter_weight = TaskVector::Zero();  // Λ_k (diagonal)
+  double kinematic_filter_cutoff = 1.0;                     // λ (rad/s), eq. (5)
   AccelerationSource acceleration_source = AccelerationSource::kFiltered;
-  double acceleration_filter_time_constant = 1.0 / 60.0;                         // λ_a (s)
-  JacobianRate jacobian_rate = JacobianRate::kHeld;                              // Ĵ̇ q̇ in (16)
-  KinematicParameters initial_kinematic_estimate = KinematicParameters::Zero();  // θ̂k(0)
-  DynamicParameters initial_dynamic_estimate = DynamicParameters::Zero();        // θ̂d(0)
+  double acceleration_filter_time_constant = 1.0 / 60.0;  // λ_a (s)
+  JacobianRate jacobian_rate = JacobianRate::kHeld;       // Ĵ̇ q̇ in (16)
+  KinematicParameters initial_kinematic_estimate =
+      model::zero_parameters<KinematicParameters>(arm.kinematic_parameter_count());  // θ̂k(0)
+  DynamicParameters initial_dynamic_estimate =
+      model::zero_parameters<DynamicParameters>(arm.dynamic_parameter_count());  // θ̂d(0)
   // Projection, σ-modification and dead zone of (17), (18) (robust_adaptation.hpp); all off.
-  RobustAdaptation<Arm::kKinematicParameters, Arm::kDynamicParameters> robust{};
+  RobustAdaptation<Arm::kKinematicParameters, Arm::kDynamicParameters, Arm::kMaxKinematicParameters,
+                   Arm::kMaxDynamicParameters>
+      robust{};
 };
 
-// Offsets of the controller's state inside its block.
+// Offsets of the controller's state inside its block. Each estimate and W_k has room for the
+// model's maximum count (kMax...; the count itself for a fixed-size model, so its layout has no
+// gap): the offsets are compile-time constants and the block has a fixed size. A model whose r or
+// p is known only at run time uses the first r (p) entries of its room; the rest stay zero (their
+// rates are zero), and nothing reads them.
 template <model::ArmModel Arm>
 struct ControllerLayout {
   static constexpr int n = Arm::kJoints;
   static constexpr int m = Arm::kTask;
-  static constexpr int r = Arm::kKinematicParameters;
-  static constexpr int p = Arm::kDynamicParameters;
+  static constexpr int r = Arm::kMaxKinematicParameters;  // room for θ̂k
+  static constexpr int p = Arm::kMaxDynamicParameters;    // room for θ̂d
 
   static constexpr int kKinematicEstimate = 0;                       // θ̂k (r)
   static constexpr int kDynamicEstimate = kKinematicEstimate + r;    // θ̂d (p)
   static constexpr int kImpedanceOffset = kDynamicEstimate + p;      // x_fe (m), eq. (11)
   static constexpr int kImpedanceOffsetRate = kImpedanceOffset + m;  // ẋ_fe (m)
   static constexpr int kPositionLowPass = kImpedanceOffsetRate + m;  // λ/(s+λ) x (m), for z
-  static constexpr int kRegressorFilter = kPositionLowPass + m;      // W_k (m×r, column-major)
+  static constexpr int kRegressorFilter = kPositionLowPass + m;  // W_k (m×r, column-major, first)
   static constexpr int kVelocityLowPass = kRegressorFilter + m * r;  // 1/(λ_a s+1) q̇ (n), for α
   static constexpr int kSize = kVelocityLowPass + n;
 };
@@ -87,8 +104,10 @@ class AdaptiveImpedanceController {
  public:
   static constexpr int n = Arm::kJoints;
   static constexpr int m = Arm::kTask;
-  static constexpr int r = Arm::kKinematicParameters;
-  static constexpr int p = Arm::kDynamicParameters;
+  static constexpr int r = Arm::kKinematicParameters;  // or Eigen::Dynamic
+  static constexpr int p = Arm::kDynamicParameters;    // or Eigen::Dynamic
+  static constexpr int kMaxR = Arm::kMaxKinematicParameters;
+  static constexpr int kMaxP = Arm::kMaxDynamicParameters;
   static_assert(n == m,
                 "the inverse-dynamics law (16) needs a square, invertible Ĵ (Assumption 1)");
 
@@ -100,7 +119,7 @@ class AdaptiveImpedanceController {
   using Jacobian = typename Arm::Jacobian;
   using KinematicParameters = typename Arm::KinematicParameters;
   using DynamicParameters = typename Arm::DynamicParameters;
-  using RegressorFilter = Eigen::Matrix<double, m, r>;
+  using RegressorFilter = Eigen::Matrix<double, m, r, 0, m, kMaxR>;  // W_k
   using StateBlock = Eigen::Matrix<double, Layout::kSize, 1>;
   using StateView = Eigen::Map<const StateBlock>;  // the controller's block of a state vector
   using RateView = Eigen::Map<StateBlock>;         // the same block of its derivative
@@ -140,14 +159,48 @@ class AdaptiveImpedanceController {
     JointVector filtered_acceleration;  // α = (q̇ − low-pass q̇)/λ_a
   };
 
+  // Throws std::invalid_argument when a parameter vector's length is not the arm's count (it
+  // can differ only for a model whose r or p is known at run time).
   explicit AdaptiveImpedanceController(const Parameters& params)
-      : params_(params),
+      : params_(checked(params)),
         kinematic_filter_(params.kinematic_filter_cutoff),
         velocity_filter_(params.acceleration_filter_time_constant),
         impedance_filter_(params.impedance_inertia, params.impedance_damping,
                           params.impedance_stiffness) {}
 
   const Parameters& parameters() const { return params_; }
+  // The arm model the law computes with (the parameters' copy).
+  const Arm& arm() const { return params_.arm; }
+  // r and p: constants for a fixed-size model, the arm's run-time counts otherwise.
+  int kinematic_count() const {
+    if constexpr (r == Eigen::Dynamic) {
+      return params_.arm.kinematic_parameter_count();
+    } else {
+      return r;
+    }
+  }
+  int dynamic_count() const {
+    if constexpr (p == Eigen::Dynamic) {
+      return params_.arm.dynamic_parameter_count();
+    } else {
+      return p;
+    }
+  }
+  // θ̂k, θ̂d and W_k of a controller block (a StateView, a RateView or a segment of a state).
+  template <class Block>
+  auto kinematic_estimate(Block&& block) const {
+    return block.template segment<r>(Layout::kKinematicEstimate, kinematic_count());
+  }
+  template <class Block>
+  auto dynamic_estimate(Block&& block) const {
+    return block.template segment<p>(Layout::kDynamicEstimate, dynamic_count());
+  }
+  Eigen::Map<const RegressorFilter> regressor_filter(const double* block) const {
+    return {block + Layout::kRegressorFilter, m, kinematic_count()};
+  }
+  Eigen::Map<RegressorFilter> regressor_filter(double* block) const {
+    return {block + Layout::kRegressorFilter, m, kinematic_count()};
+  }
   // λ/(s + λ) of eq. (5), for the position filter of z and for W_k.
   const CutoffLowPass& kinematic_filter() const { return kinematic_filter_; }
   // 1/(λ_a s + 1), whose rate is α.
@@ -159,8 +212,8 @@ class AdaptiveImpedanceController {
   // (the position low-pass starts at x(0)), α(0) = 0 (the velocity low-pass starts at q̇(0)).
   StateBlock initial_state(const TaskVector& x0, const JointVector& qd0) const {
     StateBlock s = StateBlock::Zero();
-    s.template segment<r>(Layout::kKinematicEstimate) = params_.initial_kinematic_estimate;
-    s.template segment<p>(Layout::kDynamicEstimate) = params_.initial_dynamic_estimate;
+    kinematic_estimate(s) = params_.initial_kinematic_estimate;
+    dynamic_estimate(s) = params_.initial_dynamic_estimate;
     s.template segment<m>(Layout::kPositionLowPass) = x0;
     s.template segment<n>(Layout::kVelocityLowPass) = qd0;
     return s;
@@ -169,7 +222,7 @@ class AdaptiveImpedanceController {
   // Phase one: τ = τ_0 + D q̈, eq. (16) with (19) and (25), with the filtered kinematics of
   // eq. (5) read from the state: W_k its regressor filter, z = λ (x − its position low-pass).
   void torque(const Measurement& y, const Reference& ref, const StateView& s, Law& law) const {
-    const Eigen::Map<const RegressorFilter> w_k(s.data() + Layout::kRegressorFilter);
+    const Eigen::Map<const RegressorFilter> w_k = regressor_filter(s.data());
     // Eq. (5): z = λ s/(λ + s) x = λ (x − low-pass x), W_k = λ/(λ + s) Y_k.
     const TaskVector z =
         kinematic_filter_.rate(y.x, s.template segment<m>(Layout::kPositionLowPass));
@@ -181,18 +234,19 @@ class AdaptiveImpedanceController {
   template <class W>
   void torque(const Measurement& y, const Reference& ref, const StateView& s,
               const Eigen::MatrixBase<W>& w_k, const TaskVector& z, Law& law) const {
-    const KinematicParameters theta_k = s.template segment<r>(Layout::kKinematicEstimate);
-    const DynamicParameters theta_d = s.template segment<p>(Layout::kDynamicEstimate);
+    const Arm& arm = params_.arm;
+    const KinematicParameters theta_k = kinematic_estimate(s);
+    const DynamicParameters theta_d = dynamic_estimate(s);
     const TaskVector x_fe = s.template segment<m>(Layout::kImpedanceOffset);
     const TaskVector xd_fe = s.template segment<m>(Layout::kImpedanceOffsetRate);
 
-    const auto& k = law.configuration = Arm::configure(y.q);
+    const auto& k = law.configuration = arm.configure(y.q);
 
     // Impedance filter F(s) = [s² M_d + s B_d + K_d]⁻¹ acting on f_e, eq. (11).
     law.impedance_offset_acceleration =
         impedance_filter_.acceleration(y.contact_force, x_fe, xd_fe);
 
-    law.estimated_jacobian = Arm::jacobian(k, theta_k);
+    law.estimated_jacobian = arm.jacobian(k, theta_k);
     // Impedance error, eq. (10), and its estimated rate ζ̂ (text after eq. 18).
     law.impedance_error = ref.position - y.x - x_fe;
     law.impedance_error_rate = ref.velocity - law.estimated_jacobian * y.qd - xd_fe;
@@ -205,17 +259,17 @@ class AdaptiveImpedanceController {
                                    law.potential_gradient +
                                    params_.derivative_gain.cwiseProduct(law.impedance_error_rate));
 
-    law.initial_inertia = Arm::inertia(k, params_.initial_dynamic_estimate);
+    law.initial_inertia = arm.inertia(k, params_.initial_dynamic_estimate);
     kinematic_adaptation(y, s, w_k, z, law);
 
     // Ĵ̇ q̇ along q̇ with θ̂k held (Wang and Xie 2009); the total form adds the θ̂k-rate part. J is
     // linear in θk, so ∂/∂θk [J(q; θk) q̇] θ̂̇k = J(q; θ̂̇k) q̇ = Y_k(q, q̇) θ̂̇k (eq. 4).
-    law.jacobian_rate_times_velocity = Arm::jacobian_derivative_times_velocity(k, y.qd, theta_k);
+    law.jacobian_rate_times_velocity = arm.jacobian_derivative_times_velocity(k, y.qd, theta_k);
     if (params_.jacobian_rate == JacobianRate::kTotal) {
       law.jacobian_rate_times_velocity +=
-          Arm::kinematic_regressor(k, y.qd) * law.kinematic_estimate_rate;
+          arm.kinematic_regressor(k, y.qd) * law.kinematic_estimate_rate;
     }
-    const JointMatrix inertia_estimate = Arm::inertia(k, theta_d);
+    const JointMatrix inertia_estimate = arm.inertia(k, theta_d);
     law.acceleration_gain = inertia_estimate - law.initial_inertia;
 
     // Eq. (16) without δ_M: M̂0 Ĵ⁻¹ [a − Ĵ̇ q̇] + Ĉ q̇ + ĝ + Ĵᵀ f_e.
@@ -223,7 +277,7 @@ class AdaptiveImpedanceController {
         law.estimated_jacobian.inverse() *
         (law.command_acceleration - law.jacobian_rate_times_velocity);
     law.torque_base = law.initial_inertia * joint_acceleration +
-                      Arm::coriolis_times_velocity(k, y.qd, theta_d) + Arm::gravity(k, theta_d) +
+                      arm.coriolis_times_velocity(k, y.qd, theta_d) + arm.gravity(k, theta_d) +
                       law.estimated_jacobian.transpose() * y.contact_force;
 
     law.filtered_acceleration =
@@ -240,12 +294,13 @@ class AdaptiveImpedanceController {
   // controller uses in Y_d (eq. 17): α, or the exact q̈.
   void rates(const Measurement& y, const StateView& s, const Law& law, const JointVector& qdd,
              RateView ds) const {
+    const Arm& arm = params_.arm;
     const auto& k = law.configuration;
-    const Eigen::Map<const RegressorFilter> w_k(s.data() + Layout::kRegressorFilter);
+    const Eigen::Map<const RegressorFilter> w_k = regressor_filter(s.data());
 
     // Eq. (17): θ̂d' = Γ_d Φ_dᵀ M_d [ξ̃ + ζ̂] = Γ_d Y_dᵀ ω, switched off inside a dead zone.
-    const typename Arm::DynamicRegressor y_d = Arm::dynamic_regressor(k, y.qd, qdd);
-    auto rate = ds.template segment<p>(Layout::kDynamicEstimate);
+    const typename Arm::DynamicRegressor y_d = arm.dynamic_regressor(k, y.qd, qdd);
+    auto rate = dynamic_estimate(ds);
     if (law.adapting) {
       rate =
           params_.dynamic_adaptation_gain.cwiseProduct(y_d.transpose() * law.adaptation_direction);
@@ -254,13 +309,12 @@ class AdaptiveImpedanceController {
     }
     if (params_.robust.any()) {
       // With the options of robust_adaptation.hpp: σ-modification, projection.
-      robust_rate<p>(params_.robust.dynamic, params_.dynamic_adaptation_gain,
-                     s.template segment<p>(Layout::kDynamicEstimate),
-                     params_.initial_dynamic_estimate, rate);
+      robust_rate(params_.robust.dynamic, params_.dynamic_adaptation_gain, dynamic_estimate(s),
+                  params_.initial_dynamic_estimate, rate);
     }
 
     // Eq. (18), computed in phase one.
-    ds.template segment<r>(Layout::kKinematicEstimate) = law.kinematic_estimate_rate;
+    kinematic_estimate(ds) = law.kinematic_estimate_rate;
 
     // Impedance filter states.
     ds.template segment<m>(Layout::kImpedanceOffset) =
@@ -270,18 +324,25 @@ class AdaptiveImpedanceController {
     // Filter states of z, W_k and α.
     ds.template segment<m>(Layout::kPositionLowPass) =
         kinematic_filter_.rate(y.x, s.template segment<m>(Layout::kPositionLowPass));
-    Eigen::Map<RegressorFilter> dw_k(ds.data() + Layout::kRegressorFilter);
-    dw_k = kinematic_filter_.rate(Arm::kinematic_regressor(k, y.qd), w_k);
+    Eigen::Map<RegressorFilter> dw_k = regressor_filter(ds.data());
+    dw_k = kinematic_filter_.rate(arm.kinematic_regressor(k, y.qd), w_k);
     ds.template segment<n>(Layout::kVelocityLowPass) = law.filtered_acceleration;
+    if constexpr (r == Eigen::Dynamic || p == Eigen::Dynamic) {
+      // The room past the run-time counts does not move (Layout).
+      const int rc = kinematic_count();
+      const int pc = dynamic_count();
+      ds.segment(Layout::kKinematicEstimate + rc, kMaxR - rc).setZero();
+      ds.segment(Layout::kDynamicEstimate + pc, kMaxP - pc).setZero();
+      ds.segment(Layout::kRegressorFilter + m * rc, m * (kMaxR - rc)).setZero();
+    }
   }
 
   // The projection's discrete part: θ̂k and θ̂d of a controller block clamped to their bounds after
   // a step (RK4's, or the sampled controller's Euler step); nothing without projection.
   template <class Block>
   void clamp_estimates(Block&& block) const {
-    clamp_estimate<r>(params_.robust.kinematic,
-                      block.template segment<r>(Layout::kKinematicEstimate));
-    clamp_estimate<p>(params_.robust.dynamic, block.template segment<p>(Layout::kDynamicEstimate));
+    clamp_estimate(params_.robust.kinematic, kinematic_estimate(block));
+    clamp_estimate(params_.robust.dynamic, dynamic_estimate(block));
   }
 
   // The Lyapunov function V of eq. (31) at the current state, given the true parameters:
@@ -296,14 +357,13 @@ class AdaptiveImpedanceController {
     const TaskVector& md = params_.impedance_inertia;
     double v = 0.5 * (xi.dot(kd.cwiseProduct(xi)) + 2.0 * xi.dot(md.cwiseProduct(zeta)) +
                       zeta.dot(md.cwiseProduct(zeta)));
-    const DynamicParameters ed = true_dynamics - s.template segment<p>(Layout::kDynamicEstimate);
-    for (int i = 0; i < p; ++i) {
+    const DynamicParameters ed = true_dynamics - dynamic_estimate(s);
+    for (int i = 0; i < dynamic_count(); ++i) {
       if (params_.dynamic_adaptation_gain[i] > 0.0)
         v += 0.5 * ed[i] * ed[i] / params_.dynamic_adaptation_gain[i];
     }
-    const KinematicParameters ek =
-        true_kinematics - s.template segment<r>(Layout::kKinematicEstimate);
-    for (int i = 0; i < r; ++i) {
+    const KinematicParameters ek = true_kinematics - kinematic_estimate(s);
+    for (int i = 0; i < kinematic_count(); ++i) {
       if (params_.kinematic_adaptation_gain[i] > 0.0)
         v += 0.5 * ek[i] * ek[i] / params_.kinematic_adaptation_gain[i];
     }
@@ -315,17 +375,14 @@ class AdaptiveImpedanceController {
   // proof claims equals dV/dt under its assumptions.
   double lyapunov_rate_claimed(const Law& law, const StateView& s,
                                const KinematicParameters& true_kinematics) const {
-    return lyapunov_rate_claimed(
-        law, s, Eigen::Map<const RegressorFilter>(s.data() + Layout::kRegressorFilter),
-        true_kinematics);
+    return lyapunov_rate_claimed(law, s, regressor_filter(s.data()), true_kinematics);
   }
   // The same with the W_k the law used given (a sampled controller's, sampled_controller.hpp).
   template <class W>
   double lyapunov_rate_claimed(const Law& law, const StateView& s, const Eigen::MatrixBase<W>& w_k,
                                const KinematicParameters& true_kinematics) const {
     const TaskVector& zeta = law.impedance_error_rate;
-    const TaskVector wk_err =
-        w_k * (true_kinematics - s.template segment<r>(Layout::kKinematicEstimate));
+    const TaskVector wk_err = w_k * (true_kinematics - kinematic_estimate(s));
     return -law.impedance_error.dot(law.potential_gradient) -
            zeta.dot((params_.derivative_gain - params_.impedance_inertia).cwiseProduct(zeta)) -
            wk_err.dot(params_.kinematic_filter_weight.cwiseProduct(wk_err));
@@ -338,7 +395,7 @@ class AdaptiveImpedanceController {
   void kinematic_adaptation(const Measurement& y, const StateView& s,
                             const Eigen::MatrixBase<W>& w_k, const TaskVector& z, Law& law) const {
     const auto& k = law.configuration;
-    const KinematicParameters theta_k = s.template segment<r>(Layout::kKinematicEstimate);
+    const KinematicParameters theta_k = kinematic_estimate(s);
 
     // Φ = Ĵ M̂0⁻¹ Y: only Φᵀ M_d [ξ̃ + ζ̂] is needed, so form ω = (Ĵ M̂0⁻¹)ᵀ M_d [ξ̃ + ζ̂] once.
     const TaskVector weighted_error =
@@ -355,7 +412,7 @@ class AdaptiveImpedanceController {
 
     // Eq. (18): θ̂k' = Γ_k [Φ_eᵀ M_d [ξ̃ + ζ̂] − W_kᵀ Λ_k (W_k θ̂k − z)], the ε-driven term added
     // to the negated prediction term (in IEEE arithmetic −b + a is a − b, bit for bit).
-    const typename Arm::ContactRegressor y_e = Arm::contact_regressor(k, y.contact_force);
+    const typename Arm::ContactRegressor y_e = params_.arm.contact_regressor(k, y.contact_force);
     const TaskVector prediction_error = w_k * theta_k - z;
     KinematicParameters gradient =
         -(w_k.transpose() * params_.kinematic_filter_weight.cwiseProduct(prediction_error));
@@ -363,9 +420,33 @@ class AdaptiveImpedanceController {
     law.kinematic_estimate_rate = params_.kinematic_adaptation_gain.cwiseProduct(gradient);
     if (robust) {
       // σ-modification and projection.
-      robust_rate<r>(params_.robust.kinematic, params_.kinematic_adaptation_gain, theta_k,
-                     params_.initial_kinematic_estimate, law.kinematic_estimate_rate);
+      robust_rate(params_.robust.kinematic, params_.kinematic_adaptation_gain, theta_k,
+                  params_.initial_kinematic_estimate, law.kinematic_estimate_rate);
     }
+  }
+
+  // The parameters, after a check that every parameter vector has the arm's count.
+  static const Parameters& checked(const Parameters& params) {
+    if constexpr (r == Eigen::Dynamic || p == Eigen::Dynamic) {
+      const auto rc = static_cast<Eigen::Index>(params.arm.kinematic_parameter_count());
+      const auto pc = static_cast<Eigen::Index>(params.arm.dynamic_parameter_count());
+      const auto& ra = params.robust;
+      const bool kinematic_ok = params.kinematic_adaptation_gain.size() == rc &&
+                                params.initial_kinematic_estimate.size() == rc &&
+                                (!ra.kinematic.project || (ra.kinematic.lower.size() == rc &&
+                                                           ra.kinematic.upper.size() == rc));
+      const bool dynamic_ok =
+          params.dynamic_adaptation_gain.size() == pc &&
+          params.initial_dynamic_estimate.size() == pc &&
+          (!ra.dynamic.project || (ra.dynamic.lower.size() == pc && ra.dynamic.upper.size() == pc));
+      if (!kinematic_ok || !dynamic_ok || rc < 1 || rc > kMaxR || pc < 1 || pc > kMaxP) {
+        throw std::invalid_argument(
+            "controller parameters: a kinematic (dynamic) parameter vector's length is not the "
+            "arm's count r = " +
+            std::to_string(rc) + " (p = " + std::to_string(pc) + ")");
+      }
+    }
+    return params;
   }
 
   Parameters params_;

@@ -33,22 +33,24 @@
 
 namespace aic::control {
 
-// The options for one estimate (θ̂d or θ̂k) of N parameters.
-template <int N>
+// The options for one estimate (θ̂d or θ̂k) of N parameters, N fixed or Eigen::Dynamic with at
+// most Max (inline storage). A dynamic-sized law's bounds start empty; with projection on they
+// have the estimate's size.
+template <int N, int Max = N>
 struct RobustLaw {
-  using Vector = Eigen::Matrix<double, N, 1>;
-  bool project = false;           // projection onto [lower, upper]
-  Vector lower = Vector::Zero();  // l
-  Vector upper = Vector::Zero();  // u
-  double leakage = 0.0;           // σ ≥ 0 (0: off)
+  using Vector = Eigen::Matrix<double, N, 1, 0, Max, 1>;
+  bool project = false;                                      // projection onto [lower, upper]
+  Vector lower = Vector::Zero(N == Eigen::Dynamic ? 0 : N);  // l
+  Vector upper = Vector::Zero(N == Eigen::Dynamic ? 0 : N);  // u
+  double leakage = 0.0;                                      // σ ≥ 0 (0: off)
 };
 
 // The options of both laws; the dead zone is shared, since ε = ξ̃ + ζ̂ drives both.
-template <int R, int P>
+template <int R, int P, int MaxR = R, int MaxP = P>
 struct RobustAdaptation {
-  RobustLaw<R> kinematic;  // θ̂k, eq. (18)
-  RobustLaw<P> dynamic;    // θ̂d, eq. (17)
-  double dead_zone = 0.0;  // d_0 ≥ 0 on ‖ξ̃ + ζ̂‖ (0: off)
+  RobustLaw<R, MaxR> kinematic;  // θ̂k, eq. (18)
+  RobustLaw<P, MaxP> dynamic;    // θ̂d, eq. (17)
+  double dead_zone = 0.0;        // d_0 ≥ 0 on ‖ξ̃ + ζ̂‖ (0: off)
 
   bool any() const {
     return kinematic.project || dynamic.project || kinematic.leakage > 0.0 ||
@@ -64,13 +66,13 @@ bool adapts_outside_dead_zone(double dead_zone, const Eigen::Matrix<double, M, 1
 
 // σ-modification and projection of a rate `rate` = Γ g (the dead zone already applied):
 // rate − σ Γ (θ̂ − θ̂0), then projected onto the box at θ̂.
-template <int N, class Rate>
-void robust_rate(const RobustLaw<N>& law, const Eigen::Matrix<double, N, 1>& gain,
-                 const Eigen::Matrix<double, N, 1>& estimate,
-                 const Eigen::Matrix<double, N, 1>& initial_estimate, Rate&& rate) {
+template <int N, int Max, class Rate>
+void robust_rate(const RobustLaw<N, Max>& law, const typename RobustLaw<N, Max>::Vector& gain,
+                 const typename RobustLaw<N, Max>::Vector& estimate,
+                 const typename RobustLaw<N, Max>::Vector& initial_estimate, Rate&& rate) {
   if (law.leakage > 0.0) rate -= law.leakage * gain.cwiseProduct(estimate - initial_estimate);
   if (!law.project) return;
-  for (int i = 0; i < N; ++i) {
+  for (Eigen::Index i = 0; i < estimate.size(); ++i) {
     if ((estimate[i] >= law.upper[i] && rate[i] > 0.0) ||
         (estimate[i] <= law.lower[i] && rate[i] < 0.0)) {
       rate[i] = 0.0;
@@ -80,10 +82,10 @@ void robust_rate(const RobustLaw<N>& law, const Eigen::Matrix<double, N, 1>& gai
 
 // θ̂ clamped to [l, u] after a step (the projection's discrete part); nothing when off. A NaN
 // stays NaN (the comparisons are false), so a divergence is never hidden by the clamp.
-template <int N, class Estimate>
-void clamp_estimate(const RobustLaw<N>& law, Estimate&& estimate) {
+template <int N, int Max, class Estimate>
+void clamp_estimate(const RobustLaw<N, Max>& law, Estimate&& estimate) {
   if (!law.project) return;
-  for (int i = 0; i < N; ++i) {
+  for (Eigen::Index i = 0; i < estimate.size(); ++i) {
     if (estimate[i] < law.lower[i]) {
       estimate[i] = law.lower[i];
     } else if (estimate[i] > law.upper[i]) {

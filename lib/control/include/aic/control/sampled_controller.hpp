@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 
 #include "aic/control/adaptive_impedance.hpp"
 
@@ -100,8 +101,13 @@ class SampledKinematicFilters {
     TaskVector velocity;        // z_k
   };
 
-  SampledKinematicFilters(KinematicDiscretization scheme, double cutoff, double period)
-      : scheme_(scheme) {
+  // `kinematic_count`: r, the columns of W_k (Controller::kinematic_count()); it may be left
+  // out for a fixed-size model only.
+  SampledKinematicFilters(KinematicDiscretization scheme, double cutoff, double period,
+                          int kinematic_count = Controller::r)
+      : scheme_(scheme), kinematic_count_(kinematic_count) {
+    if (kinematic_count < 1 || kinematic_count > Layout::r)
+      throw std::invalid_argument("SampledKinematicFilters: r out of range");
     const double one_minus_e = -std::expm1(-cutoff * period);  // 1 − e^{−λT}, accurate for small λT
     switch (scheme) {
       case KinematicDiscretization::kZeroOrderHold:
@@ -127,7 +133,7 @@ class SampledKinematicFilters {
   // W̄_0 for the initial sample's regressor Y_0 (x̄_0 = x_0 is the continuous controller's).
   template <class Y>
   void start(const Eigen::MatrixBase<Y>& y0, StateBlock& s) const {
-    Eigen::Map<RegressorFilter> w(s.data() + Layout::kRegressorFilter);
+    Eigen::Map<RegressorFilter> w(s.data() + Layout::kRegressorFilter, m, kinematic_count_);
     if (scheme_ == KinematicDiscretization::kConsistent)
       w = -(sample_weight_ / held_weight_) * y0;
     else
@@ -138,7 +144,8 @@ class SampledKinematicFilters {
   template <class Y>
   void output(const StateBlock& s, const TaskVector& x, const Eigen::MatrixBase<Y>& y_k,
               Output& out) const {
-    const Eigen::Map<const RegressorFilter> w(s.data() + Layout::kRegressorFilter);
+    const Eigen::Map<const RegressorFilter> w(s.data() + Layout::kRegressorFilter, m,
+                                              kinematic_count_);
     out.velocity = velocity_gain_ * (x - s.template segment<m>(Layout::kPositionLowPass));
     if (scheme_ == KinematicDiscretization::kConsistent)
       out.regressor = held_weight_ * w + sample_weight_ * y_k;
@@ -151,12 +158,13 @@ class SampledKinematicFilters {
   void advance(const TaskVector& x, const Eigen::MatrixBase<Y>& y_k, StateBlock& next) const {
     auto position = next.template segment<m>(Layout::kPositionLowPass);
     CutoffLowPass::advance(x, decay_, position);
-    Eigen::Map<RegressorFilter> w(next.data() + Layout::kRegressorFilter);
+    Eigen::Map<RegressorFilter> w(next.data() + Layout::kRegressorFilter, m, kinematic_count_);
     CutoffLowPass::advance(y_k, decay_, w);
   }
 
  private:
   KinematicDiscretization scheme_;
+  int kinematic_count_;  // r
   double decay_ = 0.0;
   double velocity_gain_ = 0.0;  // λ, or (1 − e)/T
   double held_weight_ = 1.0;    // (1 + e)/2 (consistent)
@@ -186,7 +194,8 @@ class SampledController {
                     KinematicDiscretization kinematics = KinematicDiscretization::kConsistent)
       : controller_(controller),
         period_(period),
-        kinematics_(kinematics, controller.kinematic_filter().cutoff(), period) {
+        kinematics_(kinematics, controller.kinematic_filter().cutoff(), period,
+                    controller.kinematic_count()) {
     velocity_decay_ = controller.velocity_filter().decay(period);
     for (int i = 0; i < m; ++i) {
       // Van Loan: e^{[[A, b], [0, 0]] T} = [[Φ, Γ], [0, 1]].
@@ -207,7 +216,8 @@ class SampledController {
   // The discrete state at t_0: the continuous controller's initial block `s` for the initial
   // joint state (q0, q̇0), with the filter states of eq. (5) this scheme starts from.
   StateBlock initial_state(StateBlock s, const JointVector& q0, const JointVector& qd0) const {
-    kinematics_.start(Arm::kinematic_regressor(Arm::configure(q0), qd0), s);
+    const Arm& arm = controller_.arm();
+    kinematics_.start(arm.kinematic_regressor(arm.configure(q0), qd0), s);
     return s;
   }
 
@@ -215,7 +225,8 @@ class SampledController {
   typename SampledKinematicFilters<Arm>::Output filtered_kinematics(
       const typename Controller::Measurement& y, const StateBlock& s) const {
     typename SampledKinematicFilters<Arm>::Output out;
-    kinematics_.output(s, y.x, Arm::kinematic_regressor(Arm::configure(y.q), y.qd), out);
+    const Arm& arm = controller_.arm();
+    kinematics_.output(s, y.x, arm.kinematic_regressor(arm.configure(y.q), y.qd), out);
     return out;
   }
   const ImpedanceAxis& impedance_axis(int i) const {
@@ -229,7 +240,8 @@ class SampledController {
               StateBlock& next) const {
     const typename Controller::StateView view(s.data());
     // Eq. (5) at the sample: W_k and z_k (the consistent scheme's W_k includes Y_k).
-    const RegressorFilter y_k = Arm::kinematic_regressor(Arm::configure(y.q), y.qd);
+    const Arm& arm = controller_.arm();
+    const RegressorFilter y_k = arm.kinematic_regressor(arm.configure(y.q), y.qd);
     typename SampledKinematicFilters<Arm>::Output filtered;
     kinematics_.output(s, y.x, y_k, filtered);
     controller_.torque(y, ref, view, filtered.regressor, filtered.velocity, law);
@@ -240,10 +252,8 @@ class SampledController {
 
     next = s;
     // Eqs. (17) and (18) by forward Euler.
-    next.template segment<r>(Layout::kKinematicEstimate) +=
-        period_ * rate.template segment<r>(Layout::kKinematicEstimate);
-    next.template segment<p>(Layout::kDynamicEstimate) +=
-        period_ * rate.template segment<p>(Layout::kDynamicEstimate);
+    controller_.kinematic_estimate(next) += period_ * controller_.kinematic_estimate(rate);
+    controller_.dynamic_estimate(next) += period_ * controller_.dynamic_estimate(rate);
     // With projection (robust_adaptation.hpp), θ̂_{k+1} is clamped to its bounds.
     controller_.clamp_estimates(next);
     // Eq. (11), exact with f_e held.

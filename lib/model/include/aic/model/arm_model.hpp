@@ -1,11 +1,25 @@
 #pragma once
 // The contract an arm model meets so that the controller, the closed loop and the test suite
-// work with it unchanged. A model is a stateless type: dimensions, Eigen types and static
-// functions of a precomputed Configuration (whatever the model wants to cache for one q).
+// work with it unchanged. A model is an object (a Model/Data split): the model object is constant
+// after construction (it may hold data built then, on the heap); `Configuration` is what it
+// caches for one q (no heap). Every function of the contract is a const member function.
+//
+// The numbers of joints n and task axes m are fixed at compile time. The numbers of kinematic
+// and dynamic parameters r and p may be known only at run time: then kKinematicParameters or
+// kDynamicParameters is Eigen::Dynamic, kMax... bounds it, and the parameter vectors and
+// regressors are Eigen matrices with that bound (inline storage: they never allocate);
+// kinematic_parameter_count() and dynamic_parameter_count() give r and p. For a fixed-size model
+// the bound equals the count.
+//
+// Ownership: the true plant (Plant below) and the controller's parameters
+// (control::ControllerParameters) each hold a copy of the arm object, by value; the closed loops
+// hold those. A model is copied when a loop is built, never in a step; the closed forms
+// (planar2r.hpp, planar2r_horizontal.hpp) are empty structs, whose copies cost nothing.
 
 #include <Eigen/Core>
 #include <concepts>
 #include <optional>
+#include <string_view>
 
 namespace aic::model {
 
@@ -13,31 +27,66 @@ namespace aic::model {
 enum class Elbow { kPositive, kNegative };
 
 template <class A>
-concept ArmModel = requires(const typename A::Configuration& k, const typename A::JointVector& q,
-                            const typename A::TaskVector& f,
+concept ArmModel = requires(const A& a, const typename A::Configuration& k,
+                            const typename A::JointVector& q, const typename A::TaskVector& f,
                             const typename A::KinematicParameters& thk,
                             const typename A::DynamicParameters& thd) {
   { A::kJoints } -> std::convertible_to<int>;
   { A::kTask } -> std::convertible_to<int>;
   { A::kKinematicParameters } -> std::convertible_to<int>;
   { A::kDynamicParameters } -> std::convertible_to<int>;
-  { A::configure(q) } -> std::same_as<typename A::Configuration>;
-  { A::forward_kinematics(k, thk) } -> std::same_as<typename A::TaskVector>;
-  { A::jacobian(k, thk) } -> std::same_as<typename A::Jacobian>;
-  { A::jacobian_derivative_times_velocity(k, q, thk) } -> std::same_as<typename A::TaskVector>;
-  { A::inertia(k, thd) } -> std::same_as<typename A::JointMatrix>;
-  { A::coriolis_times_velocity(k, q, thd) } -> std::same_as<typename A::JointVector>;
-  { A::gravity(k, thd) } -> std::same_as<typename A::JointVector>;
-  { A::dynamic_regressor(k, q, q) } -> std::same_as<typename A::DynamicRegressor>;
-  { A::contact_regressor(k, f) } -> std::same_as<typename A::ContactRegressor>;
-  { A::kinematic_regressor(k, q) } -> std::same_as<typename A::KinematicRegressor>;
+  { A::kMaxKinematicParameters } -> std::convertible_to<int>;
+  { A::kMaxDynamicParameters } -> std::convertible_to<int>;
+  requires A::kJoints >
+  0 && A::kTask > 0;
+  requires A::kKinematicParameters == A::kMaxKinematicParameters ||
+      A::kKinematicParameters == Eigen::Dynamic;
+  requires A::kDynamicParameters == A::kMaxDynamicParameters ||
+      A::kDynamicParameters == Eigen::Dynamic;
+  requires A::kMaxKinematicParameters >
+  0 && A::kMaxDynamicParameters > 0;
+  { a.kinematic_parameter_count() } -> std::convertible_to<int>;
+  { a.dynamic_parameter_count() } -> std::convertible_to<int>;
+  { a.name() } -> std::convertible_to<std::string_view>;
+  { a.configure(q) } -> std::same_as<typename A::Configuration>;
+  { a.forward_kinematics(k, thk) } -> std::same_as<typename A::TaskVector>;
+  { a.jacobian(k, thk) } -> std::same_as<typename A::Jacobian>;
+  { a.jacobian_derivative_times_velocity(k, q, thk) } -> std::same_as<typename A::TaskVector>;
+  { a.inertia(k, thd) } -> std::same_as<typename A::JointMatrix>;
+  { a.coriolis_times_velocity(k, q, thd) } -> std::same_as<typename A::JointVector>;
+  { a.gravity(k, thd) } -> std::same_as<typename A::JointVector>;
+  { a.dynamic_regressor(k, q, q) } -> std::same_as<typename A::DynamicRegressor>;
+  { a.contact_regressor(k, f) } -> std::same_as<typename A::ContactRegressor>;
+  { a.kinematic_regressor(k, q) } -> std::same_as<typename A::KinematicRegressor>;
   {
-    A::inverse_kinematics(f, thk, Elbow::kPositive)
+    a.inverse_kinematics(f, thk, Elbow::kPositive)
     } -> std::same_as<std::optional<typename A::JointVector>>;
 };
 
+// A zero vector of a model's parameter type V (KinematicParameters, DynamicParameters, or a type
+// of the same size pattern) with `count` entries: of its fixed size, or of `count` when dynamic.
+template <class V>
+V zero_parameters(int count) {
+  return V::Zero(V::SizeAtCompileTime == Eigen::Dynamic ? count : V::SizeAtCompileTime);
+}
+
+// The units of θd for traces and summaries: the model's kDynamicParameterUnits, or the model's
+// dynamic_parameter_units() (one text for every entry), or "SI" when it has neither.
+template <class A>
+std::string_view dynamic_parameter_units(const A& a) {
+  if constexpr (requires { A::kDynamicParameterUnits; }) {
+    (void)a;
+    return A::kDynamicParameterUnits;
+  } else if constexpr (requires { a.dynamic_parameter_units(); }) {
+    return a.dynamic_parameter_units();
+  } else {
+    (void)a;
+    return "SI";
+  }
+}
+
 // What an exact check of the positive definiteness of M(q; θd) over every q finds, for a model
-// that has one (`static InertiaDefiniteness inertia_definiteness(const DynamicParameters&)`):
+// that has one (`InertiaDefiniteness inertia_definiteness(const DynamicParameters&) const`):
 // M(q; θd) is positive definite for every q iff `diagonal` > 0 and `smallest_determinant` > 0.
 // The controller inverts M̂0 = M(q; θ̂d(0)) and the plant M(q; θd) at every instant; with such a
 // check the loader refuses a θ̂d(0) or θd that would make either singular anywhere, and the run
@@ -49,8 +98,8 @@ struct InertiaDefiniteness {
 };
 
 template <class A>
-concept ExactInertiaCheck = requires(const typename A::DynamicParameters& thd) {
-  { A::inertia_definiteness(thd) } -> std::same_as<InertiaDefiniteness>;
+concept ExactInertiaCheck = requires(const A& a, const typename A::DynamicParameters& thd) {
+  { a.inertia_definiteness(thd) } -> std::same_as<InertiaDefiniteness>;
 };
 
 // Joint friction of Section 5: viscous plus asymmetric Coulomb,
@@ -76,14 +125,19 @@ struct JointFriction {
   }
 };
 
-// The true plant: an arm model with its true parameters, friction and actuator limits.
+// The true plant: an arm model with its true parameters, friction and actuator limits. The arm
+// is the first member, so `Plant<Arm>{arm}` builds the plant of a model without a default
+// constructor; the parameter vectors start at zero with the arm's counts.
 template <ArmModel Arm>
 struct Plant {
-  typename Arm::KinematicParameters kinematic_parameters;  // θk
-  typename Arm::DynamicParameters dynamic_parameters;      // θd
-  JointFriction<Arm::kJoints> friction;
-  typename Arm::JointVector torque_limits;  // T_i (N m), symmetric: |τ_i| ≤ T_i
-  bool saturate_torque = true;              // clip the commanded torque to the limits
+  Arm arm{};
+  typename Arm::KinematicParameters kinematic_parameters =
+      zero_parameters<typename Arm::KinematicParameters>(arm.kinematic_parameter_count());  // θk
+  typename Arm::DynamicParameters dynamic_parameters =
+      zero_parameters<typename Arm::DynamicParameters>(arm.dynamic_parameter_count());  // θd
+  JointFriction<Arm::kJoints> friction{};
+  typename Arm::JointVector torque_limits = Arm::JointVector::Zero();  // T_i (N m): |τ_i| ≤ T_i
+  bool saturate_torque = true;  // clip the commanded torque to the limits
 };
 
 }  // namespace aic::model

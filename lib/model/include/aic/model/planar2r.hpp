@@ -4,12 +4,15 @@
 // q = 0 is the arm hanging straight down; the forward kinematics implied by the printed J(q)
 // and g(q) is  x = [l1 sin q1 + l2 sin(q1+q2),  -l1 cos q1 - l2 cos(q1+q2)].
 //
-// An arm model is a stateless type with the dimensions and the functions below; the controller
-// and the closed loop are templates over it (see aic/model/arm_model.hpp for the contract).
+// An arm model is an object with the dimensions and the const member functions below; this one
+// is an empty struct (nothing to hold: the closed forms are in the code). The controller and the
+// closed loop are templates over the model type and hold a copy of the object (see
+// aic/model/arm_model.hpp for the contract).
 
 #include <Eigen/Core>
 #include <cmath>
 #include <optional>
+#include <string_view>
 
 #include "aic/model/arm_model.hpp"
 #include "aic/model/physical.hpp"
@@ -21,6 +24,8 @@ struct Planar2R {
   static constexpr int kTask = 2;                 // m
   static constexpr int kKinematicParameters = 2;  // r: θk = [l1, l2] (m)
   static constexpr int kDynamicParameters = 5;    // p: θd of Table 1
+  static constexpr int kMaxKinematicParameters = kKinematicParameters;
+  static constexpr int kMaxDynamicParameters = kDynamicParameters;
   static constexpr const char* kName = "planar2r";
   static constexpr const char* kDynamicParameterUnits = "N m s^2/rad (1-3), N m (4-5)";
 
@@ -42,7 +47,11 @@ struct Planar2R {
     double s12, c12;  // sin(q1+q2), cos(q1+q2)
   };
 
-  static Configuration configure(const JointVector& q) {
+  int kinematic_parameter_count() const { return kKinematicParameters; }
+  int dynamic_parameter_count() const { return kDynamicParameters; }
+  std::string_view name() const { return kName; }
+
+  Configuration configure(const JointVector& q) const {
     Configuration k{};
     k.s1 = std::sin(q[0]);
     k.c1 = std::cos(q[0]);
@@ -55,12 +64,12 @@ struct Planar2R {
   }
 
   // x = K(q; θk), eq. (1).
-  static TaskVector forward_kinematics(const Configuration& k, const KinematicParameters& th) {
+  TaskVector forward_kinematics(const Configuration& k, const KinematicParameters& th) const {
     return {th[0] * k.s1 + th[1] * k.s12, -th[0] * k.c1 - th[1] * k.c12};
   }
 
   // J(q; θk) = ∂K/∂q, as printed in Section 5.
-  static Jacobian jacobian(const Configuration& k, const KinematicParameters& th) {
+  Jacobian jacobian(const Configuration& k, const KinematicParameters& th) const {
     Jacobian j;
     j << th[0] * k.c1 + th[1] * k.c12, th[1] * k.c12,  //
         th[0] * k.s1 + th[1] * k.s12, th[1] * k.s12;
@@ -68,16 +77,15 @@ struct Planar2R {
   }
 
   // J̇(q, q̇; θk) q̇: the time derivative of J along q̇ with θk held constant, eq. (3).
-  static TaskVector jacobian_derivative_times_velocity(const Configuration& k,
-                                                       const JointVector& qd,
-                                                       const KinematicParameters& th) {
+  TaskVector jacobian_derivative_times_velocity(const Configuration& k, const JointVector& qd,
+                                                const KinematicParameters& th) const {
     const double w1 = qd[0] * qd[0];
     const double w12 = (qd[0] + qd[1]) * (qd[0] + qd[1]);
     return {-th[0] * k.s1 * w1 - th[1] * k.s12 * w12, th[0] * k.c1 * w1 + th[1] * k.c12 * w12};
   }
 
   // M(q; θd), Section 5.
-  static JointMatrix inertia(const Configuration& k, const DynamicParameters& th) {
+  JointMatrix inertia(const Configuration& k, const DynamicParameters& th) const {
     JointMatrix m;
     const double off = th[2] + th[1] * k.c2;
     m << th[0] + 2.0 * th[1] * k.c2, off,  //
@@ -98,25 +106,25 @@ struct Planar2R {
   // The two quantities of InertiaDefiniteness, as the loader's messages name them.
   static constexpr const char* kInertiaDiagonal = "θd3";
   static constexpr const char* kInertiaSmallestDeterminant = "θd1 θd3 − θd3² − θd2²";
-  static InertiaDefiniteness inertia_definiteness(const DynamicParameters& th) {
+  InertiaDefiniteness inertia_definiteness(const DynamicParameters& th) const {
     return {th[2], th[0] * th[2] - th[2] * th[2] - th[1] * th[1]};
   }
 
   // C(q, q̇; θd) q̇, Section 5.
-  static JointVector coriolis_times_velocity(const Configuration& k, const JointVector& qd,
-                                             const DynamicParameters& th) {
+  JointVector coriolis_times_velocity(const Configuration& k, const JointVector& qd,
+                                      const DynamicParameters& th) const {
     return {-th[1] * k.s2 * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]), th[1] * k.s2 * qd[0] * qd[0]};
   }
 
   // g(q; θd), Section 5.
-  static JointVector gravity(const Configuration& k, const DynamicParameters& th) {
+  JointVector gravity(const Configuration& k, const DynamicParameters& th) const {
     return {th[3] * k.s1 + th[4] * k.s12, th[4] * k.s12};
   }
 
   // Y_d(q, q̇, q̈) with Y_d θd = M q̈ + C q̇ + g, Property 3 / eq. (8). The paper prints the (1,1)
   // entry as q̇1; the identity requires q̈1 (a misprint).
-  static DynamicRegressor dynamic_regressor(const Configuration& k, const JointVector& qd,
-                                            const JointVector& qdd) {
+  DynamicRegressor dynamic_regressor(const Configuration& k, const JointVector& qd,
+                                     const JointVector& qdd) const {
     DynamicRegressor y;
     const double y12 = (2.0 * qdd[0] + qdd[1]) * k.c2 - (2.0 * qd[0] + qd[1]) * qd[1] * k.s2;
     const double y22 = qdd[0] * k.c2 + qd[0] * qd[0] * k.s2;
@@ -126,7 +134,7 @@ struct Planar2R {
   }
 
   // Y_e(q, f) with Y_e θk = Jᵀ f, Property 4 / eq. (9).
-  static ContactRegressor contact_regressor(const Configuration& k, const TaskVector& f) {
+  ContactRegressor contact_regressor(const Configuration& k, const TaskVector& f) const {
     ContactRegressor y;
     const double e1 = f[0] * k.c1 + f[1] * k.s1;
     const double e12 = f[0] * k.c12 + f[1] * k.s12;
@@ -136,7 +144,7 @@ struct Planar2R {
   }
 
   // Y_k(q, q̇) with Y_k θk = J q̇ = ẋ, Property 1 / eq. (4).
-  static KinematicRegressor kinematic_regressor(const Configuration& k, const JointVector& qd) {
+  KinematicRegressor kinematic_regressor(const Configuration& k, const JointVector& qd) const {
     KinematicRegressor y;
     const double w12 = qd[0] + qd[1];
     y << qd[0] * k.c1, w12 * k.c12,  //
@@ -146,8 +154,8 @@ struct Planar2R {
 
   // The joint configuration reaching x with the given elbow sign (sign of q2), or nothing when x
   // is out of reach. At the boundary of the workspace both elbows give q2 = 0 (or π).
-  static std::optional<JointVector> inverse_kinematics(const TaskVector& x,
-                                                       const KinematicParameters& th, Elbow elbow) {
+  std::optional<JointVector> inverse_kinematics(const TaskVector& x, const KinematicParameters& th,
+                                                Elbow elbow) const {
     const double l1 = th[0];
     const double l2 = th[1];
     // In the frame (u, v) = (x1, -x2) the arm is a standard 2R arm with angles measured from v.
@@ -170,7 +178,7 @@ struct Planar2R {
     double inner = 0.0;  // m
     double outer = 0.0;  // m
   };
-  static Reach reach(const KinematicParameters& th) { return {std::fabs(th[0] - th[1]), th.sum()}; }
+  Reach reach(const KinematicParameters& th) const { return {std::fabs(th[0] - th[1]), th.sum()}; }
 
   // θd from the physical description (the formulas are in physical.hpp).
   static DynamicParameters dynamic_parameters(const PhysicalParameters& a) {
@@ -178,7 +186,7 @@ struct Planar2R {
   }
 
   // det J = l1 l2 sin q2: the arm is singular (Assumption 1 fails) at q2 = 0 or π.
-  static double jacobian_determinant(const Configuration& k, const KinematicParameters& th) {
+  double jacobian_determinant(const Configuration& k, const KinematicParameters& th) const {
     return th[0] * th[1] * k.s2;
   }
 };

@@ -7,11 +7,14 @@
 
 namespace aic::model {
 
+// An empty struct, like Planar2R (its one member is the empty vertical arm).
 struct Planar2RHorizontal {
   static constexpr int kJoints = 2;
   static constexpr int kTask = 2;
   static constexpr int kKinematicParameters = 2;  // θk = [l1, l2] (m)
   static constexpr int kDynamicParameters = 3;    // θd1..θd3 of Table 1 (N m s²/rad)
+  static constexpr int kMaxKinematicParameters = kKinematicParameters;
+  static constexpr int kMaxDynamicParameters = kDynamicParameters;
   static constexpr const char* kName = "planar2r_horizontal";
   static constexpr const char* kDynamicParameterUnits = "N m s^2/rad";
 
@@ -27,52 +30,55 @@ struct Planar2RHorizontal {
   using KinematicRegressor = Vertical::KinematicRegressor;
   using Configuration = Vertical::Configuration;
 
-  static Configuration configure(const JointVector& q) { return Vertical::configure(q); }
-  static TaskVector forward_kinematics(const Configuration& k, const KinematicParameters& th) {
-    return Vertical::forward_kinematics(k, th);
+  int kinematic_parameter_count() const { return kKinematicParameters; }
+  int dynamic_parameter_count() const { return kDynamicParameters; }
+  std::string_view name() const { return kName; }
+
+  Configuration configure(const JointVector& q) const { return vertical_.configure(q); }
+  TaskVector forward_kinematics(const Configuration& k, const KinematicParameters& th) const {
+    return vertical_.forward_kinematics(k, th);
   }
-  static Jacobian jacobian(const Configuration& k, const KinematicParameters& th) {
-    return Vertical::jacobian(k, th);
+  Jacobian jacobian(const Configuration& k, const KinematicParameters& th) const {
+    return vertical_.jacobian(k, th);
   }
-  static TaskVector jacobian_derivative_times_velocity(const Configuration& k,
-                                                       const JointVector& qd,
-                                                       const KinematicParameters& th) {
-    return Vertical::jacobian_derivative_times_velocity(k, qd, th);
+  TaskVector jacobian_derivative_times_velocity(const Configuration& k, const JointVector& qd,
+                                                const KinematicParameters& th) const {
+    return vertical_.jacobian_derivative_times_velocity(k, qd, th);
   }
-  static JointMatrix inertia(const Configuration& k, const DynamicParameters& th) {
-    return Vertical::inertia(k, vertical(th));
+  JointMatrix inertia(const Configuration& k, const DynamicParameters& th) const {
+    return vertical_.inertia(k, vertical(th));
   }
   // The vertical arm's exact check: M is the same matrix of θd1..θd3.
   static constexpr const char* kInertiaDiagonal = Vertical::kInertiaDiagonal;
   static constexpr const char* kInertiaSmallestDeterminant = Vertical::kInertiaSmallestDeterminant;
-  static InertiaDefiniteness inertia_definiteness(const DynamicParameters& th) {
-    return Vertical::inertia_definiteness(vertical(th));
+  InertiaDefiniteness inertia_definiteness(const DynamicParameters& th) const {
+    return vertical_.inertia_definiteness(vertical(th));
   }
-  static JointVector coriolis_times_velocity(const Configuration& k, const JointVector& qd,
-                                             const DynamicParameters& th) {
-    return Vertical::coriolis_times_velocity(k, qd, vertical(th));
+  JointVector coriolis_times_velocity(const Configuration& k, const JointVector& qd,
+                                      const DynamicParameters& th) const {
+    return vertical_.coriolis_times_velocity(k, qd, vertical(th));
   }
   // g(q) ≡ 0: gravity is normal to the plane of motion.
-  static JointVector gravity(const Configuration&, const DynamicParameters&) {
+  JointVector gravity(const Configuration&, const DynamicParameters&) const {
     return JointVector::Zero();
   }
   // The inertial columns of the vertical arm's Y_d (eq. 8).
-  static DynamicRegressor dynamic_regressor(const Configuration& k, const JointVector& qd,
-                                            const JointVector& qdd) {
-    return Vertical::dynamic_regressor(k, qd, qdd).leftCols<kDynamicParameters>();
+  DynamicRegressor dynamic_regressor(const Configuration& k, const JointVector& qd,
+                                     const JointVector& qdd) const {
+    return vertical_.dynamic_regressor(k, qd, qdd).leftCols<kDynamicParameters>();
   }
-  static ContactRegressor contact_regressor(const Configuration& k, const TaskVector& f) {
-    return Vertical::contact_regressor(k, f);
+  ContactRegressor contact_regressor(const Configuration& k, const TaskVector& f) const {
+    return vertical_.contact_regressor(k, f);
   }
-  static KinematicRegressor kinematic_regressor(const Configuration& k, const JointVector& qd) {
-    return Vertical::kinematic_regressor(k, qd);
+  KinematicRegressor kinematic_regressor(const Configuration& k, const JointVector& qd) const {
+    return vertical_.kinematic_regressor(k, qd);
   }
-  static std::optional<JointVector> inverse_kinematics(const TaskVector& x,
-                                                       const KinematicParameters& th, Elbow elbow) {
-    return Vertical::inverse_kinematics(x, th, elbow);
+  std::optional<JointVector> inverse_kinematics(const TaskVector& x, const KinematicParameters& th,
+                                                Elbow elbow) const {
+    return vertical_.inverse_kinematics(x, th, elbow);
   }
   using Reach = Vertical::Reach;
-  static Reach reach(const KinematicParameters& th) { return Vertical::reach(th); }
+  Reach reach(const KinematicParameters& th) const { return vertical_.reach(th); }
 
   // θd1..θd3 of the vertical arm's formulas (physical.hpp); the payload and the link masses enter
   // only through the inertia, gravity not at all.
@@ -81,6 +87,7 @@ struct Planar2RHorizontal {
   }
 
  private:
+  [[no_unique_address]] Vertical vertical_{};  // empty: the vertical arm's closed forms
   static Vertical::DynamicParameters vertical(const DynamicParameters& th) {
     Vertical::DynamicParameters v;
     v << th, 0.0, 0.0;

@@ -19,25 +19,34 @@ namespace aic::runner {
 std::string software_version();
 std::string source_revision();
 
-// The N values of a scenario's list `key` as a vector. The loader checks every length against
-// the arm's dimensions; a Scenario built in code may not have been through it: then this throws
-// io::ConfigError naming the key, the length expected and the one found.
-template <int N>
-Eigen::Matrix<double, N, 1> fixed_vector(const std::vector<double>& values,
-                                         const std::string& key) {
-  if (values.size() != static_cast<std::size_t>(N)) {
-    throw io::ConfigError({key + ": expected a list of " + std::to_string(N) + " numbers, got " +
-                           std::to_string(values.size()) + " values"});
+// The `count` values of a scenario's list `key` as a vector of type V: a fixed-size vector (count
+// its size) or one of a run-time count with a compile-time maximum (an arm's parameter vectors,
+// count the arm's r or p). The loader checks every length against the arm's dimensions; a
+// Scenario built in code may not have been through it: then this throws io::ConfigError naming
+// the key, the length expected and the one found.
+template <class V>
+V sized_vector(const std::vector<double>& values, int count, const std::string& key) {
+  if (values.size() != static_cast<std::size_t>(count)) {
+    throw io::ConfigError({key + ": expected a list of " + std::to_string(count) +
+                           " numbers, got " + std::to_string(values.size()) + " values"});
   }
-  Eigen::Matrix<double, N, 1> out;
-  for (int i = 0; i < N; ++i) out[i] = values[static_cast<std::size_t>(i)];
+  V out(count);
+  for (int i = 0; i < count; ++i) out[i] = values[static_cast<std::size_t>(i)];
   return out;
 }
 
-// The closed loop a scenario describes, for the arm model type that `scenario.arm.model` names
-// (instantiated for model::Planar2R and model::Planar2RHorizontal).
+// The same for a list of a fixed length N.
+template <int N>
+Eigen::Matrix<double, N, 1> fixed_vector(const std::vector<double>& values,
+                                         const std::string& key) {
+  return sized_vector<Eigen::Matrix<double, N, 1>>(values, N, key);
+}
+
+// The closed loop a scenario describes, for the arm model that `scenario.arm.model` names
+// (`arm`, from with_arm_model; instantiated for model::Planar2R and model::Planar2RHorizontal).
+// The plant and the controller each hold a copy of `arm`.
 template <model::ArmModel Arm>
-simulation::ClosedLoop<Arm> build_closed_loop(const io::Scenario& scenario);
+simulation::ClosedLoop<Arm> build_closed_loop(const Arm& arm, const io::Scenario& scenario);
 
 // How the scenario's sampled controller discretizes the filters of eq. (5)
 // (controller.kinematic_discretization; absent: consistent).
@@ -46,10 +55,11 @@ control::KinematicDiscretization kinematic_discretization(const io::Scenario& sc
 // q(0) of the scenario: its joint position, or the inverse kinematics of its task position with
 // its elbow choice. Throws io::ConfigError when out of reach.
 template <model::ArmModel Arm>
-typename Arm::JointVector initial_joint_position(const io::Scenario& scenario);
+typename Arm::JointVector initial_joint_position(const Arm& arm, const io::Scenario& scenario);
 
-// Calls f(Arm{}) with the model type the scenario names: adding a model means a line here and
-// one in io's list of models.
+// Calls f(arm) with the arm model object the scenario names (the closed forms are empty structs;
+// a model known only at run time would be built here from the scenario): adding a model means a
+// line here and one in io's list of models.
 template <class F>
 decltype(auto) with_arm_model(const io::Scenario& scenario, F&& f) {
   switch (scenario.arm.model) {

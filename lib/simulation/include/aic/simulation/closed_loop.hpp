@@ -10,6 +10,7 @@
 #include <Eigen/LU>
 #include <array>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "aic/control/adaptive_impedance.hpp"
@@ -75,14 +76,20 @@ class ClosedLoop {
     typename Controller::Measurement measured;
   };
 
+  // The plant and the controller each bring their copy of the arm model (model::Plant::arm,
+  // control::ControllerParameters::arm); the loop holds both, by value. Throws
+  // std::invalid_argument when their parameter counts differ (a model whose r or p is known only
+  // at run time) or a vector's length is not its arm's count.
   ClosedLoop(model::Plant<Arm> plant, control::ControllerParameters<Arm> controller,
              environment::Environment environment, path::DesiredPath desired_path)
-      : physical_(std::move(plant), std::move(environment)),
+      : physical_(checked(std::move(plant), controller), std::move(environment)),
         controller_(controller),
         path_(std::move(desired_path)) {}
 
   const ClosedLoop& continuous() const { return *this; }
   const model::Plant<Arm>& plant() const { return physical_.plant(); }
+  // The arm model the controller computes with (the plant's copy: physical_plant().arm()).
+  const Arm& arm() const { return controller_.arm(); }
   const PhysicalPlant<Arm>& physical_plant() const { return physical_; }
   const Controller& controller() const { return controller_; }
   const environment::Environment& environment() const { return physical_.environment(); }
@@ -97,9 +104,10 @@ class ClosedLoop {
     State s;
     s.template segment<n>(kJointPosition) = q0;
     s.template segment<n>(kJointVelocity) = qd0;
-    const auto k = Arm::configure(q0);
+    const Arm& arm = physical_.arm();
+    const auto k = arm.configure(q0);
     s.template segment<ControllerLayout::kSize>(kController) =
-        controller_.initial_state(Arm::forward_kinematics(k, plant().kinematic_parameters), qd0);
+        controller_.initial_state(arm.forward_kinematics(k, plant().kinematic_parameters), qd0);
     return s;
   }
 
@@ -193,7 +201,7 @@ class ClosedLoop {
                            sig.law.initial_inertia, *ri};
       }
       // At the plant's q (a sampled loop's law is at its last sample's measured q).
-      const JointMatrix plant_inertia = physical_.inertia(Arm::configure(sig.q));
+      const JointMatrix plant_inertia = physical_.inertia(physical_.arm().configure(sig.q));
       if (const auto rp = model::singular_relative_determinant<n>(plant_inertia)) {
         return Singularity{"the plant's inertia M(q; \u03b8d)", plant_inertia, *rp};
       }
@@ -249,6 +257,22 @@ class ClosedLoop {
   }
 
  private:
+  static model::Plant<Arm> checked(model::Plant<Arm> plant,
+                                   const control::ControllerParameters<Arm>& controller) {
+    if constexpr (r == Eigen::Dynamic || p == Eigen::Dynamic) {
+      const int rc = plant.arm.kinematic_parameter_count();
+      const int pc = plant.arm.dynamic_parameter_count();
+      if (rc != controller.arm.kinematic_parameter_count() ||
+          pc != controller.arm.dynamic_parameter_count() ||
+          plant.kinematic_parameters.size() != rc || plant.dynamic_parameters.size() != pc) {
+        throw std::invalid_argument(
+            "closed loop: the plant's and the controller's arms, or the plant's parameter vectors, "
+            "have different parameter counts");
+      }
+    }
+    return plant;
+  }
+
   PhysicalPlant<Arm> physical_;
   Controller controller_;
   path::DesiredPath path_;

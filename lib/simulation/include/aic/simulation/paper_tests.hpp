@@ -83,12 +83,12 @@ inline ClosedLoop<Arm> test2() {
 
 // Initial postures: x(0) of each test with the negative elbow (q2 < 0; see README).
 inline Arm::JointVector test1_initial_joints() {
-  return *Arm::inverse_kinematics({0.45, -0.45}, plant().kinematic_parameters,
-                                  model::Elbow::kNegative);
+  return *Arm{}.inverse_kinematics({0.45, -0.45}, plant().kinematic_parameters,
+                                   model::Elbow::kNegative);
 }
 inline Arm::JointVector test2_initial_joints() {
-  return *Arm::inverse_kinematics({0.5, -0.64}, plant().kinematic_parameters,
-                                  model::Elbow::kNegative);
+  return *Arm{}.inverse_kinematics({0.5, -0.64}, plant().kinematic_parameters,
+                                   model::Elbow::kNegative);
 }
 
 }  // namespace aic::simulation::paper

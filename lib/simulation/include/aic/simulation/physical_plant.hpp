@@ -23,21 +23,23 @@ class PhysicalPlant {
       : plant_(std::move(plant)), environment_(std::move(environment)) {}
 
   const model::Plant<Arm>& plant() const { return plant_; }
+  // The plant's arm model (the Plant's copy).
+  const Arm& arm() const { return plant_.arm; }
   const environment::Environment& environment() const { return environment_; }
 
   // The plant's outputs at (q, q̇): configuration, J(q; θk), x, ẋ and the contact force f_e.
   void observe(const JointVector& q, const JointVector& qd, typename Arm::Configuration& k,
                typename Arm::Jacobian& jac, TaskVector& x, TaskVector& xd,
                environment::ContactForce& contact) const {
-    k = Arm::configure(q);
-    jac = Arm::jacobian(k, plant_.kinematic_parameters);
-    x = Arm::forward_kinematics(k, plant_.kinematic_parameters);
+    k = plant_.arm.configure(q);
+    jac = plant_.arm.jacobian(k, plant_.kinematic_parameters);
+    x = plant_.arm.forward_kinematics(k, plant_.kinematic_parameters);
     xd = jac * qd;
     contact = environment::contact_force(environment_, x, xd);
   }
 
   JointMatrix inertia(const typename Arm::Configuration& k) const {
-    return Arm::inertia(k, plant_.dynamic_parameters);
+    return plant_.arm.inertia(k, plant_.dynamic_parameters);
   }
 
   // Eq. (7) with friction, M q̈ = τ − C q̇ − g − f_r − Jᵀ f_e: the torque C q̇ + g + f_r + Jᵀ f_e.
@@ -45,7 +47,7 @@ class PhysicalPlant {
                              const typename Arm::Jacobian& jac,
                              const environment::ContactForce& contact) const {
     const auto& th_d = plant_.dynamic_parameters;
-    return Arm::coriolis_times_velocity(k, qd, th_d) + Arm::gravity(k, th_d) +
+    return plant_.arm.coriolis_times_velocity(k, qd, th_d) + plant_.arm.gravity(k, th_d) +
            plant_.friction.torque(qd) + jac.transpose() * contact.force;
   }
 

@@ -225,8 +225,7 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
   const auto wall_start = std::chrono::steady_clock::now();
   const double h = options.time_step;
   const std::int64_t total = step_count(options.duration, h);
-  SummaryAccumulator<Arm> summary(static_cast<double>(total) * h,
-                                  loop.plant().kinematic_parameters);
+  SummaryAccumulator<Arm> summary(static_cast<double>(total) * h, loop.plant());
   Rk4<State> rk4;
   State k1;
   State previous;

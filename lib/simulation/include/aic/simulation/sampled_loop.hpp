@@ -95,7 +95,8 @@ class SampledLoop {
 
     // Read.
     const Reading here = read(s);
-    d.measured = d.sensors.sample(here.q, here.qd, here.contact.force);
+    d.measured =
+        d.sensors.sample(parts_.physical_plant().arm(), here.q, here.qd, here.contact.force);
     const typename Controller::Measurement& y = d.measured;
     const path::PathSample desired = path::sample(parts_.desired_path(), t);
 

@@ -86,8 +86,10 @@ class Sensors {
                                  : 0.0;
   }
 
-  // One sample of the true q, q̇ and f_e.
-  Measurement sample(const JointVector& q, const JointVector& qd, const TaskVector& force) {
+  // One sample of the true q, q̇ and f_e; `arm` is the plant's model (x_m = K(q_m; θk)), passed
+  // in rather than held, so that resetting the sensors never copies it.
+  Measurement sample(const Arm& arm, const JointVector& q, const JointVector& qd,
+                     const TaskVector& force) {
     Measurement y;
     const double dq = position_quantum();
     y.q = dq > 0.0 ? (dq * (q / dq).array().round()).matrix().eval() : q;
@@ -107,7 +109,7 @@ class Sensors {
         y.contact_force[i] =
             p_.force_resolution * std::round(y.contact_force[i] / p_.force_resolution);
     }
-    y.x = Arm::forward_kinematics(Arm::configure(y.q), lengths_);
+    y.x = arm.forward_kinematics(arm.configure(y.q), lengths_);
     return y;
   }
 

@@ -17,13 +17,16 @@ template <model::ArmModel Arm>
 class SummaryAccumulator {
  public:
   using Loop = ClosedLoop<Arm>;
-  static constexpr int r = Arm::kKinematicParameters;
-  static constexpr int p = Arm::kDynamicParameters;
+  using KinematicParameters = typename Arm::KinematicParameters;
+  using DynamicParameters = typename Arm::DynamicParameters;
 
   // `duration` is the run's planned end time: the last quarter starts at 0.75 · duration.
-  // `kinematic_parameters` are the true θk that ‖θ̂k − θk‖ is measured against.
-  SummaryAccumulator(double duration, const Eigen::Matrix<double, r, 1>& kinematic_parameters)
-      : last_quarter_start_(0.75 * duration), kinematic_parameters_(kinematic_parameters) {}
+  // The plant's θk is what ‖θ̂k − θk‖ is measured against; its arm gives the counts r and p.
+  SummaryAccumulator(double duration, const model::Plant<Arm>& plant)
+      : last_quarter_start_(0.75 * duration),
+        kinematic_parameters_(plant.kinematic_parameters),
+        max_dynamic_(DynamicParameters::Constant(plant.dynamic_parameters.size(), -1.0)),
+        max_dynamic_time_(DynamicParameters::Zero(plant.dynamic_parameters.size())) {}
 
   // Account for the step [t, t + h] with the state and signals at its start (left Riemann sum).
   // Contact means penetration (inside the surface), for the unilateral and the bilateral law.
@@ -60,8 +63,11 @@ class SummaryAccumulator {
     const auto c = Loop::kController;
     // ‖θ̂k − θk‖ = √(its square), taken only when the square grew past the largest one so far:
     // the square root is monotonic, so no larger norm is missed, and the norm kept is the same.
+    const Eigen::Index rc = kinematic_parameters_.size();
     const double ek2 =
-        (s.template segment<r>(c + L::kKinematicEstimate) - kinematic_parameters_).squaredNorm();
+        (s.template segment<Arm::kKinematicParameters>(c + L::kKinematicEstimate, rc) -
+         kinematic_parameters_)
+            .squaredNorm();
     if (ek2 > max_kinematic_error_squared_) {
       max_kinematic_error_squared_ = ek2;
       const double ek = std::sqrt(ek2);
@@ -70,7 +76,7 @@ class SummaryAccumulator {
         max_kinematic_error_time_ = sig.time;
       }
     }
-    for (int i = 0; i < p; ++i) {
+    for (Eigen::Index i = 0; i < max_dynamic_.size(); ++i) {
       const double d = std::fabs(s[c + L::kDynamicEstimate + i]);
       if (d > max_dynamic_[i]) {
         max_dynamic_[i] = d;
@@ -89,11 +95,12 @@ class SummaryAccumulator {
     };
     const auto c = Loop::kController;
     using L = typename Loop::ControllerLayout;
-    const Eigen::Matrix<double, r, 1> th_k =
-        final_state.template segment<r>(c + L::kKinematicEstimate);
-    const Eigen::Matrix<double, p, 1> th_d =
-        final_state.template segment<p>(c + L::kDynamicEstimate);
-    const Eigen::Matrix<double, r, 1> err_k = (th_k - loop.plant().kinematic_parameters).cwiseAbs();
+    const KinematicParameters th_k =
+        loop.controller().kinematic_estimate(final_state.template segment<L::kSize>(c));
+    const DynamicParameters th_d =
+        loop.controller().dynamic_estimate(final_state.template segment<L::kSize>(c));
+    const KinematicParameters err_k = (th_k - loop.plant().kinematic_parameters).cwiseAbs();
+    const std::string units(model::dynamic_parameter_units(loop.arm()));
     // ‖θ̂k − θk‖, a NaN written as the one quiet NaN: the compiler may square the differences
     // without their absolute value (the same number), which leaves a NaN's sign bit to the build.
     const double err_k_norm = err_k.norm();
@@ -126,7 +133,7 @@ class SummaryAccumulator {
                    "max |xi| over the last quarter"});
     out.push_back({"final_kinematic_estimate", vec(th_k), false, "m",
                    "kinematic estimate theta_k_hat at the end"});
-    out.push_back({"final_dynamic_estimate", vec(th_d), false, Arm::kDynamicParameterUnits,
+    out.push_back({"final_dynamic_estimate", vec(th_d), false, units,
                    "dynamic estimate theta_d_hat at the end"});
     out.push_back({"kinematic_estimate_error", vec(err_k), false, "m",
                    "abs(theta_k_hat - theta_k) at the end"});
@@ -151,8 +158,8 @@ class SummaryAccumulator {
       if (!stepped) out_values.assign(out_values.size(), nan);
       return out_values;
     };
-    out.push_back({"max_abs_dynamic_estimate", or_nan(max_dynamic_), false,
-                   Arm::kDynamicParameterUnits, "max abs(theta_d_hat_i) over the run, per i"});
+    out.push_back({"max_abs_dynamic_estimate", or_nan(max_dynamic_), false, units,
+                   "max abs(theta_d_hat_i) over the run, per i"});
     out.push_back({"max_abs_dynamic_estimate_time", or_nan(max_dynamic_time_), false, "s",
                    "first time of max abs(theta_d_hat_i), per i"});
     out.push_back({"max_torque_command", or_nan(max_torque_command_), false, "N m",
@@ -209,11 +216,11 @@ class SummaryAccumulator {
   double max_force_ = 0, min_force_ = std::numeric_limits<double>::infinity();
   bool inside_ = false;
   double interval_start_ = 0, longest_contact_ = 0, last_lost_ = -1;
-  Eigen::Matrix<double, r, 1> kinematic_parameters_;
+  KinematicParameters kinematic_parameters_;
   double max_kinematic_error_ = -1, max_kinematic_error_time_ = 0;
   double max_kinematic_error_squared_ = -1;  // the square of the largest norm so far
-  Eigen::Matrix<double, p, 1> max_dynamic_ = Eigen::Matrix<double, p, 1>::Constant(-1);
-  Eigen::Matrix<double, p, 1> max_dynamic_time_ = Eigen::Matrix<double, p, 1>::Zero();
+  DynamicParameters max_dynamic_;            // −1 until the first step
+  DynamicParameters max_dynamic_time_;       // 0 until the first step
   using JointVector = typename Arm::JointVector;
   JointVector max_torque_command_ = JointVector::Zero(), max_torque_ = JointVector::Zero();
 };

@@ -13,11 +13,14 @@
 
 namespace aic::simulation {
 
-// `sampled`: a sampled controller's run, which also logs what it measured (/sensor/...).
+// `arm`: the run's arm model, whose r and p give the estimates' column counts. `sampled`: a
+// sampled controller's run, which also logs what it measured (/sensor/...).
 template <model::ArmModel Arm>
-std::vector<Channel> trace_channels(bool sampled = false) {
-  constexpr int n = Arm::kJoints, m = Arm::kTask, r = Arm::kKinematicParameters,
-                p = Arm::kDynamicParameters;
+std::vector<Channel> trace_channels(const Arm& arm, bool sampled = false) {
+  constexpr int n = Arm::kJoints, m = Arm::kTask;
+  const auto r = static_cast<std::size_t>(arm.kinematic_parameter_count());
+  const auto p = static_cast<std::size_t>(arm.dynamic_parameter_count());
+  const std::string units(model::dynamic_parameter_units(arm));
   std::vector<Channel> channels{
       {"/time", 1, false, "s", "simulated time t"},
       {"/joint/position", n, true, "rad", "joint positions q"},
@@ -31,8 +34,7 @@ std::vector<Channel> trace_channels(bool sampled = false) {
       {"/error/impedance", m, true, "m", "impedance error xi = x_d - x - x_fe, eq. (10)"},
       {"/error/tracking", m, true, "m", "tracking error x_d - x"},
       {"/estimate/kinematic", r, true, "m", "kinematic parameter estimates theta_k_hat, eq. (18)"},
-      {"/estimate/dynamic", p, true, Arm::kDynamicParameterUnits,
-       "dynamic parameter estimates theta_d_hat, eq. (17)"},
+      {"/estimate/dynamic", p, true, units, "dynamic parameter estimates theta_d_hat, eq. (17)"},
       {"/contact/force", m, true, "N", "force f_e the end effector exerts on the environment"},
       {"/contact/inside", 1, false, "1",
        "1 while the end effector is inside the surface (penetration > 0: the contact that the "
@@ -55,7 +57,7 @@ std::vector<Channel> trace_channels(bool sampled = false) {
 // The labelled column axes of the channels: joints q1..qn, task axes x1..xm, parameters
 // theta_k1..theta_kr and theta_d1..theta_dp (Table 1).
 template <model::ArmModel Arm>
-std::vector<ColumnAxis> trace_column_axes(bool sampled = false) {
+std::vector<ColumnAxis> trace_column_axes(const Arm& arm, bool sampled = false) {
   auto names = [](const std::string& stem, int count) {
     std::vector<std::string> labels;
     for (int i = 1; i <= count; ++i) labels.push_back(stem + std::to_string(i));
@@ -71,8 +73,9 @@ std::vector<ColumnAxis> trace_column_axes(bool sampled = false) {
       {"/task/impedance_offset", "task_axis", task},
       {"/error/impedance", "task_axis", task},
       {"/error/tracking", "task_axis", task},
-      {"/estimate/kinematic", "kinematic_parameter", names("theta_k", Arm::kKinematicParameters)},
-      {"/estimate/dynamic", "dynamic_parameter", names("theta_d", Arm::kDynamicParameters)},
+      {"/estimate/kinematic", "kinematic_parameter",
+       names("theta_k", arm.kinematic_parameter_count())},
+      {"/estimate/dynamic", "dynamic_parameter", names("theta_d", arm.dynamic_parameter_count())},
       {"/contact/force", "task_axis", task},
       {"/control/torque_command", "joint", joint},
       {"/control/torque", "joint", joint},
@@ -105,8 +108,9 @@ void fill_trace_row(const ClosedLoop<Arm>& loop, const typename ClosedLoop<Arm>:
   put(s.template segment<Loop::m>(Loop::kController + L::kImpedanceOffset));
   put(sig.law.impedance_error);
   put(sig.desired.position - sig.x);
-  put(s.template segment<Loop::r>(Loop::kController + L::kKinematicEstimate));
-  put(s.template segment<Loop::p>(Loop::kController + L::kDynamicEstimate));
+  const auto block = s.template segment<L::kSize>(Loop::kController);
+  put(loop.controller().kinematic_estimate(block));
+  put(loop.controller().dynamic_estimate(block));
   put(sig.contact.force);
   row[i++] = sig.contact.inside ? 1.0 : 0.0;
   put(sig.torque_command);
