@@ -9,6 +9,8 @@
 #include "aic/simulation/paper_tests.hpp"
 #include "aic/simulation/rk4.hpp"
 #include "aic/simulation/run.hpp"
+#include "aic/simulation/sampled_loop.hpp"
+#include "dynamic_sized.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -45,14 +47,15 @@ using Loop = simulation::ClosedLoop<model::Planar2R>;
 // A thousand steps as the run loop takes them (the sample before the step, the Lyapunov function
 // where the loop has one, the clamp of the estimates after it) add nothing to the count.
 template <class LoopRef>  // ClosedLoop (const) or SampledLoop, whose samples change it
-void expect_steps_do_not_allocate(LoopRef& loop, const Loop::State& start) {
+void expect_steps_do_not_allocate(LoopRef& loop, const typename LoopRef::State& start) {
   using L = std::remove_const_t<LoopRef>;
+  using State = typename L::State;
   if constexpr (L::kHooks.start) loop.start();
-  Loop::State s = start;
-  simulation::Rk4<Loop::State> rk4;
-  Loop::State k1;
-  Loop::Signals sig;
-  auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
+  State s = start;
+  simulation::Rk4<State> rk4;
+  State k1;
+  typename L::Signals sig;
+  auto f = [&loop](double t, const State& y, State& dy) { loop.derivative(t, y, dy); };
   const long before = g_allocations.load();
   for (int k = 0; k < 1000; ++k) {
     if constexpr (L::kHooks.before_step) loop.before_step(k, k * 1e-4, s);
@@ -128,6 +131,28 @@ TEST(NoAllocation, RobustAdaptationStepsDoNotAllocate) {
   Sampled sampled(loop, 1e-4, 10, 0);
   expect_steps_do_not_allocate(
       sampled, sampled.initial_state(simulation::paper::test2_initial_joints(), {0, 0}));
+}
+
+// A model whose numbers of parameters are known only at run time (r, p = Eigen::Dynamic with a
+// maximum, tests/core/dynamic_sized.hpp): its parameter vectors and regressors have inline
+// storage, so its steps allocate nothing either, continuous and sampled with sensors.
+TEST(NoAllocation, DynamicSizedModelStepsDoNotAllocate) {
+  const Loop fixed(simulation::paper::plant(), robust_test2_controller(),
+                   simulation::paper::test2_ring(), simulation::paper::test2_path());
+  const auto loop = test_models::dynamic_sized(fixed);
+  const auto q0 = simulation::paper::test2_initial_joints();
+  expect_steps_do_not_allocate(loop, loop.initial_state(q0, {0, 0}));
+  const auto plain = test_models::dynamic_sized(simulation::paper::test2());
+  expect_steps_do_not_allocate(plain, plain.initial_state(q0, {0, 0}));
+
+  simulation::SensorParameters<model::Planar2R> sensors;
+  sensors.encoder_counts = 1 << 20;
+  sensors.velocity_noise = 0.01;
+  sensors.force_noise << 0.06, 0.06;
+  sensors.force_resolution = 0.0625;
+  simulation::SampledLoop<test_models::DynamicSized2R> sampled(plain, 1e-4, 10, 1,
+                                                               test_models::dynamic_sized(sensors));
+  expect_steps_do_not_allocate(sampled, sampled.initial_state(q0, {0, 0}));
 }
 
 TEST(NoAllocation, CounterSeesAnAllocation) {

@@ -99,7 +99,11 @@ class SummaryAccumulator {
         loop.controller().kinematic_estimate(final_state.template segment<L::kSize>(c));
     const DynamicParameters th_d =
         loop.controller().dynamic_estimate(final_state.template segment<L::kSize>(c));
-    const KinematicParameters err_k = (th_k - loop.plant().kinematic_parameters).cwiseAbs();
+    // Zeroed over its whole storage first: GCC cannot see that a dynamic-sized vector's norm reads
+    // only the entries written (-Wmaybe-uninitialized); for a fixed size this is the assignment.
+    KinematicParameters err_k =
+        model::zero_parameters<KinematicParameters>(Arm::kMaxKinematicParameters);
+    err_k = (th_k - loop.plant().kinematic_parameters).cwiseAbs();
     const std::string units(model::dynamic_parameter_units(loop.arm()));
     // ‖θ̂k − θk‖, a NaN written as the one quiet NaN: the compiler may square the differences
     // without their absolute value (the same number), which leaves a NaN's sign bit to the build.
