@@ -10,16 +10,18 @@
 #include "aic/simulation/paper_tests.hpp"
 #include "aic/simulation/rk4.hpp"
 #include "aic/simulation/run.hpp"
+#include "dynamic_sized.hpp"
 
 namespace {
 
 using namespace aic;
 using Loop = simulation::ClosedLoop<model::Planar2R>;
 
-void run_steps(benchmark::State& state, const Loop& loop, const Loop::State& start) {
-  Loop::State s = start;
-  simulation::Rk4<Loop::State> rk4;
-  simulation::StageDerivative<const Loop> f(loop);  // as the run loop integrates it
+template <class AnyLoop>
+void run_steps(benchmark::State& state, const AnyLoop& loop, const typename AnyLoop::State& start) {
+  typename AnyLoop::State s = start;
+  simulation::Rk4<typename AnyLoop::State> rk4;
+  simulation::StageDerivative<const AnyLoop> f(loop);  // as the run loop integrates it
   const double h = 1e-4;
   std::int64_t k = 0;
   for (auto _ : state) {
@@ -40,6 +42,14 @@ void BM_Test1Rk4Step(benchmark::State& state) {
   run_steps(state, loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}));
 }
 BENCHMARK(BM_Test1Rk4Step);
+
+// The same with Planar2R behind the dynamic-sized adaptor of tests/core/dynamic_sized.hpp
+// (r, p = Eigen::Dynamic, at most 2 and 5): what run-time parameter counts cost per step.
+void BM_Test1Rk4StepDynamicSized(benchmark::State& state) {
+  const auto loop = test_models::dynamic_sized(simulation::paper::test1());
+  run_steps(state, loop, loop.initial_state(simulation::paper::test1_initial_joints(), {0, 0}));
+}
+BENCHMARK(BM_Test1Rk4StepDynamicSized);
 
 void BM_Test2Rk4Step(benchmark::State& state) {
   const Loop loop = simulation::paper::test2();

@@ -121,11 +121,26 @@ struct PaperTest {
   double duration, h;
 };
 
+// 1: Test 1; 2: Test 2; 3: Test 2 with every robust option of the adaptation laws on
+// (projection onto bounds, σ-modification, dead zone).
 PaperTest paper_test(int which) {
   namespace paper = simulation::paper;
   if (which == 1)
     return {paper::test1(), paper::test1_initial_joints(), paper::kTest1Duration,
             paper::kTest1TimeStep};
+  if (which == 3) {
+    auto c = paper::test2_controller();
+    c.robust.dynamic.project = c.robust.kinematic.project = true;
+    c.robust.dynamic.lower << 1.0, 0.05, 0.05, 20.0, 0.5;
+    c.robust.dynamic.upper << 4.0, 0.25, 0.3, 40.0, 2.0;
+    c.robust.kinematic.lower << 0.4, 0.4;
+    c.robust.kinematic.upper << 0.55, 0.62;
+    c.robust.dynamic.leakage = 0.01;
+    c.robust.kinematic.leakage = 0.1;
+    c.robust.dead_zone = 1e-3;
+    return {FixedLoop(paper::plant(), c, paper::test2_ring(), paper::test2_path()),
+            paper::test2_initial_joints(), paper::kTest2Duration, paper::kTest2TimeStep};
+  }
   return {paper::test2(), paper::test2_initial_joints(), paper::kTest2Duration,
           paper::kTest2TimeStep};
 }
@@ -150,7 +165,7 @@ TEST_P(DynamicSized, SampledLoopWithSensorsGivesTheFixedSizeResultsBitForBit) {
   sensors.force_bias << 0.01, -0.02;
   sensors.force_resolution = 0.0625;
   sensors.seed = 7;
-  // 4 kHz or 5 kHz, one sample of delay in Test 1.
+  // 5 kHz with one sample of delay in Test 1, 4 kHz in Test 2.
   const std::int64_t decimation = GetParam() == 1 ? 2 : 5;
   const std::int64_t delay = GetParam() == 1 ? 1 : 0;
   simulation::SampledLoop<Fixed> fixed(t.loop, t.h, decimation, delay, sensors);
@@ -163,8 +178,11 @@ TEST_P(DynamicSized, SampledLoopWithSensorsGivesTheFixedSizeResultsBitForBit) {
   expect_bit_identical(a, b);
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperTests, DynamicSized, ::testing::Values(1, 2),
-                         [](const auto& test) { return "Test" + std::to_string(test.param); });
+INSTANTIATE_TEST_SUITE_P(PaperTests, DynamicSized, ::testing::Values(1, 2, 3),
+                         [](const auto& test) {
+                           return test.param == 3 ? std::string("Test2Robust")
+                                                  : "Test" + std::to_string(test.param);
+                         });
 
 // The trace of a dynamic-sized model has the columns of its run-time counts.
 TEST(DynamicSizedTrace, ChannelsHaveTheRunTimeCountsOfColumns) {
