@@ -174,7 +174,7 @@ class ScenarioReader {
   // The list lengths of the arm just read: a serial arm's from its description (the URDF read
   // and the model derived here, once). When the description cannot give them, lists of any
   // length are taken, so that only the description's own problem is reported.
-  void dimensions(Arm& arm) {
+  void resolve_lengths(Arm& arm) {
     if (arm.model != ArmModel::serial) return;
     dims_known_ = false;
     const std::string path = "arm.description.urdf";

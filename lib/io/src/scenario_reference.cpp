@@ -103,7 +103,7 @@ class ScenarioDocumenter {
               const std::vector<std::string>&) {
     vector(key, v, dim, spec);
   }
-  void dimensions(Arm&) {}
+  void resolve_lengths(Arm&) {}
   void vector(std::string_view key, Eigen::Vector2d&, const Spec& spec) {
     row(key, "list of 2 numbers", spec);
   }

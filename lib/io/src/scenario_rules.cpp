@@ -52,6 +52,7 @@ std::pair<std::vector<double>, std::vector<double>> derive_base_parameters(ArmMo
   switch (arm) {
     case ArmModel::planar2r_horizontal:
       return {theta_k, to_vector(model::Planar2RHorizontal::dynamic_parameters(a))};
+    case ArmModel::serial:  // refused with arm.physical before (serial_form)
     case ArmModel::planar2r:
       break;
   }

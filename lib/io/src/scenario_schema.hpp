@@ -273,7 +273,7 @@ void describe(A& a, Arm& arm) {
             "for arm.model serial, not allowed otherwise",
             [&] { describe_optional(a, arm.description); });
   // The list lengths of a serial arm follow from its description, read just above.
-  a.dimensions(arm);
+  a.resolve_lengths(arm);
   constexpr std::string_view one_form =
       "exactly one form: kinematic_parameters with dynamic_parameters, or physical (or, for "
       "arm.model serial, neither: they are derived from arm.description)";

@@ -77,7 +77,7 @@ class ScenarioWriter {
          comment(spec));
   }
 
-  void dimensions(const Arm&) {}
+  void resolve_lengths(const Arm&) {}
 
   template <class Enum, std::size_t N>
   void choice(std::string_view key, Enum v, const std::array<schema::Choice<Enum>, N>& table,
