@@ -39,3 +39,21 @@ if(TARGET aic-sim AND TARGET aic-compare)
     set_tests_properties(golden.${name} PROPERTIES LABELS golden TIMEOUT 600)
   endforeach()
 endif()
+
+# The paper's arm read from a URDF through the generic serial-arm model reproduces the closed-form
+# planar2r with the same physical parameters (configs/serial/), under serial_tolerances.yaml.
+if(TARGET aic-sim AND TARGET aic-compare)
+  foreach(test IN ITEMS test1 test2)
+    add_test(NAME golden.serial_urdf_reproduces_planar2r_${test}
+      COMMAND ${CMAKE_COMMAND}
+        -DSIM=$<TARGET_FILE:aic-sim>
+        -DCOMPARE=$<TARGET_FILE:aic-compare>
+        -DREFERENCE=${PROJECT_SOURCE_DIR}/configs/paper/${test}_physical_arm.yaml
+        -DCANDIDATE=${PROJECT_SOURCE_DIR}/configs/serial/${test}_paper_arm_urdf.yaml
+        -DOUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/serial_${test}
+        -DTOLERANCES=${CMAKE_CURRENT_SOURCE_DIR}/serial_tolerances.yaml
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/run_pair.cmake)
+    set_tests_properties(golden.serial_urdf_reproduces_planar2r_${test} PROPERTIES
+      LABELS golden TIMEOUT 600)
+  endforeach()
+endif()

@@ -135,6 +135,22 @@ control::KinematicDiscretization kinematic_discretization(const io::Scenario& s)
       control::KinematicDiscretization::kConsistent);
 }
 
+chain::SerialArm<2> serial_arm(const io::Scenario& s) {
+  const auto& d = s.arm.description;
+  if (!d || !d->chain) {
+    throw io::ConfigError({"arm.description: a serial arm needs its description loaded (load the "
+                           "scenario with io::load_scenario or io::parse_scenario)"});
+  }
+  const Eigen::Vector3d gravity = d->gravity.size() == 3
+                                      ? Eigen::Vector3d(d->gravity[0], d->gravity[1], d->gravity[2])
+                                      : Eigen::Vector3d(0.0, 0.0, -io::kStandardGravity);
+  try {
+    return chain::SerialArm<2>(*d->chain, gravity);
+  } catch (const std::invalid_argument& e) {
+    throw io::ConfigError({"arm.description: " + std::string(e.what())});
+  }
+}
+
 void check_scenario(const io::Scenario& s) {
   with_arm_model(s, [&s](const auto& arm) {
     (void)build_closed_loop(arm, s);
@@ -150,5 +166,9 @@ template model::Planar2R::JointVector initial_joint_position<model::Planar2R>(
     const model::Planar2R&, const io::Scenario&);
 template model::Planar2RHorizontal::JointVector initial_joint_position<model::Planar2RHorizontal>(
     const model::Planar2RHorizontal&, const io::Scenario&);
+template simulation::ClosedLoop<chain::SerialArm<2>> build_closed_loop<chain::SerialArm<2>>(
+    const chain::SerialArm<2>&, const io::Scenario&);
+template chain::SerialArm<2>::JointVector initial_joint_position<chain::SerialArm<2>>(
+    const chain::SerialArm<2>&, const io::Scenario&);
 
 }  // namespace aic::runner

@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 #include <concepts>
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace aic::model {
@@ -70,15 +71,26 @@ V zero_parameters(int count) {
   return V::Zero(V::SizeAtCompileTime == Eigen::Dynamic ? count : V::SizeAtCompileTime);
 }
 
-// The units of θd for traces and summaries: the model's kDynamicParameterUnits, or the model's
-// dynamic_parameter_units() (one text for every entry), or "SI" when it has neither.
+// The units of θd for traces and summaries: the model's kDynamicParameterUnits, or its
+// dynamic_parameter_units() (one unit per entry, written as runs: "N m s²/rad ×3, N m ×2"), or
+// "SI" when it has neither.
 template <class A>
-std::string_view dynamic_parameter_units(const A& a) {
+std::string dynamic_parameter_units(const A& a) {
   if constexpr (requires { A::kDynamicParameterUnits; }) {
     (void)a;
     return A::kDynamicParameterUnits;
   } else if constexpr (requires { a.dynamic_parameter_units(); }) {
-    return a.dynamic_parameter_units();
+    const auto& units = a.dynamic_parameter_units();
+    std::string out;
+    for (std::size_t i = 0; i < units.size();) {
+      std::size_t j = i;
+      while (j < units.size() && units[j] == units[i]) ++j;
+      if (!out.empty()) out += ", ";
+      out += units[i];
+      if (j - i > 1) out += " ×" + std::to_string(j - i);
+      i = j;
+    }
+    return out;
   } else {
     (void)a;
     return "SI";

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "aic/chain/serial_arm.hpp"
 #include "aic/control/sampled_controller.hpp"
 #include "aic/io/scenario.hpp"
 #include "aic/model/planar2r.hpp"
@@ -43,7 +44,8 @@ Eigen::Matrix<double, N, 1> fixed_vector(const std::vector<double>& values,
 }
 
 // The closed loop a scenario describes, for the arm model that `scenario.arm.model` names
-// (`arm`, from with_arm_model; instantiated for model::Planar2R and model::Planar2RHorizontal).
+// (`arm`, from with_arm_model; instantiated for model::Planar2R, model::Planar2RHorizontal and
+// chain::SerialArm<2>).
 // The plant and the controller each hold a copy of `arm`.
 template <model::ArmModel Arm>
 simulation::ClosedLoop<Arm> build_closed_loop(const Arm& arm, const io::Scenario& scenario);
@@ -57,14 +59,21 @@ control::KinematicDiscretization kinematic_discretization(const io::Scenario& sc
 template <model::ArmModel Arm>
 typename Arm::JointVector initial_joint_position(const Arm& arm, const io::Scenario& scenario);
 
-// Calls f(arm) with the arm model object the scenario names (the closed forms are empty structs;
-// a model known only at run time would be built here from the scenario): adding a model means a
-// line here and one in io's list of models.
+// The generic model of a serial arm's description (arm.model serial), derived from the chain the
+// loader read. Throws io::ConfigError when the scenario holds no loaded description.
+chain::SerialArm<2> serial_arm(const io::Scenario& scenario);
+
+// Calls f(arm) with the arm model object the scenario names: the closed forms are empty structs,
+// a serial arm's model is derived from its description here. This is the one place where the
+// run-time choice of a model becomes a type: adding a model means a line here and one in io's
+// list of models.
 template <class F>
 decltype(auto) with_arm_model(const io::Scenario& scenario, F&& f) {
   switch (scenario.arm.model) {
     case io::ArmModel::planar2r_horizontal:
       return f(model::Planar2RHorizontal{});
+    case io::ArmModel::serial:
+      return f(serial_arm(scenario));
     case io::ArmModel::planar2r:
       break;
   }
