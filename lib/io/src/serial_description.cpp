@@ -81,7 +81,7 @@ std::optional<std::string> serial_not_positive_definite(const SerialDescription&
   if (smallest > 0.0) return {};
   return "is not positive definite: its smallest eigenvalue is " + text::number(smallest) +
          " at q = [" + text::number(at[0]) + ", " + text::number(at[1]) + "] rad for " +
-         std::string(symbol) + " (M(q; θd) sampled every 5° of each joint)";
+         std::string(symbol) + " (M sampled every 5° of each joint)";
 }
 
 }  // namespace aic::io::detail
