@@ -118,7 +118,9 @@ TEST(ScenarioLoading, UnknownTopLevelSectionIsReported) {
 }
 
 TEST(ScenarioLoading, MissingRequiredKeyCitesTheParentKey) {
-  expect_problems(Text{}.remove(4), {"s.yaml:1:1: arm.torque_limits: missing required key"});
+  expect_problems(Text{}.remove(4),
+                  {"s.yaml:1:1: arm.torque_limits: missing required key (required unless "
+                   "arm.model is serial)"});
   expect_problems(Text{}.remove(26),
                   {"s.yaml:16:1: controller.kinematic_filter_cutoff: missing required key"});
 }

@@ -267,8 +267,13 @@ std::string scenario_reference_markdown() {
   const ScenarioDocumenter documenter = walk();
   std::string models;
   for (const auto& c : schema::kArmModels) {
-    const ModelDimensions d = dimensions(c.value);
     if (!models.empty()) models += "; ";
+    if (c.value == ArmModel::serial) {
+      models += std::string(c.name) +
+                ": n = m = 2, r and p those of the chain (aic-sim --print-config writes them)";
+      continue;
+    }
+    const ModelDimensions d = dimensions(c.value);
     models += std::string(c.name) + ": n = " + std::to_string(d.joints) +
               ", m = " + std::to_string(d.task) + ", r = " + std::to_string(d.kinematic) +
               ", p = " + std::to_string(d.dynamic);
