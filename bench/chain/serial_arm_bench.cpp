@@ -67,14 +67,13 @@ template <What w, class Arm, class Thd, class Thk, int N>
 void evaluate(benchmark::State& state, const Arm& arm, const Thd& thd, const Thk& thk,
               const States<N>& s) {
   std::size_t i = 0;
-  auto k = arm.configure(s.q[0]);
+  const auto k0 = arm.configure(s.q[0]);
   for (auto _ : state) {
-    const auto& q = s.q[i], &qd = s.qd[i], &qdd = s.qdd[i];
+    const auto &q = s.q[i], &qd = s.qd[i], &qdd = s.qdd[i];
     i = (i + 1) % s.q.size();
-    if constexpr (w == What::kConfigure || w == What::kAll) {
-      k = arm.configure(q);
-      benchmark::DoNotOptimize(k);
-    }
+    // Configured in place, as the closed loop does, or once before the loop.
+    const auto k = (w == What::kConfigure || w == What::kAll) ? arm.configure(q) : k0;
+    if constexpr (w == What::kConfigure) benchmark::DoNotOptimize(&k);
     if constexpr (w == What::kDynamicRegressor || w == What::kAll) {
       auto y = arm.dynamic_regressor(k, qd, qdd);
       benchmark::DoNotOptimize(y.data());
@@ -128,8 +127,8 @@ void BM_PumaLike(benchmark::State& state) {
   evaluate<w>(state, p.generic, p.thd, p.thk, s);
 }
 
-#define AIC_CHAIN_BENCH(what)                 \
-  BENCHMARK_TEMPLATE(BM_Planar2R, What::what); \
+#define AIC_CHAIN_BENCH(what)                   \
+  BENCHMARK_TEMPLATE(BM_Planar2R, What::what);  \
   BENCHMARK_TEMPLATE(BM_Generic2R, What::what); \
   BENCHMARK_TEMPLATE(BM_PumaLike, What::what);
 

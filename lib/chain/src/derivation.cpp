@@ -625,6 +625,88 @@ Derivation derive(const Chain& chain, const Eigen::Vector3d& gravity, int joints
   return d;
 }
 
+namespace {
+
+// Operations per cell, merged when they have the same slot, parameter and factors.
+class ProgramBuilder {
+ public:
+  explicit ProgramBuilder(int cells) : cells_(static_cast<std::size_t>(cells)) {}
+  void add(int cell, int slot, int parameter, int a, int b, double c) {
+    if (a > b) std::swap(a, b);
+    cells_[static_cast<std::size_t>(cell)][{slot, parameter, a, b}] += c;
+  }
+  Program finish() const {
+    Program p;
+    for (const auto& cell : cells_) {
+      p.begin.push_back(static_cast<int>(p.operations.size()));
+      for (const auto& [key, c] : cell)
+        if (c != 0.0) p.operations.push_back({key[0], key[1], key[2], key[3], c});
+    }
+    p.begin.push_back(static_cast<int>(p.operations.size()));
+    return p;
+  }
+
+ private:
+  std::vector<std::map<std::array<int, 4>, double>> cells_;
+};
+
+}  // namespace
+
+Programs compile(const Derivation& d) {
+  const int n = d.joints;
+  const int p = static_cast<int>(d.parameters.size());
+  auto m_entry = [n](int r, int c) { return r * n - r * (r - 1) / 2 + (c - r); };
+  ProgramBuilder inertia(n * (n + 1) / 2), coriolis(n), gravity(n), regressor(n * p);
+  auto qd = [](int i) { return 1 + i; };
+  auto qdd = [n](int i) { return 1 + n + i; };
+  for (const Term& t : d.inertia_terms) {
+    inertia.add(m_entry(t.row, t.col), t.slot, t.parameter, 0, 0, t.coefficient);
+    regressor.add(t.row + n * t.parameter, t.slot, -1, 0, qdd(t.col), t.coefficient);
+    if (t.row != t.col)
+      regressor.add(t.col + n * t.parameter, t.slot, -1, 0, qdd(t.row), t.coefficient);
+  }
+  // A term v of ∂M(row, col)/∂q_j stands for (row, col) and (col, row) of the symmetric M:
+  // Ṁ q̇ adds v q̇_j q̇_col to row and v q̇_j q̇_row to col; −½ q̇ᵀ ∂M/∂q_j q̇ adds −v q̇_row q̇_col
+  // to j (−½ v q̇_row² on the diagonal).
+  for (const Term& t : d.inertia_derivative_terms) {
+    auto emit = [&](int cell, int a, int b, double c) {
+      coriolis.add(cell, t.slot, t.parameter, qd(a), qd(b), c);
+      regressor.add(cell + n * t.parameter, t.slot, -1, qd(a), qd(b), c);
+    };
+    emit(t.row, t.joint, t.col, t.coefficient);
+    if (t.row != t.col) {
+      emit(t.col, t.joint, t.row, t.coefficient);
+      emit(t.joint, t.row, t.col, -t.coefficient);
+    } else {
+      emit(t.joint, t.row, t.row, -0.5 * t.coefficient);
+    }
+  }
+  for (const Term& t : d.gravity_terms) {
+    gravity.add(t.row, t.slot, t.parameter, 0, 0, t.coefficient);
+    regressor.add(t.row + n * t.parameter, t.slot, -1, 0, 0, t.coefficient);
+  }
+  Programs out{inertia.finish(), coriolis.finish(), gravity.finish(), regressor.finish()};
+  // The regressor runs as one flat list: each operation carries its cell, and the list takes the
+  // cells in turn (the first operation of every cell, then the second, ...) so that consecutive
+  // additions go to different cells and do not wait for each other.
+  std::vector<Operation> flat;
+  const auto& begin = out.regressor.begin;
+  for (int round = 0;; ++round) {
+    bool any = false;
+    for (std::size_t c = 0; c + 1 < begin.size(); ++c) {
+      const int i = begin[c] + round;
+      if (i >= begin[c + 1]) continue;
+      Operation op = out.regressor.operations[static_cast<std::size_t>(i)];
+      op.parameter = static_cast<int>(c);
+      flat.push_back(op);
+      any = true;
+    }
+    if (!any) break;
+  }
+  out.regressor.operations = flat;
+  return out;
+}
+
 std::vector<double> symbol_values(const Derivation& d, const Chain& chain) {
   check_same_structure(d, chain);
   std::vector<double> v(d.symbols.size(), 0.0);

@@ -85,6 +85,30 @@ struct Derivation {
   std::vector<Term> gravity_terms;             // entries of g
 };
 
+// The terms compiled for evaluation: per output cell a run of operations, each
+// coefficient · φ_slot(q) · [θd_parameter] · z_a · z_b, summed in a register (one store per
+// cell). z = [1, q̇_1..q̇_n] for the functions of θd (parameter ≥ 0), z = [1, q̇_1..q̇_n,
+// q̈_1..q̈_n] for the regressor (parameter = -1).
+struct Operation {
+  int slot = 0;
+  int parameter = -1;
+  int a = 0;
+  int b = 0;
+  double coefficient = 0.0;
+};
+struct Program {
+  std::vector<int> begin;  // cell c: operations [begin[c], begin[c + 1])
+  std::vector<Operation> operations;
+};
+struct Programs {
+  Program inertia;  // cells: M's upper triangle, row-major
+  Program coriolis;  // cells: the joints; C q̇ = Ṁ q̇ − ½ [q̇ᵀ ∂M/∂q_i q̇]_i (Christoffel)
+  Program gravity;    // cells: the joints
+  Program regressor;  // cells: row + n · column of Y_d = [M̃_k q̈ + C̃_k q̇ + g̃_k]_k;
+                      // `parameter` holds each operation's cell
+};
+Programs compile(const Derivation& d);
+
 // Derives everything above from `chain` with the gravity vector `gravity` (base frame, m/s²),
 // for a model of `joints` joints. Throws std::invalid_argument (naming the joint and where it was
 // described) when the chain does not have that many joints, has a zero axis or length direction,

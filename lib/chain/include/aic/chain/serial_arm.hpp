@@ -310,29 +310,31 @@ class SerialArm {
 
   // M(q; θd) = Σ θd_k M̃_k(q).
   JointMatrix inertia(const Configuration& k, const DynamicParameters& th) const {
-    JointMatrix m = JointMatrix::Zero();
-    for (const Term& t : d_.inertia_terms)
-      m(t.row, t.col) += t.coefficient * k.phi[static_cast<std::size_t>(t.slot)] * th[t.parameter];
+    const std::array<double, 1> z{1.0};
+    JointMatrix m;
+    int cell = 0;
     for (int r = 0; r < N; ++r)
-      for (int c = 0; c < r; ++c) m(r, c) = m(c, r);
+      for (int c = r; c < N; ++c, ++cell)
+        m(r, c) = m(c, r) = run(programs_.inertia, cell, k, th, z);
     return m;
   }
 
   // C(q, q̇; θd) q̇ from the Christoffel symbols of M: Ṁ q̇ − ½ [q̇ᵀ ∂M/∂q_i q̇]_i.
   JointVector coriolis_times_velocity(const Configuration& k, const JointVector& qd,
                                       const DynamicParameters& th) const {
-    JointVector out = JointVector::Zero();
-    for (const Term& t : d_.inertia_derivative_terms)
-      add_christoffel(
-          out, t, t.coefficient * k.phi[static_cast<std::size_t>(t.slot)] * th[t.parameter], qd);
+    std::array<double, 1 + N> z;
+    z[0] = 1.0;
+    for (int i = 0; i < N; ++i) z[static_cast<std::size_t>(1 + i)] = qd[i];
+    JointVector out;
+    for (int i = 0; i < N; ++i) out[i] = run(programs_.coriolis, i, k, th, z);
     return out;
   }
 
   // g(q; θd) = Σ θd_k g̃_k(q).
   JointVector gravity(const Configuration& k, const DynamicParameters& th) const {
-    JointVector out = JointVector::Zero();
-    for (const Term& t : d_.gravity_terms)
-      out[t.row] += t.coefficient * k.phi[static_cast<std::size_t>(t.slot)] * th[t.parameter];
+    const std::array<double, 1> z{1.0};
+    JointVector out;
+    for (int i = 0; i < N; ++i) out[i] = run(programs_.gravity, i, k, th, z);
     return out;
   }
 
@@ -340,25 +342,19 @@ class SerialArm {
   // C̃_k q̇ + g̃_k.
   DynamicRegressor dynamic_regressor(const Configuration& k, const JointVector& qd,
                                      const JointVector& qdd) const {
-    DynamicRegressor y = DynamicRegressor::Zero(kJoints, p_);
-    for (const Term& t : d_.inertia_terms) {
-      const double v = t.coefficient * k.phi[static_cast<std::size_t>(t.slot)];
-      y(t.row, t.parameter) += v * qdd[t.col];
-      if (t.row != t.col) y(t.col, t.parameter) += v * qdd[t.row];
+    std::array<double, 1 + 2 * N> z;
+    z[0] = 1.0;
+    for (int i = 0; i < N; ++i) {
+      z[static_cast<std::size_t>(1 + i)] = qd[i];
+      z[static_cast<std::size_t>(1 + N + i)] = qdd[i];
     }
-    for (const Term& t : d_.inertia_derivative_terms) {
-      const double v = t.coefficient * k.phi[static_cast<std::size_t>(t.slot)];
-      const double vj = v * qd[t.joint];
-      y(t.row, t.parameter) += vj * qd[t.col];
-      if (t.row != t.col) {
-        y(t.col, t.parameter) += vj * qd[t.row];
-        y(t.joint, t.parameter) -= v * qd[t.row] * qd[t.col];
-      } else {
-        y(t.joint, t.parameter) -= 0.5 * v * qd[t.row] * qd[t.row];
-      }
-    }
-    for (const Term& t : d_.gravity_terms)
-      y(t.row, t.parameter) += t.coefficient * k.phi[static_cast<std::size_t>(t.slot)];
+    // One flat run over the operations in the order of their cells (each carries its cell in
+    // `parameter`): a fixed trip count, and consecutive operations rarely share a cell.
+    DynamicRegressor y = DynamicRegressor::Zero(kJoints, dynamic_parameter_count());
+    double* out = y.data();  // column-major: cell row + N · column
+    for (const Operation& op : programs_.regressor.operations)
+      out[op.parameter] += op.coefficient * k.phi[static_cast<std::size_t>(op.slot)] *
+                           z[static_cast<std::size_t>(op.a)] * z[static_cast<std::size_t>(op.b)];
     return y;
   }
 
@@ -453,21 +449,24 @@ class SerialArm {
     return TaskVector(-v[1], v[0]);
   }
 
-  // One term v of ∂M(row, col)/∂q_joint in C q̇ = Ṁ q̇ − ½ [q̇ᵀ ∂M/∂q_i q̇]_i (M symmetric; the
-  // term stands for both (row, col) and (col, row)).
-  static void add_christoffel(JointVector& out, const Term& t, double v, const JointVector& qd) {
-    const double vj = v * qd[t.joint];
-    out[t.row] += vj * qd[t.col];
-    if (t.row != t.col) {
-      out[t.col] += vj * qd[t.row];
-      out[t.joint] -= v * qd[t.row] * qd[t.col];
-    } else {
-      out[t.joint] -= 0.5 * v * qd[t.row] * qd[t.row];
+  // One cell of a program of θd: Σ coefficient · φ_slot · θd_parameter · z_a · z_b.
+  template <std::size_t Z>
+  static double run(const Program& p, int cell, const Configuration& k, const DynamicParameters& th,
+                    const std::array<double, Z>& z) {
+    double sum = 0.0;
+    const auto b = static_cast<std::size_t>(p.begin[static_cast<std::size_t>(cell)]);
+    const auto e = static_cast<std::size_t>(p.begin[static_cast<std::size_t>(cell) + 1]);
+    for (std::size_t i = b; i < e; ++i) {
+      const Operation& op = p.operations[i];
+      sum += op.coefficient * k.phi[static_cast<std::size_t>(op.slot)] * th[op.parameter] *
+             z[static_cast<std::size_t>(op.a)] * z[static_cast<std::size_t>(op.b)];
     }
+    return sum;
   }
 
   Chain chain_;
   Derivation d_;
+  Programs programs_ = compile(d_);
   std::string name_;
   int r_ = 0;
   int p_ = 0;
