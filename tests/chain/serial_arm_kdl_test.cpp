@@ -61,8 +61,39 @@ double relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 // Y_d θd = τ of KDL's Newton–Euler, M and g of ChainDynParam; the forward kinematics of
 // ChainFkSolverPos_recursive; at random states; and the rank of Y_d stacked over 50 states.
+// The rank of the standard parameterization at the chain's lengths: Y_d · ∂θd/∂π stacked, π the
+// inertial symbols (each monomial of θd holds exactly one). The minimal base-parameter count.
+int minimal_base_count(const chain::Derivation& d, const chain::Chain& c,
+                       const Eigen::MatrixXd& stacked) {
+  const auto values = chain::symbol_values(d, c);
+  const int p = static_cast<int>(d.parameters.size());
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(p, static_cast<Eigen::Index>(values.size()));
+  for (int k = 0; k < p; ++k)
+    for (const auto& m : d.parameters[static_cast<std::size_t>(k)]) {
+      int inertial = -1;
+      double rest = m.coefficient;
+      for (int x : m.symbols) {
+        const auto kind = d.symbols[static_cast<std::size_t>(x)].kind;
+        if (kind != chain::Symbol::Kind::kLength && kind != chain::Symbol::Kind::kGravity) {
+          EXPECT_EQ(inertial, -1) << "a monomial with two inertial symbols";
+          inertial = x;
+        } else {
+          rest *= values[static_cast<std::size_t>(x)];
+        }
+      }
+      EXPECT_GE(inertial, 0) << "a monomial without an inertial symbol";
+      if (inertial >= 0) jac(k, inertial) += rest;
+    }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(stacked * jac);
+  const auto sv = svd.singularValues();
+  int rank = 0;
+  for (int i = 0; i < sv.size(); ++i) rank += sv[i] > 1e-9 * sv[0] ? 1 : 0;
+  return rank;
+}
+
 template <int N>
-void check_against_kdl(const chain::Chain& c, const Eigen::Vector3d& gravity, int expected_p) {
+void check_against_kdl(const chain::Chain& c, const Eigen::Vector3d& gravity, int expected_p,
+                       int expected_minimal) {
   using Arm = chain::SerialArm<N>;
   using V = typename Arm::JointVector;
   const Arm arm(c, gravity);
@@ -111,6 +142,8 @@ void check_against_kdl(const chain::Chain& c, const Eigen::Vector3d& gravity, in
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(stacked);
   const auto sv = svd.singularValues();
   EXPECT_GT(sv[expected_p - 1], 1e-3 * sv[0]) << c.source << " smallest singular value";
+  // The same torques from fewer numbers once the lengths are known: the minimal set.
+  EXPECT_EQ(minimal_base_count(arm.derivation(), c, stacked), expected_minimal) << c.source;
 }
 
 // J, J̇ q̇, Y_k θk against central differences of the forward kinematics; Y_e θk = Jᵀ f.
@@ -155,7 +188,7 @@ const Eigen::Vector3d kDown(0.0, -9.81, 0.0);
 
 // The paper's arm: Table 1's five.
 TEST(AgainstKdl, PaperArm) {
-  check_against_kdl<2>(chain::testing::paper_chain(chain::testing::paper_physical()), kDown, 5);
+  check_against_kdl<2>(chain::testing::paper_chain(chain::testing::paper_physical()), kDown, 5, 4);
   check_kinematics<2>(chain::testing::paper_chain(chain::testing::paper_physical()));
 }
 
@@ -166,34 +199,36 @@ TEST(AgainstKdl, PlanarChainWithOffsetCentresOfMass) {
   c.joints[0].inertial.center_of_mass.x() = 0.02;
   c.joints[1].inertial.center_of_mass << -0.03, -0.05, 0.01;
   c.joints[1].inertial.inertia(0, 1) = c.joints[1].inertial.inertia(1, 0) = 0.001;
-  check_against_kdl<2>(c, kDown, 8);
-  check_against_kdl<2>(c, {0.0, 0.0, -9.81}, 4);
+  check_against_kdl<2>(c, kDown, 8, 6);
+  check_against_kdl<2>(c, {0.0, 0.0, -9.81}, 4, 4);
 }
 
 // A spatial chain of random structure, inertias and lengths (one per offset), gravity along a
-// random direction.
+// random direction: p = 23 (the minimal base set of such a chain has 17; the difference is the
+// products with a length kept apart from the same inertial parameter without it, as the paper's
+// θd2 = l1 m2 lc2 and θd5 = g m2 lc2).
 TEST(AgainstKdl, RandomSpatialChain) {
   for (unsigned seed : {1u, 2u, 3u}) {
     const auto c = chain::testing::random_chain(seed);
-    check_against_kdl<3>(c, Eigen::Vector3d(0.4, -9.6, 1.3), 23);
+    check_against_kdl<3>(c, Eigen::Vector3d(0.4, -9.6, 1.3), 23, 17);
     check_kinematics<3>(c);
   }
 }
 
-// The largest base set: three lengths in random directions per offset (every one of joints 2, 3
-// and the tip spans space): kMaxDynamicParameters.
+// The largest base set: three lengths in random directions per offset (the offsets of joints 2
+// and 3 span space): p = 25 = kMaxDynamicParameters.
 TEST(AgainstKdl, GenericChainReachesTheBound) {
   for (unsigned seed : {9u, 10u, 11u}) {
     const auto c = chain::testing::random_chain(seed, 3, 3);
     check_against_kdl<3>(c, Eigen::Vector3d(0.4, -9.6, 1.3),
-                         chain::SerialArm<3>::kMaxDynamicParameters);
+                         chain::SerialArm<3>::kMaxDynamicParameters, 17);
     check_kinematics<3>(c);
   }
 }
 
-// The PUMA 560's geometry (gravity along −z of the base, as it stands).
+// The PUMA 560's geometry (gravity along −z of the base, as it stands): p = 13.
 TEST(AgainstKdl, PumaLikeChain) {
-  check_against_kdl<3>(chain::testing::puma_like_chain(), {0.0, 0.0, -9.81}, 13);
+  check_against_kdl<3>(chain::testing::puma_like_chain(), {0.0, 0.0, -9.81}, 13, 12);
   check_kinematics<3>(chain::testing::puma_like_chain());
 }
 
