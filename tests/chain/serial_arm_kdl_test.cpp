@@ -127,9 +127,9 @@ void check_against_kdl(const chain::Chain& c, const Eigen::Vector3d& gravity, in
     EXPECT_LE((arm.inertia(k, thd) - mk).norm(), 1e-10 * mk.norm()) << c.source << " M";
     KDL::JntArray g(N);
     dyn.JntToGravity(jnt<N>(q), g);
-    if (gravity.norm() > 0.0) {
-      EXPECT_LE(relative_error(arm.gravity(k, thd), g.data), 1e-10) << c.source << " g";
-    }
+    // Relative to 1 N m where g vanishes (gravity normal to a planar chain's plane).
+    EXPECT_LE((arm.gravity(k, thd) - g.data).norm(), 1e-10 * std::max(1.0, g.data.norm()))
+        << c.source << " g";
     KDL::Frame tip;
     fk.JntToCart(jnt<N>(q), tip);
     const Eigen::Vector3d x(tip.p.x(), tip.p.y(), tip.p.z());
@@ -189,6 +189,8 @@ const Eigen::Vector3d kDown(0.0, -9.81, 0.0);
 // The paper's arm: Table 1's five.
 TEST(AgainstKdl, PaperArm) {
   check_against_kdl<2>(chain::testing::paper_chain(chain::testing::paper_physical()), kDown, 5, 4);
+  check_against_kdl<2>(chain::testing::paper_chain(chain::testing::paper_physical()),
+                       {0.0, 0.0, -9.81}, 3, 3);
   check_kinematics<2>(chain::testing::paper_chain(chain::testing::paper_physical()));
 }
 
