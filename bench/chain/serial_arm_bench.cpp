@@ -68,39 +68,54 @@ void evaluate(benchmark::State& state, const Arm& arm, const Thd& thd, const Thk
               const States<N>& s) {
   std::size_t i = 0;
   const auto k0 = arm.configure(s.q[0]);
+  // Escaped, so that ClobberMemory below makes every iteration read them again (nothing is
+  // hoisted out of the loop as invariant).
+  benchmark::DoNotOptimize(&k0);
+  benchmark::DoNotOptimize(&thd);
+  benchmark::DoNotOptimize(&thk);
+  benchmark::DoNotOptimize(&arm);
   for (auto _ : state) {
-    const auto &q = s.q[i], &qd = s.qd[i], &qdd = s.qdd[i];
+    const auto& q = s.q[i];
+    const auto& qd = s.qd[i];
+    const auto& qdd = s.qdd[i];
     i = (i + 1) % s.q.size();
     // Configured in place, as the closed loop does, or once before the loop.
-    const auto k = (w == What::kConfigure || w == What::kAll) ? arm.configure(q) : k0;
-    if constexpr (w == What::kConfigure) benchmark::DoNotOptimize(&k);
-    if constexpr (w == What::kDynamicRegressor || w == What::kAll) {
-      auto y = arm.dynamic_regressor(k, qd, qdd);
-      benchmark::DoNotOptimize(y.data());
-    }
-    if constexpr (w == What::kInertia || w == What::kAll) {
-      auto m = arm.inertia(k, thd);
-      benchmark::DoNotOptimize(m.data());
-    }
-    if constexpr (w == What::kCoriolis || w == What::kAll) {
-      auto c = arm.coriolis_times_velocity(k, qd, thd);
-      benchmark::DoNotOptimize(c.data());
-    }
-    if constexpr (w == What::kGravity || w == What::kAll) {
-      auto g = arm.gravity(k, thd);
-      benchmark::DoNotOptimize(g.data());
-    }
-    if constexpr (w == What::kJacobian || w == What::kAll) {
-      auto j = arm.jacobian(k, thk);
-      benchmark::DoNotOptimize(j.data());
-    }
-    if constexpr (w == What::kJacobianRate || w == What::kAll) {
-      auto a = arm.jacobian_derivative_times_velocity(k, qd, thk);
-      benchmark::DoNotOptimize(a.data());
-    }
-    if constexpr (w == What::kKinematicRegressor || w == What::kAll) {
-      auto y = arm.kinematic_regressor(k, qd);
-      benchmark::DoNotOptimize(y.data());
+    auto rest = [&](const auto& k) {
+      if constexpr (w == What::kDynamicRegressor || w == What::kAll) {
+        auto y = arm.dynamic_regressor(k, qd, qdd);
+        benchmark::DoNotOptimize(y.data());
+      }
+      if constexpr (w == What::kInertia || w == What::kAll) {
+        auto m = arm.inertia(k, thd);
+        benchmark::DoNotOptimize(m.data());
+      }
+      if constexpr (w == What::kCoriolis || w == What::kAll) {
+        auto c = arm.coriolis_times_velocity(k, qd, thd);
+        benchmark::DoNotOptimize(c.data());
+      }
+      if constexpr (w == What::kGravity || w == What::kAll) {
+        auto g = arm.gravity(k, thd);
+        benchmark::DoNotOptimize(g.data());
+      }
+      if constexpr (w == What::kJacobian || w == What::kAll) {
+        auto j = arm.jacobian(k, thk);
+        benchmark::DoNotOptimize(j.data());
+      }
+      if constexpr (w == What::kJacobianRate || w == What::kAll) {
+        auto a = arm.jacobian_derivative_times_velocity(k, qd, thk);
+        benchmark::DoNotOptimize(a.data());
+      }
+      if constexpr (w == What::kKinematicRegressor || w == What::kAll) {
+        auto y = arm.kinematic_regressor(k, qd);
+        benchmark::DoNotOptimize(y.data());
+      }
+    };
+    if constexpr (w == What::kConfigure || w == What::kAll) {
+      const auto k = arm.configure(q);
+      if constexpr (w == What::kConfigure) benchmark::DoNotOptimize(&k);
+      rest(k);
+    } else {
+      rest(k0);
     }
     benchmark::ClobberMemory();
   }

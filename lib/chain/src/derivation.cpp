@@ -635,15 +635,19 @@ class ProgramBuilder {
     if (a > b) std::swap(a, b);
     cells_[static_cast<std::size_t>(cell)][{slot, parameter, a, b}] += c;
   }
-  Program finish() const {
-    Program p;
-    for (const auto& cell : cells_) {
-      p.begin.push_back(static_cast<int>(p.operations.size()));
-      for (const auto& [key, c] : cell)
-        if (c != 0.0) p.operations.push_back({key[0], key[1], key[2], key[3], c});
+  std::vector<Operation> finish() const {
+    std::vector<Operation> flat;
+    for (std::size_t round = 0;; ++round) {
+      bool any = false;
+      for (std::size_t c = 0; c < cells_.size(); ++c) {
+        if (round >= cells_[c].size()) continue;
+        any = true;
+        const auto& [key, coefficient] = *std::next(cells_[c].begin(), static_cast<long>(round));
+        if (coefficient != 0.0)
+          flat.push_back({static_cast<int>(c), key[0], key[1], key[2], key[3], coefficient});
+      }
+      if (!any) return flat;
     }
-    p.begin.push_back(static_cast<int>(p.operations.size()));
-    return p;
   }
 
  private:
@@ -685,26 +689,7 @@ Programs compile(const Derivation& d) {
     gravity.add(t.row, t.slot, t.parameter, 0, 0, t.coefficient);
     regressor.add(t.row + n * t.parameter, t.slot, -1, 0, 0, t.coefficient);
   }
-  Programs out{inertia.finish(), coriolis.finish(), gravity.finish(), regressor.finish()};
-  // The regressor runs as one flat list: each operation carries its cell, and the list takes the
-  // cells in turn (the first operation of every cell, then the second, ...) so that consecutive
-  // additions go to different cells and do not wait for each other.
-  std::vector<Operation> flat;
-  const auto& begin = out.regressor.begin;
-  for (int round = 0;; ++round) {
-    bool any = false;
-    for (std::size_t c = 0; c + 1 < begin.size(); ++c) {
-      const int i = begin[c] + round;
-      if (i >= begin[c + 1]) continue;
-      Operation op = out.regressor.operations[static_cast<std::size_t>(i)];
-      op.parameter = static_cast<int>(c);
-      flat.push_back(op);
-      any = true;
-    }
-    if (!any) break;
-  }
-  out.regressor.operations = flat;
-  return out;
+  return {inertia.finish(), coriolis.finish(), gravity.finish(), regressor.finish()};
 }
 
 std::vector<double> symbol_values(const Derivation& d, const Chain& chain) {

@@ -85,27 +85,25 @@ struct Derivation {
   std::vector<Term> gravity_terms;             // entries of g
 };
 
-// The terms compiled for evaluation: per output cell a run of operations, each
-// coefficient · φ_slot(q) · [θd_parameter] · z_a · z_b, summed in a register (one store per
-// cell). z = [1, q̇_1..q̇_n] for the functions of θd (parameter ≥ 0), z = [1, q̇_1..q̇_n,
-// q̈_1..q̈_n] for the regressor (parameter = -1).
+// The terms compiled for evaluation: per function one flat list of operations, each adding
+// coefficient · φ_slot(q) · [θd_parameter] · z_a · z_b to its output cell. z = [1, q̇_1..q̇_n] for
+// the functions of θd (parameter ≥ 0), z = [1, q̇_1..q̇_n, q̈_1..q̈_n] for the regressor
+// (parameter = -1). Operations of one cell with the same slot, parameter and factors are merged,
+// and the list takes the cells in turn (the first operation of every cell, then the second, ...)
+// so that consecutive additions go to different cells and do not wait for each other.
 struct Operation {
+  int cell = 0;
   int slot = 0;
   int parameter = -1;
   int a = 0;
   int b = 0;
   double coefficient = 0.0;
 };
-struct Program {
-  std::vector<int> begin;  // cell c: operations [begin[c], begin[c + 1])
-  std::vector<Operation> operations;
-};
 struct Programs {
-  Program inertia;  // cells: M's upper triangle, row-major
-  Program coriolis;  // cells: the joints; C q̇ = Ṁ q̇ − ½ [q̇ᵀ ∂M/∂q_i q̇]_i (Christoffel)
-  Program gravity;    // cells: the joints
-  Program regressor;  // cells: row + n · column of Y_d = [M̃_k q̈ + C̃_k q̇ + g̃_k]_k;
-                      // `parameter` holds each operation's cell
+  std::vector<Operation> inertia;  // cells: M's upper triangle, row-major
+  std::vector<Operation> coriolis;  // cells: the joints; C q̇ = Ṁ q̇ − ½ [q̇ᵀ ∂M/∂q_i q̇]_i
+  std::vector<Operation> gravity;  // cells: the joints
+  std::vector<Operation> regressor;  // cells: row + n · column of Y_d = [M̃_k q̈ + C̃_k q̇ + g̃_k]_k
 };
 Programs compile(const Derivation& d);
 

@@ -310,12 +310,13 @@ class SerialArm {
 
   // M(q; θd) = Σ θd_k M̃_k(q).
   JointMatrix inertia(const Configuration& k, const DynamicParameters& th) const {
+    std::array<double, N*(N + 1) / 2> upper{};
     const std::array<double, 1> z{1.0};
+    run(programs_.inertia, k, th, z, upper.data());
     JointMatrix m;
     int cell = 0;
     for (int r = 0; r < N; ++r)
-      for (int c = r; c < N; ++c, ++cell)
-        m(r, c) = m(c, r) = run(programs_.inertia, cell, k, th, z);
+      for (int c = r; c < N; ++c, ++cell) m(r, c) = m(c, r) = upper[static_cast<std::size_t>(cell)];
     return m;
   }
 
@@ -325,16 +326,16 @@ class SerialArm {
     std::array<double, 1 + N> z;
     z[0] = 1.0;
     for (int i = 0; i < N; ++i) z[static_cast<std::size_t>(1 + i)] = qd[i];
-    JointVector out;
-    for (int i = 0; i < N; ++i) out[i] = run(programs_.coriolis, i, k, th, z);
+    JointVector out = JointVector::Zero();
+    run(programs_.coriolis, k, th, z, out.data());
     return out;
   }
 
   // g(q; θd) = Σ θd_k g̃_k(q).
   JointVector gravity(const Configuration& k, const DynamicParameters& th) const {
     const std::array<double, 1> z{1.0};
-    JointVector out;
-    for (int i = 0; i < N; ++i) out[i] = run(programs_.gravity, i, k, th, z);
+    JointVector out = JointVector::Zero();
+    run(programs_.gravity, k, th, z, out.data());
     return out;
   }
 
@@ -348,13 +349,11 @@ class SerialArm {
       z[static_cast<std::size_t>(1 + i)] = qd[i];
       z[static_cast<std::size_t>(1 + N + i)] = qdd[i];
     }
-    // One flat run over the operations in the order of their cells (each carries its cell in
-    // `parameter`): a fixed trip count, and consecutive operations rarely share a cell.
     DynamicRegressor y = DynamicRegressor::Zero(kJoints, dynamic_parameter_count());
     double* out = y.data();  // column-major: cell row + N · column
-    for (const Operation& op : programs_.regressor.operations)
-      out[op.parameter] += op.coefficient * k.phi[static_cast<std::size_t>(op.slot)] *
-                           z[static_cast<std::size_t>(op.a)] * z[static_cast<std::size_t>(op.b)];
+    for (const Operation& op : programs_.regressor)
+      out[op.cell] += op.coefficient * k.phi[static_cast<std::size_t>(op.slot)] *
+                      z[static_cast<std::size_t>(op.a)] * z[static_cast<std::size_t>(op.b)];
     return y;
   }
 
@@ -449,19 +448,14 @@ class SerialArm {
     return TaskVector(-v[1], v[0]);
   }
 
-  // One cell of a program of θd: Σ coefficient · φ_slot · θd_parameter · z_a · z_b.
+  // A function of θd: every operation adds coefficient · φ_slot · θd_parameter · z_a · z_b to
+  // its cell of `out`.
   template <std::size_t Z>
-  static double run(const Program& p, int cell, const Configuration& k, const DynamicParameters& th,
-                    const std::array<double, Z>& z) {
-    double sum = 0.0;
-    const auto b = static_cast<std::size_t>(p.begin[static_cast<std::size_t>(cell)]);
-    const auto e = static_cast<std::size_t>(p.begin[static_cast<std::size_t>(cell) + 1]);
-    for (std::size_t i = b; i < e; ++i) {
-      const Operation& op = p.operations[i];
-      sum += op.coefficient * k.phi[static_cast<std::size_t>(op.slot)] * th[op.parameter] *
-             z[static_cast<std::size_t>(op.a)] * z[static_cast<std::size_t>(op.b)];
-    }
-    return sum;
+  static void run(const std::vector<Operation>& ops, const Configuration& k,
+                  const DynamicParameters& th, const std::array<double, Z>& z, double* out) {
+    for (const Operation& op : ops)
+      out[op.cell] += op.coefficient * k.phi[static_cast<std::size_t>(op.slot)] * th[op.parameter] *
+                      z[static_cast<std::size_t>(op.a)] * z[static_cast<std::size_t>(op.b)];
   }
 
   Chain chain_;
