@@ -42,7 +42,7 @@ foreach(component chain io runner compare)
 endforeach()
 
 # Installed as the CMake package `aic` (cmake/aicConfig.cmake.in): aic::model, aic::environment,
-# aic::path, aic::control, aic::simulation, aic::core (header-only physics), aic::io,
+# aic::path, aic::control, aic::simulation, aic::core (header-only physics), aic::chain, aic::io,
 # aic::runner and aic::compare (static libraries). See README, "Installing".
 set(AIC_EXPORTED aic_model aic_environment aic_path aic_control aic_simulation aic_core)
 foreach(component chain io runner compare)

@@ -32,7 +32,7 @@ namespace aic::chain {
 // enter it (joints 2, 3 and the tip) spans at most the three directions of space. θd: the largest
 // count the derivation gives, reached by a generic spatial 3-joint chain (random axes, rotations,
 // three lengths in random directions per offset, every inertial parameter nonzero, gravity in a
-// random direction): tests/chain/serial_arm_test.cpp states and checks it.
+// random direction): tests/chain/serial_arm_kdl_test.cpp states and checks it.
 inline constexpr int kMaxChainKinematicParameters = 9;
 inline constexpr int kMaxChainDynamicParameters = 25;
 
