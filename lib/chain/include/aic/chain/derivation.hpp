@@ -85,6 +85,28 @@ struct Derivation {
   std::vector<Term> gravity_terms;             // entries of g
 };
 
+// The terms compiled for evaluation: per function one flat list of operations, each adding
+// coefficient · φ_slot(q) · [θd_parameter] · z_a · z_b to its output cell. z = [1, q̇_1..q̇_n] for
+// the functions of θd (parameter ≥ 0), z = [1, q̇_1..q̇_n, q̈_1..q̈_n] for the regressor
+// (parameter = -1). Operations of one cell with the same slot, parameter and factors are merged,
+// and the list takes the cells in turn (the first operation of every cell, then the second, ...)
+// so that consecutive additions go to different cells and do not wait for each other.
+struct Operation {
+  int cell = 0;
+  int slot = 0;
+  int parameter = -1;
+  int a = 0;
+  int b = 0;
+  double coefficient = 0.0;
+};
+struct Programs {
+  std::vector<Operation> inertia;  // cells: M's upper triangle, row-major
+  std::vector<Operation> coriolis;  // cells: the joints; C q̇ = Ṁ q̇ − ½ [q̇ᵀ ∂M/∂q_i q̇]_i
+  std::vector<Operation> gravity;  // cells: the joints
+  std::vector<Operation> regressor;  // cells: row + n · column of Y_d = [M̃_k q̈ + C̃_k q̇ + g̃_k]_k
+};
+Programs compile(const Derivation& d);
+
 // Derives everything above from `chain` with the gravity vector `gravity` (base frame, m/s²),
 // for a model of `joints` joints. Throws std::invalid_argument (naming the joint and where it was
 // described) when the chain does not have that many joints, has a zero axis or length direction,
