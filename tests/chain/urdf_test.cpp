@@ -97,14 +97,14 @@ TEST(PaperUrdf, KinematicsAndTorquesArePlanar2rsWithTheReyesKellyParameters) {
   for (int trial = 0; trial < 50; ++trial) {
     const Eigen::Vector2d q = random_vector(rng, 2, kPi), qd = random_vector(rng, 2, 3.0),
                           qdd = random_vector(rng, 2, 10.0);
-    const auto k = model::Planar2R::configure(q);
+    const auto k = model::Planar2R{}.configure(q);
     const Eigen::Vector3d x = test::tip_position(kdl_chain, q);
-    const Eigen::Vector2d x_planar = model::Planar2R::forward_kinematics(k, theta_k);
+    const Eigen::Vector2d x_planar = model::Planar2R{}.forward_kinematics(k, theta_k);
     EXPECT_LT((x.head<2>() - x_planar).norm(), 1e-15);
     EXPECT_EQ(x.z(), 0.0);
     const Eigen::VectorXd tau =
         test::torques(kdl_chain, q, qd, qdd, Eigen::Vector3d(0.0, -9.81, 0.0));
-    const Eigen::Vector2d tau_planar = model::Planar2R::dynamic_regressor(k, qd, qdd) * theta_d;
+    const Eigen::Vector2d tau_planar = model::Planar2R{}.dynamic_regressor(k, qd, qdd) * theta_d;
     EXPECT_LT((tau - tau_planar).norm(), 1e-12 * (1.0 + tau_planar.norm()))
         << "KDL " << tau.transpose() << ", planar2r " << tau_planar.transpose();
   }
