@@ -243,7 +243,8 @@ TEST(SerialArm, InitialInertiaPositiveDefiniteAtTheEdge) {
                                "positive definite: its smallest eigenvalue is"),
               std::string::npos)
         << problems[0];
-    EXPECT_NE(problems[0].find("at q = [0, 3.141592653589793] rad"), std::string::npos) << problems[0];
+    EXPECT_NE(problems[0].find("at q = [0, 3.141592653589793] rad"), std::string::npos)
+        << problems[0];
   }
 }
 

@@ -232,9 +232,9 @@ class SemanticChecks {
   // A serial arm: its description, and θk, θd, the torque limits and the friction from its file
   // (the derivation ran when the reader read the description, scenario_reader.hpp).
   void serial_form(Arm& arm, bool kinematic, bool dynamic, bool physical) {
-    for (auto [given, key] : {std::pair{kinematic, "arm.kinematic_parameters"},
-                              std::pair{dynamic, "arm.dynamic_parameters"},
-                              std::pair{physical, "arm.physical"}}) {
+    for (auto [given, key] :
+         {std::pair{kinematic, "arm.kinematic_parameters"},
+          std::pair{dynamic, "arm.dynamic_parameters"}, std::pair{physical, "arm.physical"}}) {
       if (given) {
         add(key, key,
             "not allowed with arm.model serial (θk and θd are derived from arm.description)");

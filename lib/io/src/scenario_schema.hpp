@@ -307,7 +307,11 @@ void describe(A& a, Arm& arm) {
             "and friction, when it gives any)",
             [&] { describe(a, arm.friction); });
   a.vector("torque_limits", arm.torque_limits, Dim::joints,
-           Spec{"T", "N m", "actuator torque limits", Check::positive, Presence::conditional,
+           Spec{"T",
+                "N m",
+                "actuator torque limits",
+                Check::positive,
+                Presence::conditional,
                 {},
                 "required, except for arm.model serial when the URDF gives every joint's "
                 "<limit effort>"});

@@ -68,9 +68,9 @@ std::optional<std::string> serial_not_positive_definite(const SerialDescription&
       const chain::SerialArm<2>::JointVector q(2.0 * std::numbers::pi * i / kInertiaGrid,
                                                2.0 * std::numbers::pi * j / kInertiaGrid);
       const Eigen::Matrix2d m = arm.inertia(arm.configure(q), th);
-      const double lowest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(
-                                m, Eigen::EigenvaluesOnly)
-                                .eigenvalues()[0];
+      const double lowest =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(m, Eigen::EigenvaluesOnly)
+              .eigenvalues()[0];
       if (first || lowest < smallest) {
         smallest = lowest;
         at = q;

@@ -17,8 +17,8 @@ inline constexpr std::size_t kSerialJoints = 2;
 
 struct SerialDerivation {
   ModelDimensions dimensions;
-  std::vector<double> kinematic_parameters;  // θk of the file
-  std::vector<double> dynamic_parameters;    // θd of the file
+  std::vector<double> kinematic_parameters;        // θk of the file
+  std::vector<double> dynamic_parameters;          // θd of the file
   std::vector<std::string> kinematic_definitions;  // "θk1 = elbow (m)"
   std::vector<std::string> dynamic_definitions;    // "θd2 = l_elbow·h2x (N m s²/rad)"
   std::shared_ptr<const chain::Chain> chain;

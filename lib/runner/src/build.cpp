@@ -138,8 +138,9 @@ control::KinematicDiscretization kinematic_discretization(const io::Scenario& s)
 chain::SerialArm<2> serial_arm(const io::Scenario& s) {
   const auto& d = s.arm.description;
   if (!d || !d->chain) {
-    throw io::ConfigError({"arm.description: a serial arm needs its description loaded (load the "
-                           "scenario with io::load_scenario or io::parse_scenario)"});
+    throw io::ConfigError(
+        {"arm.description: a serial arm needs its description loaded (load the "
+         "scenario with io::load_scenario or io::parse_scenario)"});
   }
   const Eigen::Vector3d gravity = d->gravity.size() == 3
                                       ? Eigen::Vector3d(d->gravity[0], d->gravity[1], d->gravity[2])
