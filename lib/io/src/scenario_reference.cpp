@@ -83,9 +83,10 @@ class ScenarioDocumenter {
   template <class T>
   void value(std::string_view key, T&, const Spec& spec) {
     row(key,
-        std::is_same_v<T, bool>  ? "bool"
-        : std::is_same_v<T, int> ? "integer"
-                                 : "number",
+        std::is_same_v<T, bool>          ? "bool"
+        : std::is_same_v<T, int>         ? "integer"
+        : std::is_same_v<T, std::string> ? "text"
+                                         : "number",
         spec);
   }
   template <class T>
@@ -97,6 +98,12 @@ class ScenarioDocumenter {
   void vector(std::string_view key, V&, Dim dim, const Spec& spec) {
     row(key, cat({"list of ", dim_symbol(dim), " numbers"}), spec);
   }
+  template <class V>
+  void vector(std::string_view key, V& v, Dim dim, const Spec& spec,
+              const std::vector<std::string>&) {
+    vector(key, v, dim, spec);
+  }
+  void resolve_lengths(Arm&) {}
   void vector(std::string_view key, Eigen::Vector2d&, const Spec& spec) {
     row(key, "list of 2 numbers", spec);
   }
@@ -260,8 +267,13 @@ std::string scenario_reference_markdown() {
   const ScenarioDocumenter documenter = walk();
   std::string models;
   for (const auto& c : schema::kArmModels) {
-    const ModelDimensions d = dimensions(c.value);
     if (!models.empty()) models += "; ";
+    if (c.value == ArmModel::serial) {
+      models += std::string(c.name) +
+                ": n = m = 2, r and p those of the chain (aic-sim --print-config writes them)";
+      continue;
+    }
+    const ModelDimensions d = dimensions(c.value);
     models += std::string(c.name) + ": n = " + std::to_string(d.joints) +
               ", m = " + std::to_string(d.task) + ", r = " + std::to_string(d.kinematic) +
               ", p = " + std::to_string(d.dynamic);
