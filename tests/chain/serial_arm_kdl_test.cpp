@@ -195,13 +195,14 @@ TEST(AgainstKdl, PaperArm) {
 }
 
 // A planar 2-joint chain with every inertial parameter nonzero (centres of mass off the links'
-// lines): per link the moment about the axis and two first moments, the elbow length with both.
+// lines): per link the moment about the axis and two first moments, the elbow length with both;
+// p = 8, the bound of a planar chain (serial_arm.hpp), with gravity in the plane.
 TEST(AgainstKdl, PlanarChainWithOffsetCentresOfMass) {
   auto c = chain::testing::paper_chain(chain::testing::paper_physical());
   c.joints[0].inertial.center_of_mass.x() = 0.02;
   c.joints[1].inertial.center_of_mass << -0.03, -0.05, 0.01;
   c.joints[1].inertial.inertia(0, 1) = c.joints[1].inertial.inertia(1, 0) = 0.001;
-  check_against_kdl<2>(c, kDown, 8, 6);
+  check_against_kdl<2>(c, kDown, chain::SerialArm<2>::kMaxDynamicParameters, 6);
   check_against_kdl<2>(c, {0.0, 0.0, -9.81}, 4, 4);
 }
 

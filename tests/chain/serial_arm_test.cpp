@@ -299,6 +299,20 @@ TEST(Errors, TooManyLengths) {
             "random4: 10 lengths of joints 2.. and the tip (θk), more than the model's bound of 9");
 }
 
+// A planar chain's θk holds at most 6 lengths (two offsets of three): 6 accepted, 7 refused.
+TEST(Errors, TooManyLengthsOfAPlanarChain) {
+  auto c = paper_chain(paper_physical());  // one length at the elbow, one at the tip
+  for (auto* offset : {&c.joints[1].offset, &c.tip}) {
+    offset->push_back({"x", 0.01, Eigen::Vector3d::UnitX()});
+    offset->push_back({"z", 0.01, Eigen::Vector3d::UnitZ()});
+  }
+  EXPECT_EQ(Arm2(c, kGravityDown).kinematic_parameter_count(), Arm2::kMaxKinematicParameters);
+  c.tip.push_back({"extra", 0.1, Eigen::Vector3d::UnitX()});
+  EXPECT_EQ(
+      error_of([&] { Arm2(c, kGravityDown); }),
+      c.source + ": 7 lengths of joints 2.. and the tip (θk), more than the model's bound of 6");
+}
+
 // θd and θk of another chain: only with this model's structure.
 TEST(Errors, ParametersOfAChainWithAnotherStructure) {
   const auto chain = paper_chain(paper_physical());

@@ -35,6 +35,13 @@ namespace aic::chain {
 // random direction): tests/chain/serial_arm_kdl_test.cpp states and checks it.
 inline constexpr int kMaxChainKinematicParameters = 9;
 inline constexpr int kMaxChainDynamicParameters = 25;
+// The bounds of a planar 2-joint chain: two offsets (joint 2, the tip) of at most three lengths
+// each; θd: M has four coefficients (M11's and M22's constants, the cos q2 and sin q2 terms of
+// M12, of which M11's are twice) and g four (cos and sin of q1 + q2 in g2, of q1 in g1 besides),
+// whatever the lengths, reached with every inertial parameter nonzero (serial_arm_kdl_test.cpp).
+// Smaller bounds make the closed loop's state, sized by them, smaller.
+inline constexpr int kMaxPlanarKinematicParameters = 6;
+inline constexpr int kMaxPlanarDynamicParameters = 8;
 
 template <int N>
 class SerialArm {
@@ -45,8 +52,10 @@ class SerialArm {
   static constexpr int kTask = N;
   static constexpr int kKinematicParameters = Eigen::Dynamic;
   static constexpr int kDynamicParameters = Eigen::Dynamic;
-  static constexpr int kMaxKinematicParameters = kMaxChainKinematicParameters;
-  static constexpr int kMaxDynamicParameters = kMaxChainDynamicParameters;
+  static constexpr int kMaxKinematicParameters =
+      N == 2 ? kMaxPlanarKinematicParameters : kMaxChainKinematicParameters;
+  static constexpr int kMaxDynamicParameters =
+      N == 2 ? kMaxPlanarDynamicParameters : kMaxChainDynamicParameters;
   static constexpr int kBasis = N == 2 ? 25 : 125;  // 5^N products of per-joint factors
 
   using JointVector = Eigen::Matrix<double, kJoints, 1>;
