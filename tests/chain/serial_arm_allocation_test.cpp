@@ -3,39 +3,9 @@
 // plant evaluate, and the inverse kinematics) must not add to the count.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "../core/allocation_counter.hpp"
 #include "aic/chain/serial_arm.hpp"
 #include "chains.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// None of them inlined: inlined into a test body, GCC 12 pairs the malloc and free inside them
-// with the new and delete of the same expression and reports a false -Wmismatched-new-delete.
-[[gnu::noinline]] void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace {
 
@@ -49,7 +19,7 @@ void expect_no_allocation(const chain::Chain& c, const Eigen::Vector3d& gravity)
   const auto thk = arm.kinematic_parameters(c);
   using V = typename Arm::JointVector;
   double sum = 0.0;
-  const long before = g_allocations.load();
+  const long before = aic_test::allocations();
   for (int s = 0; s < 1000; ++s) {
     const V q = V::Constant(0.001 * s + 0.2), qd = V::Constant(0.3 - 0.001 * s),
             qdd = V::Constant(-0.7);
@@ -65,7 +35,7 @@ void expect_no_allocation(const chain::Chain& c, const Eigen::Vector3d& gravity)
       sum += ik ? ik->sum() : 0.0;
     }
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(aic_test::allocations() - before, 0);
   EXPECT_TRUE(std::isfinite(sum));
 }
 

@@ -2,42 +2,12 @@
 // binary count calls, and a thousand closed-loop RK4 steps must not add to the count.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "aic/simulation/paper_tests.hpp"
 #include "aic/simulation/rk4.hpp"
 #include "aic/simulation/run.hpp"
 #include "aic/simulation/sampled_loop.hpp"
+#include "allocation_counter.hpp"
 #include "dynamic_sized.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// None of them inlined: inlined into a test body, GCC 12 pairs the malloc and free inside them
-// with the new and delete of the same expression and reports a false -Wmismatched-new-delete.
-[[gnu::noinline]] void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace {
 
@@ -56,7 +26,7 @@ void expect_steps_do_not_allocate(LoopRef& loop, const typename LoopRef::State& 
   State k1;
   typename L::Signals sig;
   auto f = [&loop](double t, const State& y, State& dy) { loop.derivative(t, y, dy); };
-  const long before = g_allocations.load();
+  const long before = aic_test::allocations();
   for (int k = 0; k < 1000; ++k) {
     if constexpr (L::kHooks.before_step) loop.before_step(k, k * 1e-4, s);
     loop.evaluate(k * 1e-4, s, k1, sig);
@@ -64,7 +34,7 @@ void expect_steps_do_not_allocate(LoopRef& loop, const typename LoopRef::State& 
     rk4.step_from(f, k * 1e-4, s, 1e-4, k1);
     if constexpr (L::kHooks.after_step) loop.after_step(s);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(aic_test::allocations() - before, 0);
   EXPECT_TRUE(s.allFinite());
 }
 
@@ -157,9 +127,9 @@ TEST(NoAllocation, DynamicSizedModelStepsDoNotAllocate) {
 
 TEST(NoAllocation, CounterSeesAnAllocation) {
   // The check above can fail: an allocation is counted.
-  const long before = g_allocations.load();
+  const long before = aic_test::allocations();
   auto* v = new std::vector<double>(100);
-  EXPECT_GE(g_allocations.load() - before, 2);
+  EXPECT_GE(aic_test::allocations() - before, 2);
   delete v;
 }
 

@@ -5,23 +5,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "message_text.hpp"
+
 namespace aic::chain {
 namespace {
 
-// The parts written one after another (numbers as an ostream writes them).
-template <class... Parts>
-std::string cat(const Parts&... parts) {
-  std::ostringstream s;
-  (s << ... << parts);
-  return s.str();
-}
-
-// A number as messages show it (the shortest of %g's six digits).
-std::string number_text(double value) {
-  std::ostringstream s;
-  s << value;
-  return s.str();
-}
+using detail::cat;
+using detail::number_text;
 
 Eigen::Matrix3d rot_x(double angle) {
   return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()).toRotationMatrix();
