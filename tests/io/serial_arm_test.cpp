@@ -152,6 +152,17 @@ TEST(SerialArm, AnUnreadableFileIsAnErrorAtItsKeyAndNoListIsJudged) {
       << problems[0];
 }
 
+// Without the file's lengths a list of any length is taken; a single number where a list belongs
+// is still refused, without the hint that repeats it over the (unknown) length.
+TEST(SerialArm, AScalarForAListIsRefusedWhenTheFileGaveNoLengths) {
+  const std::vector<std::string> problems =
+      problems_of(Text{}
+                      .replace(4, "    urdf: /nonexistent/arm.urdf")
+                      .insert_after(5, "  torque_limits: 150.0"));
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_EQ(problems[1], "s.yaml:6:18: arm.torque_limits: expected a list of numbers, got '150.0'");
+}
+
 TEST(SerialArm, AThreeJointChainIsRefusedWithTheReason) {
   const std::vector<std::string> problems =
       problems_of(Text{}.replace(4, "    urdf: " + kArms + "puma560_3dof.urdf"));

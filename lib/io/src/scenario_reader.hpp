@@ -374,7 +374,7 @@ class ScenarioReader {
                              : "expected a list of " + std::to_string(length) + " numbers, got ";
     if (!node->IsSequence()) {
       std::string hint;
-      if (is_plain_scalar(*node) && length > 1) {
+      if (is_plain_scalar(*node) && length > 1 && length != kAnyLength) {
         // One value where a vector is expected: show the list that repeats it.
         hint = ": for the same value on every axis write [";
         for (std::size_t i = 0; i < length; ++i) hint += (i ? ", " : "") + node->Scalar();
