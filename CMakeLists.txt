@@ -56,7 +56,17 @@ target_compile_options(aic_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual
   -Wdouble-promotion -Wformat=2 -Werror)
 
+# Instrumented builds (the three options above) compile at -O1 with line tables only (-g1), as
+# the sanitizers advise: reports still give FILE:LINE of every frame, and the build takes about
+# half of RelWithDebInfo's -O2 -g time for tests that run somewhat longer (measured in
+# docs/install.md, "The test command"). Set it empty to keep the build type's flags.
+set(AIC_INSTRUMENTED_FLAGS "-O1;-g1" CACHE STRING
+    "Compile flags added to the project's code in an instrumented build (sanitizers, fuzzers)")
+
 add_library(aic_sanitizers INTERFACE)
+if(AIC_SANITIZE OR AIC_SANITIZE_THREAD OR AIC_BUILD_FUZZERS)
+  target_compile_options(aic_sanitizers INTERFACE ${AIC_INSTRUMENTED_FLAGS})
+endif()
 if(AIC_SANITIZE)
   # GCC 12 reports false -Wmaybe-uninitialized inside libstdc++ (std::regex, std::function)
   # when instrumenting; keep it a warning there.

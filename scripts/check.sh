@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing (Debian 12, as root), builds, runs every test, then
-# builds again with AddressSanitizer and UndefinedBehaviorSanitizer and runs every test once more,
-# then builds with ThreadSanitizer and runs the tests that run threads, then builds the libFuzzer
-# targets with clang and runs each for a bounded time.
+# builds again with AddressSanitizer and UndefinedBehaviorSanitizer and runs every C++ test and
+# the golden comparisons once more, then builds with ThreadSanitizer and runs the tests that run
+# threads, then builds the libFuzzer targets with clang and runs each for a bounded time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,10 +15,14 @@ cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
 echo "== ASan + UBSan build and tests"
+# Every C++ test (GoogleTest: core, io, compare, e2e) and the golden comparisons run again
+# instrumented. Left out: the Python tests of scripts/ (matplotlib, tables, Slurm: what they
+# drive is aic-sim, aic-batch and aic-compare on the scenarios the e2e tests run), the packaging
+# tests (install, .deb) and the format check, none of which runs new C++ paths.
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAIC_SANITIZE=ON -DAIC_BUILD_BENCHMARKS=OFF
 cmake --build build-sanitize -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
+  ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -LE '^(scripts|slurm|install|format)$'
 
 echo "== ThreadSanitizer build and the tests that run threads"
 # Only what runs threads: aic-batch's thread pool (every AicBatch test runs it at -j > 1 or

@@ -1,12 +1,15 @@
 // An arm model whose numbers of parameters are known only at run time (r, p = Eigen::Dynamic with
 // a maximum) runs the same loops as a fixed-size one: Planar2R behind the dynamic-sized adaptor
 // of dynamic_sized.hpp gives the paper's Test 1 and Test 2, continuous and sampled with sensors,
-// bit for bit as Planar2R itself.
+// bit for bit as Planar2R itself. Each run lasts one period of its path: 2π s of Test 1's
+// Lissajous curve (ω = 3 and 2 rad/s, eq. 39), 8 s of Test 2's circle (ω = π/4 rad/s, eq. 41):
+// the approach, the first contact and a whole revolution on the ring.
 #include "dynamic_sized.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -115,6 +118,9 @@ Run<std::remove_const_t<LoopRef>> run(LoopRef& loop, const typename LoopRef::Sta
   return out;
 }
 
+constexpr double kTest1Period = 2.0 * std::numbers::pi;  // s
+constexpr double kTest2Period = 8.0;                     // s
+
 struct PaperTest {
   FixedLoop loop;
   Fixed::JointVector q0;
@@ -126,8 +132,7 @@ struct PaperTest {
 PaperTest paper_test(int which) {
   namespace paper = simulation::paper;
   if (which == 1)
-    return {paper::test1(), paper::test1_initial_joints(), paper::kTest1Duration,
-            paper::kTest1TimeStep};
+    return {paper::test1(), paper::test1_initial_joints(), kTest1Period, paper::kTest1TimeStep};
   if (which == 3) {
     auto c = paper::test2_controller();
     c.robust.dynamic.project = c.robust.kinematic.project = true;
@@ -139,10 +144,9 @@ PaperTest paper_test(int which) {
     c.robust.kinematic.leakage = 0.1;
     c.robust.dead_zone = 1e-3;
     return {FixedLoop(paper::plant(), c, paper::test2_ring(), paper::test2_path()),
-            paper::test2_initial_joints(), paper::kTest2Duration, paper::kTest2TimeStep};
+            paper::test2_initial_joints(), kTest2Period, paper::kTest2TimeStep};
   }
-  return {paper::test2(), paper::test2_initial_joints(), paper::kTest2Duration,
-          paper::kTest2TimeStep};
+  return {paper::test2(), paper::test2_initial_joints(), kTest2Period, paper::kTest2TimeStep};
 }
 
 class DynamicSized : public ::testing::TestWithParam<int> {};
