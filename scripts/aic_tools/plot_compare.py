@@ -40,25 +40,39 @@ def load(paths, labels=None):
         traces.append(trace)
     first = traces[0]
     for trace in traces[1:]:
-        a, b = _arm(first), _arm(trace)
-        if a != b:
+        if _arm(first) != _arm(trace):
             raise TraceError(f"compare: {trace.path} is of another arm than {first.path} "
-                             f"({_describe(b)} against {_describe(a)}): overlay traces of one "
-                             f"arm")
+                             f"({_describe(trace)} against {_describe(first)}): overlay traces "
+                             f"of one arm")
     return traces, list(labels) if labels is not None else default_labels(paths)
 
 
 def _arm(trace):
-    """(model name, n, m, r, p) of a trace."""
+    """What the figures overlay must share: n, m, r, p and the units of the estimates. The
+    model's name may differ (the paper's arm as planar2r and as a serial chain from its URDF
+    give the same θk and θd, in the same units)."""
     def width(name):
         return (trace.data[name].reshape(trace.data[name].shape[0], -1).shape[1]
                 if name in trace.data else None)
-    return (trace.setting("arm.model", "planar2r"), width("joint/position"),
-            width("task/position"), width("estimate/kinematic"), width("estimate/dynamic"))
+    return (width("joint/position"), width("task/position"), width("estimate/kinematic"),
+            width("estimate/dynamic"), _units(trace, "estimate/kinematic"),
+            _units(trace, "estimate/dynamic"))
 
 
-def _describe(arm):
-    return f"arm.model {arm[0]}, n = {arm[1]}, m = {arm[2]}, r = {arm[3]}, p = {arm[4]}"
+def _units(trace, name):
+    """The units of each column of a dataset, written out (`N m ×2` and `N m (4-5)` alike)."""
+    if name not in trace.data:
+        return None
+    count = _columns(trace.data[name]).shape[1]
+    return tuple(unit.replace("^2", "²") for unit in
+                 component_units(trace.units.get(name, ""), count))
+
+
+def _describe(trace):
+    arm = _arm(trace)
+    text = (f"arm.model {trace.setting('arm.model', 'planar2r')}, n = {arm[0]}, m = {arm[1]}, "
+            f"r = {arm[2]}, p = {arm[3]}")
+    return text if arm[4] is None and arm[5] is None else f"{text}, units {arm[4]} and {arm[5]}"
 
 
 def _colors(count):

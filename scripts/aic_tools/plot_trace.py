@@ -149,13 +149,19 @@ def _is_dimension_scale(dataset):
 
 
 def component_units(units, count):
-    """Splits a units string such as 'N m s^2/rad (1-3), N m (4-5)' per component."""
+    """Splits a units string per component: by ranges, 'N m s^2/rad (1-3), N m (4-5)' (the closed
+    forms' traces), or by counts, 'N m s²/rad ×3, N m ×2' (a serial arm's)."""
     parts = re.findall(r"\s*([^,()]+?)\s*\((\d+)-(\d+)\)", units or "")
     result = [units] * count
     if parts:
         for unit, first, last in parts:
             for i in range(int(first) - 1, min(int(last), count)):
                 result[i] = unit
+        return result
+    counted = re.findall(r"\s*([^,×]+?)\s*×\s*(\d+)", units or "")
+    if counted:
+        result = [unit for unit, times in counted for _ in range(int(times))][:count]
+        result += [units] * (count - len(result))
     return result
 
 

@@ -11,6 +11,7 @@ FIGURES = ("errors", "path", "kinematic_estimates", "dynamic_estimates", "contac
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 WALL = os.path.join(common.SOURCE_DIR, "configs", "examples", "wall_setpoint.yaml")
 HORIZONTAL = os.path.join(common.SOURCE_DIR, "configs", "examples", "horizontal_arm_ring.yaml")
+SERIAL_TEST2 = os.path.join(common.SOURCE_DIR, "configs", "serial", "test2_paper_arm_urdf.yaml")
 
 
 def png_size(path):
@@ -100,6 +101,7 @@ class CompareFigures(unittest.TestCase):
         if done.returncode != 0:
             raise RuntimeError(done.stderr)
         cls.horizontal = simulate(cls.folder, HORIZONTAL, "horizontal.h5", 0.1)
+        cls.serial = simulate(cls.folder, SERIAL_TEST2, "serial.h5", 0.3)
 
     def figures(self, paths, labels=None):
         from aic_tools import plot_compare
@@ -155,6 +157,19 @@ class CompareFigures(unittest.TestCase):
                       self.legend(drawn["dynamic_estimates"].axes[0]))
         self.assertEqual(len(drawn["kinematic_estimates"].axes), 2)
         self.assertIn("$\\pm T_1$ = 150.0", self.legend(drawn["torques"].axes[0]))
+
+    def test_the_paper_arm_as_a_serial_chain_overlays_its_closed_form(self):
+        # Another arm.model, the same n, m, r, p and units of θk and θd (the serial trace
+        # writes its units by counts, 'N m s²/rad ×3, N m ×2').
+        drawn = self.figures([self.paper, self.serial], ["planar2r", "serial"])
+        estimates = drawn["dynamic_estimates"].axes
+        self.assertEqual(len(estimates), 5)
+        for ax in estimates:
+            self.assertEqual([line.get_label() for line in ax.get_lines()
+                              if line.get_label() in ("planar2r", "serial")],
+                             ["planar2r", "serial"])
+        self.assertIn("N m", estimates[4].get_ylabel())
+        self.assertNotIn("×", estimates[4].get_ylabel())
 
     def test_default_labels_are_the_file_names(self):
         drawn = self.figures([self.paper, self.soft])
