@@ -1,6 +1,7 @@
 add_executable(core_tests
   model_test.cpp
   environment_path_test.cpp
+  environment_path_3d_test.cpp
   rk4_test.cpp
   filter_test.cpp
   closed_loop_test.cpp
@@ -20,7 +21,10 @@ gtest_discover_tests(core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 # sanitizers, which replace them too.
 if(NOT AIC_SANITIZE)
   add_executable(core_allocation_tests no_allocation_test.cpp)
-  target_link_libraries(core_allocation_tests PRIVATE aic::core GTest::gtest_main aic_warnings)
+  target_link_libraries(core_allocation_tests PRIVATE aic::core aic::chain GTest::gtest_main
+    aic_warnings)
+  target_compile_definitions(core_allocation_tests PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(core_allocation_tests PRIVATE -Wno-restrict)
   gtest_discover_tests(core_allocation_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 endif()
 
@@ -32,3 +36,11 @@ target_link_libraries(core_paper_parameters_tests PRIVATE aic::runner aic::core 
 target_include_directories(core_paper_parameters_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench/core)
 target_compile_definitions(core_paper_parameters_tests PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(core_paper_parameters_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+
+# The closed loop in space on the PUMA 560's first three joints (aic::chain reads its URDF).
+add_executable(core_spatial_tests closed_loop_3d_test.cpp)
+target_link_libraries(core_spatial_tests PRIVATE aic::core aic::chain GTest::gtest_main aic_warnings
+  aic_sanitizers)
+target_compile_definitions(core_spatial_tests PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(core_spatial_tests PRIVATE -Wno-restrict)
+gtest_discover_tests(core_spatial_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)

@@ -4,11 +4,8 @@
 // dV/dt equals −ξ̃ᵀ∇U_P(ξ̃) − ζ̂ᵀ(K_D − M_d)ζ̂ (eq. 32).
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
-#include <vector>
-
 #include "aic/simulation/paper_tests.hpp"
-#include "aic/simulation/rk4.hpp"
+#include "lyapunov_check.hpp"
 
 namespace {
 
@@ -31,66 +28,12 @@ Loop ideal_loop(control::Potential potential) {
   return {plant, c, environment::FreeSpace{}, simulation::paper::test1_path()};
 }
 
-struct Trajectory {
-  std::vector<double> v, claimed;
-  double min_loop_eigenvalue = 1e300;
-  double final_impedance_error = 0.0;
-  Arm::DynamicParameters min_dynamic_estimate = Arm::DynamicParameters::Constant(1e300);
-  Arm::DynamicParameters max_dynamic_estimate = Arm::DynamicParameters::Constant(-1e300);
-};
+using Trajectory = test_support::Trajectory<Loop>;
+using test_support::check_rate;
 
 Trajectory run(const Loop& loop, double duration, double h) {
-  Trajectory out;
-  Loop::State s =
-      loop.initial_state(simulation::paper::test1_initial_joints(), Arm::JointVector::Zero());
-  simulation::Rk4<Loop::State> rk4;
-  Loop::State ds;
-  Loop::Signals sig;
-  auto f = [&loop](double t, const Loop::State& y, Loop::State& dy) { loop.derivative(t, y, dy); };
-  const int steps = static_cast<int>(std::lround(duration / h));
-  for (int k = 0; k <= steps; ++k) {
-    const double t = k * h;
-    loop.evaluate(t, s, ds, sig);
-    out.v.push_back(loop.lyapunov(s, sig));
-    out.claimed.push_back(loop.lyapunov_rate_claimed(s, sig));
-    const auto cfg = Arm{}.configure(sig.q);
-    const Arm::JointMatrix m =
-        Arm{}.inertia(cfg, loop.plant().dynamic_parameters) - sig.law.acceleration_gain;
-    out.min_loop_eigenvalue =
-        std::min(out.min_loop_eigenvalue,
-                 Eigen::SelfAdjointEigenSolver<Arm::JointMatrix>(m).eigenvalues().minCoeff());
-    if (k < steps) {
-      rk4.step_from(f, t, s, h, ds);
-      loop.after_step(s);  // the projection's clamp; nothing with the robust options off
-    }
-    const Arm::DynamicParameters th =
-        s.segment<5>(Loop::kController + Loop::ControllerLayout::kDynamicEstimate);
-    out.min_dynamic_estimate = out.min_dynamic_estimate.cwiseMin(th);
-    out.max_dynamic_estimate = out.max_dynamic_estimate.cwiseMax(th);
-  }
-  out.final_impedance_error = sig.law.impedance_error.norm();
-  return out;
-}
-
-// V along a trajectory against eq. (32): the largest one-step rise of V, the largest gap between
-// a central difference of V and the claimed rate (and that rate's largest magnitude), and the
-// trapezoid integral of the claimed rate over the run.
-struct RateCheck {
-  double worst_increase = 0.0, worst_rate_error = 0.0, rate_scale = 0.0, integral = 0.0;
-};
-
-RateCheck check_rate(const Trajectory& tr, double h) {
-  RateCheck c;
-  for (std::size_t k = 0; k + 1 < tr.v.size(); ++k) {
-    c.worst_increase = std::max(c.worst_increase, tr.v[k + 1] - tr.v[k]);
-    c.integral += 0.5 * h * (tr.claimed[k] + tr.claimed[k + 1]);
-  }
-  for (std::size_t k = 1; k + 1 < tr.v.size(); ++k) {
-    const double numeric = (tr.v[k + 1] - tr.v[k - 1]) / (2 * h);
-    c.worst_rate_error = std::max(c.worst_rate_error, std::fabs(numeric - tr.claimed[k]));
-    c.rate_scale = std::max(c.rate_scale, std::fabs(tr.claimed[k]));
-  }
-  return c;
+  return test_support::run_recording_lyapunov(loop, simulation::paper::test1_initial_joints(),
+                                              duration, h);
 }
 
 class IdealCaseLyapunov : public ::testing::TestWithParam<control::Potential> {};

@@ -2,6 +2,8 @@
 // binary count calls, and a thousand closed-loop RK4 steps must not add to the count.
 #include <gtest/gtest.h>
 
+#include "aic/chain/serial_arm.hpp"
+#include "aic/chain/urdf.hpp"
 #include "aic/simulation/paper_tests.hpp"
 #include "aic/simulation/rk4.hpp"
 #include "aic/simulation/run.hpp"
@@ -123,6 +125,49 @@ TEST(NoAllocation, DynamicSizedModelStepsDoNotAllocate) {
   simulation::SampledLoop<test_models::DynamicSized2R> sampled(plain, 1e-4, 10, 1,
                                                                test_models::dynamic_sized(sensors));
   expect_steps_do_not_allocate(sampled, sampled.initial_state(q0, {0, 0}));
+}
+
+// The closed loop in space: the PUMA 560's first three joints (SerialArm<3>) pressing on a plane
+// while following a minimum-jerk line, continuous and sampled with a noisy three-axis force
+// sensor.
+TEST(NoAllocation, SpatialArmOnAPlaneStepsDoNotAllocate) {
+  using Arm = chain::SerialArm<3>;
+  const auto c = chain::read_urdf(AIC_SOURCE_DIR "/configs/arms/puma560_3dof.urdf");
+  const Arm arm(c, Eigen::Vector3d(0.0, 0.0, -9.81));
+  model::Plant<Arm> plant{arm};
+  plant.kinematic_parameters = arm.kinematic_parameters(c);
+  plant.dynamic_parameters = arm.dynamic_parameters(c);
+  plant.friction.enabled = true;
+  plant.friction.viscous << 5.8, 9.5, 4.0;
+  plant.friction.coulomb_positive << 26.0, 10.6, 6.4;
+  plant.friction.coulomb_negative = plant.friction.coulomb_positive;
+  plant.torque_limits.setConstant(300.0);
+  control::ControllerParameters<Arm> p{arm};
+  p.proportional_gain.setConstant(15000.0);
+  p.derivative_gain.setConstant(2000.0);
+  p.impedance_inertia.setConstant(2.0);
+  p.impedance_damping.setConstant(50.0);
+  p.impedance_stiffness.setConstant(150.0);
+  p.kinematic_filter_weight.setConstant(50.0);
+  p.kinematic_filter_cutoff = 10.0;
+  p.initial_kinematic_estimate = plant.kinematic_parameters * 1.1;
+  p.initial_dynamic_estimate = plant.dynamic_parameters * 0.8;
+  p.kinematic_adaptation_gain.setConstant(1.0);
+  p.dynamic_adaptation_gain.setConstant(0.5);
+  const Arm::JointVector q0{0.4, -0.5, 0.8};
+  const Eigen::Vector3d x0 = arm.forward_kinematics(arm.configure(q0), plant.kinematic_parameters);
+  const environment::Plane table{x0, Eigen::Vector3d{0.0, 0.0, -1.0}, 5000.0, 20.0,
+                                 environment::ContactLaw::kUnilateral};
+  const path::Line3 line{x0 - Eigen::Vector3d{0.0, 0.0, 0.02},
+                         x0 + Eigen::Vector3d{0.1, 0.05, -0.02}, 0.05};
+  const simulation::ClosedLoop<Arm> loop(plant, p, table, line);
+  expect_steps_do_not_allocate(loop, loop.initial_state(q0, Arm::JointVector::Zero()));
+  simulation::SensorParameters<Arm> sensors;
+  sensors.encoder_counts = 1 << 20;
+  sensors.force_noise << 0.05, 0.05, 0.1;
+  sensors.force_resolution = 0.0625;
+  simulation::SampledLoop<Arm> sampled(loop, 1e-4, 10, 1, sensors);
+  expect_steps_do_not_allocate(sampled, sampled.initial_state(q0, Arm::JointVector::Zero()));
 }
 
 TEST(NoAllocation, CounterSeesAnAllocation) {

@@ -1,19 +1,27 @@
 #pragma once
-// Desired task-space paths x_d(t) with analytic first and second derivatives.
+// Desired task-space paths x_d(t) with analytic first and second derivatives, in the plane
+// (M = 2: the paper's tests) and in space (M = 3).
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <variant>
 
 namespace aic::path {
 
-using Vector2 = Eigen::Vector2d;
+template <int M>
+using Vector = Eigen::Matrix<double, M, 1>;
+using Vector2 = Vector<2>;
+using Vector3 = Vector<3>;
 
-struct PathSample {
-  Vector2 position;      // x_d (m)
-  Vector2 velocity;      // ẋ_d (m/s)
-  Vector2 acceleration;  // ẍ_d (m/s²)
+template <int M>
+struct BasicPathSample {
+  Vector<M> position;      // x_d (m)
+  Vector<M> velocity;      // ẋ_d (m/s)
+  Vector<M> acceleration;  // ẍ_d (m/s²)
 };
+using PathSample = BasicPathSample<2>;
+using PathSample3 = BasicPathSample<3>;
 
 // Lissajous curve of Test 1, eq. (39): x_d = x_o + ρ [sin ω_a t, sin ω_b t].
 struct Lissajous {
@@ -52,16 +60,108 @@ struct Circle {
   bool operator==(const Circle&) const = default;
 };
 
-// A constant set point (regulation).
-struct SetPoint {
-  Vector2 position = Vector2::Zero();
-  PathSample sample(double /*t*/) const { return {position, Vector2::Zero(), Vector2::Zero()}; }
-  bool operator==(const SetPoint&) const = default;
+// A constant set point (regulation), in any dimension.
+template <int M>
+struct BasicSetPoint {
+  Vector<M> position = Vector<M>::Zero();
+  BasicPathSample<M> sample(double /*t*/) const {
+    return {position, Vector<M>::Zero(), Vector<M>::Zero()};
+  }
+  bool operator==(const BasicSetPoint&) const = default;
+};
+using SetPoint = BasicSetPoint<2>;
+using SetPoint3 = BasicSetPoint<3>;
+
+// A Lissajous curve in space with per-axis amplitude, frequency and phase:
+//   x_d,i = x_o,i + a_i sin(ω_i t + ψ_i).
+// With ψ = 0 and equal amplitudes it is eq. (39) with a third axis.
+struct Lissajous3 {
+  Vector3 center = Vector3::Zero();       // x_o (m)
+  Vector3 amplitudes = Vector3::Zero();   // a_i (m)
+  Vector3 frequencies = Vector3::Zero();  // ω_i (rad/s)
+  Vector3 phases = Vector3::Zero();       // ψ_i (rad)
+
+  PathSample3 sample(double t) const {
+    PathSample3 out;
+    for (int i = 0; i < 3; ++i) {
+      const double w = frequencies[i], a = amplitudes[i];
+      const double angle = w * t + phases[i];
+      const double s = std::sin(angle), c = std::cos(angle);
+      out.position[i] = center[i] + a * s;
+      out.velocity[i] = a * (w * c);
+      out.acceleration[i] = -a * (w * w * s);
+    }
+    return out;
+  }
+  bool operator==(const Lissajous3&) const = default;
 };
 
-using DesiredPath = std::variant<Lissajous, Circle, SetPoint>;
+// A circle in any plane of space: x_d = x_o + ρ (u cos(φ_0 − ωt) + v sin(φ_0 − ωt)), with u, v
+// orthonormal axes of its plane. With u = e_1, v = e_2 it is the planar Circle (eq. 41): the
+// angle runs from u towards v for ω < 0 and back (clockwise about u × v) for ω > 0, and φ_0 is
+// the angle of x_d(0) − x_o from u towards v. The plane is given by two axes, not a normal: a
+// normal alone leaves where φ_0 = 0 lies and which way "clockwise" turns to a convention.
+struct Circle3 {
+  Vector3 center = Vector3::Zero();   // x_o (m)
+  Vector3 axis_u = Vector3::UnitX();  // u: unit, the direction of φ = 0
+  Vector3 axis_v = Vector3::UnitY();  // v: unit, orthogonal to u, the direction of φ = π/2
+  double radius = 0.0;                // ρ (m)
+  double angular_velocity = 0.0;      // ω (rad/s)
+  double start_angle = 0.0;           // φ_0 (rad)
 
-inline PathSample sample(const DesiredPath& path, double t) {
+  PathSample3 sample(double t) const {
+    const double w = angular_velocity;
+    const double angle = start_angle - w * t;
+    const double s = std::sin(angle), c = std::cos(angle);
+    // d/dt (c, s) = ω (s, −c); d²/dt² (c, s) = −ω² (c, s).
+    return {center + radius * (c * axis_u + s * axis_v), radius * w * (s * axis_u - c * axis_v),
+            -radius * w * w * (c * axis_u + s * axis_v)};
+  }
+  bool operator==(const Circle3&) const = default;
+};
+
+// A straight line from `start` to `end` with the minimum-jerk (quintic) time law over
+// `duration`, then holding at `end`: x_d = start + (end − start) σ(τ), τ = t/T clamped to [0, 1],
+// σ = 10τ³ − 15τ⁴ + 6τ⁵ (σ', σ'' vanish at both ends, so velocity and acceleration are
+// continuous at t = 0 and t = T). Before t = 0 it holds at `start`.
+template <int M>
+struct BasicLine {
+  Vector<M> start = Vector<M>::Zero();  // m
+  Vector<M> end = Vector<M>::Zero();    // m
+  double duration = 1.0;                // T (s), > 0
+
+  BasicPathSample<M> sample(double t) const {
+    const Vector<M> d = end - start;
+    if (!(t > 0.0)) return {start, Vector<M>::Zero(), Vector<M>::Zero()};
+    if (t >= duration) return {end, Vector<M>::Zero(), Vector<M>::Zero()};
+    const double tau = t / duration;
+    const double t2 = tau * tau, t3 = t2 * tau;
+    const double sigma = t3 * (10.0 + tau * (-15.0 + 6.0 * tau));
+    const double sigma_d = 30.0 * t2 * (1.0 + tau * (-2.0 + tau)) / duration;
+    const double sigma_dd = 60.0 * tau * (1.0 + tau * (-3.0 + 2.0 * tau)) / (duration * duration);
+    return {start + sigma * d, sigma_d * d, sigma_dd * d};
+  }
+  bool operator==(const BasicLine&) const = default;
+};
+using Line3 = BasicLine<3>;
+
+template <int M>
+struct PathsOf;
+template <>
+struct PathsOf<2> {
+  using type = std::variant<Lissajous, Circle, SetPoint>;
+};
+template <>
+struct PathsOf<3> {
+  using type = std::variant<Lissajous3, Circle3, Line3, SetPoint3>;
+};
+template <int M>
+using BasicDesiredPath = typename PathsOf<M>::type;
+using DesiredPath = BasicDesiredPath<2>;
+using DesiredPath3 = BasicDesiredPath<3>;
+
+template <class... Paths>
+auto sample(const std::variant<Paths...>& path, double t) {
   return std::visit([t](const auto& p) { return p.sample(t); }, path);
 }
 

@@ -41,7 +41,6 @@ class ClosedLoop {
   static constexpr int m = Arm::kTask;
   static constexpr int r = Arm::kKinematicParameters;
   static constexpr int p = Arm::kDynamicParameters;
-  static_assert(m == 2, "the environments and paths are planar: the task space is (x1, x2)");
 
   using Controller = control::AdaptiveImpedanceController<Arm>;
   using ControllerLayout = typename Controller::Layout;
@@ -65,8 +64,8 @@ class ClosedLoop {
     JointVector acceleration_used;  // α (filtered source) or q̈ (exact source)
     JointVector acceleration;       // the plant's q̈
     TaskVector x, xd;               // true task position and velocity
-    path::PathSample desired;
-    environment::ContactForce contact;
+    path::BasicPathSample<Arm::kTask> desired;
+    environment::BasicContactForce<Arm::kTask> contact;
     JointVector torque_command;  // τ of eq. (16)
     JointVector torque;          // τ applied to the plant
     bool saturated = false;
@@ -81,7 +80,8 @@ class ClosedLoop {
   // std::invalid_argument when their parameter counts differ (a model whose r or p is known only
   // at run time) or a vector's length is not its arm's count.
   ClosedLoop(model::Plant<Arm> plant, control::ControllerParameters<Arm> controller,
-             environment::Environment environment, path::DesiredPath desired_path)
+             environment::BasicEnvironment<Arm::kTask> environment,
+             path::BasicDesiredPath<Arm::kTask> desired_path)
       : physical_(checked(std::move(plant), controller), std::move(environment)),
         controller_(controller),
         path_(std::move(desired_path)) {}
@@ -92,11 +92,13 @@ class ClosedLoop {
   const Arm& arm() const { return controller_.arm(); }
   const PhysicalPlant<Arm>& physical_plant() const { return physical_; }
   const Controller& controller() const { return controller_; }
-  const environment::Environment& environment() const { return physical_.environment(); }
-  const path::DesiredPath& desired_path() const { return path_; }
+  const environment::BasicEnvironment<Arm::kTask>& environment() const {
+    return physical_.environment();
+  }
+  const path::BasicDesiredPath<Arm::kTask>& desired_path() const { return path_; }
 
   // The reference part: the desired path at time t, as the controller takes it.
-  static typename Controller::Reference reference(const path::PathSample& d) {
+  static typename Controller::Reference reference(const path::BasicPathSample<Arm::kTask>& d) {
     return {d.position, d.velocity, d.acceleration};
   }
 
@@ -112,7 +114,7 @@ class ClosedLoop {
   }
 
   // The desired path at time t: the part of an evaluation that depends on t alone.
-  path::PathSample desired(double t) const { return path::sample(path_, t); }
+  path::BasicPathSample<Arm::kTask> desired(double t) const { return path::sample(path_, t); }
 
   // ds = f(t, s); fills `sig` with the instant's signals.
   void evaluate(double t, const State& s, State& ds, Signals& sig) const {
@@ -122,8 +124,8 @@ class ClosedLoop {
   // The same with the desired path at t given (`desired(t)`): the run loop samples it once for
   // the two RK4 stages at t + h/2. The hot path of a run: flattened, so that every part it
   // composes is inlined into it whatever else calls them.
-  AIC_FLATTEN void evaluate(double t, const path::PathSample& desired, const State& s, State& ds,
-                            Signals& sig) const {
+  AIC_FLATTEN void evaluate(double t, const path::BasicPathSample<Arm::kTask>& desired,
+                            const State& s, State& ds, Signals& sig) const {
     sig.time = t;
     sig.q = s.template segment<n>(kJointPosition);
     sig.qd = s.template segment<n>(kJointVelocity);
@@ -169,8 +171,8 @@ class ClosedLoop {
     evaluate(t, desired(t), s, ds, sig);
   }
   // The same, returning det Ĵ at (t, s): the run loop watches its sign over the RK4 stages.
-  AIC_FLATTEN double derivative(double t, const path::PathSample& desired, const State& s,
-                                State& ds) const {
+  AIC_FLATTEN double derivative(double t, const path::BasicPathSample<Arm::kTask>& desired,
+                                const State& s, State& ds) const {
     Signals sig;
     evaluate(t, desired, s, ds, sig);
     return sig.law.estimated_jacobian.determinant();
@@ -275,7 +277,7 @@ class ClosedLoop {
 
   PhysicalPlant<Arm> physical_;
   Controller controller_;
-  path::DesiredPath path_;
+  path::BasicDesiredPath<Arm::kTask> path_;
 };
 
 }  // namespace aic::simulation

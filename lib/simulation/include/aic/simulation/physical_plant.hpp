@@ -19,18 +19,18 @@ class PhysicalPlant {
   using TaskVector = typename Arm::TaskVector;
   using JointMatrix = typename Arm::JointMatrix;
 
-  PhysicalPlant(model::Plant<Arm> plant, environment::Environment environment)
+  PhysicalPlant(model::Plant<Arm> plant, environment::BasicEnvironment<Arm::kTask> environment)
       : plant_(std::move(plant)), environment_(std::move(environment)) {}
 
   const model::Plant<Arm>& plant() const { return plant_; }
   // The plant's arm model (the Plant's copy).
   const Arm& arm() const { return plant_.arm; }
-  const environment::Environment& environment() const { return environment_; }
+  const environment::BasicEnvironment<Arm::kTask>& environment() const { return environment_; }
 
   // The plant's outputs at (q, q̇): configuration, J(q; θk), x, ẋ and the contact force f_e.
   void observe(const JointVector& q, const JointVector& qd, typename Arm::Configuration& k,
                typename Arm::Jacobian& jac, TaskVector& x, TaskVector& xd,
-               environment::ContactForce& contact) const {
+               environment::BasicContactForce<Arm::kTask>& contact) const {
     k = plant_.arm.configure(q);
     jac = plant_.arm.jacobian(k, plant_.kinematic_parameters);
     x = plant_.arm.forward_kinematics(k, plant_.kinematic_parameters);
@@ -45,7 +45,7 @@ class PhysicalPlant {
   // Eq. (7) with friction, M q̈ = τ − C q̇ − g − f_r − Jᵀ f_e: the torque C q̇ + g + f_r + Jᵀ f_e.
   JointVector passive_torque(const typename Arm::Configuration& k, const JointVector& qd,
                              const typename Arm::Jacobian& jac,
-                             const environment::ContactForce& contact) const {
+                             const environment::BasicContactForce<Arm::kTask>& contact) const {
     const auto& th_d = plant_.dynamic_parameters;
     return plant_.arm.coriolis_times_velocity(k, qd, th_d) + plant_.arm.gravity(k, th_d) +
            plant_.friction.torque(qd) + jac.transpose() * contact.force;
@@ -86,7 +86,7 @@ class PhysicalPlant {
 
  private:
   model::Plant<Arm> plant_;
-  environment::Environment environment_;
+  environment::BasicEnvironment<Arm::kTask> environment_;
 };
 
 }  // namespace aic::simulation

@@ -167,7 +167,7 @@ class StageDerivative {
   }
 
  private:
-  const path::PathSample& desired(double t) {
+  const path::BasicPathSample<Loop::ArmModel::kTask>& desired(double t) {
     if (!(t == time_)) {
       desired_ = loop_.desired(t);
       time_ = t;
@@ -192,7 +192,7 @@ class StageDerivative {
   std::int64_t passages_ = 0;
   Passage first_passage_{};
   double time_ = std::numeric_limits<double>::quiet_NaN();
-  path::PathSample desired_;
+  path::BasicPathSample<Loop::ArmModel::kTask> desired_;
 };
 
 // The status message of a continuous run whose det Ĵ changed sign between two evaluations,

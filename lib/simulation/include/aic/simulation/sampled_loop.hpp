@@ -98,7 +98,7 @@ class SampledLoop {
     d.measured =
         d.sensors.sample(parts_.physical_plant().arm(), here.q, here.qd, here.contact.force);
     const typename Controller::Measurement& y = d.measured;
-    const path::PathSample desired = path::sample(parts_.desired_path(), t);
+    const path::BasicPathSample<Arm::kTask> desired = path::sample(parts_.desired_path(), t);
 
     // Update.
     const typename Controller::StateBlock current = block;
@@ -168,7 +168,7 @@ class SampledLoop {
     typename Arm::Configuration k;
     typename Arm::Jacobian jac;
     typename Arm::TaskVector x, xd;
-    environment::ContactForce contact;
+    environment::BasicContactForce<Arm::kTask> contact;
   };
   Reading read(const State& s) const {
     Reading reading;
