@@ -29,7 +29,7 @@ SerialDerivation derive_serial(const SerialDescription& d) {
     throw std::invalid_argument(
         d.urdf + ": the chain has " + std::to_string(joints) +
         " moving joints; a scenario runs a planar chain of 2 (a chain of n joints has a task of "
-        "n coordinates, and aic's contact surfaces and paths are planar)");
+        "n coordinates, and a scenario's environment and path keys are planar)");
   }
   const chain::SerialArm<2> arm(*chain, gravity_of(d));
   SerialDerivation out;

@@ -11,8 +11,9 @@
 
 namespace aic::io::detail {
 
-// The longest chain a scenario runs: the environments and paths are planar (m = 2), and a chain
-// of n joints has a task of n coordinates.
+// The longest chain a scenario runs: a scenario's environment and path keys are planar (m = 2;
+// the closed loop itself also runs spatial ones, docs/arms.md), and a chain of n joints has a
+// task of n coordinates.
 inline constexpr std::size_t kSerialJoints = 2;
 
 struct SerialDerivation {
