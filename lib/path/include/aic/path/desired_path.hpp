@@ -3,7 +3,6 @@
 // (M = 2: the paper's tests) and in space (M = 3).
 
 #include <Eigen/Core>
-#include <algorithm>
 #include <cmath>
 #include <variant>
 
