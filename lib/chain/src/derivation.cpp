@@ -627,6 +627,11 @@ Derivation derive(const Chain& chain, const Eigen::Vector3d& gravity, int joints
 
 namespace {
 
+std::uint8_t narrow(int v) {
+  if (v < 0 || v > 255) throw std::logic_error("aic::chain: an operation's index out of range");
+  return static_cast<std::uint8_t>(v);
+}
+
 // Operations per cell, merged when they have the same slot, parameter and factors.
 class ProgramBuilder {
  public:
@@ -635,19 +640,25 @@ class ProgramBuilder {
     if (a > b) std::swap(a, b);
     cells_[static_cast<std::size_t>(cell)][{slot, parameter, a, b}] += c;
   }
-  std::vector<Operation> finish() const {
-    std::vector<Operation> flat;
-    for (std::size_t round = 0;; ++round) {
-      bool any = false;
-      for (std::size_t c = 0; c < cells_.size(); ++c) {
-        if (round >= cells_[c].size()) continue;
-        any = true;
-        const auto& [key, coefficient] = *std::next(cells_[c].begin(), static_cast<long>(round));
-        if (coefficient != 0.0)
-          flat.push_back({static_cast<int>(c), key[0], key[1], key[2], key[3], coefficient});
+  Program finish() const {
+    Program program;
+    for (std::size_t c = 0; c < cells_.size(); ++c) {
+      for (const auto& [key, coefficient] : cells_[c]) {
+        if (coefficient == 0.0) continue;
+        Operation op;
+        op.coefficient = coefficient;
+        op.cell = narrow(static_cast<int>(c));
+        op.slot = narrow(key[0]);
+        op.parameter = narrow(std::max(key[1], 0));
+        op.a = narrow(key[2]);
+        op.b = narrow(key[3]);
+        program.operations.push_back(op);
       }
-      if (!any) return flat;
+      if (program.operations.size() > 65535)
+        throw std::logic_error("aic::chain: a program of more than 65535 operations");
+      program.end.push_back(static_cast<std::uint16_t>(program.operations.size()));
     }
+    return program;
   }
 
  private:
@@ -690,6 +701,22 @@ Programs compile(const Derivation& d) {
     regressor.add(t.row + n * t.parameter, t.slot, -1, 0, 0, t.coefficient);
   }
   return {inertia.finish(), coriolis.finish(), gravity.finish(), regressor.finish()};
+}
+
+std::vector<Operation> interleaved(const Program& program) {
+  std::vector<Operation> flat;
+  for (std::size_t round = 0;; ++round) {
+    bool any = false;
+    std::size_t begin = 0;
+    for (const std::uint16_t end : program.end) {
+      if (begin + round < end) {
+        flat.push_back(program.operations[begin + round]);
+        any = true;
+      }
+      begin = end;
+    }
+    if (!any) return flat;
+  }
 }
 
 std::vector<double> symbol_values(const Derivation& d, const Chain& chain) {

@@ -85,27 +85,34 @@ struct Derivation {
   std::vector<Term> gravity_terms;             // entries of g
 };
 
-// The terms compiled for evaluation: per function one flat list of operations, each adding
-// coefficient · φ_slot(q) · [θd_parameter] · z_a · z_b to its output cell. z = [1, q̇_1..q̇_n] for
-// the functions of θd (parameter ≥ 0), z = [1, q̇_1..q̇_n, q̈_1..q̈_n] for the regressor
-// (parameter = -1). Operations of one cell with the same slot, parameter and factors are merged,
-// and the list takes the cells in turn (the first operation of every cell, then the second, ...)
-// so that consecutive additions go to different cells and do not wait for each other.
+// The terms compiled for evaluation: per function one program, a sum per output cell of
+// operations, each coefficient · φ_slot(q) · [θd_parameter] · z_a · z_b. z = [1, q̇_1..q̇_n] for
+// the functions of θd, z = [1, q̇_1..q̇_n, q̈_1..q̈_n] for the regressor (which has no θd factor).
+// Operations of one cell with the same slot, parameter and factors are merged. A cell's
+// operations are consecutive, so that its sum is kept in a register, and every cell is written
+// (a cell without operations is 0). `interleaved` gives the same operations with the cells taken
+// in turn (the first operation of every cell, then the second, ...), for a program with many
+// sparse cells: consecutive additions go to different cells and do not wait for each other.
 struct Operation {
-  int cell = 0;
-  int slot = 0;
-  int parameter = -1;
-  int a = 0;
-  int b = 0;
   double coefficient = 0.0;
+  std::uint8_t cell = 0;
+  std::uint8_t slot = 0;
+  std::uint8_t parameter = 0;  // 0 in the regressor
+  std::uint8_t a = 0;
+  std::uint8_t b = 0;
+};
+struct Program {
+  std::vector<Operation> operations;  // cell by cell, each cell's in the order of its sum
+  std::vector<std::uint16_t> end;     // per cell: one past its last operation
 };
 struct Programs {
-  std::vector<Operation> inertia;  // cells: M's upper triangle, row-major
-  std::vector<Operation> coriolis;  // cells: the joints; C q̇ = Ṁ q̇ − ½ [q̇ᵀ ∂M/∂q_i q̇]_i
-  std::vector<Operation> gravity;  // cells: the joints
-  std::vector<Operation> regressor;  // cells: row + n · column of Y_d = [M̃_k q̈ + C̃_k q̇ + g̃_k]_k
+  Program inertia;    // cells: M's upper triangle, row-major
+  Program coriolis;   // cells: the joints; C q̇ = Ṁ q̇ − ½ [q̇ᵀ ∂M/∂q_i q̇]_i
+  Program gravity;    // cells: the joints
+  Program regressor;  // cells: row + n · column of Y_d = [M̃_k q̈ + C̃_k q̇ + g̃_k]_k
 };
 Programs compile(const Derivation& d);
+std::vector<Operation> interleaved(const Program& program);
 
 // Derives everything above from `chain` with the gravity vector `gravity` (base frame, m/s²),
 // for a model of `joints` joints. Throws std::invalid_argument (naming the joint and where it was

@@ -16,8 +16,10 @@
 #include <Eigen/LU>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -56,7 +58,12 @@ class SerialArm {
       N == 2 ? kMaxPlanarKinematicParameters : kMaxChainKinematicParameters;
   static constexpr int kMaxDynamicParameters =
       N == 2 ? kMaxPlanarDynamicParameters : kMaxChainDynamicParameters;
-  static constexpr int kBasis = N == 2 ? 25 : 125;  // 5^N products of per-joint factors
+  // The basis functions a Configuration holds. N = 3: the model's own, products of one factor
+  // per joint (1, cos, sin, cos 2q, sin 2q), numbered as Derivation::basis (at most 5^3). N = 2:
+  // all nine products of 1, cos q_i, sin q_i, [1, c2, s2, c1, c1 c2, c1 s2, s1, s1 c2, s1 s2]
+  // (a planar chain's terms have no double angle: the derivation refuses one otherwise), so
+  // configure computes them in closed form.
+  static constexpr int kBasis = N == 2 ? 9 : 125;
 
   using JointVector = Eigen::Matrix<double, kJoints, 1>;
   using TaskVector = Eigen::Matrix<double, kTask, 1>;
@@ -77,10 +84,10 @@ class SerialArm {
   // columns of W(q) (each length's direction in the base frame).
   // A planar chain (N = 2) turns every length's direction by φ_f = Σ_{i ≤ f} σ_i q_i about the
   // plane's normal (σ_i = ±1: joint i's axis along or against it), so its W(q) columns are kept
-  // in the task's two coordinates and the axes are not needed.
+  // in the task's two coordinates and the axes are not needed (an empty matrix).
   struct Configuration {
     std::array<double, kBasis> phi;
-    Eigen::Matrix<double, 3, N> axes;                         // z_i, base frame (N = 3)
+    Eigen::Matrix<double, 3, N == 3 ? 3 : 0> axes;            // z_i, base frame (N = 3)
     Eigen::Matrix<double, kTask, kMaxKinematicParameters> w;  // W(q) columns, task coordinates
   };
 
@@ -136,6 +143,20 @@ class SerialArm {
       for (int i = 0; i < N; ++i) a[static_cast<std::size_t>(i)] = f[static_cast<std::size_t>(i)];
       basis_.push_back(a);
     }
+    programs_ = compile(d_);
+    if constexpr (N == 2) {
+      // The operations' slots become indices of the closed-form nine (Configuration).
+      for (Program* program :
+           {&programs_.inertia, &programs_.coriolis, &programs_.gravity, &programs_.regressor}) {
+        for (Operation& op : program->operations) {
+          const auto& f = basis_[op.slot];
+          if (f[0] > 2 || f[1] > 2)
+            throw std::logic_error("aic::chain: a planar chain's term with a double angle");
+          op.slot = static_cast<std::uint8_t>(3 * f[0] + f[1]);
+        }
+      }
+    }
+    regressor_ = interleaved(programs_.regressor);
     for (int k = 0; k < p_; ++k) {
       units_.push_back(d_.parameter_is_gravity[static_cast<std::size_t>(k)] ? "N m" : "N m s²/rad");
       names_.push_back("θd" + std::to_string(k + 1));
@@ -179,37 +200,46 @@ class SerialArm {
 
   Configuration configure(const JointVector& q) const {
     Configuration k;
-    std::array<std::array<double, kFactors>, N> f;
-    for (int i = 0; i < N; ++i) {
-      auto& fi = f[static_cast<std::size_t>(i)];
-      const double c = std::cos(q[i]), s = std::sin(q[i]);
-      fi[0] = 1.0;
-      fi[1] = c;
-      fi[2] = s;
-      if (need_double_angle_) {
-        fi[3] = c * c - s * s;
-        fi[4] = 2.0 * s * c;
-      }
-    }
-    for (std::size_t b = 0; b < basis_.size(); ++b) {
-      double v = f[0][static_cast<std::size_t>(basis_[b][0])];
-      for (int i = 1; i < N; ++i)
-        v *= f[static_cast<std::size_t>(i)]
-              [static_cast<std::size_t>(basis_[b][static_cast<std::size_t>(i)])];
-      k.phi[b] = v;
-    }
     if constexpr (N == 2) {
+      const double c1 = std::cos(q[0]), s1 = std::sin(q[0]);
+      const double c2 = std::cos(q[1]), s2 = std::sin(q[1]);
+      k.phi = {1.0, c2, s2, c1, c1 * c2, c1 * s2, s1, s1 * c2, s1 * s2};
       // cos, sin of φ_1 = σ_1 q_1 and φ_2 = φ_1 + σ_2 q_2 by angle addition.
-      const double c1 = f[0][1], s1 = sigma_[0] * f[0][2];
-      const double c2 = f[1][1], s2 = sigma_[1] * f[1][2];
-      const std::array<double, 2> cf{c1, c1 * c2 - s1 * s2}, sf{s1, s1 * c2 + c1 * s2};
-      for (int m = 0; m < r_; ++m) {
-        const auto fm = static_cast<std::size_t>(frame_[static_cast<std::size_t>(m)]);
+      // The lengths of frame 0 (joint 2's offset) come first, then those of frame 1 (the tip's).
+      const double sf1 = sigma_[0] * s1, sf2 = sigma_[1] * s2;
+      const double cos1 = c1, sin1 = sf1;
+      const double cos2 = c1 * c2 - sf1 * sf2, sin2 = sf1 * c2 + c1 * sf2;
+      const int split = first_length_[1];
+      for (int m = 0; m < split; ++m) {
         const auto& w0 = planar_direction_[static_cast<std::size_t>(m)];
-        k.w(0, m) = cf[fm] * w0[0] - sf[fm] * w0[1];
-        k.w(1, m) = sf[fm] * w0[0] + cf[fm] * w0[1];
+        k.w(0, m) = cos1 * w0[0] - sin1 * w0[1];
+        k.w(1, m) = sin1 * w0[0] + cos1 * w0[1];
+      }
+      for (int m = split; m < r_; ++m) {
+        const auto& w0 = planar_direction_[static_cast<std::size_t>(m)];
+        k.w(0, m) = cos2 * w0[0] - sin2 * w0[1];
+        k.w(1, m) = sin2 * w0[0] + cos2 * w0[1];
       }
     } else {
+      std::array<std::array<double, kFactors>, N> f;
+      for (int i = 0; i < N; ++i) {
+        auto& fi = f[static_cast<std::size_t>(i)];
+        const double c = std::cos(q[i]), s = std::sin(q[i]);
+        fi[0] = 1.0;
+        fi[1] = c;
+        fi[2] = s;
+        if (need_double_angle_) {
+          fi[3] = c * c - s * s;
+          fi[4] = 2.0 * s * c;
+        }
+      }
+      for (std::size_t b = 0; b < basis_.size(); ++b) {
+        double v = f[0][static_cast<std::size_t>(basis_[b][0])];
+        for (int i = 1; i < N; ++i)
+          v *= f[static_cast<std::size_t>(i)]
+                [static_cast<std::size_t>(basis_[b][static_cast<std::size_t>(i)])];
+        k.phi[b] = v;
+      }
       std::array<double, N> c, sn;
       for (int i = 0; i < N; ++i)
         c[static_cast<std::size_t>(i)] = f[static_cast<std::size_t>(i)][1],
@@ -230,6 +260,14 @@ class SerialArm {
   Jacobian jacobian(const Configuration& k, const KinematicParameters& th) const {
     Jacobian jac;
     TaskVector beyond = TaskVector::Zero();  // Σ θk_j w_j over the lengths of frames ≥ i
+    if constexpr (N == 2) {
+      const int split = first_length_[1];
+      for (int j = r_ - 1; j >= split; --j) beyond += th[j] * k.w.col(j);
+      jac.col(1) = sigma_[1] * perp(beyond);
+      for (int j = split - 1; j >= 0; --j) beyond += th[j] * k.w.col(j);
+      jac.col(0) = sigma_[0] * perp(beyond);
+      return jac;
+    }
     int j = r_ - 1;
     for (int i = N - 1; i >= 0; --i) {
       for (; j >= 0 && frame_[static_cast<std::size_t>(j)] >= i; --j) beyond += th[j] * k.w.col(j);
@@ -248,11 +286,11 @@ class SerialArm {
                                                 const KinematicParameters& th) const {
     if constexpr (N == 2) {
       const double w1 = sigma_[0] * qd[0], w2 = w1 + sigma_[1] * qd[1];
-      const std::array<double, 2> sq{w1 * w1, w2 * w2};
+      const double sq1 = w1 * w1, sq2 = w2 * w2;
+      const int split = first_length_[1];
       TaskVector a = TaskVector::Zero();
-      for (int j = 0; j < r_; ++j)
-        a -= (th[j] * sq[static_cast<std::size_t>(frame_[static_cast<std::size_t>(j)])]) *
-             k.w.col(j);
+      for (int j = 0; j < split; ++j) a -= (th[j] * sq1) * k.w.col(j);
+      for (int j = split; j < r_; ++j) a -= (th[j] * sq2) * k.w.col(j);
       return a;
     } else {
       std::array<Eigen::Vector3d, N> omega, omega_dot;
@@ -277,11 +315,10 @@ class SerialArm {
   KinematicRegressor kinematic_regressor(const Configuration& k, const JointVector& qd) const {
     KinematicRegressor y(kTask, r_);
     if constexpr (N == 2) {
-      const double w1 = sigma_[0] * qd[0];
-      const std::array<double, 2> omega{w1, w1 + sigma_[1] * qd[1]};
-      for (int j = 0; j < r_; ++j)
-        y.col(j) =
-            omega[static_cast<std::size_t>(frame_[static_cast<std::size_t>(j)])] * perp(k.w.col(j));
+      const double w1 = sigma_[0] * qd[0], w2 = w1 + sigma_[1] * qd[1];
+      const int split = first_length_[1];
+      for (int j = 0; j < split; ++j) y.col(j) = w1 * perp(k.w.col(j));
+      for (int j = split; j < r_; ++j) y.col(j) = w2 * perp(k.w.col(j));
     } else {
       std::array<Eigen::Vector3d, N> omega;
       Eigen::Vector3d w = Eigen::Vector3d::Zero();
@@ -300,6 +337,15 @@ class SerialArm {
   // joints i that move length j.
   ContactRegressor contact_regressor(const Configuration& k, const TaskVector& f) const {
     ContactRegressor y(kJoints, r_);
+    if constexpr (N == 2) {
+      const int split = first_length_[1];
+      for (int j = 0; j < r_; ++j) {
+        const double e = f.dot(perp(k.w.col(j)));
+        y(0, j) = sigma_[0] * e;
+        y(1, j) = j >= split ? sigma_[1] * e : 0.0;
+      }
+      return y;
+    }
     for (int j = 0; j < r_; ++j) {
       if constexpr (N == 2) {
         const double e = f.dot(perp(k.w.col(j)));
@@ -319,9 +365,8 @@ class SerialArm {
 
   // M(q; θd) = Σ θd_k M̃_k(q).
   JointMatrix inertia(const Configuration& k, const DynamicParameters& th) const {
-    std::array<double, N*(N + 1) / 2> upper{};
-    const std::array<double, 1> z{1.0};
-    run(programs_.inertia, k, th, z, upper.data());
+    std::array<double, N*(N + 1) / 2> upper;
+    run_of_theta<N*(N + 1) / 2>(programs_.inertia, k, th, upper.data());
     JointMatrix m;
     int cell = 0;
     for (int r = 0; r < N; ++r)
@@ -335,16 +380,15 @@ class SerialArm {
     std::array<double, 1 + N> z;
     z[0] = 1.0;
     for (int i = 0; i < N; ++i) z[static_cast<std::size_t>(1 + i)] = qd[i];
-    JointVector out = JointVector::Zero();
-    run(programs_.coriolis, k, th, z, out.data());
+    JointVector out;
+    run_of_theta_and_velocity<N>(programs_.coriolis, k, th, z, out.data());
     return out;
   }
 
   // g(q; θd) = Σ θd_k g̃_k(q).
   JointVector gravity(const Configuration& k, const DynamicParameters& th) const {
-    const std::array<double, 1> z{1.0};
-    JointVector out = JointVector::Zero();
-    run(programs_.gravity, k, th, z, out.data());
+    JointVector out;
+    run_of_theta<N>(programs_.gravity, k, th, out.data());
     return out;
   }
 
@@ -358,11 +402,18 @@ class SerialArm {
       z[static_cast<std::size_t>(1 + i)] = qd[i];
       z[static_cast<std::size_t>(1 + N + i)] = qdd[i];
     }
-    DynamicRegressor y = DynamicRegressor::Zero(kJoints, dynamic_parameter_count());
-    double* out = y.data();  // column-major: cell row + N · column
-    for (const Operation& op : programs_.regressor)
-      out[op.cell] += op.coefficient * k.phi[static_cast<std::size_t>(op.slot)] *
-                      z[static_cast<std::size_t>(op.a)] * z[static_cast<std::size_t>(op.b)];
+    DynamicRegressor y(kJoints, dynamic_parameter_count());
+    double* out = y.data();  // column-major: cell row + N · column, every cell written
+    const Program& program = programs_.regressor;
+    const Operation* op = program.operations.data();
+    const Operation* const first = op;
+    const double* phi = k.phi.data();
+    for (const std::uint16_t end : program.end) {
+      double sum = 0.0;
+      for (const Operation* last = first + end; op != last; ++op)
+        sum += op->coefficient * phi[op->slot] * z[op->a] * z[op->b];
+      *out++ = sum;
+    }
     return y;
   }
 
@@ -457,19 +508,47 @@ class SerialArm {
     return TaskVector(-v[1], v[0]);
   }
 
-  // A function of θd: every operation adds coefficient · φ_slot · θd_parameter · z_a · z_b to
-  // its cell of `out`.
-  template <std::size_t Z>
-  static void run(const std::vector<Operation>& ops, const Configuration& k,
-                  const DynamicParameters& th, const std::array<double, Z>& z, double* out) {
-    for (const Operation& op : ops)
-      out[op.cell] += op.coefficient * k.phi[static_cast<std::size_t>(op.slot)] * th[op.parameter] *
-                      z[static_cast<std::size_t>(op.a)] * z[static_cast<std::size_t>(op.b)];
+  // A function of θd: every cell of `out` is the sum of its operations' coefficient · φ_slot ·
+  // θd_parameter (z_a = z_b = 1: the inertia and gravity).
+  template <int Cells>
+  static void run_of_theta(const Program& program, const Configuration& k,
+                           const DynamicParameters& th, double* out) {
+    const Operation* op = program.operations.data();
+    const Operation* const first = op;
+    const std::uint16_t* end = program.end.data();
+    const double* phi = k.phi.data();
+    const double* theta = th.data();
+#pragma GCC unroll 6
+    for (int c = 0; c < Cells; ++c) {
+      double sum = 0.0;
+      for (const Operation* last = first + end[c]; op != last; ++op)
+        sum += op->coefficient * phi[op->slot] * theta[op->parameter];
+      out[c] = sum;
+    }
+  }
+  // The same with the factors z_a z_b of z = [1, q̇] (the Coriolis terms).
+  template <int Cells, std::size_t Z>
+  static void run_of_theta_and_velocity(const Program& program, const Configuration& k,
+                                        const DynamicParameters& th, const std::array<double, Z>& z,
+                                        double* out) {
+    const Operation* op = program.operations.data();
+    const Operation* const first = op;
+    const std::uint16_t* end = program.end.data();
+    const double* phi = k.phi.data();
+    const double* theta = th.data();
+#pragma GCC unroll 3
+    for (int c = 0; c < Cells; ++c) {
+      double sum = 0.0;
+      for (const Operation* last = first + end[c]; op != last; ++op)
+        sum += op->coefficient * phi[op->slot] * theta[op->parameter] * z[op->a] * z[op->b];
+      out[c] = sum;
+    }
   }
 
   Chain chain_;
   Derivation d_;
-  Programs programs_ = compile(d_);
+  Programs programs_;
+  std::vector<Operation> regressor_;  // programs_.regressor, interleaved
   std::string name_;
   int r_ = 0;
   int p_ = 0;
