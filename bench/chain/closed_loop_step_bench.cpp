@@ -78,7 +78,7 @@ struct Pair {
   Pair(const char* planar_config, const char* serial_config)
       : planar_scenario(scenario(planar_config)),
         serial_scenario(scenario(serial_config)),
-        arm(runner::serial_arm(serial_scenario)),
+        arm(runner::serial_arm<2>(serial_scenario)),
         planar(model::Planar2R{}, planar_scenario),
         serial(arm, serial_scenario) {}
   // The two compute the same run: the joint angles and velocities agree after 2000 steps (the

@@ -180,8 +180,9 @@ TEST(ScenarioLoading, WrongTypesAreErrors) {
       Text{}.replace(17, "  potential: pid"),
       {"s.yaml:17:14: controller.potential: expected pd or tanh_pd, got 'pid' (did you mean "
        "'pd'?)"});
-  expect_problems(Text{}.replace(10, "  type: space"),
-                  {"s.yaml:10:9: environment.type: expected free, ring or wall, got 'space'"});
+  expect_problems(
+      Text{}.replace(10, "  type: space"),
+      {"s.yaml:10:9: environment.type: expected free, ring, wall, sphere or plane, got 'space'"});
 }
 
 TEST(ScenarioLoading, IntegerSettingsRejectFractionsAndOutOfRange) {

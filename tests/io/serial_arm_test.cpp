@@ -163,16 +163,6 @@ TEST(SerialArm, AScalarForAListIsRefusedWhenTheFileGaveNoLengths) {
   EXPECT_EQ(problems[1], "s.yaml:6:18: arm.torque_limits: expected a list of numbers, got '150.0'");
 }
 
-TEST(SerialArm, AThreeJointChainIsRefusedWithTheReason) {
-  const std::vector<std::string> problems =
-      problems_of(Text{}.replace(4, "    urdf: " + kArms + "puma560_3dof.urdf"));
-  ASSERT_EQ(problems.size(), 1u);
-  EXPECT_NE(problems[0].find("arm.description.urdf: "), std::string::npos) << problems[0];
-  EXPECT_NE(problems[0].find("the chain has 3 moving joints; a scenario runs a planar chain of 2"),
-            std::string::npos)
-      << problems[0];
-}
-
 TEST(SerialArm, TheFormsAreExclusive) {
   EXPECT_EQ(problems_of(Text{}.insert_after(2, "  kinematic_parameters: [0.45, 0.45]")),
             (std::vector<std::string>{"s.yaml:3:25: arm.kinematic_parameters: not allowed with "

@@ -76,7 +76,7 @@ class SchemaJson(unittest.TestCase):
         self.assertEqual(keys["controller.proportional_gain"]["presence"], "required")
         self.assertIsNone(keys["controller.proportional_gain"]["default"])
         self.assertEqual(keys["controller.potential"]["choices"], ["pd", "tanh_pd"])
-        self.assertEqual(keys["environment.type"]["choices"], ["free", "ring", "wall"])
+        self.assertEqual(keys["environment.type"]["choices"], ["free", "ring", "wall", "sphere", "plane"])
         self.assertEqual(keys["output.decimation"]["default"], "10")
         self.assertEqual(keys["arm.friction.viscous"]["presence"], "conditional")
 

@@ -65,6 +65,33 @@ ModelDimensions dimensions(ArmModel model) {
 
 namespace {
 
+// The dimension of an alternative's vectors: its center, point, position or start.
+template <class T>
+int dimension_of(const T& alternative) {
+  if constexpr (std::is_same_v<T, environment::FreeSpace>) {
+    return 0;
+  } else if constexpr (requires { alternative.center; }) {
+    return static_cast<int>(decltype(alternative.center)::RowsAtCompileTime);
+  } else if constexpr (requires { alternative.point; }) {
+    return static_cast<int>(decltype(alternative.point)::RowsAtCompileTime);
+  } else if constexpr (requires { alternative.position; }) {
+    return static_cast<int>(decltype(alternative.position)::RowsAtCompileTime);
+  } else {
+    return static_cast<int>(decltype(alternative.start)::RowsAtCompileTime);
+  }
+}
+
+}  // namespace
+
+int task_dimension(const ScenarioEnvironment& environment) {
+  return std::visit([](const auto& e) { return dimension_of(e); }, environment);
+}
+int task_dimension(const ScenarioPath& path) {
+  return std::visit([](const auto& p) { return dimension_of(p); }, path);
+}
+
+namespace {
+
 template <class Enum, std::size_t N>
 std::string_view choice_name(const std::array<schema::Choice<Enum>, N>& table, Enum value) {
   for (const auto& c : table) {
@@ -92,6 +119,12 @@ std::string_view to_string(control::Potential value) {
 }
 std::string_view to_string(control::AccelerationSource value) {
   return choice_name(schema::kAccelerationSources, value);
+}
+std::string_view to_string(const ScenarioEnvironment& value) {
+  return schema::kEnvironments[value.index()].name;
+}
+std::string_view to_string(const ScenarioPath& value) {
+  return schema::kPaths[value.index()].name;
 }
 
 namespace {

@@ -153,9 +153,13 @@ class ScenarioReader {
     vector(key, member, dim, spec);
   }
 
-  void vector(std::string_view key, Eigen::Vector2d& member, const Spec& spec) {
+  // A vector of the environment or the path: its length is its type's (2 or 3).
+  template <int M>
+  void vector(std::string_view key, Eigen::Matrix<double, M, 1>& member, const Spec& spec) {
     std::vector<double> parsed;
-    if (read_list(key, parsed, 2, spec)) member = Eigen::Vector2d(parsed[0], parsed[1]);
+    if (read_list(key, parsed, M, spec)) {
+      for (int i = 0; i < M; ++i) member[i] = parsed[static_cast<std::size_t>(i)];
+    }
   }
 
   template <class Enum, std::size_t N>
@@ -166,7 +170,12 @@ class ScenarioReader {
     if (parsed) {
       member = *parsed;
       if constexpr (std::is_same_v<Enum, ArmModel>) {
-        if (*parsed != ArmModel::serial) dims_ = dimensions(*parsed);
+        // A serial arm's lengths follow from its description (resolve_lengths): until then a
+        // list of any length is taken (its derived lists, read with it, are compared whole).
+        if (*parsed != ArmModel::serial)
+          dims_ = dimensions(*parsed);
+        else
+          dims_known_ = false;
       }
     }
   }
@@ -200,6 +209,10 @@ class ScenarioReader {
   }
   // What the description derived, when it did.
   const std::optional<SerialDerivation>& serial() const { return serial_; }
+  // The arm's task dimension m, when its model (and a serial arm's description) gave it.
+  std::optional<std::size_t> task_length() const {
+    return dims_known_ ? std::optional<std::size_t>(dims_.task) : std::nullopt;
+  }
 
   template <class Enum, std::size_t N>
   void choice(std::string_view key, std::optional<Enum>& member,

@@ -104,8 +104,9 @@ class ScenarioDocumenter {
     vector(key, v, dim, spec);
   }
   void resolve_lengths(Arm&) {}
-  void vector(std::string_view key, Eigen::Vector2d&, const Spec& spec) {
-    row(key, "list of 2 numbers", spec);
+  template <int M>
+  void vector(std::string_view key, Eigen::Matrix<double, M, 1>&, const Spec& spec) {
+    row(key, M == 2 ? "list of 2 numbers" : "list of 3 numbers", spec);
   }
   template <class E, std::size_t N>
   void choice(std::string_view key, E&, const std::array<schema::Choice<E>, N>& table,

@@ -81,7 +81,10 @@ class SemanticChecks {
     potential_scale(s.controller);
     robust_adaptation(s.controller);
     leakage(s.controller, s.simulation);
+    world_dimension(s);
+    circle_axes(s.path);
     if (auto* wall = std::get_if<environment::Wall>(&s.environment)) normalise(wall->normal);
+    if (auto* plane = std::get_if<environment::Plane>(&s.environment)) normalise(plane->normal);
   }
 
  private:
@@ -316,8 +319,7 @@ class SemanticChecks {
     const bool stiffness = reader_.present("controller.impedance.stiffness");
     const bool free = std::holds_alternative<environment::FreeSpace>(s.environment);
     if (!free && reader_.present("environment.type") && ok({"environment.type"})) {
-      const std::string type =
-          std::holds_alternative<environment::Ring>(s.environment) ? "ring" : "wall";
+      const std::string type(to_string(s.environment));
       for (auto [given, key] : {std::pair{damping, "damping"}, std::pair{stiffness, "stiffness"}}) {
         if (!given) {
           parent_missing("controller.impedance", std::string("controller.impedance.") + key,
@@ -441,16 +443,65 @@ class SemanticChecks {
     }
   }
 
+  // The environment and the path are written for the arm's task dimension: a planar one (ring,
+  // wall, lissajous, circle, setpoint) for m = 2, a spatial one for m = 3 (free space: either).
+  void world_dimension(const Scenario& s) {
+    const std::optional<std::size_t> m = reader_.task_length();
+    if (!m || !ok({"arm.model"})) return;
+    auto check = [&](const char* key, std::string_view type, int dimension, const char* use) {
+      if (dimension == 0 || static_cast<std::size_t>(dimension) == *m || !reader_.present(key) ||
+          !ok({key})) {
+        return;
+      }
+      const char* kind = dimension == 2 ? "planar (m = 2)" : "spatial (m = 3)";
+      add(key, key,
+          std::string(type) + " is " + kind + ", but the arm's task has " + std::to_string(*m) +
+              " coordinates (" + arm_kind(s.arm) + "): use " + use);
+    };
+    const bool planar = *m == 2;
+    check("environment.type", to_string(s.environment), task_dimension(s.environment),
+          planar ? "free, ring or wall" : "free, sphere or plane");
+    check("path.type", to_string(s.path), task_dimension(s.path),
+          planar ? "lissajous, circle or setpoint" : "lissajous3, circle3, line3 or setpoint3");
+  }
+  static std::string arm_kind(const Arm& arm) {
+    if (arm.model != ArmModel::serial) return "arm.model " + std::string(to_string(arm.model));
+    const std::size_t joints =
+        arm.description && arm.description->chain ? arm.description->chain->joints.size() : 0;
+    return "arm.model serial, a chain of " + std::to_string(joints) + " joints";
+  }
+
+  // A circle's axes: orthogonal, then of unit length.
+  void circle_axes(ScenarioPath& path) {
+    auto* circle = std::get_if<path::Circle3>(&path);
+    if (!circle || !ok({"path.axis_u", "path.axis_v"}) || !reader_.present("path.axis_u") ||
+        !reader_.present("path.axis_v")) {
+      return;
+    }
+    const Eigen::Vector3d& u = circle->axis_u;
+    const Eigen::Vector3d& v = circle->axis_v;
+    if (std::abs(u.dot(v)) > 1e-9 * u.norm() * v.norm()) {
+      add("path.axis_v", "path.axis_v",
+          "must be orthogonal to path.axis_u (|uᵀv| ≤ 1e-9 |u| |v|), got uᵀv = " +
+              text::number(u.dot(v)) + " for |u| = " + text::number(u.norm()) +
+              ", |v| = " + text::number(v.norm()));
+      return;
+    }
+    normalise(circle->axis_u);
+    normalise(circle->axis_v);
+  }
+
   // Unit length; a vector already of unit length (to rounding) is kept as it is, so that the
   // written scenario reads back identically.
-  static void normalise(Eigen::Vector2d& v) {
-    const double squared = v[0] * v[0] + v[1] * v[1];
+  template <int M>
+  static void normalise(Eigen::Matrix<double, M, 1>& v) {
+    double squared = 0.0;
+    for (int i = 0; i < M; ++i) squared += v[i] * v[i];
     if (squared == 0.0 || std::abs(squared - 1.0) <= 4.0 * std::numeric_limits<double>::epsilon()) {
       return;
     }
     const double norm = std::sqrt(squared);
-    v[0] /= norm;
-    v[1] /= norm;
+    for (int i = 0; i < M; ++i) v[i] /= norm;
   }
 
   const ScenarioReader& reader_;

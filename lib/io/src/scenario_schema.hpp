@@ -49,8 +49,8 @@ inline constexpr std::array<Choice<ArmModel>, 3> kArmModels{{
     {"planar2r_horizontal", ArmModel::planar2r_horizontal,
      "the same arm moving in a horizontal plane: no gravity, θd = [θd1, θd2, θd3]"},
     {"serial", ArmModel::serial,
-     "a planar chain of 2 revolute joints read from a URDF file (arm.description; docs/arms.md), "
-     "θk and θd derived from it (docs/arm_derivation.md)"},
+     "a chain of 2 or 3 revolute joints read from a URDF file (arm.description; docs/arms.md), "
+     "θk and θd derived from it (docs/arm_derivation.md); its task is the tip position, m = n"},
 }};
 inline constexpr std::array<Choice<model::Elbow>, 2> kElbows{{
     {"positive", model::Elbow::kPositive, "q2 > 0"},
@@ -99,15 +99,35 @@ inline constexpr std::array<Choice<VelocitySensor>, 2> kVelocitySensors{{
     {"difference", VelocitySensor::difference,
      "the backward difference of the sampled joint position over T_s (0 at the first sample)"},
 }};
-inline constexpr std::array<Alternative, 3> kEnvironments{{
-    {"free", "no contact: f_e ≡ 0"},
-    {"ring", "ring surface of eqs. (42)-(43); the arm presses outward against it"},
-    {"wall", "flat wall (half plane)"},
+inline constexpr std::array<Choice<environment::FreeSide>, 2> kFreeSides{{
+    {"inside", environment::FreeSide::kInside,
+     "free space is inside the surface: the arm moves within it and presses outwards (Test 2)"},
+    {"outside", environment::FreeSide::kOutside,
+     "free space is outside: an obstacle the arm presses on from without"},
 }};
-inline constexpr std::array<Alternative, 3> kPaths{{
-    {"lissajous", "Lissajous curve, eq. (39)"},
-    {"circle", "circle x_d = x_o + ρ [cos(ωt - φ_0), -sin(ωt - φ_0)], eq. (41) for φ_0 = 0"},
-    {"setpoint", "constant desired position"},
+// The order is the variant's (ScenarioEnvironment, ScenarioPath).
+inline constexpr std::array<Alternative, 5> kEnvironments{{
+    {"free", "no contact: f_e ≡ 0 (any arm)"},
+    {"ring", "ring surface of eqs. (42)-(43), a circle of the plane (planar arm, m = 2)"},
+    {"wall", "flat wall, a half plane (planar arm, m = 2)"},
+    {"sphere", "spherical surface, pressed from inside or from outside (spatial arm, m = 3)"},
+    {"plane", "flat surface bounding a half-space (spatial arm, m = 3)"},
+}};
+inline constexpr std::array<Alternative, 7> kPaths{{
+    {"lissajous", "Lissajous curve, eq. (39) (planar arm, m = 2)"},
+    {"circle",
+     "circle x_d = x_o + ρ [cos(ωt - φ_0), -sin(ωt - φ_0)], eq. (41) for φ_0 = 0 (planar arm, "
+     "m = 2)"},
+    {"setpoint", "constant desired position (planar arm, m = 2)"},
+    {"lissajous3",
+     "Lissajous curve in space, x_d,i = x_o,i + a_i sin(ω_i t + ψ_i) (spatial arm, m = 3)"},
+    {"circle3",
+     "circle in any plane of space, x_d = x_o + ρ (u cos(φ_0 - ωt) + v sin(φ_0 - ωt)); with u = "
+     "e_1, v = e_2 it is eq. (41) (spatial arm, m = 3)"},
+    {"line3",
+     "straight line from start to end with the minimum-jerk time law over a duration, then "
+     "holding at end (spatial arm, m = 3)"},
+    {"setpoint3", "constant desired position (spatial arm, m = 3)"},
 }};
 
 // ---- the declarations -------------------------------------------------------------------------
@@ -325,21 +345,28 @@ inline constexpr std::string_view kLawDoc = "contact law";
 template <class A>
 void describe(A&, environment::FreeSpace&) {}
 
-template <class A>
-void describe(A& a, environment::Ring& r) {
-  a.vector("center", r.center, Spec{"x_o", "m", "ring center"});
-  a.value("radius", r.radius, Spec{"ρ_e", "m", "radius of the ring surface", Check::positive});
+template <class A, int M>
+void describe(A& a, environment::Sphere<M>& r) {
+  constexpr bool planar = M == 2;
+  a.vector("center", r.center, Spec{"x_o", "m", planar ? "ring center" : "sphere center"});
+  a.value("radius", r.radius,
+          Spec{"ρ_e", "m", planar ? "radius of the ring surface" : "radius of the sphere",
+               Check::positive});
   a.value("stiffness", r.stiffness, Spec{"k_e", "N/m", "surface stiffness", Check::positive});
   a.value("damping", r.damping,
           Spec{"b_e", "N s/m", "surface damping", Check::nonnegative, Presence::optional, "0"});
   a.choice("law", r.law, kContactLaws, Spec{"", "", kLawDoc});
+  a.choice("free_side", r.free_side, kFreeSides,
+           Spec{"", "", "which side of the surface is free space", Check::none, Presence::optional,
+                "inside"});
 }
 
-template <class A>
-void describe(A& a, environment::Wall& w) {
-  a.vector("point", w.point, Spec{"", "m", "a point on the wall surface"});
+template <class A, int M>
+void describe(A& a, environment::HalfSpace<M>& w) {
+  a.vector("point", w.point,
+           Spec{"", "m", M == 2 ? "a point on the wall surface" : "a point on the plane"});
   a.vector("normal", w.normal,
-           Spec{"n", "", "normal pointing from free space into the wall; normalised on loading",
+           Spec{"n", "", "normal pointing from free space into the surface; normalised on loading",
                 Check::nonzero_vector});
   a.value("stiffness", w.stiffness, Spec{"k_e", "N/m", "surface stiffness", Check::positive});
   a.value("damping", w.damping,
@@ -352,7 +379,7 @@ void describe(A& a, path::Lissajous& p) {
   a.vector("center", p.center, Spec{"x_o", "m", "center of the curve"});
   a.value("amplitude", p.amplitude, Spec{"ρ", "m", "amplitude", Check::positive});
   a.vector("frequencies", p.frequencies,
-           Spec{"ω_a, ω_b", "rad/s", "frequencies of the two coordinates", Check::positive});
+           Spec{"ω", "rad/s", "frequencies [ω_a, ω_b] of the two coordinates", Check::positive});
 }
 
 template <class A>
@@ -368,9 +395,58 @@ void describe(A& a, path::Circle& p) {
                Check::none, Presence::optional, "0"});
 }
 
-template <class A>
-void describe(A& a, path::SetPoint& p) {
+template <class A, int M>
+void describe(A& a, path::BasicSetPoint<M>& p) {
   a.vector("position", p.position, Spec{"x_d", "m", "desired position"});
+}
+
+template <class A>
+void describe(A& a, path::Lissajous3& p) {
+  a.vector("center", p.center, Spec{"x_o", "m", "center of the curve"});
+  a.vector("amplitudes", p.amplitudes,
+           Spec{"a", "m", "amplitude of each coordinate", Check::nonnegative});
+  a.vector("frequencies", p.frequencies,
+           Spec{"ω", "rad/s", "frequency of each coordinate", Check::nonnegative});
+  a.vector(
+      "phases", p.phases,
+      Spec{"ψ", "rad", "phase of each coordinate", Check::none, Presence::optional, "[0, 0, 0]"});
+}
+
+template <class A>
+void describe(A& a, path::Circle3& p) {
+  a.vector("center", p.center, Spec{"x_o", "m", "center of the circle"});
+  a.vector("axis_u", p.axis_u,
+           Spec{"u",
+                "",
+                "direction of φ = 0 in the circle's plane; normalised on loading",
+                Check::nonzero_vector,
+                Presence::required,
+                {},
+                "axis_u and axis_v orthogonal (|uᵀv| ≤ 1e-9 |u| |v|)"});
+  a.vector("axis_v", p.axis_v,
+           Spec{"v",
+                "",
+                "direction of φ = π/2 in the circle's plane; normalised on loading",
+                Check::nonzero_vector,
+                Presence::required,
+                {},
+                "axis_u and axis_v orthogonal (|uᵀv| ≤ 1e-9 |u| |v|)"});
+  a.value("radius", p.radius, Spec{"ρ", "m", "radius", Check::positive});
+  a.value("angular_velocity", p.angular_velocity,
+          Spec{"ω", "rad/s", "angular velocity (ω > 0: from v towards u, clockwise about u × v)",
+               Check::nonzero});
+  a.value("start_angle", p.start_angle,
+          Spec{"φ_0", "rad", "angle of x_d(0) - x_o from u towards v", Check::none,
+               Presence::optional, "0"});
+}
+
+template <class A, int M>
+void describe(A& a, path::BasicLine<M>& p) {
+  a.vector("start", p.start, Spec{"", "m", "x_d(t) for t ≤ 0"});
+  a.vector("end", p.end, Spec{"", "m", "x_d(t) for t ≥ duration"});
+  a.value("duration", p.duration,
+          Spec{"T", "s", "time from start to end (minimum jerk: 10τ³ − 15τ⁴ + 6τ⁵, τ = t/T)",
+               Check::positive});
 }
 
 template <class A>

@@ -72,8 +72,9 @@ class ScenarioWriter {
     for (const std::string& d : definitions) line("# " + d, "");
     vector(key, *v, dim, spec);
   }
-  void vector(std::string_view key, const Eigen::Vector2d& v, const Spec& spec) {
-    line(std::string(key) + ": " + text::list(std::vector<double>{v[0], v[1]}, true),
+  template <int M>
+  void vector(std::string_view key, const Eigen::Matrix<double, M, 1>& v, const Spec& spec) {
+    line(std::string(key) + ": " + text::list(std::vector<double>(v.data(), v.data() + M), true),
          comment(spec));
   }
 

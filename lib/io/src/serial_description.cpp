@@ -19,25 +19,21 @@ Eigen::Vector3d gravity_of(const SerialDescription& d) {
   return {0.0, 0.0, -kStandardGravity};
 }
 
-SerialDerivation derive_serial(const SerialDescription& d) {
-  chain::UrdfOptions options;
-  options.tip = d.tip.value_or("");
-  options.split_axes = d.split_axes;
-  auto chain = std::make_shared<const chain::Chain>(chain::read_urdf(d.urdf, options));
-  const std::size_t joints = chain->joints.size();
-  if (joints != kSerialJoints) {
-    throw std::invalid_argument(
-        d.urdf + ": the chain has " + std::to_string(joints) +
-        " moving joints; a scenario runs a planar chain of 2 (a chain of n joints has a task of "
-        "n coordinates, and a scenario's environment and path keys are planar)");
-  }
-  const chain::SerialArm<2> arm(*chain, gravity_of(d));
-  SerialDerivation out;
-  out.chain = chain;
-  out.dimensions = {2, 2, static_cast<std::size_t>(arm.kinematic_parameter_count()),
+namespace {
+
+// The generic model of the chain, for its number of joints (2 or 3; kSerialJoints).
+template <class F>
+decltype(auto) with_serial_arm(const chain::Chain& chain, const Eigen::Vector3d& gravity, F&& f) {
+  if (chain.joints.size() == 3) return f(chain::SerialArm<3>(chain, gravity));
+  return f(chain::SerialArm<2>(chain, gravity));
+}
+
+template <int N>
+void derive(const chain::SerialArm<N>& arm, const chain::Chain& chain, SerialDerivation& out) {
+  out.dimensions = {N, N, static_cast<std::size_t>(arm.kinematic_parameter_count()),
                     static_cast<std::size_t>(arm.dynamic_parameter_count())};
-  const auto theta_k = arm.kinematic_parameters(*chain);
-  const auto theta_d = arm.dynamic_parameters(*chain);
+  const auto theta_k = arm.kinematic_parameters(chain);
+  const auto theta_d = arm.dynamic_parameters(chain);
   out.kinematic_parameters.assign(theta_k.data(), theta_k.data() + theta_k.size());
   out.dynamic_parameters.assign(theta_d.data(), theta_d.data() + theta_d.size());
   const auto& length_names = arm.kinematic_parameter_names();
@@ -50,38 +46,74 @@ SerialDerivation derive_serial(const SerialDescription& d) {
                                       arm.dynamic_parameter_units()[static_cast<std::size_t>(k)] +
                                       ")");
   }
+}
+
+// The lowest eigenvalue of M(q; θd) over the grid, and where. M does not depend on q1 (turning
+// the whole chain about its first axis changes no kinetic energy): q1 = 0, the others sampled.
+template <int N>
+std::pair<double, typename chain::SerialArm<N>::JointVector> lowest_inertia(
+    const chain::SerialArm<N>& arm, const typename chain::SerialArm<N>::DynamicParameters& th) {
+  using JointVector = typename chain::SerialArm<N>::JointVector;
+  using Matrix = Eigen::Matrix<double, N, N>;
+  double smallest = 0.0;
+  JointVector at = JointVector::Zero();
+  bool first = true;
+  int points = 1;
+  for (int i = 1; i < N; ++i) points *= kInertiaGrid;
+  for (int point = 0; point < points; ++point) {
+    JointVector q = JointVector::Zero();
+    for (int i = 1, code = point; i < N; ++i, code /= kInertiaGrid)
+      q[i] = 2.0 * std::numbers::pi * (code % kInertiaGrid) / kInertiaGrid;
+    const Matrix m = arm.inertia(arm.configure(q), th);
+    const double lowest =
+        Eigen::SelfAdjointEigenSolver<Matrix>(m, Eigen::EigenvaluesOnly).eigenvalues()[0];
+    if (first || lowest < smallest) {
+      smallest = lowest;
+      at = q;
+      first = false;
+    }
+  }
+  return {smallest, at};
+}
+
+}  // namespace
+
+SerialDerivation derive_serial(const SerialDescription& d) {
+  chain::UrdfOptions options;
+  options.tip = d.tip.value_or("");
+  options.split_axes = d.split_axes;
+  auto chain = std::make_shared<const chain::Chain>(chain::read_urdf(d.urdf, options));
+  const std::size_t joints = chain->joints.size();
+  if (joints < 2 || joints > kSerialJoints) {
+    throw std::invalid_argument(
+        d.urdf + ": the chain has " + std::to_string(joints) +
+        " moving joints; a scenario runs a chain of 2 (a planar task x = [x1, x2]) or 3 (a "
+        "spatial task x = [x1, x2, x3]): the task is the tip position, of as many coordinates as "
+        "the chain has joints");
+  }
+  SerialDerivation out;
+  out.chain = chain;
+  with_serial_arm(*chain, gravity_of(d), [&](const auto& arm) { derive(arm, *chain, out); });
   return out;
 }
 
 std::optional<std::string> serial_not_positive_definite(const SerialDescription& d,
                                                         const std::vector<double>& theta_d,
                                                         std::string_view symbol) {
-  const chain::SerialArm<2> arm(*d.chain, gravity_of(d));
-  if (theta_d.size() != static_cast<std::size_t>(arm.dynamic_parameter_count())) return {};
-  chain::SerialArm<2>::DynamicParameters th(arm.dynamic_parameter_count());
-  for (int k = 0; k < th.size(); ++k) th[k] = theta_d[static_cast<std::size_t>(k)];
-  double smallest = 0.0;
-  chain::SerialArm<2>::JointVector at = chain::SerialArm<2>::JointVector::Zero();
-  bool first = true;
-  for (int i = 0; i < kInertiaGrid; ++i) {
-    for (int j = 0; j < kInertiaGrid; ++j) {
-      const chain::SerialArm<2>::JointVector q(2.0 * std::numbers::pi * i / kInertiaGrid,
-                                               2.0 * std::numbers::pi * j / kInertiaGrid);
-      const Eigen::Matrix2d m = arm.inertia(arm.configure(q), th);
-      const double lowest =
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(m, Eigen::EigenvaluesOnly)
-              .eigenvalues()[0];
-      if (first || lowest < smallest) {
-        smallest = lowest;
-        at = q;
-        first = false;
-      }
-    }
-  }
-  if (smallest > 0.0) return {};
-  return "is not positive definite: its smallest eigenvalue is " + text::number(smallest) +
-         " at q = [" + text::number(at[0]) + ", " + text::number(at[1]) + "] rad for " +
-         std::string(symbol) + " (M sampled every 5° of each joint)";
+  return with_serial_arm(
+      *d.chain, gravity_of(d), [&](const auto& arm) -> std::optional<std::string> {
+        using Arm = std::decay_t<decltype(arm)>;
+        if (theta_d.size() != static_cast<std::size_t>(arm.dynamic_parameter_count())) return {};
+        typename Arm::DynamicParameters th(arm.dynamic_parameter_count());
+        for (int k = 0; k < th.size(); ++k) th[k] = theta_d[static_cast<std::size_t>(k)];
+        const auto [smallest, at] = lowest_inertia(arm, th);
+        if (smallest > 0.0) return {};
+        std::string where;
+        for (int i = 0; i < at.size(); ++i) where += (i ? ", " : "") + text::number(at[i]);
+        return "is not positive definite: its smallest eigenvalue is " + text::number(smallest) +
+               " at q = [" + where + "] rad for " + std::string(symbol) +
+               " (M sampled every 5° of each joint but the first, on which it does not depend)";
+      });
 }
 
 }  // namespace aic::io::detail

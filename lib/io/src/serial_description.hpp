@@ -11,10 +11,9 @@
 
 namespace aic::io::detail {
 
-// The longest chain a scenario runs: a scenario's environment and path keys are planar (m = 2;
-// the closed loop itself also runs spatial ones, docs/arms.md), and a chain of n joints has a
-// task of n coordinates.
-inline constexpr std::size_t kSerialJoints = 2;
+// The longest chain a scenario runs: 2 joints (a planar task) or 3 (a spatial one); a chain of
+// n joints has a task of its n tip coordinates.
+inline constexpr std::size_t kSerialJoints = 3;
 
 struct SerialDerivation {
   ModelDimensions dimensions;

@@ -7,12 +7,20 @@
 namespace aic::runner {
 namespace {
 
-// The plant's wall normal: the loader's unit normal, normalised once more as the plant has always
-// been given it (Eigen's normalized(); it may differ from the loader's in the last bit).
-environment::Environment plant_environment(const io::Scenario& s) {
-  environment::Environment env = s.environment;
-  if (auto* wall = std::get_if<environment::Wall>(&env)) wall->normal = wall->normal.normalized();
-  return env;
+// The alternative of a variant of one dimension as the same type in a variant of another: the
+// loader accepts only an environment and a path of the arm's task dimension.
+template <class To, class From>
+To of_dimension(const From& from, int m, const char* key, const std::string& name) {
+  return std::visit(
+      [&](const auto& alternative) -> To {
+        if constexpr (std::is_constructible_v<To, decltype(alternative)>) {
+          return To(alternative);
+        } else {
+          throw io::ConfigError({std::string(key) + ": " + name + " is not written for a task of " +
+                                 std::to_string(m) + " coordinates (the arm's)"});
+        }
+      },
+      from);
 }
 
 }  // namespace
@@ -38,8 +46,9 @@ typename Arm::JointVector initial_joint_position(const Arm& arm, const io::Scena
   const auto q = arm.inverse_kinematics(x, lengths, elbow);
   if (!q) {
     std::ostringstream msg;
-    msg << "arm.initial.task_position: [" << x[0] << ", " << x[1]
-        << "] is out of reach of the arm ("
+    msg << "arm.initial.task_position: [";
+    for (int i = 0; i < x.size(); ++i) msg << (i ? ", " : "") << x[i];
+    msg << "] is out of reach of the arm ("
         << "distance " << x.norm() << " m from the base";
     if constexpr (requires { arm.reach(lengths); }) {
       const auto reach = arm.reach(lengths);
@@ -127,7 +136,8 @@ simulation::ClosedLoop<Arm> build_closed_loop(const Arm& arm, const io::Scenario
   p.robust.kinematic.leakage = ra.kinematic_leakage.value_or(0.0);
   p.robust.dead_zone = ra.dead_zone.value_or(0.0);
 
-  return simulation::ClosedLoop<Arm>(plant, p, plant_environment(s), s.path);
+  return simulation::ClosedLoop<Arm>(plant, p, task_environment<Arm::kTask>(s),
+                                     task_path<Arm::kTask>(s));
 }
 
 control::KinematicDiscretization kinematic_discretization(const io::Scenario& s) {
@@ -135,7 +145,30 @@ control::KinematicDiscretization kinematic_discretization(const io::Scenario& s)
       control::KinematicDiscretization::kConsistent);
 }
 
-chain::SerialArm<2> serial_arm(const io::Scenario& s) {
+template <int M>
+environment::BasicEnvironment<M> task_environment(const io::Scenario& s) {
+  auto env = of_dimension<environment::BasicEnvironment<M>>(
+      s.environment, M, "environment.type", std::string(io::to_string(s.environment)));
+  // The plant's normal: the loader's unit normal, normalised once more as the plant has always
+  // been given it (Eigen's normalized(); it may differ from the loader's in the last bit).
+  if (auto* half = std::get_if<environment::HalfSpace<M>>(&env))
+    half->normal = half->normal.normalized();
+  return env;
+}
+
+template <int M>
+path::BasicDesiredPath<M> task_path(const io::Scenario& s) {
+  return of_dimension<path::BasicDesiredPath<M>>(s.path, M, "path.type",
+                                                 std::string(io::to_string(s.path)));
+}
+
+std::size_t serial_joints(const io::Scenario& s) {
+  const auto& d = s.arm.description;
+  return d && d->chain ? d->chain->joints.size() : 0;
+}
+
+template <int N>
+chain::SerialArm<N> serial_arm(const io::Scenario& s) {
   const auto& d = s.arm.description;
   if (!d || !d->chain) {
     throw io::ConfigError(
@@ -146,7 +179,7 @@ chain::SerialArm<2> serial_arm(const io::Scenario& s) {
                                       ? Eigen::Vector3d(d->gravity[0], d->gravity[1], d->gravity[2])
                                       : Eigen::Vector3d(0.0, 0.0, -io::kStandardGravity);
   try {
-    return chain::SerialArm<2>(*d->chain, gravity);
+    return chain::SerialArm<N>(*d->chain, gravity);
   } catch (const std::invalid_argument& e) {
     throw io::ConfigError({"arm.description: " + std::string(e.what())});
   }
@@ -171,5 +204,15 @@ template simulation::ClosedLoop<chain::SerialArm<2>> build_closed_loop<chain::Se
     const chain::SerialArm<2>&, const io::Scenario&);
 template chain::SerialArm<2>::JointVector initial_joint_position<chain::SerialArm<2>>(
     const chain::SerialArm<2>&, const io::Scenario&);
+template simulation::ClosedLoop<chain::SerialArm<3>> build_closed_loop<chain::SerialArm<3>>(
+    const chain::SerialArm<3>&, const io::Scenario&);
+template chain::SerialArm<3>::JointVector initial_joint_position<chain::SerialArm<3>>(
+    const chain::SerialArm<3>&, const io::Scenario&);
+template chain::SerialArm<2> serial_arm<2>(const io::Scenario&);
+template chain::SerialArm<3> serial_arm<3>(const io::Scenario&);
+template environment::BasicEnvironment<2> task_environment<2>(const io::Scenario&);
+template environment::BasicEnvironment<3> task_environment<3>(const io::Scenario&);
+template path::BasicDesiredPath<2> task_path<2>(const io::Scenario&);
+template path::BasicDesiredPath<3> task_path<3>(const io::Scenario&);
 
 }  // namespace aic::runner

@@ -230,11 +230,23 @@ struct Output {
   bool operator==(const Output&) const = default;
 };
 
+// What the end effector touches and the path it follows: planar ones (m = 2: ring, wall and the
+// paper's paths) and spatial ones (m = 3: sphere, plane and the paths in space); free space is
+// either. The loader accepts only those of the arm's task dimension (task_dimension below).
+using ScenarioEnvironment = std::variant<environment::FreeSpace, environment::Ring,
+                                         environment::Wall, environment::Ball, environment::Plane>;
+using ScenarioPath = std::variant<path::Lissajous, path::Circle, path::SetPoint, path::Lissajous3,
+                                  path::Circle3, path::Line3, path::SetPoint3>;
+
+// The task dimension m an environment or a path is written for: 2 or 3; 0 for free space (any).
+int task_dimension(const ScenarioEnvironment& environment);
+int task_dimension(const ScenarioPath& path);
+
 struct Scenario {
   Arm arm;
-  // The wall's normal is of unit length (the loader normalises it).
-  aic::environment::Environment environment;
-  aic::path::DesiredPath path;
+  // Wall and plane normals and a circle's axes are of unit length (the loader normalises them).
+  ScenarioEnvironment environment;
+  ScenarioPath path;
   Controller controller;
   Sensors sensors;
   Simulation simulation;
@@ -309,5 +321,7 @@ std::string_view to_string(environment::ContactLaw value);
 std::string_view to_string(OutputContent value);
 std::string_view to_string(control::Potential value);
 std::string_view to_string(control::AccelerationSource value);
+std::string_view to_string(const ScenarioEnvironment& value);  // its type: "ring", "plane", ...
+std::string_view to_string(const ScenarioPath& value);         // its type: "circle", "line3", ...
 
 }  // namespace aic::io

@@ -44,8 +44,8 @@ Eigen::Matrix<double, N, 1> fixed_vector(const std::vector<double>& values,
 }
 
 // The closed loop a scenario describes, for the arm model that `scenario.arm.model` names
-// (`arm`, from with_arm_model; instantiated for model::Planar2R, model::Planar2RHorizontal and
-// chain::SerialArm<2>).
+// (`arm`, from with_arm_model; instantiated for model::Planar2R, model::Planar2RHorizontal,
+// chain::SerialArm<2> and chain::SerialArm<3>).
 // The plant and the controller each hold a copy of `arm`.
 template <model::ArmModel Arm>
 simulation::ClosedLoop<Arm> build_closed_loop(const Arm& arm, const io::Scenario& scenario);
@@ -59,21 +59,34 @@ control::KinematicDiscretization kinematic_discretization(const io::Scenario& sc
 template <model::ArmModel Arm>
 typename Arm::JointVector initial_joint_position(const Arm& arm, const io::Scenario& scenario);
 
-// The generic model of a serial arm's description (arm.model serial), derived from the chain the
-// loader read. Throws io::ConfigError when the scenario holds no loaded description.
-chain::SerialArm<2> serial_arm(const io::Scenario& scenario);
+// The generic model of a serial arm's description (arm.model serial) of N joints, derived from
+// the chain the loader read. Throws io::ConfigError when the scenario holds no loaded
+// description, or one of another number of joints.
+template <int N>
+chain::SerialArm<N> serial_arm(const io::Scenario& scenario);
+
+// The number of joints of a serial arm's loaded description (0 when none is loaded).
+std::size_t serial_joints(const io::Scenario& scenario);
+
+// The scenario's environment and path as the closed loop of an m-dimensional task takes them.
+// Throws io::ConfigError when they are written for another dimension (the loader refuses that).
+template <int M>
+environment::BasicEnvironment<M> task_environment(const io::Scenario& scenario);
+template <int M>
+path::BasicDesiredPath<M> task_path(const io::Scenario& scenario);
 
 // Calls f(arm) with the arm model object the scenario names: the closed forms are empty structs,
-// a serial arm's model is derived from its description here. This is the one place where the
-// run-time choice of a model becomes a type: adding a model means a line here and one in io's
-// list of models.
+// a serial arm's model (of 2 or 3 joints) is derived from its description here. This is the one
+// place where the run-time choice of a model becomes a type: adding a model means a line here
+// and one in io's list of models.
 template <class F>
 decltype(auto) with_arm_model(const io::Scenario& scenario, F&& f) {
   switch (scenario.arm.model) {
     case io::ArmModel::planar2r_horizontal:
       return f(model::Planar2RHorizontal{});
     case io::ArmModel::serial:
-      return f(serial_arm(scenario));
+      if (serial_joints(scenario) == 3) return f(serial_arm<3>(scenario));
+      return f(serial_arm<2>(scenario));
     case io::ArmModel::planar2r:
       break;
   }
