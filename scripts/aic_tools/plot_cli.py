@@ -18,8 +18,9 @@ def build_parser():
     trace = commands.add_parser(
         "trace", help="the paper's figures from one trace",
         description="Writes into DIR: " + ", ".join(f"{n}.png" for n in plot_trace.FIGURES) +
-        ". The desired path, the ring or wall, the true parameters and the torque limits are "
-        "read from the scenario stored in the trace.")
+        ". The desired path, the ring, wall, plane or sphere, the true parameters and the torque "
+        "limits are read from the scenario stored in the trace; a task in space (m = 3) gives its "
+        "path as three projections and a 3-D view.")
     trace.add_argument("trace", metavar="TRACE.h5")
     trace.add_argument("-o", "--output", required=True, metavar="DIR", help="folder for the PNGs")
     trace.add_argument("--prefix", default="", help="prefix of the file names")

@@ -89,8 +89,14 @@ def _columns(array):
 
 
 def plot_path(traces, labels):
-    figure, ax = pyplot.subplots(figsize=(6.4, 6.0))
     first = traces[0]
+    if _columns(first.need("task/position")).shape[1] != 2:
+        series = [(trace.time, _columns(trace.need("task/position")), label, color)
+                  for trace, label, color in zip(traces, labels, _colors(len(traces)))]
+        figure = plot_trace.path_projections(first, series, "0.2")
+        _title(figure, "end-effector path", traces)
+        return figure
+    figure, ax = pyplot.subplots(figsize=(6.4, 6.0))
     if first.has("task/desired"):
         desired = _columns(first.data["task/desired"])
         if numpy.all(numpy.ptp(desired, axis=0) < 1e-12):

@@ -181,6 +181,12 @@ def scenario_name(trace):
         parts[0] += f" on a ring (k_e = {trace.setting('environment.stiffness'):g} N/m)"
     elif kind == "wall":
         parts[0] += f" at a wall (k_e = {trace.setting('environment.stiffness'):g} N/m)"
+    elif kind == "plane":
+        parts[0] += f" at a plane{_stiffness_text(trace)}"
+    elif kind == "sphere":
+        side = {"inside": "inside a sphere", "outside": "outside a sphere"}.get(
+            trace.setting("environment.free_side"), "at a sphere")
+        parts[0] += f" {side}{_stiffness_text(trace)}"
     elif kind == "free":
         parts[0] += " in free space"
     if trace.setting("path.type"):
@@ -188,6 +194,11 @@ def scenario_name(trace):
     if trace.setting("controller.potential"):
         parts.append(f"{trace.setting('controller.potential')} potential")
     return ", ".join(parts)
+
+
+def _stiffness_text(trace):
+    stiffness = trace.setting("environment.stiffness")
+    return f" (k_e = {stiffness:g} N/m)" if isinstance(stiffness, (int, float)) else ""
 
 
 def _title(figure, trace):
@@ -239,7 +250,7 @@ def _apply_limits(figure, trace, name):
     if limits is None:
         return
     for ax in figure.axes:
-        if ax.get_label() not in ("steady state", "<colorbar>"):
+        if ax.get_label() not in ("steady state", "<colorbar>", "legend", "3-D view"):
             ax.set_ylim(*limits)
 
 
@@ -274,6 +285,11 @@ def plot_errors(trace):
 
 def plot_path(trace):
     x = _columns(trace.need("task/position"))
+    if x.shape[1] != 2:
+        figure = path_projections(trace, [(trace.time, x, "end effector $x$", "tab:blue")],
+                                  "tab:orange")
+        _title(figure, trace)
+        return figure
     figure, ax = pyplot.subplots(figsize=(6.4, 6.0))
     if trace.has("task/desired"):
         desired = _columns(trace.data["task/desired"])
@@ -325,6 +341,256 @@ def _draw_environment(ax, trace, x):
         ax.fill([ends[0, 0], ends[1, 0], ends[1, 0] + depth[0], ends[0, 0] + depth[0]],
                 [ends[0, 1], ends[1, 1], ends[1, 1] + depth[1], ends[0, 1] + depth[1]],
                 color="0.5", alpha=0.15, lw=0, zorder=0, label="inside the wall")
+    elif kind in ("plane", "sphere"):  # in the plane a plane is always seen edge-on
+        _draw_surface_projection(ax, environment(trace, 2), (0, 1), x)
+
+
+# A plane is drawn in a projection when it is seen edge-on there: the components of its unit
+# normal along the axes left out of the projection are at most this.
+EDGE_ON = 1e-9
+SURFACE_STYLE = {"color": "0.1", "lw": 1.0, "ls": (0, (6, 3)), "zorder": 5}
+
+
+def _vector(trace, key, m, what):
+    value = trace.setting(key)
+    try:
+        vector = numpy.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        vector = None
+    if vector is None or vector.shape != (m,) or not numpy.all(numpy.isfinite(vector)):
+        raise TraceError(f"{trace.path}: scenario {key} of a {what} is not a list of {m} numbers "
+                         f"(the trace has {m} task columns): {value!r}")
+    return vector
+
+
+def environment(trace, m):
+    """The plane or sphere of the stored scenario, for a task of m coordinates: None (free
+    space or none given), {"kind": "plane", "point", "normal" (unit)} or {"kind": "sphere",
+    "center", "radius", "free_side" ("inside", "outside" or None when not given)}. Only the
+    environment keys are read."""
+    kind = trace.setting("environment.type")
+    if kind in (None, "free"):
+        return None
+    if kind in ("ring", "wall"):
+        raise TraceError(f"{trace.path}: scenario environment.type is {kind}, a planar surface, "
+                         f"but the trace has {m} task columns (in space: plane or sphere)")
+    if kind == "plane":
+        point = _vector(trace, "environment.point", m, "plane")
+        normal = _vector(trace, "environment.normal", m, "plane")
+        if not numpy.any(normal):
+            raise TraceError(f"{trace.path}: scenario environment.normal of a plane is zero")
+        return {"kind": "plane", "point": point, "normal": normal / numpy.linalg.norm(normal)}
+    if kind == "sphere":
+        center = _vector(trace, "environment.center", m, "sphere")
+        radius = trace.setting("environment.radius")
+        if (isinstance(radius, bool) or not isinstance(radius, (int, float))
+                or not math.isfinite(radius) or radius <= 0):
+            raise TraceError(f"{trace.path}: scenario environment.radius of a sphere is not a "
+                             f"number > 0: {radius!r}")
+        side = trace.setting("environment.free_side")
+        if side not in (None, "inside", "outside"):
+            raise TraceError(f"{trace.path}: scenario environment.free_side of a sphere is "
+                             f"{side!r} (expected inside or outside)")
+        return {"kind": "sphere", "center": center, "radius": radius, "free_side": side}
+    raise TraceError(f"{trace.path}: scenario environment.type {kind!r} cannot be drawn in "
+                     f"{m} task coordinates (expected free, plane or sphere)")
+
+
+def _sphere_label(surface, what):
+    side = {"inside": ", free space inside", "outside": ", free space outside"}.get(
+        surface["free_side"], "")
+    return f"sphere {what} ($\\rho_e$ = {surface['radius']} m{side})"
+
+
+def _draw_surface_projection(ax, surface, pair, x):
+    """The plane or sphere in the projection on the task axes `pair` (i, j): a sphere's outline
+    circle; a plane's trace line when it is seen edge-on (its normal has no component along the
+    other axes). Returns None, or why the plane is not drawn. `x`: the points shown (N×m)."""
+    if surface is None:
+        return None
+    i, j = pair
+    if surface["kind"] == "sphere":
+        angle = numpy.linspace(0.0, 2.0 * math.pi, 721)
+        center, radius = surface["center"], surface["radius"]
+        ax.plot(center[i] + radius * numpy.cos(angle), center[j] + radius * numpy.sin(angle),
+                label=_sphere_label(surface, "outline"), **SURFACE_STYLE)
+        return None
+    normal, point = surface["normal"], surface["point"]
+    others = [k for k in range(normal.size) if k not in pair]
+    if any(abs(normal[k]) > EDGE_ON for k in others):
+        parallel = abs(normal[i]) <= EDGE_ON and abs(normal[j]) <= EDGE_ON
+        return "plane not drawn: " + ("parallel to this view" if parallel else
+                                      "oblique to this view")
+    normal = numpy.array([normal[i], normal[j]])
+    normal /= numpy.linalg.norm(normal)
+    tangent = numpy.array([-normal[1], normal[0]])
+    shown = x[:, [i, j]]
+    middle = 0.5 * (shown.min(axis=0) + shown.max(axis=0))
+    center = middle + float(numpy.dot(point[[i, j]] - middle, normal)) * normal
+    span = max(0.75 * float(numpy.max(numpy.ptp(shown, axis=0))), 0.01)
+    ends = center[None, :] + (numpy.array([-1.0, 1.0]) * span)[:, None] * tangent[None, :]
+    ax.plot(ends[:, 0], ends[:, 1], label="plane surface (edge-on)", **SURFACE_STYLE)
+    depth = 0.15 * span * normal
+    ax.fill([ends[0, 0], ends[1, 0], ends[1, 0] + depth[0], ends[0, 0] + depth[0]],
+            [ends[0, 1], ends[1, 1], ends[1, 1] + depth[1], ends[0, 1] + depth[1]],
+            color="0.5", alpha=0.15, lw=0, zorder=0, label="beyond the plane")
+    return None
+
+
+def _plane_in_box(point, normal, low, high):
+    """The polygon where a plane cuts the box [low, high] (3-vectors): its corners in order
+    around it, or None where it does not cut the box."""
+    corners = numpy.array([[(low, high)[(k >> axis) & 1][axis] for axis in range(3)]
+                           for k in range(8)])
+    side = (corners - point) @ normal
+    cuts = [corners[k] for k in range(8) if side[k] == 0.0]
+    for first in range(8):
+        for axis in range(3):
+            second = first | (1 << axis)
+            a, b = side[first], side[second]
+            if second != first and a * b < 0.0:
+                cuts.append(corners[first] + a / (a - b) * (corners[second] - corners[first]))
+    if len(cuts) < 3:
+        return None
+    cuts = numpy.array(cuts)
+    middle = cuts.mean(axis=0)
+    spread = cuts - middle
+    u = spread[numpy.argmax(numpy.linalg.norm(spread, axis=1))]
+    if not numpy.linalg.norm(u) > 0.0:
+        return None
+    u = u / numpy.linalg.norm(u)
+    v = numpy.cross(normal, u)
+    return cuts[numpy.argsort(numpy.arctan2(spread @ v, spread @ u))]
+
+
+def _draw_view_3d(ax, trace, series, desired, setpoint, desired_color, surface):
+    if desired is not None:
+        if setpoint:
+            ax.plot([desired[0, 0]], [desired[0, 1]], [desired[0, 2]], "x", color=desired_color,
+                    ms=9, mew=2, label="desired $x_d$ (setpoint)")
+        else:
+            ax.plot(desired[:, 0], desired[:, 1], desired[:, 2], "--", color=desired_color,
+                    lw=1.2, label="desired $x_d$")
+    for _, x, label, color in series:
+        ax.plot(x[:, 0], x[:, 1], x[:, 2], color=color, lw=1.0, label=label)
+    if len(series) == 1:
+        _, x, _, color = series[0]
+        ax.plot([x[0, 0]], [x[0, 1]], [x[0, 2]], "o", color=color, ms=5, label="$x(0)$")
+    shown = numpy.vstack([x for _, x, _, _ in series] +
+                         ([desired] if desired is not None else []))
+    low, high = shown.min(axis=0), shown.max(axis=0)
+    if surface is not None and surface["kind"] == "sphere":
+        low = numpy.minimum(low, surface["center"] - surface["radius"])
+        high = numpy.maximum(high, surface["center"] + surface["radius"])
+    middle = 0.5 * (low + high)
+    half = max(0.55 * float(numpy.max(high - low)), 0.01)
+    low, high = middle - half, middle + half
+    title = "3-D view"
+    if surface is not None and surface["kind"] == "sphere":
+        u, v = numpy.meshgrid(numpy.linspace(0.0, 2.0 * math.pi, 25),
+                              numpy.linspace(0.0, math.pi, 13))
+        center, radius = surface["center"], surface["radius"]
+        ax.plot_wireframe(center[0] + radius * numpy.cos(u) * numpy.sin(v),
+                          center[1] + radius * numpy.sin(u) * numpy.sin(v),
+                          center[2] + radius * numpy.cos(v), color="0.4", lw=0.4, alpha=0.5,
+                          label=_sphere_label(surface, "surface"))
+    elif surface is not None:
+        from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+        polygon = _plane_in_box(surface["point"], surface["normal"], low, high)
+        if polygon is None:
+            title += "\n(plane not drawn: it does not cross this box)"
+        else:
+            patch = Poly3DCollection([polygon], facecolor="0.5", edgecolor="0.1", alpha=0.25,
+                                     label="plane surface")
+            ax.add_collection3d(patch)
+    ax.set_xlim(low[0], high[0])
+    ax.set_ylim(low[1], high[1])
+    ax.set_zlim(low[2], high[2])
+    ax.set_box_aspect((1.0, 1.0, 1.0))
+    units = trace.units.get("task/position", "")
+    ax.set_xlabel(f"$x_1$ ({units})", fontsize=8)
+    ax.set_ylabel(f"$x_2$ ({units})", fontsize=8)
+    ax.set_zlabel(f"$x_3$ ({units})", fontsize=8)
+    ax.tick_params(labelsize=6)
+    ax.set_title(title, fontsize=9)
+
+
+def path_projections(trace, series, desired_color):
+    """The path of a task of m != 2 coordinates, drawn from the stored scenario of `trace`:
+    for m >= 3 one panel per pair of task axes (x1–x2, x1–x3, x2–x3 for m = 3, each with equal
+    aspect) with the desired path, each path of `series` [(x (N×m), label, colour)], x(0)
+    when there is one path, and the plane or sphere where a projection shows it honestly
+    (_draw_surface_projection); for m = 3 also a 3-D view. For m = 1, x1 against time."""
+    m = series[0][1].shape[1]
+    units = trace.units.get("task/position", "")
+    surface = environment(trace, m)
+    desired = _columns(trace.data["task/desired"]) if trace.has("task/desired") else None
+    setpoint = desired is not None and bool(numpy.all(numpy.ptp(desired, axis=0) < 1e-12))
+    if m == 1:
+        return _path_over_time(trace, series, desired, desired_color, surface)
+    shown = numpy.vstack([x for _, x, _, _ in series])
+    pairs = [(i, j) for i in range(m) for j in range(i + 1, m)]
+    panels = len(pairs) + (1 if m == 3 else 0)
+    columns = 2 if panels <= 4 else 3
+    rows = -(-panels // columns)
+    figure = pyplot.figure(figsize=(5.4 * columns, 5.0 * rows + 1.4))
+    grid = figure.add_gridspec(rows + 1, columns, height_ratios=[1.0] * rows + [0.22])
+    handles = {}
+    for index, (i, j) in enumerate(pairs):
+        ax = figure.add_subplot(grid[index // columns, index % columns],
+                                label=f"x{i + 1}-x{j + 1}")
+        if desired is not None:
+            if setpoint:
+                ax.plot(desired[0, i], desired[0, j], "x", color=desired_color, ms=9, mew=2,
+                        label="desired $x_d$ (setpoint)")
+            else:
+                ax.plot(desired[:, i], desired[:, j], "--", color=desired_color, lw=1.2,
+                        zorder=4, label="desired $x_d$")
+        for _, x, label, color in series:
+            ax.plot(x[:, i], x[:, j], color=color, lw=1.0, zorder=3, label=label)
+        if len(series) == 1:
+            _, x, _, color = series[0]
+            ax.plot(x[0, i], x[0, j], "o", color=color, ms=5, label="$x(0)$")
+        missing = _draw_surface_projection(ax, surface, (i, j), shown)
+        ax.set_xlabel(f"$x_{{{i + 1}}}$ ({units})")
+        ax.set_ylabel(f"$x_{{{j + 1}}}$ ({units})")
+        title = f"projection on $x_{{{i + 1}}}$–$x_{{{j + 1}}}$"
+        ax.set_title(title + (f"\n({missing})" if missing else ""), fontsize=9)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(True, alpha=0.3)
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(label, handle)
+    if m == 3:
+        ax = figure.add_subplot(grid[(panels - 1) // columns, (panels - 1) % columns],
+                                projection="3d", label="3-D view")
+        _draw_view_3d(ax, trace, series, desired, setpoint, desired_color, surface)
+    # One legend for every panel, in a row of its own below them.
+    legend = figure.add_subplot(grid[rows, :], label="legend")
+    legend.axis("off")
+    legend.legend(list(handles.values()), list(handles), loc="center", ncol=3, fontsize=8,
+                  frameon=False)
+    return figure
+
+
+def _path_over_time(trace, series, desired, desired_color, surface):
+    figure, ax = pyplot.subplots(figsize=(8, 4.2))
+    if desired is not None:
+        ax.plot(trace.time, desired[:, 0], "--", color=desired_color, lw=1.2, zorder=4,
+                label="desired $x_d$")
+    for time, x, label, color in series:
+        ax.plot(time, x[:, 0], color=color, lw=1.0, zorder=3, label=label)
+    if surface is not None and surface["kind"] == "plane":
+        ax.axhline(surface["point"][0], label="plane surface", **SURFACE_STYLE)
+    elif surface is not None:
+        for sign in (-1.0, 1.0):
+            ax.axhline(surface["center"][0] + sign * surface["radius"],
+                       label=_sphere_label(surface, "surface") if sign > 0 else None,
+                       **SURFACE_STYLE)
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel(f"$x_1$ ({trace.units.get('task/position', '')})")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return figure
 
 
 def plot_kinematic_estimates(trace):

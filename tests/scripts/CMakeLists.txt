@@ -22,6 +22,10 @@ aic_script_test(scripts.sweep_definition_is_strict_and_expands_values_ranges_and
   COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_definition TIMEOUT 60)
 aic_script_test(scripts.aic_tools_modules_import_each_other_without_a_cycle
   COMMAND ${AIC_PYTHON} -m unittest -v test_import_layers TIMEOUT 60)
+# Writes its traces of a 3-D task itself (tests/scripts/common.py: write_trace), in aic-sim's
+# layout: no aic-sim needed.
+aic_script_test(scripts.plot_trace_draws_a_3d_task_as_projections_and_a_3d_view
+  COMMAND ${AIC_PYTHON} -m unittest -v test_plot.SpatialTraceFigures TIMEOUT 180)
 
 if(TARGET aic-sim)
   aic_script_test(scripts.sweep_2x2_gives_four_rows_and_resume_reruns_nothing

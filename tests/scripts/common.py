@@ -84,3 +84,81 @@ def write(path, text):
 def read_text(path):
     with open(path) as stream:
         return stream.read()
+
+
+# The channels of a trace (docs/hdf5-format.md, lib/simulation/include/aic/simulation/trace.hpp):
+# name -> (columns: "n", "m", "r", "p" or None for one column, units, column dimension).
+TRACE_CHANNELS = {
+    "joint/position": ("n", "rad", "joint"),
+    "joint/velocity": ("n", "rad/s", "joint"),
+    "joint/acceleration_estimate": ("n", "rad/s^2", "joint"),
+    "task/position": ("m", "m", "task_axis"),
+    "task/desired": ("m", "m", "task_axis"),
+    "task/impedance_offset": ("m", "m", "task_axis"),
+    "error/impedance": ("m", "m", "task_axis"),
+    "error/tracking": ("m", "m", "task_axis"),
+    "estimate/kinematic": ("r", "m", "kinematic_parameter"),
+    "estimate/dynamic": ("p", None, "dynamic_parameter"),
+    "contact/force": ("m", "N", "task_axis"),
+    "contact/inside": (None, "1", None),
+    "control/torque_command": ("n", "N m", "joint"),
+    "control/torque": ("n", "N m", "joint"),
+    "lyapunov/V": (None, "J (mixed)", None),
+}
+COLUMN_LABELS = {"joint": "q", "task_axis": "x", "kinematic_parameter": "theta_k",
+                 "dynamic_parameter": "theta_d"}
+
+
+def write_trace(path, scenario, time, sizes, data=None, dynamic_units="N m s^2/rad",
+                status="completed"):
+    """Writes a trace of format version 3 in aic-sim's layout: the root attributes, every
+    channel with its units, /time as the dimension scale of axis 0 (and its hard link in each
+    group), and the column labels (q1.., x1.., theta_k1.., theta_d1..) as the scales of axis 1.
+    `sizes`: {"n", "m", "r", "p"}; `data`: {channel: array} for the channels to set, the others
+    get distinct smooth columns. `scenario`: the YAML text of the root attribute."""
+    import h5py
+    import numpy
+    time = numpy.asarray(time, dtype=float)
+    data = dict(data or {})
+    with h5py.File(path, "w") as f:
+        for key, value in (("format", "aic-trace"), ("software_version", "0.1.0"),
+                           ("source_revision", "test"), ("scenario", scenario),
+                           ("status", status), ("status_message", ""),
+                           ("created_utc", "2026-12-23T00:00:00Z")):
+            f.attrs[key] = value
+        f.attrs["format_version"] = numpy.int64(3)
+        clock = f.create_dataset("time", data=time, maxshape=(None,), chunks=True)
+        clock.attrs["units"], clock.attrs["description"] = "s", "simulated time t"
+        clock.make_scale("time")
+        scales = {}
+        for index, (name, (size, units, dimension)) in enumerate(TRACE_CHANNELS.items()):
+            group_name, _ = name.split("/")
+            group = f.require_group(group_name)
+            if "time" not in group:
+                group["time"] = clock  # a hard link, not a copy
+            count = sizes[size] if size else None
+            if name in data:
+                values = numpy.asarray(data[name], dtype=float)
+            elif count is None:
+                values = 1.0 + numpy.cos(time + index)
+            else:
+                values = numpy.column_stack([0.1 * (index + 1) * numpy.sin((k + 1) * time + index)
+                                             for k in range(count)])
+            expected = (time.size,) if count is None else (time.size, count)
+            if values.shape != expected:
+                raise ValueError(f"write_trace: /{name} has shape {values.shape}, not {expected}")
+            dataset = f.create_dataset(name, data=values, maxshape=(None,) + values.shape[1:],
+                                       chunks=True)
+            dataset.attrs["units"] = units if units is not None else dynamic_units
+            dataset.attrs["description"] = name
+            dataset.dims[0].attach_scale(clock)
+            if dimension is not None:
+                key = (group_name, dimension)
+                if key not in scales:
+                    labels = [f"{COLUMN_LABELS[dimension]}{k + 1}" for k in range(count)]
+                    scale = group.create_dataset(dimension, data=labels,
+                                                 dtype=h5py.string_dtype())
+                    scale.make_scale(dimension)
+                    scales[key] = scale
+                dataset.dims[1].attach_scale(scales[key])
+    return path

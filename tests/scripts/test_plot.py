@@ -4,6 +4,8 @@ table."""
 import os
 import unittest
 
+import numpy
+
 import common
 
 FIGURES = ("errors", "path", "kinematic_estimates", "dynamic_estimates", "contact_force",
@@ -32,11 +34,9 @@ def simulate(folder, scenario, name, duration):
     return trace
 
 
-class TraceFigures(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.folder = common.scratch("plot-trace")
-        cls.env = {"PATH": common.decoy_python_path(cls.folder)}
+class FigureFiles:
+    """Runs `aic-plot trace` (with a decoy python3 first on PATH) and checks it writes every
+    figure as a PNG of a sensible size, and no temporary file."""
 
     def check_figures(self, trace, out):
         done = common.run([common.AIC_PLOT, "trace", trace, "-o", out], env=self.env)
@@ -48,6 +48,13 @@ class TraceFigures(unittest.TestCase):
             self.assertGreater(width, 400, name)
             self.assertGreater(height, 300, name)
         self.assertEqual([f for f in os.listdir(out) if ".tmp" in f], [])
+
+
+class TraceFigures(FigureFiles, unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = common.scratch("plot-trace")
+        cls.env = {"PATH": common.decoy_python_path(cls.folder)}
 
     def test_test1_trace_gives_every_figure(self):
         trace = simulate(self.folder, common.TEST1, "test1.h5", 0.5)
@@ -560,6 +567,382 @@ class SingularAndPhysicalTraceFigures(unittest.TestCase):
         figure = self.figure(self.physical, "dynamic_estimates")
         labels = [line.get_label() for ax in figure.axes for line in ax.get_lines()]
         self.assertIn(f"true $\\theta_{{d1}}$ = {derived[0]}", labels)
+
+
+SPATIAL_SIZES = {"n": 3, "m": 3, "r": 2, "p": 9}
+
+
+def spatial_scenario(environment, path_type="lissajous3"):
+    """The stored scenario of a 3-D run: the keys the figures read (the rest of a resolved
+    scenario is not needed to draw it)."""
+    return (f"arm:\n  model: serial\n  torque_limits: [100.0, 100.0, 50.0]\n"
+            f"path:\n  type: {path_type}\ncontroller:\n  potential: pd\n"
+            f"environment:\n{environment}")
+
+
+def spatial_path(time):
+    """A Lissajous curve in space (docs/arms.md, path::Lissajous3) and an end effector that
+    converges to it: three columns of different shape, so that a swap of two shows."""
+    center = (0.45, -0.15, 0.43)
+    amplitude, frequency, phase = (0.08, 0.08, 0.06), (3.0, 2.0, 2.5), (0.0, 0.5, 1.0)
+    desired = numpy.column_stack([c + a * numpy.sin(w * time + psi) for c, a, w, psi in
+                                  zip(center, amplitude, frequency, phase)])
+    x = desired + numpy.outer(numpy.exp(-3.0 * time), [0.02, -0.01, 0.015])
+    return x, desired
+
+
+def write_spatial(folder, name, environment, path_type="lissajous3", time=None, **data):
+    time = numpy.linspace(0.0, 2.0, 401) if time is None else time
+    x, desired = spatial_path(time)
+    columns = {"task/position": x, "task/desired": desired}
+    columns.update({key.replace("__", "/"): value for key, value in data.items()})
+    return common.write_trace(os.path.join(folder, name),
+                              spatial_scenario(environment, path_type), time, SPATIAL_SIZES,
+                              columns, dynamic_units="N m s^2/rad ×6, N m ×3")
+
+
+PLANE_UP = ("  type: plane\n  point: [0.45, -0.15, 0.5]\n  normal: [0.0, 0.0, 1.0]\n"
+            "  stiffness: 5000.0\n  law: unilateral\n")
+SPHERE = ("  type: sphere\n  center: [0.46, -0.14, 0.44]\n  radius: 0.12\n  free_side: inside\n"
+          "  stiffness: 5000.0\n  law: unilateral\n")
+
+
+class SpatialTraceFigures(FigureFiles, unittest.TestCase):
+    """The figures of a trace whose task is 3-D (m = 3: a spatial arm's tip position), from
+    traces written here in aic-sim's layout (common.write_trace): the path as three
+    projections and a 3-D view with the plane or sphere where it can be drawn, and every other
+    figure with its three task columns."""
+
+    @classmethod
+    def setUpClass(cls):
+        from aic_tools import plot_compare, plot_trace
+        cls.pt, cls.pc = plot_trace, plot_compare
+        cls.folder = common.scratch("plot-spatial")
+        cls.env = {"PATH": common.decoy_python_path(cls.folder)}
+        cls.plane = write_spatial(cls.folder, "plane.h5", PLANE_UP)
+        cls.sphere = write_spatial(cls.folder, "sphere.h5", SPHERE)
+
+    def figure(self, path, name):
+        from matplotlib import pyplot
+        figure = self.pt.make_figure(self.pt.load(path), name)
+        self.addCleanup(pyplot.close, figure)
+        return figure
+
+    def data(self, path):
+        import h5py
+        with h5py.File(path, "r") as f:
+            return {name: f[name][()] for name in ("time", "task/position", "task/desired",
+                                                   "error/impedance", "error/tracking",
+                                                   "contact/force")}
+
+    @staticmethod
+    def panels(figure):
+        return {ax.get_label(): ax for ax in figure.axes}
+
+    @staticmethod
+    def line(ax, label):
+        found = [line for line in ax.get_lines() if line.get_label() == label]
+        if len(found) != 1:
+            raise AssertionError(f"{ax.get_label()}: {len(found)} lines labelled {label!r} "
+                                 f"(lines: {[line.get_label() for line in ax.get_lines()]})")
+        return found[0]
+
+    def assert_line(self, ax, label, xs, ys):
+        line = self.line(ax, label)
+        numpy.testing.assert_array_equal(numpy.asarray(line.get_xdata(), dtype=float), xs)
+        numpy.testing.assert_array_equal(numpy.asarray(line.get_ydata(), dtype=float), ys)
+
+    def test_aic_plot_writes_every_figure_of_a_3d_trace(self):
+        for trace in (self.plane, self.sphere):
+            self.check_figures(trace, os.path.join(self.folder, os.path.basename(trace)[:-3]))
+        # The path figure holds four panels and a legend row: larger than the planar one.
+        width, height = png_size(os.path.join(self.folder, "plane", "path.png"))
+        self.assertGreater(width, 1000)
+        self.assertGreater(height, 1000)
+
+    def test_the_three_projections_and_the_3d_view_hold_x_and_x_d(self):
+        data = self.data(self.plane)
+        x, desired = data["task/position"], data["task/desired"]
+        for i in range(3):  # columns that differ, or a swap could not show
+            for j in range(i + 1, 3):
+                self.assertFalse(numpy.allclose(x[:, i] - x[:, i].mean(),
+                                                x[:, j] - x[:, j].mean(), atol=1e-3))
+        figure = self.figure(self.plane, "path")
+        panels = self.panels(figure)
+        self.assertEqual(sorted(panels), ["3-D view", "legend", "x1-x2", "x1-x3", "x2-x3"])
+        for i, j in ((0, 1), (0, 2), (1, 2)):
+            ax = panels[f"x{i + 1}-x{j + 1}"]
+            self.assert_line(ax, "end effector $x$", x[:, i], x[:, j])
+            self.assert_line(ax, "desired $x_d$", desired[:, i], desired[:, j])
+            self.assert_line(ax, "$x(0)$", [x[0, i]], [x[0, j]])
+            self.assertEqual(ax.get_xlabel(), f"$x_{{{i + 1}}}$ (m)")
+            self.assertEqual(ax.get_ylabel(), f"$x_{{{j + 1}}}$ (m)")
+            self.assertEqual(ax.get_aspect(), 1.0)  # equal
+            self.assertGreater(self.line(ax, "desired $x_d$").get_zorder(),
+                               self.line(ax, "end effector $x$").get_zorder())
+        view = panels["3-D view"]
+        self.assertEqual(view.name, "3d")
+        drawn = {line.get_label(): line.get_data_3d() for line in view.get_lines()}
+        for label, values in (("end effector $x$", x), ("desired $x_d$", desired)):
+            for k in range(3):
+                numpy.testing.assert_array_equal(drawn[label][k], values[:, k])
+        spans = [high - low for low, high in (view.get_xlim(), view.get_ylim(),
+                                              view.get_zlim())]
+        self.assertAlmostEqual(min(spans), max(spans), places=12)  # equal aspect
+        aspect = view.get_box_aspect()
+        self.assertEqual(aspect[0], aspect[1])
+        self.assertEqual(aspect[1], aspect[2])
+        for k, (low, high) in enumerate((view.get_xlim(), view.get_ylim(), view.get_zlim())):
+            self.assertLessEqual(low, min(x[:, k].min(), desired[:, k].min()))
+            self.assertGreaterEqual(high, max(x[:, k].max(), desired[:, k].max()))
+        legend = panels["legend"].get_legend()
+        self.assertEqual([t.get_text() for t in legend.get_texts()],
+                         ["desired $x_d$", "end effector $x$", "$x(0)$",
+                          "plane surface (edge-on)", "beyond the plane"])
+        self.assertEqual(figure._suptitle.get_text(),
+                         "serial at a plane (k_e = 5000 N/m), lissajous3 path, pd potential\n"
+                         "plane.h5")
+
+    def test_a_sphere_is_its_outline_circle_in_every_projection(self):
+        center, radius = numpy.array([0.46, -0.14, 0.44]), 0.12
+        figure = self.figure(self.sphere, "path")
+        panels = self.panels(figure)
+        label = "sphere outline ($\\rho_e$ = 0.12 m, free space inside)"
+        for i, j in ((0, 1), (0, 2), (1, 2)):
+            ax = panels[f"x{i + 1}-x{j + 1}"]
+            outline = self.line(ax, label)
+            a = numpy.asarray(outline.get_xdata()) - center[i]
+            b = numpy.asarray(outline.get_ydata()) - center[j]
+            numpy.testing.assert_allclose(numpy.hypot(a, b), radius, rtol=0, atol=1e-12)
+            # The whole circle, about its own centre in this projection.
+            self.assertAlmostEqual(a.max(), radius, places=12)
+            self.assertAlmostEqual(a.min(), -radius, places=12)
+            self.assertAlmostEqual(b.max(), radius, places=9)
+            self.assertAlmostEqual(b.min(), -radius, places=9)
+            self.assertEqual(ax.get_title(), f"projection on $x_{{{i + 1}}}$–$x_{{{j + 1}}}$")
+        view = panels["3-D view"]
+        self.assertEqual([c.get_label() for c in view.collections],
+                         ["sphere surface ($\\rho_e$ = 0.12 m, free space inside)"])
+        for k, (low, high) in enumerate((view.get_xlim(), view.get_ylim(), view.get_zlim())):
+            self.assertLessEqual(low, center[k] - radius)  # the whole ball is in the view
+            self.assertGreaterEqual(high, center[k] + radius)
+        outside = write_spatial(self.folder, "ball.h5", SPHERE.replace("inside", "outside"))
+        figure = self.figure(outside, "path")
+        self.line(self.panels(figure)["x1-x3"],
+                  "sphere outline ($\\rho_e$ = 0.12 m, free space outside)")
+        self.assertIn("serial outside a sphere (k_e = 5000 N/m)", figure._suptitle.get_text())
+
+    def plane_panels(self, name, normal, point=(0.45, -0.15, 0.5)):
+        environment = (f"  type: plane\n  point: {list(point)}\n  normal: {list(normal)}\n"
+                       f"  stiffness: 5000.0\n  law: unilateral\n")
+        return self.panels(self.figure(write_spatial(self.folder, name, environment), "path"))
+
+    def assert_trace_line(self, ax, pair, normal, point):
+        """The plane's line in the projection on `pair`: on the plane, and across the data."""
+        line = self.line(ax, "plane surface (edge-on)")
+        i, j = pair
+        a, b = numpy.asarray(line.get_xdata()), numpy.asarray(line.get_ydata())
+        n = numpy.asarray(normal, dtype=float) / numpy.linalg.norm(normal)
+        numpy.testing.assert_allclose(n[i] * (a - point[i]) + n[j] * (b - point[j]), 0.0,
+                                      atol=1e-12)
+        x = self.data(self.plane)["task/position"]
+        tangent = numpy.array([-n[j], n[i]])
+        along = numpy.column_stack([a, b]) @ tangent
+        shown = x[:, [i, j]] @ tangent
+        self.assertLessEqual(along.min(), shown.min())
+        self.assertGreaterEqual(along.max(), shown.max())
+
+    def test_a_plane_is_drawn_where_it_is_seen_edge_on_and_said_to_be_left_out_elsewhere(self):
+        point = (0.45, -0.15, 0.5)
+        # Horizontal: its trace x3 = 0.5 in x1-x3 and x2-x3; x1-x2 looks along its normal.
+        panels = self.plane_panels("up.h5", (0.0, 0.0, 1.0))
+        for pair in ((0, 2), (1, 2)):
+            ax = panels[f"x{pair[0] + 1}-x{pair[1] + 1}"]
+            self.assert_trace_line(ax, pair, (0.0, 0.0, 1.0), point)
+            numpy.testing.assert_array_equal(self.line(ax, "plane surface (edge-on)")
+                                             .get_ydata(), [0.5, 0.5])
+            self.assertNotIn("not drawn", ax.get_title())
+        ax = panels["x1-x2"]
+        self.assertEqual([line.get_label() for line in ax.get_lines()],
+                         ["desired $x_d$", "end effector $x$", "$x(0)$"])
+        self.assertEqual(len(ax.patches), 0)
+        self.assertEqual(ax.get_title(), "projection on $x_{1}$–$x_{2}$\n"
+                                         "(plane not drawn: parallel to this view)")
+        # Tilted about x1: seen edge-on only along x1, in x2-x3.
+        panels = self.plane_panels("tilted.h5", (0.0, 1.0, 1.0))
+        self.assert_trace_line(panels["x2-x3"], (1, 2), (0.0, 1.0, 1.0), point)
+        for name in ("x1-x2", "x1-x3"):
+            self.assertNotIn("plane surface (edge-on)",
+                             [line.get_label() for line in panels[name].get_lines()])
+            self.assertTrue(panels[name].get_title().endswith(
+                "(plane not drawn: oblique to this view)"), name)
+        # The edge-on tolerance on the normal's component along the axis left out: 1e-9.
+        for component, edge_on in ((0.9e-9, True), (1e-9, True), (1.1e-9, False)):
+            panels = self.plane_panels(f"edge-{component:g}.h5", (component, 0.0, 1.0))
+            labels = [line.get_label() for line in panels["x2-x3"].get_lines()]
+            self.assertEqual("plane surface (edge-on)" in labels, edge_on, component)
+            self.assertEqual(panels["x2-x3"].get_title().endswith(
+                "(plane not drawn: oblique to this view)"), not edge_on, component)
+            # x1-x3 leaves out x2, along which the normal has no component: always edge-on.
+            self.assert_trace_line(panels["x1-x3"], (0, 2), (component, 0.0, 1.0), point)
+
+    def test_the_plane_in_the_3d_view_is_its_cut_through_the_box(self):
+        low, high = numpy.zeros(3), numpy.ones(3)
+        for normal, point, corners in (((0.0, 0.0, 1.0), (0.3, 0.3, 0.25), 4),
+                                       ((1.0, 1.0, 1.0), (0.5, 0.5, 0.5), 6),
+                                       ((1.0, 1.0, 0.0), (0.5, 0.5, 0.0), 4),
+                                       ((1.0, 1.0, 1.0), (0.0, 0.0, 1.0 / 3.0), 3)):
+            n = numpy.asarray(normal) / numpy.linalg.norm(normal)
+            polygon = self.pt._plane_in_box(numpy.asarray(point), n, low, high)
+            self.assertEqual(polygon.shape, (corners, 3), normal)
+            numpy.testing.assert_allclose((polygon - point) @ n, 0.0, atol=1e-12)
+            self.assertTrue(numpy.all((polygon >= -1e-12) & (polygon <= 1 + 1e-12)))
+            # In order around it: the edges do not cross, so the polygon's area is the cut's.
+            area = 0.5 * numpy.linalg.norm(sum(numpy.cross(polygon[k], polygon[k - 1])
+                                               for k in range(corners)))
+            expected = {4: 1.0, 6: 0.75 * 3 ** 0.5, 3: 3 ** 0.5 / 18}[corners]
+            if normal == (1.0, 1.0, 0.0):
+                expected = 2 ** 0.5
+            self.assertAlmostEqual(area, expected, places=12, msg=str(normal))
+        # Just off the box: no cut.
+        self.assertIsNone(self.pt._plane_in_box(numpy.array([0.0, 0.0, 1.0 + 1e-9]),
+                                                numpy.array([0.0, 0.0, 1.0]), low, high))
+        view = self.panels(self.figure(self.plane, "path"))["3-D view"]
+        patches = [c for c in view.collections if c.get_label() == "plane surface"]
+        self.assertEqual(len(patches), 1)
+        far = write_spatial(self.folder, "far.h5", PLANE_UP.replace("0.5]", "3.0]"))
+        view = self.panels(self.figure(far, "path"))["3-D view"]
+        self.assertEqual(len(view.collections), 0)
+        self.assertEqual(view.get_title(),
+                         "3-D view\n(plane not drawn: it does not cross this box)")
+
+    def test_errors_and_contact_force_draw_all_three_task_columns(self):
+        data = self.data(self.plane)
+        t = data["time"]
+        figure = self.figure(self.plane, "errors")
+        axes = [ax for ax in figure.axes if ax.get_label() != "steady state"]
+        self.assertEqual(len(axes), 6)
+        for i in range(3):
+            for column, (name, symbol) in enumerate((("error/impedance", r"\tilde{\xi}"),
+                                                     ("error/tracking", r"\tilde{x}"))):
+                ax = axes[2 * i + column]
+                self.assertEqual(ax.get_ylabel(), f"${symbol}_{{{i + 1}}}$ (m)")
+                numpy.testing.assert_array_equal(ax.get_lines()[0].get_xdata(), t)
+                numpy.testing.assert_array_equal(ax.get_lines()[0].get_ydata(),
+                                                 data[name][:, i])
+        ax = self.figure(self.plane, "contact_force").axes[0]
+        force = data["contact/force"]
+        for i in range(3):
+            self.assert_line(ax, f"$f_{{e{i + 1}}}$", t, force[:, i])
+        self.assert_line(ax, "$\\|f_e\\|$", t, numpy.linalg.norm(force, axis=1))
+        self.assertEqual(ax.get_ylabel(), "contact force $f_e$ (N)")
+
+    def test_compare_overlays_3d_traces_in_each_projection(self):
+        other = write_spatial(self.folder, "other.h5", PLANE_UP,
+                              task__position=spatial_path(numpy.linspace(0.0, 2.0, 401))[0]
+                              + 0.005)
+        drawn = self.pc.figures([self.plane, other], ["first", "second"])
+        self.addCleanup(lambda: [self.pc.pyplot.close(f) for f in drawn.values()])
+        panels = self.panels(drawn["path"])
+        first, second = self.data(self.plane), self.data(other)
+        for i, j in ((0, 1), (0, 2), (1, 2)):
+            ax = panels[f"x{i + 1}-x{j + 1}"]
+            for label, data in (("first", first), ("second", second)):
+                self.assert_line(ax, label, data["task/position"][:, i],
+                                 data["task/position"][:, j])
+            self.assert_line(ax, "desired $x_d$", first["task/desired"][:, i],
+                             first["task/desired"][:, j])
+        self.assertEqual(len(panels["3-D view"].get_lines()), 3)
+        self.assertEqual(len(drawn["errors"].axes), 6)
+        out = os.path.join(self.folder, "compare")
+        done = common.run([common.AIC_PLOT, "compare", self.plane, other, "-o", out],
+                          env=self.env)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertGreater(png_size(os.path.join(out, "path.png"))[0], 1000)
+
+    def test_a_setpoint_is_one_mark_in_each_view(self):
+        time = numpy.linspace(0.0, 1.0, 101)
+        target = numpy.tile([0.5, -0.2, 0.45], (time.size, 1))
+        path = write_spatial(self.folder, "setpoint.h5", SPHERE, "setpoint3", time,
+                             task__desired=target)
+        panels = self.panels(self.figure(path, "path"))
+        for i, j in ((0, 1), (0, 2), (1, 2)):
+            self.assert_line(panels[f"x{i + 1}-x{j + 1}"], "desired $x_d$ (setpoint)",
+                             [target[0, i]], [target[0, j]])
+        mark = [line for line in panels["3-D view"].get_lines()
+                if line.get_label() == "desired $x_d$ (setpoint)"][0]
+        numpy.testing.assert_array_equal(numpy.ravel(mark.get_data_3d()), target[0])
+
+    def test_other_task_dimensions(self):
+        # m = 4: the six projections, no 3-D view; m = 1: x1 against time.
+        time = numpy.linspace(0.0, 1.0, 51)
+        sizes = {"n": 4, "m": 4, "r": 2, "p": 4}
+        four = common.write_trace(os.path.join(self.folder, "four.h5"),
+                                  "environment:\n  type: free\n", time, sizes)
+        figure = self.figure(four, "path")
+        self.assertEqual(sorted(self.panels(figure)),
+                         sorted(["legend"] + [f"x{i}-x{j}" for i in range(1, 5)
+                                              for j in range(i + 1, 5)]))
+        x = self.data(four)["task/position"]
+        self.assert_line(self.panels(figure)["x2-x4"], "end effector $x$", x[:, 1], x[:, 3])
+        errors = self.figure(four, "errors").axes
+        self.assertEqual(len(errors), 8)
+        self.assertEqual(errors[7].get_ylabel(), "$\\tilde{x}_{4}$ (m)")
+        numpy.testing.assert_array_equal(errors[7].get_lines()[0].get_ydata(),
+                                         self.data(four)["error/tracking"][:, 3])
+        one = common.write_trace(os.path.join(self.folder, "one.h5"),
+                                 "environment:\n  type: plane\n  point: [0.2]\n  normal: [1]\n",
+                                 time, {"n": 1, "m": 1, "r": 1, "p": 2})
+        ax = self.figure(one, "path").axes[0]
+        data = self.data(one)
+        self.assert_line(ax, "end effector $x$", data["time"], data["task/position"][:, 0])
+        self.assert_line(ax, "plane surface", [0.0, 1.0], [0.2, 0.2])
+        self.check_figures(four, os.path.join(self.folder, "four"))
+        self.check_figures(one, os.path.join(self.folder, "one"))
+
+    def test_a_planar_trace_may_give_its_surface_as_a_plane_or_sphere(self):
+        time = numpy.linspace(0.0, 1.0, 51)
+        sizes = {"n": 2, "m": 2, "r": 2, "p": 5}
+        planar = common.write_trace(
+            os.path.join(self.folder, "planar-sphere.h5"),
+            "environment:\n  type: sphere\n  center: [0.5, -0.4]\n  radius: 0.25\n", time, sizes)
+        ax = self.figure(planar, "path").axes[0]
+        outline = self.line(ax, "sphere outline ($\\rho_e$ = 0.25 m)")
+        numpy.testing.assert_allclose(numpy.hypot(outline.get_xdata() - 0.5,
+                                                  outline.get_ydata() + 0.4), 0.25, atol=1e-12)
+
+    def test_bad_environment_keys_are_errors_naming_the_key_and_the_trace(self):
+        cases = (
+            ("  type: sphere\n  center: [0.4, 0.1]\n  radius: 0.1\n",
+             "scenario environment.center of a sphere is not a list of 3 numbers (the trace "
+             "has 3 task columns): [0.4, 0.1]"),
+            ("  type: sphere\n  center: [0.4, 0.1, 0.3]\n  radius: 0.0\n",
+             "scenario environment.radius of a sphere is not a number > 0: 0.0"),
+            ("  type: sphere\n  center: [0.4, 0.1, 0.3]\n  radius: 0.1\n  free_side: both\n",
+             "scenario environment.free_side of a sphere is 'both' (expected inside or "
+             "outside)"),
+            ("  type: plane\n  point: [0.4, 0.1, 0.3]\n  normal: [0, 0, 0]\n",
+             "scenario environment.normal of a plane is zero"),
+            ("  type: plane\n  point: [0.4, 0.1, 0.3]\n",
+             "scenario environment.normal of a plane is not a list of 3 numbers (the trace "
+             "has 3 task columns): None"),
+            ("  type: ring\n  center: [0.4, 0.1]\n  radius: 0.1\n",
+             "scenario environment.type is ring, a planar surface, but the trace has 3 task "
+             "columns (in space: plane or sphere)"),
+            ("  type: cylinder\n", "scenario environment.type 'cylinder' cannot be drawn in 3 "
+             "task coordinates (expected free, plane or sphere)"),
+        )
+        for index, (environment, message) in enumerate(cases):
+            trace = write_spatial(self.folder, f"bad{index}.h5", environment)
+            done = common.run([common.AIC_PLOT, "trace", trace, "-o",
+                               os.path.join(self.folder, "bad"), "--only", "path"],
+                              env=self.env)
+            self.assertEqual(done.returncode, 2, environment)
+            self.assertEqual(done.stderr, f"aic-plot: error: {trace}: {message}\n")
+        # Just above zero, the radius is accepted.
+        trace = write_spatial(self.folder, "tiny.h5", SPHERE.replace("0.12", "1.0e-9"))
+        self.line(self.panels(self.figure(trace, "path"))["x1-x2"],
+                  "sphere outline ($\\rho_e$ = 1e-09 m, free space inside)")
 
 
 def numpy_all_finite(values):
