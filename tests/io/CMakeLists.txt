@@ -5,6 +5,7 @@ add_executable(io_tests
   scenario_reference_test.cpp
   physical_arm_test.cpp
   serial_arm_test.cpp
+  dh_arm_test.cpp
   robust_adaptation_scenario_test.cpp
   text_test.cpp
   trace_test.cpp)

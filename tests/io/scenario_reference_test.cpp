@@ -56,17 +56,26 @@ TEST(ScenarioReference, EveryWrittenKeyIsDocumented) {
     if (!is_scenario_file(entry)) continue;
     std::istringstream lines(to_yaml(load_scenario(entry.path())));
     std::vector<std::string> parents;
-    const std::regex key_line(R"(^( *)([a-z_0-9]+):)");
+    // A key, or the first key of a table's row ("- key:"), documented as TABLE[k].key.
+    const std::regex key_line(R"(^( *)(- )?([a-z_0-9]+):)");
     for (std::string line; std::getline(lines, line);) {
       std::smatch m;
       if (!std::regex_search(line, m, key_line)) continue;
-      const std::size_t depth = m[1].length() / 2;
+      std::size_t depth = m[1].length() / 2;
       parents.resize(depth);
+      if (m[2].matched) {
+        parents.push_back("[k]");
+        ++depth;
+      }
       std::string dotted;
-      for (const auto& p : parents) dotted += p + ".";
-      dotted += m[2].str();
+      for (const auto& p : parents) {
+        if (!dotted.empty() && p != "[k]") dotted += '.';
+        dotted += p;
+      }
+      if (!dotted.empty()) dotted += '.';
+      dotted += m[3].str();
       keys.insert(dotted);
-      parents.push_back(m[2].str());
+      parents.push_back(m[3].str());
     }
   }
   EXPECT_GT(keys.size(), 40u);

@@ -1,5 +1,6 @@
 // The reader's non-template parts: list lengths, locations, and the parsing of one scalar.
 
+#include <Eigen/Eigenvalues>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -21,6 +22,8 @@ std::size_t length_of(Dim dim, const ModelDimensions& d) {
       return d.dynamic;
     case Dim::space:
       return 3;
+    case Dim::inertia:
+      return 6;  // or 3 (ScenarioReader::list_lengths)
   }
   return 0;
 }
@@ -37,6 +40,8 @@ std::string_view dim_symbol(Dim dim) {
       return "p";
     case Dim::space:
       return "3";
+    case Dim::inertia:
+      return "3 or 6";
   }
   return "?";
 }
@@ -160,9 +165,22 @@ std::optional<std::string> check_value(Check check, double v) {
       break;
     case Check::none:
     case Check::nonzero_vector:
+    case Check::inertia:
       break;
   }
   return std::nullopt;
+}
+
+std::optional<std::string> not_an_inertia(const std::vector<double>& e) {
+  Eigen::Matrix3d m;
+  m << e[0], e[3], e[5], e[3], e[1], e[4], e[5], e[4], e[2];
+  const Eigen::Vector3d moments =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m, Eigen::EigenvaluesOnly).eigenvalues();
+  const double scale = std::max(std::abs(moments[0]), std::abs(moments[2]));
+  if (moments[0] >= -1e-12 * scale) return std::nullopt;
+  return "must be a rigid body's inertia, a positive semidefinite matrix [[Ixx, Ixy, Ixz], [Ixy, "
+         "Iyy, Iyz], [Ixz, Iyz, Izz]], got principal moments " +
+         text::list(std::vector<double>{moments[0], moments[1], moments[2]});
 }
 
 namespace {

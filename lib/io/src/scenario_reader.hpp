@@ -69,6 +69,9 @@ std::optional<std::string> parse_double(const YAML::Node& node, double& out);
 std::optional<std::string> parse_int(const YAML::Node& node, int& out);
 std::optional<std::string> parse_bool(const YAML::Node& node, bool& out);
 std::optional<std::string> check_value(Check check, double v);
+// Why six elements [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] are not a rigid body's inertia (not positive
+// semidefinite), or nothing.
+std::optional<std::string> not_an_inertia(const std::vector<double>& elements);
 // The nearest candidate, if reasonably close (at most a third of the longer name, at least 1).
 std::optional<std::string_view> nearest(std::string_view key,
                                         const std::vector<std::string_view>& candidates);
@@ -133,7 +136,7 @@ class ScenarioReader {
   void vector(std::string_view key, std::vector<double>& member, Dim dim, const Spec& spec) {
     std::vector<double> parsed;
     const std::size_t length = list_length(dim);
-    if (read_list(key, parsed, length, spec)) {
+    if (read_list(key, parsed, list_lengths(dim), spec)) {
       member = std::move(parsed);
     } else if (!present_.count(child_path(key)) && spec.default_text == "zeros" &&
                length != kAnyLength) {
@@ -144,7 +147,7 @@ class ScenarioReader {
   void vector(std::string_view key, std::optional<std::vector<double>>& member, Dim dim,
               const Spec& spec) {
     std::vector<double> parsed;
-    if (read_list(key, parsed, list_length(dim), spec)) member = std::move(parsed);
+    if (read_list(key, parsed, list_lengths(dim), spec)) member = std::move(parsed);
   }
 
   // The derived lists of a description, whose definitions only the writer writes.
@@ -155,7 +158,47 @@ class ScenarioReader {
 
   void vector(std::string_view key, Eigen::Vector2d& member, const Spec& spec) {
     std::vector<double> parsed;
-    if (read_list(key, parsed, 2, spec)) member = Eigen::Vector2d(parsed[0], parsed[1]);
+    if (read_list(key, parsed, {2}, spec)) member = Eigen::Vector2d(parsed[0], parsed[1]);
+  }
+
+  // A list of maps (the rows of a table), each read as a section of its own at KEY[i]; the rows
+  // are kept only when every one reads.
+  template <class Row>
+  void table(std::string_view key, std::vector<Row>& member, const Spec& spec,
+             std::string_view /*row_doc*/, const auto& body) {
+    const std::string path = child_path(key);
+    const std::optional<YAML::Node> node = lookup(key, spec);
+    if (!node) return;
+    if (!node->IsSequence()) {
+      fail(path, mark_of(*node),
+           "expected a list of maps, one per row, got " + describe_node(*node));
+      return;
+    }
+    if (node->size() == 0) {
+      fail(path, mark_of(*node), "expected at least one row, got an empty list");
+      return;
+    }
+    const std::size_t problems_before = problems_.size();
+    std::vector<Row> rows(node->size());
+    for (std::size_t i = 0; i < node->size(); ++i) {
+      const YAML::Node element = (*node)[i];
+      const std::string element_path = path + "[" + std::to_string(i) + "]";
+      if (!element.IsMap()) {
+        fail(element_path, element.IsNull() ? mark_of(*node) : element.Mark(),
+             "expected a map (one row), got " + describe_node(element));
+        continue;
+      }
+      frames_.push_back(Frame{element, element_path, false, {}, true, element.Mark()});
+      locations_[element_path] = provenance_.where(element_path, element.Mark());
+      body(rows[i]);
+      finish_frame();
+      frames_.pop_back();
+    }
+    if (problems_.size() != problems_before) {
+      failed_.insert(path);
+      return;
+    }
+    member = std::move(rows);
   }
 
   template <class Enum, std::size_t N>
@@ -177,14 +220,19 @@ class ScenarioReader {
   void resolve_lengths(Arm& arm) {
     if (arm.model != ArmModel::serial) return;
     dims_known_ = false;
-    const std::string path = "arm.description.urdf";
-    if (!arm.description || !present(path) || failed(path)) return;
+    if (!arm.description || !present("arm.description")) return;
     SerialDescription& d = *arm.description;
     if (!present("arm.description.gravity")) d.gravity = {0.0, 0.0, -kStandardGravity};
     if (!present("arm.description.tip")) d.tip.reset();
-    std::filesystem::path file(d.urdf);
-    if (file.is_relative() && !provenance_.override_of(path)) file = provenance_.folder / file;
-    d.urdf = std::filesystem::absolute(file).lexically_normal().string();
+    const std::optional<std::string> source = chain_source();
+    if (!source) return;
+    const std::string& path = *source;
+    if (failed(path)) return;
+    if (path == "arm.description.urdf") {
+      std::filesystem::path file(d.urdf);
+      if (file.is_relative() && !provenance_.override_of(path)) file = provenance_.folder / file;
+      d.urdf = std::filesystem::absolute(file).lexically_normal().string();
+    }
     try {
       SerialDerivation derived = derive_serial(d);
       dims_ = derived.dimensions;
@@ -200,6 +248,44 @@ class ScenarioReader {
   }
   // What the description derived, when it did.
   const std::optional<SerialDerivation>& serial() const { return serial_; }
+
+  // The key of the description's chain, arm.description.urdf or arm.description.dh, when exactly
+  // one is given and the keys of the other form are absent; otherwise reports why not.
+  std::optional<std::string> chain_source() {
+    const bool urdf = present("arm.description.urdf");
+    const bool dh = present("arm.description.dh");
+    auto refuse = [&](const std::string& path, const std::string& message) {
+      problems_.push_back(location(path) + ": " + path + ": " + message);
+      failed_.insert(path);
+    };
+    if (urdf && dh) {
+      refuse("arm.description.dh",
+             "not allowed together with arm.description.urdf (give exactly one of them: a URDF "
+             "file or a DH table)");
+      return std::nullopt;
+    }
+    if (!urdf && !dh) {
+      refuse("arm.description",
+             "exactly one of urdf (a URDF file) and dh (a DH table) is required, got neither");
+      return std::nullopt;
+    }
+    bool ok = true;
+    if (dh) {
+      for (const char* key : {"arm.description.tip", "arm.description.split_axes"}) {
+        if (!present(key)) continue;
+        refuse(key,
+               "only allowed with arm.description.urdf (a DH table's tip is "
+               "arm.description.dh_tip, its lengths its nonzero a and d)");
+        ok = false;
+      }
+    } else if (present("arm.description.dh_tip")) {
+      refuse("arm.description.dh_tip",
+             "only allowed with arm.description.dh (a URDF's tip is arm.description.tip)");
+      ok = false;
+    }
+    if (!ok) return std::nullopt;
+    return std::string(urdf ? "arm.description.urdf" : "arm.description.dh");
+  }
 
   template <class Enum, std::size_t N>
   void choice(std::string_view key, std::optional<Enum>& member,
@@ -276,6 +362,13 @@ class ScenarioReader {
   static constexpr std::size_t kAnyLength = static_cast<std::size_t>(-1);
   std::size_t list_length(Dim dim) const {
     return dims_known_ || dim == Dim::space ? length_of(dim, dims_) : kAnyLength;
+  }
+  // The lengths a list may have; empty: any.
+  std::vector<std::size_t> list_lengths(Dim dim) const {
+    if (dim == Dim::inertia) return {3, 6};
+    const std::size_t length = list_length(dim);
+    if (length == kAnyLength) return {};
+    return {length};
   }
 
   std::string child_path(std::string_view key) const { return join_path(frames_.back().path, key); }
@@ -364,14 +457,18 @@ class ScenarioReader {
     return true;
   }
 
-  bool read_list(std::string_view key, std::vector<double>& out, std::size_t length,
-                 const Spec& spec) {
+  bool read_list(std::string_view key, std::vector<double>& out,
+                 const std::vector<std::size_t>& lengths, const Spec& spec) {
     const std::string path = child_path(key);
     const std::optional<YAML::Node> node = lookup(key, spec);
     if (!node) return false;
-    const std::string expected =
-        length == kAnyLength ? std::string("expected a list of numbers, got ")
-                             : "expected a list of " + std::to_string(length) + " numbers, got ";
+    std::string expected = "expected a list of ";
+    for (std::size_t i = 0; i < lengths.size(); ++i) {
+      if (i > 0) expected += "or ";
+      expected += std::to_string(lengths[i]) + " ";
+    }
+    expected += "numbers, got ";
+    const std::size_t length = lengths.size() == 1 ? lengths[0] : kAnyLength;
     if (!node->IsSequence()) {
       std::string hint;
       if (is_plain_scalar(*node) && length > 1 && length != kAnyLength) {
@@ -383,14 +480,14 @@ class ScenarioReader {
       fail(path, mark_of(*node), expected + describe_node(*node) + hint);
       return false;
     }
-    if (node->size() != length && length != kAnyLength) {
+    if (!lengths.empty() &&
+        std::find(lengths.begin(), lengths.end(), node->size()) == lengths.end()) {
       fail(path, mark_of(*node), expected + std::to_string(node->size()) + " values");
       return false;
     }
-    if (length == kAnyLength) length = node->size();
     bool ok = true;
-    out.assign(length, 0.0);
-    for (std::size_t i = 0; i < length; ++i) {
+    out.assign(node->size(), 0.0);
+    for (std::size_t i = 0; i < out.size(); ++i) {
       const YAML::Node element = (*node)[i];
       const std::string element_path = path + "[" + std::to_string(i) + "]";
       if (auto error = parse_double(element, out[i])) {
@@ -405,6 +502,22 @@ class ScenarioReader {
         std::all_of(out.begin(), out.end(), [](double v) { return v == 0.0; })) {
       fail(path, mark_of(*node), "must be a non-zero vector, got " + text::list(out));
       ok = false;
+    }
+    if (ok && spec.check == Check::inertia) {
+      // Three principal values: each ≥ 0. Six elements: a positive semidefinite matrix, to
+      // rounding (its smallest eigenvalue ≥ -1e-12 times its largest).
+      for (std::size_t i = 0; i < out.size() && out.size() == 3; ++i) {
+        if (auto bad = check_value(Check::nonnegative, out[i])) {
+          fail(path + "[" + std::to_string(i) + "]", (*node)[i].Mark(), *bad);
+          ok = false;
+        }
+      }
+      if (out.size() == 6) {
+        if (auto bad = not_an_inertia(out)) {
+          fail(path, mark_of(*node), *bad);
+          ok = false;
+        }
+      }
     }
     if (!ok) failed_.insert(path);
     return ok;

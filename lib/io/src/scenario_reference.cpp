@@ -104,6 +104,18 @@ class ScenarioDocumenter {
     vector(key, v, dim, spec);
   }
   void resolve_lengths(Arm&) {}
+  // A list of maps: its row here, its rows' keys in a table of their own, KEY[k].
+  template <class Row>
+  void table(std::string_view key, std::vector<Row>&, const Spec& spec, std::string_view row_doc,
+             const auto& body) {
+    row(key, "list of maps, one per row", spec);
+    path_.push_back(cat({key, "[k]"}));
+    open_table(cat({row_doc, "."}));
+    Row instance{};
+    body(instance);
+    path_.pop_back();
+    current_ = find_table(dotted(), "");
+  }
   void vector(std::string_view key, Eigen::Vector2d&, const Spec& spec) {
     row(key, "list of 2 numbers", spec);
   }
@@ -232,6 +244,9 @@ class ScenarioDocumenter {
         break;
       case Check::level_0_9:
         check = "0 to 9";
+        break;
+      case Check::inertia:
+        check = "3 values: each ≥ 0; 6 values: positive semidefinite";
         break;
     }
     if (!spec.rule.empty()) check += cat({check.empty() ? "" : "; ", spec.rule});

@@ -253,11 +253,12 @@ class SemanticChecks {
       d.derived_dynamic_parameters.reset();
     const auto& derived = reader_.serial();
     if (!derived || kinematic || dynamic || physical) return;
+    const std::string source = d.dh.empty() ? "the URDF" : "the DH table";
     auto compare = [&](const std::optional<std::vector<double>>& given,
                        const std::vector<double>& values, const char* key) {
       if (given && *given != values) {
         add(key, key,
-            "must equal what the URDF gives, " + text::list(values) + ", got " +
+            "must equal what " + source + " gives, " + text::list(values) + ", got " +
                 text::list(*given) +
                 " (it is written for the record; remove it to derive it again)");
       }
@@ -286,7 +287,8 @@ class SemanticChecks {
         arm.torque_limits = std::move(limits);
       } else {
         parent_missing("arm", "arm.torque_limits",
-                       "the URDF gives no <limit effort> for " + without);
+                       d.dh.empty() ? "the URDF gives no <limit effort> for " + without
+                                    : "the DH table gives no effort_limit for " + without);
       }
     }
     if (!reader_.present("arm.friction")) {

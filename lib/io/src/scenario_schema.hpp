@@ -17,10 +17,22 @@ namespace aic::io::schema {
 enum class Presence { required, optional, conditional };
 
 // Per-value check, applied to a number or to every element of a list.
-enum class Check { none, positive, nonnegative, nonzero, nonzero_vector, at_least_one, level_0_9 };
+// inertia: a rigid body's inertia as 3 principal values (each ≥ 0) or 6 elements [Ixx, Iyy, Izz,
+// Ixy, Iyz, Ixz] of a positive semidefinite matrix.
+enum class Check {
+  none,
+  positive,
+  nonnegative,
+  nonzero,
+  nonzero_vector,
+  at_least_one,
+  level_0_9,
+  inertia
+};
 
 // Length of a list, in terms of the arm model's dimensions.
-enum class Dim { joints, task, kinematic, dynamic, space };  // space: 3, a base-frame vector
+// space: 3, a base-frame vector; inertia: 3 or 6 (Check::inertia).
+enum class Dim { joints, task, kinematic, dynamic, space, inertia };
 
 struct Spec {
   std::string_view symbol;  // paper symbol, e.g. "K_P"
@@ -49,7 +61,8 @@ inline constexpr std::array<Choice<ArmModel>, 3> kArmModels{{
     {"planar2r_horizontal", ArmModel::planar2r_horizontal,
      "the same arm moving in a horizontal plane: no gravity, θd = [θd1, θd2, θd3]"},
     {"serial", ArmModel::serial,
-     "a planar chain of 2 revolute joints read from a URDF file (arm.description; docs/arms.md), "
+     "a planar chain of 2 revolute joints read from a URDF file or a DH table (arm.description; "
+     "docs/arms.md), "
      "θk and θd derived from it (docs/arm_derivation.md)"},
 }};
 inline constexpr std::array<Choice<model::Elbow>, 2> kElbows{{
@@ -231,24 +244,96 @@ void describe(A& a, PhysicalArm& ph) {
       });
 }
 
+// One row of arm.description.dh: standard DH, with link i's inertial parameters in DH frame i
+// (Corke's Robotics Toolbox's RevoluteDH: a, alpha, d, offset, m, r, I, B, Tc).
+template <class A>
+void describe(A& a, DhLink& l) {
+  a.value("name", l.name,
+          Spec{"", "", "the joint's name, in messages and in the θd formulas", Check::none,
+               Presence::optional, "joint<i>: joint1, joint2, … by row"});
+  a.value("a", l.a, Spec{"a_i", "m", "link length: from z_{i-1} to z_i along x_i"});
+  a.value("alpha", l.alpha, Spec{"α_i", "rad", "link twist: from z_{i-1} to z_i about x_i"});
+  a.value("d", l.d, Spec{"d_i", "m", "link offset: from x_{i-1} to x_i along z_{i-1}"});
+  a.value("offset", l.offset,
+          Spec{"θ_off,i", "rad", "joint angle offset: θ_i = q_i + θ_off,i", Check::none,
+               Presence::optional, "0"});
+  a.value("mass", l.mass, Spec{"m_i", "kg", "mass of link i", Check::nonnegative});
+  a.vector("center_of_mass", l.center_of_mass, Dim::space,
+           Spec{"r_i", "m", "centre of mass of link i in DH frame i (at the link's far end)"});
+  a.vector("inertia", l.inertia, Dim::inertia,
+           Spec{"I_i", "kg m²",
+                "inertia of link i about its centre of mass, in DH frame i's axes: [Ixx, Iyy, "
+                "Izz] (a diagonal matrix) or [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] (the matrix's "
+                "elements, as URDF's ixy, iyz, ixz)",
+                Check::inertia});
+  a.value("effort_limit", l.effort_limit,
+          Spec{"T_i", "N m", "actuator torque limit: τ_i within ±T_i", Check::positive,
+               Presence::optional, "absent: none",
+               "arm.torque_limits is required unless every row gives one"});
+  a.value("viscous", l.viscous,
+          Spec{"B_i", "N m s/rad", "viscous friction coefficient", Check::nonnegative,
+               Presence::optional, "0"});
+  a.value("coulomb", l.coulomb,
+          Spec{"T_c,i", "N m", "Coulomb friction, the same for both directions", Check::nonnegative,
+               Presence::optional, "0"});
+}
+
 template <class A>
 void describe(A& a, SerialDescription& d) {
-  a.value("urdf", d.urdf,
-          Spec{"", "", "the URDF file of the chain, relative to the scenario file's folder"});
-  a.value("tip", d.tip,
-          Spec{"", "", "the link the tip is on (the last moving link or a link fixed to it)",
-               Check::none, Presence::optional, "the end of the chain"});
-  a.value("split_axes", d.split_axes,
-          Spec{"", "",
-               "one kinematic parameter per nonzero component of a joint's origin instead of one "
-               "per joint",
-               Check::none, Presence::optional, "false"});
+  constexpr std::string_view one_chain = "exactly one of urdf and dh";
+  // The writer writes the keys of the form the description has, the URDF's or the table's.
+  const bool urdf_keys = !kWrites<A> || d.dh.empty();
+  if (urdf_keys) {
+    a.value("urdf", d.urdf,
+            Spec{"",
+                 "",
+                 "the URDF file of the chain, relative to the scenario file's folder",
+                 Check::none,
+                 Presence::conditional,
+                 {},
+                 one_chain});
+    a.value("tip", d.tip,
+            Spec{"", "", "the link the tip is on (the last moving link or a link fixed to it)",
+                 Check::none, Presence::optional, "the end of the chain", "only with urdf"});
+    a.value("split_axes", d.split_axes,
+            Spec{"", "",
+                 "one kinematic parameter per nonzero component of a joint's origin instead of one "
+                 "per joint",
+                 Check::none, Presence::optional, "false", "only with urdf"});
+  }
+  a.table(
+      "dh", d.dh,
+      Spec{"",
+           "",
+           "the chain as a standard (distal) Denavit–Hartenberg table, one map per revolute "
+           "joint from the base (docs/arms.md)",
+           Check::none,
+           Presence::conditional,
+           {},
+           one_chain},
+      "Row k of the DH table (0-based, as messages give it), joint i = k + 1: the pose of DH frame "
+      "i in frame i − 1, A_i = Rot(z, q_i + θ_off,i) · Trans(z, d_i) · Trans(x, a_i) · "
+      "Rot(x, α_i), and link i's inertial parameters in DH frame i, as Corke's Robotics "
+      "Toolbox gives them",
+      [&](DhLink& row) { describe(a, row); });
+  if (!kWrites<A> || !d.dh.empty()) {
+    a.section("dh_tip", Presence::optional,
+              "the tip of a DH table: the point d z_n + a x_n of its last frame n (the next row's "
+              "d and a); absent: the origin of frame n; rule: only with dh",
+              [&] {
+                a.value("d", d.dh_tip.d,
+                        Spec{"d_tip", "m", "along z_n", Check::none, Presence::optional, "0"});
+                a.value("a", d.dh_tip.a,
+                        Spec{"a_tip", "m", "along x_n", Check::none, Presence::optional, "0"});
+              });
+  }
   a.vector("gravity", d.gravity, Dim::space,
-           Spec{"g", "m/s²", "gravitational acceleration in the URDF's base frame", Check::none,
-                Presence::optional, "[0, 0, -9.81]"});
+           Spec{"g", "m/s²",
+                "gravitational acceleration in the chain's base frame (the URDF's, or DH frame 0)",
+                Check::none, Presence::optional, "[0, 0, -9.81]"});
   a.section(
       "derived", Presence::optional,
-      "output only: the base parameters the file gives (docs/arm_derivation.md), written with "
+      "output only: the base parameters the chain gives (docs/arm_derivation.md), written with "
       "their definitions by the resolved scenario (aic-sim --print-config) for the record; a "
       "file that gives them must give exactly these values",
       [&] {
@@ -269,7 +354,8 @@ void describe(A& a, Arm& arm) {
            Spec{"", "", "arm model; fixes the lengths n, m, r, p of the lists", Check::none,
                 Presence::optional, "planar2r"});
   a.section("description", Presence::conditional,
-            "the arm's file, for arm.model serial; its chain fixes n, m, r, p; rule: required "
+            "the arm's chain, a URDF file or a DH table, for arm.model serial; it fixes n, m, r, "
+            "p; rule: required "
             "for arm.model serial, not allowed otherwise",
             [&] { describe_optional(a, arm.description); });
   // The list lengths of a serial arm follow from its description, read just above.
@@ -304,7 +390,7 @@ void describe(A& a, Arm& arm) {
             [&] { describe_optional(a, arm.physical); });
   a.section("friction", Presence::optional,
             "plant friction; absent: disabled (arm.model serial: the URDF's <dynamics> damping "
-            "and friction, when it gives any)",
+            "and friction, or the DH rows' viscous and coulomb, when it gives any)",
             [&] { describe(a, arm.friction); });
   a.vector("torque_limits", arm.torque_limits, Dim::joints,
            Spec{"T",
@@ -314,7 +400,7 @@ void describe(A& a, Arm& arm) {
                 Presence::conditional,
                 {},
                 "required, except for arm.model serial when the URDF gives every joint's "
-                "<limit effort>"});
+                "<limit effort> or the DH table every row's effort_limit"});
   a.value("saturate_torque", arm.saturate_torque, Spec{"", "", "clip τ to ±T before the plant"});
   a.section("initial", Presence::required, "initial state of the arm",
             [&] { describe(a, arm.initial); });

@@ -79,6 +79,20 @@ class ScenarioWriter {
 
   void resolve_lengths(const Arm&) {}
 
+  // A list of maps: each row's keys under a "- ", written when there are rows.
+  template <class Row>
+  void table(std::string_view key, std::vector<Row>& rows, const Spec& spec, std::string_view,
+             const auto& body) {
+    if (rows.empty()) return;
+    line(std::string(key) + ":", std::string(spec.doc));
+    indent_ += 4;
+    for (Row& row : rows) {
+      dash_ = true;
+      body(row);
+    }
+    indent_ -= 4;
+  }
+
   template <class Enum, std::size_t N>
   void choice(std::string_view key, Enum v, const std::array<schema::Choice<Enum>, N>& table,
               const Spec& spec) {
@@ -112,7 +126,10 @@ class ScenarioWriter {
     return c.empty() ? std::string(doc) : c + ": " + std::string(doc);
   }
   void line(const std::string& content, const std::string& note) {
-    std::string l = std::string(static_cast<std::size_t>(indent_), ' ') + content;
+    std::string l = std::string(static_cast<std::size_t>(indent_), ' ');
+    if (dash_) l.replace(l.size() - 2, 2, "- ");  // the first key of a table's row
+    dash_ = false;
+    l += content;
     if (!note.empty()) {
       constexpr std::size_t kCommentColumn = 40;
       l.append(l.size() < kCommentColumn ? kCommentColumn - l.size() : 2, ' ');
@@ -126,6 +143,7 @@ class ScenarioWriter {
   int indent_ = 0;
   int lines_ = 0;
   bool first_ = true;
+  bool dash_ = false;
 };
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "aic/chain/dh.hpp"
 #include "aic/chain/serial_arm.hpp"
 #include "aic/chain/urdf.hpp"
 #include "number_text.hpp"
@@ -19,11 +20,51 @@ Eigen::Vector3d gravity_of(const SerialDescription& d) {
   return {0.0, 0.0, -kStandardGravity};
 }
 
-SerialDerivation derive_serial(const SerialDescription& d) {
+namespace {
+
+// The scenario's DH rows as the chain library's table (dh.hpp).
+chain::DhTable dh_table(const SerialDescription& d) {
+  chain::DhTable table;
+  for (const DhLink& link : d.dh) {
+    chain::DhRow row;
+    row.a = link.a;
+    row.alpha = link.alpha;
+    row.d = link.d;
+    row.theta_offset = link.offset;
+    row.mass = link.mass;
+    row.center_of_mass = Eigen::Vector3d(link.center_of_mass.at(0), link.center_of_mass.at(1),
+                                         link.center_of_mass.at(2));
+    const std::vector<double>& i = link.inertia;
+    if (i.size() == 3) {
+      row.inertia = Eigen::Vector3d(i[0], i[1], i[2]).asDiagonal();
+    } else {  // [Ixx, Iyy, Izz, Ixy, Iyz, Ixz]
+      row.inertia << i.at(0), i.at(3), i.at(5), i.at(3), i.at(1), i.at(4), i.at(5), i.at(4),
+          i.at(2);
+    }
+    row.effort_limit = link.effort_limit;
+    row.damping = link.viscous;
+    row.friction = link.coulomb;
+    row.name = link.name.value_or("");
+    table.rows.push_back(std::move(row));
+  }
+  table.tip = {d.dh_tip.d, d.dh_tip.a};
+  return table;
+}
+
+}  // namespace
+
+std::shared_ptr<const chain::Chain> read_chain(const SerialDescription& d) {
+  if (!d.dh.empty()) {
+    return std::make_shared<const chain::Chain>(chain::chain_from_dh(dh_table(d), kDhKey));
+  }
   chain::UrdfOptions options;
   options.tip = d.tip.value_or("");
   options.split_axes = d.split_axes;
-  auto chain = std::make_shared<const chain::Chain>(chain::read_urdf(d.urdf, options));
+  return std::make_shared<const chain::Chain>(chain::read_urdf(d.urdf, options));
+}
+
+SerialDerivation derive_serial(const SerialDescription& d) {
+  auto chain = read_chain(d);
   const std::size_t joints = chain->joints.size();
   if (joints != kSerialJoints) {
     throw std::invalid_argument(

@@ -2,6 +2,7 @@
 // derived from it, for the loader's list lengths and the derived θk, θd.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -28,7 +29,14 @@ struct SerialDerivation {
 // The gravity a description gives, or its default [0, 0, -g].
 Eigen::Vector3d gravity_of(const SerialDescription& d);
 
-// Reads d.urdf (already absolute) and derives the model. Throws std::invalid_argument with what
+// The scenario key of a DH table: the chain's source, and its joints' `where` is KEY[i].
+inline constexpr const char* kDhKey = "arm.description.dh";
+
+// The chain a description gives: its DH table when it has one, else d.urdf (already absolute).
+// Throws std::invalid_argument with what is wrong and where (the readers' messages).
+std::shared_ptr<const chain::Chain> read_chain(const SerialDescription& d);
+
+// Reads the chain (read_chain) and derives the model. Throws std::invalid_argument with what
 // is wrong and where in the file (the readers' and the derivation's messages).
 SerialDerivation derive_serial(const SerialDescription& d);
 

@@ -95,27 +95,58 @@ struct PhysicalArm {
 
 inline constexpr double kStandardGravity = 9.81;  // m/s², the value Table 1 was computed with
 
-// A serial arm described by a URDF file (docs/arms.md); its θk and θd are derived from the file
-// by the generic model (aic/chain/serial_arm.hpp, docs/arm_derivation.md).
+// One row of a standard (distal) Denavit–Hartenberg table (docs/arms.md, "DH table"): the pose of
+// DH frame i in frame i-1, A_i = Rot(z, q_i + offset) Trans(z, d) Trans(x, a) Rot(x, alpha), and
+// link i's inertial parameters in DH frame i, as Corke's Robotics Toolbox gives them.
+struct DhLink {
+  std::optional<std::string> name;     // the joint's name; absent: "joint<i>" (1-based)
+  double a = 0.0;                      // a_i (m), along x_i
+  double alpha = 0.0;                  // α_i (rad), about x_i
+  double d = 0.0;                      // d_i (m), along z_{i-1}
+  double offset = 0.0;                 // θ_i = q_i + offset (rad)
+  double mass = 0.0;                   // m_i (kg)
+  std::vector<double> center_of_mass;  // r_i [3] (m), in DH frame i
+  // I_i (kg m²) about the centre of mass in frame i's axes: [Ixx, Iyy, Izz] or
+  // [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] (the matrix's elements), as written.
+  std::vector<double> inertia;
+  std::optional<double> effort_limit;  // |τ_i| bound (N m); absent: none
+  double viscous = 0.0;                // viscous friction (N m s/rad)
+  double coulomb = 0.0;                // Coulomb friction (N m), both directions
+  bool operator==(const DhLink&) const = default;
+};
+
+// The tip of a DH table: the point d z_n + a x_n of the last DH frame n.
+struct DhTip {
+  double d = 0.0;  // m
+  double a = 0.0;  // m
+  bool operator==(const DhTip&) const = default;
+};
+
+// A serial arm described by a URDF file or a DH table (docs/arms.md); its θk and θd are derived
+// from the chain by the generic model (aic/chain/serial_arm.hpp, docs/arm_derivation.md).
 struct SerialDescription {
   // The URDF file. As read: relative to the scenario file's folder (or to the working folder for
   // text without a file); the loader makes it absolute, which the resolved scenario records.
+  // Empty when the chain is the DH table.
   std::string urdf;
-  std::optional<std::string> tip;  // the tip link; absent: the end of the chain
-  bool split_axes = false;         // one length per nonzero component of a joint offset
-  std::vector<double> gravity;     // (m/s²) in the URDF's base frame; absent: [0, 0, -9.81]
-  // θk and θd derived from the file: written by the resolved scenario for the record; a file
-  // that gives them must give the values the URDF derives.
+  std::optional<std::string> tip;  // URDF: the tip link; absent: the end of the chain
+  bool split_axes = false;         // URDF: one length per nonzero component of a joint offset
+  std::vector<DhLink> dh;          // the DH table, one row per joint from the base; empty: none
+  DhTip dh_tip;                    // with dh: the tip point in the last DH frame
+  std::vector<double> gravity;     // (m/s²) in the chain's base frame; absent: [0, 0, -9.81]
+  // θk and θd derived from the chain: written by the resolved scenario for the record; a file
+  // that gives them must give the values the URDF or the DH table derives.
   std::optional<std::vector<double>> derived_kinematic_parameters;  // θk [r] (m)
   std::optional<std::vector<double>> derived_dynamic_parameters;    // θd [p]
-  // Filled by the loader, not read: the chain the file describes, and what θk and θd are
+  // Filled by the loader, not read: the chain the description gives, and what θk and θd are
   // (names, with units; written as comments by the resolved scenario).
   std::shared_ptr<const chain::Chain> chain;
   std::vector<std::string> kinematic_parameter_definitions;
   std::vector<std::string> dynamic_parameter_definitions;
   // Two descriptions are the same when they say the same; the loaded chain follows from them.
   bool operator==(const SerialDescription& o) const {
-    return urdf == o.urdf && tip == o.tip && split_axes == o.split_axes && gravity == o.gravity &&
+    return urdf == o.urdf && tip == o.tip && split_axes == o.split_axes && dh == o.dh &&
+           dh_tip == o.dh_tip && gravity == o.gravity &&
            derived_kinematic_parameters == o.derived_kinematic_parameters &&
            derived_dynamic_parameters == o.derived_dynamic_parameters;
   }
