@@ -57,3 +57,19 @@ if(TARGET aic-sim AND TARGET aic-compare)
       LABELS golden TIMEOUT 600)
   endforeach()
 endif()
+
+# The same arm given as a DH table in the scenario (configs/serial/test1_paper_arm_dh.yaml)
+# reproduces the URDF's run: the same chain built by different operations, under the same
+# tolerances.
+if(TARGET aic-sim AND TARGET aic-compare)
+  add_test(NAME golden.serial_dh_reproduces_urdf_test1
+    COMMAND ${CMAKE_COMMAND}
+      -DSIM=$<TARGET_FILE:aic-sim>
+      -DCOMPARE=$<TARGET_FILE:aic-compare>
+      -DREFERENCE=${PROJECT_SOURCE_DIR}/configs/serial/test1_paper_arm_urdf.yaml
+      -DCANDIDATE=${PROJECT_SOURCE_DIR}/configs/serial/test1_paper_arm_dh.yaml
+      -DOUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/serial_dh_test1
+      -DTOLERANCES=${CMAKE_CURRENT_SOURCE_DIR}/serial_tolerances.yaml
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_pair.cmake)
+  set_tests_properties(golden.serial_dh_reproduces_urdf_test1 PROPERTIES LABELS golden TIMEOUT 600)
+endif()

@@ -7,6 +7,10 @@
 # (whose stiff contact and K_P = 15000 amplify rounding most). The values below leave about 100x
 # and fail at any difference of model: m2 changed by 1e-6 of itself in the URDF fails 10 of Test 1's
 # 15 datasets (θ̂d moves by 3e-4, the joint positions by 2e-8 rad).
+# golden.serial_dh_reproduces_urdf_test1 uses them too: the same arm as a DH table in the scenario
+# (configs/serial/test1_paper_arm_dh.yaml) against the URDF. Measured when set: positions 2e-15 m,
+# joint velocities 4e-14 rad/s, estimates 1.3e-12, V 2e-13, the torque command 2e-11 N m; m2 of
+# the table changed by 1e-6 of itself fails.
 default:
   atol: 1.0e-9
   rtol: 1.0e-9
