@@ -87,7 +87,7 @@ Text urdf_text() {
 
 // θk and θd of the table are the URDF's to rounding: the two chains place the same lengths, centres
 // of mass and inertias by different operations (the table's frame 1 turned by -π/2, whose cosine
-// is 6e-17, and lc = l + r, 0.45 - 0.359). Measured: θk equal, θd within 3e-16 relative.
+// is 6e-17, and lc = l + r, 0.45 - 0.359). Measured: θk equal, θd within 4e-16 relative.
 constexpr double kRelative = 1e-14;
 
 void expect_same_parameters(const Scenario& dh, const Scenario& urdf) {
@@ -308,6 +308,35 @@ TEST(DhArm, ExactlyOneOfUrdfAndDh) {
   EXPECT_EQ(problems_of(urdf_text().insert_after(4, "    dh_tip:").insert_after(5, "      d: 0.0")),
             (std::vector<std::string>{"s.yaml:5:5: arm.description.dh_tip: only allowed with "
                                       "arm.description.dh (a URDF's tip is arm.description.tip)"}));
+}
+
+TEST(DhArm, RecordedDerivedValuesMustMatchTheTable) {
+  EXPECT_TRUE(problems_of(Text{}
+                              .insert_after(26, "    derived:")
+                              .insert_after(27, "      kinematic_parameters: [0.45, 0.45]"))
+                  .empty());
+  EXPECT_EQ(problems_of(Text{}
+                            .insert_after(26, "    derived:")
+                            .insert_after(27, "      kinematic_parameters: [0.45, 0.46]")),
+            (std::vector<std::string>{
+                "s.yaml:28:29: arm.description.derived.kinematic_parameters: must equal what the "
+                "DH table gives, [0.45, 0.45], got [0.45, 0.46] (it is written for the record; "
+                "remove it to derive it again)"}));
+}
+
+// A table given by --set replaces the file's; its problems cite the override.
+TEST(DhArm, ATableFromAnOverrideIsCitedThere) {
+  const std::string row =
+      "{a: 0.45, alpha: 0.0, d: 0.0, mass: 1.0, center_of_mass: [0.0, 0.0, 0.0], inertia: [1.0, "
+      "1.0, 1.0], effort_limit: 10.0}";
+  const std::string table = "arm.description.dh=[" + row + ", " + row + "]";
+  const Scenario s = parse_scenario(Text{}.str(), "s.yaml", {table});
+  EXPECT_EQ(s.arm.description->dh.size(), 2u);
+  EXPECT_EQ(s.arm.torque_limits, (std::vector<double>{10.0, 10.0}));
+  const std::string bad = "arm.description.dh=[" + row + ", {a: 0.45}]";
+  const std::vector<std::string> problems = problems_of(Text{}, {bad});
+  ASSERT_FALSE(problems.empty());
+  EXPECT_EQ(problems[0], "--set " + bad + ": arm.description.dh[1].alpha: missing required key");
 }
 
 TEST(DhArm, ResolvedScenarioReadsBackIdentically) {
