@@ -1,5 +1,5 @@
-// A serial arm's description: the URDF (aic/chain/urdf.hpp) and the generic model derived from
-// it (aic/chain/serial_arm.hpp), for the loader.
+// A serial arm's description: the URDF (aic/chain/urdf.hpp) or DH table (aic/chain/dh.hpp) and
+// the generic model derived from it (aic/chain/serial_arm.hpp), for the loader.
 
 #include "serial_description.hpp"
 
@@ -8,6 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "aic/chain/dh.hpp"
 #include "aic/chain/serial_arm.hpp"
 #include "aic/chain/urdf.hpp"
 #include "number_text.hpp"
@@ -17,6 +18,49 @@ namespace aic::io::detail {
 Eigen::Vector3d gravity_of(const SerialDescription& d) {
   if (d.gravity.size() == 3) return {d.gravity[0], d.gravity[1], d.gravity[2]};
   return {0.0, 0.0, -kStandardGravity};
+}
+
+namespace {
+
+// The scenario's DH rows as the chain library's table (dh.hpp).
+chain::DhTable dh_table(const SerialDescription& d) {
+  chain::DhTable table;
+  for (const DhLink& link : d.dh) {
+    chain::DhRow row;
+    row.a = link.a;
+    row.alpha = link.alpha;
+    row.d = link.d;
+    row.theta_offset = link.offset;
+    row.mass = link.mass;
+    row.center_of_mass = Eigen::Vector3d(link.center_of_mass.at(0), link.center_of_mass.at(1),
+                                         link.center_of_mass.at(2));
+    const std::vector<double>& i = link.inertia;
+    if (i.size() == 3) {
+      row.inertia = Eigen::Vector3d(i[0], i[1], i[2]).asDiagonal();
+    } else {  // [Ixx, Iyy, Izz, Ixy, Iyz, Ixz]
+      row.inertia << i.at(0), i.at(3), i.at(5), i.at(3), i.at(1), i.at(4), i.at(5), i.at(4),
+          i.at(2);
+    }
+    row.effort_limit = link.effort_limit;
+    row.damping = link.viscous;
+    row.friction = link.coulomb;
+    row.name = link.name.value_or("");
+    table.rows.push_back(std::move(row));
+  }
+  table.tip = {d.dh_tip.d, d.dh_tip.a};
+  return table;
+}
+
+}  // namespace
+
+std::shared_ptr<const chain::Chain> read_chain(const SerialDescription& d) {
+  if (!d.dh.empty()) {
+    return std::make_shared<const chain::Chain>(chain::chain_from_dh(dh_table(d), kDhKey));
+  }
+  chain::UrdfOptions options;
+  options.tip = d.tip.value_or("");
+  options.split_axes = d.split_axes;
+  return std::make_shared<const chain::Chain>(chain::read_urdf(d.urdf, options));
 }
 
 namespace {
@@ -79,14 +123,13 @@ std::pair<double, typename chain::SerialArm<N>::JointVector> lowest_inertia(
 }  // namespace
 
 SerialDerivation derive_serial(const SerialDescription& d) {
-  chain::UrdfOptions options;
-  options.tip = d.tip.value_or("");
-  options.split_axes = d.split_axes;
-  auto chain = std::make_shared<const chain::Chain>(chain::read_urdf(d.urdf, options));
+  auto chain = read_chain(d);
   const std::size_t joints = chain->joints.size();
   if (joints < 2 || joints > kSerialJoints) {
+    // A file's name leads the message; a table's key is where the loader reports it already.
     throw std::invalid_argument(
-        d.urdf + ": the chain has " + std::to_string(joints) +
+        (d.dh.empty() ? chain->source + ": " : std::string()) + "the chain has " +
+        std::to_string(joints) +
         " moving joints; a scenario runs a chain of 2 (a planar task x = [x1, x2]) or 3 (a "
         "spatial task x = [x1, x2, x3]): the task is the tip position, of as many coordinates as "
         "the chain has joints");
