@@ -96,9 +96,8 @@ void expect_same_parameters(const Scenario& dh, const Scenario& urdf) {
     EXPECT_NEAR(dh.arm.kinematic_parameters[i], urdf.arm.kinematic_parameters[i],
                 kRelative * std::abs(urdf.arm.kinematic_parameters[i]))
         << "θk" << i + 1;
-  ASSERT_EQ(dh.arm.dynamic_parameters.size(), 5u);
-  ASSERT_EQ(urdf.arm.dynamic_parameters.size(), 5u);
-  for (std::size_t i = 0; i < 5; ++i)
+  ASSERT_EQ(dh.arm.dynamic_parameters.size(), urdf.arm.dynamic_parameters.size());
+  for (std::size_t i = 0; i < dh.arm.dynamic_parameters.size(); ++i)
     EXPECT_NEAR(dh.arm.dynamic_parameters[i], urdf.arm.dynamic_parameters[i],
                 kRelative * std::abs(urdf.arm.dynamic_parameters[i]))
         << "θd" << i + 1;
@@ -138,6 +137,22 @@ TEST(DhArm, TheShippedTableConfigIsTheUrdfConfigToRounding) {
   const Scenario urdf = load_scenario(kSource + "configs/serial/test1_paper_arm_urdf.yaml");
   expect_same_parameters(dh, urdf);
   // Everything but the arm's description and its parameters is the same.
+  Scenario same = dh;
+  same.arm.description = urdf.arm.description;
+  same.arm.kinematic_parameters = urdf.arm.kinematic_parameters;
+  same.arm.dynamic_parameters = urdf.arm.dynamic_parameters;
+  EXPECT_EQ(same, urdf);
+}
+
+// The PUMA 560's first three joints as the toolbox's DH table, the wrist lumped into row 3
+// (configs/puma/test1_free_space_dh.yaml): a chain of 3 joints from a table, with 6 inertia
+// elements, gives the URDF's four lengths and 17 θd. Measured: θk equal, θd within 3e-16 relative.
+TEST(DhArm, ThePumaAsATableIsItsUrdfToRounding) {
+  const Scenario dh = load_scenario(kSource + "configs/puma/test1_free_space_dh.yaml");
+  const Scenario urdf = load_scenario(kSource + "configs/puma/test1_free_space.yaml");
+  ASSERT_EQ(dh.arm.dynamic_parameters.size(), 17u);
+  expect_same_parameters(dh, urdf);
+  EXPECT_EQ(dh.arm.friction, urdf.arm.friction);
   Scenario same = dh;
   same.arm.description = urdf.arm.description;
   same.arm.kinematic_parameters = urdf.arm.kinematic_parameters;
