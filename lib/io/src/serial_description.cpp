@@ -13,12 +13,16 @@
 #include "aic/chain/urdf.hpp"
 #include "number_text.hpp"
 
-namespace aic::io::detail {
+namespace aic::io {
 
 Eigen::Vector3d gravity_of(const SerialDescription& d) {
   if (d.gravity.size() == 3) return {d.gravity[0], d.gravity[1], d.gravity[2]};
   return {0.0, 0.0, -kStandardGravity};
 }
+
+}  // namespace aic::io
+
+namespace aic::io::detail {
 
 namespace {
 

@@ -25,9 +25,6 @@ struct SerialDerivation {
   std::shared_ptr<const chain::Chain> chain;
 };
 
-// The gravity a description gives, or its default [0, 0, -g].
-Eigen::Vector3d gravity_of(const SerialDescription& d);
-
 // The scenario key of a DH table: the chain's source, and its joints' `where` is KEY[i].
 inline constexpr const char* kDhKey = "arm.description.dh";
 

@@ -175,11 +175,8 @@ chain::SerialArm<N> serial_arm(const io::Scenario& s) {
         {"arm.description: a serial arm needs its description loaded (load the "
          "scenario with io::load_scenario or io::parse_scenario)"});
   }
-  const Eigen::Vector3d gravity = d->gravity.size() == 3
-                                      ? Eigen::Vector3d(d->gravity[0], d->gravity[1], d->gravity[2])
-                                      : Eigen::Vector3d(0.0, 0.0, -io::kStandardGravity);
   try {
-    return chain::SerialArm<N>(*d->chain, gravity);
+    return chain::SerialArm<N>(*d->chain, io::gravity_of(*d));
   } catch (const std::invalid_argument& e) {
     throw io::ConfigError({"arm.description: " + std::string(e.what())});
   }

@@ -152,6 +152,10 @@ struct SerialDescription {
   }
 };
 
+// The gravity a serial description gives, or its default [0, 0, −g] when the list is empty (a
+// description built in code; the loader fills the list in).
+Eigen::Vector3d gravity_of(const SerialDescription& description);
+
 struct Arm {
   ArmModel model = ArmModel::planar2r;
   // The arm's file, for arm.model serial (and only then).
