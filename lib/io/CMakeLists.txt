@@ -12,6 +12,7 @@ add_library(aic_io
   src/scenario_writer.cpp
   src/scenario_reference.cpp
   src/validate.cpp
+  src/scenario_checker.cpp
   src/trace_writer.cpp
   src/trace_writer_thread.cpp
   src/trace_dimension_scales.cpp

@@ -62,4 +62,21 @@ TEST(RunnerBuild, AShortInitialVelocityIsAConfigErrorBeforeAnyFileExists) {
   EXPECT_TRUE(fs::is_empty(dir));
 }
 
+// A value the loader would refuse (M_d < 0) is refused by the runner too, before any file exists
+// and before any step: never a "completed" run from a negative inertia.
+TEST(RunnerBuild, AValueFailingItsCheckIsAConfigErrorOfEveryRunner) {
+  const auto dir = temp_dir("runner-values");
+  auto s = test1();
+  s.controller.impedance.inertia = {-2.0, 2.0};
+  const std::vector<std::string> expected{"controller.impedance.inertia[0]: must be > 0, got -2"};
+  EXPECT_EQ(problems_of_check(s), expected);
+  try {
+    aic::runner::run_scenario(s, dir / "out.h5", nullptr, nullptr);
+    ADD_FAILURE() << "no error";
+  } catch (const aic::io::ConfigError& e) {
+    EXPECT_EQ(e.problems(), expected);
+  }
+  EXPECT_TRUE(fs::is_empty(dir));
+}
+
 }  // namespace

@@ -616,6 +616,46 @@ TEST(Validate, EveryRuleIsCallableWithoutYamlAndIsTheLoadersMessage) {
                                 validate(sensors)[0].message}));
 }
 
+// The schema's per-value checks apply to a scenario in memory too, with the loader's message at
+// the element's key; a rule computed from the failing value (condition (20) from M_d) is left
+// out. M_d at 0 (on the edge of > 0), just below and just above it.
+TEST(Validate, EveryValueCheckAppliesInMemoryWithTheLoadersMessage) {
+  const Scenario good = parse_scenario(Text{}.str(), "s.yaml");
+  Scenario s = good;
+  s.controller.impedance.inertia = {-2.0, 2.0};
+  auto problems = validate(s);
+  ASSERT_EQ(problems.size(), 1u) << problems.back().key;
+  EXPECT_EQ(problems[0].key, "controller.impedance.inertia[0]");
+  EXPECT_EQ(problems[0].message, "must be > 0, got -2");
+  EXPECT_EQ(problems[0].inputs, (std::vector<std::string>{"controller.impedance.inertia"}));
+  const auto loaded = problems_of(Text{}.str(), {"controller.impedance.inertia=[-2.0, 2.0]"});
+  ASSERT_EQ(loaded.size(), 1u);
+  EXPECT_NE(loaded[0].find("controller.impedance.inertia[0]: " + problems[0].message),
+            std::string::npos)
+      << loaded[0];
+  s.controller.impedance.inertia = {0.0, 2.0};
+  ASSERT_EQ(validate(s).size(), 1u);
+  EXPECT_EQ(validate(s)[0].message, "must be > 0, got 0");
+  s.controller.impedance.inertia = {1e-300, 2.0};
+  EXPECT_TRUE(validate(s).empty());
+  // An integer, an optional value, a vector of the environment and a non-zero vector.
+  s = good;
+  s.output.decimation = 0;
+  s.controller.tanh_scale = -1.0;
+  s.environment = environment::Wall{};
+  std::get<environment::Wall>(s.environment).normal.setZero();
+  std::get<environment::Wall>(s.environment).stiffness = 5000.0;
+  s.controller.impedance.damping = {50.0, 50.0};
+  s.controller.impedance.stiffness = {150.0, 150.0};
+  problems = validate(s);
+  std::vector<std::string> keys;
+  for (const auto& p : problems) keys.push_back(p.key + ": " + p.message);
+  EXPECT_EQ(keys,
+            (std::vector<std::string>{"environment.normal: must be a non-zero vector, got [0, 0]",
+                                      "controller.tanh_scale: must be > 0, got -1",
+                                      "output.decimation: must be ≥ 1, got 0"}));
+}
+
 TEST(ScenarioConditions, WallNormalIsNormalisedAndMustBeNonZero) {
   const std::vector<std::string> wall = {"environment.type=wall",
                                          "environment.point=[0.6, -0.4]",

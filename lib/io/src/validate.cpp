@@ -389,15 +389,27 @@ std::vector<Problem> validate(const Sensors& sensors) {
 }
 
 std::vector<Problem> validate(const Scenario& scenario) {
-  std::vector<Problem> out = rules::plant_inertia(scenario.arm);
-  append(out, rules::initial_inertia(scenario.controller, scenario.arm));
-  append(out, rules::condition_12(scenario.controller));
-  append(out, rules::condition_20(scenario.controller));
-  append(out, rules::steps(scenario.simulation));
-  append(out, rules::sampling(scenario.controller, scenario.simulation));
-  append(out, rules::sensors(scenario.sensors));
-  append(out, rules::projection(scenario.controller));
-  append(out, rules::leakage(scenario.controller, scenario.simulation));
+  // A rule computed from a value that fails its own check would only repeat it, less clearly.
+  std::vector<Problem> out = rules::values(scenario);
+  const std::vector<Problem> bad = out;
+  const auto keep = [&](std::vector<Problem> found) {
+    for (Problem& p : found) {
+      const bool from_bad = std::any_of(p.inputs.begin(), p.inputs.end(), [&](const auto& key) {
+        return std::any_of(bad.begin(), bad.end(),
+                           [&](const Problem& b) { return b.inputs.front() == key; });
+      });
+      if (!from_bad) out.push_back(std::move(p));
+    }
+  };
+  keep(rules::plant_inertia(scenario.arm));
+  keep(rules::initial_inertia(scenario.controller, scenario.arm));
+  keep(rules::condition_12(scenario.controller));
+  keep(rules::condition_20(scenario.controller));
+  keep(rules::steps(scenario.simulation));
+  keep(rules::sampling(scenario.controller, scenario.simulation));
+  keep(rules::sensors(scenario.sensors));
+  keep(rules::projection(scenario.controller));
+  keep(rules::leakage(scenario.controller, scenario.simulation));
   return out;
 }
 

@@ -10,6 +10,11 @@
 
 namespace aic::io::rules {
 
+// Every value that fails the check its key declares (> 0, ≥ 0, a non-zero vector, an inertia:
+// scenario_schema.hpp), at its dotted key, KEY[i] for a list's element: the loader's checks of a
+// file, for a scenario in memory (scenario_checker.cpp).
+std::vector<Problem> values(const Scenario& scenario);
+
 // M(q; θd) positive definite for every q, by the arm model's exact check.
 std::vector<Problem> plant_inertia(const Arm& arm);
 // M̂0 = M(q; θ̂d(0)) positive definite for every q.

@@ -182,7 +182,16 @@ chain::SerialArm<N> serial_arm(const io::Scenario& s) {
   }
 }
 
+void validate_scenario(const io::Scenario& s) {
+  const std::vector<io::Problem> problems = io::validate(s);
+  if (problems.empty()) return;
+  std::vector<std::string> lines;
+  for (const io::Problem& p : problems) lines.push_back(p.key + ": " + p.message);
+  throw io::ConfigError(std::move(lines));
+}
+
 void check_scenario(const io::Scenario& s) {
+  validate_scenario(s);
   with_arm_model(s, [&s](const auto& arm) {
     (void)build_closed_loop(arm, s);
     (void)initial_joint_position(arm, s);

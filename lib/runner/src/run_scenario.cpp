@@ -115,6 +115,7 @@ RunReport run_model(const Arm& arm, const io::Scenario& scenario,
 RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path& output,
                        const std::atomic<bool>* stop, const ProgressCallback& progress,
                        bool write_in_background) {
+  validate_scenario(scenario);
   return with_arm_model(scenario, [&](const auto& arm) {
     return run_model(arm, scenario, output, stop, progress, write_in_background);
   });

@@ -319,7 +319,10 @@ std::vector<Problem> validate(const Controller& controller, ArmModel model,
                               const Simulation& simulation);
 // The sensors: a velocity noise only on a measured velocity.
 std::vector<Problem> validate(const Sensors& sensors);
-// All of the above, in the order the loader reports them.
+// Every value against the check its key declares (docs/scenario.md's "check" column: > 0, ≥ 0,
+// a non-zero vector, ...; the problem at KEY[i] for a list's element), then all of the above, in
+// the order the loader reports them, less those computed from a value that failed its check.
+// The runner calls it before every run (runner::run_scenario, runner::check_scenario).
 std::vector<Problem> validate(const Scenario& scenario);
 
 // Reads, applies the overrides to, and validates a scenario file. Overrides are

@@ -93,8 +93,12 @@ decltype(auto) with_arm_model(const io::Scenario& scenario, F&& f) {
   return f(model::Planar2R{});
 }
 
-// Everything that only the physics can reject (an initial task position out of reach), checked
-// without running. Throws io::ConfigError.
+// io::validate of the scenario: every value's check and every rule relating values, as the
+// loader applies them to a file. Throws io::ConfigError listing the problems, "key: message".
+void validate_scenario(const io::Scenario& scenario);
+
+// validate_scenario, then everything that only the physics can reject (an initial task position
+// out of reach), checked without running. Throws io::ConfigError.
 void check_scenario(const io::Scenario& scenario);
 
 struct RunReport {
@@ -106,7 +110,8 @@ struct RunReport {
 using ProgressCallback = std::function<void(double time, double duration)>;
 
 // Runs the scenario and writes its trace to `output` (through a temporary file beside it).
-// Throws io::ConfigError before creating any file when the scenario cannot be built, and
+// Throws io::ConfigError before creating any file when the scenario fails validate_scenario or
+// cannot be built, and
 // io::IoError when the output cannot be written. `write_in_background`: the trace's rows are
 // written on a thread of their own (io::WriterOptions::background), for a program that runs one
 // scenario and may use a second core; the file is the same.
