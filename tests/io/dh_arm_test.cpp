@@ -132,11 +132,12 @@ TEST(DhArm, ThePaperArmAsATableGivesTheUrdfsThetaLimitsAndFriction) {
   EXPECT_TRUE(s.arm.friction.enabled);
 }
 
-TEST(DhArm, TheShippedTableConfigIsTheUrdfConfigToRounding) {
-  const Scenario dh = load_scenario(kSource + "configs/serial/test1_paper_arm_dh.yaml");
-  const Scenario urdf = load_scenario(kSource + "configs/serial/test1_paper_arm_urdf.yaml");
+// A shipped table config and its URDF config: the same θk and θd to rounding, and everything but
+// the arm's description and its parameters the same.
+void expect_table_config_is_urdf_config(const std::string& table, const std::string& urdf_file) {
+  const Scenario dh = load_scenario(kSource + table);
+  const Scenario urdf = load_scenario(kSource + urdf_file);
   expect_same_parameters(dh, urdf);
-  // Everything but the arm's description and its parameters is the same.
   Scenario same = dh;
   same.arm.description = urdf.arm.description;
   same.arm.kinematic_parameters = urdf.arm.kinematic_parameters;
@@ -144,20 +145,20 @@ TEST(DhArm, TheShippedTableConfigIsTheUrdfConfigToRounding) {
   EXPECT_EQ(same, urdf);
 }
 
+TEST(DhArm, TheShippedTableConfigIsTheUrdfConfigToRounding) {
+  expect_table_config_is_urdf_config("configs/serial/test1_paper_arm_dh.yaml",
+                                     "configs/serial/test1_paper_arm_urdf.yaml");
+}
+
 // The PUMA 560's first three joints as the toolbox's DH table, the wrist lumped into row 3
 // (configs/puma/test1_free_space_dh.yaml): a chain of 3 joints from a table, with 6 inertia
 // elements, gives the URDF's four lengths and 17 θd. Measured: θk equal, θd within 3e-16 relative.
 TEST(DhArm, ThePumaAsATableIsItsUrdfToRounding) {
-  const Scenario dh = load_scenario(kSource + "configs/puma/test1_free_space_dh.yaml");
-  const Scenario urdf = load_scenario(kSource + "configs/puma/test1_free_space.yaml");
-  ASSERT_EQ(dh.arm.dynamic_parameters.size(), 17u);
-  expect_same_parameters(dh, urdf);
-  EXPECT_EQ(dh.arm.friction, urdf.arm.friction);
-  Scenario same = dh;
-  same.arm.description = urdf.arm.description;
-  same.arm.kinematic_parameters = urdf.arm.kinematic_parameters;
-  same.arm.dynamic_parameters = urdf.arm.dynamic_parameters;
-  EXPECT_EQ(same, urdf);
+  EXPECT_EQ(load_scenario(kSource + "configs/puma/test1_free_space_dh.yaml")
+                .arm.dynamic_parameters.size(),
+            17u);
+  expect_table_config_is_urdf_config("configs/puma/test1_free_space_dh.yaml",
+                                     "configs/puma/test1_free_space.yaml");
 }
 
 TEST(DhArm, SixInertiaElementsAreTheMatrixThreeItsDiagonal) {
