@@ -283,6 +283,35 @@ def plot_errors(trace):
     return figure
 
 
+ARM_POSES = (("first", "0.65"), ("last", "0.25"))  # (which row, colour) of the drawn arm
+
+
+def arm_poses(trace):
+    """The arm at the first and the last row of the window: [(label, colour, points)], points
+    (n + 1)×m from the base joint's origin through every joint's to the tip, from
+    /arm/joint_origins and /task/position; none for a trace without the joints' origins."""
+    if not (trace.has("arm/joint_origins") and trace.has("task/position")):
+        return []
+    x = _columns(trace.data["task/position"])
+    origins = _columns(trace.data["arm/joint_origins"])
+    m = x.shape[1]
+    if len(x) == 0 or origins.shape[1] % m != 0:
+        return []
+    poses = []
+    for which, colour in ARM_POSES:
+        row = 0 if which == "first" else len(x) - 1
+        points = numpy.vstack([origins[row].reshape(-1, m), x[row]])
+        poses.append((f"arm at t = {trace.time[row]:.3g} s", colour, points))
+    return poses
+
+
+def _draw_arm(ax, poses, axes):
+    """The arm's poses as links (lines) and joints (dots) in the task axes `axes` of `ax`."""
+    for label, colour, points in poses:
+        ax.plot(*(points[:, a] for a in axes), "-o", color=colour, lw=2.2, ms=3.5, zorder=2,
+                label=label)
+
+
 def plot_path(trace):
     x = _columns(trace.need("task/position"))
     if x.shape[1] != 2:
@@ -301,6 +330,7 @@ def plot_path(trace):
                     label="desired $x_d$")
     ax.plot(x[:, 0], x[:, 1], color="tab:blue", lw=1.0, zorder=3, label="end effector $x$")
     ax.plot(x[0, 0], x[0, 1], "o", color="tab:blue", ms=5, label="$x(0)$")
+    _draw_arm(ax, arm_poses(trace), (0, 1))
     _draw_environment(ax, trace, x)
     units = trace.units["task/position"]
     ax.set_xlabel(f"$x_1$ ({units})")
@@ -463,7 +493,7 @@ def _plane_in_box(point, normal, low, high):
     return cuts[numpy.argsort(numpy.arctan2(spread @ v, spread @ u))]
 
 
-def _draw_view_3d(ax, trace, series, desired, setpoint, desired_color, surface):
+def _draw_view_3d(ax, trace, series, desired, setpoint, desired_color, surface, poses=()):
     if desired is not None:
         if setpoint:
             ax.plot([desired[0, 0]], [desired[0, 1]], [desired[0, 2]], "x", color=desired_color,
@@ -476,8 +506,10 @@ def _draw_view_3d(ax, trace, series, desired, setpoint, desired_color, surface):
     if len(series) == 1:
         _, x, _, color = series[0]
         ax.plot([x[0, 0]], [x[0, 1]], [x[0, 2]], "o", color=color, ms=5, label="$x(0)$")
+    _draw_arm(ax, poses, (0, 1, 2))
     shown = numpy.vstack([x for _, x, _, _ in series] +
-                         ([desired] if desired is not None else []))
+                         ([desired] if desired is not None else []) +
+                         [points for _, _, points in poses])
     low, high = shown.min(axis=0), shown.max(axis=0)
     if surface is not None and surface["kind"] == "sphere":
         low = numpy.minimum(low, surface["center"] - surface["radius"])
@@ -529,6 +561,8 @@ def path_projections(trace, series, desired_color):
     if m == 1:
         return _path_over_time(trace, series, desired, desired_color, surface)
     shown = numpy.vstack([x for _, x, _, _ in series])
+    # The arm, when one trace is drawn (overlaid traces would draw several arms).
+    poses = arm_poses(trace) if len(series) == 1 else []
     pairs = [(i, j) for i in range(m) for j in range(i + 1, m)]
     panels = len(pairs) + (1 if m == 3 else 0)
     columns = 2 if panels <= 4 else 3
@@ -551,6 +585,7 @@ def path_projections(trace, series, desired_color):
         if len(series) == 1:
             _, x, _, color = series[0]
             ax.plot(x[0, i], x[0, j], "o", color=color, ms=5, label="$x(0)$")
+        _draw_arm(ax, poses, (i, j))
         missing = _draw_surface_projection(ax, surface, (i, j), shown)
         ax.set_xlabel(f"$x_{{{i + 1}}}$ ({units})")
         ax.set_ylabel(f"$x_{{{j + 1}}}$ ({units})")
@@ -563,7 +598,7 @@ def path_projections(trace, series, desired_color):
     if m == 3:
         ax = figure.add_subplot(grid[(panels - 1) // columns, (panels - 1) % columns],
                                 projection="3d", label="3-D view")
-        _draw_view_3d(ax, trace, series, desired, setpoint, desired_color, surface)
+        _draw_view_3d(ax, trace, series, desired, setpoint, desired_color, surface, poses)
     # One legend for every panel, in a row of its own below them.
     legend = figure.add_subplot(grid[rows, :], label="legend")
     legend.axis("off")

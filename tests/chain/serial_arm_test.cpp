@@ -63,6 +63,8 @@ void expect_same_as(const Arm2& arm, const Closed& closed,
                          closed.dynamic_regressor(kc, s.qd, s.qdd), 1e-12, "Y_d");
     expect_near_relative(arm.forward_kinematics(k, thk), closed.forward_kinematics(kc, thk_closed),
                          1e-12, "x");
+    expect_near_relative(arm.joint_origins(k, thk), closed.joint_origins(kc, thk_closed), 1e-12,
+                         "joint origins");
     expect_near_relative(arm.jacobian(k, thk), closed.jacobian(kc, thk_closed), 1e-12, "J");
     expect_near_relative(arm.jacobian_derivative_times_velocity(k, s.qd, thk),
                          closed.jacobian_derivative_times_velocity(kc, s.qd, thk_closed), 1e-12,
@@ -217,6 +219,33 @@ TEST(Regressor, DoesNotDependOnTheLengths) {
   EXPECT_GT(
       (one.dynamic_parameters(chain::testing::random_chain(5)) - two.dynamic_parameters(c)).norm(),
       1e-3);
+}
+
+// The joints' origins of a spatial chain: joint i turns x − o_i, so J's column i is
+// z_i × (x − o_i) (J is held against finite differences and KDL elsewhere); the first joint's
+// origin, the base offset, does not move.
+TEST(JointOrigins, EachJointTurnsTheTipAboutItsOrigin) {
+  for (unsigned seed : {3u, 5u, 8u}) {
+    const auto c = chain::testing::random_chain(seed, 3, 2);
+    const Arm3 arm(c, kGravityDown);
+    const auto thk = arm.kinematic_parameters(c);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-3.0, 3.0);
+    Eigen::Vector3d first = Eigen::Vector3d::Constant(std::nan(""));
+    for (int n = 0; n < 20; ++n) {
+      const Eigen::Vector3d q(u(rng), u(rng), u(rng));
+      const auto k = arm.configure(q);
+      const Eigen::Matrix3d o = arm.joint_origins(k, thk);
+      const Eigen::Vector3d x = arm.forward_kinematics(k, thk);
+      const Arm3::Jacobian j = arm.jacobian(k, thk);
+      for (int i = 0; i < 3; ++i) {
+        expect_near_relative(j.col(i), k.axes.col(i).cross(x - o.col(i)), 1e-12,
+                             "J column " + std::to_string(i) + ", seed " + std::to_string(seed));
+      }
+      if (n == 0) first = o.col(0);
+      EXPECT_EQ(o.col(0), first) << "the first joint's origin moved";
+    }
+  }
 }
 
 // ---- Errors -------------------------------------------------------------------------------

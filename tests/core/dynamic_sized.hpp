@@ -50,6 +50,10 @@ class DynamicSized2R {
   TaskVector forward_kinematics(const Configuration& k, const KinematicParameters& th) const {
     return fixed_.forward_kinematics(k, fixed(th));
   }
+  Eigen::Matrix<double, kTask, kJoints> joint_origins(const Configuration& k,
+                                                      const KinematicParameters& th) const {
+    return fixed_.joint_origins(k, fixed(th));
+  }
   Jacobian jacobian(const Configuration& k, const KinematicParameters& th) const {
     return fixed_.jacobian(k, fixed(th));
   }

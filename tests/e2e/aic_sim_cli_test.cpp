@@ -42,6 +42,7 @@ TEST(AicSimFile, HoldsEveryDatasetOfTheFormatWithItsShapeUnitsAndDescription) {
       {"/control/torque_command", {n, 2}},
       {"/control/torque", {n, 2}},
       {"/lyapunov/V", {n}},
+      {"/arm/joint_origins", {n, 4}},
   };
   for (const auto& [path, shape] : shapes) {
     ASSERT_TRUE(f.has_dataset(path)) << path;
@@ -54,7 +55,7 @@ TEST(AicSimFile, HoldsEveryDatasetOfTheFormatWithItsShapeUnitsAndDescription) {
   EXPECT_DOUBLE_EQ(t.front(), 0.0);
   EXPECT_NEAR(t.back(), 0.5, 1e-12);
   EXPECT_EQ(f.attribute("format"), "aic-trace");
-  EXPECT_EQ(f.integer_attributes().at("format_version"), 3);
+  EXPECT_EQ(f.integer_attributes().at("format_version"), 4);
   EXPECT_EQ(f.attribute("status"), "completed");
   EXPECT_EQ(f.attribute("status_message"), "");
   EXPECT_FALSE(f.attribute("software_version").empty());

@@ -32,7 +32,7 @@ aic::io::TraceFile run_digital(const char* scenario, const std::string& name,
 
 TEST(DigitalRun, TraceHoldsTheMeasuredSignalsAndAContinuousRunDoesNot) {
   const auto f = run_digital(kDigital1, "sensor_channels");
-  EXPECT_EQ(f.integer_attributes().at("format_version"), 3);
+  EXPECT_EQ(f.integer_attributes().at("format_version"), 4);
   for (const char* path :
        {"/sensor/joint_position", "/sensor/joint_velocity", "/sensor/contact_force"}) {
     ASSERT_TRUE(f.has_dataset(path)) << path;
@@ -59,7 +59,7 @@ TEST(DigitalRun, TheSameSeedGivesTheSameFileAndAnotherSeedChangesOnlyTheNoisyCha
     EXPECT_EQ(a.read(path).values, b.read(path).values) << path;
     ++compared;
   }
-  EXPECT_EQ(compared, 19);
+  EXPECT_EQ(compared, 20);
   EXPECT_NE(a.read("/sensor/joint_velocity").values, c.read("/sensor/joint_velocity").values);
   EXPECT_NE(a.read("/sensor/contact_force").values, c.read("/sensor/contact_force").values);
   EXPECT_EQ(a.read("/time").values, c.read("/time").values);

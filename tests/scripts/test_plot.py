@@ -355,6 +355,8 @@ class TraceFigureContents(unittest.TestCase):
         cls.pt = plot_trace
         cls.folder = common.scratch("plot-contents")
         cls.ring = simulate(cls.folder, common.TEST2, "ring.h5", 0.4)
+        cls.puma = simulate(cls.folder, os.path.join(common.SOURCE_DIR, "configs", "puma",
+                                                     "test2_table_contact.yaml"), "puma.h5", 0.2)
         # The printed bilateral law blows up within 0.1 s (docs: Test 2 variants).
         cls.diverged = os.path.join(cls.folder, "bilateral.h5")
         done = common.run([common.aic_sim(), os.path.join(common.SOURCE_DIR, "configs", "paper",
@@ -497,6 +499,48 @@ class TraceFigureContents(unittest.TestCase):
         ring = [line for label, line in by_label.items() if label.startswith("ring surface")]
         self.assertEqual(len(ring), 1)
         self.assertGreater(ring[0].get_zorder(), trace.get_zorder())
+
+    def test_the_arm_is_drawn_at_the_first_and_last_sample_from_base_to_tip(self):
+        import h5py
+        import numpy
+        ax = self.figure(self.ring, "path").axes[0]
+        arms = [line for line in ax.get_lines() if line.get_label().startswith("arm at t = ")]
+        self.assertEqual([line.get_label() for line in arms],
+                         ["arm at t = 0 s", "arm at t = 0.4 s"])
+        with h5py.File(self.ring, "r") as f:
+            origins = f["arm/joint_origins"][()]
+            tip = f["task/position"][()]
+            theta_k = [0.45, 0.45]  # the paper arm's true lengths
+        for line, row in zip(arms, (0, -1)):
+            points = numpy.column_stack([line.get_xdata(), line.get_ydata()])
+            expected = numpy.vstack([origins[row].reshape(2, 2), tip[row]])
+            numpy.testing.assert_array_equal(points, expected)
+            # The shoulder at the base, each link its length long.
+            numpy.testing.assert_array_equal(points[0], [0.0, 0.0])
+            lengths = numpy.linalg.norm(numpy.diff(points, axis=0), axis=1)
+            numpy.testing.assert_allclose(lengths, theta_k, rtol=1e-12)
+
+    def test_a_spatial_arm_is_drawn_in_every_projection_and_the_3d_view(self):
+        import h5py
+        import numpy
+        figure = self.figure(self.puma, "path")
+        with h5py.File(self.puma, "r") as f:
+            origins = f["arm/joint_origins"][()]
+            tip = f["task/position"][()]
+        expected = numpy.vstack([origins[0].reshape(3, 3), tip[0]])  # base to tip at t = 0
+        panels = {ax.get_label(): ax for ax in figure.axes}
+        for name, (i, j) in (("x1-x2", (0, 1)), ("x1-x3", (0, 2)), ("x2-x3", (1, 2))):
+            arm = [line for line in panels[name].get_lines()
+                   if line.get_label() == "arm at t = 0 s"]
+            self.assertEqual(len(arm), 1, name)
+            numpy.testing.assert_array_equal(
+                numpy.column_stack([arm[0].get_xdata(), arm[0].get_ydata()]),
+                expected[:, [i, j]], err_msg=name)
+        view = [line for line in panels["3-D view"].get_lines()
+                if line.get_label().startswith("arm at t = ")]
+        self.assertEqual(len(view), 2)
+        x, y, z = view[0].get_data_3d()
+        numpy.testing.assert_array_equal(numpy.column_stack([x, y, z]), expected)
 
     def test_diverged_run_leaves_out_the_blown_up_tail_and_marks_the_divergence(self):
         trace = self.pt.load(self.diverged)

@@ -256,6 +256,21 @@ class SerialArm {
     return x;
   }
 
+  // The joints' origins in task coordinates, column i joint i + 1's: the base offset and the
+  // lengths of the frames before joint i + 1's (for drawing the arm; the tip is
+  // forward_kinematics, and x − origin_i is what joint i + 1 turns, as in the Jacobian below).
+  Eigen::Matrix<double, kTask, N> joint_origins(const Configuration& k,
+                                                const KinematicParameters& th) const {
+    Eigen::Matrix<double, kTask, N> o;
+    TaskVector at = base_offset_task_;
+    int j = 0;
+    for (int i = 0; i < N; ++i) {
+      for (; j < r_ && frame_[static_cast<std::size_t>(j)] < i; ++j) at += th[j] * k.w.col(j);
+      o.col(i) = at;
+    }
+    return o;
+  }
+
   // J(q; θk) = ∂K/∂q: column i = Σ_{lengths j moved by joint i} θk_j z_i × w_j.
   Jacobian jacobian(const Configuration& k, const KinematicParameters& th) const {
     Jacobian jac;

@@ -51,6 +51,7 @@ concept ArmModel = requires(const A& a, const typename A::Configuration& k,
   { a.name() } -> std::convertible_to<std::string_view>;
   { a.configure(q) } -> std::same_as<typename A::Configuration>;
   { a.forward_kinematics(k, thk) } -> std::same_as<typename A::TaskVector>;
+  { a.joint_origins(k, thk) } -> std::same_as<Eigen::Matrix<double, A::kTask, A::kJoints>>;
   { a.jacobian(k, thk) } -> std::same_as<typename A::Jacobian>;
   { a.jacobian_derivative_times_velocity(k, q, thk) } -> std::same_as<typename A::TaskVector>;
   { a.inertia(k, thd) } -> std::same_as<typename A::JointMatrix>;

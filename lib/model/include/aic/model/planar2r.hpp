@@ -68,6 +68,16 @@ struct Planar2R {
     return {th[0] * k.s1 + th[1] * k.s12, -th[0] * k.c1 - th[1] * k.c12};
   }
 
+  // The joints' origins in the task plane, column i joint i + 1's: the shoulder at the base, the
+  // elbow at the end of link 1 (for drawing the arm; the tip is forward_kinematics).
+  Eigen::Matrix<double, 2, 2> joint_origins(const Configuration& k,
+                                            const KinematicParameters& th) const {
+    Eigen::Matrix<double, 2, 2> o;
+    o << 0.0, th[0] * k.s1,  //
+        0.0, -th[0] * k.c1;
+    return o;
+  }
+
   // J(q; θk) = ∂K/∂q, as printed in Section 5.
   Jacobian jacobian(const Configuration& k, const KinematicParameters& th) const {
     Jacobian j;

@@ -38,6 +38,10 @@ struct Planar2RHorizontal {
   TaskVector forward_kinematics(const Configuration& k, const KinematicParameters& th) const {
     return vertical_.forward_kinematics(k, th);
   }
+  Eigen::Matrix<double, 2, 2> joint_origins(const Configuration& k,
+                                            const KinematicParameters& th) const {
+    return vertical_.joint_origins(k, th);
+  }
   Jacobian jacobian(const Configuration& k, const KinematicParameters& th) const {
     return vertical_.jacobian(k, th);
   }

@@ -42,6 +42,9 @@ std::vector<Channel> trace_channels(const Arm& arm, bool sampled = false) {
       {"/control/torque_command", n, true, "N m", "commanded torque tau, eq. (16)"},
       {"/control/torque", n, true, "N m", "torque applied to the plant (after saturation)"},
       {"/lyapunov/V", 1, false, "J (mixed)", "Lyapunov function V, eq. (31)"},
+      {"/arm/joint_origins", static_cast<std::size_t>(n * m), true, "m",
+       "origins of the joints 1..n in task coordinates, K's partial sums with the true theta_k "
+       "(joint i's m coordinates in turn; with /task/position they draw the arm)"},
   };
   if (sampled) {
     channels.push_back({"/sensor/joint_position", n, true, "rad",
@@ -64,6 +67,9 @@ std::vector<ColumnAxis> trace_column_axes(const Arm& arm, bool sampled = false) 
     return labels;
   };
   const auto joint = names("q", Arm::kJoints), task = names("x", Arm::kTask);
+  std::vector<std::string> origins;  // joint1.x1, joint1.x2, ..., jointn.xm
+  for (const auto& j : names("joint", Arm::kJoints))
+    for (const auto& x : task) origins.push_back(j + "." + x);
   std::vector<ColumnAxis> axes{
       {"/joint/position", "joint", joint},
       {"/joint/velocity", "joint", joint},
@@ -79,6 +85,7 @@ std::vector<ColumnAxis> trace_column_axes(const Arm& arm, bool sampled = false) 
       {"/contact/force", "task_axis", task},
       {"/control/torque_command", "joint", joint},
       {"/control/torque", "joint", joint},
+      {"/arm/joint_origins", "joint_origin_axis", origins},
   };
   if (sampled) {
     axes.push_back({"/sensor/joint_position", "joint", joint});
@@ -116,6 +123,10 @@ void fill_trace_row(const ClosedLoop<Arm>& loop, const typename ClosedLoop<Arm>:
   put(sig.torque_command);
   put(sig.torque);
   row[i++] = loop.lyapunov(s, sig);
+  const auto& plant = loop.plant();
+  const Eigen::Matrix<double, Arm::kTask, Arm::kJoints> origins =
+      plant.arm.joint_origins(plant.arm.configure(sig.q), plant.kinematic_parameters);
+  for (int joint = 0; joint < Arm::kJoints; ++joint) put(origins.col(joint));
   if (sampled) {
     put(sig.measured.q);
     put(sig.measured.qd);
