@@ -2,7 +2,8 @@
 // arm against the closed-form planar2r, on the same scenario: the paper's arm written as a URDF
 // (configs/serial/test{1,2}_paper_arm_urdf.yaml) against the same arm as planar2r
 // (configs/paper/test{1,2}_physical_arm.yaml): continuous Test 1 (free space) and Test 2 (the
-// ring, in contact; h = 5e-5 s), both with friction and saturation.
+// ring, in contact; h = 5e-5 s), both with friction and saturation; and one step of the PUMA
+// 560's free-space run (configs/puma/test1_free_space.yaml).
 //   cmake --build build --target bench_chain_loop &&
 //   build/bench/chain/bench_chain_loop --benchmark_repetitions=5
 //     --benchmark_report_aggregates_only=true
@@ -52,9 +53,9 @@ struct Stepper {
 
   Stepper(const Arm& arm, const io::Scenario& sc)
       : loop(runner::build_closed_loop(arm, sc)),
-        start(loop.initial_state(
-            runner::initial_joint_position(arm, sc),
-            runner::fixed_vector<2>(sc.arm.initial.joint_velocity, "arm.initial.joint_velocity"))),
+        start(loop.initial_state(runner::initial_joint_position(arm, sc),
+                                 runner::fixed_vector<Arm::kJoints>(sc.arm.initial.joint_velocity,
+                                                                    "arm.initial.joint_velocity"))),
         s(start),
         h(sc.simulation.time_step),
         restart(simulation::step_count(sc.simulation.duration, h)) {}
@@ -98,6 +99,11 @@ constexpr const char* kTest1Serial = "configs/serial/test1_paper_arm_urdf.yaml";
 constexpr const char* kTest2Planar = "configs/paper/test2_physical_arm.yaml";
 constexpr const char* kTest2Serial = "configs/serial/test2_paper_arm_urdf.yaml";
 
+void count_steps(benchmark::State& state) {
+  state.counters["steps_per_second"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 template <bool kSerial>
 void one_loop(benchmark::State& state, const char* planar_config, const char* serial_config) {
   Pair p(planar_config, serial_config);
@@ -107,8 +113,7 @@ void one_loop(benchmark::State& state, const char* planar_config, const char* se
     else
       p.planar.step();
   }
-  state.counters["steps_per_second"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  count_steps(state);
 }
 
 void paired(benchmark::State& state, const char* planar_config, const char* serial_config) {
@@ -134,6 +139,15 @@ void paired(benchmark::State& state, const char* planar_config, const char* seri
   state.counters["ratio"] = serial / planar;
 }
 
+// The PUMA 560's first three joints in free space (configs/puma/test1_free_space.yaml: a
+// SerialArm<3> with r = 4, p = 17, h = 1e-4 s), one closed-loop RK4 step.
+void BM_PumaTest1Rk4Step(benchmark::State& state) {
+  const io::Scenario sc = scenario("configs/puma/test1_free_space.yaml");
+  Stepper<chain::SerialArm<3>> puma(runner::serial_arm<3>(sc), sc);
+  for (auto _ : state) puma.step();
+  count_steps(state);
+}
+
 void BM_Test1Rk4StepPlanar2R(benchmark::State& state) {
   one_loop<false>(state, kTest1Planar, kTest1Serial);
 }
@@ -156,6 +170,7 @@ BENCHMARK(BM_Test1Rk4StepPlanar2R);
 BENCHMARK(BM_Test1Rk4StepSerial);
 BENCHMARK(BM_Test2Rk4StepPlanar2R);
 BENCHMARK(BM_Test2Rk4StepSerial);
+BENCHMARK(BM_PumaTest1Rk4Step);
 BENCHMARK(BM_Test1StepSerialVersusPlanar2R)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Test2StepSerialVersusPlanar2R)->Unit(benchmark::kMillisecond);
 

@@ -338,4 +338,43 @@ TEST(Errors, ParametersOfAChainWithAnotherStructure) {
   EXPECT_EQ(error_of([&] { arm.dynamic_parameters(other); }), "(no error)");
 }
 
+// A closed loop configures q once for its plant and its controller when their arms configure
+// alike (model::same_configuration): models of the same structure, whatever its values; with a
+// joint axis turned, a length's direction or a joint frame's rotation changed, they do not.
+TEST(Configuration, SharedOnlyBetweenModelsOfTheSameStructure) {
+  const auto chain = paper_chain(paper_physical());
+  const Arm2 arm(chain, kGravityDown);
+  auto other = chain;
+  other.joints[1].inertial.mass = 5.0;
+  other.tip[0].value = 0.3;
+  const Arm2 same(other, kGravityDown);
+  EXPECT_TRUE(model::same_configuration(arm, same));
+  const Eigen::Vector2d q(0.7, -1.9);
+  const auto a = arm.configure(q), b = same.configure(q);
+  EXPECT_EQ(a.phi, b.phi);
+  EXPECT_EQ(a.w.leftCols(2), b.w.leftCols(2));
+  other = chain;
+  other.joints[1].axis = -other.joints[1].axis;
+  EXPECT_FALSE(model::same_configuration(arm, Arm2(other, kGravityDown)));
+  other = chain;
+  other.tip[0].direction = Eigen::Vector3d::UnitX();
+  EXPECT_FALSE(model::same_configuration(arm, Arm2(other, kGravityDown)));
+
+  const Eigen::Vector3d down(0.0, 0.0, -9.81);
+  const auto puma = chain::testing::puma_like_chain();
+  const Arm3 arm3(puma, down);
+  auto other3 = puma;
+  other3.joints[2].inertial.mass *= 2.0;
+  EXPECT_TRUE(model::same_configuration(arm3, Arm3(other3, down)));
+  other3 = puma;
+  other3.joints[2].rotation = chain::testing::rot_x(0.3) * other3.joints[2].rotation;
+  EXPECT_FALSE(model::same_configuration(arm3, Arm3(other3, down)));
+  other3 = puma;
+  other3.joints[1].axis = -other3.joints[1].axis;
+  EXPECT_FALSE(model::same_configuration(arm3, Arm3(other3, down)));
+
+  // The closed forms hold no data: always.
+  EXPECT_TRUE(model::same_configuration(model::Planar2R{}, model::Planar2R{}));
+}
+
 }  // namespace

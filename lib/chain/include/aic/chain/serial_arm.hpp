@@ -200,6 +200,12 @@ class SerialArm {
 
   Configuration configure(const JointVector& q) const {
     Configuration k;
+    configure(q, k);
+    return k;
+  }
+  // The same written into `k` (model::configure): a loop's configuration is overwritten in place,
+  // not copied (for N = 3 it holds 125 basis values).
+  void configure(const JointVector& q, Configuration& k) const {
     if constexpr (N == 2) {
       const double c1 = std::cos(q[0]), s1 = std::sin(q[0]);
       const double c2 = std::cos(q[1]), s2 = std::sin(q[1]);
@@ -246,7 +252,27 @@ class SerialArm {
         sn[static_cast<std::size_t>(i)] = f[static_cast<std::size_t>(i)][2];
       base_vectors(c, sn, k.axes, k.w);
     }
-    return k;
+  }
+
+  // Whether `other.configure(q)` equals this model's for every q (model::same_configuration):
+  // it reads the same structure (joint axes and rotations, the lengths' frames and directions,
+  // the basis functions).
+  bool same_configuration(const SerialArm& other) const {
+    if (r_ != other.r_ || basis_ != other.basis_ || first_length_ != other.first_length_ ||
+        axis_code_ != other.axis_code_ || rotation_is_identity_ != other.rotation_is_identity_ ||
+        sigma_ != other.sigma_ || need_double_angle_ != other.need_double_angle_)
+      return false;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) {
+      if (axis_[i] != other.axis_[i] || rotation_[i] != other.rotation_[i] ||
+          axis_in_previous_[i] != other.axis_in_previous_[i])
+        return false;
+    }
+    for (std::size_t m = 0; m < static_cast<std::size_t>(r_); ++m) {
+      if (direction_[m] != other.direction_[m] ||
+          planar_direction_[m] != other.planar_direction_[m])
+        return false;
+    }
+    return true;
   }
 
   // x = K(q; θk) = x0 + W(q) θk, eq. (1).

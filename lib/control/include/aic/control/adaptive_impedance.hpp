@@ -222,11 +222,20 @@ class AdaptiveImpedanceController {
   // Phase one: τ = τ_0 + D q̈, eq. (16) with (19) and (25), with the filtered kinematics of
   // eq. (5) read from the state: W_k its regressor filter, z = λ (x − its position low-pass).
   void torque(const Measurement& y, const Reference& ref, const StateView& s, Law& law) const {
+    model::configure(params_.arm, y.q, law.configuration);
+    torque_configured(y, ref, s, law);
+  }
+
+  // The same with `law.configuration` already holding arm().configure(y.q): the continuous loop
+  // configures q once for its plant and the controller when their arms configure alike
+  // (model::same_configuration).
+  void torque_configured(const Measurement& y, const Reference& ref, const StateView& s,
+                         Law& law) const {
     const Eigen::Map<const RegressorFilter> w_k = regressor_filter(s.data());
     // Eq. (5): z = λ s/(λ + s) x = λ (x − low-pass x), W_k = λ/(λ + s) Y_k.
     const TaskVector z =
         kinematic_filter_.rate(y.x, s.template segment<m>(Layout::kPositionLowPass));
-    torque(y, ref, s, w_k, z, law);
+    phase_one(y, ref, s, w_k, z, law);
   }
 
   // The same with W_k and z of eq. (5) given: a sampled controller forms them from its filter
@@ -234,13 +243,22 @@ class AdaptiveImpedanceController {
   template <class W>
   void torque(const Measurement& y, const Reference& ref, const StateView& s,
               const Eigen::MatrixBase<W>& w_k, const TaskVector& z, Law& law) const {
+    model::configure(params_.arm, y.q, law.configuration);
+    phase_one(y, ref, s, w_k, z, law);
+  }
+
+ private:
+  // Phase one at the configuration `law.configuration` of y.q, with W_k and z of eq. (5).
+  template <class W>
+  void phase_one(const Measurement& y, const Reference& ref, const StateView& s,
+                 const Eigen::MatrixBase<W>& w_k, const TaskVector& z, Law& law) const {
     const Arm& arm = params_.arm;
     const KinematicParameters theta_k = kinematic_estimate(s);
     const DynamicParameters theta_d = dynamic_estimate(s);
     const TaskVector x_fe = s.template segment<m>(Layout::kImpedanceOffset);
     const TaskVector xd_fe = s.template segment<m>(Layout::kImpedanceOffsetRate);
 
-    const auto& k = law.configuration = arm.configure(y.q);
+    const auto& k = law.configuration;
 
     // Impedance filter F(s) = [s² M_d + s B_d + K_d]⁻¹ acting on f_e, eq. (11).
     law.impedance_offset_acceleration =
@@ -260,7 +278,7 @@ class AdaptiveImpedanceController {
                                    params_.derivative_gain.cwiseProduct(law.impedance_error_rate));
 
     law.initial_inertia = arm.inertia(k, params_.initial_dynamic_estimate);
-    kinematic_adaptation(y, s, w_k, z, law);
+    kinematic_adaptation(y, theta_k, w_k, z, law);
 
     // Ĵ̇ q̇ along q̇ with θ̂k held (Wang and Xie 2009); the total form adds the θ̂k-rate part. J is
     // linear in θk, so ∂/∂θk [J(q; θk) q̇] θ̂̇k = J(q; θ̂̇k) q̇ = Y_k(q, q̇) θ̂̇k (eq. 4).
@@ -284,6 +302,7 @@ class AdaptiveImpedanceController {
         velocity_filter_.rate(y.qd, s.template segment<n>(Layout::kVelocityLowPass));
   }
 
+ public:
   // The torque command of eq. (16) for the acceleration `qdd` the controller uses:
   // τ = τ_0 + D q̈ with δ_M = D q̈ of eq. (25).
   static JointVector command(const Law& law, const JointVector& qdd) {
@@ -390,12 +409,12 @@ class AdaptiveImpedanceController {
 
  private:
   // ω of (17)-(18) and θ̂̇k of eq. (18) with the filtered kinematics W_k, z of eq. (5); neither
-  // depends on the joint acceleration. Needs the law's impedance error and rate, Ĵ and M̂0.
+  // depends on the joint acceleration. Needs the law's impedance error and rate, Ĵ and M̂0, and
+  // θ̂k of the state.
   template <class W>
-  void kinematic_adaptation(const Measurement& y, const StateView& s,
+  void kinematic_adaptation(const Measurement& y, const KinematicParameters& theta_k,
                             const Eigen::MatrixBase<W>& w_k, const TaskVector& z, Law& law) const {
     const auto& k = law.configuration;
-    const KinematicParameters theta_k = kinematic_estimate(s);
 
     // Φ = Ĵ M̂0⁻¹ Y: only Φᵀ M_d [ξ̃ + ζ̂] is needed, so form ω = (Ĵ M̂0⁻¹)ᵀ M_d [ξ̃ + ζ̂] once.
     const TaskVector weighted_error =

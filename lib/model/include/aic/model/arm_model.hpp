@@ -21,6 +21,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace aic::model {
 
@@ -94,6 +95,35 @@ std::string dynamic_parameter_units(const A& a) {
   } else {
     (void)a;
     return "SI";
+  }
+}
+
+// k = a.configure(q), written in place by a model that has `configure(q, k)` (no copy of a large
+// Configuration).
+template <ArmModel A>
+void configure(const A& a, const typename A::JointVector& q, typename A::Configuration& k) {
+  if constexpr (requires { a.configure(q, k); }) {
+    a.configure(q, k);
+  } else {
+    k = a.configure(q);
+  }
+}
+
+// Whether `b.configure(q)` equals `a.configure(q)` for every q, so that a closed loop may
+// configure once for its plant and its controller: always for a model without data (the closed
+// forms), as its `same_configuration` says for a model that has one, and no otherwise.
+template <ArmModel A>
+bool same_configuration(const A& a, const A& b) {
+  if constexpr (std::is_empty_v<A>) {
+    (void)a, (void)b;
+    return true;
+  } else if constexpr (requires {
+                         { a.same_configuration(b) } -> std::same_as<bool>;
+                       }) {
+    return a.same_configuration(b);
+  } else {
+    (void)a, (void)b;
+    return false;
   }
 }
 

@@ -84,7 +84,8 @@ class ClosedLoop {
              path::BasicDesiredPath<Arm::kTask> desired_path)
       : physical_(checked(std::move(plant), controller), std::move(environment)),
         controller_(controller),
-        path_(std::move(desired_path)) {}
+        path_(std::move(desired_path)),
+        shared_configuration_(model::same_configuration(physical_.arm(), controller_.arm())) {}
 
   const ClosedLoop& continuous() const { return *this; }
   const model::Plant<Arm>& plant() const { return physical_.plant(); }
@@ -132,13 +133,20 @@ class ClosedLoop {
     const typename Controller::StateView cs(s.data() + kController);
 
     // Plant outputs, the reference, and ideal sensors: the controller measures the true signals.
-    typename Arm::Configuration k;
+    // The plant's configuration of q is the law's when the two arms configure alike.
+    auto& law = sig.law;
+    typename Arm::Configuration plant_configuration;  // used only when they do not
+    typename Arm::Configuration& k =
+        shared_configuration_ ? law.configuration : plant_configuration;
     typename Arm::Jacobian jac;
     physical_.observe(sig.q, sig.qd, k, jac, sig.x, sig.xd, sig.contact);
     sig.desired = desired;
     const typename Controller::Measurement y{sig.q, sig.qd, sig.x, sig.contact.force};
-    auto& law = sig.law;
-    controller_.torque(y, reference(sig.desired), cs, law);
+    if (shared_configuration_) {
+      controller_.torque_configured(y, reference(sig.desired), cs, law);
+    } else {
+      controller_.torque(y, reference(sig.desired), cs, law);
+    }
 
     const JointMatrix inertia = physical_.inertia(k);
     const JointVector passive = physical_.passive_torque(k, sig.qd, jac, sig.contact);
@@ -278,6 +286,8 @@ class ClosedLoop {
   PhysicalPlant<Arm> physical_;
   Controller controller_;
   path::BasicDesiredPath<Arm::kTask> path_;
+  // The controller's arm configures q as the plant's: evaluate configures once for both.
+  bool shared_configuration_;
 };
 
 }  // namespace aic::simulation

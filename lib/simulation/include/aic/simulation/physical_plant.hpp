@@ -31,7 +31,7 @@ class PhysicalPlant {
   void observe(const JointVector& q, const JointVector& qd, typename Arm::Configuration& k,
                typename Arm::Jacobian& jac, TaskVector& x, TaskVector& xd,
                environment::BasicContactForce<Arm::kTask>& contact) const {
-    k = plant_.arm.configure(q);
+    model::configure(plant_.arm, q, k);
     jac = plant_.arm.jacobian(k, plant_.kinematic_parameters);
     x = plant_.arm.forward_kinematics(k, plant_.kinematic_parameters);
     xd = jac * qd;
