@@ -2,6 +2,7 @@
 named by the hash of its resolved scenario, written to OUT/plan.json with the scenario.yaml of
 each run folder (folder.py describes the layout)."""
 
+import difflib
 import glob
 import hashlib
 import json
@@ -30,7 +31,9 @@ def swept_columns(sweep):
 
 
 def check_base(sweep, aic_sim):
-    """Resolves the base scenario with the fixed settings and checks every swept key exists.
+    """Resolves the base scenario with the fixed settings and checks every swept key: a key of
+    the base, or one of the scenario schema that the base leaves out (aic-sim's loader then
+    judges each point), never a whole section or a key the schema does not have.
 
     Returns {key: length of the base value} for parameters with `broadcast: true`.
     """
@@ -43,21 +46,41 @@ def check_base(sweep, aic_sim):
     except yamlio.YamlError as e:
         raise SweepError(f"cannot read the resolved base scenario: {e}") from None
     lengths = {}
+    schema = None
     for parameter in sweep.parameters:
+        where = f"{sweep.source}: parameters.{parameter.key}"
         try:
             value = yamlio.lookup(base_tree, parameter.key)
-        except KeyError as e:
-            raise SweepError(f"{sweep.source}: parameters.{parameter.key}: {e.args[0]} in the "
-                             f"scenario {sweep.base}") from None
+        except KeyError:
+            if schema is None:
+                schema = programs.scenario_schema(aic_sim)
+            _check_schema_key(parameter.key, schema, where)
+            if parameter.broadcast is True:
+                raise SweepError(f"{where}.broadcast: true takes the length of the key's value "
+                                 f"in the base scenario, but {sweep.base} leaves it out: give "
+                                 f"the length (broadcast: N)") from None
+            continue
         if isinstance(value, dict):
-            raise SweepError(f"{sweep.source}: parameters.{parameter.key}: is a whole section "
-                             f"of the scenario, not a value")
+            raise SweepError(f"{where}: is a whole section of the scenario, not a value")
         if parameter.broadcast is True:
             if not isinstance(value, list):
-                raise SweepError(f"{sweep.source}: parameters.{parameter.key}.broadcast: true "
-                                 f"needs a list in the base scenario, but it holds {value!r}")
+                raise SweepError(f"{where}.broadcast: true needs a list in the base scenario, "
+                                 f"but it holds {value!r}")
             lengths[parameter.key] = len(value)
     return lengths
+
+
+def _check_schema_key(key, schema, where):
+    """A SweepError unless `key` is a key of the scenario schema (a value, not a section), with
+    the nearest key of the schema as a hint."""
+    if key in schema:
+        return
+    if any(other.startswith(key + ".") for other in schema):
+        raise SweepError(f"{where}: is a whole section of the scenario, not a value")
+    close = difflib.get_close_matches(key, list(schema), n=1)
+    hint = f" (did you mean '{close[0]}'?)" if close else ""
+    raise SweepError(f"{where}: not a key of the scenario{hint}; aic-sim --print-schema lists "
+                     f"every key")
 
 
 def point_pairs(sweep, point, lengths):

@@ -6,6 +6,7 @@ import math
 import numpy
 
 from . import programs
+from .errors import SweepError
 from .plot_trace import typeset_units
 from .plotting import pyplot, save
 
@@ -78,23 +79,12 @@ def _sorted_values(rows, column):
 
 
 def _schema_rows(aic_sim):
-    """{key: (unit, symbol)} from `aic-sim --print-schema --format json`, the scenario
-    reference generated from the schema that declares every key; {} when aic-sim cannot be
-    found or run, or prints no such reference."""
-    import json
-    import subprocess
+    """{key: (unit, symbol)} from the scenario schema (programs.scenario_schema) that declares
+    every key; {} when aic-sim cannot be run or prints no such schema."""
     try:
-        done = subprocess.run([aic_sim, "--print-schema", "--format", "json"],
-                              capture_output=True, text=True, timeout=30,
-                              stdin=subprocess.DEVNULL)
-    except (OSError, subprocess.SubprocessError):
-        return {}
-    if done.returncode != 0:
-        return {}
-    try:
-        keys = json.loads(done.stdout)["keys"]
+        keys = programs.scenario_schema(aic_sim)
         return {key: (keys[key]["unit"], keys[key]["symbol"]) for key in keys}
-    except (ValueError, KeyError, TypeError):
+    except (SweepError, KeyError):
         return {}
 
 

@@ -1,6 +1,7 @@
 """Finding the aic-sim and aic-batch binaries of a sweep, and asking them: the source revision
 they were built from, and what aic-sim would make of each point (`aic-batch --resolve`)."""
 
+import json
 import os
 import shutil
 import subprocess
@@ -69,6 +70,28 @@ def source_revision(program):
     if done.returncode != 0 or "(" not in text:
         return None
     return text[text.rfind("(") + 1:text.rfind(")")]
+
+
+def scenario_schema(aic_sim):
+    """{dotted key: its entry (type, unit, symbol, presence, default, doc)} of the scenario
+    schema, as `aic-sim --print-schema --format json` prints it: every key a scenario may hold,
+    whether or not a given scenario holds it. A SweepError saying why when aic-sim cannot tell."""
+    try:
+        done = subprocess.run([aic_sim, "--print-schema", "--format", "json"],
+                              capture_output=True, text=True, timeout=60,
+                              stdin=subprocess.DEVNULL)
+    except (OSError, subprocess.SubprocessError) as error:
+        raise SweepError(f"{aic_sim} --print-schema --format json: cannot run: {error}") from None
+    if done.returncode != 0:
+        raise SweepError(f"{aic_sim} --print-schema --format json failed (exit code "
+                         f"{done.returncode}): {done.stderr.strip()}")
+    try:
+        keys = json.loads(done.stdout)["keys"]
+        if isinstance(keys, dict) and all(isinstance(v, dict) for v in keys.values()):
+            return keys
+    except (ValueError, KeyError, TypeError):
+        pass
+    raise SweepError(f"{aic_sim} --print-schema --format json: not the scenario schema")
 
 
 def points_line(folder, digest, base, overrides, what):

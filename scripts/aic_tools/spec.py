@@ -325,7 +325,8 @@ def parse(tree, source, base_dir, cli_base=None, cli_set=(), cli_params=(), cli_
         raise SpecError(f"{source}: no parameters to sweep (add 'parameters' or pass --param)")
     for key in parameters:
         if key in fixed:
-            raise SpecError(f"{source}: '{key}' is both swept (parameters) and fixed (set)")
+            raise SpecError(f"{source}: '{key}' is both swept (parameters) and fixed (set): "
+                            f"give it in one of them")
         for other in parameters:
             if other != key and other.startswith(key + "."):
                 raise SpecError(f"{source}: parameters '{key}' and '{other}' overlap")

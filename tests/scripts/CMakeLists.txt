@@ -34,6 +34,8 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.DivergingPoint TIMEOUT 120)
   aic_script_test(scripts.sweep_records_singular_point_counts_it_apart_and_keeps_it
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.SingularPoint TIMEOUT 120)
+  aic_script_test(scripts.sweep_takes_schema_keys_the_base_leaves_out_and_refuses_others
+    COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.KeysTheBaseLeavesOut TIMEOUT 120)
   aic_script_test(scripts.sweep_records_rejected_point_through_aic_batch
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.RejectedPoint TIMEOUT 120)
   aic_script_test(scripts.sweep_ctrl_c_leaves_complete_table_and_resumes

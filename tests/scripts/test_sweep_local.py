@@ -193,9 +193,79 @@ class LocalGridAndResume(unittest.TestCase):
         out = os.path.join(self.folder, "bad-out")
         done = common.run([common.AIC_SWEEP, "run", bad, "-o", out], env=self.env)
         self.assertEqual(done.returncode, 2)
-        self.assertIn("parameters.controller.proportional_gian: 'proportional_gian' is not a "
-                      "key of controller (did you mean 'proportional_gain'?)", done.stderr)
+        self.assertIn("parameters.controller.proportional_gian: not a key of the scenario "
+                      "(did you mean 'controller.proportional_gain'?); aic-sim --print-schema "
+                      "lists every key", done.stderr)
         self.assertFalse(os.path.exists(os.path.join(out, "results.csv")))
+
+
+class KeysTheBaseLeavesOut(unittest.TestCase):
+    """A key of the scenario schema that the base leaves out (T_s of the continuous Test 1) is
+    swept and set like any other; aic-sim's loader judges each point. A key the schema does not
+    have, or a whole section, is refused before anything runs."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = common.scratch("schema-keys")
+        cls.env = {"AIC_SIM": common.aic_sim()}
+
+    def sweep(self, *arguments, out="out"):
+        return common.run([common.AIC_SWEEP, "run", "--base", common.TEST1,
+                           "--set", "simulation.duration=0.05", *arguments,
+                           "-o", os.path.join(self.folder, out)], env=self.env)
+
+    def test_absent_schema_key_is_swept_and_runs(self):
+        done = self.sweep("--param", "controller.sample_period=[0.001, 0.002]")
+        self.assertEqual(done.returncode, 0, done.stderr)
+        _, rows = common.read_table(os.path.join(self.folder, "out", "results.csv"))
+        self.assertEqual([(r["controller.sample_period"], r["status"]) for r in rows],
+                         [("0.001", "completed"), ("0.002", "completed")])
+        for row in rows:
+            scenario = yamlio.load_file(os.path.join(self.folder, "out", row["run_dir"],
+                                                     "scenario.yaml"))
+            self.assertEqual(scenario["controller"]["sample_period"],
+                             float(row["controller.sample_period"]))
+
+    def test_absent_schema_key_is_set_beside_a_swept_one(self):
+        done = self.sweep("--set", "controller.sample_period=0.001",
+                          "--param", "controller.sample_delay=[0, 1]", "--dry-run")
+        self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+        self.assertIn("all 2 runs accepted by aic-sim", done.stdout)
+
+    def test_key_outside_the_schema_is_refused_with_the_nearest(self):
+        done = self.sweep("--param", "controller.sample_perod=[0.001]", "--dry-run")
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("parameters.controller.sample_perod: not a key of the scenario (did you "
+                      "mean 'controller.sample_period'?); aic-sim --print-schema lists every "
+                      "key", done.stderr)
+
+    def test_section_is_refused_whether_or_not_the_base_has_it(self):
+        for section in ("controller.robust_adaptation", "controller.impedance"):
+            done = self.sweep("--param", f"{section}=[1.0]", "--dry-run")
+            self.assertEqual(done.returncode, 2)
+            self.assertIn(f"parameters.{section}: is a whole section of the scenario, not a "
+                          f"value", done.stderr)
+
+    def test_broadcast_true_of_an_absent_key_asks_for_the_length(self):
+        done = self.sweep("--param", "controller.robust_adaptation.dead_zone="
+                          "{values: [0.1], broadcast: true}", "--dry-run")
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("parameters.controller.robust_adaptation.dead_zone.broadcast: true takes "
+                      "the length of the key's value in the base scenario, but", done.stderr)
+        self.assertIn("leaves it out: give the length (broadcast: N)", done.stderr)
+
+    def test_physical_section_on_a_base_parameter_arm_gets_the_loader_message(self):
+        done = self.sweep("--param", "arm.physical.payload.mass=[0.1, 0.2]", "--dry-run")
+        self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
+        lines = done.stdout.splitlines()
+        first = lines.index("   0  arm.physical.payload.mass=0.1")
+        self.assertEqual(lines[first + 1], "      rejected: aic-sim: invalid scenario:")
+        point = lines[first + 2:lines.index("   1  arm.physical.payload.mass=0.2")]
+        self.assertIn(f"        {common.TEST1}:5:25: arm.kinematic_parameters: not allowed "
+                      f"together with arm.physical (give the base parameters or the physical "
+                      f"description, not both)", point)
+        self.assertIn("2 of 2 runs rejected by aic-sim (they would be config errors)",
+                      done.stdout)
 
 
 class RejectedPoint(unittest.TestCase):
