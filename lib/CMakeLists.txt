@@ -11,7 +11,9 @@ foreach(component model environment path control simulation)
   target_compile_features(aic_${component} INTERFACE cxx_std_20)
 endforeach()
 # What the programs and the runner's threads do with an exception nothing else handled
-# (aic/program/errors.hpp): one line saying what failed. Used inside the build, not installed.
+# (aic/program/errors.hpp): one line saying what failed; and the programs' check of a KEY=VALUE
+# option given as two words (aic/program/key_value_option.hpp). Used inside the build, not
+# installed.
 add_library(aic_program INTERFACE)
 target_include_directories(aic_program INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/program/include)
 target_compile_features(aic_program INTERFACE cxx_std_20)

@@ -22,6 +22,7 @@
 #include "aic/compare/trace.hpp"
 #include "aic/io/trace.hpp"
 #include "aic/program/errors.hpp"
+#include "aic/program/key_value_option.hpp"
 
 namespace po = boost::program_options;
 namespace cmp = aic::compare;
@@ -79,6 +80,11 @@ int run(int argc, char** argv) {
   po::positional_options_description positional;
   positional.add("file", -1);
 
+  // "--tol PATTERN ATOL,RTOL" would otherwise be reported as three files.
+  if (const auto mistake =
+          aic::program::key_value_mistake(argc, argv, "--tol", "PATTERN=ATOL,RTOL[,DT]")) {
+    throw cmp::Error(*mistake);
+  }
   po::variables_map vm;
   const int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
   po::store(

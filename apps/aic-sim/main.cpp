@@ -14,6 +14,7 @@
 #include "aic/io/scenario.hpp"
 #include "aic/io/trace.hpp"
 #include "aic/program/errors.hpp"
+#include "aic/program/key_value_option.hpp"
 #include "aic/runner/batch.hpp"
 #include "aic/runner/runner.hpp"
 
@@ -72,6 +73,12 @@ int run(int argc, char** argv) {
   po::positional_options_description positional;
   positional.add("scenario", -1);
 
+  // "--set KEY VALUE" would otherwise be reported as two scenario files (or, with a negative
+  // VALUE, as an unknown option).
+  if (const auto mistake = aic::program::key_value_mistake(argc, argv, "--set", "KEY=VALUE")) {
+    std::cerr << "aic-sim: " << *mistake << " (see aic-sim --help)\n";
+    return kUsage;
+  }
   po::variables_map vm;
   try {
     const int style =

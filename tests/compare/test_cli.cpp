@@ -244,6 +244,19 @@ TEST_F(CliTest, BadOptionValuesExitTwo) {
   EXPECT_EQ(o.err, "aic-compare: error: --time-tol: '1s' is not a finite number >= 0\n");
 }
 
+// "--tol PATTERN ATOL,RTOL" is said as such, with the word meant, not as three files.
+TEST_F(CliTest, TolGivenAsTwoWordsSaysPatternEqualsToleranceWithTheFix) {
+  const Outcome o = run({"--tol", "/joint/*", "1e-3,0", reference_, reference_});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err,
+            "aic-compare: error: --tol takes PATTERN=ATOL,RTOL[,DT] (got '/joint/*'; did you mean "
+            "--tol '/joint/*=1e-3,0'?)\n");
+  const Outcome last = run({reference_, reference_, "--tol", "/joint/*"});
+  EXPECT_EQ(last.status, 2);
+  EXPECT_EQ(last.err, "aic-compare: error: --tol takes PATTERN=ATOL,RTOL[,DT] (got '/joint/*')\n");
+  EXPECT_EQ(run({reference_, reference_, "--tol", "/joint/*=1e-3,0"}).status, 0);
+}
+
 TEST_F(CliTest, AbbreviatedOptionsAreNotGuessed) {
   const Outcome o = run({reference_, reference_, "--qui"});
   EXPECT_EQ(o.status, 2);

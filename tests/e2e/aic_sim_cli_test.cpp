@@ -236,6 +236,49 @@ TEST(AicSimCli, MissingOutputOptionIsAUsageError) {
   EXPECT_NE(r.err.find("--output"), std::string::npos) << r.err;
 }
 
+// "--set KEY VALUE" (a space for the '='): said as such, with the word the user meant, not as
+// two scenario files; the suggestion only when the next word is a value, not an option or the
+// scenario; quoted when the shell needs it.
+TEST(AicSimCli, SetGivenAsTwoWordsSaysKeyEqualsValueWithTheFix) {
+  const auto dir = temp_dir("set-space");
+  const std::string out = (dir / "x.h5").string(), scenario = config(kTest1);
+  const std::string hint = "aic-sim: --set takes KEY=VALUE (got 'controller.sample_period'";
+  struct Case {
+    std::vector<std::string> args;
+    std::string err;
+  };
+  const std::vector<Case> cases = {
+      {{"--set", "controller.sample_period", "1e-3", scenario, "-o", out},
+       hint + "; did you mean --set controller.sample_period=1e-3?) (see aic-sim --help)\n"},
+      {{scenario, "--set=controller.sample_period", "1e-3", "-o", out},
+       hint + "; did you mean --set controller.sample_period=1e-3?) (see aic-sim --help)\n"},
+      {{"--set", "controller.sample_period", "-1e-3", scenario, "-o", out},
+       hint + "; did you mean --set controller.sample_period=-1e-3?) (see aic-sim --help)\n"},
+      {{"--set", "controller.proportional_gain", "[1, 2]", scenario, "-o", out},
+       "aic-sim: --set takes KEY=VALUE (got 'controller.proportional_gain'; did you mean --set "
+       "'controller.proportional_gain=[1, 2]'?) (see aic-sim --help)\n"},
+      {{"--set", "controller.sample_period", scenario, "-o", out},
+       hint + ") (see aic-sim --help)\n"},
+      {{scenario, "--set", "controller.sample_period", "-o", out},
+       hint + ") (see aic-sim --help)\n"},
+      {{scenario, "-o", out, "--set", "-q"},
+       "aic-sim: the required argument for option '--set' is missing (see aic-sim --help)\n"},
+      {{scenario, "--set", "simulation.duration=0.1", "--set", "controller.sample_period", "1e-3",
+        "-o", out},
+       hint + "; did you mean --set controller.sample_period=1e-3?) (see aic-sim --help)\n"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run(c.args, dir);
+    EXPECT_EQ(r.exit_code, 2) << c.args.front();
+    EXPECT_EQ(r.err, c.err);
+  }
+  // One word KEY=VALUE, or a value that itself holds '=', is an override as before.
+  const auto set = run({scenario, "--set", "controller.sample_period=1e-3", "--print-config"}, dir);
+  EXPECT_EQ(set.exit_code, 0) << set.err;
+  EXPECT_NE(set.out.find("sample_period: 0.001"), std::string::npos) << set.out;
+  EXPECT_TRUE(produced_files(dir).empty());
+}
+
 struct BadCase {
   std::string name;                   // file under tests/e2e/bad, or a description
   std::vector<std::string> args;      // scenario and extra arguments (output added by the test)
