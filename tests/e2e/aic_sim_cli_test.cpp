@@ -294,6 +294,11 @@ std::vector<BadCase> bad_cases() {
        {"typo_key.yaml:32:3: controller.derivitive_gain: unknown key (did you mean "
         "'derivative_gain'?)",
         "controller.derivative_gain: missing required key"}},
+      {"unclosed_bracket",
+       {file("unclosed_bracket")},
+       {"aic-sim: invalid scenario:\n",
+        "/unclosed_bracket.yaml:31:22: YAML syntax error: the '[' "
+        "here is not closed: at 32:3 the parser expected ',' or ']'\n"}},
       {"duplicate_key",
        {file("duplicate_key")},
        {"duplicate_key.yaml:27:3: path.amplitude: duplicate key (first given at ",

@@ -253,9 +253,37 @@ TEST(ScenarioLoading, MissingFileSaysWhichAndWhy) {
 }
 
 TEST(ScenarioLoading, YamlSyntaxErrorHasLineAndColumn) {
+  EXPECT_EQ(problems_of("arm: [1, 2]]\n"),
+            (std::vector<std::string>{"s.yaml:1:12: YAML syntax error: illegal flow end"}));
+}
+
+// An unclosed '[' or '{' is reported where it opens (yaml-cpp gives up on a later line, or a line
+// past the end, or at 1:1 when the text ends without a line break), with where the parser stopped
+// when that is a token of the text, else the last line with text. Just inside: closed, it loads
+// as far as the brackets go.
+TEST(ScenarioLoading, UnclosedBracketIsReportedWhereItOpens) {
+  auto only = [](const std::string& problem) { return std::vector<std::string>{problem}; };
+  for (const auto& problem : problems_of("arm: [1, 2]\n"))  // closed: the scenario's own checks
+    EXPECT_EQ(problem.find("YAML syntax error"), std::string::npos) << problem;
   EXPECT_EQ(problems_of("arm: [1, 2\nx: 1\n"),
-            (std::vector<std::string>{"s.yaml:2:2: YAML syntax error: end of sequence flow not "
-                                      "found"}));
+            only("s.yaml:1:6: YAML syntax error: the '[' here is not closed: at 2:2 the parser "
+                 "expected ',' or ']'"));
+  EXPECT_EQ(problems_of("a: 1\narm: [1, 2\n"),
+            only("s.yaml:2:6: YAML syntax error: the '[' here is not closed: no ']' by the end of "
+                 "the file, line 2"));
+  EXPECT_EQ(problems_of("a: 1\narm: [1, 2"),
+            only("s.yaml:2:6: YAML syntax error: the '[' here is not closed: no ']' by the end of "
+                 "the file, line 2"));
+  EXPECT_EQ(problems_of("arm: {x: 1\n\n  \n# end\n\n"),
+            only("s.yaml:1:6: YAML syntax error: the '{' here is not closed: no '}' by the end of "
+                 "the file, line 4"));
+  // Nested: the innermost bracket of the kind not found; one closed inside another is not it.
+  EXPECT_EQ(problems_of("arm: [1, {x: [2, 3]\n"),
+            only("s.yaml:1:10: YAML syntax error: the '{' here is not closed: no '}' by the end of "
+                 "the file, line 1"));
+  EXPECT_EQ(problems_of("arm: [1, [2, 3]\n"),
+            only("s.yaml:1:6: YAML syntax error: the '[' here is not closed: no ']' by the end of "
+                 "the file, line 1"));
 }
 
 // Found by tests/fuzz/fuzz_scenario: a document starting with a stray ',' made yaml-cpp 0.7's

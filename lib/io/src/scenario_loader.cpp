@@ -4,6 +4,7 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -151,10 +152,23 @@ Scenario parse_tree(YAML::Node root, Provenance& provenance,
 // on a document that starts with a stray ',': its parser leaves the token where it is and reports
 // the same empty document again, forever, one more node each time (jbeder/yaml-cpp#1040). A
 // document that starts where the previous one started is that case, and an error here.
+// Also keeps the collections open at the point the parser stopped, so that an unclosed '[' or '{'
+// is reported where it opens (yaml_syntax_error).
 class DocumentCounter : public YAML::EventHandler {
  public:
+  struct Open {
+    bool sequence;
+    bool flow;
+    YAML::Mark mark;
+  };
   explicit DocumentCounter(const std::string& text) : text_(text) {}
   std::size_t count() const { return count_; }
+  // The innermost open flow sequence (or map) when the parser stopped; nullptr if none.
+  const Open* innermost_flow(bool sequence) const {
+    for (auto it = open_.rbegin(); it != open_.rend(); ++it)
+      if (it->flow && it->sequence == sequence) return &*it;
+    return nullptr;
+  }
   void OnDocumentStart(const YAML::Mark& mark) override {
     if (count_ > 0 && mark.pos == start_.pos) {
       const std::size_t at = static_cast<std::size_t>(mark.pos);
@@ -162,6 +176,7 @@ class DocumentCounter : public YAML::EventHandler {
           mark, at < text_.size() ? "unexpected '" + text_.substr(at, 1) + "'" : "no progress");
     }
     start_ = mark;
+    open_.clear();
     ++count_;
   }
   void OnDocumentEnd() override {}
@@ -169,25 +184,77 @@ class DocumentCounter : public YAML::EventHandler {
   void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
   void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
                 const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value style) override {
+    open_.push_back({true, style == YAML::EmitterStyle::Flow, mark});
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value style) override {
+    open_.push_back({false, style == YAML::EmitterStyle::Flow, mark});
+  }
+  void OnMapEnd() override { close(); }
 
  private:
+  void close() {
+    if (!open_.empty()) open_.pop_back();
+  }
   const std::string& text_;
   std::size_t count_ = 0;
   YAML::Mark start_;
+  std::vector<Open> open_;
 };
 
+std::string line_column(const YAML::Mark& mark) {
+  return std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+// The 1-based number of the last line of `text` that holds more than white space.
+std::size_t last_line_with_text(const std::string& text) {
+  const std::size_t last = text.find_last_not_of(" \t\r\n");
+  if (last == std::string::npos) return 1;
+  return 1 + static_cast<std::size_t>(
+                 std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(last), '\n'));
+}
+
+// What a YAML syntax error says, where. yaml-cpp reports an unclosed '[' or '{' where it gave up:
+// the token after the last entry, often on a later line, or the end of the text (a line past the
+// last one, or 1:1 when the text ends without a line break). The user's mistake is the bracket,
+// so that is where it is reported, with where the parser stopped, or the last line with text
+// when it ran to the end.
+std::string yaml_syntax_error(const YAML::Exception& e, const DocumentCounter& documents,
+                              const std::string& text, const std::string& source) {
+  const bool sequence = e.msg == YAML::ErrorMsg::END_OF_SEQ_FLOW;
+  const DocumentCounter::Open* open = nullptr;
+  if (sequence || e.msg == YAML::ErrorMsg::END_OF_MAP_FLOW)
+    open = documents.innermost_flow(sequence);
+  if (open != nullptr) {
+    const char* opening = sequence ? "'['" : "'{'";
+    const char* closing = sequence ? "']'" : "'}'";
+    // Where the parser stopped holds a token of the text (not its end): it expected ',' or the
+    // closing bracket there.
+    const bool at_token = !e.mark.is_null() && e.mark.pos > open->mark.pos &&
+                          static_cast<std::size_t>(e.mark.pos) < text.size() &&
+                          text.find_first_not_of(" \t\r\n", static_cast<std::size_t>(e.mark.pos)) !=
+                              std::string::npos;
+    std::string what = source + ":" + line_column(open->mark) + ": YAML syntax error: the " +
+                       opening + " here is not closed: ";
+    if (at_token)
+      return what + "at " + line_column(e.mark) + " the parser expected ',' or " + closing;
+    return what + "no " + closing + " by the end of the file, line " +
+           std::to_string(last_line_with_text(text));
+  }
+  std::string where = source;
+  if (!e.mark.is_null()) where += ":" + line_column(e.mark);
+  return where + ": YAML syntax error: " + e.msg;
+}
+
 YAML::Node load_yaml(std::string_view text, const std::string& source) {
+  const std::string copy(text);
+  DocumentCounter documents(copy);
   try {
-    const std::string copy(text);
     std::istringstream stream(copy);
     YAML::Parser parser(stream);
-    DocumentCounter documents(copy);
     while (parser.HandleNextDocument(documents)) {
     }
     if (documents.count() == 0) return YAML::Node();
@@ -197,11 +264,7 @@ YAML::Node load_yaml(std::string_view text, const std::string& source) {
     }
     return YAML::Load(copy);
   } catch (const YAML::Exception& e) {
-    std::string where = source;
-    if (!e.mark.is_null()) {
-      where += ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
-    }
-    throw ConfigError({where + ": YAML syntax error: " + e.msg});
+    throw ConfigError({yaml_syntax_error(e, documents, copy, source)});
   }
 }
 
