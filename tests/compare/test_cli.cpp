@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "trace_writer.hpp"
@@ -96,6 +97,32 @@ TEST_F(CliTest, PerturbedCandidateExitsOneNamingDatasetAndTime) {
   EXPECT_NE(row.find("0.42"), std::string::npos) << row;
   EXPECT_NE(row.find(" 0.42      x1   "), std::string::npos) << row;  // the column by name
   EXPECT_NE(o.out.find("\nFAIL: 1 of 3 datasets outside tolerance\n"), std::string::npos);
+}
+
+// The sampled controller's /sensor/* columns are named as the trace's scales name them: q1.. for
+// the joint readings, x1.. for the force sensor's (not the index).
+TEST_F(CliTest, SensorColumnsAreNamedAsTheirScales) {
+  TraceSpec spec = make_trace();
+  const std::size_t n = spec.time.size();
+  for (const char* path :
+       {"/sensor/joint_position", "/sensor/joint_velocity", "/sensor/contact_force"}) {
+    spec.datasets.push_back({path, 2, std::vector<double>(2 * n, 0.25), false});
+  }
+  const std::string reference = write(spec, "sensor_reference.h5");
+  for (const char* path :
+       {"/sensor/joint_position", "/sensor/joint_velocity", "/sensor/contact_force"}) {
+    spec.dataset(path).values[2 * 42 + 1] += 0.5;
+  }
+  const Outcome o = run({reference, write(spec, "sensor_candidate.h5")});
+  EXPECT_EQ(o.status, 1) << o.err;
+  std::map<std::string, std::string> rows;
+  std::istringstream lines(o.out);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("/sensor/", 0) == 0) rows[line.substr(0, line.find(' '))] = line;
+  ASSERT_EQ(rows.size(), 3u) << o.out;
+  EXPECT_NE(rows["/sensor/joint_position"].find(" 0.42      q2   "), std::string::npos) << o.out;
+  EXPECT_NE(rows["/sensor/joint_velocity"].find(" 0.42      q2   "), std::string::npos) << o.out;
+  EXPECT_NE(rows["/sensor/contact_force"].find(" 0.42      x2   "), std::string::npos) << o.out;
 }
 
 // Out of memory (a 16 MB tolerance file under an 80 MB address-space limit) is one line and

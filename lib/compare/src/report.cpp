@@ -49,8 +49,10 @@ void write_table(std::ostream& out, const std::vector<std::vector<std::string>>&
   }
 }
 
-// The name of column j of an aic-trace dataset (the labels of docs/hdf5-format.md: q1.. per
-// joint, x1.. per task axis, θk1.., θd1..); the index for a dataset of another layout.
+// The name of column j of an aic-trace dataset, as the trace's column-label scales name it
+// (docs/hdf5-format.md, "Dimension scales"): q1.. per joint (/joint/*, /control/*,
+// /sensor/joint_*), x1.. per task axis (/task/*, /error/*, /contact/*, /sensor/contact_force),
+// θk1.., θd1..; the index for a dataset of another layout.
 std::string column_name(const std::string& path, std::size_t j, std::size_t columns) {
   auto under = [&path](const char* prefix) { return path.rfind(prefix, 0) == 0; };
   std::string stem;
@@ -60,9 +62,10 @@ std::string column_name(const std::string& path, std::size_t j, std::size_t colu
     stem = "\u03b8k";
   } else if (path == "/estimate/dynamic") {
     stem = "\u03b8d";
-  } else if (under("/joint/") || under("/control/")) {
+  } else if (under("/joint/") || under("/control/") || under("/sensor/joint_")) {
     stem = "q";
-  } else if (under("/task/") || under("/error/") || under("/contact/")) {
+  } else if (under("/task/") || under("/error/") || under("/contact/") ||
+             path == "/sensor/contact_force") {
     stem = "x";
   }
   if (stem.empty()) return std::to_string(j);
