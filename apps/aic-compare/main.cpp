@@ -50,11 +50,13 @@ po::options_description visible_options() {
     ("tol", po::value<std::vector<std::string>>()->value_name("PATTERN=ATOL,RTOL[,DT]"),
      "tolerance for the datasets matching a glob, repeatable; the first matching --tol wins, "
      "before the file's rules")
-    ("summary", "also list both runs' /summary metrics side by side with their change")
+    ("summary", "list both runs' /summary metrics side by side with their change, before the "
+     "report (with --quiet, alone)")
     ("from", po::value<std::string>()->value_name("T"),
      "judge only the reference samples at t >= T s (the transient apart)")
     ("json", "write the report as JSON to stdout")
-    ("quiet,q", "write no report; the exit status says the result (errors still go to stderr)");
+    ("quiet,q", "write no report (only the --summary asked for); the exit status says the "
+     "result (errors still go to stderr)");
   // clang-format on
   return options;
 }
@@ -108,7 +110,13 @@ int run(int argc, char** argv) {
   }
   const bool json = vm.count("json") > 0;
   const bool quiet = vm.count("quiet") > 0;
+  const bool summary = vm.count("summary") > 0;
   if (json && quiet) throw cmp::Error("--json and --quiet cannot be combined");
+  if (json && summary) {
+    throw cmp::Error(
+        "--summary and --json cannot be combined (the JSON report holds no summary "
+        "metrics)");
+  }
 
   std::optional<cmp::ToleranceFile> tolerance_file;
   if (vm.count("tolerances")) {
@@ -141,14 +149,16 @@ int run(int argc, char** argv) {
     from = cmp::parse_tolerance_value(vm["from"].as<std::string>(), "--from");
   }
   const cmp::Report report = cmp::compare(reference, candidate, tolerances, from);
+  // The summary, asked for, comes first: above a long table, and whatever it says; --quiet
+  // leaves it alone.
+  if (summary) {
+    cmp::write_summary_text(std::cout, cmp::summary_rows(reference, candidate));
+    if (!quiet) std::cout << '\n';
+  }
   if (json) {
     cmp::write_json(std::cout, report);
   } else if (!quiet) {
     cmp::write_text(std::cout, report);
-    if (vm.count("summary")) {
-      std::cout << '\n';
-      cmp::write_summary_text(std::cout, cmp::summary_rows(reference, candidate));
-    }
   }
   std::cout.flush();
   if (!std::cout) throw cmp::Error("cannot write the report to stdout");

@@ -345,13 +345,45 @@ TEST_F(CliTest, SummaryListsBothRunsMetricsSideBySide) {
       "rms_tracking_error                                     0.5       0.00127     -0.4987    "
       "-99.7%\n";
   EXPECT_NE(o.out.find(expected), std::string::npos) << o.out;
-  std::istringstream lines(o.out.substr(o.out.find("summary metrics")));
+  std::istringstream lines(o.out.substr(0, o.out.find("\n\n")));  // the summary, first
   for (std::string line; std::getline(lines, line);) {
     std::size_t width = 0;
     for (const char ch : line) width += (static_cast<unsigned char>(ch) & 0xC0) != 0x80;
     EXPECT_LE(width, 100u) << line;
   }
   EXPECT_EQ(run({reference_, candidate}).out.find("summary metrics"), std::string::npos);
+}
+
+// The summary asked for comes first, above the table and its verdict, and --quiet does not hide
+// it: with --quiet it is all that is written; --quiet alone writes nothing; the JSON report has
+// no summary, so --summary with --json is an error, not ignored.
+TEST_F(CliTest, SummaryComesFirstAndQuietLeavesItAlone) {
+  TraceSpec spec = make_trace();
+  spec.summary = {{"/summary/rms_tracking_error", 1, {0.00127}, false}};
+  spec.dataset("/error/tracking").values[2 * 42] += 0.5;
+  const std::string candidate = write(spec, "candidate.h5");
+  const std::string summary =
+      "summary metrics (not judged by the tolerances):\n"
+      "metric [units]                                   reference     candidate      change  "
+      "relative\n"
+      "rms_tracking_error                                     0.5       0.00127     -0.4987    "
+      "-99.7%\n";
+  const Outcome both = run({reference_, candidate, "--summary"});
+  EXPECT_EQ(both.status, 1) << both.err;
+  EXPECT_EQ(both.out.rfind(summary + "\n", 0), 0u) << both.out;  // first, then a blank line
+  EXPECT_NE(both.out.find("\nFAIL: 1 of 3 datasets outside tolerance\n"), std::string::npos);
+  const Outcome alone = run({reference_, candidate, "--summary", "--quiet"});
+  EXPECT_EQ(alone.status, 1) << alone.err;
+  EXPECT_EQ(alone.out, summary);
+  const Outcome quiet = run({reference_, candidate, "-q"});
+  EXPECT_EQ(quiet.status, 1);
+  EXPECT_EQ(quiet.out, "");
+  const Outcome json = run({reference_, candidate, "--summary", "--json"});
+  EXPECT_EQ(json.status, 2);
+  EXPECT_EQ(json.out, "");
+  EXPECT_EQ(json.err,
+            "aic-compare: error: --summary and --json cannot be combined (the JSON report holds "
+            "no summary metrics)\n");
 }
 
 }  // namespace
