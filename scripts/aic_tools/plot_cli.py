@@ -5,6 +5,7 @@ import os
 import sys
 
 from . import plot_compare, plot_sweep, plot_trace, yamlio
+from .plotting import OutputError
 
 
 def build_parser():
@@ -130,7 +131,7 @@ def main(argv=None):
                 raise plot_sweep.TableError(f"-o {args.output}: the file name must end in .png")
             print(plot_sweep.plot_table(args.table, args.output, args.metric, args.x, args.y,
                                         conditions, args.log_x, args.log_metric, args.dpi))
-    except (plot_trace.TraceError, plot_sweep.TableError, yamlio.YamlError) as error:
+    except (plot_trace.TraceError, plot_sweep.TableError, yamlio.YamlError, OutputError) as error:
         sys.stderr.write(f"aic-plot: error: {error}\n")
         return 2
     return 0

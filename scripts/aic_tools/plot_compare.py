@@ -8,7 +8,7 @@ import numpy
 
 from . import plot_trace
 from .plot_trace import Trace, TraceError, component_units
-from .plotting import pyplot, save
+from .plotting import make_folder, pyplot, save
 
 FIGURES = ("path", "errors", "kinematic_estimates", "dynamic_estimates", "contact_force",
            "torques")
@@ -239,7 +239,7 @@ def figures(paths, labels=None, names=FIGURES):
 def plot_compare(paths, out_dir, labels=None, prefix="", names=FIGURES, dpi=120):
     """Writes one PNG per figure into out_dir; returns the files written."""
     drawn = figures(paths, labels, names)
-    os.makedirs(out_dir, exist_ok=True)
+    make_folder(out_dir)
     written = []
     for name, figure in drawn.items():
         target = os.path.join(out_dir, f"{prefix}{name}.png")

@@ -7,7 +7,7 @@ import re
 import numpy
 
 from . import yamlio
-from .plotting import pyplot, save
+from .plotting import make_folder, pyplot, save
 
 FIGURES = ("errors", "path", "kinematic_estimates", "dynamic_estimates", "contact_force",
            "torques", "lyapunov")
@@ -743,7 +743,7 @@ def plot_trace(path, out_dir, prefix="", figures=FIGURES, dpi=120, **options):
     """Writes one PNG per figure into out_dir; returns the files written. `options` are those
     of load()."""
     trace = load(path, **options)
-    os.makedirs(out_dir, exist_ok=True)
+    make_folder(out_dir)
     written = []
     for name in figures:
         figure = make_figure(trace, name)

@@ -1,6 +1,7 @@
 """aic-plot: the paper's figures from short Test 1, Test 2 and wall runs, and plots of a sweep
 table."""
 
+import glob
 import os
 import unittest
 
@@ -236,6 +237,32 @@ parameters:
         done = self.plot("--x", "controller.derivative_gain", "--log-metric", "-o", target)
         self.assertEqual(done.returncode, 0, done.stderr)
         self.assertGreater(png_size(target)[0], 400)
+
+    def trace(self):
+        return sorted(glob.glob(os.path.join(self.out, "runs", "*", "trace.h5")))[0]
+
+    def test_output_folders_are_made_and_a_file_in_the_way_is_named(self):
+        # Missing folders (two levels) are made, as aic-plot trace makes its folder; a plain
+        # name writes into the working folder; a file where a folder should be is one line.
+        target = os.path.join(self.folder, "missing", "deeper", "line.png")
+        done = self.plot("--x", "controller.derivative_gain", "-o", target)
+        self.assertEqual((done.returncode, done.stdout), (0, target + "\n"), done.stderr)
+        self.assertGreater(png_size(target)[0], 400)
+        here = os.path.join(self.folder, "here")
+        os.makedirs(here, exist_ok=True)
+        done = common.run([common.AIC_PLOT, "sweep", self.table, "--metric",
+                           "rms_tracking_error", "--x", "controller.derivative_gain",
+                           "-o", "plain.png"], cwd=here)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertGreater(png_size(os.path.join(here, "plain.png"))[0], 400)
+        blocker = common.write(os.path.join(self.folder, "blocker"), "a file\n")
+        for command in (["sweep", self.table, "--metric", "rms_tracking_error", "--x",
+                         "controller.derivative_gain", "-o", os.path.join(blocker, "x.png")],
+                        ["trace", self.trace(), "-o", blocker]):
+            done = common.run([common.AIC_PLOT, *command])
+            self.assertEqual(done.returncode, 2, done.stderr)
+            self.assertEqual(done.stderr, f"aic-plot: error: {blocker}: cannot create the "
+                                          f"output folder: a file of that name exists\n")
 
     def test_heat_map_of_two_parameters(self):
         target = os.path.join(self.folder, "heat.png")
