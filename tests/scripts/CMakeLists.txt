@@ -75,6 +75,8 @@ if(TARGET aic-sim)
             test_baselines.TableMetrics TIMEOUT 120)
   aic_script_test(scripts.run_baselines_writes_the_table_and_overlays
     COMMAND ${AIC_PYTHON} -m unittest -v test_baselines.RunBaselines TIMEOUT 300)
+  aic_script_test(scripts.payload_monte_carlo_writes_its_figure_outside_the_source_tree
+    COMMAND ${AIC_PYTHON} -m unittest -v test_payload_monte_carlo TIMEOUT 300)
   aic_script_test(scripts.robust_table_rows_match_their_traces
     COMMAND ${AIC_PYTHON} -m unittest -v test_robust_table TIMEOUT 300)
   aic_script_test(scripts.discretization_table_rows_match_their_traces
