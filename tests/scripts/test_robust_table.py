@@ -54,6 +54,13 @@ class RobustTable(unittest.TestCase):
                 definite.append(numpy.linalg.eigvalsh(m).min() > 0)
             self.assertEqual(row[7], format(numpy.mean(definite), ".3f"))
             self.assertEqual(row[8], "[" + ", ".join(format(v, ".3g") for v in theta[-1]) + "]")
+        # Progress on stderr: the runs done before each run, and all of them at the end.
+        labels = [f"{rate}, {label}" for rate in ("1 kHz", "4 kHz") for label in (
+            "paper's laws (17), (18)", "projection", "σ-modification, σ_d = 0.05",
+            "dead zone, d_0 = 0.03", "no adaptation (Γ = 0)")]
+        self.assertEqual(self.done.stderr.splitlines(),
+                         [f"robust-table: {i}/10 runs done; running {label}"
+                          for i, label in enumerate(labels)] + ["robust-table: 10/10 runs done"])
         # The options act: the projection row keeps θ̂d in its box, no adaptation holds θ̂d(0).
         self.assertLessEqual(float(rows[1][5]), 60.0)
         self.assertEqual(rows[4][6], "0")
