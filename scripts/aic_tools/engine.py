@@ -128,6 +128,14 @@ def start_runs(out_dir, plan, indices, quiet, revision):
     stale = sum(1 for run in todo if folder.is_done(out_dir, run))  # done, by another build
     progress = Progress(len(runs), skipped + len(rejected), quiet)
     progress.failed = len(rejected)
+    # The runs not run again are counted by the outcome they have, as the table will count them.
+    to_run = {run["name"] for run in todo}
+    for run in runs:
+        if run["config_error"] is None and run["name"] not in to_run:
+            status = folder.read_result(out_dir, run)["status"]
+            progress.failed += status != "completed"
+            progress.diverged += status == "diverged"
+            progress.singular += status == "singular"
     if rejected and not quiet:
         sys.stderr.write(f"aic-sweep: aic-sim rejects the scenario of {len(rejected)} runs "
                          f"(config_error), e.g. {rejected[0]['name']}: "

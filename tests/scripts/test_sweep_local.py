@@ -58,6 +58,7 @@ def assert_final_runs_are_not_rerun(test, sweep_file, out):
                        env={"AIC_SIM": common.aic_sim()})
     test.assertEqual(again.returncode, 1, again.stderr)
     test.assertEqual(mtimes(out), before)
+    return again
 
 
 class LocalGridAndResume(unittest.TestCase):
@@ -341,7 +342,9 @@ parameters:
                       rows[1]["status_message"])
         self.assertIn("aic-sweep: 2/2 done, 0 diverged, 1 singular, 0 failed, 0 running, 0 left",
                       done.stderr)
-        assert_final_runs_are_not_rerun(self, sweep_file, out)
+        again = assert_final_runs_are_not_rerun(self, sweep_file, out)
+        self.assertIn("aic-sweep: 2/2 done, 0 diverged, 1 singular, 0 failed, 0 running, 0 left",
+                      again.stderr.splitlines())
 
 
 class DivergingPoint(unittest.TestCase):
@@ -369,8 +372,14 @@ parameters:
         # The progress line counts the diverged run apart from failures.
         self.assertIn("aic-sweep: 3/3 done, 1 diverged, 0 failed, 0 running, 0 left",
                       done.stderr)
-        # Diverged is a final outcome: a rerun does not repeat it.
-        assert_final_runs_are_not_rerun(self, sweep_file, out)
+        # Diverged is a final outcome: a rerun does not repeat it, and its progress line counts
+        # the runs it did not repeat by their outcome.
+        again = assert_final_runs_are_not_rerun(self, sweep_file, out)
+        self.assertEqual(again.stderr.splitlines(), [
+            "aic-sweep: 3 of 3 runs already have a result for the same scenario; not running "
+            "them again",
+            "aic-sweep: 3/3 done, 1 diverged, 0 failed, 0 running, 0 left",
+            f"aic-sweep: {out}/results.csv: 2 completed, 1 diverged"])
 
 
 class Interrupt(unittest.TestCase):
