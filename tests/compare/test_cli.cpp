@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "trace_writer.hpp"
@@ -96,6 +97,32 @@ TEST_F(CliTest, PerturbedCandidateExitsOneNamingDatasetAndTime) {
   EXPECT_NE(row.find("0.42"), std::string::npos) << row;
   EXPECT_NE(row.find(" 0.42      x1   "), std::string::npos) << row;  // the column by name
   EXPECT_NE(o.out.find("\nFAIL: 1 of 3 datasets outside tolerance\n"), std::string::npos);
+}
+
+// The sampled controller's /sensor/* columns are named as the trace's scales name them: q1.. for
+// the joint readings, x1.. for the force sensor's (not the index).
+TEST_F(CliTest, SensorColumnsAreNamedAsTheirScales) {
+  TraceSpec spec = make_trace();
+  const std::size_t n = spec.time.size();
+  for (const char* path :
+       {"/sensor/joint_position", "/sensor/joint_velocity", "/sensor/contact_force"}) {
+    spec.datasets.push_back({path, 2, std::vector<double>(2 * n, 0.25), false});
+  }
+  const std::string reference = write(spec, "sensor_reference.h5");
+  for (const char* path :
+       {"/sensor/joint_position", "/sensor/joint_velocity", "/sensor/contact_force"}) {
+    spec.dataset(path).values[2 * 42 + 1] += 0.5;
+  }
+  const Outcome o = run({reference, write(spec, "sensor_candidate.h5")});
+  EXPECT_EQ(o.status, 1) << o.err;
+  std::map<std::string, std::string> rows;
+  std::istringstream lines(o.out);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("/sensor/", 0) == 0) rows[line.substr(0, line.find(' '))] = line;
+  ASSERT_EQ(rows.size(), 3u) << o.out;
+  EXPECT_NE(rows["/sensor/joint_position"].find(" 0.42      q2   "), std::string::npos) << o.out;
+  EXPECT_NE(rows["/sensor/joint_velocity"].find(" 0.42      q2   "), std::string::npos) << o.out;
+  EXPECT_NE(rows["/sensor/contact_force"].find(" 0.42      x2   "), std::string::npos) << o.out;
 }
 
 // Out of memory (a 16 MB tolerance file under an 80 MB address-space limit) is one line and
@@ -244,6 +271,19 @@ TEST_F(CliTest, BadOptionValuesExitTwo) {
   EXPECT_EQ(o.err, "aic-compare: error: --time-tol: '1s' is not a finite number >= 0\n");
 }
 
+// "--tol PATTERN ATOL,RTOL" is said as such, with the word meant, not as three files.
+TEST_F(CliTest, TolGivenAsTwoWordsSaysPatternEqualsToleranceWithTheFix) {
+  const Outcome o = run({"--tol", "/joint/*", "1e-3,0", reference_, reference_});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err,
+            "aic-compare: error: --tol takes PATTERN=ATOL,RTOL[,DT] (got '/joint/*'; did you mean "
+            "--tol '/joint/*=1e-3,0'?)\n");
+  const Outcome last = run({reference_, reference_, "--tol", "/joint/*"});
+  EXPECT_EQ(last.status, 2);
+  EXPECT_EQ(last.err, "aic-compare: error: --tol takes PATTERN=ATOL,RTOL[,DT] (got '/joint/*')\n");
+  EXPECT_EQ(run({reference_, reference_, "--tol", "/joint/*=1e-3,0"}).status, 0);
+}
+
 TEST_F(CliTest, AbbreviatedOptionsAreNotGuessed) {
   const Outcome o = run({reference_, reference_, "--qui"});
   EXPECT_EQ(o.status, 2);
@@ -305,13 +345,45 @@ TEST_F(CliTest, SummaryListsBothRunsMetricsSideBySide) {
       "rms_tracking_error                                     0.5       0.00127     -0.4987    "
       "-99.7%\n";
   EXPECT_NE(o.out.find(expected), std::string::npos) << o.out;
-  std::istringstream lines(o.out.substr(o.out.find("summary metrics")));
+  std::istringstream lines(o.out.substr(0, o.out.find("\n\n")));  // the summary, first
   for (std::string line; std::getline(lines, line);) {
     std::size_t width = 0;
     for (const char ch : line) width += (static_cast<unsigned char>(ch) & 0xC0) != 0x80;
     EXPECT_LE(width, 100u) << line;
   }
   EXPECT_EQ(run({reference_, candidate}).out.find("summary metrics"), std::string::npos);
+}
+
+// The summary asked for comes first, above the table and its verdict, and --quiet does not hide
+// it: with --quiet it is all that is written; --quiet alone writes nothing; the JSON report has
+// no summary, so --summary with --json is an error, not ignored.
+TEST_F(CliTest, SummaryComesFirstAndQuietLeavesItAlone) {
+  TraceSpec spec = make_trace();
+  spec.summary = {{"/summary/rms_tracking_error", 1, {0.00127}, false}};
+  spec.dataset("/error/tracking").values[2 * 42] += 0.5;
+  const std::string candidate = write(spec, "candidate.h5");
+  const std::string summary =
+      "summary metrics (not judged by the tolerances):\n"
+      "metric [units]                                   reference     candidate      change  "
+      "relative\n"
+      "rms_tracking_error                                     0.5       0.00127     -0.4987    "
+      "-99.7%\n";
+  const Outcome both = run({reference_, candidate, "--summary"});
+  EXPECT_EQ(both.status, 1) << both.err;
+  EXPECT_EQ(both.out.rfind(summary + "\n", 0), 0u) << both.out;  // first, then a blank line
+  EXPECT_NE(both.out.find("\nFAIL: 1 of 3 datasets outside tolerance\n"), std::string::npos);
+  const Outcome alone = run({reference_, candidate, "--summary", "--quiet"});
+  EXPECT_EQ(alone.status, 1) << alone.err;
+  EXPECT_EQ(alone.out, summary);
+  const Outcome quiet = run({reference_, candidate, "-q"});
+  EXPECT_EQ(quiet.status, 1);
+  EXPECT_EQ(quiet.out, "");
+  const Outcome json = run({reference_, candidate, "--summary", "--json"});
+  EXPECT_EQ(json.status, 2);
+  EXPECT_EQ(json.out, "");
+  EXPECT_EQ(json.err,
+            "aic-compare: error: --summary and --json cannot be combined (the JSON report holds "
+            "no summary metrics)\n");
 }
 
 }  // namespace

@@ -34,6 +34,8 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.DivergingPoint TIMEOUT 120)
   aic_script_test(scripts.sweep_records_singular_point_counts_it_apart_and_keeps_it
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.SingularPoint TIMEOUT 120)
+  aic_script_test(scripts.sweep_takes_schema_keys_the_base_leaves_out_and_refuses_others
+    COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.KeysTheBaseLeavesOut TIMEOUT 120)
   aic_script_test(scripts.sweep_records_rejected_point_through_aic_batch
     COMMAND ${AIC_PYTHON} -m unittest -v test_sweep_local.RejectedPoint TIMEOUT 120)
   aic_script_test(scripts.sweep_ctrl_c_leaves_complete_table_and_resumes
@@ -73,6 +75,8 @@ if(TARGET aic-sim)
             test_baselines.TableMetrics TIMEOUT 120)
   aic_script_test(scripts.run_baselines_writes_the_table_and_overlays
     COMMAND ${AIC_PYTHON} -m unittest -v test_baselines.RunBaselines TIMEOUT 300)
+  aic_script_test(scripts.payload_monte_carlo_writes_its_figure_outside_the_source_tree
+    COMMAND ${AIC_PYTHON} -m unittest -v test_payload_monte_carlo TIMEOUT 300)
   aic_script_test(scripts.robust_table_rows_match_their_traces
     COMMAND ${AIC_PYTHON} -m unittest -v test_robust_table TIMEOUT 300)
   aic_script_test(scripts.discretization_table_rows_match_their_traces
