@@ -14,7 +14,7 @@ arm:
   torque_limits: [1000.0, 1000.0, 1000.0]  # T (N m): the model gives none; never reached here
   saturate_torque: false
   initial:
-    joint_position: [0.4, -0.5, 0.8]    # q(0) (rad): shoulder raised, elbow bent, |det J| > 0.02
+    joint_position: [0.4, -0.5, 0.8]    # q(0) (rad): upper arm 0.5 rad below level, forearm up; |det J| > 0.02
     joint_velocity: [0.0, 0.0, 0.0]     # q̇(0) (rad/s)
 
 environment:

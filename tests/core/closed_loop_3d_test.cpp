@@ -32,7 +32,8 @@ const Arm& puma() {
   return arm;
 }
 
-// Shoulder raised, elbow bent: away from the elbow's and the waist axis's singularities.
+// The upper arm 0.5 rad below level, the forearm bent up (the wrist centre 0.21 m above the
+// shoulder): away from the elbow's and the waist axis's singularities.
 const Arm::JointVector kQ0{0.4, -0.5, 0.8};
 
 model::Plant<Arm> ideal_plant() {
