@@ -146,9 +146,14 @@ class InstallTree(unittest.TestCase):
     def test_consumer_project_finds_the_package_builds_and_runs(self):
         build = os.path.join(self.folder, "consumer-build")
         flags = os.environ.get("AIC_CONSUMER_FLAGS", "")
-        run([CMAKE, "-S", os.path.join(SOURCE_DIR, "tests", "install", "consumer"), "-B", build,
-             f"-DCMAKE_PREFIX_PATH={self.prefix}", "-DCMAKE_BUILD_TYPE=Release",
-             f"-DCMAKE_CXX_FLAGS={flags}", f"-DCMAKE_EXE_LINKER_FLAGS={flags}"])
+        configured = run([CMAKE, "-S", os.path.join(SOURCE_DIR, "tests", "install", "consumer"),
+                          "-B", build, f"-DCMAKE_PREFIX_PATH={self.prefix}",
+                          "-DCMAKE_BUILD_TYPE=Release", f"-DCMAKE_CXX_FLAGS={flags}",
+                          f"-DCMAKE_EXE_LINKER_FLAGS={flags}"])
+        # The package's data folder is this prefix's, not /usr's (its dependencies' package
+        # files, read after it, set PACKAGE_PREFIX_DIR to theirs).
+        self.assertIn(f"-- aic_SHARE_DIR: {os.path.join(self.prefix, 'share', 'aic')}\n",
+                      configured.stdout)
         run([CMAKE, "--build", build])
         trace = os.path.join(self.folder, "consumer.h5")
         done = run([os.path.join(build, "consumer"),
