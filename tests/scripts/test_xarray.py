@@ -15,12 +15,14 @@ GROUPS = {
     "contact": {"force": "task_axis", "inside": None},
     "control": {"torque_command": "joint", "torque": "joint"},
     "lyapunov": {"V": None},
+    "arm": {"joint_origins": "joint_origin_axis"},
 }
 LABELS = {
     "joint": ["q1", "q2"],
     "task_axis": ["x1", "x2"],
     "kinematic_parameter": ["theta_k1", "theta_k2"],
     "dynamic_parameter": ["theta_d1", "theta_d2", "theta_d3", "theta_d4", "theta_d5"],
+    "joint_origin_axis": ["joint1.x1", "joint1.x2", "joint2.x1", "joint2.x2"],
 }
 
 
