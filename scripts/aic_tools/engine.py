@@ -16,7 +16,7 @@ import sys
 import threading
 import time
 
-from . import files, folder, programs
+from . import files, folder, programs, yamlio
 
 INTERRUPT_GRACE = 10.0  # s between forwarding Ctrl-C to aic-batch and killing it
 
@@ -150,6 +150,13 @@ def start_runs(out_dir, plan, indices, quiet, revision):
     return todo, skipped, progress
 
 
+def run_label(run):
+    """A run's name and its swept values, as a message names it: 0001-ab12cd34ef
+    (controller.proportional_gain=[1e12, 1e12])."""
+    values = ", ".join(f"{key}={yamlio.flow(value)}" for key, value in run["values"].items())
+    return f"{run['name']} ({values})" if values else run["name"]
+
+
 def _points_file(out_dir, plan, runs):
     """Writes the aic-batch points file of `runs` into OUT; returns its path."""
     text = "".join(programs.points_line(os.path.abspath(folder.run_folder(out_dir, run)),
@@ -252,7 +259,7 @@ def execute(out_dir, plan, indices, jobs, stop, quiet=False):
                 progress.failed += 1
                 progress.diverged += status == "diverged"
                 progress.singular += status == "singular"
-                note = f"aic-sweep: run {run['name']}: {status}: {message}"
+                note = f"aic-sweep: run {run_label(run)}: {status}: {message}"
             progress.update(note, finished=True)
             if status == "failed" and files.is_disk_full(message) and disk_full is None:
                 disk_full = f"the disk is full (run {run['name']}: {message})"

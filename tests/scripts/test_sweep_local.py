@@ -4,6 +4,7 @@ import glob
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import time
@@ -368,7 +369,9 @@ parameters:
         self.assertEqual([r["status"] for r in rows], ["completed", "diverged", "completed"])
         self.assertEqual([r["exit_code"] for r in rows], ["0", "1", "0"])
         self.assertNotEqual(rows[1]["status_message"], "")
-        self.assertIn("diverged", done.stderr)
+        # The run is named with the swept value that made it diverge.
+        self.assertRegex(done.stderr, r"aic-sweep: run 0001-[0-9a-f]{10} "
+                                      rf"\({re.escape(KP)}=1000000000000\.0\): diverged: ")
         # The progress line counts the diverged run apart from failures.
         self.assertIn("aic-sweep: 3/3 done, 1 diverged, 0 failed, 0 running, 0 left",
                       done.stderr)
