@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -391,14 +392,13 @@ std::vector<Problem> validate(const Sensors& sensors) {
 std::vector<Problem> validate(const Scenario& scenario) {
   // A rule computed from a value that fails its own check would only repeat it, less clearly.
   std::vector<Problem> out = rules::values(scenario);
-  const std::vector<Problem> bad = out;
+  std::set<std::string> failed;  // the keys whose values failed their checks
+  for (const Problem& p : out) failed.insert(p.inputs.begin(), p.inputs.end());
   const auto keep = [&](std::vector<Problem> found) {
     for (Problem& p : found) {
-      const bool from_bad = std::any_of(p.inputs.begin(), p.inputs.end(), [&](const auto& key) {
-        return std::any_of(bad.begin(), bad.end(),
-                           [&](const Problem& b) { return b.inputs.front() == key; });
-      });
-      if (!from_bad) out.push_back(std::move(p));
+      if (std::none_of(p.inputs.begin(), p.inputs.end(),
+                       [&](const std::string& key) { return failed.count(key) > 0; }))
+        out.push_back(std::move(p));
     }
   };
   keep(rules::plant_inertia(scenario.arm));
