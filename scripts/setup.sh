@@ -5,7 +5,9 @@
 # recommends (through libclang-common-14-dev), so --no-install-recommends would leave them out.
 # liburdfdom-dev reads URDF arms (lib/chain), with TinyXML (libtinyxml-dev, the parser urdfdom is
 # built on) for the lines of elements and console_bridge for urdfdom's messages; liborocos-kdl-dev
-# is the tests' independent kinematics and dynamics (tests/chain).
+# is the tests' independent kinematics and dynamics (tests/chain). libmujoco-dev is the MuJoCo
+# plant (lib/mujoco). pybind11 and the Python headers build the Python module; tqdm draws its
+# progress bars.
 set -euo pipefail
 
 packages=(
@@ -16,6 +18,8 @@ packages=(
   python3 python3-h5py python3-numpy python3-matplotlib python3-yaml
   python3-xarray python3-h5netcdf dpkg-dev file
   clang libclang-rt-dev
+  libmujoco-dev
+  pybind11-dev python3-dev python3-pybind11 python3-tqdm
 )
 if [[ "${AIC_WITH_SLURM:-1}" == 1 ]]; then
   packages+=(slurm-wlm munge)
