@@ -41,7 +41,7 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "python3, python3-h5py, python3-numpy, python3-matplotlib, python3-yaml")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
-    "python3-xarray, python3-h5netcdf, cmake, g++, libeigen3-dev, libyaml-cpp-dev, libhdf5-dev, liburdfdom-dev, libtinyxml-dev")
+    "python3-xarray, python3-h5netcdf, cmake, g++, libeigen3-dev, libyaml-cpp-dev, libhdf5-dev, liburdfdom-dev, libtinyxml-dev, libmujoco-dev, libqhull-dev")
 set(CPACK_PACKAGE_DESCRIPTION "aic-sim, aic-compare, aic-sweep and aic-plot; the shipped \
 scenarios in /usr/share/aic; the headers, static libraries and CMake package (find_package(aic)).")
 include(CPack)

@@ -37,17 +37,17 @@ add_library(aic_core INTERFACE)
 add_library(aic::core ALIAS aic_core)
 target_link_libraries(aic_core INTERFACE aic_simulation)
 
-foreach(component chain io runner compare)
+foreach(component chain mujoco io runner compare)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
 endforeach()
 
 # Installed as the CMake package `aic` (cmake/aicConfig.cmake.in): aic::model, aic::environment,
-# aic::path, aic::control, aic::simulation, aic::core (header-only physics), aic::chain, aic::io,
-# aic::runner and aic::compare (static libraries). See README, "Installing".
+# aic::path, aic::control, aic::simulation, aic::core (header-only physics), aic::chain,
+# aic::mujoco, aic::io, aic::runner and aic::compare (static libraries). See README, "Installing".
 set(AIC_EXPORTED aic_model aic_environment aic_path aic_control aic_simulation aic_core)
-foreach(component chain io runner compare)
+foreach(component chain mujoco io runner compare)
   if(TARGET aic_${component})
     list(APPEND AIC_EXPORTED aic_${component})
   endif()
@@ -59,6 +59,6 @@ endforeach()
 install(TARGETS ${AIC_EXPORTED} EXPORT aicTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-foreach(component model environment path control simulation chain io runner compare)
+foreach(component model environment path control simulation chain mujoco io runner compare)
   install(DIRECTORY ${component}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()

@@ -19,7 +19,8 @@ add_library(aic_io
   src/temporary_file.cpp
   src/trace_reader.cpp
   src/text.cpp
-  src/serial_description.cpp)
+  src/serial_description.cpp
+  src/mujoco_plant.cpp)
 add_library(aic::io ALIAS aic_io)
 target_include_directories(aic_io
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -28,6 +29,6 @@ target_include_directories(aic_io
 target_compile_features(aic_io PUBLIC cxx_std_20)
 target_include_directories(aic_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(aic_io
-  PUBLIC aic_model aic_chain aic_environment aic_path aic_control aic_simulation
+  PUBLIC aic_model aic_chain aic_environment aic_path aic_control aic_simulation aic_mujoco
   PRIVATE ${AIC_YAML_CPP_LIBRARY} ${AIC_HDF5_LIBRARIES} $<BUILD_INTERFACE:aic_warnings>
   PUBLIC $<BUILD_INTERFACE:aic_sanitizers>)

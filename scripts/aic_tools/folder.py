@@ -24,9 +24,10 @@ from .errors import SweepError
 
 PLAN_FORMAT = "aic-sweep-plan"
 PLAN_VERSION = 1
-FINAL_STATUSES = ("completed", "diverged", "singular")  # a rerun would give the same result
-STATUSES = ("completed", "diverged", "singular", "interrupted", "config_error", "failed",
-            "not_run")
+# A rerun would give the same result.
+FINAL_STATUSES = ("completed", "diverged", "singular", "plant_error")
+STATUSES = ("completed", "diverged", "singular", "plant_error", "interrupted", "config_error",
+            "failed", "not_run")
 RUN_FILES = ("result.json", "log.txt", "trace.h5")
 
 

@@ -6,6 +6,7 @@ add_executable(io_tests
   physical_arm_test.cpp
   serial_arm_test.cpp
   spatial_scenario_test.cpp
+  mujoco_scenario_test.cpp
   dh_arm_test.cpp
   robust_adaptation_scenario_test.cpp
   text_test.cpp

@@ -115,6 +115,9 @@ std::string_view to_string(environment::ContactLaw value) {
 std::string_view to_string(OutputContent value) {
   return choice_name(schema::kOutputContents, value);
 }
+std::string_view to_string(PlantType value) {
+  return choice_name(schema::kPlantTypes, value);
+}
 std::string_view to_string(control::Potential value) {
   return choice_name(schema::kPotentials, value);
 }

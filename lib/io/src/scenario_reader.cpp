@@ -24,6 +24,10 @@ std::size_t length_of(Dim dim, const ModelDimensions& d) {
       return 3;
     case Dim::inertia:
       return 6;  // or 3 (ScenarioReader::list_lengths)
+    case Dim::solref:
+      return 2;
+    case Dim::solimp:
+      return 5;
   }
   return 0;
 }
@@ -42,6 +46,10 @@ std::string_view dim_symbol(Dim dim) {
       return "3";
     case Dim::inertia:
       return "3 or 6";
+    case Dim::solref:
+      return "2";
+    case Dim::solimp:
+      return "5";
   }
   return "?";
 }

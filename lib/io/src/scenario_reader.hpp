@@ -255,6 +255,14 @@ class ScenarioReader {
       failed_.insert(path);
     }
   }
+  // A file named at `path` as an absolute path: relative to the scenario file's folder (to the
+  // working folder when an override gave it).
+  std::string absolute_file(const std::string& path, const std::string& value) const {
+    std::filesystem::path file(value);
+    if (file.is_relative() && !provenance_.override_of(path)) file = provenance_.folder / file;
+    return std::filesystem::absolute(file).lexically_normal().string();
+  }
+
   // What the description derived, when it did.
   const std::optional<SerialDerivation>& serial() const { return serial_; }
   // The arm's task dimension m, when its model (and a serial arm's description) gave it.
@@ -374,7 +382,8 @@ class ScenarioReader {
   // A list's length, or any when a serial arm's description could not give the arm's lengths.
   static constexpr std::size_t kAnyLength = static_cast<std::size_t>(-1);
   std::size_t list_length(Dim dim) const {
-    return dims_known_ || dim == Dim::space ? length_of(dim, dims_) : kAnyLength;
+    const bool fixed = dim == Dim::space || dim == Dim::solref || dim == Dim::solimp;
+    return dims_known_ || fixed ? length_of(dim, dims_) : kAnyLength;
   }
   // The lengths a list may have; empty: any.
   std::vector<std::size_t> list_lengths(Dim dim) const {

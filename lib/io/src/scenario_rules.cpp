@@ -82,6 +82,7 @@ class SemanticChecks {
     robust_adaptation(s.controller);
     leakage(s.controller, s.simulation);
     world_dimension(s);
+    plant(s);
     circle_axes(s.path);
     if (auto* wall = std::get_if<environment::Wall>(&s.environment)) normalise(wall->normal);
     if (auto* plane = std::get_if<environment::Plane>(&s.environment)) normalise(plane->normal);
@@ -443,6 +444,26 @@ class SemanticChecks {
       }
       add(p.key, p.key, p.message);
     }
+  }
+
+  // The plant's keys: a MuJoCo plant's only with type mujoco; its model file made absolute; the
+  // rules of validate.cpp (rules::mujoco_plant) once the arm, the environment and the path read.
+  void plant(Scenario& s) {
+    if (!reader_.present("plant") || !ok({"plant.type"})) return;
+    if (s.plant.type != PlantType::mujoco) {
+      for (const char* key : {"plant.model", "plant.tip", "plant.contact"}) {
+        if (reader_.present(key)) add(key, key, "only allowed with plant.type mujoco");
+      }
+      return;
+    }
+    if (!reader_.present("plant.model")) {
+      parent_missing("plant", "plant.model", "required with plant.type mujoco");
+      return;
+    }
+    if (!ok({"plant.model", "arm.model", "environment.type", "path.type"})) return;
+    s.plant.model = reader_.absolute_file("plant.model", s.plant.model);
+    if (reader_.present("arm.description") && !reader_.serial()) return;
+    report(rules::mujoco_plant(s));
   }
 
   // The environment and the path are written for the arm's task dimension: a planar one (ring,

@@ -32,7 +32,8 @@ enum class Check {
 
 // Length of a list, in terms of the arm model's dimensions.
 // space: 3, a base-frame vector; inertia: 3 or 6 (Check::inertia).
-enum class Dim { joints, task, kinematic, dynamic, space, inertia };
+// solref, solimp: 2 and 5, MuJoCo's solver parameters.
+enum class Dim { joints, task, kinematic, dynamic, space, inertia, solref, solimp };
 
 struct Spec {
   std::string_view symbol;  // paper symbol, e.g. "K_P"
@@ -65,6 +66,14 @@ inline constexpr std::array<Choice<ArmModel>, 3> kArmModels{{
      "docs/arms.md), θk and θd derived from it (docs/arm_derivation.md); its task is the tip "
      "position, m = n"},
 }};
+inline constexpr std::array<Choice<PlantType>, 2> kPlantTypes{{
+    {"closed_form", PlantType::closed_form,
+     "eq. (7) with arm.friction, and the environment's spring contact"},
+    {"mujoco", PlantType::mujoco,
+     "MuJoCo's dynamics of plant.model and its contacts with the environment as MuJoCo geometry "
+     "(docs/mujoco.md)"},
+}};
+
 inline constexpr std::array<Choice<model::Elbow>, 2> kElbows{{
     {"positive", model::Elbow::kPositive, "q2 > 0"},
     {"negative", model::Elbow::kNegative, "q2 < 0"},
@@ -712,6 +721,62 @@ void describe(A& a, Sensors& sn) {
 }
 
 template <class A>
+void describe(A& a, MujocoContact& c) {
+  constexpr std::string_view surface = "used only with an environment that has a surface";
+  a.vector("solref", c.solref, Dim::solref,
+           Spec{"", "s, 1 (or 1/s², 1/s when negative)",
+                "MuJoCo's solref of the contact: [timeconst, dampratio], or [−k, −b] of the "
+                "reference acceleration −b v − k r (docs/mujoco.md, \"Contact\")",
+                Check::none, Presence::optional,
+                "the spring of environment.stiffness and environment.damping (docs/mujoco.md)",
+                surface});
+  a.vector("solimp", c.solimp, Dim::solimp,
+           Spec{"", "1, 1, m, 1, 1",
+                "MuJoCo's solimp of the contact: [d0, dwidth, width, midpoint, power], the "
+                "impedance d from d0 to dwidth over the penetration width",
+                Check::none, Presence::optional, "[0.05, 0.05, 0.001, 0.5, 2]",
+                "d0 = dwidth when solref is absent"});
+  a.value("friction", c.friction,
+          Spec{"μ", "", "sliding friction coefficient of the contact; 0: frictionless (condim 1)",
+               Check::nonnegative, Presence::optional, "0", surface});
+  a.value("ring_segments", c.ring_segments,
+          Spec{"", "", "capsules of the polygon that makes a ring in MuJoCo (integer)",
+               Check::at_least_one, Presence::optional, "180", "at least 8"});
+  a.value(
+      "ring_thickness", c.ring_thickness,
+      Spec{"", "m", "radius of a ring's capsules", Check::positive, Presence::optional, "0.01"});
+}
+
+template <class A>
+void describe(A& a, PlantSettings& p) {
+  constexpr std::string_view with_mujoco = "only with type mujoco";
+  // The closed-form plant's section is written as absent: the keys below belong to MuJoCo's.
+  if constexpr (kWrites<A>) {
+    if (p.type == PlantType::closed_form) return;
+  }
+  a.choice("type", p.type, kPlantTypes,
+           Spec{"", "", "the plant's physics", Check::none, Presence::optional, "closed_form"});
+  a.value("model", p.model,
+          Spec{"",
+               "",
+               "the arm's MJCF file, relative to the scenario file's folder (docs/mujoco.md says "
+               "what it must have)",
+               Check::none,
+               Presence::conditional,
+               {},
+               "required with type mujoco, not allowed otherwise"});
+  a.value("tip", p.tip,
+          Spec{"", "",
+               "the name of the tip's site in the model (x is its position), and of the tip's "
+               "sphere geom that touches the environment",
+               Check::none, Presence::optional, "tip", with_mujoco});
+  a.section("contact", Presence::optional,
+            "MuJoCo's contact of the tip with the environment (only with type mujoco); absent: "
+            "the environment's spring, frictionless",
+            [&] { describe(a, p.contact); });
+}
+
+template <class A>
 void describe(A& a, Simulation& s) {
   a.value("duration", s.duration, Spec{"", "s", "simulated time", Check::positive});
   a.value("time_step", s.time_step,
@@ -739,6 +804,9 @@ void describe(A& a, Output& o) {
 template <class A>
 void describe(A& a, Scenario& s) {
   a.section("arm", Presence::required, "the robot arm", [&] { describe(a, s.arm); });
+  a.section("plant", Presence::optional,
+            "the plant's physics (docs/mujoco.md); absent: the closed form",
+            [&] { describe(a, s.plant); });
   a.section("environment", Presence::required, "what the end effector touches", [&] {
     a.variant("type", s.environment, kEnvironments, Spec{"", "", "kind of environment"},
               [&](auto& alternative) { describe(a, alternative); });

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "aic/io/mujoco_plant.hpp"
 #include "aic/io/scenario.hpp"
 #include "aic/model/planar2r.hpp"
 #include "aic/model/planar2r_horizontal.hpp"
@@ -354,6 +355,49 @@ std::vector<Problem> leakage(const Controller& c, const Simulation& s) {
   return out;
 }
 
+std::vector<Problem> mujoco_plant(const Scenario& s) {
+  std::vector<Problem> out;
+  const PlantSettings& p = s.plant;
+  if (p.type != PlantType::mujoco) return out;
+  if (!std::holds_alternative<environment::FreeSpace>(s.environment) &&
+      !s.controller.sample_period) {
+    out.push_back(
+        {"plant.type",
+         "a continuous controller reads f_e before it computes τ, and MuJoCo's contact force "
+         "depends on the τ that acts (docs/mujoco.md): with a surface, the mujoco plant takes a "
+         "sampled controller (controller.sample_period; simulation.time_step samples at every "
+         "step)",
+         {"plant.type", "environment.type", "controller.sample_period"}});
+  }
+  if (s.controller.acceleration_source == control::AccelerationSource::kExact) {
+    out.push_back({"controller.acceleration_source",
+                   "exact solves eq. (7) with M and the passive torque apart, which MuJoCo does "
+                   "not give: the mujoco plant takes the filtered source",
+                   {"plant.type", "controller.acceleration_source"}});
+  }
+  if (p.contact.ring_segments < 8) {
+    out.push_back({"plant.contact.ring_segments",
+                   "must be at least 8 (a polygon of fewer sides is no ring), got " +
+                       std::to_string(p.contact.ring_segments),
+                   {"plant.contact.ring_segments"}});
+    return out;
+  }
+  if (p.model.empty()) {
+    out.push_back(
+        {"plant.model", "missing required key (required with plant.type mujoco)", {"plant.type"}});
+    return out;
+  }
+  try {
+    (void)load_mujoco_model(s);
+  } catch (const mujoco::ModelError& e) {
+    out.push_back(
+        {"plant.model",
+         e.what(),
+         {"plant.model", "plant.tip", "environment.type", "arm.model", "arm.description"}});
+  }
+  return out;
+}
+
 }  // namespace rules
 
 namespace {
@@ -410,6 +454,7 @@ std::vector<Problem> validate(const Scenario& scenario) {
   keep(rules::sensors(scenario.sensors));
   keep(rules::projection(scenario.controller));
   keep(rules::leakage(scenario.controller, scenario.simulation));
+  keep(rules::mujoco_plant(scenario));
   return out;
 }
 

@@ -32,6 +32,9 @@ std::vector<Problem> sampling(const Controller& c, const Simulation& s);
 std::vector<Problem> projection(const Controller& c);
 // A velocity noise only on a measured velocity (a differenced one has none of its own).
 std::vector<Problem> sensors(const Sensors& s);
+// A MuJoCo plant (plant.type mujoco): its model file given, loaded and fitting the arm and the
+// environment; a sampled controller when there is a surface; the filtered acceleration source.
+std::vector<Problem> mujoco_plant(const Scenario& s);
 // The σ-modification resolved by the update of the estimates.
 std::vector<Problem> leakage(const Controller& c, const Simulation& s);
 

@@ -1,6 +1,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "aic/io/mujoco_plant.hpp"
 #include "aic/runner/runner.hpp"
 #include "aic/source_revision.hpp"
 
@@ -61,7 +62,7 @@ typename Arm::JointVector initial_joint_position(const Arm& arm, const io::Scena
 }
 
 template <model::ArmModel Arm>
-simulation::ClosedLoop<Arm> build_closed_loop(const Arm& arm, const io::Scenario& s) {
+model::Plant<Arm> plant_of(const Arm& arm, const io::Scenario& s) {
   using KinematicParameters = typename Arm::KinematicParameters;
   using DynamicParameters = typename Arm::DynamicParameters;
   const int r = arm.kinematic_parameter_count();
@@ -82,7 +83,15 @@ simulation::ClosedLoop<Arm> build_closed_loop(const Arm& arm, const io::Scenario
   }
   plant.torque_limits = fixed_vector<Arm::kJoints>(s.arm.torque_limits, "arm.torque_limits");
   plant.saturate_torque = s.arm.saturate_torque;
+  return plant;
+}
 
+template <model::ArmModel Arm>
+control::ControllerParameters<Arm> controller_parameters(const Arm& arm, const io::Scenario& s) {
+  using KinematicParameters = typename Arm::KinematicParameters;
+  using DynamicParameters = typename Arm::DynamicParameters;
+  const int r = arm.kinematic_parameter_count();
+  const int pc = arm.dynamic_parameter_count();
   const auto& c = s.controller;
   control::ControllerParameters<Arm> p{arm};
   p.potential = c.potential;
@@ -135,9 +144,31 @@ simulation::ClosedLoop<Arm> build_closed_loop(const Arm& arm, const io::Scenario
   p.robust.dynamic.leakage = ra.dynamic_leakage.value_or(0.0);
   p.robust.kinematic.leakage = ra.kinematic_leakage.value_or(0.0);
   p.robust.dead_zone = ra.dead_zone.value_or(0.0);
+  return p;
+}
 
-  return simulation::ClosedLoop<Arm>(plant, p, task_environment<Arm::kTask>(s),
-                                     task_path<Arm::kTask>(s));
+template <model::ArmModel Arm>
+simulation::ClosedLoop<Arm> build_closed_loop(const Arm& arm, const io::Scenario& s) {
+  return simulation::ClosedLoop<Arm>(plant_of(arm, s), controller_parameters(arm, s),
+                                     task_environment<Arm::kTask>(s), task_path<Arm::kTask>(s));
+}
+
+template <model::ArmModel Arm>
+simulation::ClosedLoop<Arm, mujoco::Plant<Arm>> build_mujoco_loop(const Arm& arm,
+                                                                  const io::Scenario& s) {
+  if (s.plant.type != io::PlantType::mujoco) {
+    throw io::ConfigError({"plant.type: the scenario's plant is not mujoco"});
+  }
+  const auto environment = task_environment<Arm::kTask>(s);
+  try {
+    mujoco::Plant<Arm> plant(plant_of(arm, s), environment, io::load_mujoco_model(s));
+    return simulation::ClosedLoop<Arm, mujoco::Plant<Arm>>(
+        std::move(plant), controller_parameters(arm, s), task_path<Arm::kTask>(s));
+  } catch (const mujoco::ModelError& e) {
+    throw io::ConfigError({"plant.model: " + std::string(e.what())});
+  } catch (const std::invalid_argument& e) {
+    throw io::ConfigError({"plant.type: " + std::string(e.what())});
+  }
 }
 
 control::KinematicDiscretization kinematic_discretization(const io::Scenario& s) {
@@ -193,7 +224,11 @@ void validate_scenario(const io::Scenario& s) {
 void check_scenario(const io::Scenario& s) {
   validate_scenario(s);
   with_arm_model(s, [&s](const auto& arm) {
-    (void)build_closed_loop(arm, s);
+    if (s.plant.type == io::PlantType::mujoco) {
+      (void)build_mujoco_loop(arm, s);
+    } else {
+      (void)build_closed_loop(arm, s);
+    }
     (void)initial_joint_position(arm, s);
   });
 }
@@ -214,6 +249,14 @@ template simulation::ClosedLoop<chain::SerialArm<3>> build_closed_loop<chain::Se
     const chain::SerialArm<3>&, const io::Scenario&);
 template chain::SerialArm<3>::JointVector initial_joint_position<chain::SerialArm<3>>(
     const chain::SerialArm<3>&, const io::Scenario&);
+template simulation::ClosedLoop<model::Planar2R, mujoco::Plant<model::Planar2R>>
+build_mujoco_loop<model::Planar2R>(const model::Planar2R&, const io::Scenario&);
+template simulation::ClosedLoop<model::Planar2RHorizontal, mujoco::Plant<model::Planar2RHorizontal>>
+build_mujoco_loop<model::Planar2RHorizontal>(const model::Planar2RHorizontal&, const io::Scenario&);
+template simulation::ClosedLoop<chain::SerialArm<2>, mujoco::Plant<chain::SerialArm<2>>>
+build_mujoco_loop<chain::SerialArm<2>>(const chain::SerialArm<2>&, const io::Scenario&);
+template simulation::ClosedLoop<chain::SerialArm<3>, mujoco::Plant<chain::SerialArm<3>>>
+build_mujoco_loop<chain::SerialArm<3>>(const chain::SerialArm<3>&, const io::Scenario&);
 template chain::SerialArm<2> serial_arm<2>(const io::Scenario&);
 template chain::SerialArm<3> serial_arm<3>(const io::Scenario&);
 template environment::BasicEnvironment<2> task_environment<2>(const io::Scenario&);

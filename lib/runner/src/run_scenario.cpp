@@ -10,9 +10,9 @@ namespace aic::runner {
 namespace {
 
 // Streams every logged sample into the trace file.
-template <model::ArmModel Arm>
+template <model::ArmModel Arm, class Physics>
 class TraceObserver {
-  using Loop = simulation::ClosedLoop<Arm>;
+  using Loop = simulation::ClosedLoop<Arm, Physics>;
 
  public:
   TraceObserver(const Loop& loop, io::TraceWriter& writer, const ProgressCallback& progress,
@@ -53,12 +53,23 @@ simulation::SensorParameters<Arm> sensor_parameters(const io::Sensors& s) {
   return p;
 }
 
-template <model::ArmModel Arm>
+// The loop of the scenario's plant: the closed form's, or MuJoCo's.
+template <bool kMujoco, model::ArmModel Arm>
+auto build_loop(const Arm& arm, const io::Scenario& scenario) {
+  if constexpr (kMujoco) {
+    return build_mujoco_loop(arm, scenario);
+  } else {
+    return build_closed_loop(arm, scenario);
+  }
+}
+
+template <bool kMujoco, model::ArmModel Arm>
 RunReport run_model(const Arm& arm, const io::Scenario& scenario,
                     const std::filesystem::path& output, const std::atomic<bool>* stop,
                     const ProgressCallback& progress, bool write_in_background) {
   // Everything that can reject the scenario happens before the output file exists.
-  const simulation::ClosedLoop<Arm> loop = build_closed_loop(arm, scenario);
+  const auto loop = build_loop<kMujoco>(arm, scenario);
+  using Physics = typename std::remove_cvref_t<decltype(loop)>::PlantPart;
   const typename Arm::JointVector q0 = initial_joint_position(arm, scenario);
   const typename Arm::JointVector qd0 =
       fixed_vector<Arm::kJoints>(scenario.arm.initial.joint_velocity, "arm.initial.joint_velocity");
@@ -74,10 +85,10 @@ RunReport run_model(const Arm& arm, const io::Scenario& scenario,
   // Summary only: a file without channels, holding the root attributes and /summary.
   const bool time_series = scenario.output.content == io::OutputContent::traces;
   const bool sampled = scenario.controller.sample_period.has_value();
-  io::TraceWriter writer(
-      output,
-      time_series ? simulation::trace_channels(arm, sampled) : std::vector<simulation::Channel>{},
-      options);
+  io::TraceWriter writer(output,
+                         time_series ? simulation::trace_channels(arm, sampled, kMujoco)
+                                     : std::vector<simulation::Channel>{},
+                         options);
   if (time_series)
     writer.add_dimension_scales("/time", simulation::trace_column_axes(arm, sampled));
   writer.set_attribute("format", std::string("aic-trace"));
@@ -91,13 +102,13 @@ RunReport run_model(const Arm& arm, const io::Scenario& scenario,
   run.duration = scenario.simulation.duration;
   run.time_step = scenario.simulation.time_step;
   run.decimation = scenario.output.decimation;
-  TraceObserver<Arm> observer(loop, writer, progress, run.duration, time_series, sampled);
+  TraceObserver<Arm, Physics> observer(loop, writer, progress, run.duration, time_series, sampled);
   RunReport report;
   if (const auto& period = scenario.controller.sample_period) {
-    simulation::SampledLoop<Arm> digital(loop, run.time_step, std::llround(*period / run.time_step),
-                                         scenario.controller.sample_delay.value_or(0),
-                                         sensor_parameters<Arm>(scenario.sensors),
-                                         kinematic_discretization(scenario));
+    simulation::SampledLoop<Arm, Physics> digital(
+        loop, run.time_step, std::llround(*period / run.time_step),
+        scenario.controller.sample_delay.value_or(0), sensor_parameters<Arm>(scenario.sensors),
+        kinematic_discretization(scenario));
     report.result =
         simulation::simulate(digital, digital.initial_state(q0, qd0), run, observer, stop);
   } else {
@@ -117,7 +128,10 @@ RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path
                        bool write_in_background) {
   validate_scenario(scenario);
   return with_arm_model(scenario, [&](const auto& arm) {
-    return run_model(arm, scenario, output, stop, progress, write_in_background);
+    if (scenario.plant.type == io::PlantType::mujoco) {
+      return run_model<true>(arm, scenario, output, stop, progress, write_in_background);
+    }
+    return run_model<false>(arm, scenario, output, stop, progress, write_in_background);
   });
 }
 

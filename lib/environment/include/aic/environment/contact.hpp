@@ -25,6 +25,11 @@ struct BasicContactForce {
   Vector<M> force = Vector<M>::Zero();  // f_e (N)
   bool in_contact = false;              // f_e ≠ 0
   bool inside = false;                  // penetration δ > 0: inside the surface, for either law
+  // What a MuJoCo plant's contact adds (mujoco/plant.hpp): the contact points on the tip, and the
+  // sums of their normal and friction force magnitudes (N). The spring models leave them zero.
+  int points = 0;
+  double normal = 0.0;
+  double friction = 0.0;
 };
 using ContactForce = BasicContactForce<2>;
 

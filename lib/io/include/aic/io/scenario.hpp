@@ -255,6 +255,31 @@ struct Simulation {
   bool operator==(const Simulation&) const = default;
 };
 
+// The plant's physics: the closed form (eq. (7) with the spring contact of the environment) or
+// MuJoCo's rigid-body dynamics and contacts (docs/mujoco.md).
+enum class PlantType { closed_form, mujoco };
+
+// MuJoCo's contact between the tip's sphere and the environment's geometry (docs/mujoco.md).
+struct MujocoContact {
+  // [timeconst, dampratio] or [−k, −b]; absent: the environment's stiffness and damping.
+  std::optional<std::vector<double>> solref;
+  std::vector<double> solimp{0.05, 0.05, 0.001, 0.5, 2.0};  // [d0, dwidth, width, midpoint, power]
+  double friction = 0.0;                                    // μ; 0: frictionless
+  int ring_segments = 180;                                  // capsules of a ring
+  double ring_thickness = 0.01;                             // their radius (m)
+  bool operator==(const MujocoContact&) const = default;
+};
+
+struct PlantSettings {
+  PlantType type = PlantType::closed_form;
+  // The MJCF file of a MuJoCo plant; as read, relative to the scenario file's folder; the loader
+  // makes it absolute.
+  std::string model;
+  std::string tip = "tip";  // the site (and sphere geom) at the tip
+  MujocoContact contact;
+  bool operator==(const PlantSettings&) const = default;
+};
+
 // What a trace file holds: everything, or the root attributes and /summary only.
 enum class OutputContent { traces, summary };
 
@@ -279,6 +304,7 @@ int task_dimension(const ScenarioPath& path);
 
 struct Scenario {
   Arm arm;
+  PlantSettings plant;
   // Wall and plane normals and a circle's axes are of unit length (the loader normalises them).
   ScenarioEnvironment environment;
   ScenarioPath path;
@@ -357,6 +383,7 @@ std::string_view to_string(ArmModel value);
 std::string_view to_string(model::Elbow value);
 std::string_view to_string(environment::ContactLaw value);
 std::string_view to_string(OutputContent value);
+std::string_view to_string(PlantType value);
 std::string_view to_string(control::Potential value);
 std::string_view to_string(control::AccelerationSource value);
 std::string_view to_string(const ScenarioEnvironment& value);  // its type: "ring", "plane", ...

@@ -12,6 +12,7 @@
 #include "aic/io/scenario.hpp"
 #include "aic/model/planar2r.hpp"
 #include "aic/model/planar2r_horizontal.hpp"
+#include "aic/mujoco/plant.hpp"
 #include "aic/simulation/closed_loop.hpp"
 #include "aic/simulation/run.hpp"
 
@@ -49,6 +50,13 @@ Eigen::Matrix<double, N, 1> fixed_vector(const std::vector<double>& values,
 // The plant and the controller each hold a copy of `arm`.
 template <model::ArmModel Arm>
 simulation::ClosedLoop<Arm> build_closed_loop(const Arm& arm, const io::Scenario& scenario);
+
+// The same with a MuJoCo plant (plant.type mujoco, docs/mujoco.md): the model file compiled with
+// the environment's geometry. Throws io::ConfigError naming plant.model for a model MuJoCo
+// refuses or that does not fit the arm.
+template <model::ArmModel Arm>
+simulation::ClosedLoop<Arm, mujoco::Plant<Arm>> build_mujoco_loop(const Arm& arm,
+                                                                  const io::Scenario& scenario);
 
 // How the scenario's sampled controller discretizes the filters of eq. (5)
 // (controller.kinematic_discretization; absent: consistent).

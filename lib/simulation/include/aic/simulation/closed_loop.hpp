@@ -12,6 +12,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "aic/control/adaptive_impedance.hpp"
 #include "aic/environment/contact.hpp"
@@ -33,10 +34,35 @@
 
 namespace aic::simulation {
 
+// Everything worth logging at one instant of a closed loop.
 template <model::ArmModel Arm>
+struct LoopSignals {
+  using JointVector = typename Arm::JointVector;
+  using TaskVector = typename Arm::TaskVector;
+  using Controller = control::AdaptiveImpedanceController<Arm>;
+  double time = 0.0;
+  JointVector q, qd;
+  JointVector acceleration_used;  // α (filtered source) or q̈ (exact source)
+  JointVector acceleration;       // the plant's q̈
+  TaskVector x, xd;               // true task position and velocity
+  path::BasicPathSample<Arm::kTask> desired;
+  environment::BasicContactForce<Arm::kTask> contact;
+  JointVector torque_command;  // τ of eq. (16)
+  JointVector torque;          // τ applied to the plant
+  bool saturated = false;
+  typename Controller::Law law;
+  // What a sampled controller measured at its last sample (its sensors' output, held between
+  // samples); the continuous loop, whose sensors are ideal, leaves it unset.
+  typename Controller::Measurement measured;
+};
+
+// Physics: the plant part, PhysicalPlant<Arm> (eq. (7) and the spring contact) or a
+// mujoco::Plant<Arm> (MuJoCo's dynamics and contacts).
+template <model::ArmModel Arm, class Physics = PhysicalPlant<Arm>>
 class ClosedLoop {
  public:
   using ArmModel = Arm;
+  using PlantPart = Physics;
   static constexpr int n = Arm::kJoints;
   static constexpr int m = Arm::kTask;
   static constexpr int r = Arm::kKinematicParameters;
@@ -57,23 +83,8 @@ class ClosedLoop {
   // The run loop's hooks it has (loop_hooks.hpp): the clamp of the estimates after each step.
   static constexpr LoopHooks kHooks{.after_step = true};
 
-  // Everything worth logging at one instant.
-  struct Signals {
-    double time = 0.0;
-    JointVector q, qd;
-    JointVector acceleration_used;  // α (filtered source) or q̈ (exact source)
-    JointVector acceleration;       // the plant's q̈
-    TaskVector x, xd;               // true task position and velocity
-    path::BasicPathSample<Arm::kTask> desired;
-    environment::BasicContactForce<Arm::kTask> contact;
-    JointVector torque_command;  // τ of eq. (16)
-    JointVector torque;          // τ applied to the plant
-    bool saturated = false;
-    typename Controller::Law law;
-    // What a sampled controller measured at its last sample (its sensors' output, held between
-    // samples); the continuous loop, whose sensors are ideal, leaves it unset.
-    typename Controller::Measurement measured;
-  };
+  // Everything worth logging at one instant (the same type for every plant part).
+  using Signals = LoopSignals<Arm>;
 
   // The plant and the controller each bring their copy of the arm model (model::Plant::arm,
   // control::ControllerParameters::arm); the loop holds both, by value. Throws
@@ -81,17 +92,37 @@ class ClosedLoop {
   // at run time) or a vector's length is not its arm's count.
   ClosedLoop(model::Plant<Arm> plant, control::ControllerParameters<Arm> controller,
              environment::BasicEnvironment<Arm::kTask> environment,
+             path::BasicDesiredPath<Arm::kTask> desired_path) requires
+      std::is_same_v<Physics, PhysicalPlant<Arm>>
+      : ClosedLoop(PhysicalPlant<Arm>(checked(std::move(plant), controller),
+                                      std::move(environment)),
+                   controller, std::move(desired_path)) {}
+
+  // From a plant part built already. Throws std::invalid_argument for the exact acceleration
+  // source with a plant part that has not eq. (7)'s terms apart. A plant part whose contact force
+  // depends on the torque (mujoco/plant.hpp) reads no contact here, where f_e is read before τ is
+  // computed: the continuous controller runs it in free space only (the runner's rule); the
+  // sampled loop reads it under the torque it holds.
+  ClosedLoop(Physics physics, control::ControllerParameters<Arm> controller,
              path::BasicDesiredPath<Arm::kTask> desired_path)
-      : physical_(checked(std::move(plant), controller), std::move(environment)),
-        controller_(controller),
+      : physical_(std::move(physics)),
+        controller_(std::move(controller)),
         path_(std::move(desired_path)),
-        shared_configuration_(model::same_configuration(physical_.arm(), controller_.arm())) {}
+        shared_configuration_(model::same_configuration(physical_.arm(), controller_.arm())) {
+    if constexpr (!Physics::kClosedForm) {
+      if (controller_.parameters().acceleration_source == control::AccelerationSource::kExact) {
+        throw std::invalid_argument(
+            "closed loop: the exact acceleration source solves eq. (7) with M and the passive "
+            "torque apart, which a MuJoCo plant does not give; use the filtered source");
+      }
+    }
+  }
 
   const ClosedLoop& continuous() const { return *this; }
   const model::Plant<Arm>& plant() const { return physical_.plant(); }
   // The arm model the controller computes with (the plant's copy: physical_plant().arm()).
   const Arm& arm() const { return controller_.arm(); }
-  const PhysicalPlant<Arm>& physical_plant() const { return physical_; }
+  const Physics& physical_plant() const { return physical_; }
   const Controller& controller() const { return controller_; }
   const environment::BasicEnvironment<Arm::kTask>& environment() const {
     return physical_.environment();
@@ -148,18 +179,18 @@ class ClosedLoop {
       controller_.torque(y, reference(sig.desired), cs, law);
     }
 
-    const JointMatrix inertia = physical_.inertia(k);
-    const JointVector passive = physical_.passive_torque(k, sig.qd, jac, sig.contact);
-
     if (controller_.parameters().acceleration_source == control::AccelerationSource::kFiltered) {
       sig.acceleration_used = law.filtered_acceleration;
       sig.torque_command = Controller::command(law, sig.acceleration_used);
       sig.saturated = physical_.saturate(sig.torque_command, sig.torque);
-      sig.acceleration = physical_.acceleration(inertia, sig.torque, passive);
-    } else {
+      sig.acceleration =
+          physical_.joint_acceleration(sig.q, sig.qd, k, jac, sig.contact, sig.torque);
+    } else if constexpr (Physics::kClosedForm) {
       // The algebraic loop τ = τ_0 + (M̂ − M̂0) q̈,  M q̈ = τ − passive, solved exactly:
       // (M − M̂ + M̂0) q̈ = τ_0 − passive. When saturation clips τ, the plant's q̈ is recomputed
       // from the clipped torque and the controller keeps using it.
+      const JointMatrix inertia = physical_.inertia(k);
+      const JointVector passive = physical_.passive_torque(k, sig.qd, jac, sig.contact);
       sig.acceleration =
           physical_.acceleration(inertia, law.acceleration_gain, law.torque_base, passive);
       sig.torque_command = Controller::command(law, sig.acceleration);
@@ -216,7 +247,8 @@ class ClosedLoop {
         return Singularity{"the plant's inertia M(q; \u03b8d)", plant_inertia, *rp};
       }
     }
-    if (controller_.parameters().acceleration_source == control::AccelerationSource::kExact) {
+    if (Physics::kClosedForm &&
+        controller_.parameters().acceleration_source == control::AccelerationSource::kExact) {
       const JointMatrix loop = physical_.inertia(sig.law.configuration) - sig.law.acceleration_gain;
       if (const auto rl = model::singular_relative_determinant<n>(loop)) {
         return Singularity{"M \u2212 M\u0302 + M\u0302\u2080 of the exact-acceleration loop", loop,
@@ -283,7 +315,7 @@ class ClosedLoop {
     return plant;
   }
 
-  PhysicalPlant<Arm> physical_;
+  Physics physical_;
   Controller controller_;
   path::BasicDesiredPath<Arm::kTask> path_;
   // The controller's arm configures q as the plant's: evaluate configures once for both.

@@ -4,6 +4,8 @@
 // it knows nothing of the controller.
 
 #include <Eigen/Core>
+#include <optional>
+#include <string>
 #include <utility>
 
 #include "aic/environment/contact.hpp"
@@ -18,6 +20,11 @@ class PhysicalPlant {
   using JointVector = typename Arm::JointVector;
   using TaskVector = typename Arm::TaskVector;
   using JointMatrix = typename Arm::JointMatrix;
+
+  // The closed loops' questions to their plant part (mujoco/plant.hpp is the other one): here
+  // eq. (7)'s M and passive torque exist apart, for the exact acceleration source, and the
+  // contact force depends on the state alone.
+  static constexpr bool kClosedForm = true;
 
   PhysicalPlant(model::Plant<Arm> plant, environment::BasicEnvironment<Arm::kTask> environment)
       : plant_(std::move(plant)), environment_(std::move(environment)) {}
@@ -36,6 +43,14 @@ class PhysicalPlant {
     x = plant_.arm.forward_kinematics(k, plant_.kinematic_parameters);
     xd = jac * qd;
     contact = environment::contact_force(environment_, x, xd);
+  }
+
+  // The same under the torque that acts, as a sampled loop reads it: the spring's force does
+  // not depend on the torque.
+  void observe_under(const JointVector& q, const JointVector& qd, const JointVector& /*torque*/,
+                     typename Arm::Configuration& k, typename Arm::Jacobian& jac, TaskVector& x,
+                     TaskVector& xd, environment::BasicContactForce<Arm::kTask>& contact) const {
+    observe(q, qd, k, jac, x, xd, contact);
   }
 
   JointMatrix inertia(const typename Arm::Configuration& k) const {
@@ -58,6 +73,16 @@ class PhysicalPlant {
     return inertia.inverse() * (torque - passive);
   }
 
+  // q̈ under the torque τ at a state observe(…) just read: acceleration(inertia(k), τ,
+  // passive_torque(k, q̇, J, f_e)).
+  JointVector joint_acceleration(const JointVector& /*q*/, const JointVector& qd,
+                                 const typename Arm::Configuration& k,
+                                 const typename Arm::Jacobian& jac,
+                                 const environment::BasicContactForce<Arm::kTask>& contact,
+                                 const JointVector& torque) const {
+    return acceleration(inertia(k), torque, passive_torque(k, qd, jac, contact));
+  }
+
   // Eq. (7) with a torque affine in q̈, τ = τ_0 + D q̈ (the law of eq. (16) with δ_M = D q̈ of
   // eq. (25), when the controller uses the exact q̈): M q̈ = τ_0 + D q̈ − passive, solved as
   // q̈ = (M − D)⁻¹ (τ_0 − passive).
@@ -65,6 +90,9 @@ class PhysicalPlant {
                                   const JointVector& torque_base, const JointVector& passive) {
     return (inertia - torque_gain).inverse() * (torque_base - passive);
   }
+
+  // The closed-form plant never fails (its divergence is the run loop's finiteness check).
+  static std::optional<std::string> take_failure() { return std::nullopt; }
 
   // τ applied = the command clipped to the torque limits (when saturation is on); true if clipped.
   bool saturate(const JointVector& command, JointVector& torque) const {

@@ -26,7 +26,9 @@ namespace aic::simulation {
 
 // kSingular: a matrix the law inverts (Ĵ, or M − M̂ + M̂0 with the exact acceleration) became
 // singular (model/singularity.hpp); the run stops there, before the state becomes non-finite.
-enum class RunStatus { kCompleted, kDiverged, kInterrupted, kSingular };
+// kPlantError: the plant's physics engine reported a failure (a MuJoCo plant's warning: too many
+// contacts, a singular inertia; mujoco/plant.hpp), with its message.
+enum class RunStatus { kCompleted, kDiverged, kInterrupted, kSingular, kPlantError };
 
 inline const char* to_string(RunStatus s) {
   switch (s) {
@@ -38,6 +40,8 @@ inline const char* to_string(RunStatus s) {
       return "interrupted";
     case RunStatus::kSingular:
       return "singular";
+    case RunStatus::kPlantError:
+      return "plant_error";
   }
   return "unknown";
 }
@@ -300,6 +304,19 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
       result.message = passage_message(at.before, at.before_time, at.after, at.after_time, k, t);
       break;
     }
+    if constexpr (!Loop::PlantPart::kClosedForm) {
+      if (auto failure = loop.continuous().physical_plant().take_failure()) [[unlikely]] {
+        if (last_sampled != k) observer.sample(previous, sig);
+        std::ostringstream msg;
+        msg.precision(12);
+        msg << *failure << " in the step from t = " << t << " s to t = " << t + h << " s (step "
+            << k + 1 << "); the trace ends at t = " << t << " s";
+        result.status = RunStatus::kPlantError;
+        result.message = msg.str();
+        state = previous;
+        break;
+      }
+    }
     if (!all_finite(state)) {
       int bad = 0;
       while (std::isfinite(state[bad])) ++bad;
@@ -334,7 +351,8 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
       }
     }
   }
-  if (result.status != RunStatus::kDiverged && result.status != RunStatus::kSingular) {
+  if (result.status != RunStatus::kDiverged && result.status != RunStatus::kSingular &&
+      result.status != RunStatus::kPlantError) {
     // The final state is logged whatever the decimation.
     const double t = static_cast<double>(k) * h;
     f.evaluate(t, state, k1, sig);

@@ -30,11 +30,12 @@
 
 namespace aic::simulation {
 
-template <model::ArmModel Arm>
+template <model::ArmModel Arm, class Physics = PhysicalPlant<Arm>>
 class SampledLoop {
  public:
   using ArmModel = Arm;
-  using Continuous = ClosedLoop<Arm>;
+  using PlantPart = Physics;
+  using Continuous = ClosedLoop<Arm, Physics>;
   using State = typename Continuous::State;
   using Signals = typename Continuous::Signals;
   using Controller = typename Continuous::Controller;
@@ -174,15 +175,14 @@ class SampledLoop {
     Reading reading;
     reading.q = s.template segment<n>(kJointPosition);
     reading.qd = s.template segment<n>(kJointVelocity);
-    parts_.physical_plant().observe(reading.q, reading.qd, reading.k, reading.jac, reading.x,
-                                    reading.xd, reading.contact);
+    parts_.physical_plant().observe_under(reading.q, reading.qd, discrete_.torque, reading.k,
+                                          reading.jac, reading.x, reading.xd, reading.contact);
     return reading;
   }
   // q̈ under the held torque.
   JointVector joint_acceleration(const Reading& here) const {
-    const auto& plant = parts_.physical_plant();
-    return plant.acceleration(plant.inertia(here.k), discrete_.torque,
-                              plant.passive_torque(here.k, here.qd, here.jac, here.contact));
+    return parts_.physical_plant().joint_acceleration(here.q, here.qd, here.k, here.jac,
+                                                      here.contact, discrete_.torque);
   }
 
   // The discrete state besides the controller block s_k of the state vector.

@@ -3,6 +3,7 @@
 // output decimation). Names, units and meanings are those of docs/hdf5-format.md.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -58,6 +59,12 @@ class SummaryAccumulator {
       min_force_ = std::fmin(min_force_, f);
     }
     if (sig.saturated) saturated_time_ += h;
+    if (sig.contact.points > 0) {
+      points_time_ += h * sig.contact.points;
+      normal_integral_ += h * sig.contact.normal;
+      friction_integral_ += h * sig.contact.friction;
+      max_points_ = std::max(max_points_, sig.contact.points);
+    }
 
     using L = typename Loop::ControllerLayout;
     const auto c = Loop::kController;
@@ -87,7 +94,9 @@ class SummaryAccumulator {
     max_torque_ = max_torque_.cwiseMax(sig.torque.cwiseAbs());
   }
 
-  std::vector<Metric> metrics(const typename Loop::State& final_state, const Loop& loop,
+  // `loop`: the continuous loop of the run, of any plant part.
+  template <class AnyLoop>
+  std::vector<Metric> metrics(const typename Loop::State& final_state, const AnyLoop& loop,
                               double final_time, double steps, double wall_time) const {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     auto rms = [](double integral, double span) {
@@ -200,6 +209,31 @@ class SummaryAccumulator {
                    true,
                    "1",
                    "fraction of the run's time with a torque saturated"});
+    if constexpr (!AnyLoop::PlantPart::kClosedForm) {
+      // A MuJoCo plant's contacts (mujoco/plant.hpp).
+      const bool any = contact_time_ > 0;
+      out.push_back({"mean_contact_points",
+                     {any ? points_time_ / contact_time_ : nan},
+                     true,
+                     "1",
+                     "mean number of contact points on the tip while in contact (MuJoCo plant)"});
+      out.push_back({"max_contact_points",
+                     {static_cast<double>(max_points_)},
+                     true,
+                     "1",
+                     "most contact points on the tip at once (MuJoCo plant)"});
+      out.push_back({"mean_normal_force",
+                     {any ? normal_integral_ / contact_time_ : nan},
+                     true,
+                     "N",
+                     "mean of the contacts' summed normal force while in contact (MuJoCo plant)"});
+      out.push_back({"mean_friction_force",
+                     {any ? friction_integral_ / contact_time_ : nan},
+                     true,
+                     "N",
+                     "mean of the contacts' summed friction force while in contact (MuJoCo "
+                     "plant)"});
+    }
     out.push_back({"final_time", {final_time}, true, "s", "simulated time reached"});
     out.push_back({"steps", {steps}, true, "1", "RK4 steps taken"});
     out.push_back({"wall_time", {wall_time}, true, "s", "wall-clock time of the run"});
@@ -216,6 +250,8 @@ class SummaryAccumulator {
   double time_ = 0, xi_sq_ = 0, xt_sq_ = 0;
   double quarter_time_ = 0, xi_sq_quarter_ = 0, xt_sq_quarter_ = 0, max_xi_quarter_ = 0;
   double contact_time_ = 0, saturated_time_ = 0;
+  double points_time_ = 0, normal_integral_ = 0, friction_integral_ = 0;
+  int max_points_ = 0;
   bool touched_ = false;
   double max_force_ = 0, min_force_ = std::numeric_limits<double>::infinity();
   bool inside_ = false;

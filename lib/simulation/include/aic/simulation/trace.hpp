@@ -15,8 +15,9 @@ namespace aic::simulation {
 
 // `arm`: the run's arm model, whose r and p give the estimates' column counts. `sampled`: a
 // sampled controller's run, which also logs what it measured (/sensor/...).
+// `mujoco`: a MuJoCo plant's run, which also logs its contacts (/contact/points, ...).
 template <model::ArmModel Arm>
-std::vector<Channel> trace_channels(const Arm& arm, bool sampled = false) {
+std::vector<Channel> trace_channels(const Arm& arm, bool sampled = false, bool mujoco = false) {
   constexpr int n = Arm::kJoints, m = Arm::kTask;
   const auto r = static_cast<std::size_t>(arm.kinematic_parameter_count());
   const auto p = static_cast<std::size_t>(arm.dynamic_parameter_count());
@@ -53,6 +54,14 @@ std::vector<Channel> trace_channels(const Arm& arm, bool sampled = false) {
                         "joint velocities the controller measured at its last sample (held)"});
     channels.push_back({"/sensor/contact_force", m, true, "N",
                         "contact force the controller measured at its last sample (held)"});
+  }
+  if (mujoco) {
+    channels.push_back(
+        {"/contact/points", 1, false, "1", "number of MuJoCo contact points on the tip"});
+    channels.push_back({"/contact/normal_force", 1, false, "N",
+                        "sum of the contact points' normal force magnitudes"});
+    channels.push_back({"/contact/friction_force", 1, false, "N",
+                        "sum of the contact points' friction (tangential) force magnitudes"});
   }
   return channels;
 }
@@ -96,11 +105,12 @@ std::vector<ColumnAxis> trace_column_axes(const Arm& arm, bool sampled = false) 
 }
 
 // Writes one row (the channels' values concatenated in declaration order) into `row`.
-template <model::ArmModel Arm>
-void fill_trace_row(const ClosedLoop<Arm>& loop, const typename ClosedLoop<Arm>::State& s,
-                    const typename ClosedLoop<Arm>::Signals& sig, std::span<double> row,
+template <model::ArmModel Arm, class Physics>
+void fill_trace_row(const ClosedLoop<Arm, Physics>& loop,
+                    const typename ClosedLoop<Arm, Physics>::State& s,
+                    const typename ClosedLoop<Arm, Physics>::Signals& sig, std::span<double> row,
                     bool sampled = false) {
-  using Loop = ClosedLoop<Arm>;
+  using Loop = ClosedLoop<Arm, Physics>;
   using L = typename Loop::ControllerLayout;
   std::size_t i = 0;
   auto put = [&](const auto& v) {
@@ -131,6 +141,11 @@ void fill_trace_row(const ClosedLoop<Arm>& loop, const typename ClosedLoop<Arm>:
     put(sig.measured.q);
     put(sig.measured.qd);
     put(sig.measured.contact_force);
+  }
+  if constexpr (!Physics::kClosedForm) {
+    row[i++] = sig.contact.points;
+    row[i++] = sig.contact.normal;
+    row[i++] = sig.contact.friction;
   }
 }
 
