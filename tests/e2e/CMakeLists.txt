@@ -7,15 +7,16 @@ add_library(aic_fail_writes MODULE fail_writes.cpp)
 target_link_libraries(aic_fail_writes PRIVATE aic_warnings ${CMAKE_DL_LIBS})
 add_executable(e2e_tests aic_sim_cli_test.cpp output_faults_test.cpp paper_claims_test.cpp
   step_size_test.cpp batch_test.cpp digital_test.cpp robust_adaptation_test.cpp
-  build_errors_test.cpp spatial_test.cpp)
+  build_errors_test.cpp spatial_test.cpp mujoco_test.cpp)
 target_link_libraries(e2e_tests PRIVATE aic::io aic::runner GTest::gtest_main aic_warnings aic_sanitizers)
 target_compile_definitions(e2e_tests PRIVATE
   AIC_SIM="$<TARGET_FILE:aic-sim>"
   AIC_BATCH="$<TARGET_FILE:aic-batch>"
+  AIC_COMPARE="$<TARGET_FILE:aic-compare>"
   AIC_FAIL_WRITES="$<TARGET_FILE:aic_fail_writes>"
   AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   AIC_BAD_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/bad")
 # GCC 12 reports a false -Wrestrict inside std::string concatenation at -O3 (GCC bug 105651).
 target_compile_options(e2e_tests PRIVATE -Wno-restrict)
-add_dependencies(e2e_tests aic-sim aic-batch aic_fail_writes)
+add_dependencies(e2e_tests aic-sim aic-batch aic-compare aic_fail_writes)
 gtest_discover_tests(e2e_tests PROPERTIES LABELS e2e TIMEOUT 600 DISCOVERY_TIMEOUT 60)

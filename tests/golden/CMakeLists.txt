@@ -73,3 +73,20 @@ if(TARGET aic-sim AND TARGET aic-compare)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_pair.cmake)
   set_tests_properties(golden.serial_dh_reproduces_urdf_test1 PROPERTIES LABELS golden TIMEOUT 600)
 endif()
+
+# Test 1 on the MuJoCo plant (configs/mujoco/test1_paper_arm.yaml) reproduces the closed-form
+# plant's (configs/paper/test1_physical_arm.yaml): in free space the two are the same physics, and
+# MuJoCo's forward dynamics integrated by the same RK4 agrees to round-off (docs/mujoco.md).
+if(TARGET aic-sim AND TARGET aic-compare)
+  add_test(NAME golden.mujoco_reproduces_closed_form_test1
+    COMMAND ${CMAKE_COMMAND}
+      -DSIM=$<TARGET_FILE:aic-sim>
+      -DCOMPARE=$<TARGET_FILE:aic-compare>
+      -DREFERENCE=${PROJECT_SOURCE_DIR}/configs/paper/test1_physical_arm.yaml
+      -DCANDIDATE=${PROJECT_SOURCE_DIR}/configs/mujoco/test1_paper_arm.yaml
+      -DOUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/mujoco_test1
+      -DTOLERANCES=${CMAKE_CURRENT_SOURCE_DIR}/serial_tolerances.yaml
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_pair.cmake)
+  set_tests_properties(golden.mujoco_reproduces_closed_form_test1 PROPERTIES
+    LABELS golden TIMEOUT 600)
+endif()

@@ -223,7 +223,10 @@ class Plant {
     for (const auto& [which, what] : kWatched) {
       if (d->warning[which].number != seen_[which]) {
         seen_[which] = d->warning[which].number;
-        if (failure_.empty()) failure_ = std::string("MuJoCo warned of ") + what;
+        if (failure_.empty()) {
+          failure_ = std::string("MuJoCo warned of ") + what +
+                     " (its count: " + std::to_string(d->warning[which].lastinfo) + ")";
+        }
       }
     }
     if (failure_.empty()) {
