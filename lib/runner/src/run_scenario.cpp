@@ -1,5 +1,9 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <span>
+#include <stdexcept>
 
 #include "aic/io/text.hpp"
 #include "aic/io/trace.hpp"
@@ -9,22 +13,69 @@
 namespace aic::runner {
 namespace {
 
-// Streams every logged sample into the trace file.
+// Where the logged samples go: a row of the trace file (when one is written), then each
+// channel's array in memory (when the traces are kept). Allocates nothing per sample: the arrays
+// hold the most rows the run can log from the start.
+class TraceSink {
+ public:
+  TraceSink(io::TraceWriter* writer, TraceArrays* arrays, std::size_t row_size,
+            std::size_t capacity)
+      : writer_(writer), arrays_(arrays), scratch_(writer ? 0 : row_size), capacity_(capacity) {
+    if (arrays_ == nullptr) return;
+    arrays_->values.resize(arrays_->channels.size());
+    for (std::size_t c = 0; c < arrays_->channels.size(); ++c)
+      arrays_->values[c].resize(capacity_ * arrays_->channels[c].columns);
+  }
+  std::span<double> row() { return writer_ ? writer_->next_row() : std::span<double>(scratch_); }
+  void keep(std::span<const double> row) {
+    if (arrays_ == nullptr) return;
+    if (arrays_->rows == capacity_) throw std::logic_error("run logged more rows than it can");
+    std::size_t i = 0;
+    for (std::size_t c = 0; c < arrays_->channels.size(); ++c) {
+      const std::size_t columns = arrays_->channels[c].columns;
+      std::copy_n(
+          row.begin() + static_cast<std::ptrdiff_t>(i), columns,
+          arrays_->values[c].begin() + static_cast<std::ptrdiff_t>(arrays_->rows * columns));
+      i += columns;
+    }
+    ++arrays_->rows;
+  }
+  // The arrays cut to the rows logged (no reallocation).
+  void finish() {
+    if (arrays_ == nullptr) return;
+    for (std::size_t c = 0; c < arrays_->channels.size(); ++c)
+      arrays_->values[c].resize(arrays_->rows * arrays_->channels[c].columns);
+  }
+
+ private:
+  io::TraceWriter* writer_;
+  TraceArrays* arrays_;
+  std::vector<double> scratch_;
+  std::size_t capacity_;
+};
+
+// Sends every logged sample to the sink. `loop`: the closed loop whose signals fill a row (for a
+// sampled run, the continuous parts it samples); any loop type whose states and signals
+// simulation::fill_trace_row takes can be observed.
 template <model::ArmModel Arm>
 class TraceObserver {
   using Loop = simulation::ClosedLoop<Arm>;
 
  public:
-  TraceObserver(const Loop& loop, io::TraceWriter& writer, const ProgressCallback& progress,
+  TraceObserver(const Loop& loop, TraceSink& sink, const ProgressCallback& progress,
                 double duration, bool time_series, bool sampled)
       : loop_(loop),
-        writer_(writer),
+        sink_(sink),
         progress_(progress),
         duration_(duration),
         time_series_(time_series),
         sampled_(sampled) {}
-  void sample(const typename Loop::State& s, const typename Loop::Signals& sig) {
-    if (time_series_) simulation::fill_trace_row(loop_, s, sig, writer_.next_row(), sampled_);
+  template <class State, class Signals>
+  void sample(const State& s, const Signals& sig) {
+    if (!time_series_) return;
+    const std::span<double> row = sink_.row();
+    simulation::fill_trace_row(loop_, s, sig, row, sampled_);
+    sink_.keep(row);
   }
   void progress(double t) {
     if (progress_) progress_(t, duration_);
@@ -32,12 +83,54 @@ class TraceObserver {
 
  private:
   const Loop& loop_;
-  io::TraceWriter& writer_;
+  TraceSink& sink_;
   const ProgressCallback& progress_;
   double duration_;
   bool time_series_;
   bool sampled_;
 };
+
+// Every decimation-th step and the last state.
+std::size_t expected_rows(const io::Scenario& scenario) {
+  return static_cast<std::size_t>(
+      simulation::step_count(scenario.simulation.duration, scenario.simulation.time_step) /
+          scenario.output.decimation +
+      2);
+}
+
+io::WriterOptions writer_options(const io::Scenario& scenario, bool background) {
+  io::WriterOptions options;
+  options.compression_level = scenario.output.compression;
+  options.background = background;
+  options.expected_rows = expected_rows(scenario);
+  return options;
+}
+
+// The root attributes and column axes of a trace file, before its first row.
+void start_trace(io::TraceWriter& writer, const TraceArrays& traces, const io::Scenario& scenario,
+                 const std::string& created_utc) {
+  if (!traces.channels.empty()) writer.add_dimension_scales("/time", traces.axes);
+  writer.set_attribute("format", std::string("aic-trace"));
+  writer.set_attribute("format_version", simulation::kTraceFormatVersion);
+  writer.set_attribute("software_version", software_version());
+  writer.set_attribute("source_revision", source_revision());
+  writer.set_attribute("scenario", io::to_yaml(scenario));
+  writer.set_attribute("created_utc", created_utc);
+}
+
+void finish_trace(io::TraceWriter& writer, const simulation::RunResult& result) {
+  writer.write_summary(result.summary);
+  writer.close(simulation::to_string(result.status), result.message);
+}
+
+// Runs `loop` from (q0, q̇0): the one place a loop type meets the run loop; a loop type of its
+// own (another plant) is run by a call of this.
+template <class Loop, class JointVector, class Observer>
+simulation::RunResult run_loop(Loop& loop, const JointVector& q0, const JointVector& qd0,
+                               const simulation::RunOptions& run, Observer& observer,
+                               const std::atomic<bool>* stop) {
+  return simulation::simulate(loop, loop.initial_state(q0, qd0), run, observer, stop);
+}
 
 template <model::ArmModel Arm>
 simulation::SensorParameters<Arm> sensor_parameters(const io::Sensors& s) {
@@ -54,71 +147,106 @@ simulation::SensorParameters<Arm> sensor_parameters(const io::Sensors& s) {
 }
 
 template <model::ArmModel Arm>
-RunReport run_model(const Arm& arm, const io::Scenario& scenario,
-                    const std::filesystem::path& output, const std::atomic<bool>* stop,
-                    const ProgressCallback& progress, bool write_in_background) {
+RunOutput run_model(const Arm& arm, const io::Scenario& scenario, const RunRequest& request) {
   // Everything that can reject the scenario happens before the output file exists.
   const simulation::ClosedLoop<Arm> loop = build_closed_loop(arm, scenario);
   const typename Arm::JointVector q0 = initial_joint_position(arm, scenario);
   const typename Arm::JointVector qd0 =
       fixed_vector<Arm::kJoints>(scenario.arm.initial.joint_velocity, "arm.initial.joint_velocity");
 
-  io::WriterOptions options;
-  options.compression_level = scenario.output.compression;
-  options.background = write_in_background;
-  // Every decimation-th step and the last state.
-  options.expected_rows = static_cast<std::size_t>(
-      simulation::step_count(scenario.simulation.duration, scenario.simulation.time_step) /
-          scenario.output.decimation +
-      2);
+  RunOutput out;
+  out.scenario = scenario;
+  out.created_utc = io::utc_now();
   // Summary only: a file without channels, holding the root attributes and /summary.
   const bool time_series = scenario.output.content == io::OutputContent::traces;
   const bool sampled = scenario.controller.sample_period.has_value();
-  io::TraceWriter writer(
-      output,
-      time_series ? simulation::trace_channels(arm, sampled) : std::vector<simulation::Channel>{},
-      options);
-  if (time_series)
-    writer.add_dimension_scales("/time", simulation::trace_column_axes(arm, sampled));
-  writer.set_attribute("format", std::string("aic-trace"));
-  writer.set_attribute("format_version", simulation::kTraceFormatVersion);
-  writer.set_attribute("software_version", software_version());
-  writer.set_attribute("source_revision", source_revision());
-  writer.set_attribute("scenario", io::to_yaml(scenario));
-  writer.set_attribute("created_utc", io::utc_now());
+  if (time_series) {
+    out.traces.channels = simulation::trace_channels(arm, sampled);
+    out.traces.axes = simulation::trace_column_axes(arm, sampled);
+  }
+  std::optional<io::TraceWriter> writer;
+  if (request.output) {
+    writer.emplace(*request.output, out.traces.channels,
+                   writer_options(scenario, request.write_in_background));
+    start_trace(*writer, out.traces, scenario, out.created_utc);
+  }
+  std::size_t row_size = 0;
+  for (const auto& c : out.traces.channels) row_size += c.columns;
+  TraceSink sink(writer ? &*writer : nullptr, request.keep_traces ? &out.traces : nullptr, row_size,
+                 expected_rows(scenario));
 
   simulation::RunOptions run;
   run.duration = scenario.simulation.duration;
   run.time_step = scenario.simulation.time_step;
   run.decimation = scenario.output.decimation;
-  TraceObserver<Arm> observer(loop, writer, progress, run.duration, time_series, sampled);
-  RunReport report;
+  TraceObserver<Arm> observer(loop, sink, request.progress, run.duration, time_series, sampled);
   if (const auto& period = scenario.controller.sample_period) {
     simulation::SampledLoop<Arm> digital(loop, run.time_step, std::llround(*period / run.time_step),
                                          scenario.controller.sample_delay.value_or(0),
                                          sensor_parameters<Arm>(scenario.sensors),
                                          kinematic_discretization(scenario));
-    report.result =
-        simulation::simulate(digital, digital.initial_state(q0, qd0), run, observer, stop);
+    out.result = run_loop(digital, q0, qd0, run, observer, request.stop);
   } else {
-    report.result = simulation::simulate(loop, loop.initial_state(q0, qd0), run, observer, stop);
+    out.result = run_loop(loop, q0, qd0, run, observer, request.stop);
+  }
+  sink.finish();
+  if (!request.keep_traces) {
+    out.traces.channels.clear();
+    out.traces.axes.clear();
   }
 
-  writer.write_summary(report.result.summary);
-  writer.close(simulation::to_string(report.result.status), report.result.message);
-  report.output = writer.final_path();
-  return report;
+  if (writer) {
+    finish_trace(*writer, out.result);
+    out.output = writer->final_path();
+  }
+  return out;
 }
 
 }  // namespace
 
+std::size_t TraceArrays::index(std::string_view path) const {
+  for (std::size_t c = 0; c < channels.size(); ++c)
+    if (channels[c].path == path) return c;
+  throw std::out_of_range("no trace channel " + std::string(path));
+}
+
+RunOutput run(const io::Scenario& scenario, const RunRequest& request) {
+  validate_scenario(scenario);
+  return with_arm_model(scenario,
+                        [&](const auto& arm) { return run_model(arm, scenario, request); });
+}
+
+std::filesystem::path write_trace(const RunOutput& run, const std::filesystem::path& output) {
+  const TraceArrays& traces = run.traces;
+  if (run.scenario.output.content == io::OutputContent::traces && traces.channels.empty())
+    throw io::IoError(output.string() + ": the run kept no traces to write");
+  io::TraceWriter writer(output, traces.channels, writer_options(run.scenario, false));
+  start_trace(writer, traces, run.scenario, run.created_utc);
+  for (std::size_t i = 0; i < traces.rows; ++i) {
+    const std::span<double> row = writer.next_row();
+    std::size_t k = 0;
+    for (std::size_t c = 0; c < traces.channels.size(); ++c) {
+      const std::size_t columns = traces.channels[c].columns;
+      std::copy_n(traces.values[c].begin() + static_cast<std::ptrdiff_t>(i * columns), columns,
+                  row.begin() + static_cast<std::ptrdiff_t>(k));
+      k += columns;
+    }
+  }
+  finish_trace(writer, run.result);
+  return writer.final_path();
+}
+
 RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path& output,
                        const std::atomic<bool>* stop, const ProgressCallback& progress,
                        bool write_in_background) {
-  validate_scenario(scenario);
-  return with_arm_model(scenario, [&](const auto& arm) {
-    return run_model(arm, scenario, output, stop, progress, write_in_background);
-  });
+  RunRequest request;
+  request.output = output;
+  request.keep_traces = false;
+  request.stop = stop;
+  request.progress = progress;
+  request.write_in_background = write_in_background;
+  RunOutput out = run(scenario, request);
+  return {std::move(out.result), std::move(out.output)};
 }
 
 }  // namespace aic::runner

@@ -4,7 +4,9 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "aic/chain/serial_arm.hpp"
@@ -108,6 +110,55 @@ struct RunReport {
 
 // Called about every 1024 steps with the simulated time reached.
 using ProgressCallback = std::function<void(double time, double duration)>;
+
+// The traces of a run held in memory: the channels of its HDF5 trace (paths, column counts,
+// units, descriptions: simulation/trace.hpp), their labelled column axes, and each channel's
+// values, `rows` × columns in row-major order (a 1-D channel: `rows` values), as the trace's
+// datasets hold them. Empty (no channels) for a run of output.content summary.
+struct TraceArrays {
+  std::vector<simulation::Channel> channels;
+  std::vector<simulation::ColumnAxis> axes;
+  std::vector<std::vector<double>> values;  // values[c] belongs to channels[c]
+  std::size_t rows = 0;
+
+  // The index of the channel of that path ("/error/impedance"); throws std::out_of_range.
+  std::size_t index(std::string_view path) const;
+  // That channel's values; throws std::out_of_range.
+  const std::vector<double>& operator[](std::string_view path) const { return values[index(path)]; }
+};
+
+// What to do with a run's trace besides returning its summary.
+struct RunRequest {
+  // Write the HDF5 trace to this file as well (through a temporary file beside it).
+  std::optional<std::filesystem::path> output;
+  // Hold the traces in memory (RunOutput::traces), allocated before the first step from the
+  // number of rows the run can log (every decimation-th step, and the last state).
+  bool keep_traces = true;
+  const std::atomic<bool>* stop = nullptr;  // set to end the run early (status interrupted)
+  ProgressCallback progress;                // see ProgressCallback
+  // The file's rows are written on a thread of their own (io::WriterOptions::background).
+  bool write_in_background = false;
+};
+
+struct RunOutput {
+  io::Scenario scenario;         // the scenario that ran
+  simulation::RunResult result;  // status, message, summary metrics, steps, wall time
+  TraceArrays traces;            // empty unless RunRequest::keep_traces
+  std::string created_utc;       // when the run started: the trace file's created_utc
+  std::filesystem::path output;  // the file written (RunRequest::output), else empty
+};
+
+// The one wiring of a scenario into a run, continuous or sampled with its sensors, that aic-sim,
+// aic-batch and the Python module use: validate_scenario, build the loop, run it, and keep its
+// traces in memory and/or write them to a file as `request` says. Throws io::ConfigError before
+// running (and before creating any file) when the scenario fails validate_scenario or cannot be
+// built, and io::IoError when the output cannot be written.
+RunOutput run(const io::Scenario& scenario, const RunRequest& request);
+
+// Writes the HDF5 trace of an in-memory run (RunRequest::keep_traces, or a run of
+// output.content summary) to `output`: the same file as the run would have written, the same
+// attributes (created_utc the run's) and data. Throws io::IoError.
+std::filesystem::path write_trace(const RunOutput& run, const std::filesystem::path& output);
 
 // Runs the scenario and writes its trace to `output` (through a temporary file beside it).
 // Throws io::ConfigError before creating any file when the scenario fails validate_scenario or
