@@ -5,7 +5,10 @@
 # process (`aic-sim --version`: 17 ms against 5 ms linked statically).
 #
 # Sets AIC_HDF5_LIBRARIES (the C, high-level and C++ libraries and what they need) and
-# AIC_YAML_CPP_LIBRARY for lib/io and lib/compare.
+# AIC_YAML_CPP_LIBRARY for lib/io and lib/compare; and AIC_HDF5_SHARED_LIBRARIES and
+# AIC_YAML_CPP_SHARED_LIBRARY, the shared libraries, for a shared module that links lib/io (the
+# Python module): Debian's archives are not all position-independent code (libyaml-cpp.a is not),
+# so they cannot go into a shared object.
 
 # The archive beside a shared library: .../libfoo.so[.N] -> .../libfoo.a.
 function(aic_static_archive out shared)
@@ -56,3 +59,5 @@ else()
   set(AIC_HDF5_LIBRARIES ${HDF5_CXX_LIBRARIES} ${HDF5_CXX_HL_LIBRARIES})
   set(AIC_YAML_CPP_LIBRARY yaml-cpp)
 endif()
+set(AIC_HDF5_SHARED_LIBRARIES ${HDF5_CXX_LIBRARIES} ${HDF5_CXX_HL_LIBRARIES})
+set(AIC_YAML_CPP_SHARED_LIBRARY yaml-cpp)

@@ -27,7 +27,12 @@ target_include_directories(aic_io
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(aic_io PUBLIC cxx_std_20)
 target_include_directories(aic_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+# A shared module that links aic_io sets its property AIC_SHARED_DEPENDENCIES (python/): it links
+# the shared yaml-cpp and HDF5 (cmake/static_dependencies.cmake).
+set(aic_io_shared "$<BOOL:$<TARGET_PROPERTY:AIC_SHARED_DEPENDENCIES>>")
 target_link_libraries(aic_io
   PUBLIC aic_model aic_chain aic_environment aic_path aic_control aic_simulation
-  PRIVATE ${AIC_YAML_CPP_LIBRARY} ${AIC_HDF5_LIBRARIES} $<BUILD_INTERFACE:aic_warnings>
+  PRIVATE
+    "$<IF:${aic_io_shared},${AIC_YAML_CPP_SHARED_LIBRARY};${AIC_HDF5_SHARED_LIBRARIES},${AIC_YAML_CPP_LIBRARY};${AIC_HDF5_LIBRARIES}>"
+    $<BUILD_INTERFACE:aic_warnings>
   PUBLIC $<BUILD_INTERFACE:aic_sanitizers>)

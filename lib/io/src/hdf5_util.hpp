@@ -19,11 +19,48 @@ inline std::recursive_mutex& process_lock() {
   return lock;
 }
 
-// The library prints its error stack by default; aic reports errors through exceptions.
+// The library prints its error stack by default; aic reports errors through exceptions. For the
+// whole process: what the programs call first (io::silence_hdf5_errors), never the library.
 inline void silence_errors() {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   H5::Exception::dontPrint();
 }
+
+// The same while aic calls HDF5, on the calling thread (a thread-safe HDF5 keeps the setting per
+// thread), and the setting restored after: a host process that shares the library (a Python
+// interpreter with h5py beside the module aic) keeps its own. Nests. A host that set an
+// error handler of HDF5's old (version 1) form keeps it in place.
+class QuietErrors {
+ public:
+  QuietErrors() noexcept {
+    unsigned is_v2 = 0;
+    saved_ = H5Eauto_is_v2(H5E_DEFAULT, &is_v2) >= 0 && is_v2 != 0 &&
+             H5Eget_auto2(H5E_DEFAULT, &function_, &data_) >= 0;
+    if (saved_) H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietErrors() {
+    if (saved_) H5Eset_auto2(H5E_DEFAULT, function_, data_);
+  }
+  QuietErrors(const QuietErrors&) = delete;
+  QuietErrors& operator=(const QuietErrors&) = delete;
+
+ private:
+  H5E_auto2_t function_ = nullptr;
+  void* data_ = nullptr;
+  bool saved_ = false;
+};
+
+// What every writer operation that calls HDF5 holds: the process lock, then quiet errors.
+class Guard {
+ public:
+  Guard() = default;
+  Guard(const Guard&) = delete;
+  Guard& operator=(const Guard&) = delete;
+
+ private:
+  std::lock_guard<std::recursive_mutex> lock_{process_lock()};
+  QuietErrors quiet_;
+};
 
 // Why the last HDF5 call failed, from the library's error stack (which is then cleared).
 struct Failure {

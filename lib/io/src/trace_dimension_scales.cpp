@@ -142,7 +142,7 @@ bool write_label_scale(hid_t file, const std::string& path, const std::string& d
 void TraceWriter::add_dimension_scales(const std::string& time_channel,
                                        const std::vector<ColumnAxis>& axes) {
   drain();
-  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+  const hdf5::Guard hdf5_lock;
   if (closed_) throw_closed();
   const std::string file = temporary_path_.string();
   auto index_of = [this, &file](const std::string& path) {

@@ -58,7 +58,7 @@ TraceFile::TraceFile(const std::filesystem::path& path) : path_(path) {
     throw IoError(name + ": is a directory, not a trace file");
   }
   if (!std::ifstream(path_, std::ios::binary)) throw IoError(name + ": cannot open for reading");
-  hdf5::silence_errors();
+  const hdf5::QuietErrors quiet;
   bool is_hdf5 = false;
   try {
     is_hdf5 = H5::H5File::isHdf5(name);
@@ -102,12 +102,14 @@ std::string TraceFile::attribute(const std::string& name) const {
 }
 
 bool TraceFile::has_attribute(const std::string& name) const {
+  const hdf5::QuietErrors quiet;
   const htri_t exists = H5Aexists(hdf5_->file.getId(), name.c_str());
   if (exists < 0) H5Eclear2(H5E_DEFAULT);
   return exists > 0;
 }
 
 bool TraceFile::has_dataset(const std::string& path) const {
+  const hdf5::QuietErrors quiet;
   if (path.empty() || path.front() != '/' || !hdf5::link_exists(hdf5_->file.getId(), path))
     return false;
   H5O_info_t info;
@@ -119,6 +121,7 @@ bool TraceFile::has_dataset(const std::string& path) const {
 }
 
 std::vector<std::string> TraceFile::datasets() const {
+  const hdf5::QuietErrors quiet;
   std::vector<std::string> names;
   if (H5Lvisit(hdf5_->file.getId(), H5_INDEX_NAME, H5_ITER_INC, collect_dataset, &names) < 0) {
     H5Eclear2(H5E_DEFAULT);
@@ -144,6 +147,7 @@ std::vector<std::string> TraceFile::datasets() const {
 }
 
 DatasetLayout TraceFile::layout(const std::string& path) const {
+  const hdf5::QuietErrors quiet;
   if (!has_dataset(path)) throw IoError(path_.string() + ": no dataset " + path);
   try {
     const H5::DataSet dataset = hdf5_->file.openDataSet(path);
@@ -162,6 +166,7 @@ DatasetLayout TraceFile::layout(const std::string& path) const {
 }
 
 DatasetData TraceFile::read(const std::string& path) const {
+  const hdf5::QuietErrors quiet;
   const std::string file = path_.string();
   const DatasetLayout layout = this->layout(path);
   if (!layout.numeric) throw IoError(file + ": dataset " + path + " is not numeric");

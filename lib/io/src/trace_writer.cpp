@@ -271,8 +271,7 @@ TraceWriter::TraceWriter(std::filesystem::path final_path, std::vector<ChannelSp
   std::size_t widest = 0;
   for (const ChannelSpec& c : channels_) widest = std::max(widest, c.columns);
 
-  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
-  hdf5::silence_errors();  // per thread: a thread-safe HDF5 keeps an error stack per thread
+  const hdf5::Guard hdf5_lock;
   // Direct chunk writes store the memory's bytes as they are: only when nothing filters the
   // chunks and the file's float64 little-endian is the machine's double.
   direct_chunks_ =
@@ -315,7 +314,7 @@ TraceWriter::~TraceWriter() {
 }
 
 void TraceWriter::discard() noexcept {
-  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+  const hdf5::Guard hdf5_lock;
   if (hdf5_) {
     if (hdf5_->file >= 0) {
       detach_from_disk(hdf5_->file);
@@ -339,7 +338,7 @@ void TraceWriter::discard() noexcept {
 }
 
 void TraceWriter::fail(const std::string& doing) {
-  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+  const hdf5::Guard hdf5_lock;
   const int error_number = errno;
   hdf5::Failure failure = hdf5::last_failure();
   // Some of HDF5's failures leave its error stack empty; the errno of the write that failed is
@@ -368,14 +367,14 @@ void TraceWriter::fail(const std::string& doing) {
 
 void TraceWriter::set_attribute(const std::string& name, const std::string& value) {
   drain();
-  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+  const hdf5::Guard hdf5_lock;
   if (closed_) throw_closed();
   if (!write_string_attribute(hdf5_->file, name, value)) fail("writing attribute " + name);
 }
 
 void TraceWriter::set_attribute(const std::string& name, std::int64_t value) {
   drain();
-  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+  const hdf5::Guard hdf5_lock;
   if (closed_) throw_closed();
   if (!write_integer_attribute(hdf5_->file, name, value)) fail("writing attribute " + name);
 }
@@ -413,7 +412,7 @@ void TraceWriter::flush(bool last) {
 }
 
 void TraceWriter::write_rows(const double* rows, std::size_t count, std::size_t first, bool last) {
-  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+  const hdf5::Guard hdf5_lock;
   if (direct_chunks_) {
     write_direct(rows, count, first, last);
   } else {
@@ -498,7 +497,7 @@ void TraceWriter::write_direct(const double* rows, std::size_t count, std::size_
 
 void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
   drain();
-  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+  const hdf5::Guard hdf5_lock;
   if (closed_) throw_closed();
   for (const SummaryEntry& entry : entries) {
     if (entry.name.empty() || entry.name.find('/') != std::string::npos) {
@@ -543,7 +542,7 @@ void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
 void TraceWriter::close(std::string_view status, std::string_view message) {
   drain();
   stop_background();  // the last rows are written here
-  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+  const hdf5::Guard hdf5_lock;
   if (closed_) throw_closed();
   flush(true);
   set_attribute("status", std::string(status));

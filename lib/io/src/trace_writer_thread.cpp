@@ -34,10 +34,6 @@ void TraceWriter::hand_off() {
 }
 
 void TraceWriter::write_in_background() {
-  {
-    const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
-    hdf5::silence_errors();  // per thread
-  }
   Background& bg = *background_;
   std::unique_lock<std::mutex> lock(bg.mutex);
   for (;;) {
@@ -64,7 +60,7 @@ void TraceWriter::write_in_background() {
 // auto_da_alloc), and the rename waits for that; begun on the writing thread as the rows come, it
 // is mostly done by then. A hint: a failure is met by the writes and the close.
 void TraceWriter::start_writeback() {
-  const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
+  const hdf5::Guard hdf5_lock;
   void* handle = nullptr;
   if (H5Fget_vfd_handle(hdf5_->file, H5P_DEFAULT, &handle) >= 0 && handle != nullptr) {
     ::sync_file_range(*static_cast<int*>(handle), 0, 0, SYNC_FILE_RANGE_WRITE);

@@ -49,7 +49,9 @@ class WriteError : public IoError {
 };
 
 // Turns off HDF5's automatic printing of its error stack for the whole process: aic reports
-// errors itself, in one line. Programs call it first; the writer and reader call it too.
+// errors itself, in one line. Programs call it first. The writer and reader turn it off only
+// while they call HDF5, on their thread, and put back what they found: a process that holds aic
+// as a library (the Python module beside h5py, both on Debian's shared HDF5) keeps its setting.
 void silence_hdf5_errors() noexcept;
 
 // True after HDF5 failed to close a file it had open for writing (an I/O error while it wrote
