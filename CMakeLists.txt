@@ -94,6 +94,7 @@ endif()
 include(GNUInstallDirs)
 add_subdirectory(lib)
 add_subdirectory(apps)
+add_subdirectory(python)  # the Python module aic, when pybind11 and the Python headers are found
 include(cmake/install.cmake)
 
 if(AIC_BUILD_TESTS)

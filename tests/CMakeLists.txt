@@ -1,5 +1,5 @@
 include(GoogleTest)
-foreach(suite core chain io compare e2e scripts golden install)
+foreach(suite core chain io compare e2e scripts python golden install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

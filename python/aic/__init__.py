@@ -1,0 +1,174 @@
+"""aic in Python: load a scenario, run it in this process, analyse its traces.
+
+    import aic
+    scenario = aic.load("configs/paper/test1_unconstrained.yaml",
+                        {"simulation.duration": 2.0})
+    result = aic.run(scenario)          # the C++ run, without the GIL
+    result.status, result.summary["rms_impedance_error"]
+    result.traces["/error/impedance"]   # numpy, a view of the run's own buffer
+    result.to_xarray("error")           # as xarray.open_dataset(trace, group="error")
+    result.write("run.h5")              # the file aic-sim writes
+
+See docs/python.md.
+"""
+
+import json
+import os
+import re
+
+__all__ = ["ConfigError", "Scenario", "Result", "load", "run", "trace_format_version",
+           "__version__"]
+
+
+class ConfigError(ValueError):
+    """A scenario the loader (or the run's validation) refuses.
+
+    str(error) is the loader's message, one problem a line ("SOURCE:LINE:COL: dotted.key: what
+    is wrong"); `problems` holds the lines, `keys` the dotted key of each (the first is `key`).
+    """
+
+    def __init__(self, problems, prefixes=()):
+        self.problems = list(problems)
+        self.keys = [_key_of(p, prefixes) for p in self.problems]
+        self.key = self.keys[0] if self.keys else None
+        super().__init__("\n".join(self.problems))
+
+
+def _key_of(problem, prefixes):
+    text = problem
+    for prefix in sorted(prefixes, key=len, reverse=True):
+        if text.startswith(prefix + ":"):
+            text = re.sub(r"^\d+:\d+:\s*", "", text[len(prefix) + 1:].lstrip())
+            break
+    return text.split(": ", 1)[0]
+
+
+from . import _aic  # noqa: E402  (after ConfigError, which its errors raise)
+
+Scenario = _aic.Scenario
+Result = _aic.Result
+trace_format_version = _aic.trace_format_version
+__version__ = _aic.version
+
+
+def _plain(value):
+    """numpy scalars and arrays (and tuples) as the JSON the loader reads as YAML."""
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _yaml_value(value):
+    # JSON is YAML: numbers (Python writes floats to read back exactly), strings, lists, maps.
+    return json.dumps(_plain(value), allow_nan=False)
+
+
+def _override_list(overrides):
+    if overrides is None:
+        return []
+    if isinstance(overrides, dict):
+        return [f"{key}={_yaml_value(value)}" for key, value in overrides.items()]
+    if isinstance(overrides, str):
+        raise TypeError("overrides: expected a dict {dotted.key: value} or a list of "
+                        "'dotted.key=VALUE' strings, got a string")
+    out = []
+    for item in overrides:
+        if not isinstance(item, str) or "=" not in item:
+            raise TypeError(f"overrides: expected 'dotted.key=VALUE', got {item!r}")
+        out.append(item)
+    return out
+
+
+def load(source, overrides=None):
+    """The scenario of a YAML file (a path) or of a dict of the file's keys, with `overrides`
+    ({dotted.key: value} or ["dotted.key=VALUE", ...], VALUE as YAML), through the loader's
+    checks: aic-sim's `--set`. A dict's relative file names are relative to the working folder.
+    Raises ConfigError naming the keys."""
+    items = _override_list(overrides)
+    prefixes = [f"--set {item}" for item in items]
+    try:
+        if isinstance(source, dict):
+            try:
+                text = json.dumps(_plain(source), indent=1, allow_nan=False)
+            except (TypeError, ValueError) as e:
+                raise TypeError(f"scenario dict: {e}") from None
+            return _aic.parse(text, "dict", items)
+        if isinstance(source, (str, os.PathLike)):
+            path = os.fspath(source)
+            return _aic.load_file(path, items)
+        raise TypeError(f"aic.load: expected a path or a dict, got {type(source).__name__}")
+    except ConfigError as e:
+        names = prefixes + (["dict"] if isinstance(source, dict) else [os.fspath(source)])
+        raise ConfigError(e.problems, names) from None
+
+
+def run(scenario):
+    """Runs a Scenario (or a path or dict, loaded first) in this process and returns its Result:
+    .status, .message, .summary, .traces (numpy views), .to_xarray(group), .write(path)."""
+    if not isinstance(scenario, Scenario):
+        scenario = load(scenario)
+    return _aic.run(scenario)
+
+
+def _group_of(path):
+    return path.rsplit("/", 1)[0].lstrip("/")
+
+
+def _to_xarray(self, group=None):
+    """The traces as xarray.Dataset, as xarray.open_dataset(trace, engine="h5netcdf",
+    group=group) reads the file .write() writes: group None (the root: the time coordinate and
+    the file's attributes) or one of .groups ("joint", "error", ...), each variable indexed by
+    time, with its labelled column dimension, its units and description."""
+    import numpy
+    import xarray
+
+    channels = self.channels
+    traces = self.traces
+    if not channels:
+        raise ValueError("the run kept no traces (output.content summary)")
+    wanted = "" if group is None else group.strip("/")
+    groups = self.groups
+    if wanted and wanted not in groups:
+        raise KeyError(f"no trace group {group!r}; the groups are {', '.join(groups)}")
+    time_channel = next(c for c in channels if c["path"] == "/time")
+    coords = {"time": ("time", traces["/time"],
+                       {"units": time_channel["units"],
+                        "description": time_channel["description"]})}
+    variables = {}
+    for c in channels:
+        if c["path"] == "/time" or _group_of(c["path"]) != wanted:
+            continue
+        name = c["path"].rsplit("/", 1)[1]
+        attrs = {"units": c["units"], "description": c["description"]}
+        if c["vector_valued"]:
+            dimension = c["dimension"]
+            coords[dimension] = (dimension, numpy.array(c["labels"], dtype=object))
+            variables[name] = (("time", dimension), traces[c["path"]], attrs)
+        else:
+            variables[name] = (("time",), traces[c["path"]], attrs)
+    attrs = dict(self.attributes) if wanted == "" else {}
+    return xarray.Dataset(variables, coords=coords, attrs=attrs)
+
+
+def _groups(self):
+    """The trace groups that hold channels, in the order of the channels."""
+    seen = []
+    for c in self.channels:
+        g = _group_of(c["path"])
+        if g and g not in seen:
+            seen.append(g)
+    return seen
+
+
+def _repr(self):
+    return (f"<aic.Result {self.status}: {self.rows} rows to t = {self.final_time:g} s, "
+            f"{len(self.channels)} channels>")
+
+
+Result.to_xarray = _to_xarray
+Result.groups = property(_groups)
+Result.__repr__ = _repr
