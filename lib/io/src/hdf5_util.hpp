@@ -28,23 +28,31 @@ inline void silence_errors() {
 
 // The same while aic calls HDF5, on the calling thread (a thread-safe HDF5 keeps the setting per
 // thread), and the setting restored after: a host process that shares the library (a Python
-// interpreter with h5py beside the module aic) keeps its own. Nests. A host that set an
-// error handler of HDF5's old (version 1) form keeps it in place.
+// interpreter with h5py beside the module aic) keeps its own. Nests: only the outermost one
+// calls HDF5 (an inner one, met while an error is being read from the stack, must not, as HDF5's
+// calls clear the stack). A host that set an error handler of HDF5's old (version 1) form keeps
+// it in place.
 class QuietErrors {
  public:
   QuietErrors() noexcept {
+    if (depth()++ > 0) return;
     unsigned is_v2 = 0;
     saved_ = H5Eauto_is_v2(H5E_DEFAULT, &is_v2) >= 0 && is_v2 != 0 &&
              H5Eget_auto2(H5E_DEFAULT, &function_, &data_) >= 0;
     if (saved_) H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   }
   ~QuietErrors() {
+    --depth();
     if (saved_) H5Eset_auto2(H5E_DEFAULT, function_, data_);
   }
   QuietErrors(const QuietErrors&) = delete;
   QuietErrors& operator=(const QuietErrors&) = delete;
 
  private:
+  static int& depth() noexcept {
+    thread_local int d = 0;
+    return d;
+  }
   H5E_auto2_t function_ = nullptr;
   void* data_ = nullptr;
   bool saved_ = false;
