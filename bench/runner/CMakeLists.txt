@@ -2,3 +2,9 @@
 add_executable(bench_runner batch_bench.cpp)
 target_link_libraries(bench_runner PRIVATE aic::runner benchmark::benchmark_main aic_warnings)
 target_compile_definitions(bench_runner PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The in-process C++ run of Test 1 in memory, which aic.run is measured against (docs/python.md).
+add_executable(bench_run_in_memory in_memory_bench.cpp)
+target_link_libraries(bench_run_in_memory PRIVATE aic::runner benchmark::benchmark_main
+                      aic_warnings)
+target_compile_definitions(bench_run_in_memory PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

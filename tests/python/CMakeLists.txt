@@ -25,7 +25,5 @@ aic_python_test(python.module_beside_h5py_in_one_process
 aic_python_test(python.runs_without_the_gil_and_stops_on_ctrl_c
   COMMAND ${AIC_PYTHON} -m unittest -v test_module.RunsWithoutTheGil TIMEOUT 60)
 # The worked example of docs/python.md.
-aic_python_test(python.docs_gain_study_example_runs
-  COMMAND ${AIC_PYTHON} ${PROJECT_SOURCE_DIR}/docs/examples/gain_study.py
-          --duration 1.0 --output ${CMAKE_CURRENT_BINARY_DIR}/scratch/gain_study.png
-  TIMEOUT 120)
+aic_python_test(python.docs_gain_study_example_prints_each_gain_and_draws_its_figure
+  COMMAND ${AIC_PYTHON} -m unittest -v test_docs_example TIMEOUT 120)
