@@ -5,6 +5,7 @@
 #   PREFIX/lib/cmake/aic/        the CMake package (aicConfig.cmake)
 #   PREFIX/share/aic/configs/    the shipped scenarios and sweeps
 #   PREFIX/share/aic/python/     aic_tools, the Python package of aic-sweep and aic-plot
+#   PREFIX/lib/python3/dist-packages/aic/   the Python module aic, when built (python/)
 #   PREFIX/share/doc/aic/        README.md and docs/
 include(CMakePackageConfigHelpers)
 
@@ -40,8 +41,17 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "python3, python3-h5py, python3-numpy, python3-matplotlib, python3-yaml")
+if(AIC_PYTHON_MODULE_VERSION)
+  # The module is built for one Python minor version (its extension's ABI).
+  string(REPLACE "." ";" python_version "${AIC_PYTHON_MODULE_VERSION}")
+  list(GET python_version 1 python_minor)
+  math(EXPR python_next "${python_minor} + 1")
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS
+         ", python3 (>= 3.${python_minor}), python3 (<< 3.${python_next})")
+endif()
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
     "python3-xarray, python3-h5netcdf, cmake, g++, libeigen3-dev, libyaml-cpp-dev, libhdf5-dev, liburdfdom-dev, libtinyxml-dev")
 set(CPACK_PACKAGE_DESCRIPTION "aic-sim, aic-compare, aic-sweep and aic-plot; the shipped \
-scenarios in /usr/share/aic; the headers, static libraries and CMake package (find_package(aic)).")
+scenarios in /usr/share/aic; the headers, static libraries and CMake package (find_package(aic)); \
+the Python module aic.")
 include(CPack)

@@ -14,11 +14,16 @@ set(static_runtime 0)
 if(AIC_STATIC_RUNTIME)
   set(static_runtime 1)
 endif()
+set(python_module 0)
+if(TARGET aic_python)
+  set(python_module 1)
+endif()
 set(install_env
   "AIC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "AIC_BUILD_DIR=${PROJECT_BINARY_DIR}"
   "AIC_TEST_SCRATCH=${CMAKE_CURRENT_BINARY_DIR}/scratch" "AIC_VERSION=${PROJECT_VERSION}"
   "AIC_CMAKE=${CMAKE_COMMAND}" "AIC_CPACK=${CMAKE_CPACK_COMMAND}"
   "AIC_CONSUMER_FLAGS=${consumer_flags}" "AIC_STATIC_RUNTIME=${static_runtime}"
+  "AIC_PYTHON_MODULE=${python_module}"
   "PYTHONDONTWRITEBYTECODE=1" "MPLBACKEND=Agg")
 foreach(case
     "install.tree_has_programs_headers_configs_and_a_cmake_package_a_consumer_links:InstallTree"

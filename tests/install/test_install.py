@@ -33,11 +33,16 @@ PYTHON_DEPENDS = ("python3", "python3-h5py", "python3-numpy", "python3-matplotli
 # yaml-cpp and Boost.Program_options are linked statically (AIC_STATIC_DEPENDENCIES, the
 # default), so the package does not depend on them; so is the C++ runtime, except in the
 # sanitizer builds (AIC_STATIC_RUNTIME).
+# The Python module aic (AIC_PYTHON_MODULE=1 when built) links the shared C++ runtime, as the
+# Python process's other C++ extensions do.
 CXX_RUNTIME = ("libstdc++6", "libgcc-s1")
+PYTHON_MODULE = os.environ.get("AIC_PYTHON_MODULE", "0") == "1"
 STATIC_RUNTIME = os.environ.get("AIC_STATIC_RUNTIME", "1") == "1"
-LIBRARY_DEPENDS = ("libc6",) + (() if STATIC_RUNTIME else CXX_RUNTIME)
+SHARED_RUNTIME = not STATIC_RUNTIME or PYTHON_MODULE
+LIBRARY_DEPENDS = ("libc6",) + (CXX_RUNTIME if SHARED_RUNTIME else ())
 STATICALLY_LINKED = ("libhdf5-103-1", "libhdf5-cpp-103-1", "libyaml-cpp0.7",
-                     "libboost-program-options1.74.0") + (CXX_RUNTIME if STATIC_RUNTIME else ())
+                     "libboost-program-options1.74.0") + (() if SHARED_RUNTIME else CXX_RUNTIME)
+PYTHON_PACKAGE = "lib/python3/dist-packages/aic"
 
 
 def scratch(name):
@@ -167,6 +172,29 @@ class InstallTree(unittest.TestCase):
     def test_installed_programs_run_and_scripts_use_the_installed_aic_sim(self):
         check_programs_work(self, self.prefix, os.path.join(self.folder, "programs"))
 
+    @unittest.skipUnless(PYTHON_MODULE, "the Python module aic is not built")
+    def test_installed_python_module_runs_a_shipped_scenario(self):
+        check_python_module_works(self, self.prefix, os.path.join(self.folder, "python"))
+
+
+def check_python_module_works(test, prefix, folder):
+    """The installed package aic, imported from PREFIX's dist-packages by /usr/bin/python3 (not
+    from the build tree), runs an installed scenario and writes its trace."""
+    os.makedirs(folder, exist_ok=True)
+    package = os.path.join(prefix, PYTHON_PACKAGE)
+    test.assertTrue(os.path.isfile(os.path.join(package, "__init__.py")), package)
+    test.assertEqual(len(glob.glob(os.path.join(package, "_aic.cpython-*.so"))), 1)
+    trace = os.path.join(folder, "python.h5")
+    code = ("import aic, sys\n"
+            "r = aic.run(aic.load(sys.argv[1], {'simulation.duration': 0.05}))\n"
+            "print(aic.__file__, r.status, r.traces['/time'].shape, r.write(sys.argv[2]))\n")
+    done = run(["/usr/bin/python3", "-c", code,
+                os.path.join(prefix, "share", "aic", "configs", "paper",
+                             "test1_unconstrained.yaml"), trace],
+               env={"PYTHONPATH": os.path.dirname(package)}, cwd=folder)
+    test.assertEqual(done.stdout.split(),
+                     [os.path.join(package, "__init__.py"), "completed", "(501,)", trace])
+
 
 def make_package(folder):
     out = os.path.join(folder, "package")
@@ -211,7 +239,8 @@ class DebianPackage(unittest.TestCase):
                      "/usr/share/aic/configs/paper/test2_ring_contact.yaml",
                      "/usr/share/aic/python/aic_tools/sweep_cli.py",
                      "/usr/lib/cmake/aic/aicConfig.cmake", "/usr/include/aic/runner/runner.hpp",
-                     "/usr/share/doc/aic/README.md"):
+                     "/usr/share/doc/aic/README.md",
+                     *((f"/usr/{PYTHON_PACKAGE}/__init__.py",) if PYTHON_MODULE else ())):
             self.assertIn(path, paths)
         self.assertFalse([p for p in paths if "__pycache__" in p or p.endswith(".pyc")])
 
@@ -219,6 +248,9 @@ class DebianPackage(unittest.TestCase):
         root = os.path.join(self.folder, "root")
         run(["dpkg-deb", "-x", self.package, root])
         check_programs_work(self, os.path.join(root, "usr"), os.path.join(self.folder, "run"))
+        if PYTHON_MODULE:
+            check_python_module_works(self, os.path.join(root, "usr"),
+                                      os.path.join(self.folder, "python"))
 
 
 def package_lists_present():
