@@ -193,7 +193,7 @@ def check_python_module_works(test, prefix, folder):
                              "test1_unconstrained.yaml"), trace],
                env={"PYTHONPATH": os.path.dirname(package)}, cwd=folder)
     test.assertEqual(done.stdout.split(),
-                     [os.path.join(package, "__init__.py"), "completed", "(501,)", trace])
+                     [os.path.join(package, "__init__.py"), "completed", "(51,)", trace])
 
 
 def make_package(folder):
