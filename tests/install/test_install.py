@@ -34,14 +34,18 @@ PYTHON_DEPENDS = ("python3", "python3-h5py", "python3-numpy", "python3-matplotli
 # default), so the package does not depend on them; so is the C++ runtime, except in the
 # sanitizer builds (AIC_STATIC_RUNTIME).
 # The Python module aic (AIC_PYTHON_MODULE=1 when built) links the shared C++ runtime, as the
-# Python process's other C++ extensions do.
+# Python process's other C++ extensions do, and Debian's shared HDF5 and yaml-cpp (their archives
+# are not position-independent code; docs/python.md).
 CXX_RUNTIME = ("libstdc++6", "libgcc-s1")
+MODULE_LIBRARIES = ("libhdf5-103-1", "libhdf5-cpp-103-1", "libhdf5-hl-100", "libyaml-cpp0.7")
 PYTHON_MODULE = os.environ.get("AIC_PYTHON_MODULE", "0") == "1"
 STATIC_RUNTIME = os.environ.get("AIC_STATIC_RUNTIME", "1") == "1"
 SHARED_RUNTIME = not STATIC_RUNTIME or PYTHON_MODULE
-LIBRARY_DEPENDS = ("libc6",) + (CXX_RUNTIME if SHARED_RUNTIME else ())
-STATICALLY_LINKED = ("libhdf5-103-1", "libhdf5-cpp-103-1", "libyaml-cpp0.7",
-                     "libboost-program-options1.74.0") + (() if SHARED_RUNTIME else CXX_RUNTIME)
+LIBRARY_DEPENDS = (("libc6",) + (CXX_RUNTIME if SHARED_RUNTIME else ())
+                   + (MODULE_LIBRARIES if PYTHON_MODULE else ()))
+STATICALLY_LINKED = (("libboost-program-options1.74.0",)
+                     + (() if PYTHON_MODULE else MODULE_LIBRARIES[:2] + MODULE_LIBRARIES[3:])
+                     + (() if SHARED_RUNTIME else CXX_RUNTIME))
 PYTHON_PACKAGE = "lib/python3/dist-packages/aic"
 
 
