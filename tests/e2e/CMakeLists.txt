@@ -23,7 +23,7 @@ gtest_discover_tests(e2e_tests PROPERTIES LABELS e2e TIMEOUT 600 DISCOVERY_TIMEO
 # runner::run in memory against the trace files of the same runs. Its own binary: it replaces the
 # global allocation functions to count calls (tests/core/allocation_counter.hpp).
 if(NOT AIC_SANITIZE AND NOT AIC_SANITIZE_THREAD AND NOT AIC_BUILD_FUZZERS)
-  add_executable(e2e_in_memory_tests in_memory_run_test.cpp)
+  add_executable(e2e_in_memory_tests in_memory_run_test.cpp stepped_controller_test.cpp)
   target_link_libraries(e2e_in_memory_tests PRIVATE aic::io aic::runner GTest::gtest_main
                         aic_warnings)
   target_compile_definitions(e2e_in_memory_tests PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
