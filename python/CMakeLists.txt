@@ -37,10 +37,13 @@ target_link_libraries(aic_python PRIVATE aic::runner aic::io aic_warnings)
 # (lib/io/src/hdf5_util.hpp, QuietErrors). aic's own libraries, linked in, export nothing.
 set_target_properties(aic_python PROPERTIES AIC_SHARED_DEPENDENCIES ON)
 target_link_options(aic_python PRIVATE -Wl,--exclude-libs,ALL)
-# The package's Python files beside the extension, copied at every build.
-add_custom_command(TARGET aic_python POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/aic/__init__.py
-          ${package_dir}/__init__.py)
+# The package's Python files beside the extension, copied again whenever they change.
+add_custom_command(OUTPUT ${package_dir}/__init__.py
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/aic/__init__.py
+          ${package_dir}/__init__.py
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/aic/__init__.py)
+add_custom_target(aic_python_files DEPENDS ${package_dir}/__init__.py)
+add_dependencies(aic_python aic_python_files)
 
 set(AIC_PYTHON_MODULE_VERSION ${Python3_VERSION} PARENT_SCOPE)  # the package's Depends
 install(TARGETS aic_python LIBRARY DESTINATION ${AIC_PYTHON_INSTALL_DIR}/aic)

@@ -7,13 +7,18 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <atomic>
+#include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "aic/control/stepped_controller.hpp"
 #include "aic/io/scenario.hpp"
 #include "aic/io/trace.hpp"
 #include "aic/runner/runner.hpp"
+#include "aic/simulation/rk4.hpp"
+#include "aic/simulation/sensors.hpp"
 #include "aic/simulation/trace_format.hpp"
 
 namespace py = pybind11;
@@ -121,6 +126,200 @@ std::shared_ptr<RunOutput> run(const aic::io::Scenario& scenario) {
   return out;
 }
 
+// A vector of `size` float64 from Python (a sequence or a 1-D array); throws ValueError naming
+// `what` for another length, a value that is not a number, or one that is not finite.
+std::vector<double> vector_of(const py::handle& value, std::size_t size, const char* what) {
+  py::array_t<double, py::array::forcecast> a;
+  try {
+    a = py::array_t<double, py::array::forcecast>::ensure(value);
+  } catch (const py::error_already_set&) {
+  }
+  if (!a || a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != size)
+    throw py::value_error(std::string(what) + ": expected " + std::to_string(size) +
+                          " numbers, got " + py::str(py::repr(value)).cast<std::string>());
+  std::vector<double> out(size);
+  for (std::size_t i = 0; i < size; ++i) {
+    out[i] = a.at(static_cast<py::ssize_t>(i));
+    if (!std::isfinite(out[i]))
+      throw py::value_error(std::string(what) + "[" + std::to_string(i) +
+                            "]: must be finite, got " + std::to_string(out[i]));
+  }
+  return out;
+}
+
+template <class V>
+V fixed(const py::handle& value, const char* what) {
+  const std::vector<double> v =
+      vector_of(value, static_cast<std::size_t>(V::RowsAtCompileTime), what);
+  return Eigen::Map<const V>(v.data());
+}
+
+template <class V>
+py::array_t<double> numpy_of(const V& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.mutable_at(i) = v[i];
+  return a;
+}
+
+// The stepped controller and the plant of a sampled scenario, for a loop written in Python: the
+// controller reads what the scenario's sensors would (ideal: the plant's q, q̇, f_e; x = K(q; θk)),
+// the plant integrates (q, q̇) with RK4 at the scenario's time step under a held torque. One
+// implementation per arm model, behind these interfaces.
+class ControllerBase {
+ public:
+  virtual ~ControllerBase() = default;
+  virtual py::array_t<double> update(double time, const py::handle& q, const py::handle& qd,
+                                     const py::handle& contact_force) = 0;
+  virtual void reset() = 0;
+  virtual py::array_t<double> kinematic_estimate() const = 0;
+  virtual py::array_t<double> dynamic_estimate() const = 0;
+  virtual py::array_t<double> impedance_offset() const = 0;
+  virtual py::array_t<double> impedance_error() const = 0;
+  virtual long long samples() const = 0;
+  virtual double period() const = 0;
+};
+
+class PlantBase {
+ public:
+  virtual ~PlantBase() = default;
+  virtual void step(const py::handle& torque) = 0;
+  virtual py::array_t<double> saturate(const py::handle& command) const = 0;
+  virtual py::array_t<double> q() const = 0;
+  virtual py::array_t<double> qd() const = 0;
+  virtual py::array_t<double> contact_force() const = 0;
+  virtual double time() const = 0;
+  virtual long long steps() const = 0;
+  virtual double time_step() const = 0;
+};
+
+template <aic::model::ArmModel Arm>
+class ArmController : public ControllerBase {
+  using Loop = aic::simulation::ClosedLoop<Arm>;
+  using Stepped = aic::control::SteppedController<Arm>;
+
+ public:
+  ArmController(const Arm& arm, const aic::io::Scenario& scenario)
+      : loop_(aic::runner::build_closed_loop(arm, scenario)),
+        q0_(aic::runner::initial_joint_position(arm, scenario)),
+        qd0_(aic::runner::fixed_vector<Arm::kJoints>(scenario.arm.initial.joint_velocity,
+                                                     "arm.initial.joint_velocity")),
+        controller_(loop_.controller(), *scenario.controller.sample_period, x(q0_), q0_, qd0_,
+                    aic::runner::kinematic_discretization(scenario)) {}
+
+  py::array_t<double> update(double time, const py::handle& q, const py::handle& qd,
+                             const py::handle& contact_force) override {
+    if (!std::isfinite(time))
+      throw py::value_error("time: must be finite, got " + std::to_string(time));
+    typename Stepped::Measurement y;
+    y.q = fixed<typename Arm::JointVector>(q, "q");
+    y.qd = fixed<typename Arm::JointVector>(qd, "qd");
+    y.contact_force = fixed<typename Arm::TaskVector>(contact_force, "contact_force");
+    y.x = x(y.q);
+    const auto desired = aic::path::sample(loop_.desired_path(), time);
+    return numpy_of(controller_.update(y, Loop::reference(desired)));
+  }
+  void reset() override { controller_.reset(x(q0_), q0_, qd0_); }
+  py::array_t<double> kinematic_estimate() const override {
+    return numpy_of(typename Arm::KinematicParameters(controller_.kinematic_estimate()));
+  }
+  py::array_t<double> dynamic_estimate() const override {
+    return numpy_of(typename Arm::DynamicParameters(controller_.dynamic_estimate()));
+  }
+  py::array_t<double> impedance_offset() const override {
+    return numpy_of(controller_.impedance_offset());
+  }
+  py::array_t<double> impedance_error() const override {
+    return numpy_of(controller_.law().impedance_error);
+  }
+  long long samples() const override { return controller_.samples(); }
+  double period() const override { return controller_.period(); }
+
+ private:
+  typename Arm::TaskVector x(const typename Arm::JointVector& q) const {
+    const Arm& arm = loop_.physical_plant().arm();
+    return arm.forward_kinematics(arm.configure(q), loop_.plant().kinematic_parameters);
+  }
+  Loop loop_;
+  typename Arm::JointVector q0_, qd0_;
+  Stepped controller_;
+};
+
+template <aic::model::ArmModel Arm>
+class ArmPlant : public PlantBase {
+  using Loop = aic::simulation::ClosedLoop<Arm>;
+  static constexpr int n = Arm::kJoints;
+  using State = Eigen::Matrix<double, 2 * n, 1>;
+
+ public:
+  ArmPlant(const Arm& arm, const aic::io::Scenario& scenario)
+      : loop_(aic::runner::build_closed_loop(arm, scenario)), h_(scenario.simulation.time_step) {
+    state_ << aic::runner::initial_joint_position(arm, scenario),
+        aic::runner::fixed_vector<n>(scenario.arm.initial.joint_velocity,
+                                     "arm.initial.joint_velocity");
+  }
+  void step(const py::handle& torque) override {
+    torque_ = fixed<typename Arm::JointVector>(torque, "torque");
+    const double t = static_cast<double>(steps_) * h_;
+    rk4_.step([this](double, const State& s, State& ds) { derivative(s, ds); }, t, state_, h_);
+    ++steps_;
+    if (!state_.allFinite())
+      throw std::runtime_error(
+          "the plant's state became non-finite at t = " + std::to_string(time()) + " s");
+  }
+  py::array_t<double> saturate(const py::handle& command) const override {
+    typename Arm::JointVector torque;
+    loop_.physical_plant().saturate(fixed<typename Arm::JointVector>(command, "command"), torque);
+    return numpy_of(torque);
+  }
+  py::array_t<double> q() const override {
+    return numpy_of(typename Arm::JointVector(state_.template head<n>()));
+  }
+  py::array_t<double> qd() const override {
+    return numpy_of(typename Arm::JointVector(state_.template tail<n>()));
+  }
+  py::array_t<double> contact_force() const override { return numpy_of(observe(state_).force); }
+  double time() const override { return static_cast<double>(steps_) * h_; }
+  long long steps() const override { return steps_; }
+  double time_step() const override { return h_; }
+
+ private:
+  struct Observed {
+    typename Arm::Configuration k;
+    typename Arm::Jacobian jac;
+    typename Arm::TaskVector x, xd, force;
+    aic::environment::BasicContactForce<Arm::kTask> contact;
+  };
+  Observed observe(const State& s) const {
+    Observed o;
+    const typename Arm::JointVector q = s.template head<n>(), qd = s.template tail<n>();
+    loop_.physical_plant().observe(q, qd, o.k, o.jac, o.x, o.xd, o.contact);
+    o.force = o.contact.force;
+    return o;
+  }
+  // q̇ and q̈ of the plant under the held torque, as simulation::SampledLoop integrates it.
+  void derivative(const State& s, State& ds) const {
+    const auto& plant = loop_.physical_plant();
+    const Observed o = observe(s);
+    const typename Arm::JointVector qd = s.template tail<n>();
+    ds.template head<n>() = qd;
+    ds.template tail<n>() = plant.acceleration(plant.inertia(o.k), torque_,
+                                               plant.passive_torque(o.k, qd, o.jac, o.contact));
+  }
+  Loop loop_;
+  double h_;
+  State state_;
+  typename Arm::JointVector torque_ = Arm::JointVector::Zero();
+  aic::simulation::Rk4<State> rk4_;
+  long long steps_ = 0;
+};
+
+void require_sampled(const aic::io::Scenario& scenario, const char* what) {
+  aic::runner::check_scenario(scenario);
+  if (!scenario.controller.sample_period)
+    throw aic::io::ConfigError({std::string("controller.sample_period: ") + what +
+                                " needs a sampled controller (set controller.sample_period)"});
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_aic, m) {
@@ -202,6 +401,49 @@ PYBIND11_MODULE(_aic, m) {
           },
           py::arg("path"),
           "Writes the run's HDF5 trace to `path`: the file aic-sim writes of the scenario.");
+
+  py::class_<ControllerBase, std::unique_ptr<ControllerBase>>(
+      m, "Controller",
+      "The scenario's sampled controller holding its state, for a loop of one's own.")
+      .def(py::init([](const aic::io::Scenario& scenario) {
+             require_sampled(scenario, "aic.Controller");
+             return aic::runner::with_arm_model(scenario, [&](const auto& arm) {
+               using A = std::decay_t<decltype(arm)>;
+               return std::unique_ptr<ControllerBase>(new ArmController<A>(arm, scenario));
+             });
+           }),
+           py::arg("scenario"))
+      .def("update", &ControllerBase::update, py::arg("time"), py::arg("q"), py::arg("qd"),
+           py::arg("contact_force"),
+           "One sample at `time` (s): the measured q, q̇ and f_e; returns the torque command.")
+      .def("reset", &ControllerBase::reset, "The state at the scenario's start again.")
+      .def_property_readonly("kinematic_estimate", &ControllerBase::kinematic_estimate)
+      .def_property_readonly("dynamic_estimate", &ControllerBase::dynamic_estimate)
+      .def_property_readonly("impedance_offset", &ControllerBase::impedance_offset)
+      .def_property_readonly("impedance_error", &ControllerBase::impedance_error)
+      .def_property_readonly("samples", &ControllerBase::samples)
+      .def_property_readonly("period", &ControllerBase::period);
+
+  py::class_<PlantBase, std::unique_ptr<PlantBase>>(
+      m, "Plant", "The scenario's arm, friction and environment, stepped with a held torque.")
+      .def(py::init([](const aic::io::Scenario& scenario) {
+             aic::runner::check_scenario(scenario);
+             return aic::runner::with_arm_model(scenario, [&](const auto& arm) {
+               using A = std::decay_t<decltype(arm)>;
+               return std::unique_ptr<PlantBase>(new ArmPlant<A>(arm, scenario));
+             });
+           }),
+           py::arg("scenario"))
+      .def("step", &PlantBase::step, py::arg("torque"),
+           "One RK4 step of simulation.time_step with the torque held.")
+      .def("saturate", &PlantBase::saturate, py::arg("command"),
+           "The torque the plant applies for a command (its limits, when saturate_torque).")
+      .def_property_readonly("q", &PlantBase::q)
+      .def_property_readonly("qd", &PlantBase::qd)
+      .def_property_readonly("contact_force", &PlantBase::contact_force)
+      .def_property_readonly("time", &PlantBase::time)
+      .def_property_readonly("steps", &PlantBase::steps)
+      .def_property_readonly("time_step", &PlantBase::time_step);
 
   m.def("run", &run, py::arg("scenario"),
         "Runs the scenario in this process (without the GIL) and returns its Result.");

@@ -9,6 +9,9 @@
     result.to_xarray("error")           # as xarray.open_dataset(trace, group="error")
     result.write("run.h5")              # the file aic-sim writes
 
+    controller = aic.Controller(scenario)   # a sampled scenario's controller, for one's own loop
+    torque = controller.update(t, q, qd, contact_force)
+
 See docs/python.md.
 """
 
@@ -16,8 +19,8 @@ import json
 import os
 import re
 
-__all__ = ["ConfigError", "Scenario", "Result", "load", "run", "trace_format_version",
-           "__version__"]
+__all__ = ["ConfigError", "Scenario", "Result", "Controller", "Plant", "load", "run",
+           "trace_format_version", "__version__"]
 
 
 class ConfigError(ValueError):
@@ -47,6 +50,8 @@ from . import _aic  # noqa: E402  (after ConfigError, which its errors raise)
 
 Scenario = _aic.Scenario
 Result = _aic.Result
+Controller = _aic.Controller
+Plant = _aic.Plant
 trace_format_version = _aic.trace_format_version
 __version__ = _aic.version
 

@@ -24,6 +24,8 @@ aic_python_test(python.module_beside_h5py_in_one_process
   COMMAND ${AIC_PYTHON} -m unittest -v test_module.BesideH5py TIMEOUT 60)
 aic_python_test(python.runs_without_the_gil_and_stops_on_ctrl_c
   COMMAND ${AIC_PYTHON} -m unittest -v test_module.RunsWithoutTheGil TIMEOUT 60)
+aic_python_test(python.controller_in_a_python_loop_reproduces_the_sampled_test1
+  COMMAND ${AIC_PYTHON} -m unittest -v test_module.ControllerInOnesOwnLoop TIMEOUT 60)
 # The worked example of docs/python.md.
 aic_python_test(python.docs_gain_study_example_prints_each_gain_and_draws_its_figure
   COMMAND ${AIC_PYTHON} -m unittest -v test_docs_example TIMEOUT 120)

@@ -421,5 +421,75 @@ class RunsWithoutTheGil(unittest.TestCase):
         self.assertLess(float(done.stdout), 5.0)
 
 
+class ControllerInOnesOwnLoop(unittest.TestCase):
+    """aic.Controller driven from a Python loop with aic.Plant (the library's plant: RK4 at the
+    time step, the torque held between samples) reproduces the sampled Test 1 at 1 kHz that
+    aic.run gives, bit for bit (ideal sensors)."""
+
+    def scenario(self, duration):
+        d = yaml_dict(DIGITAL)
+        d.pop("sensors", None)
+        d["simulation"]["duration"] = duration
+        return aic.load(d)
+
+    def test_with_the_library_plant_reproduces_the_sampled_test1(self):
+        scenario = self.scenario(0.5)
+        traces = aic.run(scenario).traces
+        controller, plant = aic.Controller(scenario), aic.Plant(scenario)
+        per_sample = round(controller.period / plant.time_step)
+        self.assertEqual(per_sample, 10)
+        row, torque = 0, None
+        for k in range(round(0.5 / plant.time_step)):
+            self.assertEqual(plant.steps, k)
+            if k % per_sample == 0:
+                for name, value in (("/joint/position", plant.q), ("/joint/velocity", plant.qd),
+                                    ("/estimate/kinematic", controller.kinematic_estimate),
+                                    ("/estimate/dynamic", controller.dynamic_estimate),
+                                    ("/task/impedance_offset", controller.impedance_offset)):
+                    self.assertEqual(value.tobytes(), traces[name][row].tobytes(),
+                                     f"{name} at t = {plant.time}")
+                command = controller.update(plant.time, plant.q, plant.qd, plant.contact_force)
+                torque = plant.saturate(command)
+                self.assertEqual(command.tobytes(), traces["/control/torque_command"][row].tobytes())
+                self.assertEqual(torque.tobytes(), traces["/control/torque"][row].tobytes())
+                self.assertEqual(controller.impedance_error.tobytes(),
+                                 traces["/error/impedance"][row].tobytes())
+                row += 1
+            plant.step(torque)
+        self.assertEqual(row, len(traces["/time"]) - 1)
+        self.assertEqual(plant.q.tobytes(), traces["/joint/position"][-1].tobytes())
+        self.assertEqual(controller.samples, 500)
+        controller.reset()
+        self.assertEqual(controller.samples, 0)
+        self.assertEqual(controller.kinematic_estimate.tobytes(),
+                         traces["/estimate/kinematic"][0].tobytes())
+
+    def test_bad_input_is_an_exception_naming_the_field(self):
+        scenario = self.scenario(0.01)
+        controller, plant = aic.Controller(scenario), aic.Plant(scenario)
+        with self.assertRaises(RuntimeError):
+            controller.impedance_error  # no sample yet
+        q, qd, f = plant.q, plant.qd, plant.contact_force
+        for args, fragment in (((0.0, [1.0], qd, f), "q: expected 2 numbers"),
+                               ((0.0, q, [[1.0, 2.0]], f), "qd: expected 2 numbers"),
+                               ((0.0, q, qd, "ab"), "contact_force: expected 2 numbers"),
+                               ((0.0, [0.1, float("nan")], qd, f), "q[1]: must be finite"),
+                               ((float("inf"), q, qd, f), "time: must be finite")):
+            with self.assertRaises(ValueError) as caught:
+                controller.update(*args)
+            self.assertIn(fragment, str(caught.exception))
+        self.assertEqual(controller.samples, 0)
+        self.assertEqual(len(controller.update(0.0, q, qd, f)), 2)  # numpy and lists alike
+        self.assertEqual(len(controller.update(0.001, list(q), tuple(qd), [0, 0])), 2)
+        with self.assertRaises(ValueError):
+            plant.step([1.0, 2.0, 3.0])
+        with self.assertRaises(ValueError):
+            plant.saturate([float("nan"), 0.0])
+        # A continuous scenario has no sampled controller.
+        with self.assertRaises(aic.ConfigError) as caught:
+            aic.Controller(aic.load(TEST1))
+        self.assertEqual(caught.exception.key, "controller.sample_period")
+
+
 if __name__ == "__main__":
     unittest.main()
