@@ -8,3 +8,8 @@ add_executable(bench_run_in_memory in_memory_bench.cpp)
 target_link_libraries(bench_run_in_memory PRIVATE aic::runner benchmark::benchmark_main
                       aic_warnings)
 target_compile_definitions(bench_run_in_memory PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# A step of the closed loop on the MuJoCo plant against the closed-form one (docs/mujoco.md).
+add_executable(bench_mujoco mujoco_bench.cpp)
+target_link_libraries(bench_mujoco PRIVATE aic::runner benchmark::benchmark_main aic_warnings)
+target_compile_definitions(bench_mujoco PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -41,7 +41,9 @@ MODULE_LIBRARIES = ("libhdf5-103-1", "libhdf5-cpp-103-1", "libhdf5-hl-100", "lib
 PYTHON_MODULE = os.environ.get("AIC_PYTHON_MODULE", "0") == "1"
 STATIC_RUNTIME = os.environ.get("AIC_STATIC_RUNTIME", "1") == "1"
 SHARED_RUNTIME = not STATIC_RUNTIME or PYTHON_MODULE
-LIBRARY_DEPENDS = (("libc6",) + (CXX_RUNTIME if SHARED_RUNTIME else ())
+# MuJoCo (the MuJoCo plant, lib/mujoco) is a shared library only.
+MUJOCO = ("libmujoco2.2.2",)
+LIBRARY_DEPENDS = (("libc6",) + MUJOCO + (CXX_RUNTIME if SHARED_RUNTIME else ())
                    + (MODULE_LIBRARIES if PYTHON_MODULE else ()))
 STATICALLY_LINKED = (("libboost-program-options1.74.0",)
                      + (() if PYTHON_MODULE else MODULE_LIBRARIES[:2] + MODULE_LIBRARIES[3:])

@@ -179,6 +179,35 @@ TEST(MujocoGeometry, AWallTouchesTheTipJustBeyondItsSurfaceAndPushesAlongItsNorm
   EXPECT_EQ(c.friction, 0.0);
 }
 
+TEST(MujocoGeometry, WithFrictionTheTipDragsTheWallAlongItsSlidingVelocity) {
+  aic::environment::Wall wall;
+  wall.point = {0.0, -0.7};
+  wall.normal = {0.0, -1.0};
+  wall.stiffness = 5000.0;
+  auto options = paper_options();
+  options.contact.friction = 0.5;
+  const auto plant = paper_mujoco(wall, options);
+  const Planar2R arm;
+  const auto& th = plant.plant().kinematic_parameters;
+  const Eigen::Vector2d q =
+      *arm.inverse_kinematics({0.3, -0.701}, th, aic::model::Elbow::kNegative);
+  for (double direction : {1.0, -1.0}) {
+    // A joint velocity that slides the tip along the wall at 0.1 m/s.
+    const Eigen::Vector2d qd =
+        arm.jacobian(arm.configure(q), th).inverse() * Eigen::Vector2d(0.1 * direction, 0.0);
+    Planar2R::Configuration k;
+    Planar2R::Jacobian jac;
+    Eigen::Vector2d x, xd;
+    aic::environment::BasicContactForce<2> c;
+    plant.observe_under(q, qd, Eigen::Vector2d::Zero(), k, jac, x, xd, c);
+    ASSERT_GE(c.points, 1);
+    EXPECT_GT(c.friction, 0.0);
+    EXPECT_GT(c.force.x() * direction, 0.0) << direction;  // the tip drags the wall along
+    // Within MuJoCo's pyramidal cone: each tangent's force at most μ f_n.
+    EXPECT_LE(c.friction, std::sqrt(2.0) * 0.5 * c.normal);
+  }
+}
+
 // docs/mujoco.md, "Contact": with a negative solref [−k, −b] and a constant impedance d, MuJoCo's
 // contact force is f = (k δ + b δ̇ − d a₁) / ((1 − d) Â), a₁ = −nᵀ J q̈ the tip's acceleration away
 // from the surface as MuJoCo's constraint takes it (without J̇ q̇), Â the model's

@@ -79,6 +79,8 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_payload_monte_carlo TIMEOUT 300)
   aic_script_test(scripts.robust_table_rows_match_their_traces
     COMMAND ${AIC_PYTHON} -m unittest -v test_robust_table TIMEOUT 300)
+  aic_script_test(scripts.mujoco_table_rows_match_their_traces
+    COMMAND ${AIC_PYTHON} -m unittest -v test_mujoco_table TIMEOUT 300)
   aic_script_test(scripts.discretization_table_rows_match_their_traces
     COMMAND ${AIC_PYTHON} -m unittest -v test_discretization_table TIMEOUT 300)
   # Runs the sweeps of configs/sweeps/ as dry runs: they parse and every key exists.

@@ -183,4 +183,25 @@ struct Plant {
   bool saturate_torque = true;  // clip the commanded torque to the limits
 };
 
+// τ applied = the command clipped to the plant's torque limits (when saturation is on); true if
+// clipped. Every plant part applies it (simulation/physical_plant.hpp, mujoco/plant.hpp).
+template <class Arm>
+bool saturate(const Plant<Arm>& plant, const typename Arm::JointVector& command,
+              typename Arm::JointVector& torque) {
+  torque = command;
+  bool saturated = false;
+  if (!plant.saturate_torque) return false;
+  for (int i = 0; i < Arm::kJoints; ++i) {
+    const double limit = plant.torque_limits[i];
+    if (torque[i] > limit) {
+      torque[i] = limit;
+      saturated = true;
+    } else if (torque[i] < -limit) {
+      torque[i] = -limit;
+      saturated = true;
+    }
+  }
+  return saturated;
+}
+
 }  // namespace aic::model

@@ -115,20 +115,7 @@ class Plant {
 
   // τ applied = the command clipped to the torque limits (when saturation is on); true if clipped.
   bool saturate(const JointVector& command, JointVector& torque) const {
-    torque = command;
-    bool saturated = false;
-    if (!plant_.saturate_torque) return false;
-    for (int i = 0; i < n; ++i) {
-      const double limit = plant_.torque_limits[i];
-      if (torque[i] > limit) {
-        torque[i] = limit;
-        saturated = true;
-      } else if (torque[i] < -limit) {
-        torque[i] = -limit;
-        saturated = true;
-      }
-    }
-    return saturated;
+    return model::saturate(plant_, command, torque);
   }
 
   // What ended the plant's physics since the last call, once: a MuJoCo warning (too many
