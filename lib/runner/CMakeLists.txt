@@ -1,6 +1,6 @@
 # Builds the closed loop of a scenario and runs it into a trace file: the glue between the
 # physics core and io, so that the programs' mains only parse command lines.
-add_library(aic_runner src/build.cpp src/run_scenario.cpp src/batch.cpp)
+add_library(aic_runner src/build.cpp src/run_scenario.cpp src/batch.cpp src/verdict.cpp)
 add_library(aic::runner ALIAS aic_runner)
 target_include_directories(aic_runner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

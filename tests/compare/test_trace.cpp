@@ -139,19 +139,19 @@ TEST_F(ReadTraceTest, OtherFormatIsNotATrace) {
 // The version the runner writes (simulation::kTraceFormatVersion) is the newest read; one past
 // it, and one before the oldest, are refused.
 TEST_F(ReadTraceTest, UnsupportedFormatVersionIsAnError) {
-  ASSERT_EQ(simulation::kTraceFormatVersion, 4);
+  ASSERT_EQ(simulation::kTraceFormatVersion, 5);
   ASSERT_EQ(simulation::kOldestTraceFormatVersion, 1);
   TraceSpec spec = make_trace(5);
   spec.format_version = simulation::kTraceFormatVersion + 1;
   const std::string file = write(spec);
   EXPECT_EQ(error_of(file), file +
-                                ": unsupported format_version 5 (this aic-compare reads "
-                                "versions 1 to 4)");
+                                ": unsupported format_version 6 (this aic-compare reads "
+                                "versions 1 to 5)");
   spec.format_version = simulation::kOldestTraceFormatVersion - 1;
   const std::string old = write(spec);
   EXPECT_EQ(error_of(old), old +
                                ": unsupported format_version 0 (this aic-compare reads "
-                               "versions 1 to 4)");
+                               "versions 1 to 5)");
 }
 
 TEST_F(ReadTraceTest, EveryFormatVersionFromTheOldestToTheWrittenOneIsRead) {

@@ -55,7 +55,7 @@ TEST(AicSimFile, HoldsEveryDatasetOfTheFormatWithItsShapeUnitsAndDescription) {
   EXPECT_DOUBLE_EQ(t.front(), 0.0);
   EXPECT_NEAR(t.back(), 0.5, 1e-12);
   EXPECT_EQ(f.attribute("format"), "aic-trace");
-  EXPECT_EQ(f.integer_attributes().at("format_version"), 4);
+  EXPECT_EQ(f.integer_attributes().at("format_version"), 5);
   EXPECT_EQ(f.attribute("status"), "completed");
   EXPECT_EQ(f.attribute("status_message"), "");
   EXPECT_FALSE(f.attribute("software_version").empty());

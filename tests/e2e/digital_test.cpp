@@ -32,7 +32,7 @@ aic::io::TraceFile run_digital(const char* scenario, const std::string& name,
 
 TEST(DigitalRun, TraceHoldsTheMeasuredSignalsAndAContinuousRunDoesNot) {
   const auto f = run_digital(kDigital1, "sensor_channels");
-  EXPECT_EQ(f.integer_attributes().at("format_version"), 4);
+  EXPECT_EQ(f.integer_attributes().at("format_version"), 5);
   for (const char* path :
        {"/sensor/joint_position", "/sensor/joint_velocity", "/sensor/contact_force"}) {
     ASSERT_TRUE(f.has_dataset(path)) << path;

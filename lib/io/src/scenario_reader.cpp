@@ -163,6 +163,9 @@ std::optional<std::string> check_value(Check check, double v) {
     case Check::level_0_9:
       if (!(v >= 0.0 && v <= 9.0)) return "must be from 0 to 9, got " + text::number(v);
       break;
+    case Check::fraction:
+      if (!(v >= 0.0 && v <= 1.0)) return "must be from 0 to 1, got " + text::number(v);
+      break;
     case Check::none:
     case Check::nonzero_vector:
     case Check::inertia:

@@ -246,6 +246,9 @@ class ScenarioDocumenter {
       case Check::level_0_9:
         check = "0 to 9";
         break;
+      case Check::fraction:
+        check = "0 to 1";
+        break;
       case Check::inertia:
         check = "3 values: each ≥ 0; 6 values: positive semidefinite";
         break;

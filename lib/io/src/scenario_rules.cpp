@@ -83,6 +83,7 @@ class SemanticChecks {
     leakage(s.controller, s.simulation);
     world_dimension(s);
     circle_axes(s.path);
+    report(rules::verdict(s));
     if (auto* wall = std::get_if<environment::Wall>(&s.environment)) normalise(wall->normal);
     if (auto* plane = std::get_if<environment::Plane>(&s.environment)) normalise(plane->normal);
   }

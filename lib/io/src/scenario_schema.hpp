@@ -27,6 +27,7 @@ enum class Check {
   nonzero_vector,
   at_least_one,
   level_0_9,
+  fraction,
   inertia
 };
 
@@ -737,6 +738,31 @@ void describe(A& a, Output& o) {
 }
 
 template <class A>
+void describe(A& a, Verdict& v) {
+  a.value("max_rms_tracking_error_last_quarter", v.max_rms_tracking_error_last_quarter,
+          Spec{"x̃", "m",
+               "pass when RMS ‖x_d − x‖ over the last quarter of the run "
+               "(/summary/rms_tracking_error_last_quarter) is at most this",
+               Check::nonnegative, Presence::optional, "absent: not judged"});
+  a.value("max_rms_impedance_error_last_quarter", v.max_rms_impedance_error_last_quarter,
+          Spec{"ξ̃", "m",
+               "pass when RMS ‖ξ̃‖ over the last quarter of the run "
+               "(/summary/rms_impedance_error_last_quarter) is at most this",
+               Check::nonnegative, Presence::optional, "absent: not judged"});
+  a.value("max_saturation_fraction", v.max_saturation_fraction,
+          Spec{"", "",
+               "pass when the fraction of the run's time with a torque saturated "
+               "(/summary/saturation_fraction) is at most this",
+               Check::fraction, Presence::optional, "absent: not judged"});
+  a.value("min_contact_fraction", v.min_contact_fraction,
+          Spec{"", "",
+               "pass when the fraction of the run's time in contact (/summary/contact_fraction) "
+               "is at least this",
+               Check::fraction, Presence::optional, "absent: not judged",
+               "not allowed with environment.type free"});
+}
+
+template <class A>
 void describe(A& a, Scenario& s) {
   a.section("arm", Presence::required, "the robot arm", [&] { describe(a, s.arm); });
   a.section("environment", Presence::required, "what the end effector touches", [&] {
@@ -756,6 +782,11 @@ void describe(A& a, Scenario& s) {
   a.section("simulation", Presence::required, "integration", [&] { describe(a, s.simulation); });
   a.section("output", Presence::optional, "trace file settings; absent: defaults",
             [&] { describe(a, s.output); });
+  a.section("verdict", Presence::optional,
+            "criteria the run passes or fails, judged on its /summary metrics "
+            "(docs/hdf5-format.md); a run passes when it completed and meets every criterion "
+            "given; absent (or empty): no criteria, the run has no verdict",
+            [&] { describe(a, s.verdict); });
 }
 
 }  // namespace aic::io::schema

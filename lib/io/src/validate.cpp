@@ -328,6 +328,17 @@ std::vector<Problem> sensors(const Sensors& s) {
   return out;
 }
 
+std::vector<Problem> verdict(const Scenario& s) {
+  std::vector<Problem> out;
+  if (s.verdict.min_contact_fraction &&
+      std::holds_alternative<environment::FreeSpace>(s.environment)) {
+    out.push_back({"verdict.min_contact_fraction",
+                   "not allowed with environment.type free (there is no surface to touch)",
+                   {"verdict.min_contact_fraction", "environment.type"}});
+  }
+  return out;
+}
+
 // Bounds of the projection: lower ≤ upper element by element, and the initial estimate within
 // them (the projected law keeps θ̂ in the box it starts in). That both or neither of a pair is
 // given is the loader's rule.
@@ -410,6 +421,7 @@ std::vector<Problem> validate(const Scenario& scenario) {
   keep(rules::sensors(scenario.sensors));
   keep(rules::projection(scenario.controller));
   keep(rules::leakage(scenario.controller, scenario.simulation));
+  keep(rules::verdict(scenario));
   return out;
 }
 

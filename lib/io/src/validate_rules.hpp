@@ -32,6 +32,8 @@ std::vector<Problem> sampling(const Controller& c, const Simulation& s);
 std::vector<Problem> projection(const Controller& c);
 // A velocity noise only on a measured velocity (a differenced one has none of its own).
 std::vector<Problem> sensors(const Sensors& s);
+// A contact fraction is judged only where there is a surface to touch.
+std::vector<Problem> verdict(const Scenario& s);
 // The σ-modification resolved by the update of the estimates.
 std::vector<Problem> leakage(const Controller& c, const Simulation& s);
 

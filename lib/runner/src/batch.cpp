@@ -76,6 +76,22 @@ std::string json_summary(std::vector<simulation::Metric> metrics) {
   return out + (metrics.empty() ? "}" : "\n }");
 }
 
+// The "verdict" and "criteria" members of result.json: "pass", "fail" or "no criteria", and
+// each criterion's metric, bound, relation, value and outcome.
+std::string json_verdict(const VerdictResult& verdict) {
+  std::string out = ",\n \"verdict\": " + json_string(to_string(verdict)) + ",\n \"criteria\": {";
+  for (std::size_t i = 0; i < verdict.criteria.size(); ++i) {
+    const CriterionResult& c = verdict.criteria[i];
+    out += (i ? ",\n  " : "\n  ") + json_string(c.name) +
+           ": {\"metric\": " + json_string(c.metric) +
+           ", \"relation\": " + json_string(c.at_most ? "<=" : ">=") +
+           ", \"bound\": " + json_summary_number(c.bound) +
+           ", \"value\": " + json_summary_number(c.value) +
+           ", \"pass\": " + (c.pass ? "true" : "false") + "}";
+  }
+  return out + (verdict.criteria.empty() ? "}" : "\n }");
+}
+
 // Words of a command line as a shell would need them (as the sweep's log quotes them).
 std::string quoted(const std::string& word) {
   bool plain = !word.empty();
@@ -291,6 +307,7 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
   }
   BatchOutcome outcome;
   std::optional<std::string> summary;  // of the trace written, when one was
+  std::string verdict;                 // its verdict members, when a trace was written
   std::string errors;                  // what aic-sim would print on stderr
   try {
     const io::Scenario scenario = io::load_scenario(point.base, point.overrides);
@@ -305,6 +322,7 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
     outcome.status = simulation::to_string(report.result.status);
     outcome.message = report.result.message;
     summary = json_summary(report.result.summary);
+    verdict = json_verdict(report.verdict);
     if (report.result.status == simulation::RunStatus::kCompleted) {
       outcome.exit_code = 0;
     } else {
@@ -341,7 +359,7 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
   const int error = write_atomically(
       result, "{\n \"status\": " + json_string(outcome.status) + ",\n \"exit_code\": " +
                   std::to_string(outcome.exit_code) + ",\n \"hash\": " + json_string(point.hash) +
-                  ",\n \"status_message\": " + json_string(outcome.message) +
+                  ",\n \"status_message\": " + json_string(outcome.message) + verdict +
                   ",\n \"started_utc\": " + json_string(started_utc) + ",\n \"elapsed\": " +
                   elapsed + ",\n \"source_revision\": " + json_string(source_revision()) +
                   (summary ? ",\n \"summary\": " + *summary : std::string()) + "\n}\n");

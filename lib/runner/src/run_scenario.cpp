@@ -104,7 +104,10 @@ RunReport run_model(const Arm& arm, const io::Scenario& scenario,
     report.result = simulation::simulate(loop, loop.initial_state(q0, qd0), run, observer, stop);
   }
 
+  report.verdict = judge(scenario.verdict, report.result);
+  for (auto& m : verdict_metrics(report.verdict)) report.result.summary.push_back(std::move(m));
   writer.write_summary(report.result.summary);
+  writer.set_attribute("verdict", to_string(report.verdict));
   writer.close(simulation::to_string(report.result.status), report.result.message);
   report.output = writer.final_path();
   return report;
@@ -152,6 +155,7 @@ std::string format_summary(const RunReport& report) {
   std::snprintf(buf, sizeof buf, "status: %s%s%s\n", simulation::to_string(r.status),
                 r.message.empty() ? "" : ": ", r.message.c_str());
   s += buf;
+  s += format_verdict(report.verdict);
   std::snprintf(buf, sizeof buf, "output: %s\n", report.output.string().c_str());
   s += buf;
   std::snprintf(

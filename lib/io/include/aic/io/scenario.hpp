@@ -249,6 +249,17 @@ struct Sensors {
   bool operator==(const Sensors&) const = default;
 };
 
+// The criteria a run's verdict is judged by (docs/scenario.md's verdict section): each bound is
+// on one /summary metric; absent: that criterion is not judged, and a run with none has no
+// verdict. A value on its bound passes.
+struct Verdict {
+  std::optional<double> max_rms_tracking_error_last_quarter;   // on x̃ (m)
+  std::optional<double> max_rms_impedance_error_last_quarter;  // on ξ̃ (m)
+  std::optional<double> max_saturation_fraction;               // 0 to 1
+  std::optional<double> min_contact_fraction;                  // 0 to 1; needs a surface
+  bool operator==(const Verdict&) const = default;
+};
+
 struct Simulation {
   double duration = 0.0;   // s
   double time_step = 0.0;  // RK4 step h (s)
@@ -286,6 +297,7 @@ struct Scenario {
   Sensors sensors;
   Simulation simulation;
   Output output;
+  Verdict verdict;
   bool operator==(const Scenario&) const = default;
 };
 

@@ -12,6 +12,7 @@
 #include "aic/io/scenario.hpp"
 #include "aic/model/planar2r.hpp"
 #include "aic/model/planar2r_horizontal.hpp"
+#include "aic/runner/verdict.hpp"
 #include "aic/simulation/closed_loop.hpp"
 #include "aic/simulation/run.hpp"
 
@@ -102,14 +103,17 @@ void validate_scenario(const io::Scenario& scenario);
 void check_scenario(const io::Scenario& scenario);
 
 struct RunReport {
-  simulation::RunResult result;
+  simulation::RunResult result;  // its summary holds the verdict's metrics (verdict_metrics)
   std::filesystem::path output;
+  VerdictResult verdict;  // the scenario's verdict criteria judged on the run
 };
 
 // Called about every 1024 steps with the simulated time reached.
 using ProgressCallback = std::function<void(double time, double duration)>;
 
-// Runs the scenario and writes its trace to `output` (through a temporary file beside it).
+// Runs the scenario and writes its trace to `output` (through a temporary file beside it), its
+// verdict in /summary (verdict_metrics) and as the root attribute `verdict` ("pass", "fail" or
+// "no criteria").
 // Throws io::ConfigError before creating any file when the scenario fails validate_scenario or
 // cannot be built, and
 // io::IoError when the output cannot be written. `write_in_background`: the trace's rows are
@@ -123,8 +127,8 @@ RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path
 
 namespace aic::runner {
 
-// A few lines for the terminal: status, final estimates, RMS errors, force range, wall time and
-// steps per second.
+// A few lines for the terminal: status, verdict, final estimates, RMS errors, force range, wall
+// time and steps per second.
 std::string format_summary(const RunReport& report);
 
 }  // namespace aic::runner

@@ -13,9 +13,10 @@
 namespace aic::simulation {
 
 // Version 2 adds the /sensor/ channels of a sampled controller's runs, version 3 the
-// /contact/inside flag, version 4 the /arm/joint_origins; traces of versions 1 to 3 (which lack
-// only those) are read too.
-inline constexpr std::int64_t kTraceFormatVersion = 4;
+// /contact/inside flag, version 4 the /arm/joint_origins, version 5 the verdict (the root
+// attribute `verdict` and the /summary datasets verdict_*); traces of versions 1 to 4
+// (which lack only those) are read too.
+inline constexpr std::int64_t kTraceFormatVersion = 5;
 inline constexpr std::int64_t kOldestTraceFormatVersion = 1;
 
 // One dataset of the trace, e.g. {"/joint/position", 2, true, "rad", "joint position q"}.
