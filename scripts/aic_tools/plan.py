@@ -133,7 +133,10 @@ def make_plan(sweep, aic_sim, out_dir, jobs, stop=None):
     plan = {"format": folder.PLAN_FORMAT, "version": folder.PLAN_VERSION,
             "created_utc": files.utc_now(), "aic_sim": aic_sim, "base": sweep.base,
             "combine": sweep.combine, "parameters": [p.key for p in sweep.parameters],
-            "columns": swept_columns(sweep), "runs": runs}
+            "columns": swept_columns(sweep), "runs": runs,
+            # The runs of one point (points.csv): the same values of every swept key but these.
+            "replicate": sweep.replicate.key if sweep.replicate is not None else None,
+            "random": [p.key for p in sweep.parameters if p.random]}
     files.atomic_write(os.path.join(out_dir, "plan.json"), json.dumps(plan, indent=1) + "\n")
     files.atomic_write(os.path.join(out_dir, "sweep.yaml"),
                        yaml.safe_dump(sweep.to_yaml_dict(), sort_keys=False, width=100))

@@ -146,9 +146,8 @@ def _ticks(values):
     return [repr(v) for v in values]
 
 
-def _not_drawn(rows):
-    """'1 diverged, 1 singular, 2 failed (not drawn)' for the runs that did not complete, or
-    ''."""
+def _not_completed(rows, how):
+    """'1 diverged, 1 singular, 2 failed (HOW)' for the runs that did not complete, or ''."""
     diverged = sum(1 for r in rows if r["status"] == "diverged")
     singular = sum(1 for r in rows if r["status"] == "singular")
     other = sum(1 for r in rows if r["status"] not in ("completed", "diverged", "singular"))
@@ -157,15 +156,39 @@ def _not_drawn(rows):
         parts.append(f"{singular} singular")
     if other:
         parts.append(f"{other} failed")
-    return ", ".join(parts) + " (not drawn)" if parts else ""
+    return ", ".join(parts) + f" ({how})" if parts else ""
 
 
-def _set_title(ax, table, metric, conditions, rows):
+def _verdict_note(rows):
+    """'verdict: 7 pass, 3 fail' when the runs have a verdict, else ''."""
+    verdicts = [r.get("verdict", "") for r in rows]
+    passed, failed = verdicts.count("pass"), verdicts.count("fail")
+    return f"verdict: {passed} pass, {failed} fail" if passed or failed else ""
+
+
+def _set_title(ax, table, metric, conditions, rows, how):
     title = metric_label(table, metric)
     where = ", ".join(f"{n} = {v}" for n, v in conditions)
-    note = _not_drawn(rows)
-    details = "; ".join(part for part in (where, note) if part)
+    details = "; ".join(part for part in (where, _not_completed(rows, how), _verdict_note(rows))
+                        if part)
     ax.set_title(title + (f"\n{details}" if details else ""), fontsize=9)
+
+
+def drawn_columns(table):
+    """The swept columns that vary within a point (the replicates' seed, keys drawn at
+    random), from the sweep's plan.json beside results.csv; [] without one."""
+    import json
+    import os
+    plan_path = os.path.join(os.path.dirname(os.path.abspath(table.path)), "plan.json")
+    try:
+        with open(plan_path, encoding="utf-8") as stream:
+            plan = json.load(stream)
+    except (OSError, ValueError):
+        return []
+    drawn = set(plan.get("random") or [])
+    if plan.get("replicate"):
+        drawn.add(plan["replicate"])
+    return [c for c in table.swept if c.split("[")[0] in drawn]
 
 
 def metric_label(table, metric):
@@ -189,40 +212,116 @@ def metric_label(table, metric):
     return metric
 
 
+FAIL_COLOR = "tab:red"
+
+
+def _mark_not_completed(ax, rows, x, labelled):
+    """A run that did not complete, as a red triangle at the top of the axes at its x."""
+    from matplotlib.transforms import blended_transform_factory
+    xs = [_number(r[x]) for r in rows if r["status"] != "completed"]
+    if not xs:
+        return labelled
+    ax.plot(xs, [1.0] * len(xs), "v", ms=7, color=FAIL_COLOR, clip_on=False, zorder=5,
+            transform=blended_transform_factory(ax.transData, ax.transAxes),
+            label=None if labelled else "did not complete (diverged, singular, failed)")
+    return True
+
+
+def _line_of_runs(ax, members, x, metric, label, labels):
+    good = [r for r in members if r["status"] == "completed"]
+    good.sort(key=lambda r: _number(r[x]))
+    line, = ax.plot([_number(r[x]) for r in good], [_number(r[metric]) for r in good], "o-",
+                    ms=4, lw=1.2, label=label)
+    failing = [r for r in good if r.get("verdict") == "fail"]
+    if failing:
+        ax.plot([_number(r[x]) for r in failing], [_number(r[metric]) for r in failing], "o",
+                ms=10, mfc="none", mec=FAIL_COLOR, mew=1.5, zorder=4,
+                label=None if labels["fail"] else "verdict: fail")
+        labels["fail"] = True
+    return line
+
+
+def _band_of_replicates(ax, members, x, metric, label, labels):
+    """The median over a point's runs, its quartiles as a band and min/max as thin lines; a
+    point where not every judged run passes is ringed and its pass fraction written."""
+    by_x = {}
+    for r in members:
+        by_x.setdefault(_number(r[x]), []).append(r)
+    xs, stats, fractions = [], [], []
+    for value in sorted(by_x):
+        runs = by_x[value]
+        ys = [_number(r[metric]) for r in runs if r["status"] == "completed"]
+        ys = [y for y in ys if math.isfinite(y)]
+        judged = [r for r in runs if r.get("verdict") in ("pass", "fail")]
+        fraction = (sum(1 for r in judged if r["verdict"] == "pass") / len(judged)
+                    if judged else None)
+        if ys:
+            xs.append(value)
+            stats.append(numpy.percentile(ys, [50, 25, 75, 0, 100]))
+            fractions.append(fraction)
+    if not xs:
+        return None
+    stats = numpy.array(stats)
+    line, = ax.plot(xs, stats[:, 0], "o-", ms=4, lw=1.4, label=label)
+    color = line.get_color()
+    ax.fill_between(xs, stats[:, 1], stats[:, 2], color=color, alpha=0.25, lw=0,
+                    label=None if labels["band"] else "quartiles")
+    ax.plot(xs, stats[:, 3], ":", color=color, lw=0.9,
+            label=None if labels["band"] else "min, max")
+    ax.plot(xs, stats[:, 4], ":", color=color, lw=0.9)
+    labels["band"] = True
+    for value, median, fraction in zip(xs, stats[:, 0], fractions):
+        if fraction is not None and fraction < 1:
+            ax.plot([value], [median], "o", ms=10, mfc="none", mec=FAIL_COLOR, mew=1.5,
+                    zorder=4, label=None if labels["fail"] else "not every run passes")
+            labels["fail"] = True
+            ax.annotate(f"{100 * fraction:.0f} % pass", (value, median), fontsize=6,
+                        color=FAIL_COLOR, xytext=(4, 6), textcoords="offset points")
+    return line
+
+
 def plot_line(table, metric, x, conditions=(), log_x=False, log_metric=False):
     rows = table.filter(conditions)
     table.column(metric, "--metric")
     table.column(x, "--x")
     fixed = {name for name, _ in conditions}
-    others = [c for c in table.swept if c != x and c not in fixed]
+    drawn = [c for c in drawn_columns(table) if c != x and c not in fixed]
+    others = [c for c in table.swept if c != x and c not in fixed and c not in drawn]
     groups = {}
     for row in rows:
         groups.setdefault(tuple(row[c] for c in others), []).append(row)
     figure, ax = pyplot.subplots(figsize=(7.5, 4.8))
-    scattered = len(groups) > 1 and all(len(members) == 1 for members in groups.values())
+    labels = {"fail": False, "band": False, "not_completed": False}
+    scattered = (not drawn and len(groups) > 1
+                 and all(len(members) == 1 for members in groups.values()))
     if scattered:
         # A zip or random sweep: the other columns change with x, so no line holds them
         # fixed; draw the runs as points.
         good = [r for r in rows if r["status"] == "completed"]
         ax.plot([_number(r[x]) for r in good], [_number(r[metric]) for r in good], "o", ms=5,
                 label=f"runs (also varying: {', '.join(others)})")
+        failing = [r for r in good if r.get("verdict") == "fail"]
+        if failing:
+            ax.plot([_number(r[x]) for r in failing], [_number(r[metric]) for r in failing],
+                    "o", ms=10, mfc="none", mec=FAIL_COLOR, mew=1.5, label="verdict: fail")
         groups = {}
     for key, members in sorted(groups.items(), key=lambda item: [_number(v) for v in item[0]]):
-        good = [r for r in members if r["status"] == "completed"]
-        good.sort(key=lambda r: _number(r[x]))
-        xs = [_number(r[x]) for r in good]
-        ys = [_number(r[metric]) for r in good]
         label = ", ".join(f"{c} = {v}" for c, v in zip(others, key)) or None
-        ax.plot(xs, ys, "o-", ms=4, lw=1.2, label=label)
+        if drawn:
+            label = (label + "; " if label else "") + f"median of {', '.join(drawn)}"
+            _band_of_replicates(ax, members, x, metric, label, labels)
+        else:
+            _line_of_runs(ax, members, x, metric, label, labels)
+    _mark_not_completed(ax, rows, x, False)
     if log_x:
         ax.set_xscale("log")
     if log_metric:
         ax.set_yscale("log")
     ax.set_xlabel(_label(x, table))
     ax.set_ylabel(metric_label(table, metric))
-    _set_title(ax, table, metric, conditions, rows)
+    _set_title(ax, table, metric, conditions, rows, "red triangles at the top")
     ax.grid(True, alpha=0.3, which="both")
-    if len(groups) > 1 or scattered:
+    if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=7, loc="best")
     return figure
 
@@ -235,8 +334,9 @@ def plot_heatmap(table, metric, x, y, conditions=(), log_metric=False):
     if x == y:
         raise TableError(f"--x and --y are the same column {x}")
     fixed = {name for name, _ in conditions}
+    drawn = [c for c in drawn_columns(table) if c not in (x, y) and c not in fixed]
     for other in table.swept:
-        if other in (x, y) or other in fixed:
+        if other in (x, y) or other in fixed or other in drawn:
             continue
         values = sorted({row[other] for row in rows})
         if len(values) > 1:
@@ -245,14 +345,27 @@ def plot_heatmap(table, metric, x, y, conditions=(), log_metric=False):
     xs, ys = _sorted_values(rows, x), _sorted_values(rows, y)
     grid = numpy.full((len(ys), len(xs)), numpy.nan)
     status = numpy.full((len(ys), len(xs)), "", dtype=object)
+    failing = []  # cells whose run (or a replicate) failed its verdict: outlined in red
+    cells = {}
     for row in rows:
-        i, j = ys.index(_number(row[y])), xs.index(_number(row[x]))
-        if status[i, j]:
+        cell = ys.index(_number(row[y])), xs.index(_number(row[x]))
+        if cell in cells and not drawn:
             raise TableError(f"runs {row['run']} and another share {x} = {row[x]}, {y} = "
                              f"{row[y]}; choose one with --where")
-        status[i, j] = row["status"]
-        if row["status"] == "completed":
-            grid[i, j] = _number(row[metric])
+        cells.setdefault(cell, []).append(row)
+    fractions = {}
+    for (i, j), members in cells.items():
+        # One run, or a point's replicates: the median of those that completed.
+        values = [_number(r[metric]) for r in members if r["status"] == "completed"]
+        values = [v for v in values if math.isfinite(v)]
+        status[i, j] = "completed" if values else members[0]["status"]
+        if values:
+            grid[i, j] = float(numpy.median(values))
+        judged = [r for r in members if r.get("verdict") in ("pass", "fail")]
+        if judged:
+            fractions[i, j] = sum(1 for r in judged if r["verdict"] == "pass") / len(judged)
+            if fractions[i, j] < 1:
+                failing.append((i, j))
     figure, ax = pyplot.subplots(figsize=(1.0 * len(xs) + 4.0, 0.7 * len(ys) + 3.0))
     ax.set_facecolor("0.85")
     shown = numpy.ma.masked_invalid(grid)
@@ -270,16 +383,26 @@ def plot_heatmap(table, metric, x, y, conditions=(), log_metric=False):
             for j in range(len(xs)):
                 if status[i, j] == "completed":
                     text = f"{grid[i, j]:.3g}"
+                    if drawn and (i, j) in fractions:
+                        text += f"\n{100 * fractions[i, j]:.0f} % pass"
                 else:
                     text = status[i, j] or "no run"
                 bright = status[i, j] == "completed" and mesh.norm(grid[i, j]) > 0.6
                 ax.text(j, i, text, ha="center", va="center", fontsize=7,
                         color="white" if status[i, j] == "completed" and not bright else "black")
+    from matplotlib.patches import Rectangle
+    for i, j in failing:
+        ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor=FAIL_COLOR, lw=2))
     ax.set_xticks(range(len(xs)), _ticks(xs), rotation=45 if len(xs) > 6 else 0)
     ax.set_yticks(range(len(ys)), _ticks(ys))
     ax.set_xlabel(_label(x, table))
     ax.set_ylabel(_label(y, table))
-    _set_title(ax, table, metric, conditions, rows)
+    _set_title(ax, table, metric, conditions, rows, "grey cells" if not drawn else "runs")
+    if drawn:
+        ax.set_title(ax.get_title() + f"\nmedian over {', '.join(drawn)}", fontsize=9)
+    if failing:
+        ax.text(1.0, -0.12, "red outline: verdict fail", transform=ax.transAxes, ha="right",
+                va="top", fontsize=7, color=FAIL_COLOR)
     return figure
 
 

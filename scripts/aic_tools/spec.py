@@ -14,6 +14,10 @@ A sweep file (see docs/sweeps.md):
         range: {start: 1000.0, stop: 3000.0, num: 3}     # or step: 1000.0; scale: log
       controller.adaptation.kinematic_gain:
         random: {distribution: log-uniform, low: 0.1, high: 10.0, samples: 4, seed: 1}
+    verdict:                                    # criteria of every run (optional): the
+      max_saturation_fraction: 0.05             # scenario's verdict keys, set on every run
+    replicates: 10                              # seeds per point (optional), or
+                                                # {count: 10, key: sensors.seed, start: 1}
 
 Every key is checked; an unknown or misspelt one is an error naming it and its line.
 """
@@ -29,7 +33,9 @@ class SpecError(Exception):
     """A sweep definition that cannot be used; the message says what and where."""
 
 
-TOP_KEYS = ("base", "set", "combine", "parameters")
+TOP_KEYS = ("base", "set", "combine", "parameters", "verdict", "replicates")
+REPLICATE_KEYS = ("count", "key", "start")
+DEFAULT_REPLICATE_KEY = "sensors.seed"
 PARAMETER_KEYS = ("values", "range", "random", "broadcast")
 RANGE_KEYS = ("start", "stop", "num", "step", "scale")
 RANDOM_KEYS = ("distribution", "low", "high", "samples", "seed")
@@ -39,10 +45,12 @@ DISTRIBUTIONS = ("uniform", "log-uniform")
 class Parameter:
     """One swept key: its values as given (before broadcasting) and how to broadcast them."""
 
-    def __init__(self, key, values, broadcast=None):
+    def __init__(self, key, values, broadcast=None, random=False, replicate=False):
         self.key = key
         self.values = values  # list of scalars or lists
         self.broadcast = broadcast  # None, an int, or True (length of the base value)
+        self.random = random  # drawn at random: each value is a draw, not a point
+        self.replicate = replicate  # the replicates' seed: each value is a replicate
 
     def scenario_value(self, value, base_length=None):
         """The value given to aic-sim for one swept value."""
@@ -55,34 +63,51 @@ class Parameter:
 class Sweep:
     """A parsed sweep definition."""
 
-    def __init__(self, base, fixed, combine, parameters, source):
+    def __init__(self, base, fixed, combine, parameters, source, replicate=None):
         self.base = base  # absolute path of the base scenario
         self.fixed = fixed  # list of (dotted key, value)
         self.combine = combine  # "product" or "zip"
         self.parameters = parameters  # list of Parameter, in the order given
         self.source = source  # where the definition came from, for messages
+        # The replicates' Parameter (its key, e.g. sensors.seed, and one value per replicate),
+        # or None: it is the last of `parameters`, combined as a product with all the others.
+        self.replicate = replicate
+        if replicate is not None:
+            self.parameters = self.parameters + [replicate]
 
     def points(self):
-        """The swept values of every run, in run order: a list of {key: value as given}."""
-        keys = [p.key for p in self.parameters]
-        if not self.parameters:
-            return [{}]
-        if self.combine == "zip":
-            rows = zip(*(p.values for p in self.parameters))
+        """The swept values of every run, in run order: a list of {key: value as given}.
+        With replicates, the replicates of a point are consecutive runs."""
+        swept = [p for p in self.parameters if not p.replicate]
+        keys = [p.key for p in swept]
+        if not swept:
+            rows = [()]
+        elif self.combine == "zip":
+            rows = zip(*(p.values for p in swept))
         else:
-            rows = itertools.product(*(p.values for p in self.parameters))
-        return [dict(zip(keys, row)) for row in rows]
+            rows = itertools.product(*(p.values for p in swept))
+        points = [dict(zip(keys, row)) for row in rows]
+        if self.replicate is None:
+            return points
+        return [dict(point, **{self.replicate.key: seed}) for point in points
+                for seed in self.replicate.values]
 
     def to_yaml_dict(self):
         """The definition with every value listed explicitly, for the record in the sweep folder."""
         parameters = {}
         for p in self.parameters:
+            if p.replicate:
+                continue
             entry = {"values": p.values}
             if p.broadcast is not None:
                 entry["broadcast"] = p.broadcast
             parameters[p.key] = entry
-        return {"base": self.base, "set": dict(self.fixed), "combine": self.combine,
-                "parameters": parameters}
+        out = {"base": self.base, "set": dict(self.fixed), "combine": self.combine,
+               "parameters": parameters}
+        if self.replicate is not None:
+            out["replicates"] = {"count": len(self.replicate.values), "key": self.replicate.key,
+                                 "start": self.replicate.values[0]}
+        return out
 
 
 def _where(source, mapping, key):
@@ -262,15 +287,41 @@ def parse_parameter(key, spec, source, mapping=None):
         elif any(isinstance(v, list) for v in values):
             raise SpecError(f"{_where(source, spec, 'broadcast')}: {path}.broadcast: applies "
                             f"to scalar values only, but the values include a list")
-    return Parameter(key, values, broadcast)
+    return Parameter(key, values, broadcast, random=kind == "random")
 
 
-def parse(tree, source, base_dir, cli_base=None, cli_set=(), cli_params=(), cli_combine=None):
+def parse_replicates(spec, source, mapping=None):
+    """Reads `replicates`: a count, or {count, key, start}; the Parameter of the seeds."""
+    if isinstance(spec, int) and not isinstance(spec, bool):
+        spec = {"count": spec}
+    if not isinstance(spec, dict):
+        raise SpecError(f"{_where(source, mapping, 'replicates')}: replicates: expected a "
+                        f"count or a mapping with count, key, start, got {spec!r}")
+    _check_keys(spec, REPLICATE_KEYS, source, "replicates")
+    count = _number(spec, "count", source, "replicates", integer=True)
+    if count < 1:
+        raise SpecError(f"{_where(source, spec, 'count')}: replicates.count: must be at least "
+                        f"1, got {count}")
+    start = _number(spec, "start", source, "replicates", integer=True, required=False)
+    start = 1 if start is None else start
+    if start < 0:
+        raise SpecError(f"{_where(source, spec, 'start')}: replicates.start: must be >= 0, got "
+                        f"{start}")
+    key = spec.get("key", DEFAULT_REPLICATE_KEY)
+    if not isinstance(key, str) or not key or any(not part for part in key.split(".")):
+        raise SpecError(f"{_where(source, spec, 'key')}: replicates.key: not a dotted scenario "
+                        f"key: {key!r}")
+    return Parameter(key, list(range(start, start + count)), replicate=True)
+
+
+def parse(tree, source, base_dir, cli_base=None, cli_set=(), cli_params=(), cli_combine=None,
+          cli_verdict=(), cli_replicates=None):
     """Builds a Sweep from a parsed sweep file (or None) and command-line additions.
 
     `cli_set` and `cli_params` are lists of (key, value) and (key, spec) pairs whose values are
     already parsed YAML; they add to the file's `set` and `parameters` or replace entries with
-    the same key.
+    the same key. `cli_verdict` are (criterion, bound) pairs added to the file's `verdict`;
+    `cli_replicates` replaces the file's `replicates` (a count).
     """
     if tree is None:
         tree = yamlio.LineDict()
@@ -304,6 +355,17 @@ def parse(tree, source, base_dir, cli_base=None, cli_set=(), cli_params=(), cli_
             raise SpecError(f"{_where(source, file_set, key)}: set: {key!r} is not a dotted "
                             f"scenario key")
         fixed[key] = value
+    file_verdict = tree.get("verdict", {})
+    if file_verdict is None:
+        file_verdict = {}
+    if not isinstance(file_verdict, dict):
+        raise SpecError(f"{_where(source, tree, 'verdict')}: verdict: expected a mapping of "
+                        f"criteria (the scenario's verdict keys) to bounds")
+    for key, value in list(file_verdict.items()) + list(cli_verdict):
+        if not isinstance(key, str) or not key or "." in key:
+            raise SpecError(f"{_where(source, file_verdict, key)}: verdict: {key!r} is not a "
+                            f"criterion (a key of the scenario's verdict section)")
+        fixed[f"verdict.{key}"] = value
 
     combine = cli_combine or tree.get("combine", "product")
     if combine not in ("product", "zip"):
@@ -321,7 +383,7 @@ def parse(tree, source, base_dir, cli_base=None, cli_set=(), cli_params=(), cli_
         parameters[key] = parse_parameter(key, spec, source, file_params)
     for key, spec in cli_params:
         parameters[key] = parse_parameter(key, spec, f"--param {key}")
-    if not parameters:
+    if not parameters and cli_replicates is None and tree.get("replicates") is None:
         raise SpecError(f"{source}: no parameters to sweep (add 'parameters' or pass --param)")
     for key in parameters:
         if key in fixed:
@@ -331,6 +393,17 @@ def parse(tree, source, base_dir, cli_base=None, cli_set=(), cli_params=(), cli_
             if other != key and other.startswith(key + "."):
                 raise SpecError(f"{source}: parameters '{key}' and '{other}' overlap")
 
+    replicate = None
+    if cli_replicates is not None:
+        replicate = parse_replicates(cli_replicates, "--replicates")
+    elif tree.get("replicates") is not None:
+        replicate = parse_replicates(tree["replicates"], source, tree)
+    if replicate is not None:
+        if replicate.key in fixed or replicate.key in parameters:
+            raise SpecError(f"{source}: replicates.key '{replicate.key}' is also "
+                            f"{'fixed (set)' if replicate.key in fixed else 'swept (parameters)'}"
+                            f": the replicates give it its values")
+
     parameter_list = list(parameters.values())
     if combine == "zip":
         lengths = {p.key: len(p.values) for p in parameter_list}
@@ -338,7 +411,7 @@ def parse(tree, source, base_dir, cli_base=None, cli_set=(), cli_params=(), cli_
             listed = ", ".join(f"{k}: {n}" for k, n in lengths.items())
             raise SpecError(f"{_where(source, tree, 'combine')}: combine: zip needs the same "
                             f"number of values for every parameter, got {listed}")
-    return Sweep(base, list(fixed.items()), combine, parameter_list, source)
+    return Sweep(base, list(fixed.items()), combine, parameter_list, source, replicate)
 
 
 def load(path, **cli):

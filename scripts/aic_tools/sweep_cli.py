@@ -5,6 +5,7 @@ import os
 import sys
 import time
 
+from . import bisect as bisectmod
 from . import engine, files, folder, plan as planmod, programs, table, yamlio
 from . import slurm as slurmmod
 from . import spec as specmod
@@ -44,6 +45,13 @@ def _add_definition(parser):
                        "broadcast (repeatable)")
     group.add_argument("--combine", choices=("product", "zip"),
                        help="how parameters combine (default: the file's, else product)")
+    group.add_argument("--verdict", action="append", default=[], metavar="CRITERION=BOUND",
+                       help="a verdict criterion of every run, e.g. max_saturation_fraction=0.05 "
+                       "(the scenario's verdict keys; repeatable; adds to the file's verdict)")
+    group.add_argument("--replicates", type=_positive, metavar="N",
+                       help="N runs per point, sensors.seed = 1..N (replaces the file's "
+                       "replicates); OUT/points.csv gives each point's median, quartiles, "
+                       "min, max and fraction passing")
     parser.add_argument("-o", "--output", required=True, metavar="OUT",
                         help="sweep folder (created; reused to resume)")
     parser.add_argument("--aic-sim", metavar="PATH",
@@ -118,6 +126,33 @@ def build_parser():
                         help="wait for the jobs to end (Ctrl-C cancels them), then write "
                         "results.csv here")
 
+    bisect = commands.add_parser(
+        "bisect", help="find the largest (or smallest) value of a key where the verdict holds",
+        description="Bisection on one scenario key: each value tried runs the sweep "
+        "definition (with its replicates) into OUT/steps/KEY=VALUE/; the verdict holds at a "
+        "value when at least --pass-fraction of its runs pass. Prints the boundary with its "
+        "bracket (last passing, first failing value) and writes OUT/boundary.json. Integer "
+        "--low and --high (a delay in samples) bisect over integers, --grid over multiples "
+        "of a step (a sample period over multiples of the time step).")
+    _add_definition(bisect)
+    bisect.add_argument("--key", required=True, help="the scenario key to bisect on")
+    bisect.add_argument("--low", required=True, help="the range's low end (YAML number)")
+    bisect.add_argument("--high", required=True, help="the range's high end (YAML number)")
+    bisect.add_argument("--find", choices=("largest", "smallest"), default="largest",
+                        help="largest: the verdict holds at --low and fails at --high (a "
+                        "sample period, a delay, a payload); smallest: the reverse (a gain); "
+                        "default %(default)s")
+    bisect.add_argument("--tolerance", type=float,
+                        help="stop when the bracket is this narrow (real-valued keys)")
+    bisect.add_argument("--grid", type=float,
+                        help="try multiples of this step only (e.g. simulation.time_step for "
+                        "controller.sample_period)")
+    bisect.add_argument("--pass-fraction", type=float, default=1.0,
+                        help="fraction of a value's runs that must pass for the verdict to hold "
+                        "there (default %(default)s)")
+    bisect.add_argument("-j", "--jobs", type=_positive, default=_default_jobs(),
+                        help="runs at a time (default: all cores, %(default)s here)")
+
     collect = commands.add_parser(
         "collect", help="write OUT/results.csv from the run folders, reading every trace")
     collect.add_argument("output", metavar="OUT", help="sweep folder")
@@ -139,6 +174,8 @@ def load_sweep(args):
         "cli_set": [_key_value(text, "--set") for text in args.set],
         "cli_params": [_key_value(text, "--param") for text in args.param],
         "cli_combine": args.combine,
+        "cli_verdict": [_key_value(text, "--verdict") for text in args.verdict],
+        "cli_replicates": args.replicates,
     }
     if args.sweep:
         if not os.path.isfile(args.sweep):
@@ -258,6 +295,39 @@ def command_slurm(args, stop):
     return _exit_code(counts)
 
 
+def command_bisect(args, stop):
+    if args.dry_run:
+        raise specmod.SpecError("--dry-run: bisect chooses its values as it goes; check the "
+                                "definition with aic-sweep run --dry-run --param KEY=[LOW, HIGH]")
+    if args.param and any(key == args.key for key, _ in
+                          (_key_value(t, "--param") for t in args.param)):
+        raise specmod.SpecError(f"--param {args.key}: the key bisected on is not also swept")
+    if not 0 < args.pass_fraction <= 1:
+        raise specmod.SpecError(f"--pass-fraction {args.pass_fraction}: must be in (0, 1]")
+    low = yamlio.loads(args.low, "--low")
+    high = yamlio.loads(args.high, "--high")
+    for name, value in (("--low", low), ("--high", high)):
+        if not isinstance(value, (int, float)) or isinstance(value, bool):
+            raise specmod.SpecError(f"{name} {value!r}: expected a number")
+    search = bisectmod.Search(low, high, args.tolerance, args.grid)
+    args.param = list(args.param) + [f"{args.key}=[{low!r}]"]
+    load_sweep(args)  # the definition as a whole is checked before anything runs
+    aic_sim = programs.find_aic_sim(args.aic_sim)
+    original = list(args.param)
+
+    def sweep_for(value):
+        args.param = original[:-1] + [f"{args.key}=[{value!r}]"]
+        return load_sweep(args)
+
+    os.makedirs(args.output, exist_ok=True)
+    result = bisectmod.run(sweep_for, args.key, search, args.find, args.pass_fraction, aic_sim,
+                           args.output, args.jobs, stop, args.quiet)
+    bisectmod.write(args.output, result)
+    print(bisectmod.describe(result))
+    print(f"written to {os.path.join(args.output, 'boundary.json')}")
+    return EXIT_OK if result["found"] else EXIT_NOT_ALL_COMPLETED
+
+
 def command_collect(args, stop):
     plan = folder.load_plan(args.output)
     counts = table.write_table(args.output, plan, from_traces=True)
@@ -293,7 +363,7 @@ def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
     handlers = {"run": command_run, "slurm": command_slurm, "collect": command_collect,
-                "task": command_task}
+                "task": command_task, "bisect": command_bisect}
     with engine.StopRequest() as stop:
         try:
             return handlers[args.command](args, stop)

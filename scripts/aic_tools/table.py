@@ -1,5 +1,7 @@
 """The results table of a sweep, OUT/results.csv: one row per run, its swept values, its
-outcome and the /summary metrics that aic-batch wrote to the trace and to result.json."""
+outcome, its verdict and the /summary metrics that aic-batch wrote to the trace and to
+result.json; and, for a sweep with replicates or random draws, OUT/points.csv: one row per
+point, the statistics of its runs."""
 
 import csv
 import io
@@ -109,7 +111,7 @@ def build_table(out_dir, plan, from_traces=False):
     wrote to the trace's /summary; a run without a trace has none). With `from_traces` they are
     read from each trace instead (`aic-sweep collect`), and a trace that cannot be read is said
     in the run's row."""
-    fixed_columns = ["run", "run_dir"] + plan["columns"] + ["status", "exit_code",
+    fixed_columns = ["run", "run_dir"] + plan["columns"] + ["status", "verdict", "exit_code",
                                                             "status_message"]
     metric_columns = []
     records = []
@@ -120,9 +122,11 @@ def build_table(out_dir, plan, from_traces=False):
         result = folder.read_result(out_dir, run)
         metrics = []
         if result is None:
-            record.update(status="not_run", exit_code=None, status_message="")
+            record.update(status="not_run", verdict="", exit_code=None, status_message="")
         else:
-            record.update(status=result["status"], exit_code=result["exit_code"],
+            # "pass", "fail" or "no criteria"; empty for a run that wrote no trace.
+            record.update(status=result["status"], verdict=result.get("verdict", ""),
+                          exit_code=result["exit_code"],
                           status_message=result.get("status_message", ""))
             trace = os.path.join(folder.run_folder(out_dir, run), "trace.h5")
             summary = result.get("summary")
@@ -149,17 +153,96 @@ def build_table(out_dir, plan, from_traces=False):
     return header, rows, counts
 
 
-def write_table(out_dir, plan, from_traces=False):
-    """Writes OUT/results.csv atomically; returns the status counts."""
-    header, rows, counts = build_table(out_dir, plan, from_traces)
+def _csv_text(header, rows):
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(header)
     for row in rows:
         writer.writerow([format_cell(cell, column) for cell, column in zip(row, header)])
-    files.atomic_write(os.path.join(out_dir, "results.csv"), buffer.getvalue())
+    return buffer.getvalue()
+
+
+def write_table(out_dir, plan, from_traces=False):
+    """Writes OUT/results.csv atomically, and OUT/points.csv when the sweep has replicates or
+    random draws; returns the status counts, with the verdicts counted under "pass" and
+    "fail" (describe_counts)."""
+    header, rows, counts = build_table(out_dir, plan, from_traces)
+    files.atomic_write(os.path.join(out_dir, "results.csv"), _csv_text(header, rows))
+    if plan.get("replicate") or plan.get("random"):
+        point_header, point_rows = point_statistics(plan, header, rows)
+        files.atomic_write(os.path.join(out_dir, "points.csv"),
+                           _csv_text(point_header, point_rows))
+    verdicts = [row[header.index("verdict")] for row in rows]
+    counts = Counts(counts)
+    counts.verdicts = {"pass": verdicts.count("pass"), "fail": verdicts.count("fail")}
     return counts
 
 
+class Counts(dict):
+    """{status: runs}, and in `verdicts` {"pass": runs, "fail": runs}."""
+
+    verdicts = None
+
+
 def describe_counts(counts):
-    return ", ".join(f"{n} {status}" for status, n in counts.items() if n)
+    text = ", ".join(f"{n} {status}" for status, n in counts.items() if n)
+    verdicts = getattr(counts, "verdicts", None)
+    if verdicts and (verdicts["pass"] or verdicts["fail"]):
+        text += f"; verdict: {verdicts['pass']} pass, {verdicts['fail']} fail"
+    return text
+
+
+# The statistics of points.csv, for every metric column: NAME_median, NAME_q1, ...
+STATISTICS = ("median", "q1", "q3", "min", "max")
+
+
+def point_key_columns(plan):
+    """The swept columns that name a point: every one but the replicates' key and the keys
+    drawn at random (a point's runs differ only in those)."""
+    drawn = set(plan.get("random") or []) | ({plan["replicate"]} if plan.get("replicate")
+                                             else set())
+    return [c for c in plan["columns"] if c.split("[")[0] not in drawn]
+
+
+def _quantiles(values):
+    """(median, q1, q3, min, max) of a non-empty list, quartiles linearly interpolated."""
+    ordered = sorted(values)
+
+    def at(fraction):
+        position = fraction * (len(ordered) - 1)
+        low = math.floor(position)
+        high = min(low + 1, len(ordered) - 1)
+        return ordered[low] + (ordered[high] - ordered[low]) * (position - low)
+
+    return at(0.5), at(0.25), at(0.75), ordered[0], ordered[-1]
+
+
+def point_statistics(plan, header, rows):
+    """(header, rows) of points.csv: per point (the values of point_key_columns, in the order
+    the points first appear) the number of runs, how many completed, how many were judged and
+    passed, the fraction passing (of the runs with a verdict; empty without criteria), and the
+    median, quartiles, minimum and maximum of every numeric metric over the runs where it has
+    a value (a run that did not complete is counted in runs but its metrics are left out)."""
+    keys = point_key_columns(plan)
+    metric_start = header.index("status_message") + 1
+    metrics = header[metric_start:]
+    groups = {}
+    for row in rows:
+        cells = dict(zip(header, row))
+        groups.setdefault(tuple(format_cell(cells[k], k) for k in keys), []).append(cells)
+    out_header = ["point"] + keys + ["runs", "completed", "judged", "passed", "pass_fraction"]
+    out_header += [f"{m}_{s}" for m in metrics for s in STATISTICS]
+    out_rows = []
+    for index, (point, members) in enumerate(groups.items()):
+        completed = [m for m in members if m["status"] == "completed"]
+        judged = [m for m in members if m["verdict"] in ("pass", "fail")]
+        passed = sum(1 for m in judged if m["verdict"] == "pass")
+        row = [index] + list(point) + [len(members), len(completed), len(judged), passed,
+                                       passed / len(judged) if judged else None]
+        for metric in metrics:
+            values = [m[metric] for m in completed
+                      if isinstance(m.get(metric), (int, float)) and not isinstance(
+                          m.get(metric), bool) and math.isfinite(m[metric])]
+            row += list(_quantiles(values)) if values else [None] * len(STATISTICS)
+        out_rows.append(row)
+    return out_header, out_rows

@@ -81,6 +81,8 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_robust_table TIMEOUT 300)
   aic_script_test(scripts.discretization_table_rows_match_their_traces
     COMMAND ${AIC_PYTHON} -m unittest -v test_discretization_table TIMEOUT 300)
+  aic_script_test(scripts.sweep_verdicts_replicate_statistics_and_bisection
+    COMMAND ${AIC_PYTHON} -m unittest -v test_verdict_sweep TIMEOUT 120)
   # Runs the sweeps of configs/sweeps/ as dry runs: they parse and every key exists.
   aic_script_test(scripts.shipped_sweep_files_are_valid
     COMMAND ${AIC_PYTHON} -m unittest -v test_shipped_sweeps TIMEOUT 60)

@@ -309,12 +309,21 @@ parameters:
         ax = figure.axes[0]
         self.assertEqual(ax.get_xlabel(), "$K_{D}$ (N\u00b7s/m): controller.derivative_gain")
         self.assertEqual(ax.get_ylabel(), "$K_{P}$ (N/m): controller.proportional_gain")
-        self.assertEqual(ax.get_title(), "rms_tracking_error (m)")
+        # Test 1's verdict (its config's criteria) fails every 0.2 s run: x̃ has not settled.
+        self.assertEqual(ax.get_title(), "rms_tracking_error (m)\nverdict: 0 pass, 6 fail")
+        self.assertEqual(len(ax.patches), 6)  # each failing cell outlined
         self.assertEqual([t.get_text() for t in ax.get_xticklabels()], ["1500", "2000", "2500"])
         line = self.figure(self.table, "rms_tracking_error", "controller.derivative_gain")
         self.assertEqual(line.axes[0].get_xlabel(),
                          "$K_{D}$ (N\u00b7s/m): controller.derivative_gain")
-        self.assertEqual(line.axes[0].get_title(), "rms_tracking_error (m)")
+        self.assertEqual(line.axes[0].get_title(),
+                         "rms_tracking_error (m)\nverdict: 0 pass, 6 fail")
+        # Every failing run ringed in red, none left out.
+        rings = [ln for ln in line.axes[0].lines if ln.get_label() == "verdict: fail"]
+        self.assertEqual(sum(len(ln.get_xdata()) for ln in line.axes[0].lines
+                             if ln.get_marker() == "o" and ln.get_markerfacecolor() == "none"),
+                         6)
+        self.assertEqual(len(rings), 1)
 
     def test_tick_values_are_rounded_but_kept_apart(self):
         from aic_tools import plot_sweep
@@ -334,8 +343,8 @@ parameters:
     def test_singular_runs_are_counted_apart_from_diverged_and_failed_ones(self):
         from aic_tools import plot_sweep
         rows = [{"status": s} for s in ("completed", "singular", "diverged", "failed", "singular")]
-        self.assertEqual(plot_sweep._not_drawn(rows),
-                         "1 diverged, 2 singular, 1 failed (not drawn)")
+        self.assertEqual(plot_sweep._not_completed(rows, "marked"),
+                         "1 diverged, 2 singular, 1 failed (marked)")
 
     def test_diverged_runs_are_counted_apart_from_failed_ones(self):
         header, rows = common.read_table(self.table)
@@ -349,10 +358,15 @@ parameters:
             writer.writerows(rows)
         line = self.figure(edited, "rms_tracking_error", "controller.derivative_gain")
         self.assertEqual(line.axes[0].get_title(),
-                         "rms_tracking_error (m)\n1 diverged, 1 failed (not drawn)")
+                         "rms_tracking_error (m)\n1 diverged, 1 failed (red triangles at the "
+                         "top); verdict: 0 pass, 6 fail")
+        # Drawn, not left out: one triangle per run that did not complete, at the axes' top.
+        triangles = [ln for ln in line.axes[0].lines if ln.get_marker() == "v"]
+        self.assertEqual(len(triangles), 1)
+        self.assertEqual(list(triangles[0].get_ydata()), [1.0, 1.0])
         heat = self.figure(edited, "rms_tracking_error", "controller.derivative_gain",
                            "controller.proportional_gain")
-        self.assertIn("1 diverged, 1 failed (not drawn)", heat.axes[0].get_title())
+        self.assertIn("1 diverged, 1 failed (grey cells)", heat.axes[0].get_title())
         self.assertIn("diverged", [t.get_text() for t in heat.axes[0].texts])
 
     def test_errors_name_the_column(self):

@@ -24,7 +24,7 @@ class SweepDefinition(unittest.TestCase):
     def test_unknown_top_level_key_is_named_with_its_line(self):
         message = self.error(BASE + "parameters:\n  a.b: [1]\nparamters:\n  c.d: [2]\n")
         self.assertEqual(message, "s.yaml:4: sweep: unknown key 'paramters' (expected one of: "
-                         "base, set, combine, parameters)")
+                         "base, set, combine, parameters, verdict, replicates)")
 
     def test_unknown_key_in_a_range_is_named_with_its_path(self):
         message = self.error(BASE + "parameters:\n  controller.derivative_gain:\n"

@@ -294,7 +294,8 @@ class RejectedPoint(unittest.TestCase):
             with open(os.path.join(out, row["run_dir"], "result.json"), encoding="utf-8") as f:
                 return json.load(f)
         completed, rejected = result(rows[0]), result(rows[1])
-        self.assertEqual(set(rejected), set(completed) - {"summary"})
+        # No trace, so neither a summary nor a verdict (the completed run has Test 1's).
+        self.assertEqual(set(rejected), set(completed) - {"summary", "verdict", "criteria"})
         self.assertEqual(rejected["source_revision"], completed["source_revision"])
         self.assertTrue(rejected["source_revision"])
         log = common.read_text(os.path.join(out, rows[1]["run_dir"], "log.txt"))
@@ -382,7 +383,7 @@ parameters:
             "aic-sweep: 3 of 3 runs already have a result for the same scenario; not running "
             "them again",
             "aic-sweep: 3/3 done, 1 diverged, 0 failed, 0 running, 0 left",
-            f"aic-sweep: {out}/results.csv: 2 completed, 1 diverged"])
+            f"aic-sweep: {out}/results.csv: 2 completed, 1 diverged; verdict: 1 pass, 2 fail"])
 
 
 class Interrupt(unittest.TestCase):
