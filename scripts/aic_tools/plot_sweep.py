@@ -215,6 +215,29 @@ def metric_label(table, metric):
 FAIL_COLOR = "tab:red"
 
 
+def verdict_bound(table, metric):
+    """(relation, bound) of the verdict criterion on `metric` when every run that has a
+    result.json beside the table judges it with the same bound, else None."""
+    import json
+    import os
+    found = set()
+    folder = os.path.dirname(os.path.abspath(table.path))
+    for row in table.rows:
+        try:
+            with open(os.path.join(folder, row["run_dir"], "result.json"),
+                      encoding="utf-8") as stream:
+                criteria = json.load(stream).get("criteria") or {}
+        except (OSError, ValueError, AttributeError):
+            continue
+        mine = [(c.get("relation"), c.get("bound")) for c in criteria.values()
+                if isinstance(c, dict) and c.get("metric") == metric]
+        found.add(mine[0] if mine else None)
+    if len(found) != 1 or None in found:
+        return None
+    relation, bound = found.pop()
+    return (relation, bound) if isinstance(bound, (int, float)) else None
+
+
 def _mark_not_completed(ax, rows, x, labelled):
     """A run that did not complete, as a red triangle at the top of the axes at its x."""
     from matplotlib.transforms import blended_transform_factory
@@ -313,6 +336,10 @@ def plot_line(table, metric, x, conditions=(), log_x=False, log_metric=False):
         else:
             _line_of_runs(ax, members, x, metric, label, labels)
     _mark_not_completed(ax, rows, x, False)
+    bound = verdict_bound(table, metric)
+    if bound is not None:
+        ax.axhline(bound[1], color=FAIL_COLOR, ls="--", lw=1.0,
+                   label=f"verdict: {metric} {'≤' if bound[0] == '<=' else '≥'} {bound[1]:g}")
     if log_x:
         ax.set_xscale("log")
     if log_metric:

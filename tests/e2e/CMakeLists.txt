@@ -7,7 +7,7 @@ add_library(aic_fail_writes MODULE fail_writes.cpp)
 target_link_libraries(aic_fail_writes PRIVATE aic_warnings ${CMAKE_DL_LIBS})
 add_executable(e2e_tests aic_sim_cli_test.cpp output_faults_test.cpp paper_claims_test.cpp
   step_size_test.cpp batch_test.cpp digital_test.cpp robust_adaptation_test.cpp
-  build_errors_test.cpp spatial_test.cpp)
+  build_errors_test.cpp spatial_test.cpp verdict_test.cpp)
 target_link_libraries(e2e_tests PRIVATE aic::io aic::runner GTest::gtest_main aic_warnings aic_sanitizers)
 target_compile_definitions(e2e_tests PRIVATE
   AIC_SIM="$<TARGET_FILE:aic-sim>"

@@ -45,8 +45,9 @@ class PayloadMonteCarlo(unittest.TestCase):
                              "aic-sweep: 0/100 done, 0 diverged, 0 failed, 0 running, 100 left")
             self.assertIn("aic-sweep: 100/100 done, 0 diverged, 0 failed, 0 running, 0 left",
                           lines[start:])
-            self.assertIn(f"aic-sweep: out/payload/{name}/results.csv: 100 completed",
-                          lines[start:])
+            # The short runs of this test fail the paper tests' verdicts (x̃, ξ̃ not settled).
+            self.assertIn(f"aic-sweep: out/payload/{name}/results.csv: 100 completed; "
+                          f"verdict: 0 pass, 100 fail", lines[start:])
 
     def test_a_named_figure_is_written_there_its_folder_made(self):
         named = os.path.join(self.folder, "figures", "new", "payload.png")

@@ -142,6 +142,11 @@ class ReplicatedSweep(unittest.TestCase):
         self.assertEqual(len(medians[0].get_xdata()), 2)
         self.assertEqual(len(ax.collections), 1)  # the quartile band
         self.assertIn("verdict:", ax.get_title())
+        # The bound every run is judged by, drawn across.
+        bounds = [line for line in ax.lines if line.get_label().startswith("verdict: ")]
+        self.assertEqual([line.get_label() for line in bounds],
+                         ["verdict: rms_tracking_error_last_quarter ≤ 0.005"])
+        self.assertEqual(list(bounds[0].get_ydata()), [0.005, 0.005])
 
 
 class Bisection(unittest.TestCase):
