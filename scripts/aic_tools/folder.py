@@ -12,6 +12,8 @@ Layout of a sweep folder OUT:
                                   scenario, source revision and the values of the trace's
                                   /summary
     OUT/results.csv               one row per run (written atomically)
+    OUT/points.csv                with replicates or random draws: one row per point, the
+                                  statistics of its runs (table.py)
 
 plan.py writes plan.json, sweep.yaml and scenario.yaml; aic-batch (engine.py) writes the rest of
 a run's folder; table.py writes results.csv.
