@@ -90,6 +90,37 @@ class PointStatistics(unittest.TestCase):
         self.assertEqual((second["judged"], second["rms_median"]), (0, 5.0))
 
 
+class ReplicatedHeatMap(unittest.TestCase):
+    """A heat map of a sweep with replicates: each cell the median of its seeds, its fraction
+    passing written in it and outlined in red when not every seed passes."""
+
+    def test_cells_hold_the_median_and_the_fraction_passing(self):
+        import csv
+        folder = common.scratch("replicated-heat-map")
+        with open(os.path.join(folder, "plan.json"), "w", encoding="utf-8") as stream:
+            json.dump({"replicate": "sensors.seed", "random": []}, stream)
+        path = os.path.join(folder, "results.csv")
+        with open(path, "w", encoding="utf-8", newline="") as stream:
+            writer = csv.writer(stream)
+            writer.writerow(["run", "run_dir", "a", "b", "sensors.seed", "status", "verdict",
+                             "exit_code", "status_message", "rms"])
+            run = 0
+            for a in (1, 2):
+                for b in (10, 20):
+                    for seed, value in ((1, 1.0), (2, 2.0), (3, 9.0)):
+                        verdict = "fail" if (a, b, seed) == (2, 20, 3) else "pass"
+                        writer.writerow([run, f"runs/{run}", a, b, seed, "completed", verdict, 0,
+                                         "", value * a])
+                        run += 1
+        from aic_tools import plot_sweep
+        ax = plot_sweep.make_figure(path, "rms", "a", "b").axes[0]
+        texts = sorted(t.get_text() for t in ax.texts if "pass" in t.get_text())
+        self.assertEqual(texts, ["2\n100 % pass", "2\n100 % pass", "4\n100 % pass",
+                                 "4\n67 % pass"])
+        self.assertEqual(len(ax.patches), 1)  # the one cell where a seed fails
+        self.assertIn("median over sensors.seed", ax.get_title())
+
+
 class ReplicatedSweep(unittest.TestCase):
     """Digital Test 1 with noisy sensors, two sample periods times four seeds: results.csv has a
     verdict per run, points.csv the statistics, and the figure a band instead of four lines."""
