@@ -17,6 +17,10 @@ from . import engine, files, plan as planmod, table
 from .errors import SweepError
 
 
+class Interrupted(Exception):
+    """Ctrl-C while a value's runs were under way; the runs done are kept for a rerun."""
+
+
 def _tidy(value):
     return float(f"{float(value):.15g}")
 
@@ -77,7 +81,7 @@ def evaluate(sweep_for, key, value, aic_sim, out_dir, jobs, stop, quiet, require
     # One line per value tried (run()), not the progress of each value's runs.
     outcome = engine.execute(folder_path, plan, range(len(plan["runs"])), jobs, stop, True)
     if outcome.interrupted:
-        raise KeyboardInterrupt
+        raise Interrupted()
     if outcome.disk_full:
         raise SweepError(f"stopped: {outcome.disk_full}")
     header, rows, _ = table.build_table(folder_path, plan)

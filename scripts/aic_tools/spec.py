@@ -102,12 +102,22 @@ class Sweep:
             if p.broadcast is not None:
                 entry["broadcast"] = p.broadcast
             parameters[p.key] = entry
-        out = {"base": self.base, "set": dict(self.fixed), "combine": self.combine,
-               "parameters": parameters}
+        out = {"base": self.base, "set": _plain_tree(dict(self.fixed)),
+               "combine": self.combine, "parameters": _plain_tree(parameters)}
         if self.replicate is not None:
             out["replicates"] = {"count": len(self.replicate.values), "key": self.replicate.key,
                                  "start": self.replicate.values[0]}
         return out
+
+
+def _plain_tree(value):
+    """Plain dicts and lists all the way down, for yaml.safe_dump: a mapping read from YAML (a
+    value given with --set, e.g. `verdict={}`) is a yamlio.LineDict."""
+    if isinstance(value, dict):
+        return {key: _plain_tree(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain_tree(item) for item in value]
+    return value
 
 
 def _where(source, mapping, key):

@@ -301,7 +301,8 @@ def command_bisect(args, stop):
                                 "definition with aic-sweep run --dry-run --param KEY=[LOW, HIGH]")
     if args.param and any(key == args.key for key, _ in
                           (_key_value(t, "--param") for t in args.param)):
-        raise specmod.SpecError(f"--param {args.key}: the key bisected on is not also swept")
+        raise specmod.SpecError(f"--param {args.key}: the key bisected on must not also be "
+                                f"swept")
     if not 0 < args.pass_fraction <= 1:
         raise specmod.SpecError(f"--pass-fraction {args.pass_fraction}: must be in (0, 1]")
     low = yamlio.loads(args.low, "--low")
@@ -320,8 +321,13 @@ def command_bisect(args, stop):
         return load_sweep(args)
 
     os.makedirs(args.output, exist_ok=True)
-    result = bisectmod.run(sweep_for, args.key, search, args.find, args.pass_fraction, aic_sim,
-                           args.output, args.jobs, stop, args.quiet)
+    try:
+        result = bisectmod.run(sweep_for, args.key, search, args.find, args.pass_fraction,
+                               aic_sim, args.output, args.jobs, stop, args.quiet)
+    except bisectmod.Interrupted:
+        sys.stderr.write("aic-sweep: interrupted; run the same command again to go on (the "
+                         "runs done are kept)\n")
+        return EXIT_INTERRUPTED
     bisectmod.write(args.output, result)
     print(bisectmod.describe(result))
     print(f"written to {os.path.join(args.output, 'boundary.json')}")

@@ -49,6 +49,11 @@ class ReplicateDefinition(unittest.TestCase):
         sweep = self.parse("parameters:\n  simulation.duration: [1.0]\n"
                            "verdict:\n  max_saturation_fraction: 0.05\n")
         self.assertIn(("verdict.max_saturation_fraction", 0.05), sweep.fixed)
+        # A mapping as a fixed value (no criteria for the base's runs) is recorded as YAML.
+        import yaml
+        cleared = self.parse("set:\n  verdict: {}\nreplicates: 2\n")
+        self.assertEqual(yaml.safe_load(yaml.safe_dump(cleared.to_yaml_dict()))["set"],
+                         {"verdict": {}})
         with self.assertRaises(spec.SpecError) as caught:
             self.parse("parameters:\n  simulation.duration: [1.0]\n"
                        "verdict:\n  controller.sample_period: 1\n")
