@@ -79,6 +79,8 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_payload_monte_carlo TIMEOUT 300)
   aic_script_test(scripts.robust_table_rows_match_their_traces
     COMMAND ${AIC_PYTHON} -m unittest -v test_robust_table TIMEOUT 300)
+  aic_script_test(scripts.free_space_drift_rows_match_their_traces_and_the_remedy_holds_x_fe
+    COMMAND ${AIC_PYTHON} -m unittest -v test_free_space_drift TIMEOUT 300)
   aic_script_test(scripts.discretization_table_rows_match_their_traces
     COMMAND ${AIC_PYTHON} -m unittest -v test_discretization_table TIMEOUT 300)
   aic_script_test(scripts.sweep_verdicts_replicate_statistics_and_bisection
