@@ -83,6 +83,8 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_free_space_drift TIMEOUT 300)
   aic_script_test(scripts.boundaries_table_rows_are_the_brackets_of_their_searches
     COMMAND ${AIC_PYTHON} -m unittest -v test_boundaries_table TIMEOUT 600)
+  aic_script_test(scripts.digital_table_rows_match_their_traces_with_a_verdict_each
+    COMMAND ${AIC_PYTHON} -m unittest -v test_digital_table TIMEOUT 300)
   aic_script_test(scripts.discretization_table_rows_match_their_traces
     COMMAND ${AIC_PYTHON} -m unittest -v test_discretization_table TIMEOUT 300)
   aic_script_test(scripts.sweep_verdicts_replicate_statistics_and_bisection

@@ -49,6 +49,45 @@ class PayloadMonteCarlo(unittest.TestCase):
             self.assertIn(f"aic-sweep: out/payload/{name}/results.csv: 100 completed; "
                           f"verdict: 0 pass, 100 fail", lines[start:])
 
+    def test_table_rows_count_verdicts_tracking_saturation_and_contact(self):
+        import statistics
+        self.assertEqual(self.done.returncode, 0, self.done.stderr)
+        tables = self.done.stdout.split("Test 2:")
+        for text, name, surface in ((tables[0], "test1_payload_monte_carlo", False),
+                                    (tables[1], "test2_payload_monte_carlo", True)):
+            lines = [l for l in text.splitlines() if l.startswith("|")]
+            header = [c.strip() for c in lines[0].strip().strip("|").split(" | ")]
+            self.assertEqual(header[5:11], [
+                "pass", "median RMS ξ̃ (mm)", "max RMS ξ̃ (mm)",
+                "median RMS ξ̃, last quarter (mm)", "median RMS x̃, last quarter (mm)",
+                "saturated, median (max)"])
+            self.assertEqual(header[11:], ["in contact, median (min)"] if surface else [])
+            _, runs = common.read_table(os.path.join(self.folder, "out", "payload", name,
+                                                     "results.csv"))
+            rows = [[c.strip() for c in l.strip().strip("|").split(" | ")] for l in lines[2:]]
+            self.assertEqual(len(rows), 10)
+            self.assertEqual(sum(int(r[1]) for r in rows), 100)
+            self.assertEqual(sum(int(r[5]) for r in rows),
+                             sum(r["verdict"] == "pass" for r in runs))
+            for row in rows:
+                low, high = (float(v) for v in row[0].split("-"))
+                inside = [r for r in runs if low <= float(r["arm.physical.payload.mass"]) < high
+                          or (high == 5.0 and float(r["arm.physical.payload.mass"]) == high)]
+                done = [r for r in inside if r["status"] == "completed"]
+                self.assertEqual(int(row[1]), len(inside))
+                if not done:
+                    continue
+                x = statistics.median(1e3 * float(r["rms_tracking_error_last_quarter"])
+                                      for r in done)
+                self.assertEqual(row[9], format(x, ".3g"))
+                saturation = [100 * float(r["saturation_fraction"]) for r in done]
+                self.assertEqual(row[10], f"{statistics.median(saturation):.3g} % "
+                                          f"({max(saturation):.3g} %)")
+                if surface:
+                    contact = [100 * float(r["contact_fraction"]) for r in done]
+                    self.assertEqual(row[11], f"{statistics.median(contact):.3g} % "
+                                              f"({min(contact):.3g} %)")
+
     def test_a_named_figure_is_written_there_its_folder_made(self):
         named = os.path.join(self.folder, "figures", "new", "payload.png")
         again = common.run([PAYLOAD, common.aic_sim(), "out/payload", named, "--duration",
