@@ -35,16 +35,28 @@ class RobustTable(unittest.TestCase):
             with h5py.File(trace, "r") as f:
                 self.assertEqual(row[2], "completed", row)
                 rms = float(numpy.asarray(f["/summary/rms_impedance_error_last_quarter"]))
-                self.assertEqual(row[3], format(1e3 * rms, ".3g"))
+                self.assertEqual(row[4], format(1e3 * rms, ".3g"))
+                x = float(numpy.asarray(f["/summary/rms_tracking_error_last_quarter"]))
+                self.assertEqual(row[5], format(1e3 * x, ".3g"))
+                saturation = float(numpy.asarray(f["/summary/saturation_fraction"]))
+                self.assertEqual(row[6], format(100 * saturation, ".3g"))
+                contact = float(numpy.asarray(f["/summary/contact_fraction"]))
+                self.assertEqual(row[7], format(100 * contact, ".3g"))
+                verdict = f.attrs["verdict"]
+                verdict = verdict.decode() if isinstance(verdict, bytes) else str(verdict)
+                self.assertIn(verdict, ("pass", "fail"))
+                self.assertEqual(row[3], verdict)
+                # Judged by Test 2's criteria.
+                self.assertIn("min_contact_fraction: 0.9", str(f.attrs["scenario"]))
                 t = numpy.asarray(f["/estimate/time"])
                 theta = numpy.asarray(f["/estimate/dynamic"])
                 q2 = numpy.asarray(f["/joint/position"])[:, 1]
                 self.assertAlmostEqual(t[-1], 0.4, places=9)
-            self.assertEqual(row[5], format(numpy.abs(theta).max(), ".4g"))
+            self.assertEqual(row[9], format(numpy.abs(theta).max(), ".4g"))
             second = t >= 0.2
             first_of_half = numpy.nonzero(second)[0][0]
             drift = numpy.abs(theta[-1] - theta[first_of_half]).max()
-            self.assertEqual(row[6], format(drift, ".3g"))
+            self.assertEqual(row[10], format(drift, ".3g"))
             # M(q; θ̂d) of Section 5, positive definite by its eigenvalues.
             definite = []
             for th, angle in zip(theta[second], q2[second]):
@@ -52,8 +64,8 @@ class RobustTable(unittest.TestCase):
                 m = numpy.array([[th[0] + 2 * th[1] * c, th[2] + th[1] * c],
                                  [th[2] + th[1] * c, th[2]]])
                 definite.append(numpy.linalg.eigvalsh(m).min() > 0)
-            self.assertEqual(row[7], format(numpy.mean(definite), ".3f"))
-            self.assertEqual(row[8], "[" + ", ".join(format(v, ".3g") for v in theta[-1]) + "]")
+            self.assertEqual(row[11], format(numpy.mean(definite), ".3f"))
+            self.assertEqual(row[12], "[" + ", ".join(format(v, ".3g") for v in theta[-1]) + "]")
         # Progress on stderr: the runs done before each run, and all of them at the end.
         labels = [f"{rate}, {label}" for rate in ("1 kHz", "4 kHz") for label in (
             "paper's laws (17), (18)", "projection", "σ-modification, σ_d = 0.05",
@@ -62,9 +74,9 @@ class RobustTable(unittest.TestCase):
                          [f"robust-table: {i}/10 runs done; running {label}"
                           for i, label in enumerate(labels)] + ["robust-table: 10/10 runs done"])
         # The options act: the projection row keeps θ̂d in its box, no adaptation holds θ̂d(0).
-        self.assertLessEqual(float(rows[1][5]), 60.0)
-        self.assertEqual(rows[4][6], "0")
-        self.assertEqual(rows[4][8], "[2, 0.15, 0.15, 30, 1]")
+        self.assertLessEqual(float(rows[1][9]), 60.0)
+        self.assertEqual(rows[4][10], "0")
+        self.assertEqual(rows[4][12], "[2, 0.15, 0.15, 30, 1]")
 
 
 if __name__ == "__main__":
