@@ -19,6 +19,7 @@ COLUMNS = (
     ("max_xi_after_2s_mm", "max ‖ξ̃‖ after 2 s (mm)"),
     ("rms_torque_after_2s", "RMS applied τ1, τ2 after 2 s (N m)"),
     ("status", "status"),
+    ("verdict", "verdict"),
 )
 
 
@@ -28,7 +29,8 @@ def trace_metrics(path, contact_from=2.0):
     among those at t ≥ contact_from (NaN if the run ends before); the peaks, the
     largest ‖ξ̃‖ (0.5 s ≤ t ≤ contact_from, and after) and the RMS torque after contact_from are
     over the logged samples; the RMS values and the saturation fraction are the /summary ones
-    (accumulated at every RK4 step)."""
+    (accumulated at every RK4 step); the verdict is the trace's attribute (pass, fail, no
+criteria)."""
     import h5py
     with h5py.File(path, "r") as f:
         status = f.attrs.get("status", "")
@@ -41,6 +43,8 @@ def trace_metrics(path, contact_from=2.0):
         applied = numpy.abs(f["/control/torque"][()])
         command = numpy.abs(f["/control/torque_command"][()])
         scenario = f.attrs.get("scenario", "")
+        verdict = f.attrs.get("verdict", "")
+        verdict = verdict.decode() if isinstance(verdict, bytes) else str(verdict)
         summary = {name: f["/summary"][name][()] for name in
                    ("rms_impedance_error_last_quarter", "rms_tracking_error_last_quarter",
                     "saturation_fraction")}
@@ -66,6 +70,7 @@ def trace_metrics(path, contact_from=2.0):
         "peak_command": [float(v) for v in numpy.max(command, axis=0)],
         "saturation": 100.0 * float(summary["saturation_fraction"]),
         "status": status,
+        "verdict": verdict or "no verdict in the trace",
     }
 
 

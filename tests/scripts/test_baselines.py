@@ -54,7 +54,7 @@ class FrozenEstimates(unittest.TestCase):
                                 "dynamic": baseline["arm"]["dynamic_parameters"]}
                 self.assertEqual(controller["initial_estimates"], expected, name)
                 # Apart from the adaptation and the estimates it is the paper's scenario.
-                for section in ("arm", "environment", "path", "simulation", "output"):
+                for section in ("arm", "environment", "path", "simulation", "output", "verdict"):
                     self.assertEqual(baseline[section], reference[section], f"{name} {section}")
                 for key, value in reference["controller"].items():
                     if key not in ("adaptation", "initial_estimates"):
@@ -76,6 +76,7 @@ class TableMetrics(unittest.TestCase):
         ring = "  center: [0.0, 0.0]\n  radius: 1.0\n" if environment == "ring" else ""
         with h5py.File(path, "w") as f:
             f.attrs["status"] = "completed"
+            f.attrs["verdict"] = "fail"
             f.attrs["format_version"] = 3
             f.attrs["scenario"] = f"environment:\n  type: {environment}\n{ring}"
             f["/time"] = time
@@ -114,6 +115,7 @@ class TableMetrics(unittest.TestCase):
         self.assertEqual(values["peak_command"], [4000.0, 4.0])
         self.assertAlmostEqual(values["peak_torque"][0], 150.0 * numpy.sin(1.5), places=1)
         self.assertEqual(values["status"], "completed")
+        self.assertEqual(values["verdict"], "fail")
         self.assertAlmostEqual(values["max_xi_transient_mm"], 2.0)  # at t = 2 s, included
         self.assertAlmostEqual(values["max_xi_after_2s_mm"], 4.0)
         tail = time >= 2.0
@@ -138,7 +140,11 @@ class RunBaselines(unittest.TestCase):
         rows = [line for line in table.splitlines() if line.startswith("| ") and
                 not line.startswith("| controller")]
         self.assertEqual(len(rows), 6, table)
-        self.assertTrue(all(row.rstrip().endswith("| completed |") for row in rows), table)
+        # Each run's verdict, its config's (the paper tests'): the adaptive and the known-model
+        # controllers pass, the nominal model fails (RMS ξ̃ 21.6 and 7.5 mm).
+        self.assertEqual([row.rstrip().rsplit("|", 3)[1:3] for row in rows],
+                         [[" completed ", " pass "], [" completed ", " fail "],
+                          [" completed ", " pass "]] * 2, table)
         # What the README says adaptation buys: a smaller RMS ξ̃ over the last quarter than
         # the fixed nominal model, in both tests.
         for first in (0, 3):
