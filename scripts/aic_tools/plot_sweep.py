@@ -113,7 +113,7 @@ def _find_aic_sim(table):
         return None
 
 
-def _label(column, table=None):
+def _label(column, table=None, in_ms=False):
     """A swept column as the paper's symbol with its unit, then the key:
     '$K_{P}$ (N/m): controller.proportional_gain[0]'. The symbol and unit are those of the
     scenario schema (aic-sim --print-schema); without them, the key alone."""
@@ -132,7 +132,7 @@ def _label(column, table=None):
     if index:
         text += f" [{index.group(1)}]"
     if unit:
-        text += f" ({typeset_units(unit)})"
+        text += f" ({'ms' if in_ms else typeset_units(unit)})"
     return f"{text}: {column}"
 
 
@@ -191,11 +191,17 @@ def drawn_columns(table):
     return [c for c in table.swept if c.split("[")[0] in drawn]
 
 
-def metric_label(table, metric):
-    """The metric's name with its units, read from the /summary group of a run's trace."""
+def metric_units(table, metric):
+    """The units of the metric as its /summary dataset in a run's trace states them ('' when
+    no completed run has a trace)."""
     import os
     import re
     name = re.sub(r"\[\d+\]$", "", metric)
+    if not hasattr(table, "units"):
+        table.units = {}
+    if name in table.units:
+        return table.units[name]
+    units = ""
     for row in table.rows:
         trace = os.path.join(os.path.dirname(os.path.abspath(table.path)), row["run_dir"],
                              "trace.h5")
@@ -206,10 +212,59 @@ def metric_label(table, metric):
             with h5py.File(trace, "r") as f:
                 units = f[f"summary/{name}"].attrs.get("units", "")
         except (OSError, KeyError):
-            return metric
+            units = ""
         units = units.decode() if isinstance(units, bytes) else str(units)
-        return f"{metric} ({units})" if units else metric
-    return metric
+        break
+    table.units[name] = units
+    return units
+
+
+def display_units(metric, units):
+    """(units drawn, factor from the trace's units): lengths in mm, fractions of the time in %,
+    anything else as stored."""
+    if units == "m":
+        return "mm", 1e3
+    if units in ("1", "") and metric.split("[")[0].endswith("_fraction"):
+        return "%", 100.0
+    return units, 1.0
+
+
+def metric_scale(table, metric):
+    return display_units(metric, metric_units(table, metric))[1]
+
+
+def metric_label(table, metric):
+    """The metric's name with the units it is drawn in (mm for a length stored in m, % for a
+    fraction of the time), read from the /summary group of a run's trace."""
+    units = display_units(metric, metric_units(table, metric))[0]
+    return f"{metric} ({units})" if units else metric
+
+
+def plain_log_ticks(axis):
+    """A logarithmic axis labelled in plain numbers (0.5, 1, 2, 5, 10, ...), not 10^k alone."""
+    import math as _math
+    from matplotlib.ticker import FuncFormatter
+
+    def major(v, _):
+        return f"{v:g}" if v > 0 else ""
+
+    def minor(v, _):
+        if v <= 0:
+            return ""
+        lead = round(v / 10 ** _math.floor(_math.log10(v)))
+        return f"{v:g}" if lead in (2, 5) else ""
+    axis.set_major_formatter(FuncFormatter(major))
+    axis.set_minor_formatter(FuncFormatter(minor))
+
+
+def seconds_in_ms(table, column, values):
+    """True when a swept column is in seconds (the schema's unit) and every value is below
+    1 s: drawn in ms."""
+    import re
+    if not hasattr(table, "schema"):
+        _label(column, table)
+    unit = table.schema.get(re.sub(r"\[\d+\]$", "", column), ("", ""))[0]
+    return unit == "s" and bool(values) and all(abs(v) < 1.0 for v in values)
 
 
 FAIL_COLOR = "tab:red"
@@ -250,21 +305,22 @@ def _mark_not_completed(ax, rows, x, labelled):
     return True
 
 
-def _line_of_runs(ax, members, x, metric, label, labels):
+def _line_of_runs(ax, members, x, metric, label, labels, scale=1.0):
     good = [r for r in members if r["status"] == "completed"]
     good.sort(key=lambda r: _number(r[x]))
-    line, = ax.plot([_number(r[x]) for r in good], [_number(r[metric]) for r in good], "o-",
-                    ms=4, lw=1.2, label=label)
+    line, = ax.plot([_number(r[x]) for r in good], [scale * _number(r[metric]) for r in good],
+                    "o-", ms=4, lw=1.2, label=label)
     failing = [r for r in good if r.get("verdict") == "fail"]
     if failing:
-        ax.plot([_number(r[x]) for r in failing], [_number(r[metric]) for r in failing], "o",
+        ax.plot([_number(r[x]) for r in failing],
+                [scale * _number(r[metric]) for r in failing], "o",
                 ms=10, mfc="none", mec=FAIL_COLOR, mew=1.5, zorder=4,
                 label=None if labels["fail"] else "verdict: fail")
         labels["fail"] = True
     return line
 
 
-def _band_of_replicates(ax, members, x, metric, label, labels):
+def _band_of_replicates(ax, members, x, metric, label, labels, scale=1.0):
     """The median over a point's runs, its quartiles as a band and min/max as thin lines; a
     point where not every judged run passes is ringed and its pass fraction written."""
     by_x = {}
@@ -273,7 +329,7 @@ def _band_of_replicates(ax, members, x, metric, label, labels):
     xs, stats, fractions = [], [], []
     for value in sorted(by_x):
         runs = by_x[value]
-        ys = [_number(r[metric]) for r in runs if r["status"] == "completed"]
+        ys = [scale * _number(r[metric]) for r in runs if r["status"] == "completed"]
         ys = [y for y in ys if math.isfinite(y)]
         judged = [r for r in runs if r.get("verdict") in ("pass", "fail")]
         fraction = (sum(1 for r in judged if r["verdict"] == "pass") / len(judged)
@@ -315,36 +371,47 @@ def plot_line(table, metric, x, conditions=(), log_x=False, log_metric=False):
         groups.setdefault(tuple(row[c] for c in others), []).append(row)
     figure, ax = pyplot.subplots(figsize=(7.5, 4.8))
     labels = {"fail": False, "band": False, "not_completed": False}
+    scale = metric_scale(table, metric)
     scattered = (not drawn and len(groups) > 1
                  and all(len(members) == 1 for members in groups.values()))
     if scattered:
         # A zip or random sweep: the other columns change with x, so no line holds them
         # fixed; draw the runs as points.
         good = [r for r in rows if r["status"] == "completed"]
-        ax.plot([_number(r[x]) for r in good], [_number(r[metric]) for r in good], "o", ms=5,
-                label=f"runs (also varying: {', '.join(others)})")
+        ax.plot([_number(r[x]) for r in good], [scale * _number(r[metric]) for r in good], "o",
+                ms=5, label=f"runs (also varying: {', '.join(others)})")
         failing = [r for r in good if r.get("verdict") == "fail"]
         if failing:
-            ax.plot([_number(r[x]) for r in failing], [_number(r[metric]) for r in failing],
+            ax.plot([_number(r[x]) for r in failing],
+                    [scale * _number(r[metric]) for r in failing],
                     "o", ms=10, mfc="none", mec=FAIL_COLOR, mew=1.5, label="verdict: fail")
         groups = {}
     for key, members in sorted(groups.items(), key=lambda item: [_number(v) for v in item[0]]):
         label = ", ".join(f"{c} = {v}" for c, v in zip(others, key)) or None
         if drawn:
             label = (label + "; " if label else "") + f"median of {', '.join(drawn)}"
-            _band_of_replicates(ax, members, x, metric, label, labels)
+            _band_of_replicates(ax, members, x, metric, label, labels, scale)
         else:
-            _line_of_runs(ax, members, x, metric, label, labels)
+            _line_of_runs(ax, members, x, metric, label, labels, scale)
     _mark_not_completed(ax, rows, x, False)
     bound = verdict_bound(table, metric)
     if bound is not None:
-        ax.axhline(bound[1], color=FAIL_COLOR, ls="--", lw=1.0,
-                   label=f"verdict: {metric} {'≤' if bound[0] == '<=' else '≥'} {bound[1]:g}")
+        units = display_units(metric, metric_units(table, metric))[0]
+        ax.axhline(scale * bound[1], color=FAIL_COLOR, ls="--", lw=1.0,
+                   label=f"verdict: {metric} {'≤' if bound[0] == '<=' else '≥'} "
+                         f"{scale * bound[1]:g}" + (f" {units}" if units else ""))
     if log_x:
         ax.set_xscale("log")
     if log_metric:
         ax.set_yscale("log")
-    ax.set_xlabel(_label(x, table))
+        plain_log_ticks(ax.yaxis)
+    in_ms = seconds_in_ms(table, x, [_number(r[x]) for r in rows])
+    if in_ms:
+        from matplotlib.ticker import FuncFormatter, NullFormatter
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{1e3 * v:.4g}"))
+        if log_x:
+            ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xlabel(_label(x, table, in_ms))
     ax.set_ylabel(metric_label(table, metric))
     _set_title(ax, table, metric, conditions, rows, "red triangles at the top")
     ax.grid(True, alpha=0.3, which="both")
@@ -381,19 +448,25 @@ def plot_heatmap(table, metric, x, y, conditions=(), log_metric=False):
                              f"{row[y]}; choose one with --where")
         cells.setdefault(cell, []).append(row)
     fractions = {}
+    scale = metric_scale(table, metric)
     for (i, j), members in cells.items():
         # One run, or a point's replicates: the median of those that completed.
         values = [_number(r[metric]) for r in members if r["status"] == "completed"]
         values = [v for v in values if math.isfinite(v)]
         status[i, j] = "completed" if values else members[0]["status"]
         if values:
-            grid[i, j] = float(numpy.median(values))
+            grid[i, j] = scale * float(numpy.median(values))
         judged = [r for r in members if r.get("verdict") in ("pass", "fail")]
         if judged:
             fractions[i, j] = sum(1 for r in judged if r["verdict"] == "pass") / len(judged)
             if fractions[i, j] < 1:
                 failing.append((i, j))
-    figure, ax = pyplot.subplots(figsize=(1.0 * len(xs) + 4.0, 0.7 * len(ys) + 3.0))
+    # Sized to read on a screen or a page whatever the number of cells: at most 12 × 8 inches
+    # (1440 × 960 px at the default 120 dpi), the cell labels' font shrinking with the cells.
+    width = min(12.0, max(5.5, 3.5 + 0.6 * len(xs)))
+    height = min(8.0, max(3.8, 2.6 + 0.45 * len(ys)))
+    figure, ax = pyplot.subplots(figsize=(width, height))
+    cell_font = max(5.0, min(8.0, 0.9 * 72 * (width - 3.0) / max(len(xs), 1) / 6))
     ax.set_facecolor("0.85")
     shown = numpy.ma.masked_invalid(grid)
     norm = None
@@ -404,8 +477,10 @@ def plot_heatmap(table, metric, x, y, conditions=(), log_metric=False):
             norm = LogNorm(vmin=positive.min(), vmax=positive.max())
     mesh = ax.pcolormesh(numpy.arange(len(xs) + 1) - 0.5, numpy.arange(len(ys) + 1) - 0.5,
                          shown, cmap="viridis", norm=norm, shading="flat")
-    figure.colorbar(mesh, ax=ax, label=metric_label(table, metric))
-    if len(xs) * len(ys) <= 144:
+    bar = figure.colorbar(mesh, ax=ax, label=metric_label(table, metric))
+    if norm is not None:
+        plain_log_ticks(bar.ax.yaxis)
+    if len(xs) * len(ys) <= 400 and len(xs) <= 40:
         for i in range(len(ys)):
             for j in range(len(xs)):
                 if status[i, j] == "completed":
@@ -415,15 +490,18 @@ def plot_heatmap(table, metric, x, y, conditions=(), log_metric=False):
                 else:
                     text = status[i, j] or "no run"
                 bright = status[i, j] == "completed" and mesh.norm(grid[i, j]) > 0.6
-                ax.text(j, i, text, ha="center", va="center", fontsize=7,
+                ax.text(j, i, text, ha="center", va="center", fontsize=cell_font,
                         color="white" if status[i, j] == "completed" and not bright else "black")
     from matplotlib.patches import Rectangle
     for i, j in failing:
         ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor=FAIL_COLOR, lw=2))
-    ax.set_xticks(range(len(xs)), _ticks(xs), rotation=45 if len(xs) > 6 else 0)
-    ax.set_yticks(range(len(ys)), _ticks(ys))
-    ax.set_xlabel(_label(x, table))
-    ax.set_ylabel(_label(y, table))
+    x_ms, y_ms = seconds_in_ms(table, x, xs), seconds_in_ms(table, y, ys)
+    ax.set_xticks(range(len(xs)), _ticks([1e3 * v for v in xs] if x_ms else xs),
+                  rotation=45 if len(xs) > 6 else 0, fontsize=8 if len(xs) <= 20 else 6)
+    ax.set_yticks(range(len(ys)), _ticks([1e3 * v for v in ys] if y_ms else ys),
+                  fontsize=8 if len(ys) <= 20 else 6)
+    ax.set_xlabel(_label(x, table, x_ms))
+    ax.set_ylabel(_label(y, table, y_ms))
     _set_title(ax, table, metric, conditions, rows, "grey cells" if not drawn else "runs")
     if drawn:
         ax.set_title(ax.get_title() + f"\nmedian over {', '.join(drawn)}", fontsize=9)

@@ -310,20 +310,70 @@ parameters:
         self.assertEqual(ax.get_xlabel(), "$K_{D}$ (N\u00b7s/m): controller.derivative_gain")
         self.assertEqual(ax.get_ylabel(), "$K_{P}$ (N/m): controller.proportional_gain")
         # Test 1's verdict (its config's criteria) fails every 0.2 s run: x̃ has not settled.
-        self.assertEqual(ax.get_title(), "rms_tracking_error (m)\nverdict: 0 pass, 6 fail")
+        self.assertEqual(ax.get_title(), "rms_tracking_error (mm)\nverdict: 0 pass, 6 fail")
         self.assertEqual(len(ax.patches), 6)  # each failing cell outlined
         self.assertEqual([t.get_text() for t in ax.get_xticklabels()], ["1500", "2000", "2500"])
         line = self.figure(self.table, "rms_tracking_error", "controller.derivative_gain")
         self.assertEqual(line.axes[0].get_xlabel(),
                          "$K_{D}$ (N\u00b7s/m): controller.derivative_gain")
         self.assertEqual(line.axes[0].get_title(),
-                         "rms_tracking_error (m)\nverdict: 0 pass, 6 fail")
+                         "rms_tracking_error (mm)\nverdict: 0 pass, 6 fail")
         # Every failing run ringed in red, none left out.
         rings = [ln for ln in line.axes[0].lines if ln.get_label() == "verdict: fail"]
         self.assertEqual(sum(len(ln.get_xdata()) for ln in line.axes[0].lines
                              if ln.get_marker() == "o" and ln.get_markerfacecolor() == "none"),
                          6)
         self.assertEqual(len(rings), 1)
+
+    def test_lengths_are_drawn_in_mm_fractions_in_percent_and_seconds_in_ms(self):
+        import numpy
+        _, rows = common.read_table(self.table)
+        heat = self.figure(self.table, "rms_tracking_error", "controller.derivative_gain",
+                           "controller.proportional_gain")
+        ax = heat.axes[0]
+        # Each cell's label is its run's value in mm (3 significant digits), not in metres.
+        labels = sorted(t.get_text() for t in ax.texts if t.get_text() and
+                        t.get_text()[0].isdigit())
+        self.assertEqual(labels, sorted(format(1e3 * float(r["rms_tracking_error"]), ".3g")
+                                        for r in rows))
+        self.assertEqual(heat.axes[1].get_ylabel(), "rms_tracking_error (mm)")
+        line = self.figure(self.table, "saturation_fraction", "controller.derivative_gain")
+        self.assertEqual(line.axes[0].get_ylabel(), "saturation_fraction (%)")
+        drawn = numpy.concatenate([ln.get_ydata() for ln in line.axes[0].lines
+                                   if ln.get_linestyle() == "-"])
+        self.assertEqual(sorted(drawn), sorted(100 * float(r["saturation_fraction"])
+                                               for r in rows))
+        # A metric without a length or a fraction is drawn as stored.
+        steps = self.figure(self.table, "steps", "controller.derivative_gain")
+        self.assertEqual(steps.axes[0].get_ylabel(), "steps (1)")
+
+    def test_a_heat_map_of_30_values_is_sized_to_read_with_the_period_in_ms(self):
+        from aic_tools import plot_sweep
+        out = os.path.join(self.folder, "thirty")
+        done = common.run([common.AIC_SWEEP, "run", "--base", common.TEST1, "--set",
+                           "output.content=summary", "--set", "simulation.duration=0.05",
+                           "--param", "controller.sample_period={range: {start: 0.0001, "
+                           "stop: 0.003, num: 30}}", "--param", "controller.sample_delay=[0]",
+                           "-o", out, "-j", "2"], env={"AIC_SIM": common.aic_sim()})
+        self.assertIn(done.returncode, (0, 1), done.stderr)
+        table = os.path.join(out, "results.csv")
+        target = os.path.join(self.folder, "thirty.png")
+        plot_sweep.plot_table(table, target, "rms_tracking_error", "controller.sample_period",
+                              "controller.sample_delay")
+        width, height = png_size(target)
+        self.assertLessEqual(width, 1440)
+        self.assertGreaterEqual(height, 400)
+        figure = self.figure(table, "rms_tracking_error", "controller.sample_period",
+                             "controller.sample_delay")
+        ax = figure.axes[0]
+        self.assertEqual(ax.get_xlabel(), "$T_{s}$ (ms): controller.sample_period")
+        ticks = [t.get_text() for t in ax.get_xticklabels()]
+        self.assertEqual(ticks[0], "0.1")
+        self.assertEqual(ticks[-1], "3")
+        # Every completed cell labelled, in a font no smaller than 5 points.
+        texts = [t for t in ax.texts if t.get_text() and t.get_text()[0].isdigit()]
+        self.assertEqual(len(texts), 30)
+        self.assertGreaterEqual(min(t.get_fontsize() for t in texts), 5.0)
 
     def test_tick_values_are_rounded_but_kept_apart(self):
         from aic_tools import plot_sweep
@@ -358,7 +408,7 @@ parameters:
             writer.writerows(rows)
         line = self.figure(edited, "rms_tracking_error", "controller.derivative_gain")
         self.assertEqual(line.axes[0].get_title(),
-                         "rms_tracking_error (m)\n1 diverged, 1 failed (red triangles at the "
+                         "rms_tracking_error (mm)\n1 diverged, 1 failed (red triangles at the "
                          "top); verdict: 0 pass, 6 fail")
         # Drawn, not left out: one triangle per run that did not complete, at the axes' top.
         triangles = [ln for ln in line.axes[0].lines if ln.get_marker() == "v"]

@@ -181,8 +181,11 @@ class ReplicatedSweep(unittest.TestCase):
         # The bound every run is judged by, drawn across.
         bounds = [line for line in ax.lines if line.get_label().startswith("verdict: ")]
         self.assertEqual([line.get_label() for line in bounds],
-                         ["verdict: rms_tracking_error_last_quarter ≤ 0.005"])
-        self.assertEqual(list(bounds[0].get_ydata()), [0.005, 0.005])
+                         ["verdict: rms_tracking_error_last_quarter ≤ 5 mm"])
+        # Drawn in mm, as the metric is; the sample period on the x axis in ms.
+        self.assertEqual(list(bounds[0].get_ydata()), [5.0, 5.0])
+        self.assertEqual(ax.get_ylabel(), "rms_tracking_error_last_quarter (mm)")
+        self.assertTrue(ax.get_xlabel().startswith("$T_{s}$ (ms)"), ax.get_xlabel())
 
 
 class Bisection(unittest.TestCase):
