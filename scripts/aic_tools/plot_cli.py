@@ -53,6 +53,16 @@ def build_parser():
     compare.add_argument("--prefix", default="", help="prefix of the file names")
     compare.add_argument("--only", metavar="NAME[,NAME...]",
                          help="only these figures (" + ", ".join(plot_compare.FIGURES) + ")")
+    compare.add_argument("--from", dest="start", type=float, metavar="T",
+                         help="time window: leave out the samples before T s, in every trace")
+    compare.add_argument("--to", dest="end", type=float, metavar="T",
+                         help="time window: leave out the samples after T s, in every trace")
+    compare.add_argument("--steady-from", type=float, metavar="T",
+                         help="start of the steady-state insets of the errors and estimates "
+                         "(default: the last quarter of what is shown)")
+    compare.add_argument("--ylim", action="append", default=[], metavar="FIGURE=LOW,HIGH",
+                         help="y-axis limits of a figure's panels (not of the insets), "
+                         "repeatable")
     compare.add_argument("--dpi", type=int, default=120)
 
     sweep = commands.add_parser(
@@ -75,6 +85,24 @@ def build_parser():
     return parser
 
 
+def parse_limits(texts, names):
+    """{figure: (low, high)} of the --ylim FIGURE=LOW,HIGH options, checked."""
+    limits = {}
+    for text in texts:
+        name, _, pair = text.partition("=")
+        try:
+            low, high = (float(v) for v in pair.split(","))
+        except ValueError:
+            raise plot_trace.TraceError(f"--ylim {text!r}: expected FIGURE=LOW,HIGH") from None
+        if name not in names:
+            raise plot_trace.TraceError(f"--ylim {text!r}: unknown figure {name!r} (expected "
+                                        f"{', '.join(names)})")
+        if not low < high:
+            raise plot_trace.TraceError(f"--ylim {text!r}: LOW must be below HIGH")
+        limits[name] = (low, high)
+    return limits
+
+
 def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
@@ -87,8 +115,10 @@ def main(argv=None):
                     raise plot_trace.TraceError(
                         f"--only: unknown figure {unknown[0]!r} (expected "
                         f"{', '.join(plot_compare.FIGURES)})")
+            options = {"start": args.start, "end": args.end, "steady_from": args.steady_from,
+                       "limits": parse_limits(args.ylim, plot_compare.FIGURES)}
             for path in plot_compare.plot_compare(args.traces, args.output, args.label,
-                                                  args.prefix, names, args.dpi):
+                                                  args.prefix, names, args.dpi, **options):
                 print(path)
         elif args.command == "trace":
             figures = plot_trace.FIGURES
@@ -101,21 +131,7 @@ def main(argv=None):
                         f"{', '.join(plot_trace.FIGURES)})")
             if not os.path.isfile(args.trace):
                 raise plot_trace.TraceError(f"{args.trace}: no such file")
-            limits = {}
-            for text in args.ylim:
-                name, _, pair = text.partition("=")
-                try:
-                    low, high = (float(v) for v in pair.split(","))
-                except ValueError:
-                    raise plot_trace.TraceError(f"--ylim {text!r}: expected FIGURE=LOW,HIGH") \
-                        from None
-                if name not in plot_trace.FIGURES:
-                    raise plot_trace.TraceError(
-                        f"--ylim {text!r}: unknown figure {name!r} (expected "
-                        f"{', '.join(plot_trace.FIGURES)})")
-                if not low < high:
-                    raise plot_trace.TraceError(f"--ylim {text!r}: LOW must be below HIGH")
-                limits[name] = (low, high)
+            limits = parse_limits(args.ylim, plot_trace.FIGURES)
             options = {"start": args.start, "end": args.end, "steady_from": args.steady_from,
                        "limits": limits, "title": args.title}
             for path in plot_trace.plot_trace(args.trace, args.output, args.prefix, figures,

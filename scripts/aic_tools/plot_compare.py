@@ -23,8 +23,10 @@ def default_labels(paths):
             for p, n in zip(paths, names)]
 
 
-def load(paths, labels=None):
-    """The traces and their labels; checks they are of one arm (model and dimensions)."""
+def load(paths, labels=None, start=None, end=None, steady_from=None):
+    """The traces and their labels; checks they are of one arm (model and dimensions). Each
+    trace is prepared as `aic-plot trace` prepares it: a diverged or singular run's blown-up
+    tail left out, then the time window [start, end] s."""
     if len(paths) < 1:
         raise TraceError("compare: give at least one trace")
     if labels is not None and len(labels) != len(paths):
@@ -37,6 +39,9 @@ def load(paths, labels=None):
         trace = Trace(path)
         if trace.time.size == 0:
             raise TraceError(f"{path}: the trace holds no samples")
+        trace.drop_blown_up_tail()
+        trace.window(start, end)
+        trace.steady_from = steady_from
         traces.append(trace)
     first = traces[0]
     for trace in traces[1:]:
@@ -81,11 +86,68 @@ def _colors(count):
 
 
 def _title(figure, what, traces):
-    figure.suptitle(f"{what}: {len(traces)} traces", fontsize=9)
+    ended = [f"{sum(t.status == s for t in traces)} {s} (cut at the mark)"
+             for s in ("diverged", "singular") if any(t.status == s for t in traces)]
+    figure.suptitle(f"{what}: {len(traces)} traces" + (f"; {', '.join(ended)}" if ended else ""),
+                    fontsize=9)
 
 
 def _columns(array):
     return array.reshape(array.shape[0], -1)
+
+
+def _mark_divergences(ax, traces, labels, colors):
+    """A dash-dotted line in the trace's colour at the last sample kept of each diverged or
+    singular trace, named `LABEL diverged at t = ...`."""
+    for trace, label, color in zip(traces, labels, colors):
+        if trace.diverged_at is None:
+            continue
+        ax.axvline(trace.diverged_at, color=color, lw=1.0, ls="-.", zorder=6)
+        ax.text(trace.diverged_at, 0.98, f" {label} {trace.status} at t = "
+                f"{trace.diverged_at:.6g} s", transform=ax.get_xaxis_transform(), color=color,
+                fontsize=6, ha="right", va="top", rotation=90)
+
+
+def _steady_inset(ax, traces, series):
+    """An inset over the steady part (from --steady-from, or the last quarter of the time
+    shown by all the traces) with its own limits. `series` is [(trace, values, style)]."""
+    first = min(float(t.time[0]) for t, _, _ in series)
+    last = max(float(t.time[-1]) for t, _, _ in series)
+    steady_from = traces[0].steady_from
+    begin = steady_from if steady_from is not None else first + 0.75 * (last - first)
+    if not last > begin:
+        return None
+    inset = None
+    low, high = math.inf, -math.inf
+    for trace, values, style in series:
+        part = trace.time >= begin
+        if part.sum() < 2:
+            continue
+        if inset is None:
+            inset = ax.inset_axes([0.58, 0.52, 0.4, 0.44])
+        inset.plot(trace.time[part], values[part], **style)
+        finite = values[part][numpy.isfinite(values[part])]
+        if finite.size:
+            low, high = min(low, float(finite.min())), max(high, float(finite.max()))
+    if inset is None:
+        return None
+    if math.isfinite(low):
+        pad = 0.05 * (high - low) if high > low else max(abs(high), 1e-12) * 0.05
+        inset.set_ylim(low - pad, high + pad)
+    inset.set_xlim(begin, last)
+    inset.set_title(f"from t = {begin:.4g} s", fontsize=6, pad=2)
+    inset.tick_params(labelsize=6)
+    inset.grid(True, alpha=0.3)
+    inset.set_label("steady state")
+    return inset
+
+
+def _apply_limits(figure, limits):
+    if limits is None:
+        return
+    for ax in figure.axes:
+        if ax.get_label() not in ("steady state", "<colorbar>", "legend", "3-D view"):
+            ax.set_ylim(*limits)
 
 
 def plot_path(traces, labels):
@@ -136,6 +198,10 @@ def plot_errors(traces, labels):
                 ax.plot(trace.time, _columns(trace.need(name))[:, i], lw=1.0, color=color,
                         label=label)
             ax.axhline(0.0, color="0.6", lw=0.6)
+            _steady_inset(ax, traces, [(trace, _columns(trace.need(name))[:, i],
+                                        {"lw": 0.8, "color": color})
+                                       for trace, color in zip(traces, colors)])
+            _mark_divergences(ax, traces, labels, colors)
             ax.set_ylabel(f"${symbol}_{{{i + 1}}}$ ({units})")
             if i == 0:
                 ax.set_title(title)
@@ -161,6 +227,10 @@ def _plot_estimates(traces, labels, name, true_key, symbol, what):
         if true is not None and i < len(true):
             ax.axhline(true[i], ls="--", lw=1.0, color="0.4",
                        label=f"true $\\theta_{{{symbol}{i + 1}}}$ = {true[i]}")
+        _steady_inset(ax, traces, [(trace, _columns(trace.need(name))[:, i],
+                                    {"lw": 0.8, "color": color})
+                                   for trace, color in zip(traces, colors)])
+        _mark_divergences(ax, traces, labels, colors)
         ax.set_ylabel(f"$\\hat{{\\theta}}_{{{symbol}{i + 1}}}$\n({units[i]})", fontsize=8)
         ax.grid(True, alpha=0.3)
         if i == 0:
@@ -185,6 +255,7 @@ def plot_contact_force(traces, labels):
     for trace, label, color in zip(traces, labels, _colors(len(traces))):
         force = _columns(trace.need("contact/force"))
         ax.plot(trace.time, numpy.linalg.norm(force, axis=1), lw=1.0, color=color, label=label)
+    _mark_divergences(ax, traces, labels, _colors(len(traces)))
     if all(t.setting("environment.type", "free") == "free" for t in traces):
         ax.text(0.5, 0.9, "free space: no contact", transform=ax.transAxes, ha="center",
                 fontsize=9, color="0.4")
@@ -211,6 +282,7 @@ def plot_torques(traces, labels):
             for sign in (1.0, -1.0):
                 ax.axhline(sign * limits[i], ls=":", color="0.3", lw=0.9,
                            label=f"$\\pm T_{i + 1}$ = {limits[i]}" if sign > 0 else None)
+        _mark_divergences(ax, traces, labels, colors)
         ax.set_ylabel(f"applied $\\tau_{i + 1}$ ({units})")
         ax.grid(True, alpha=0.3)
         if i == 0:
@@ -230,15 +302,23 @@ PLOTTERS = {
 }
 
 
-def figures(paths, labels=None, names=FIGURES):
-    """{figure name: matplotlib Figure} of the overlaid traces (the caller closes them)."""
-    traces, labels = load(paths, labels)
-    return {name: PLOTTERS[name](traces, labels) for name in names}
+def figures(paths, labels=None, names=FIGURES, start=None, end=None, steady_from=None,
+            limits=None):
+    """{figure name: matplotlib Figure} of the overlaid traces (the caller closes them): the
+    time window [start, end] s of every trace, the start of the steady-state insets and y
+    limits per figure ({name: (low, high)}), as `aic-plot trace` takes them."""
+    traces, labels = load(paths, labels, start, end, steady_from)
+    drawn = {}
+    for name in names:
+        drawn[name] = PLOTTERS[name](traces, labels)
+        _apply_limits(drawn[name], (limits or {}).get(name))
+    return drawn
 
 
-def plot_compare(paths, out_dir, labels=None, prefix="", names=FIGURES, dpi=120):
-    """Writes one PNG per figure into out_dir; returns the files written."""
-    drawn = figures(paths, labels, names)
+def plot_compare(paths, out_dir, labels=None, prefix="", names=FIGURES, dpi=120, **options):
+    """Writes one PNG per figure into out_dir; returns the files written. `options` are those
+    of figures()."""
+    drawn = figures(paths, labels, names, **options)
     make_folder(out_dir)
     written = []
     for name, figure in drawn.items():

@@ -166,6 +166,86 @@ class CompareFigures(unittest.TestCase):
         self.assertEqual(len(drawn["kinematic_estimates"].axes), 2)
         self.assertIn("$\\pm T_1$ = 150.0", self.legend(drawn["torques"].axes[0]))
 
+    def bilateral(self):
+        # The printed bilateral law blows up within 0.1 s: its θ̂d reach 1e190 and more.
+        trace = os.path.join(self.folder, "bilateral.h5")
+        if not os.path.exists(trace):
+            done = common.run([common.aic_sim(), os.path.join(
+                common.SOURCE_DIR, "configs", "paper", "test2_bilateral_ring.yaml"), "-o", trace,
+                "--quiet", "--set", "simulation.duration=0.3"])
+            self.assertEqual(done.returncode, 1, done.stderr)
+        return trace
+
+    def test_a_diverged_trace_is_cut_and_marked_and_the_axes_stay_readable(self):
+        from aic_tools import plot_trace
+        diverged = self.bilateral()
+        cut = plot_trace.load(diverged)
+        raw = plot_trace.Trace(diverged)
+        self.assertLess(cut.time.size, raw.time.size)
+        drawn = self.figures([self.paper, diverged], ["paper", "bilateral"])
+        for name in ("errors", "dynamic_estimates", "torques", "contact_force"):
+            figure = drawn[name]
+            self.assertIn("1 diverged (cut at the mark)", figure._suptitle.get_text(), name)
+            for ax in figure.axes:
+                if ax.get_label() == "steady state":
+                    continue
+                low, high = ax.get_ylim()
+                self.assertLess(max(abs(low), abs(high)), 1e6, f"{name}: {ax.get_ylabel()}")
+                marks = [line for line in ax.get_lines() if list(line.get_xdata()) ==
+                         [cut.diverged_at, cut.diverged_at]]
+                self.assertEqual(len(marks), 1, f"{name}: {ax.get_ylabel()}")
+                self.assertIn(f" bilateral diverged at t = {cut.diverged_at:.6g} s",
+                              [t.get_text() for t in ax.texts])
+        # No drawn sample of the diverged trace lies past its last sample kept.
+        for ax in drawn["dynamic_estimates"].axes:
+            for line in ax.get_lines():
+                if line.get_label() == "bilateral":
+                    self.assertLessEqual(max(line.get_xdata()), cut.diverged_at)
+
+    def test_window_limits_and_insets_as_for_one_trace(self):
+        from aic_tools import plot_compare
+        drawn = plot_compare.figures([self.paper, self.frozen], ["paper", "frozen"],
+                                     start=0.1, end=0.25, steady_from=0.2,
+                                     limits={"errors": (-0.01, 0.01)})
+        self.addCleanup(lambda: [plot_compare.pyplot.close(f) for f in drawn.values()])
+        errors = drawn["errors"]
+        main = [ax for ax in errors.axes if ax.get_label() != "steady state"]
+        insets = [child for ax in main for child in ax.child_axes
+                  if child.get_label() == "steady state"]
+        self.assertEqual(len(insets), len(main))  # one inset per panel
+        for ax in main:
+            self.assertEqual(ax.get_ylim(), (-0.01, 0.01))
+            for line in ax.get_lines():
+                if line.get_label() in ("paper", "frozen"):
+                    self.assertGreaterEqual(min(line.get_xdata()), 0.1 - 1e-12)
+                    self.assertLessEqual(max(line.get_xdata()), 0.25 + 1e-12)
+        for inset in insets:
+            self.assertEqual(inset.get_title(), "from t = 0.2 s")
+            self.assertEqual(inset.get_xlim()[0], 0.2)
+            self.assertNotEqual(inset.get_ylim(), (-0.01, 0.01))  # the insets keep theirs
+        estimates = drawn["dynamic_estimates"]
+        self.assertEqual(sum(child.get_label() == "steady state" for ax in estimates.axes
+                             for child in ax.child_axes), 5)
+        # A window that holds no sample of a trace is an error naming it.
+        from aic_tools.plot_trace import TraceError
+        with self.assertRaisesRegex(TraceError, "soft.h5: no sample in the time window"):
+            plot_compare.figures([self.paper, self.soft], start=0.25)
+
+    def test_the_command_takes_the_window_limits_and_checks_them(self):
+        out = os.path.join(self.folder, "windowed")
+        done = common.run([common.AIC_PLOT, "compare", self.paper, self.frozen, "-o", out,
+                           "--from", "0.05", "--to", "0.3", "--steady-from", "0.2", "--ylim",
+                           "errors=-0.02,0.02", "--only", "errors"], env=self.env)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(done.stdout, os.path.join(out, "errors.png") + "\n")
+        for bad, message in (("errors=0.02,-0.02", "LOW must be below HIGH"),
+                             ("lyapunov=0,1", "unknown figure 'lyapunov'"),
+                             ("errors=1", "expected FIGURE=LOW,HIGH")):
+            done = common.run([common.AIC_PLOT, "compare", self.paper, self.frozen, "-o", out,
+                               "--ylim", bad], env=self.env)
+            self.assertEqual(done.returncode, 2, done.stderr)
+            self.assertIn(message, done.stderr)
+
     def test_the_paper_arm_as_a_serial_chain_overlays_its_closed_form(self):
         # Another arm.model, the same n, m, r, p and units of θk and θd (the serial trace
         # writes its units by counts, 'N m s²/rad ×3, N m ×2').
