@@ -54,6 +54,8 @@ po::options_description visible_options() {
      "report (with --quiet, alone)")
     ("from", po::value<std::string>()->value_name("T"),
      "judge only the reference samples at t >= T s (the transient apart)")
+    ("wide", "one dataset table of every column (worst excess, reference, candidate, first "
+     "fail, atol, rtol, dt, tolerance from, note) instead of the narrow one and its lines")
     ("json", "write the report as JSON to stdout")
     ("quiet,q", "write no report (only the --summary asked for); the exit status says the "
      "result (errors still go to stderr)");
@@ -144,6 +146,12 @@ int run(int argc, char** argv) {
 
   const cmp::TraceFile reference = cmp::read_trace(files[0]);
   const cmp::TraceFile candidate = cmp::read_trace(files[1]);
+  // Traces of different arms have nothing to compare sample by sample: refused, as aic-plot
+  // compare refuses them, instead of a table of every dataset failing.
+  if (const auto difference = cmp::arm_difference(reference, candidate)) {
+    throw cmp::Error(files[1] + " is of another arm than " + files[0] + " (" + *difference +
+                     "): compare traces of one arm");
+  }
   double from = -std::numeric_limits<double>::infinity();
   if (vm.count("from")) {
     from = cmp::parse_tolerance_value(vm["from"].as<std::string>(), "--from");
@@ -158,7 +166,7 @@ int run(int argc, char** argv) {
   if (json) {
     cmp::write_json(std::cout, report);
   } else if (!quiet) {
-    cmp::write_text(std::cout, report);
+    cmp::write_text(std::cout, report, vm.count("wide") > 0);
   }
   std::cout.flush();
   if (!std::cout) throw cmp::Error("cannot write the report to stdout");

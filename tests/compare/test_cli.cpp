@@ -386,5 +386,99 @@ TEST_F(CliTest, SummaryComesFirstAndQuietLeavesItAlone) {
             "no summary metrics)\n");
 }
 
+// Traces of different arms are refused as aic-plot compare refuses them (exit 2, one line
+// naming both), not compared dataset by dataset; a dataset of the arm that one trace lacks is a
+// different arm too; the same dimensions under another model's name are compared.
+TEST_F(CliTest, TracesOfDifferentArmsAreRefusedNamingBoth) {
+  TraceSpec spec = make_trace();
+  const std::size_t n = spec.time.size();
+  spec.dataset("/joint/position") = {"/joint/position", 3, std::vector<double>(3 * n, 0.1), false};
+  spec.scenario = "arm:\n  model: serial\n" + spec.scenario;
+  const std::string three = write(spec, "three_joints.h5");
+  const Outcome o = run({reference_, three});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.out, "");
+  EXPECT_EQ(o.err, "aic-compare: error: " + three + " is of another arm than " + reference_ +
+                       " (arm.model serial, n = 3, m = absent, p = absent, r = absent against "
+                       "arm.model planar2r, n = 2, m = absent, p = absent, r = absent): compare "
+                       "traces of one arm\n");
+  TraceSpec lacking = make_trace();
+  lacking.datasets.erase(lacking.datasets.begin());  // /joint/position
+  ASSERT_EQ(lacking.dataset("/error/tracking").path, "/error/tracking");
+  const Outcome missing = run({reference_, write(lacking, "no_joints.h5")});
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("n = absent, m = absent, p = absent, r = absent against "
+                             "arm.model planar2r, n = 2"),
+            std::string::npos)
+      << missing.err;
+  TraceSpec renamed = make_trace();
+  renamed.scenario = "arm:\n  model: serial\n" + renamed.scenario;
+  const Outcome same = run({reference_, write(renamed, "serial_two_joints.h5")});
+  EXPECT_EQ(same.status, 0) << same.err;
+}
+
+// The default dataset table fits 100 columns: the worst sample's values, the first failing
+// time and the tolerances are lines below it; --wide gives the one table of every column.
+TEST_F(CliTest, DefaultTableFitsOneHundredColumnsAndWideHasEveryColumn) {
+  TraceSpec spec = make_trace();
+  const std::size_t n = spec.time.size();
+  for (const char* path : {"/joint/acceleration_estimate", "/sensor/contact_force",
+                           "/estimate/dynamic", "/control/torque_command"}) {
+    spec.datasets.push_back({path, 2, std::vector<double>(2 * n, 1234.5678), false});
+  }
+  const std::string reference = write(spec, "wide_reference.h5");
+  spec.dataset("/joint/acceleration_estimate").values[2 * 99 + 1] = -98765.4321;
+  spec.dataset("/error/tracking").values[2 * 42] += 0.5;
+  const std::string candidate = write(spec, "wide_candidate.h5");
+  const Outcome o = run({reference, candidate, "--tol", "/joint/*=1e-3,1e-4,2e-3"});
+  EXPECT_EQ(o.status, 1) << o.err;
+  const std::string table = o.out.substr(o.out.find("\ndataset ") + 1);
+  std::istringstream lines(table.substr(0, table.find("\n\ntolerances")));
+  std::size_t counted = 0;
+  for (std::string line; std::getline(lines, line); ++counted) {
+    std::size_t width = 0;
+    for (const char ch : line) width += (static_cast<unsigned char>(ch) & 0xC0) != 0x80;
+    EXPECT_LE(width, 100u) << line;
+  }
+  EXPECT_GE(counted, 8u) << o.out;
+  EXPECT_EQ(table.rfind("dataset                       result  failing  max |c-r|  at t [s]  col  "
+                        "tol\n",
+                        0),
+            0u)
+      << table;
+  EXPECT_NE(o.out.find("\ntolerances:\n  [1] atol 1e-09, rtol 1e-06, dt 0 s (default)\n"),
+            std::string::npos)
+      << o.out;
+  EXPECT_NE(o.out.find("  [2] atol 0.001, rtol 0.0001, dt 0.002 s (/joint/* (--tol))\n"),
+            std::string::npos)
+      << o.out;
+  EXPECT_NE(o.out.find("\n  /error/tracking: worst excess 0.5 at t = 0.42 s, x1\n      "
+                       "reference "),
+            std::string::npos)
+      << o.out;
+  EXPECT_NE(o.out.find("; first fails at t = 0.42 s\n"), std::string::npos) << o.out;
+  // Every line of the report under 100 characters but those naming the files.
+  std::istringstream all(o.out);
+  for (std::string line; std::getline(all, line);) {
+    if (line.find(reference) != std::string::npos || line.find(candidate) != std::string::npos)
+      continue;
+    std::size_t width = 0;
+    for (const char ch : line) width += (static_cast<unsigned char>(ch) & 0xC0) != 0x80;
+    EXPECT_LE(width, 100u) << line;
+  }
+  EXPECT_NE(o.out.find("\n  /joint/acceleration_estimate: worst excess "), std::string::npos)
+      << o.out;
+  const Outcome wide = run({reference, candidate, "--wide"});
+  EXPECT_EQ(wide.status, 1) << wide.err;
+  EXPECT_NE(wide.out.find("\ndataset  "), std::string::npos) << wide.out;
+  for (const char* column : {"worst excess", "reference", "candidate", "first fail [s]", "atol",
+                             "rtol", "dt [s]", "tolerance from", "note"}) {
+    EXPECT_NE(wide.out.find(column), std::string::npos) << column;
+  }
+  EXPECT_EQ(wide.out.find("\ntolerances:\n"), std::string::npos) << wide.out;
+  EXPECT_NE(wide.out.find("\nFAIL: 2 of 7 datasets outside tolerance\n"), std::string::npos)
+      << wide.out;
+}
+
 }  // namespace
 }  // namespace aic::compare

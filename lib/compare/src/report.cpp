@@ -98,6 +98,98 @@ void describe_file(std::vector<std::vector<std::string>>& rows, const char* role
                   std::to_string(samples) + " samples"});
 }
 
+// The one table of every column (--wide).
+void write_wide_table(std::ostream& out, const Report& report) {
+  std::vector<std::vector<std::string>> rows;
+  rows.push_back({"dataset", "result", "failing", "max |c-r|", "worst excess", "at t [s]", "col",
+                  "reference", "candidate", "first fail [s]", "atol", "rtol", "dt [s]",
+                  "tolerance from", "note"});
+  for (const DatasetResult& d : report.datasets) {
+    std::vector<std::string> row{d.path, d.passed ? "pass" : "FAIL"};
+    if (d.problem.empty()) {
+      row.push_back(std::to_string(d.failing_samples) + "/" + std::to_string(d.samples));
+      row.push_back(number(d.max_difference));
+    } else {
+      row.insert(row.end(), {"-", "-"});
+    }
+    if (d.worst) {
+      row.insert(row.end(), {number(d.worst->excess), number(d.worst->time, 10),
+                             column_name(d.path, d.worst->column, d.columns),
+                             number(d.worst->reference, 10), number(d.worst->candidate, 10)});
+    } else {
+      row.insert(row.end(), {"-", "-", "-", "-", "-"});
+    }
+    row.push_back(d.first_failure_time ? number(*d.first_failure_time, 10) : "-");
+    row.insert(row.end(), {number(d.tolerance.absolute), number(d.tolerance.relative),
+                           number(d.tolerance.time), d.tolerance_from, dataset_note(d)});
+    rows.push_back(std::move(row));
+  }
+  write_table(out, rows);
+}
+
+// The default table: what decides a dataset at a glance, the tolerances listed once below it by
+// number, then a line per failing (or noted) dataset with the worst sample's values.
+void write_narrow_table(std::ostream& out, const Report& report) {
+  std::vector<std::string> tolerances;  // "atol A, rtol R, dt D s (FROM)", in order of use
+  auto tolerance_number = [&tolerances](const DatasetResult& d) {
+    const std::string text = "atol " + number(d.tolerance.absolute) + ", rtol " +
+                             number(d.tolerance.relative) + ", dt " + number(d.tolerance.time) +
+                             " s (" + d.tolerance_from + ")";
+    for (std::size_t k = 0; k < tolerances.size(); ++k) {
+      if (tolerances[k] == text) return k + 1;
+    }
+    tolerances.push_back(text);
+    return tolerances.size();
+  };
+  std::vector<std::vector<std::string>> rows;
+  rows.push_back({"dataset", "result", "failing", "max |c-r|", "at t [s]", "col", "tol"});
+  std::vector<std::string> details;
+  for (const DatasetResult& d : report.datasets) {
+    std::vector<std::string> row{d.path, d.passed ? "pass" : "FAIL"};
+    if (d.problem.empty()) {
+      row.push_back(std::to_string(d.failing_samples) + "/" + std::to_string(d.samples));
+      row.push_back(number(d.max_difference));
+    } else {
+      row.insert(row.end(), {"-", "-"});
+    }
+    if (d.worst) {
+      row.insert(row.end(),
+                 {number(d.worst->time, 10), column_name(d.path, d.worst->column, d.columns)});
+    } else {
+      row.insert(row.end(), {"-", "-"});
+    }
+    row.push_back("[" + std::to_string(tolerance_number(d)) + "]");
+    rows.push_back(std::move(row));
+    const std::string note = dataset_note(d);
+    if (d.passed && note.empty()) continue;
+    // Two lines, each under 100 characters for a trace's datasets: where, then what.
+    std::string line = "  " + d.path + ":";
+    std::string values;
+    if (d.worst) {
+      line += " worst excess " + number(d.worst->excess) + " at t = " + number(d.worst->time, 10) +
+              " s, " + column_name(d.path, d.worst->column, d.columns);
+      values = "reference " + number(d.worst->reference, 10) + ", candidate " +
+               number(d.worst->candidate, 10);
+    }
+    if (d.first_failure_time) {
+      values += std::string(values.empty() ? "" : "; ") +
+                "first fails at t = " + number(*d.first_failure_time, 10) + " s";
+    }
+    if (!note.empty()) values += (values.empty() ? "" : "; ") + note;
+    details.push_back(std::move(line));
+    if (!values.empty()) details.push_back("      " + values);
+  }
+  write_table(out, rows);
+  out << "\ntolerances:\n";
+  for (std::size_t k = 0; k < tolerances.size(); ++k) {
+    out << "  [" << k + 1 << "] " << tolerances[k] << '\n';
+  }
+  if (!details.empty()) {
+    out << "\nfailing or noted datasets (worst sample; --wide: one table of every column):\n";
+    for (const std::string& line : details) out << line << '\n';
+  }
+}
+
 // JSON -----------------------------------------------------------------------------------------
 
 std::string json_string(const std::string& text) {
@@ -147,7 +239,7 @@ void json_file(std::ostream& out, const std::string& file, const std::optional<s
 
 }  // namespace
 
-void write_text(std::ostream& out, const Report& report) {
+void write_text(std::ostream& out, const Report& report, bool wide) {
   std::vector<std::vector<std::string>> files;
   describe_file(files, "reference", report.reference_file, report.status.reference,
                 report.software_version.reference, report.source_revision.reference,
@@ -180,32 +272,11 @@ void write_text(std::ostream& out, const Report& report) {
   }
   out << '\n';
 
-  std::vector<std::vector<std::string>> rows;
-  rows.push_back({"dataset", "result", "failing", "max |c-r|", "worst excess", "at t [s]", "col",
-                  "reference", "candidate", "first fail [s]", "atol", "rtol", "dt [s]",
-                  "tolerance from", "note"});
-  for (const DatasetResult& d : report.datasets) {
-    std::vector<std::string> row{d.path, d.passed ? "pass" : "FAIL"};
-    if (d.problem.empty()) {
-      row.push_back(std::to_string(d.failing_samples) + "/" + std::to_string(d.samples));
-      row.push_back(number(d.max_difference));
-    } else {
-      row.insert(row.end(), {"-", "-"});
-    }
-    if (d.worst) {
-      row.insert(row.end(), {number(d.worst->excess), number(d.worst->time, 10),
-                             column_name(d.path, d.worst->column, d.columns),
-                             number(d.worst->reference, 10), number(d.worst->candidate, 10)});
-    } else {
-      row.insert(row.end(), {"-", "-", "-", "-", "-"});
-    }
-    row.push_back(d.first_failure_time ? number(*d.first_failure_time, 10) : "-");
-    row.insert(row.end(), {number(d.tolerance.absolute), number(d.tolerance.relative),
-                           number(d.tolerance.time), d.tolerance_from, dataset_note(d)});
-    rows.push_back(std::move(row));
+  if (wide) {
+    write_wide_table(out, report);
+  } else {
+    write_narrow_table(out, report);
   }
-  write_table(out, rows);
-
   if (!report.candidate_only.empty()) {
     out << "\nonly in the candidate (not compared):";
     for (const std::string& path : report.candidate_only) out << ' ' << path;

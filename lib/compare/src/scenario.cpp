@@ -2,9 +2,13 @@
 
 #include <charconv>
 #include <map>
+#include <optional>
+#include <string>
+#include <utility>
 
 #include "aic/compare/compare.hpp"
 #include "aic/compare/error.hpp"
+#include "aic/compare/trace.hpp"
 
 namespace aic::compare {
 
@@ -91,7 +95,42 @@ std::map<std::string, FlatValue> flattened(const std::string& text, const char* 
   return out;
 }
 
+std::string arm_model(const TraceFile& trace) {
+  if (!trace.attributes.scenario) return "(no scenario)";
+  try {
+    const YAML::Node root = YAML::Load(*trace.attributes.scenario);
+    const YAML::Node model = root["arm"] ? root["arm"]["model"] : YAML::Node();
+    return model && model.IsScalar() ? model.Scalar() : std::string("planar2r");
+  } catch (const YAML::Exception&) {
+    return "(unreadable scenario)";
+  }
+}
+
+std::string arm_text(const TraceFile& trace) {
+  std::string text = "arm.model " + arm_model(trace);
+  for (const auto& [symbol, path] : {std::pair{"n", "/joint/position"},
+                                     {"m", "/task/position"},
+                                     {"p", "/estimate/kinematic"},
+                                     {"r", "/estimate/dynamic"}}) {
+    const TraceDataset* d = trace.find(path);
+    text += std::string(", ") + symbol + " = " + (d ? std::to_string(d->columns) : "absent");
+  }
+  return text;
+}
+
 }  // namespace
+
+std::optional<std::string> arm_difference(const TraceFile& reference, const TraceFile& candidate) {
+  for (const char* path :
+       {"/joint/position", "/task/position", "/estimate/kinematic", "/estimate/dynamic"}) {
+    const TraceDataset* r = reference.find(path);
+    const TraceDataset* c = candidate.find(path);
+    if ((r == nullptr) != (c == nullptr) || (r && c && r->columns != c->columns)) {
+      return arm_text(candidate) + " against " + arm_text(reference);
+    }
+  }
+  return std::nullopt;
+}
 
 std::vector<ScenarioDifference> scenario_differences(const std::string& reference,
                                                      const std::string& candidate) {

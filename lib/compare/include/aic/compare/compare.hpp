@@ -111,6 +111,14 @@ struct SummaryRow {
 [[nodiscard]] std::vector<SummaryRow> summary_rows(const TraceFile& reference,
                                                    const TraceFile& candidate);
 
+/// Why two traces are not of one arm, or nullopt when they are: what `aic-plot compare` checks,
+/// the number of columns of /joint/position (n), /task/position (m), /estimate/kinematic (p) and
+/// /estimate/dynamic (r), a dataset absent from one but not the other included. The model's name
+/// may differ (the paper's arm as planar2r and as a serial chain from its URDF). The text names
+/// both: "arm.model M, n = 2, m = 2, p = 2, r = 5 against ...".
+[[nodiscard]] std::optional<std::string> arm_difference(const TraceFile& reference,
+                                                        const TraceFile& candidate);
+
 /// Lists the scenario keys whose values differ between two YAML texts. Both are flattened to
 /// dotted keys (a sequence of scalars is one value, written in flow style; other sequences give
 /// key[i]); numbers are compared by value. Throws Error when a text is not valid YAML.
