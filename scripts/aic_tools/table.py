@@ -31,6 +31,8 @@ def read_summary(path):
             if kind != h5py.h5g.DATASET:
                 continue
             dataset = h5py.h5d.open(group.id, raw)
+            if h5py.h5ds.is_scale(dataset):
+                continue  # the labels of a vector metric's axis (joint, ...): not a metric
             if dataset.dtype.kind == "f":
                 array = numpy.empty(dataset.shape, dtype=numpy.float64)
                 dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, array)

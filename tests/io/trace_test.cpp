@@ -277,6 +277,76 @@ TEST(TraceWriter, BadSummaryEntriesAreRejected) {
   }
 }
 
+// The vector entries of /summary get a labelled axis, a dimension scale in /summary that entries
+// of the same dimension share, so that netCDF readers (xarray) open the group; the reader of
+// traces leaves the scales out, as it leaves out the groups' column labels.
+TEST(TraceWriter, SummaryVectorsGetLabelledAxesSharedByDimension) {
+  const fs::path file = fresh_folder("summary_axes") / "run.h5";
+  TraceWriter writer(file, test_channels(), {});
+  write_rows(writer, 1);
+  writer.write_summary(
+      {{"final_kinematic_estimate", {0.45, 0.46}, false, "m", "theta_k"},
+       {"kinematic_estimate_error", {1e-3, 2e-3}, false, "m", "error"},
+       {"max_torque", {10.0, 2.0, 1.0}, false, "N m", "per joint"},
+       {"steps", {100.0}, true, "1", "steps"}},
+      {{"/summary/final_kinematic_estimate", "kinematic_parameter", {"theta_k1", "theta_k2"}},
+       {"/summary/kinematic_estimate_error", "kinematic_parameter", {"theta_k1", "theta_k2"}},
+       {"/summary/max_torque", "joint", {"q1", "q2", "q3"}}});
+  writer.close("completed", "");
+  {
+    H5::H5File f(file.string(), H5F_ACC_RDONLY);
+    const H5::DataSet scale = f.openDataSet("/summary/kinematic_parameter");
+    EXPECT_GT(H5DSis_scale(scale.getId()), 0);
+    for (const char* name :
+         {"/summary/final_kinematic_estimate", "/summary/kinematic_estimate_error"}) {
+      EXPECT_GT(H5DSis_attached(f.openDataSet(name).getId(), scale.getId(), 0), 0) << name;
+    }
+    EXPECT_EQ(H5DSget_num_scales(f.openDataSet("/summary/max_torque").getId(), 0), 1);
+    EXPECT_EQ(H5DSget_num_scales(f.openDataSet("/summary/steps").getId(), 0), -1);  // scalar
+  }
+  const TraceFile reader(file);
+  const auto names = reader.datasets();
+  EXPECT_EQ(std::count(names.begin(), names.end(), "/summary/joint"), 0);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "/summary/kinematic_parameter"), 0);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "/summary/max_torque"), 1);
+}
+
+TEST(TraceWriter, SummaryAxesThatDoNotFitAreRejectedBeforeAnythingIsWritten) {
+  const std::vector<SummaryEntry> entries{{"estimate", {0.45, 0.46}, false, "m", ""},
+                                          {"other", {1.0, 2.0}, false, "m", ""},
+                                          {"steps", {100.0}, true, "1", ""}};
+  const auto rejected = [&entries](const std::vector<ColumnAxis>& axes) {
+    const fs::path file = fresh_folder("summary_axes_bad") / "run.h5";
+    TraceWriter writer(file, test_channels(), {});
+    try {
+      writer.write_summary(entries, axes);
+    } catch (const IoError& e) {
+      // Nothing was written: the same entries go in afterwards without the bad axes.
+      writer.write_summary(entries);
+      return std::string(e.what()).substr(file.string().size() + 10);
+    }
+    return std::string("no error");
+  };
+  // One label short, one too many, and just right (below).
+  EXPECT_EQ(rejected({{"/summary/estimate", "p", {"a"}}}),
+            "summary dimension 'p' of '/summary/estimate': 1 labels for 2 values");
+  EXPECT_EQ(rejected({{"/summary/estimate", "p", {"a", "b", "c"}}}),
+            "summary dimension 'p' of '/summary/estimate': 3 labels for 2 values");
+  EXPECT_EQ(rejected({{"/summary/steps", "p", {"a"}}}),
+            "summary dimension 'p' of '/summary/steps': no vector summary entry");
+  EXPECT_EQ(rejected({{"/summary/missing", "p", {"a", "b"}}}),
+            "summary dimension 'p' of '/summary/missing': no vector summary entry");
+  EXPECT_EQ(rejected({{"/summary/estimate", "other", {"a", "b"}}}),
+            "summary dimension 'other' of '/summary/estimate': the name of a summary entry");
+  EXPECT_EQ(rejected({{"/summary/estimate", "a/b", {"a", "b"}}}),
+            "summary dimension 'a/b' of '/summary/estimate': not a valid name");
+  EXPECT_EQ(rejected({{"/summary/estimate", "p", {"a", "b"}}, {"/summary/other", "p", {"a", "c"}}}),
+            "summary dimension 'p' of '/summary/other': other labels than another entry's of "
+            "that dimension");
+  EXPECT_EQ(rejected({{"/summary/estimate", "p", {"a", "b"}}, {"/summary/other", "p", {"a", "b"}}}),
+            "no error");
+}
+
 TEST(TraceWriter, TemporaryFileIsRenamedOnClose) {
   const fs::path file = fresh_folder("rename") / "run.h5";
   TraceWriter writer(file, test_channels(), {});

@@ -66,7 +66,7 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.SweepTablePlots TIMEOUT 120)
   aic_script_test(scripts.schema_json_holds_every_reference_key_and_plot_sweep_reads_it
     COMMAND ${AIC_PYTHON} -m unittest -v test_schema_json TIMEOUT 60)
-  aic_script_test(scripts.xarray_opens_every_trace_group_indexed_by_time
+  aic_script_test(scripts.xarray_opens_every_trace_group_indexed_by_time_and_the_summary
     COMMAND ${AIC_PYTHON} -m unittest -v test_xarray TIMEOUT 120)
   aic_script_test(scripts.contact_in_the_tables_is_penetration_as_in_the_summary
     COMMAND ${AIC_PYTHON} -m unittest -v test_contact TIMEOUT 120)

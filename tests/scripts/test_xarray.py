@@ -81,5 +81,74 @@ class XarrayOpensTraces(unittest.TestCase):
                              LABELS["kinematic_parameter"])
 
 
+# /summary's vector metrics and the dimension of each; every other metric is a scalar.
+SUMMARY_VECTORS = {
+    "final_kinematic_estimate": "kinematic_parameter",
+    "kinematic_estimate_error": "kinematic_parameter",
+    "final_dynamic_estimate": "dynamic_parameter",
+    "max_abs_dynamic_estimate": "dynamic_parameter",
+    "max_abs_dynamic_estimate_time": "dynamic_parameter",
+    "max_torque_command": "joint",
+    "max_torque": "joint",
+}
+
+
+class XarrayOpensTheSummary(unittest.TestCase):
+    """The summary group opens in xarray as it is (no phony_dims): its vector metrics are indexed
+    by the trace's labels, for a full trace, a summary-only one and a sampled run's."""
+
+    def check(self, trace, labels):
+        import h5py
+        import numpy
+        import xarray
+        with h5py.File(trace, "r") as f:
+            stored = {name: f["/summary"][name][()] for name in f["/summary"]
+                      if f["/summary"][name].attrs.get("CLASS") != b"DIMENSION_SCALE"}
+        with xarray.open_dataset(trace, engine="h5netcdf", group="summary") as ds:
+            self.assertEqual(sorted(ds.data_vars), sorted(stored))
+            for name, values in stored.items():
+                variable = ds[name]
+                if name in SUMMARY_VECTORS:
+                    dimension = SUMMARY_VECTORS[name]
+                    self.assertEqual(variable.dims, (dimension,), name)
+                    self.assertEqual(list(ds[dimension].values), labels[dimension], name)
+                else:
+                    self.assertEqual(variable.dims, (), name)
+                numpy.testing.assert_array_equal(variable.values, values)
+            self.assertEqual(sorted(ds.coords), sorted(set(SUMMARY_VECTORS.values())))
+            # Selected by label, like the groups' columns.
+            theta = float(ds["final_dynamic_estimate"].sel(dynamic_parameter="theta_d2"))
+            self.assertEqual(theta, stored["final_dynamic_estimate"][1])
+
+    def test_full_summary_only_and_sampled_traces(self):
+        folder = common.scratch("xarray-summary")
+        cases = [("full.h5", common.TEST2, []),
+                 ("summary_only.h5", common.TEST1, ["output.content=summary"]),
+                 ("sampled.h5", os.path.join(common.SOURCE_DIR, "configs", "digital",
+                                             "test1_1khz.yaml"), [])]
+        for name, scenario, settings in cases:
+            trace = os.path.join(folder, name)
+            command = [common.aic_sim(), scenario, "-o", trace, "--quiet", "--set",
+                       "simulation.duration=0.2"]
+            for setting in settings:
+                command += ["--set", setting]
+            done = common.run(command)
+            self.assertEqual(done.returncode, 0, done.stderr)
+            self.check(trace, LABELS)
+        # A spatial arm: its own numbers of joints and parameters.
+        puma = os.path.join(folder, "puma.h5")
+        done = common.run([common.aic_sim(), os.path.join(common.SOURCE_DIR, "configs", "puma",
+                                                          "test1_free_space.yaml"), "-o", puma,
+                           "--quiet", "--set", "simulation.duration=0.05"])
+        self.assertEqual(done.returncode, 0, done.stderr)
+        import h5py
+        with h5py.File(puma, "r") as f:
+            r = f["/summary/final_dynamic_estimate"].shape[0]
+            p = f["/summary/final_kinematic_estimate"].shape[0]
+        self.check(puma, {"joint": ["q1", "q2", "q3"],
+                          "kinematic_parameter": [f"theta_k{i}" for i in range(1, p + 1)],
+                          "dynamic_parameter": [f"theta_d{i}" for i in range(1, r + 1)]})
+
+
 if __name__ == "__main__":
     unittest.main()

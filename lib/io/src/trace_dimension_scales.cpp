@@ -139,6 +139,53 @@ bool write_label_scale(hid_t file, const std::string& path, const std::string& d
 
 }  // namespace
 
+void check_summary_axes(const std::string& trace, const std::vector<SummaryEntry>& entries,
+                        const std::vector<ColumnAxis>& axes) {
+  std::map<std::string, std::vector<std::string>> labels_of;  // dimension -> labels
+  for (const ColumnAxis& axis : axes) {
+    const std::string where = "trace '" + trace + "': summary dimension '" + axis.dimension +
+                              "' of '" + axis.channel + "': ";
+    const std::string prefix = "/summary/";
+    const std::string name =
+        axis.channel.rfind(prefix, 0) == 0 ? axis.channel.substr(prefix.size()) : std::string();
+    const auto entry = std::find_if(entries.begin(), entries.end(),
+                                    [&name](const SummaryEntry& e) { return e.name == name; });
+    if (entry == entries.end() || entry->scalar) throw IoError(where + "no vector summary entry");
+    if (!valid_name(axis.dimension)) throw IoError(where + "not a valid name");
+    if (axis.labels.size() != entry->values.size()) {
+      throw IoError(where + std::to_string(axis.labels.size()) + " labels for " +
+                    std::to_string(entry->values.size()) + " values");
+    }
+    if (std::any_of(entries.begin(), entries.end(),
+                    [&axis](const SummaryEntry& e) { return e.name == axis.dimension; })) {
+      throw IoError(where + "the name of a summary entry");
+    }
+    const auto [found, added] = labels_of.emplace(axis.dimension, axis.labels);
+    if (!added && found->second != axis.labels) {
+      throw IoError(where + "other labels than another entry's of that dimension");
+    }
+  }
+}
+
+bool write_summary_scales(hid_t file, const std::vector<ColumnAxis>& axes) {
+  std::set<std::string> created;
+  for (const ColumnAxis& axis : axes) {
+    const std::string path = "/summary/" + axis.dimension;
+    if (created.insert(path).second &&
+        !write_label_scale(file, path, axis.dimension, axis.labels)) {
+      return false;
+    }
+    const hid_t scale = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+    const hid_t dataset =
+        scale >= 0 ? H5Dopen2(file, axis.channel.c_str(), H5P_DEFAULT) : H5I_INVALID_HID;
+    bool ok = dataset >= 0 && H5DSattach_scale(dataset, scale, 0) >= 0;
+    if (dataset >= 0) ok = H5Dclose(dataset) >= 0 && ok;
+    if (scale >= 0) ok = H5Dclose(scale) >= 0 && ok;
+    if (!ok) return false;
+  }
+  return true;
+}
+
 void TraceWriter::add_dimension_scales(const std::string& time_channel,
                                        const std::vector<ColumnAxis>& axes) {
   drain();

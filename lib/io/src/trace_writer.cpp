@@ -496,7 +496,8 @@ void TraceWriter::write_direct(const double* rows, std::size_t count, std::size_
   }
 }
 
-void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
+void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries,
+                                const std::vector<ColumnAxis>& axes) {
   drain();
   const std::lock_guard<std::recursive_mutex> hdf5_lock(hdf5::process_lock());
   if (closed_) throw_closed();
@@ -510,6 +511,7 @@ void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
                     "' is scalar but has " + std::to_string(entry.values.size()) + " values");
     }
   }
+  check_summary_axes(final_path_.string(), entries, axes);
   const hid_t file = hdf5_->file;
   // A /summary created now holds only this call's entries: no need to ask HDF5 for each.
   const bool existed = hdf5::link_exists(file, "/summary");
@@ -537,6 +539,9 @@ void TraceWriter::write_summary(const std::vector<SummaryEntry>& entries) {
     if (dataset >= 0) ok = H5Dclose(dataset) >= 0 && ok;
     if (space >= 0) H5Sclose(space);
     if (!ok) fail("writing dataset " + path);
+  }
+  if (!axes.empty() && !write_summary_scales(file, axes)) {
+    fail("adding the dimension scales of /summary");
   }
 }
 

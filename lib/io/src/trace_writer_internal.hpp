@@ -10,6 +10,7 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -51,5 +52,13 @@ struct TraceWriter::Background {
   bool stop = false;
   std::exception_ptr error;  // the failure of a write; nothing is written after it
 };
+
+// The dimension scales of /summary's vector entries (TraceWriter::write_summary;
+// trace_dimension_scales.cpp): check_summary_axes throws IoError, naming `trace`, for axes that
+// do not fit the entries, before anything is written; write_summary_scales writes them after
+// the entries, false when an HDF5 call fails.
+void check_summary_axes(const std::string& trace, const std::vector<SummaryEntry>& entries,
+                        const std::vector<ColumnAxis>& axes);
+bool write_summary_scales(hid_t file, const std::vector<ColumnAxis>& axes);
 
 }  // namespace aic::io

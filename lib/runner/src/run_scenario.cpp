@@ -1,5 +1,9 @@
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "aic/io/text.hpp"
 #include "aic/io/trace.hpp"
@@ -51,6 +55,33 @@ simulation::SensorParameters<Arm> sensor_parameters(const io::Sensors& s) {
   p.force_resolution = s.force_resolution.value_or(0.0);
   p.seed = static_cast<std::uint64_t>(s.seed.value_or(1));
   return p;
+}
+
+// The labelled axes of /summary's vector metrics, the labels those of the trace's groups
+// (simulation::trace_column_axes): θ̂k's entries per kinematic parameter, θ̂d's per dynamic
+// parameter, the torques' per joint. A metric absent, or of another length, gets none.
+template <model::ArmModel Arm>
+std::vector<io::ColumnAxis> summary_axes(const Arm& arm,
+                                         const std::vector<simulation::Metric>& summary) {
+  std::map<std::string, std::vector<std::string>> labels;  // dimension -> labels
+  for (const auto& axis : simulation::trace_column_axes(arm)) labels[axis.dimension] = axis.labels;
+  const std::pair<const char*, const char*> metrics[] = {
+      {"final_kinematic_estimate", "kinematic_parameter"},
+      {"kinematic_estimate_error", "kinematic_parameter"},
+      {"final_dynamic_estimate", "dynamic_parameter"},
+      {"max_abs_dynamic_estimate", "dynamic_parameter"},
+      {"max_abs_dynamic_estimate_time", "dynamic_parameter"},
+      {"max_torque_command", "joint"},
+      {"max_torque", "joint"}};
+  std::vector<io::ColumnAxis> axes;
+  for (const auto& [name, dimension] : metrics) {
+    for (const simulation::Metric& m : summary) {
+      if (m.name == name && !m.scalar && m.values.size() == labels[dimension].size()) {
+        axes.push_back({std::string("/summary/") + name, dimension, labels[dimension]});
+      }
+    }
+  }
+  return axes;
 }
 
 template <model::ArmModel Arm>
@@ -106,7 +137,7 @@ RunReport run_model(const Arm& arm, const io::Scenario& scenario,
 
   report.verdict = judge(scenario.verdict, report.result);
   for (auto& m : verdict_metrics(report.verdict)) report.result.summary.push_back(std::move(m));
-  writer.write_summary(report.result.summary);
+  writer.write_summary(report.result.summary, summary_axes(arm, report.result.summary));
   writer.set_attribute("verdict", to_string(report.verdict));
   writer.close(simulation::to_string(report.result.status), report.result.message);
   report.output = writer.final_path();

@@ -119,8 +119,14 @@ class TraceWriter {
   // labels that do not match the columns, an unknown channel).
   void add_dimension_scales(const std::string& time_channel, const std::vector<ColumnAxis>& axes);
 
-  // Writes the /summary datasets (names must be new and contain no '/').
-  void write_summary(const std::vector<SummaryEntry>& entries);
+  // Writes the /summary datasets (names must be new and contain no '/'), and for each of `axes`
+  // (channel: "/summary/NAME" of a vector entry) the string dataset /summary/<dimension> of its
+  // labels, made a dimension scale and attached to the entry's axis 0, so that netCDF readers
+  // (xarray) open /summary with named coordinates; entries naming the same dimension share it
+  // (their labels must be the same). Throws IoError for an axis of no vector entry, labels that
+  // do not match its length, or a dimension that is also an entry's name.
+  void write_summary(const std::vector<SummaryEntry>& entries,
+                     const std::vector<ColumnAxis>& axes = {});
 
   // Flushes, sets the root attributes `status` and `status_message`, closes the file and renames
   // it to the final path (replacing a file of that name). Throws WriteError; after a failure the
