@@ -25,7 +25,6 @@ class DigitalTable(unittest.TestCase):
 
     def test_rows_match_their_traces(self):
         import h5py
-        import numpy
         self.assertEqual(self.done.returncode, 0, self.done.stderr)
         lines = [l for l in self.done.stdout.splitlines() if l.startswith("|")]
         self.assertEqual(cells(lines[0])[4:9], [
