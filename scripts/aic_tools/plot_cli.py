@@ -67,9 +67,12 @@ def build_parser():
 
     sweep = commands.add_parser(
         "sweep", help="a metric against swept parameters",
-        description="One parameter (--x): a line per combination of the other swept columns. "
-        "Two (--x, --y): a heat map; the other swept columns must be fixed with --where. Runs "
-        "that did not complete are left out (grey cells in a heat map).")
+        description="One parameter (--x): a line per combination of the other swept columns "
+        "(replicates: their median with a quartile band). Two (--x, --y): a heat map; the other "
+        "swept columns must be fixed with --where. Runs that did not complete are red triangles "
+        "at the top (grey cells with their status in a heat map), runs failing their verdict "
+        "are ringed (outlined). Lengths are drawn in mm, fractions of the time in %, sample "
+        "periods in ms.")
     sweep.add_argument("table", metavar="results.csv")
     sweep.add_argument("--metric", required=True, help="column to show, e.g. "
                        "rms_tracking_error_last_quarter")
