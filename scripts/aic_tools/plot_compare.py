@@ -207,7 +207,8 @@ def plot_errors(traces, labels):
                 ax.set_title(title)
             ax.grid(True, alpha=0.3)
         axes[-1][column].set_xlabel("time t (s)")
-    axes[0][0].legend(loc="best", fontsize=8)
+    # Upper left, clear of the steady-state inset (upper right) and of the start's transient.
+    axes[0][0].legend(loc="upper left", bbox_to_anchor=(0.06, 1.0), fontsize=7)
     _title(figure, "errors", traces)
     return figure
 
@@ -234,7 +235,7 @@ def _plot_estimates(traces, labels, name, true_key, symbol, what):
         ax.set_ylabel(f"$\\hat{{\\theta}}_{{{symbol}{i + 1}}}$\n({units[i]})", fontsize=8)
         ax.grid(True, alpha=0.3)
         if i == 0:
-            ax.legend(loc="best", fontsize=7)
+            ax.legend(loc="upper left", bbox_to_anchor=(0.06, 1.0), fontsize=7)
     axes[-1][0].set_xlabel("time t (s)")
     _title(figure, what, traces)
     return figure
