@@ -66,7 +66,7 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_plot.SweepTablePlots TIMEOUT 120)
   aic_script_test(scripts.schema_json_holds_every_reference_key_and_plot_sweep_reads_it
     COMMAND ${AIC_PYTHON} -m unittest -v test_schema_json TIMEOUT 60)
-  aic_script_test(scripts.xarray_opens_every_trace_group_indexed_by_time
+  aic_script_test(scripts.xarray_opens_every_trace_group_indexed_by_time_and_the_summary
     COMMAND ${AIC_PYTHON} -m unittest -v test_xarray TIMEOUT 120)
   aic_script_test(scripts.contact_in_the_tables_is_penetration_as_in_the_summary
     COMMAND ${AIC_PYTHON} -m unittest -v test_contact TIMEOUT 120)
@@ -81,8 +81,16 @@ if(TARGET aic-sim)
     COMMAND ${AIC_PYTHON} -m unittest -v test_robust_table TIMEOUT 300)
   aic_script_test(scripts.mujoco_table_rows_match_their_traces
     COMMAND ${AIC_PYTHON} -m unittest -v test_mujoco_table TIMEOUT 300)
+  aic_script_test(scripts.free_space_drift_rows_match_their_traces_and_the_remedy_holds_x_fe
+    COMMAND ${AIC_PYTHON} -m unittest -v test_free_space_drift TIMEOUT 300)
+  aic_script_test(scripts.boundaries_table_rows_are_the_brackets_of_their_searches
+    COMMAND ${AIC_PYTHON} -m unittest -v test_boundaries_table TIMEOUT 600)
+  aic_script_test(scripts.digital_table_rows_match_their_traces_with_a_verdict_each
+    COMMAND ${AIC_PYTHON} -m unittest -v test_digital_table TIMEOUT 300)
   aic_script_test(scripts.discretization_table_rows_match_their_traces
     COMMAND ${AIC_PYTHON} -m unittest -v test_discretization_table TIMEOUT 300)
+  aic_script_test(scripts.sweep_verdicts_replicate_statistics_and_bisection
+    COMMAND ${AIC_PYTHON} -m unittest -v test_verdict_sweep TIMEOUT 120)
   # Runs the sweeps of configs/sweeps/ as dry runs: they parse and every key exists.
   aic_script_test(scripts.shipped_sweep_files_are_valid
     COMMAND ${AIC_PYTHON} -m unittest -v test_shipped_sweeps TIMEOUT 60)

@@ -166,6 +166,86 @@ class CompareFigures(unittest.TestCase):
         self.assertEqual(len(drawn["kinematic_estimates"].axes), 2)
         self.assertIn("$\\pm T_1$ = 150.0", self.legend(drawn["torques"].axes[0]))
 
+    def bilateral(self):
+        # The printed bilateral law blows up within 0.1 s: its θ̂d reach 1e190 and more.
+        trace = os.path.join(self.folder, "bilateral.h5")
+        if not os.path.exists(trace):
+            done = common.run([common.aic_sim(), os.path.join(
+                common.SOURCE_DIR, "configs", "paper", "test2_bilateral_ring.yaml"), "-o", trace,
+                "--quiet", "--set", "simulation.duration=0.3"])
+            self.assertEqual(done.returncode, 1, done.stderr)
+        return trace
+
+    def test_a_diverged_trace_is_cut_and_marked_and_the_axes_stay_readable(self):
+        from aic_tools import plot_trace
+        diverged = self.bilateral()
+        cut = plot_trace.load(diverged)
+        raw = plot_trace.Trace(diverged)
+        self.assertLess(cut.time.size, raw.time.size)
+        drawn = self.figures([self.paper, diverged], ["paper", "bilateral"])
+        for name in ("errors", "dynamic_estimates", "torques", "contact_force"):
+            figure = drawn[name]
+            self.assertIn("1 diverged (cut at the mark)", figure._suptitle.get_text(), name)
+            for ax in figure.axes:
+                if ax.get_label() == "steady state":
+                    continue
+                low, high = ax.get_ylim()
+                self.assertLess(max(abs(low), abs(high)), 1e6, f"{name}: {ax.get_ylabel()}")
+                marks = [line for line in ax.get_lines() if list(line.get_xdata()) ==
+                         [cut.diverged_at, cut.diverged_at]]
+                self.assertEqual(len(marks), 1, f"{name}: {ax.get_ylabel()}")
+                self.assertIn(f" bilateral diverged at t = {cut.diverged_at:.6g} s",
+                              [t.get_text() for t in ax.texts])
+        # No drawn sample of the diverged trace lies past its last sample kept.
+        for ax in drawn["dynamic_estimates"].axes:
+            for line in ax.get_lines():
+                if line.get_label() == "bilateral":
+                    self.assertLessEqual(max(line.get_xdata()), cut.diverged_at)
+
+    def test_window_limits_and_insets_as_for_one_trace(self):
+        from aic_tools import plot_compare
+        drawn = plot_compare.figures([self.paper, self.frozen], ["paper", "frozen"],
+                                     start=0.1, end=0.25, steady_from=0.2,
+                                     limits={"errors": (-0.01, 0.01)})
+        self.addCleanup(lambda: [plot_compare.pyplot.close(f) for f in drawn.values()])
+        errors = drawn["errors"]
+        main = [ax for ax in errors.axes if ax.get_label() != "steady state"]
+        insets = [child for ax in main for child in ax.child_axes
+                  if child.get_label() == "steady state"]
+        self.assertEqual(len(insets), len(main))  # one inset per panel
+        for ax in main:
+            self.assertEqual(ax.get_ylim(), (-0.01, 0.01))
+            for line in ax.get_lines():
+                if line.get_label() in ("paper", "frozen"):
+                    self.assertGreaterEqual(min(line.get_xdata()), 0.1 - 1e-12)
+                    self.assertLessEqual(max(line.get_xdata()), 0.25 + 1e-12)
+        for inset in insets:
+            self.assertEqual(inset.get_title(), "from t = 0.2 s")
+            self.assertEqual(inset.get_xlim()[0], 0.2)
+            self.assertNotEqual(inset.get_ylim(), (-0.01, 0.01))  # the insets keep theirs
+        estimates = drawn["dynamic_estimates"]
+        self.assertEqual(sum(child.get_label() == "steady state" for ax in estimates.axes
+                             for child in ax.child_axes), 5)
+        # A window that holds no sample of a trace is an error naming it.
+        from aic_tools.plot_trace import TraceError
+        with self.assertRaisesRegex(TraceError, "soft.h5: no sample in the time window"):
+            plot_compare.figures([self.paper, self.soft], start=0.25)
+
+    def test_the_command_takes_the_window_limits_and_checks_them(self):
+        out = os.path.join(self.folder, "windowed")
+        done = common.run([common.AIC_PLOT, "compare", self.paper, self.frozen, "-o", out,
+                           "--from", "0.05", "--to", "0.3", "--steady-from", "0.2", "--ylim",
+                           "errors=-0.02,0.02", "--only", "errors"], env=self.env)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(done.stdout, os.path.join(out, "errors.png") + "\n")
+        for bad, message in (("errors=0.02,-0.02", "LOW must be below HIGH"),
+                             ("lyapunov=0,1", "unknown figure 'lyapunov'"),
+                             ("errors=1", "expected FIGURE=LOW,HIGH")):
+            done = common.run([common.AIC_PLOT, "compare", self.paper, self.frozen, "-o", out,
+                               "--ylim", bad], env=self.env)
+            self.assertEqual(done.returncode, 2, done.stderr)
+            self.assertIn(message, done.stderr)
+
     def test_the_paper_arm_as_a_serial_chain_overlays_its_closed_form(self):
         # Another arm.model, the same n, m, r, p and units of θk and θd (the serial trace
         # writes its units by counts, 'N m s²/rad ×3, N m ×2').
@@ -309,12 +389,71 @@ parameters:
         ax = figure.axes[0]
         self.assertEqual(ax.get_xlabel(), "$K_{D}$ (N\u00b7s/m): controller.derivative_gain")
         self.assertEqual(ax.get_ylabel(), "$K_{P}$ (N/m): controller.proportional_gain")
-        self.assertEqual(ax.get_title(), "rms_tracking_error (m)")
+        # Test 1's verdict (its config's criteria) fails every 0.2 s run: x̃ has not settled.
+        self.assertEqual(ax.get_title(), "rms_tracking_error (mm)\nverdict: 0 pass, 6 fail")
+        self.assertEqual(len(ax.patches), 6)  # each failing cell outlined
         self.assertEqual([t.get_text() for t in ax.get_xticklabels()], ["1500", "2000", "2500"])
         line = self.figure(self.table, "rms_tracking_error", "controller.derivative_gain")
         self.assertEqual(line.axes[0].get_xlabel(),
                          "$K_{D}$ (N\u00b7s/m): controller.derivative_gain")
-        self.assertEqual(line.axes[0].get_title(), "rms_tracking_error (m)")
+        self.assertEqual(line.axes[0].get_title(),
+                         "rms_tracking_error (mm)\nverdict: 0 pass, 6 fail")
+        # Every failing run ringed in red, none left out.
+        rings = [ln for ln in line.axes[0].lines if ln.get_label() == "verdict: fail"]
+        self.assertEqual(sum(len(ln.get_xdata()) for ln in line.axes[0].lines
+                             if ln.get_marker() == "o" and ln.get_markerfacecolor() == "none"),
+                         6)
+        self.assertEqual(len(rings), 1)
+
+    def test_lengths_are_drawn_in_mm_fractions_in_percent_and_seconds_in_ms(self):
+        import numpy
+        _, rows = common.read_table(self.table)
+        heat = self.figure(self.table, "rms_tracking_error", "controller.derivative_gain",
+                           "controller.proportional_gain")
+        ax = heat.axes[0]
+        # Each cell's label is its run's value in mm (3 significant digits), not in metres.
+        labels = sorted(t.get_text() for t in ax.texts if t.get_text() and
+                        t.get_text()[0].isdigit())
+        self.assertEqual(labels, sorted(format(1e3 * float(r["rms_tracking_error"]), ".3g")
+                                        for r in rows))
+        self.assertEqual(heat.axes[1].get_ylabel(), "rms_tracking_error (mm)")
+        line = self.figure(self.table, "saturation_fraction", "controller.derivative_gain")
+        self.assertEqual(line.axes[0].get_ylabel(), "saturation_fraction (%)")
+        drawn = numpy.concatenate([ln.get_ydata() for ln in line.axes[0].lines
+                                   if ln.get_linestyle() == "-"])
+        self.assertEqual(sorted(drawn), sorted(100 * float(r["saturation_fraction"])
+                                               for r in rows))
+        # A metric without a length or a fraction is drawn as stored.
+        steps = self.figure(self.table, "steps", "controller.derivative_gain")
+        self.assertEqual(steps.axes[0].get_ylabel(), "steps (1)")
+
+    def test_a_heat_map_of_30_values_is_sized_to_read_with_the_period_in_ms(self):
+        from aic_tools import plot_sweep
+        out = os.path.join(self.folder, "thirty")
+        done = common.run([common.AIC_SWEEP, "run", "--base", common.TEST1, "--set",
+                           "output.content=summary", "--set", "simulation.duration=0.05",
+                           "--param", "controller.sample_period={range: {start: 0.0001, "
+                           "stop: 0.003, num: 30}}", "--param", "controller.sample_delay=[0]",
+                           "-o", out, "-j", "2"], env={"AIC_SIM": common.aic_sim()})
+        self.assertIn(done.returncode, (0, 1), done.stderr)
+        table = os.path.join(out, "results.csv")
+        target = os.path.join(self.folder, "thirty.png")
+        plot_sweep.plot_table(table, target, "rms_tracking_error", "controller.sample_period",
+                              "controller.sample_delay")
+        width, height = png_size(target)
+        self.assertLessEqual(width, 1440)
+        self.assertGreaterEqual(height, 400)
+        figure = self.figure(table, "rms_tracking_error", "controller.sample_period",
+                             "controller.sample_delay")
+        ax = figure.axes[0]
+        self.assertEqual(ax.get_xlabel(), "$T_{s}$ (ms): controller.sample_period")
+        ticks = [t.get_text() for t in ax.get_xticklabels()]
+        self.assertEqual(ticks[0], "0.1")
+        self.assertEqual(ticks[-1], "3")
+        # Every completed cell labelled, in a font no smaller than 5 points.
+        texts = [t for t in ax.texts if t.get_text() and t.get_text()[0].isdigit()]
+        self.assertEqual(len(texts), 30)
+        self.assertGreaterEqual(min(t.get_fontsize() for t in texts), 5.0)
 
     def test_tick_values_are_rounded_but_kept_apart(self):
         from aic_tools import plot_sweep
@@ -334,8 +473,8 @@ parameters:
     def test_singular_runs_are_counted_apart_from_diverged_and_failed_ones(self):
         from aic_tools import plot_sweep
         rows = [{"status": s} for s in ("completed", "singular", "diverged", "failed", "singular")]
-        self.assertEqual(plot_sweep._not_drawn(rows),
-                         "1 diverged, 2 singular, 1 failed (not drawn)")
+        self.assertEqual(plot_sweep._not_completed(rows, "marked"),
+                         "1 diverged, 2 singular, 1 failed (marked)")
 
     def test_diverged_runs_are_counted_apart_from_failed_ones(self):
         header, rows = common.read_table(self.table)
@@ -349,10 +488,15 @@ parameters:
             writer.writerows(rows)
         line = self.figure(edited, "rms_tracking_error", "controller.derivative_gain")
         self.assertEqual(line.axes[0].get_title(),
-                         "rms_tracking_error (m)\n1 diverged, 1 failed (not drawn)")
+                         "rms_tracking_error (mm)\n1 diverged, 1 failed (red triangles at the "
+                         "top); verdict: 0 pass, 6 fail")
+        # Drawn, not left out: one triangle per run that did not complete, at the axes' top.
+        triangles = [ln for ln in line.axes[0].lines if ln.get_marker() == "v"]
+        self.assertEqual(len(triangles), 1)
+        self.assertEqual(list(triangles[0].get_ydata()), [1.0, 1.0])
         heat = self.figure(edited, "rms_tracking_error", "controller.derivative_gain",
                            "controller.proportional_gain")
-        self.assertIn("1 diverged, 1 failed (not drawn)", heat.axes[0].get_title())
+        self.assertIn("1 diverged, 1 failed (grey cells)", heat.axes[0].get_title())
         self.assertIn("diverged", [t.get_text() for t in heat.axes[0].texts])
 
     def test_errors_name_the_column(self):

@@ -84,6 +84,7 @@ class SemanticChecks {
     world_dimension(s);
     plant(s);
     circle_axes(s.path);
+    report(rules::verdict(s));
     if (auto* wall = std::get_if<environment::Wall>(&s.environment)) normalise(wall->normal);
     if (auto* plane = std::get_if<environment::Plane>(&s.environment)) normalise(plane->normal);
   }

@@ -35,6 +35,8 @@ std::vector<Problem> sensors(const Sensors& s);
 // A MuJoCo plant (plant.type mujoco): its model file given, loaded and fitting the arm and the
 // environment; a sampled controller when there is a surface; the filtered acceleration source.
 std::vector<Problem> mujoco_plant(const Scenario& s);
+// A contact fraction is judged only where there is a surface to touch.
+std::vector<Problem> verdict(const Scenario& s);
 // The σ-modification resolved by the update of the estimates.
 std::vector<Problem> leakage(const Controller& c, const Simulation& s);
 

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -118,9 +119,38 @@ void start_trace(io::TraceWriter& writer, const TraceArrays& traces, const io::S
   writer.set_attribute("created_utc", created_utc);
 }
 
-void finish_trace(io::TraceWriter& writer, const simulation::RunResult& result) {
-  writer.write_summary(result.summary);
-  writer.close(simulation::to_string(result.status), result.message);
+// /summary with its labelled axes, the verdict as the root attribute `verdict`, the status.
+void finish_trace(io::TraceWriter& writer, const RunOutput& run) {
+  writer.write_summary(run.result.summary, run.summary_axes);
+  writer.set_attribute("verdict", to_string(run.verdict));
+  writer.close(simulation::to_string(run.result.status), run.result.message);
+}
+
+// The labelled axes of /summary's vector metrics, the labels those of the trace's groups
+// (simulation::trace_column_axes): θ̂k's entries per kinematic parameter, θ̂d's per dynamic
+// parameter, the torques' per joint. A metric absent, or of another length, gets none.
+template <model::ArmModel Arm>
+std::vector<io::ColumnAxis> summary_axes(const Arm& arm,
+                                         const std::vector<simulation::Metric>& summary) {
+  std::map<std::string, std::vector<std::string>> labels;  // dimension -> labels
+  for (const auto& axis : simulation::trace_column_axes(arm)) labels[axis.dimension] = axis.labels;
+  const std::pair<const char*, const char*> metrics[] = {
+      {"final_kinematic_estimate", "kinematic_parameter"},
+      {"kinematic_estimate_error", "kinematic_parameter"},
+      {"final_dynamic_estimate", "dynamic_parameter"},
+      {"max_abs_dynamic_estimate", "dynamic_parameter"},
+      {"max_abs_dynamic_estimate_time", "dynamic_parameter"},
+      {"max_torque_command", "joint"},
+      {"max_torque", "joint"}};
+  std::vector<io::ColumnAxis> axes;
+  for (const auto& [name, dimension] : metrics) {
+    for (const simulation::Metric& m : summary) {
+      if (m.name == name && !m.scalar && m.values.size() == labels[dimension].size()) {
+        axes.push_back({std::string("/summary/") + name, dimension, labels[dimension]});
+      }
+    }
+  }
+  return axes;
 }
 
 // Runs `loop` from (q0, q̇0): the one place a loop type meets the run loop; a loop type of its
@@ -207,8 +237,12 @@ RunOutput run_model(const Arm& arm, const io::Scenario& scenario, const RunReque
     out.traces.axes.clear();
   }
 
+  // The verdict of the scenario's criteria, its metrics in the summary.
+  out.verdict = judge(scenario.verdict, out.result);
+  for (auto& m : verdict_metrics(out.verdict)) out.result.summary.push_back(std::move(m));
+  out.summary_axes = summary_axes(arm, out.result.summary);
   if (writer) {
-    finish_trace(*writer, out.result);
+    finish_trace(*writer, out);
     out.output = writer->final_path();
   }
   return out;
@@ -246,7 +280,7 @@ std::filesystem::path write_trace(const RunOutput& run, const std::filesystem::p
       k += columns;
     }
   }
-  finish_trace(writer, run.result);
+  finish_trace(writer, run);
   return writer.final_path();
 }
 
@@ -260,7 +294,7 @@ RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path
   request.progress = progress;
   request.write_in_background = write_in_background;
   RunOutput out = run(scenario, request);
-  return {std::move(out.result), std::move(out.output)};
+  return {std::move(out.result), std::move(out.output), std::move(out.verdict)};
 }
 
 }  // namespace aic::runner
@@ -294,6 +328,7 @@ std::string format_summary(const RunReport& report) {
   std::snprintf(buf, sizeof buf, "status: %s%s%s\n", simulation::to_string(r.status),
                 r.message.empty() ? "" : ": ", r.message.c_str());
   s += buf;
+  s += format_verdict(report.verdict);
   std::snprintf(buf, sizeof buf, "output: %s\n", report.output.string().c_str());
   s += buf;
   std::snprintf(

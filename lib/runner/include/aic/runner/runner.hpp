@@ -15,6 +15,7 @@
 #include "aic/model/planar2r.hpp"
 #include "aic/model/planar2r_horizontal.hpp"
 #include "aic/mujoco/plant.hpp"
+#include "aic/runner/verdict.hpp"
 #include "aic/simulation/closed_loop.hpp"
 #include "aic/simulation/run.hpp"
 
@@ -112,8 +113,9 @@ void validate_scenario(const io::Scenario& scenario);
 void check_scenario(const io::Scenario& scenario);
 
 struct RunReport {
-  simulation::RunResult result;
+  simulation::RunResult result;  // its summary holds the verdict's metrics (verdict_metrics)
   std::filesystem::path output;
+  VerdictResult verdict;  // the scenario's verdict criteria judged on the run
 };
 
 // Called about every 1024 steps with the simulated time reached.
@@ -154,6 +156,10 @@ struct RunOutput {
   TraceArrays traces;            // empty unless RunRequest::keep_traces
   std::string created_utc;       // when the run started: the trace file's created_utc
   std::filesystem::path output;  // the file written (RunRequest::output), else empty
+  // The scenario's verdict criteria judged on the run (its metrics are in result.summary), and
+  // the labelled axes of the summary's vector metrics (the trace's /summary dimension scales).
+  VerdictResult verdict;
+  std::vector<io::ColumnAxis> summary_axes;
 };
 
 // The one wiring of a scenario into a run, continuous or sampled with its sensors, that aic-sim,
@@ -168,7 +174,9 @@ RunOutput run(const io::Scenario& scenario, const RunRequest& request);
 // attributes (created_utc the run's) and data. Throws io::IoError.
 std::filesystem::path write_trace(const RunOutput& run, const std::filesystem::path& output);
 
-// Runs the scenario and writes its trace to `output` (through a temporary file beside it).
+// Runs the scenario and writes its trace to `output` (through a temporary file beside it), its
+// verdict in /summary (verdict_metrics) and as the root attribute `verdict` ("pass", "fail" or
+// "no criteria").
 // Throws io::ConfigError before creating any file when the scenario fails validate_scenario or
 // cannot be built, and
 // io::IoError when the output cannot be written. `write_in_background`: the trace's rows are
@@ -182,8 +190,8 @@ RunReport run_scenario(const io::Scenario& scenario, const std::filesystem::path
 
 namespace aic::runner {
 
-// A few lines for the terminal: status, final estimates, RMS errors, force range, wall time and
-// steps per second.
+// A few lines for the terminal: status, verdict, final estimates, RMS errors, force range, wall
+// time and steps per second.
 std::string format_summary(const RunReport& report);
 
 }  // namespace aic::runner
