@@ -100,6 +100,7 @@ py::dict attributes_of(const RunOutput& out) {
   a["created_utc"] = out.created_utc;
   a["status"] = aic::simulation::to_string(out.result.status);
   a["status_message"] = out.result.message;
+  a["verdict"] = aic::runner::to_string(out.verdict);
   return a;
 }
 

@@ -59,3 +59,7 @@ simulation:
 output:
   decimation: 10                        # log every 10th step
   compression: 0                        # deflate level 0-9 (0: none, the fastest; see README)
+
+verdict:                                # what "works" means for this run (docs/scenario.md)
+  max_rms_tracking_error_last_quarter: 0.005  # x̃ ≤ 5 mm once adapted: measured 0.3-1.7 mm here; the drifting digital runs are 22-121 mm
+  max_saturation_fraction: 0.05         # ≤ 5 % of the time: the start saturates 0-0.2 %; a chattering law saturates 59-99 %

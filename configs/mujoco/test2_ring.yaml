@@ -77,3 +77,8 @@ simulation:
 output:
   decimation: 20                        # log every 20th step (1 ms)
   compression: 0                        # deflate level 0-9 (0: none, the fastest; see README)
+
+verdict:                                # what "works" means for this run (docs/scenario.md)
+  max_rms_impedance_error_last_quarter: 0.005  # ξ̃ ≤ 5 mm once adapted: measured 0.8-1.0 mm here (x̃ is ~10 mm by design: x_d is beyond the ring)
+  max_saturation_fraction: 0.05         # ≤ 5 % of the time: measured 0-0.2 %; the heavy-payload runs saturate 13-55 %
+  min_contact_fraction: 0.9             # in contact ≥ 90 % of the time: measured 95-100 %; a run that bounces off the ring is not Test 2

@@ -18,9 +18,9 @@ namespace {
 using namespace e2e;
 using aic::runner::judge;
 
-aic::simulation::RunResult result_with(const std::string& metric, double value,
-                                       aic::simulation::RunStatus status =
-                                           aic::simulation::RunStatus::kCompleted) {
+aic::simulation::RunResult result_with(
+    const std::string& metric, double value,
+    aic::simulation::RunStatus status = aic::simulation::RunStatus::kCompleted) {
   aic::simulation::RunResult r;
   r.status = status;
   r.summary.push_back({metric, {value}, true, "1", ""});
@@ -37,12 +37,11 @@ TEST(Verdict, EveryCriterionPassesInsideAndOnItsBoundAndFailsJustOutside) {
     bool at_most;
   };
   using V = aic::io::Verdict;
-  for (const Case c : {Case{&V::max_rms_tracking_error_last_quarter,
-                            "rms_tracking_error_last_quarter", true},
-                       Case{&V::max_rms_impedance_error_last_quarter,
-                            "rms_impedance_error_last_quarter", true},
-                       Case{&V::max_saturation_fraction, "saturation_fraction", true},
-                       Case{&V::min_contact_fraction, "contact_fraction", false}}) {
+  for (const Case c :
+       {Case{&V::max_rms_tracking_error_last_quarter, "rms_tracking_error_last_quarter", true},
+        Case{&V::max_rms_impedance_error_last_quarter, "rms_impedance_error_last_quarter", true},
+        Case{&V::max_saturation_fraction, "saturation_fraction", true},
+        Case{&V::min_contact_fraction, "contact_fraction", false}}) {
     V v;
     v.*c.key = bound;
     for (const double value : {below, bound, above}) {
@@ -97,10 +96,10 @@ TEST(Verdict, TheLoaderChecksTheSection) {
   const std::string test1 = config("configs/paper/test1_unconstrained.yaml");
   const std::string test2 = config("configs/paper/test2_ring_contact.yaml");
   for (const char* edge : {"0", "1"}) {
-    EXPECT_EQ(aic::io::load_scenario(test1, {std::string("verdict.max_saturation_fraction=") +
-                                             edge})
-                  .verdict.max_saturation_fraction,
-              std::stod(edge));
+    EXPECT_EQ(
+        aic::io::load_scenario(test1, {std::string("verdict.max_saturation_fraction=") + edge})
+            .verdict.max_saturation_fraction,
+        std::stod(edge));
   }
   for (const char* outside : {"-1e-9", "1.000000001"}) {
     try {
@@ -145,9 +144,8 @@ TEST(Verdict, TheLoaderChecksTheSection) {
 TEST(Verdict, AicSimPrintsAndWritesThePassAndTheFailOfEachCriterion) {
   const auto dir = temp_dir("verdict-sim");
   const std::string test1 = config("configs/paper/test1_unconstrained.yaml");
-  const auto none = run({test1, "-o", (dir / "none.h5").string(), "--set",
-                         "simulation.duration=1", "--set", "verdict={}", "--set",
-                         "output.content=summary"},
+  const auto none = run({test1, "-o", (dir / "none.h5").string(), "--set", "simulation.duration=1",
+                         "--set", "verdict={}", "--set", "output.content=summary"},
                         dir);
   ASSERT_EQ(none.exit_code, 0) << none.err;
   EXPECT_NE(none.out.find("verdict: no criteria\n"), std::string::npos) << none.out;
@@ -155,8 +153,8 @@ TEST(Verdict, AicSimPrintsAndWritesThePassAndTheFailOfEachCriterion) {
   EXPECT_EQ(none_trace.attribute("verdict"), "no criteria");
   EXPECT_FALSE(none_trace.has_dataset("/summary/verdict_pass"));
 
-  const auto base = run({test1, "-o", (dir / "base.h5").string(), "--set",
-                         "simulation.duration=1", "--set", "output.content=summary"},
+  const auto base = run({test1, "-o", (dir / "base.h5").string(), "--set", "simulation.duration=1",
+                         "--set", "output.content=summary"},
                         dir);
   ASSERT_EQ(base.exit_code, 0) << base.err;
   const double saturation = summary(aic::io::TraceFile(dir / "base.h5"), "saturation_fraction");
@@ -166,10 +164,10 @@ TEST(Verdict, AicSimPrintsAndWritesThePassAndTheFailOfEachCriterion) {
     char text[64];
     std::snprintf(text, sizeof text, "%.17g", bound);
     const fs::path out = dir / (passes ? "pass.h5" : "fail.h5");
-    const auto r = run({test1, "-o", out.string(), "--set", "simulation.duration=1", "--set",
-                        "output.content=summary", "--set",
-                        std::string("verdict.max_saturation_fraction=") + text},
-                       dir);
+    const auto r = run(
+        {test1, "-o", out.string(), "--set", "simulation.duration=1", "--set",
+         "output.content=summary", "--set", std::string("verdict.max_saturation_fraction=") + text},
+        dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;  // a failing verdict is not a failed run
     EXPECT_NE(r.out.find(passes ? "verdict: pass (" : "verdict: fail ("), std::string::npos)
         << r.out;

@@ -235,7 +235,11 @@ class DebianPackage(unittest.TestCase):
             self.assertIn(name, names)
         for name in STATICALLY_LINKED:
             self.assertNotIn(name, names)
-        self.assertEqual(len(names), len(set(names)), names)
+        # No entry twice (python3 may stand with a version range: "python3 (>= 3.11), python3
+        # (<< 3.12)" for the module).
+        field = run(["dpkg-deb", "-f", self.package, "Depends"]).stdout.strip()
+        entries = [e.strip() for e in field.split(",") if e.strip()]
+        self.assertEqual(len(entries), len(set(entries)), entries)
 
     def test_contents_under_usr(self):
         listing = run(["dpkg-deb", "-c", self.package]).stdout

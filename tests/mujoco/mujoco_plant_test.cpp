@@ -179,11 +179,16 @@ TEST(MujocoGeometry, AWallTouchesTheTipJustBeyondItsSurfaceAndPushesAlongItsNorm
   EXPECT_EQ(c.friction, 0.0);
 }
 
+// MuJoCo's friction is soft: it resists the tangential acceleration that gravity gives the arm
+// at zero torque, and the sliding velocity through solref's damping b (its reference is −b v_t:
+// with no damping, no velocity part). Between the same state sliding one way and the other, the
+// difference is the velocity's part: the tip drags the wall along.
 TEST(MujocoGeometry, WithFrictionTheTipDragsTheWallAlongItsSlidingVelocity) {
   aic::environment::Wall wall;
   wall.point = {0.0, -0.7};
   wall.normal = {0.0, -1.0};
   wall.stiffness = 5000.0;
+  wall.damping = 30.0;
   auto options = paper_options();
   options.contact.friction = 0.5;
   const auto plant = paper_mujoco(wall, options);
@@ -191,7 +196,9 @@ TEST(MujocoGeometry, WithFrictionTheTipDragsTheWallAlongItsSlidingVelocity) {
   const auto& th = plant.plant().kinematic_parameters;
   const Eigen::Vector2d q =
       *arm.inverse_kinematics({0.3, -0.701}, th, aic::model::Elbow::kNegative);
-  for (double direction : {1.0, -1.0}) {
+  Eigen::Vector2d tangential;
+  for (int i = 0; i < 2; ++i) {
+    const double direction = i == 0 ? 1.0 : -1.0;
     // A joint velocity that slides the tip along the wall at 0.1 m/s.
     const Eigen::Vector2d qd =
         arm.jacobian(arm.configure(q), th).inverse() * Eigen::Vector2d(0.1 * direction, 0.0);
@@ -202,10 +209,15 @@ TEST(MujocoGeometry, WithFrictionTheTipDragsTheWallAlongItsSlidingVelocity) {
     plant.observe_under(q, qd, Eigen::Vector2d::Zero(), k, jac, x, xd, c);
     ASSERT_GE(c.points, 1);
     EXPECT_GT(c.friction, 0.0);
-    EXPECT_GT(c.force.x() * direction, 0.0) << direction;  // the tip drags the wall along
     // Within MuJoCo's pyramidal cone: each tangent's force at most μ f_n.
     EXPECT_LE(c.friction, std::sqrt(2.0) * 0.5 * c.normal);
+    tangential[i] = c.force.x();
   }
+  EXPECT_GT(tangential[0] - tangential[1], 0.0);
+  // Frictionless, neither has a tangential part.
+  const auto frictionless = paper_mujoco(wall);
+  const auto c = contact_at(frictionless, Eigen::Vector2d(0.3, -0.701));
+  EXPECT_EQ(c.friction, 0.0);
 }
 
 // docs/mujoco.md, "Contact": with a negative solref [−k, −b] and a constant impedance d, MuJoCo's

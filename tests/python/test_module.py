@@ -117,12 +117,14 @@ class RunEqualsAicSim(unittest.TestCase):
                 self.assertEqual(numpy.asarray(value).tobytes(),
                                  numpy.asarray(expected, dtype=numpy.float64).tobytes(),
                                  f"{name} summary {key}")
-            self.assertEqual(result.summary.keys(),
-                             {n[len("summary/"):] for n in stored if n.startswith("summary/")})
+            # /summary's datasets but its dimension scales (the labels of its vector metrics).
+            with h5py.File(trace, "r") as f:
+                metrics = {k for k in f["summary"] if not h5py.h5ds.is_scale(f["summary"][k].id)}
+            self.assertEqual(result.summary.keys(), metrics)
             attributes = root_attributes(trace)
             mine = result.attributes
             for key in ("format", "format_version", "software_version", "source_revision",
-                        "scenario", "status", "status_message"):
+                        "scenario", "status", "status_message", "verdict"):
                 self.assertEqual(mine[key], attributes[key], f"{name} {key}")
 
     def test_traces_view_the_run_buffers_read_only_and_keep_the_result_alive(self):
@@ -171,6 +173,11 @@ class RunEqualsAicSim(unittest.TestCase):
             for group in [None] + groups:
                 with xarray.open_dataset(trace, engine="h5netcdf", group=group) as stored:
                     mine = result.to_xarray(group)
+                    if group is None:
+                        # Two runs, aic-sim's and this one: their start times may be a second
+                        # apart (the attribute's resolution).
+                        self.assertIn("created_utc", mine.attrs)
+                        mine.attrs["created_utc"] = stored.attrs["created_utc"]
                     xarray.testing.assert_identical(mine, stored.load())
                     for variable in mine.variables:
                         self.assertEqual(mine[variable].dtype, stored[variable].dtype,

@@ -259,7 +259,8 @@ std::size_t TraceArrays::index(std::string_view path) const {
 RunOutput run(const io::Scenario& scenario, const RunRequest& request) {
   validate_scenario(scenario);
   return with_arm_model(scenario, [&](const auto& arm) {
-    if (scenario.plant.type == io::PlantType::mujoco) return run_model<true>(arm, scenario, request);
+    if (scenario.plant.type == io::PlantType::mujoco)
+      return run_model<true>(arm, scenario, request);
     return run_model<false>(arm, scenario, request);
   });
 }

@@ -159,7 +159,7 @@ struct RunOutput {
   // The scenario's verdict criteria judged on the run (its metrics are in result.summary), and
   // the labelled axes of the summary's vector metrics (the trace's /summary dimension scales).
   VerdictResult verdict;
-  std::vector<io::ColumnAxis> summary_axes;
+  std::vector<simulation::ColumnAxis> summary_axes;
 };
 
 // The one wiring of a scenario into a run, continuous or sampled with its sensors, that aic-sim,
