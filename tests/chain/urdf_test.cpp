@@ -525,6 +525,13 @@ TEST(UrdfErrors, MissingMalformedAndRefusedFiles) {
     EXPECT_EQ(std::string(e.what()),
               missing + ": cannot open the URDF file (missing or unreadable)");
   }
+  // A device would be read to an end that never comes.
+  try {
+    read_urdf("/dev/zero");
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/zero: not a regular file");
+  }
   // Malformed XML: the line and column TinyXML reports.
   EXPECT_EQ(error_of("<robot name=\"r\">\n  <link name=\"base\">\n</robot>\n"),
             "arm.urdf:3:1: malformed XML: Error reading end tag.; aic reads a URDF file (an XML "

@@ -293,6 +293,11 @@ TEST(MujocoModelChecks, ABadFileOrOneThatDoesNotFitTheScenarioIsRefusedSayingWhy
   expect_model_error(o, 2, free, "joint 'elbow' has damping");
   o = paper_options();
   expect_model_error(o, 3, free, "the model has 2 joints");
+  o.file = "/dev/zero";
+  expect_model_error(o, 2, free, "/dev/zero: not a regular file");
+  o.file = source("configs/mujoco/no_such_arm.xml");
+  expect_model_error(o, 2, free, "no_such_arm.xml: no such file");
+  o = paper_options();
   o.tip = "hand";
   expect_model_error(o, 2, free, "no site named 'hand'");
   o = paper_options();

@@ -6,11 +6,13 @@
 #include <urdf_parser/urdf_parser.h>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 
 #include "message_text.hpp"
 
@@ -346,6 +348,11 @@ Chain read_urdf_string(const std::string& text, const std::string& source,
 }
 
 Chain read_urdf(const std::filesystem::path& file, const UrdfOptions& options) {
+  // Not a device or a pipe, which would be read to an end that may not come.
+  std::error_code ec;
+  if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec)) {
+    throw std::invalid_argument(file.string() + ": not a regular file");
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     throw std::invalid_argument(file.string() +

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <numbers>
 #include <sstream>
+#include <system_error>
 #include <utility>
 
 namespace aic::mujoco {
@@ -198,6 +199,12 @@ Model Model::load(const ModelOptions& options, int joints, const Environment& en
   quiet_warnings();
   const std::string file = std::filesystem::absolute(options.file).lexically_normal().string();
   Model out;
+  // Not a device or a pipe: MuJoCo would read it to its end, which may not come.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    throw ModelError(file + ": " +
+                     (std::filesystem::exists(file, ec) ? "not a regular file" : "no such file"));
+  }
   // The arm alone: MuJoCo's errors name the file's own lines.
   auto arm = compile(file, nullptr, file);
   check_arm(arm.get(), file, joints);
