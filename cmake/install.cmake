@@ -50,7 +50,7 @@ if(AIC_PYTHON_MODULE_VERSION)
          ", python3 (>= 3.${python_minor}), python3 (<< 3.${python_next})")
 endif()
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
-    "python3-xarray, python3-h5netcdf, cmake, g++, libeigen3-dev, libyaml-cpp-dev, libhdf5-dev, liburdfdom-dev, libtinyxml-dev, libmujoco-dev, libqhull-dev")
+    "python3-xarray, python3-h5netcdf, cmake, g++, libeigen3-dev, libyaml-cpp-dev, libhdf5-dev, liburdfdom-dev, libtinyxml-dev, libmujoco-dev, libqhull-dev, libopengl-dev, libglx-dev, libgl-dev")
 set(CPACK_PACKAGE_DESCRIPTION "aic-sim, aic-compare, aic-sweep and aic-plot; the shipped \
 scenarios in /usr/share/aic; the headers, static libraries and CMake package (find_package(aic)); \
 the Python module aic.")

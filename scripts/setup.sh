@@ -6,8 +6,8 @@
 # liburdfdom-dev reads URDF arms (lib/chain), with TinyXML (libtinyxml-dev, the parser urdfdom is
 # built on) for the lines of elements and console_bridge for urdfdom's messages; liborocos-kdl-dev
 # is the tests' independent kinematics and dynamics (tests/chain). libmujoco-dev is the MuJoCo
-# plant (lib/mujoco); its CMake package names libqhull-dev's headers, which it does not depend
-# on. pybind11 and the Python headers build the Python module; tqdm draws its progress bars.
+# plant (lib/mujoco); its CMake package names libqhull-dev's headers and finds OpenGL (libopengl-dev,
+# libglx-dev, libgl-dev), none of which it depends on. pybind11 and the Python headers build the Python module; tqdm draws its progress bars.
 set -euo pipefail
 
 packages=(
@@ -18,7 +18,7 @@ packages=(
   python3 python3-h5py python3-numpy python3-matplotlib python3-yaml
   python3-xarray python3-h5netcdf dpkg-dev file
   clang libclang-rt-dev
-  libmujoco-dev libqhull-dev
+  libmujoco-dev libqhull-dev libopengl-dev libglx-dev libgl-dev
   pybind11-dev python3-dev python3-pybind11 python3-tqdm
 )
 if [[ "${AIC_WITH_SLURM:-1}" == 1 ]]; then
