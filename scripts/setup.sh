@@ -6,8 +6,9 @@
 # liburdfdom-dev reads URDF arms (lib/chain), with TinyXML (libtinyxml-dev, the parser urdfdom is
 # built on) for the lines of elements and console_bridge for urdfdom's messages; liborocos-kdl-dev
 # is the tests' independent kinematics and dynamics (tests/chain). libmujoco-dev is the MuJoCo
-# plant (lib/mujoco); its CMake package names libqhull-dev's headers and finds OpenGL (libopengl-dev,
-# libglx-dev, libgl-dev), none of which it depends on. pybind11 and the Python headers build the Python module; tqdm draws its progress bars.
+# plant (lib/mujoco); its CMake package names libqhull-dev's headers and finds OpenGL
+# (libopengl-dev, libglx-dev, libgl-dev), none of which it depends on. pybind11 and the Python
+# headers build the Python module; tqdm draws its progress bars.
 set -euo pipefail
 
 packages=(
