@@ -7,15 +7,22 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "aic/control/stepped_controller.hpp"
 #include "aic/io/scenario.hpp"
 #include "aic/io/trace.hpp"
+#include "aic/runner/batch.hpp"
 #include "aic/runner/runner.hpp"
 #include "aic/simulation/rk4.hpp"
 #include "aic/simulation/sensors.hpp"
@@ -124,6 +131,98 @@ std::shared_ptr<RunOutput> run(const aic::io::Scenario& scenario) {
   }
   if (interrupted) throw py::error_already_set();
   return out;
+}
+
+py::dict metrics_dict(const std::vector<aic::simulation::Metric>& metrics) {
+  py::dict summary;
+  for (const auto& metric : metrics) {
+    if (metric.scalar)
+      summary[py::str(metric.name)] = metric.values.empty() ? 0.0 : metric.values.front();
+    else
+      summary[py::str(metric.name)] = py::cast(metric.values);
+  }
+  return summary;
+}
+
+// The scenarios on `jobs` threads of the batch engine (runner::run_scenarios), run by a thread of
+// its own while this one, the interpreter's, waits without the GIL: every 0.1 s, or when a run
+// ends, it takes the GIL to look at Python's signals and to call progress(number of runs that
+// ended since the last call). Ctrl-C (or an exception from progress) sets the engine's stop flag:
+// no run starts, the running ones end as interrupted, the engine's threads are joined, and then
+// the exception (KeyboardInterrupt) is raised. Returns one dict per scenario, in their order.
+py::list run_batch(const std::vector<aic::io::Scenario>& scenarios, unsigned jobs,
+                   const py::object& progress) {
+  if (jobs < 1) throw py::value_error("jobs: must be an integer ≥ 1, got 0");
+  std::atomic<bool> stop{false};
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::vector<std::optional<aic::runner::ScenarioOutcome>> outcomes(scenarios.size());
+  std::size_t finished = 0;
+  bool ended = false;
+  std::exception_ptr failure;
+  std::thread engine;
+  {
+    const py::gil_scoped_release released;
+    engine = std::thread([&] {
+      try {
+        aic::runner::run_scenarios(scenarios, jobs, &stop,
+                                   [&](std::size_t i, aic::runner::ScenarioOutcome&& o) {
+                                     const std::lock_guard<std::mutex> lock(mutex);
+                                     outcomes[i] = std::move(o);
+                                     ++finished;
+                                     changed.notify_all();
+                                   });
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      const std::lock_guard<std::mutex> lock(mutex);
+      ended = true;
+      changed.notify_all();
+    });
+  }
+  // Whatever ends this function, the engine's threads have ended before it returns or throws.
+  struct Join {
+    std::atomic<bool>& stop;
+    std::thread& engine;
+    ~Join() {
+      stop.store(true);
+      const py::gil_scoped_release released;
+      engine.join();
+    }
+  } join{stop, engine};
+  std::size_t reported = 0;
+  for (;;) {
+    std::size_t now = 0;
+    bool over = false;
+    {
+      const py::gil_scoped_release released;
+      std::unique_lock<std::mutex> lock(mutex);
+      changed.wait_for(lock, std::chrono::milliseconds(100),
+                       [&] { return ended || finished != reported; });
+      now = finished;
+      over = ended;
+    }
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    if (now != reported && !progress.is_none()) progress(now - reported);
+    reported = now;
+    if (over) break;
+  }
+  if (failure) std::rethrow_exception(failure);
+  py::list rows;
+  for (auto& o : outcomes) {
+    // The engine ended without an exception or a stop: every scenario has its outcome.
+    if (!o) throw std::logic_error("run_batch: a scenario ended without an outcome");
+    py::dict row;
+    row["status"] = o->status;
+    row["message"] = o->message;
+    if (o->started) {
+      row["steps"] = o->result.steps;
+      row["final_time"] = o->result.final_time;
+    }
+    row["summary"] = metrics_dict(o->result.summary);
+    rows.append(row);
+  }
+  return rows;
 }
 
 // A vector of `size` float64 from Python (a sequence or a 1-D array); throws ValueError naming
@@ -447,6 +546,9 @@ PYBIND11_MODULE(_aic, m) {
 
   m.def("run", &run, py::arg("scenario"),
         "Runs the scenario in this process (without the GIL) and returns its Result.");
+  m.def("run_batch", &run_batch, py::arg("scenarios"), py::arg("jobs"), py::arg("progress"),
+        "Runs the scenarios on `jobs` threads without the GIL; a dict per scenario.");
+  m.def("available_cores", &aic::runner::available_cores);
   m.attr("trace_format_version") = aic::simulation::kTraceFormatVersion;
   m.attr("version") = aic::runner::software_version();
 }

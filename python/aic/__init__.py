@@ -9,6 +9,9 @@
     result.to_xarray("error")           # as xarray.open_dataset(trace, group="error")
     result.write("run.h5")              # the file aic-sim writes
 
+    table = aic.run_batch([(scenario, {"controller.proportional_gain": [k, k]})
+                           for k in (5000.0, 15000.0)], jobs=2)   # pandas.DataFrame
+
     controller = aic.Controller(scenario)   # a sampled scenario's controller, for one's own loop
     torque = controller.update(t, q, qd, contact_force)
 
@@ -19,7 +22,7 @@ import json
 import os
 import re
 
-__all__ = ["ConfigError", "Scenario", "Result", "Controller", "Plant", "load", "run",
+__all__ = ["ConfigError", "Scenario", "Result", "Controller", "Plant", "load", "run", "run_batch",
            "trace_format_version", "__version__"]
 
 
@@ -117,6 +120,97 @@ def run(scenario):
     if not isinstance(scenario, Scenario):
         scenario = load(scenario)
     return _aic.run(scenario)
+
+
+def _point_of(point):
+    """(source, overrides) of a point of run_batch: a Scenario, a path or dict, or a pair of one
+    of those (a Scenario only without overrides) and its overrides."""
+    if isinstance(point, tuple):
+        if len(point) != 2:
+            raise TypeError(f"run_batch: a point is a scenario or (scenario, overrides), got a "
+                            f"tuple of {len(point)}")
+        return point
+    return point, None
+
+
+def _progress_bar(total, enabled):
+    """A tqdm bar over the runs, or None: progress off, or tqdm (python3-tqdm) not installed."""
+    if not enabled:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, unit="run", desc="aic.run_batch")
+
+
+def _row(index, overrides, outcome):
+    """One row of run_batch's table: the point, its overrides (one column a key), the run's
+    status and message, steps and final time, then every summary metric (a vector-valued one as
+    NAME[i] columns). A verdict column belongs right after status."""
+    row = {"point": index}
+    if isinstance(overrides, dict):
+        row.update({key: _plain(value) for key, value in overrides.items()})
+    row["status"] = outcome["status"]
+    row["message"] = outcome["message"]
+    row["steps"] = outcome.get("steps")
+    row["final_time"] = outcome.get("final_time")
+    for name, value in outcome["summary"].items():
+        if isinstance(value, (list, tuple)):
+            for i, v in enumerate(value):
+                row[f"{name}[{i}]"] = v
+        else:
+            row[name] = value
+    return row
+
+
+def run_batch(points, jobs=None, progress=True):
+    """Runs many points on `jobs` threads of aic's batch engine (default: the cores this process
+    may use), without the GIL and without traces, and returns one pandas.DataFrame, a row per
+    point in their order (see _row: point, the overrides, status, message, steps, final_time, the
+    summary metrics).
+
+    A point is what aic.load takes (a path or a dict) or a Scenario, or a pair (that, overrides)
+    with overrides as aic.load takes them. A point that the loader or the run's validation
+    refuses is a row of status config_error with the loader's message; the others run. A tqdm
+    progress bar (python3-tqdm) is shown unless progress is False or tqdm is not installed.
+    Ctrl-C stops the batch: no run starts, the running ones stop, the engine's threads end, and
+    KeyboardInterrupt is raised."""
+    if jobs is None:
+        jobs = _aic.available_cores()
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ValueError(f"jobs: must be an integer ≥ 1, got {jobs!r}")
+    import pandas
+
+    pairs = [_point_of(p) for p in points]
+    scenarios, runs, refused = [], [], {}
+    for i, (source, overrides) in enumerate(pairs):
+        if isinstance(source, Scenario):
+            if overrides:
+                raise TypeError(f"run_batch: point {i}: overrides need a path or a dict, not a "
+                                f"loaded Scenario")
+            scenarios.append(source)
+            runs.append(i)
+            continue
+        try:
+            scenarios.append(load(source, overrides))
+            runs.append(i)
+        except ConfigError as e:
+            refused[i] = {"status": "config_error", "message": str(e), "summary": {}}
+    outcomes = dict(refused)
+    bar = _progress_bar(len(pairs), progress)
+    try:
+        if bar is not None and refused:
+            bar.update(len(refused))
+        ran = _aic.run_batch(scenarios, min(jobs, max(1, len(scenarios))),
+                             None if bar is None else bar.update)
+    finally:
+        if bar is not None:
+            bar.close()
+    outcomes.update(zip(runs, ran))
+    rows = [_row(i, pairs[i][1], outcomes[i]) for i in range(len(pairs))]
+    columns = None if rows else ["point", "status", "message", "steps", "final_time"]
+    return pandas.DataFrame(rows, columns=columns)  # index i: point i
 
 
 def _group_of(path):

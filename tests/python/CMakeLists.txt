@@ -29,3 +29,5 @@ aic_python_test(python.controller_in_a_python_loop_reproduces_the_sampled_test1
 # The worked example of docs/python.md.
 aic_python_test(python.docs_gain_study_example_prints_each_gain_and_draws_its_figure
   COMMAND ${AIC_PYTHON} -m unittest -v test_docs_example TIMEOUT 120)
+aic_python_test(python.run_batch_on_the_engine_threads_one_table_tqdm_and_ctrl_c
+  COMMAND ${AIC_PYTHON} -m unittest -v test_module.RunBatch TIMEOUT 120)

@@ -493,3 +493,123 @@ class ControllerInOnesOwnLoop(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+def task_count():
+    """The threads of this process, native ones too."""
+    return len(os.listdir("/proc/self/task"))
+
+
+class RunBatch(unittest.TestCase):
+    """aic.run_batch: the points on the batch engine's threads, one table of their summaries;
+    a refused point is a row, not an exception; tqdm when installed; Ctrl-C stops it."""
+
+    GAINS = (5000.0, 15000.0, 30000.0)
+
+    def points(self, duration=0.2):
+        return [(TEST1, {"controller.proportional_gain": [k, k], "simulation.duration": duration})
+                for k in self.GAINS]
+
+    def test_each_row_is_the_summary_of_aic_run_of_its_point(self):
+        table = aic.run_batch(self.points(), jobs=2, progress=False)
+        self.assertEqual(list(table["point"]), [0, 1, 2])
+        self.assertEqual([v[0] for v in table["controller.proportional_gain"]], list(self.GAINS))
+        for i, (source, overrides) in enumerate(self.points()):
+            alone = aic.run(aic.load(source, overrides))
+            row = table.loc[i]
+            self.assertEqual(row["status"], "completed")
+            self.assertEqual(row["steps"], alone.steps)
+            self.assertEqual(row["final_time"], alone.final_time)
+            for name, value in alone.summary.items():
+                if name in CLOCK:
+                    continue
+                if numpy.ndim(value) == 0:
+                    self.assertTrue(same(row[name], value) or (numpy.isnan(row[name]) and
+                                                                numpy.isnan(value)), name)
+                else:
+                    for j, v in enumerate(value):
+                        self.assertTrue(same(row[f"{name}[{j}]"], v), f"{name}[{j}]")
+        # Different gains, different errors: the rows are not one run repeated.
+        self.assertEqual(len(set(table["rms_impedance_error"])), len(self.GAINS))
+
+    def test_a_refused_point_is_a_config_error_row_and_the_others_run(self):
+        points = self.points()
+        for value in (0.0, -1e-300):
+            points[1] = (TEST1, {"controller.impedance.inertia": [value, 1.0],
+                                 "simulation.duration": 0.2})
+            table = aic.run_batch(points, jobs=2, progress=False)
+            self.assertEqual(list(table["status"]),
+                             ["completed", "config_error", "completed"])
+            self.assertIn("controller.impedance.inertia[0]: must be > 0", table.loc[1, "message"])
+        points[1] = (TEST1, {"controller.impedance.inertia": [1e-300, 1.0],
+                             "simulation.duration": 0.2})
+        # Just above 0 it passes every check and runs (to whatever end).
+        table = aic.run_batch(points, jobs=2, progress=False)
+        self.assertNotEqual(table.loc[1, "status"], "config_error")
+
+    def test_loaded_scenarios_and_no_points(self):
+        scenario = aic.load(TEST1, {"simulation.duration": 0.1})
+        table = aic.run_batch([scenario, scenario], jobs=1, progress=False)
+        self.assertEqual(list(table["status"]), ["completed", "completed"])
+        self.assertEqual(len(aic.run_batch([], progress=False)), 0)
+        with self.assertRaises(TypeError):
+            aic.run_batch([(scenario, {"simulation.duration": 0.2})], progress=False)
+
+    def test_jobs_below_one_or_not_an_integer_is_refused(self):
+        for jobs in (0, -1, 1.5, True):
+            with self.assertRaises(ValueError) as caught:
+                aic.run_batch(self.points(), jobs=jobs, progress=False)
+            self.assertIn("jobs", str(caught.exception))
+
+    def run_code(self, code, timeout=60):
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                              timeout=timeout)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        return done
+
+    def test_a_tqdm_bar_when_installed_and_none_without_it(self):
+        points = repr(self.points(0.05))
+        done = self.run_code(f"import aic\nt = aic.run_batch({points}, jobs=2)\n"
+                             "print(list(t['status']))")
+        self.assertIn("aic.run_batch", done.stderr)
+        self.assertIn("3/3", done.stderr)
+        self.assertEqual(done.stdout.strip(), "['completed', 'completed', 'completed']")
+        # Without tqdm (an import that fails): no bar, no error, the same table.
+        done = self.run_code("import sys\nsys.modules['tqdm'] = None\nimport aic\n"
+                             f"t = aic.run_batch({points}, jobs=2)\nprint(list(t['status']))")
+        self.assertEqual(done.stderr, "")
+        self.assertEqual(done.stdout.strip(), "['completed', 'completed', 'completed']")
+
+    def test_python_threads_run_while_the_batch_runs(self):
+        points = self.points(1.0)
+        results = []
+        worker = threading.Thread(
+            target=lambda: results.append(aic.run_batch(points, jobs=2, progress=False)))
+        count = 0
+        worker.start()
+        while worker.is_alive():
+            count += 1
+        worker.join()
+        self.assertEqual(list(results[0]["status"]), ["completed"] * 3)
+        self.assertGreater(count, 10000)
+
+    def test_ctrl_c_stops_every_run_and_raises_keyboard_interrupt(self):
+        code = (
+            "import aic, os, signal, threading, time\n"
+            "tasks = lambda: len(os.listdir('/proc/self/task'))\n"
+            f"points = [({TEST1!r}, {{'simulation.duration': 1000.0}})] * 6\n"
+            "before = tasks()\n"
+            "timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))\n"
+            "timer.start()\n"
+            "start = time.monotonic()\n"
+            "try:\n"
+            "    aic.run_batch(points, jobs=2, progress=False)\n"
+            "except KeyboardInterrupt:\n"
+            "    took = time.monotonic() - start\n"
+            "    timer.join()\n"
+            "    print(took, before, tasks())\n")
+        done = self.run_code(code)
+        took, before, after = done.stdout.split()
+        # Interrupted at 0.5 s of runs of about 100 s each; every thread of the engine ended.
+        self.assertLess(float(took), 5.0)
+        self.assertEqual(int(after), int(before))

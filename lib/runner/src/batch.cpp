@@ -411,6 +411,43 @@ std::size_t run_batch(const PointSource& points, unsigned threads, const std::at
   return ran.load();
 }
 
+std::size_t run_scenarios(const std::vector<io::Scenario>& scenarios, unsigned threads,
+                          const std::atomic<bool>* stop,
+                          const std::function<void(std::size_t, ScenarioOutcome&&)>& done) {
+  std::atomic<std::size_t> next{0}, ran{0};
+  std::mutex report;
+  StopOnError error;
+  auto work = [&] {
+    for (std::size_t i; !error.stopped() && !(stop != nullptr && stop->load()) &&
+                        (i = next.fetch_add(1)) < scenarios.size();) {
+      ScenarioOutcome outcome;
+      try {
+        RunRequest request;
+        request.keep_traces = false;
+        request.stop = stop;
+        outcome.result = run(scenarios[i], request).result;
+        outcome.started = true;
+        outcome.status = simulation::to_string(outcome.result.status);
+        outcome.message = outcome.result.message;
+      } catch (const io::ConfigError& e) {
+        outcome.status = "config_error";
+        outcome.message = e.what();
+      } catch (const std::exception& e) {  // out of memory: what aic-sim's main says of it
+        outcome.status = "failed";
+        outcome.message = program::describe(e);
+      }
+      ran.fetch_add(1);
+      if (done) {
+        const std::lock_guard<std::mutex> lock(report);
+        done(i, std::move(outcome));
+      }
+    }
+  };
+  const std::size_t count = std::max<std::size_t>(1, scenarios.size());
+  error.run_on(static_cast<unsigned>(std::min<std::size_t>(std::max(1u, threads), count)), work);
+  return ran.load();
+}
+
 void keep_freed_memory_for_reuse() {
   // Fixed thresholds also turn off glibc's dynamic adjustment of them.
   ::mallopt(M_MMAP_THRESHOLD, 32 << 20);

@@ -11,6 +11,9 @@
 #include <utility>
 #include <vector>
 
+#include "aic/io/scenario.hpp"
+#include "aic/simulation/run.hpp"
+
 namespace aic::runner {
 
 // One point: the base scenario and its `--set` overrides (as aic-sim takes them), the folder it
@@ -90,6 +93,27 @@ std::size_t run_batch(const std::vector<BatchPoint>& points, unsigned threads,
 // The same for the points of a source (stream_points), numbered from 0 in its order.
 std::size_t run_batch(const PointSource& points, unsigned threads, const std::atomic<bool>* stop,
                       const std::function<void(std::size_t index, const BatchOutcome&)>& done);
+
+// Scenarios held in memory run on the same pool of threads (the Python module's run_batch): each
+// through runner::run without traces, no file written. What became of one: `result` as the run
+// gave it (status, message, summary metrics, steps, wall time), or, for a scenario that did not
+// start, status config_error (it fails runner::run's validation or cannot be built; message the
+// problems) or failed (another error, e.g. memory that ran out; message what).
+struct ScenarioOutcome {
+  std::string status;  // simulation::to_string of the run's status, config_error or failed
+  std::string message;
+  simulation::RunResult result;  // the run's, when it started (summary empty otherwise)
+  bool started = false;
+};
+
+// Runs the scenarios on `threads` threads (each takes the next scenario not yet started). After
+// `stop` is set no scenario starts and the running ones end as interrupted (their summaries up
+// to where they stopped). `done` is called from the worker threads, one at a time, after each
+// run. An exception from `done` stops the batch likewise and is thrown again from the calling
+// thread once every thread has ended. Returns the number of scenarios run.
+std::size_t run_scenarios(const std::vector<io::Scenario>& scenarios, unsigned threads,
+                          const std::atomic<bool>* stop,
+                          const std::function<void(std::size_t index, ScenarioOutcome&&)>& done);
 
 // Keeps the memory freed after a point for the next one (glibc's malloc: no mmap of the large
 // buffers of a trace, no trimming of the heap), instead of returning it to the system and
