@@ -31,3 +31,11 @@ if(NOT AIC_SANITIZE AND NOT AIC_SANITIZE_THREAD AND NOT AIC_BUILD_FUZZERS)
   target_compile_options(e2e_in_memory_tests PRIVATE -Wno-restrict)
   gtest_discover_tests(e2e_in_memory_tests PROPERTIES LABELS e2e TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 endif()
+
+# Validation at every entry of the controller's parameters (control::validate) and the runner's.
+add_executable(e2e_validation_tests parameter_validation_test.cpp)
+target_link_libraries(e2e_validation_tests PRIVATE aic::io aic::runner GTest::gtest_main
+                      aic_warnings aic_sanitizers)
+target_compile_definitions(e2e_validation_tests PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(e2e_validation_tests PRIVATE -Wno-restrict)
+gtest_discover_tests(e2e_validation_tests PROPERTIES LABELS e2e DISCOVERY_TIMEOUT 60)

@@ -144,6 +144,14 @@ control::ControllerParameters<Arm> controller_parameters(const Arm& arm, const i
   p.robust.dynamic.leakage = ra.dynamic_leakage.value_or(0.0);
   p.robust.kinematic.leakage = ra.kinematic_leakage.value_or(0.0);
   p.robust.dead_zone = ra.dead_zone.value_or(0.0);
+  // The law's own checks (control::validate), with the scenario's keys: a Scenario built in code
+  // may hold what the loader would refuse (a NaN where no rule looks).
+  std::vector<control::ParameterProblem> problems = control::validate(p);
+  if (!problems.empty()) {
+    std::vector<std::string> lines;
+    for (const auto& problem : problems) lines.push_back(problem.field + ": " + problem.message);
+    throw io::ConfigError(std::move(lines));
+  }
   return p;
 }
 

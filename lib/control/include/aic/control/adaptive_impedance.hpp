@@ -17,8 +17,13 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "aic/control/first_order.hpp"
 #include "aic/control/impedance_filter.hpp"
@@ -76,6 +81,122 @@ struct ControllerParameters {
                    Arm::kMaxDynamicParameters>
       robust{};
 };
+
+// One problem of a controller's parameters: the field, named by the scenario key it comes from
+// ("controller.impedance.inertia[0]"), and the rule with the value ("must be > 0, got 0").
+struct ParameterProblem {
+  std::string field;
+  std::string message;
+};
+
+// Parameters that fail validate(): every problem, "field: message" a line in what().
+class InvalidParameters : public std::invalid_argument {
+ public:
+  explicit InvalidParameters(std::vector<ParameterProblem> problems)
+      : std::invalid_argument(text(problems)), problems_(std::move(problems)) {}
+  const std::vector<ParameterProblem>& problems() const { return problems_; }
+
+ private:
+  static std::string text(const std::vector<ParameterProblem>& problems) {
+    std::string out = "invalid controller parameters:";
+    for (const auto& p : problems) out += "\n  " + p.field + ": " + p.message;
+    return out;
+  }
+  std::vector<ParameterProblem> problems_;
+};
+
+namespace detail {
+
+inline std::string number_text(double value) {
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  if (ec != std::errc()) return "?";
+  return std::string(buffer, end);
+}
+
+enum class Rule { kFinite, kPositive, kNonnegative };
+
+inline void check_number(double v, Rule rule, const std::string& field,
+                         std::vector<ParameterProblem>& out) {
+  if (!std::isfinite(v)) {
+    out.push_back({field, "must be a finite number, got " + number_text(v)});
+  } else if (rule == Rule::kPositive && !(v > 0.0)) {
+    out.push_back({field, "must be > 0, got " + number_text(v)});
+  } else if (rule == Rule::kNonnegative && !(v >= 0.0)) {
+    out.push_back({field, "must be ≥ 0, got " + number_text(v)});
+  }
+}
+
+template <class V>
+void check_vector(const V& v, Rule rule, const std::string& field,
+                  std::vector<ParameterProblem>& out) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    check_number(v[i], rule, field + "[" + std::to_string(i) + "]", out);
+}
+
+}  // namespace detail
+
+// The checks of the parameters that the law needs to be defined, with the loader's keys and
+// messages (the loader checks a scenario file by the same rules, and more: K_P > 0, K_D > 0,
+// conditions (12) and (20), which a scenario must meet but the law does not need): every value
+// finite; M_d, λ, λ_a and the Tanh(P)D scale s > 0; K_P, K_D, B_d, K_d, Γ_d, Γ_k, Λ_k, σ_d, σ_k and
+// d_0 ≥ 0; projection bounds lower ≤ upper. Empty when the parameters are valid.
+// AdaptiveImpedanceController refuses parameters that fail it (InvalidParameters), so no loop,
+// sampled or stepped controller and no run starts from them.
+template <class Params>
+std::vector<ParameterProblem> validate(const Params& p) {
+  using detail::Rule;
+  std::vector<ParameterProblem> out;
+  const std::string c = "controller.";
+  detail::check_vector(p.proportional_gain, Rule::kNonnegative, c + "proportional_gain", out);
+  detail::check_vector(p.derivative_gain, Rule::kNonnegative, c + "derivative_gain", out);
+  detail::check_vector(p.impedance_inertia, Rule::kPositive, c + "impedance.inertia", out);
+  detail::check_vector(p.impedance_damping, Rule::kNonnegative, c + "impedance.damping", out);
+  detail::check_vector(p.impedance_stiffness, Rule::kNonnegative, c + "impedance.stiffness", out);
+  detail::check_vector(p.dynamic_adaptation_gain, Rule::kNonnegative,
+                       c + "adaptation.dynamic_gain", out);
+  detail::check_vector(p.kinematic_adaptation_gain, Rule::kNonnegative,
+                       c + "adaptation.kinematic_gain", out);
+  detail::check_vector(p.kinematic_filter_weight, Rule::kNonnegative,
+                       c + "adaptation.kinematic_filter_weight", out);
+  detail::check_number(p.kinematic_filter_cutoff, Rule::kPositive, c + "kinematic_filter_cutoff",
+                       out);
+  detail::check_number(p.acceleration_filter_time_constant, Rule::kPositive,
+                       c + "acceleration_filter_time_constant", out);
+  detail::check_number(p.tanh_scale, Rule::kPositive, c + "tanh_scale", out);
+  detail::check_vector(p.initial_kinematic_estimate, Rule::kFinite,
+                       c + "initial_estimates.kinematic", out);
+  detail::check_vector(p.initial_dynamic_estimate, Rule::kFinite, c + "initial_estimates.dynamic",
+                       out);
+  const std::string ra = c + "robust_adaptation.";
+  detail::check_number(p.robust.dead_zone, Rule::kNonnegative, ra + "dead_zone", out);
+  auto law = [&](const auto& l, const std::string& which) {
+    detail::check_number(l.leakage, Rule::kNonnegative, ra + which + "_leakage", out);
+    if (!l.project) return;
+    detail::check_vector(l.lower, Rule::kFinite, ra + which + "_lower_bound", out);
+    detail::check_vector(l.upper, Rule::kFinite, ra + which + "_upper_bound", out);
+    for (Eigen::Index i = 0; i < std::min(l.lower.size(), l.upper.size()); ++i) {
+      if (l.lower[i] > l.upper[i]) {
+        const std::string at = "[" + std::to_string(i) + "]";
+        out.push_back({ra + which + "_lower_bound" + at,
+                       "must not exceed " + ra + which + "_upper_bound" + at + ": " +
+                           detail::number_text(l.lower[i]) + " > " +
+                           detail::number_text(l.upper[i])});
+      }
+    }
+  };
+  law(p.robust.dynamic, "dynamic");
+  law(p.robust.kinematic, "kinematic");
+  return out;
+}
+
+// The parameters, or InvalidParameters listing every problem validate() finds.
+template <class Params>
+const Params& require_valid(const Params& p) {
+  std::vector<ParameterProblem> problems = validate(p);
+  if (!problems.empty()) throw InvalidParameters(std::move(problems));
+  return p;
+}
 
 // Offsets of the controller's state inside its block. Each estimate and W_k has room for the
 // model's maximum count (kMax...; the count itself for a fixed-size model, so its layout has no
@@ -159,8 +280,9 @@ class AdaptiveImpedanceController {
     JointVector filtered_acceleration;  // α = (q̇ − low-pass q̇)/λ_a
   };
 
-  // Throws std::invalid_argument when a parameter vector's length is not the arm's count (it
-  // can differ only for a model whose r or p is known at run time).
+  // Throws InvalidParameters when the parameters fail validate(), std::invalid_argument when a
+  // parameter vector's length is not the arm's count (it can differ only for a model whose r or
+  // p is known at run time).
   explicit AdaptiveImpedanceController(const Parameters& params)
       : params_(checked(params)),
         kinematic_filter_(params.kinematic_filter_cutoff),
@@ -444,8 +566,10 @@ class AdaptiveImpedanceController {
     }
   }
 
-  // The parameters, after a check that every parameter vector has the arm's count.
+  // The parameters, after a check that every parameter vector has the arm's count and that they
+  // pass validate() (InvalidParameters otherwise).
   static const Parameters& checked(const Parameters& params) {
+    require_valid(params);
     if constexpr (r == Eigen::Dynamic || p == Eigen::Dynamic) {
       const auto rc = static_cast<Eigen::Index>(params.arm.kinematic_parameter_count());
       const auto pc = static_cast<Eigen::Index>(params.arm.dynamic_parameter_count());
