@@ -134,10 +134,9 @@ void expect_refused(const aic::io::Scenario& s, const std::string& problem) {
   }
   EXPECT_FALSE(fs::exists(out));
   std::vector<aic::runner::ScenarioOutcome> outcomes;
-  aic::runner::run_scenarios({s, test1()}, 2, nullptr,
-                             [&](std::size_t, aic::runner::ScenarioOutcome&& o) {
-                               outcomes.push_back(std::move(o));
-                             });
+  aic::runner::run_scenarios(
+      {s, test1()}, 2, nullptr,
+      [&](std::size_t, aic::runner::ScenarioOutcome&& o) { outcomes.push_back(std::move(o)); });
   ASSERT_EQ(outcomes.size(), 2u);
   int refused = 0;
   for (const auto& o : outcomes) {

@@ -153,8 +153,8 @@ std::vector<ParameterProblem> validate(const Params& p) {
   detail::check_vector(p.impedance_inertia, Rule::kPositive, c + "impedance.inertia", out);
   detail::check_vector(p.impedance_damping, Rule::kNonnegative, c + "impedance.damping", out);
   detail::check_vector(p.impedance_stiffness, Rule::kNonnegative, c + "impedance.stiffness", out);
-  detail::check_vector(p.dynamic_adaptation_gain, Rule::kNonnegative,
-                       c + "adaptation.dynamic_gain", out);
+  detail::check_vector(p.dynamic_adaptation_gain, Rule::kNonnegative, c + "adaptation.dynamic_gain",
+                       out);
   detail::check_vector(p.kinematic_adaptation_gain, Rule::kNonnegative,
                        c + "adaptation.kinematic_gain", out);
   detail::check_vector(p.kinematic_filter_weight, Rule::kNonnegative,
@@ -178,10 +178,10 @@ std::vector<ParameterProblem> validate(const Params& p) {
     for (Eigen::Index i = 0; i < std::min(l.lower.size(), l.upper.size()); ++i) {
       if (l.lower[i] > l.upper[i]) {
         const std::string at = "[" + std::to_string(i) + "]";
-        out.push_back({ra + which + "_lower_bound" + at,
-                       "must not exceed " + ra + which + "_upper_bound" + at + ": " +
-                           detail::number_text(l.lower[i]) + " > " +
-                           detail::number_text(l.upper[i])});
+        out.push_back(
+            {ra + which + "_lower_bound" + at, "must not exceed " + ra + which + "_upper_bound" +
+                                                   at + ": " + detail::number_text(l.lower[i]) +
+                                                   " > " + detail::number_text(l.upper[i])});
       }
     }
   };
