@@ -5,6 +5,7 @@
 #   PREFIX/lib/cmake/aic/        the CMake package (aicConfig.cmake)
 #   PREFIX/share/aic/configs/    the shipped scenarios and sweeps
 #   PREFIX/share/aic/python/     aic_tools, the Python package of aic-sweep and aic-plot
+#   PREFIX/share/aic/examples/   the C++ examples of docs/cpp-api.md (a CMake project)
 #   PREFIX/lib/python3/dist-packages/aic/   the Python module aic, when built (python/)
 #   PREFIX/share/doc/aic/        README.md and docs/
 include(CMakePackageConfigHelpers)
@@ -15,6 +16,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/aic_tools
         DESTINATION ${CMAKE_INSTALL_DATADIR}/aic/python
         FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/aic/configs)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/aic/examples)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 
@@ -50,7 +52,7 @@ if(AIC_PYTHON_MODULE_VERSION)
          ", python3 (>= 3.${python_minor}), python3 (<< 3.${python_next})")
 endif()
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
-    "python3-xarray, python3-h5netcdf, cmake, g++, libeigen3-dev, libyaml-cpp-dev, libhdf5-dev, liburdfdom-dev, libtinyxml-dev, libmujoco-dev, libqhull-dev")
+    "python3-xarray, python3-h5netcdf, python3-pandas, python3-tqdm, cmake, g++, libeigen3-dev, libyaml-cpp-dev, libhdf5-dev, liburdfdom-dev, libtinyxml-dev, libmujoco-dev, libqhull-dev")
 set(CPACK_PACKAGE_DESCRIPTION "aic-sim, aic-compare, aic-sweep and aic-plot; the shipped \
 scenarios in /usr/share/aic; the headers, static libraries and CMake package (find_package(aic)); \
 the Python module aic.")

@@ -61,3 +61,9 @@ else()
 endif()
 set(AIC_HDF5_SHARED_LIBRARIES ${HDF5_CXX_LIBRARIES} ${HDF5_CXX_HL_LIBRARIES})
 set(AIC_YAML_CPP_SHARED_LIBRARY yaml-cpp)
+
+# What an installed libaic_io.a and libaic_compare.a link in a consumer's build: imported targets
+# that aicConfig.cmake's find_dependency(yaml-cpp) and find_dependency(HDF5) define there, the
+# shared libraries of the consumer's machine (no path of this machine in the package).
+set(AIC_INSTALLED_YAML_CPP yaml-cpp)
+set(AIC_INSTALLED_HDF5 hdf5::hdf5_hl_cpp hdf5::hdf5_cpp hdf5::hdf5_hl hdf5::hdf5)

@@ -22,11 +22,26 @@ target_link_libraries(aic_model INTERFACE Eigen3::Eigen)
 # packet loaded right after its two halves were stored one by one (comma initializers, the
 # model's closed forms) waits for the stores to retire (a failed store-to-load forwarding), and
 # the closed-loop step spent a third of its time there (perf annotate of BM_Test1Rk4Step).
-# Element-wise arithmetic is the same either way, so results do not change. An interface
-# definition, so that every translation unit sees the same Eigen.
+# Element-wise arithmetic is the same either way, but a reduction of more than two values (a
+# dot product, a 3×3 or 5-parameter product) may add in another order. Every translation unit of
+# the project sees the same Eigen: a definition of the build tree only, not of the installed
+# targets, so that it does not change a user's own Eigen code. Without vectorization Eigen would
+# also drop the alignment of fixed-size objects (16 bytes on x86-64 to 0), and a struct holding a
+# Vector2d (a path, an environment of a Scenario) would have another layout in the libraries than
+# in a user's code: the alignment stays that of a default build (aic/model/eigen_layout.hpp checks
+# it). A user who wants the library's arithmetic in code of their own compiles it with the same
+# definitions (the installed package's aic::eigen_as_built, docs/cpp-api.md, "Eigen's
+# vectorization").
+set(AIC_EIGEN_DEFINITIONS EIGEN_DONT_VECTORIZE EIGEN_MAX_STATIC_ALIGN_BYTES=16
+    EIGEN_MAX_ALIGN_BYTES=16)
 foreach(component model environment path)
-  target_compile_definitions(aic_${component} INTERFACE EIGEN_DONT_VECTORIZE)
+  target_compile_definitions(aic_${component} INTERFACE
+    "$<BUILD_INTERFACE:${AIC_EIGEN_DEFINITIONS}>")
 endforeach()
+# The opt-in of the installed package: the same definitions for the targets that link it.
+add_library(aic_eigen_as_built INTERFACE)
+add_library(aic::eigen_as_built ALIAS aic_eigen_as_built)
+target_compile_definitions(aic_eigen_as_built INTERFACE ${AIC_EIGEN_DEFINITIONS})
 target_link_libraries(aic_environment INTERFACE Eigen3::Eigen)
 target_link_libraries(aic_path INTERFACE Eigen3::Eigen)
 target_link_libraries(aic_control INTERFACE aic_model)
@@ -46,7 +61,8 @@ endforeach()
 # Installed as the CMake package `aic` (cmake/aicConfig.cmake.in): aic::model, aic::environment,
 # aic::path, aic::control, aic::simulation, aic::core (header-only physics), aic::chain,
 # aic::mujoco, aic::io, aic::runner and aic::compare (static libraries). See README, "Installing".
-set(AIC_EXPORTED aic_model aic_environment aic_path aic_control aic_simulation aic_core)
+set(AIC_EXPORTED aic_model aic_environment aic_path aic_control aic_simulation aic_core
+    aic_eigen_as_built)
 foreach(component chain mujoco io runner compare)
   if(TARGET aic_${component})
     list(APPEND AIC_EXPORTED aic_${component})

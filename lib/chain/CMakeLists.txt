@@ -19,6 +19,8 @@ target_include_directories(aic_chain SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_compile_features(aic_chain PUBLIC cxx_std_20)
 target_link_libraries(aic_chain
   PUBLIC aic_model Eigen3::Eigen
-  PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES} ${AIC_TINYXML_LIBRARY}
+  PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES}
+    # Installed: aic::tinyxml, which aicConfig.cmake finds on the consumer's machine.
+    "$<BUILD_INTERFACE:${AIC_TINYXML_LIBRARY}>" "$<INSTALL_INTERFACE:aic::tinyxml>"
     $<BUILD_INTERFACE:aic_warnings>
   PUBLIC $<BUILD_INTERFACE:aic_sanitizers>)

@@ -34,6 +34,8 @@ set(aic_io_shared "$<BOOL:$<TARGET_PROPERTY:AIC_SHARED_DEPENDENCIES>>")
 target_link_libraries(aic_io
   PUBLIC aic_model aic_chain aic_environment aic_path aic_control aic_simulation aic_mujoco
   PRIVATE
-    "$<IF:${aic_io_shared},${AIC_YAML_CPP_SHARED_LIBRARY};${AIC_HDF5_SHARED_LIBRARIES},${AIC_YAML_CPP_LIBRARY};${AIC_HDF5_LIBRARIES}>"
+    "$<BUILD_INTERFACE:$<IF:${aic_io_shared},${AIC_YAML_CPP_SHARED_LIBRARY};${AIC_HDF5_SHARED_LIBRARIES},${AIC_YAML_CPP_LIBRARY};${AIC_HDF5_LIBRARIES}>>"
+    # Installed: the imported targets of the consumer's own find_dependency (aicConfig.cmake).
+    "$<INSTALL_INTERFACE:${AIC_INSTALLED_YAML_CPP};${AIC_INSTALLED_HDF5}>"
     $<BUILD_INTERFACE:aic_warnings>
   PUBLIC $<BUILD_INTERFACE:aic_sanitizers>)

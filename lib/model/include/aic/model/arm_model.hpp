@@ -23,6 +23,8 @@
 #include <string_view>
 #include <type_traits>
 
+#include "aic/model/eigen_layout.hpp"
+
 namespace aic::model {
 
 // Which of the two inverse-kinematics solutions: the sign of the elbow joint angle.
