@@ -14,6 +14,7 @@ import csv
 import glob
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -172,6 +173,44 @@ class InstallTree(unittest.TestCase):
         self.assertIn("simulated: 0.05 s in 500 RK4 steps", done.stdout)
         self.assertIn("x(q = 0) = [0.000, -0.900] m", done.stdout)
         self.assertTrue(os.path.isfile(trace))
+
+    def test_exported_targets_hold_no_path_of_this_machine_nor_a_definition_for_the_user(self):
+        # Relocatable: the static libraries' dependencies are imported targets that the
+        # consumer's find_dependency defines (no /usr/lib/... archive), and EIGEN_DONT_VECTORIZE
+        # is only on the opt-in target aic::eigen_as_built.
+        folder = os.path.join(self.prefix, "lib", "cmake", "aic")
+        for name in os.listdir(folder):
+            if not name.startswith("aicTargets"):
+                continue
+            with open(os.path.join(folder, name)) as f:
+                text = f.read()
+            self.assertNotIn("/usr/lib", text, name)
+            self.assertNotIn(".a;", text, name)
+            self.assertNotIn(BUILD_DIR, text, name)
+            if name == "aicTargets.cmake":
+                # One definition, on aic::eigen_as_built's block only.
+                self.assertEqual(text.count("EIGEN_DONT_VECTORIZE"), 1)
+                block = text[text.index("set_target_properties(aic::eigen_as_built"):]
+                self.assertIn("EIGEN_DONT_VECTORIZE", block[:block.index(")")])
+
+    def test_installed_examples_build_against_the_package_and_run(self):
+        build = os.path.join(self.folder, "examples-build")
+        flags = os.environ.get("AIC_CONSUMER_FLAGS", "")
+        run([CMAKE, "-S", os.path.join(self.prefix, "share", "aic", "examples", "cpp"),
+             "-B", build, f"-DCMAKE_PREFIX_PATH={self.prefix}", "-DCMAKE_BUILD_TYPE=Release",
+             f"-DCMAKE_CXX_FLAGS={flags}", f"-DCMAKE_EXE_LINKER_FLAGS={flags}"])
+        run([CMAKE, "--build", build])
+        done = run([os.path.join(build, "scenario_in_memory")])
+        self.assertIn("status: completed\n", done.stdout)
+        self.assertIn("rows: 501,", done.stdout)
+        self.assertIn("refused: controller.impedance.inertia[0]: must be > 0, got 0", done.stdout)
+        done = run([os.path.join(build, "own_loop")])
+        self.assertIn("samples: 500,", done.stdout)
+        self.assertIn("bit for bit: yes (0 of 500 differ)", done.stdout)
+        self.assertIn("problem: controller.impedance.inertia[0]: must be > 0, got 0", done.stdout)
+        self.assertIn("problem: controller.kinematic_filter_cutoff: must be a finite number, "
+                      "got nan", done.stdout)
+        self.assertIn("refused: 2 problems", done.stdout)
 
     def test_installed_programs_run_and_scripts_use_the_installed_aic_sim(self):
         check_programs_work(self, self.prefix, os.path.join(self.folder, "programs"))
