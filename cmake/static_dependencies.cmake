@@ -66,4 +66,4 @@ set(AIC_YAML_CPP_SHARED_LIBRARY yaml-cpp)
 # that aicConfig.cmake's find_dependency(yaml-cpp) and find_dependency(HDF5) define there, the
 # shared libraries of the consumer's machine (no path of this machine in the package).
 set(AIC_INSTALLED_YAML_CPP yaml-cpp)
-set(AIC_INSTALLED_HDF5 hdf5::hdf5_hl_cpp hdf5::hdf5_cpp hdf5::hdf5_hl hdf5::hdf5)
+set(AIC_INSTALLED_HDF5 aic::hdf5)  # aicConfig.cmake: the C++ and high-level libraries found there

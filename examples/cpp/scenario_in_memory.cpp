@@ -15,7 +15,7 @@ int main() {
 
     aic::runner::RunRequest request;  // traces kept in memory, nothing written
     const aic::runner::RunOutput run = aic::runner::run(scenario, request);
-    std::printf("status: %s\n", aic::simulation::to_string(run.result.status).data());
+    std::printf("status: %s\n", aic::simulation::to_string(run.result.status));
     for (const auto& metric : run.result.summary)
       if (metric.name == "rms_impedance_error")
         std::printf("rms_impedance_error: %.6g %s\n", metric.values[0], metric.units.c_str());
