@@ -212,6 +212,31 @@ class InstallTree(unittest.TestCase):
                       "got nan", done.stdout)
         self.assertIn("refused: 2 problems", done.stdout)
 
+    def test_code_of_another_eigen_alignment_is_refused_unless_it_links_eigen_as_built(self):
+        # -mavx gives Eigen's objects an alignment of 32 bytes, the libraries' is 16: the
+        # structs of a Scenario would have other offsets. The headers refuse it at compile time;
+        # aic::eigen_as_built makes it the libraries' layout.
+        project = os.path.join(self.folder, "alignment")
+        os.makedirs(project, exist_ok=True)
+        with open(os.path.join(project, "CMakeLists.txt"), "w") as f:
+            f.write("cmake_minimum_required(VERSION 3.25)\nproject(alignment LANGUAGES CXX)\n"
+                    "find_package(aic CONFIG REQUIRED)\n"
+                    "add_library(refused OBJECT main.cpp)\n"
+                    "target_link_libraries(refused PRIVATE aic::runner)\n"
+                    "add_library(accepted OBJECT main.cpp)\n"
+                    "target_link_libraries(accepted PRIVATE aic::runner aic::eigen_as_built)\n")
+        with open(os.path.join(project, "main.cpp"), "w") as f:
+            f.write('#include "aic/runner/runner.hpp"\n'
+                    "int size() { return static_cast<int>(sizeof(aic::io::Scenario)); }\n")
+        build = os.path.join(project, "build")
+        run([CMAKE, "-S", project, "-B", build, f"-DCMAKE_PREFIX_PATH={self.prefix}",
+             "-DCMAKE_CXX_FLAGS=-mavx"])
+        run([CMAKE, "--build", build, "--target", "accepted"])
+        refused = run([CMAKE, "--build", build, "--target", "refused"], check=False)
+        self.assertNotEqual(refused.returncode, 0)
+        self.assertIn("aic's libraries are compiled with Eigen's static alignment of 16 bytes",
+                      refused.stdout + refused.stderr)
+
     def test_installed_programs_run_and_scripts_use_the_installed_aic_sim(self):
         check_programs_work(self, self.prefix, os.path.join(self.folder, "programs"))
 
