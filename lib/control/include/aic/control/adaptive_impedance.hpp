@@ -114,6 +114,15 @@ inline std::string number_text(double value) {
   return std::string(buffer, end);
 }
 
+// FIELD[i], appended (not "[" + ...: GCC 12 warns falsely of that, -Wrestrict).
+inline std::string indexed(const std::string& field, Eigen::Index i) {
+  std::string out = field;
+  out += '[';
+  out += std::to_string(i);
+  out += ']';
+  return out;
+}
+
 enum class Rule { kFinite, kPositive, kNonnegative };
 
 inline void check_number(double v, Rule rule, const std::string& field,
@@ -130,8 +139,7 @@ inline void check_number(double v, Rule rule, const std::string& field,
 template <class V>
 void check_vector(const V& v, Rule rule, const std::string& field,
                   std::vector<ParameterProblem>& out) {
-  for (Eigen::Index i = 0; i < v.size(); ++i)
-    check_number(v[i], rule, field + "[" + std::to_string(i) + "]", out);
+  for (Eigen::Index i = 0; i < v.size(); ++i) check_number(v[i], rule, indexed(field, i), out);
 }
 
 }  // namespace detail
@@ -177,11 +185,13 @@ std::vector<ParameterProblem> validate(const Params& p) {
     detail::check_vector(l.upper, Rule::kFinite, ra + which + "_upper_bound", out);
     for (Eigen::Index i = 0; i < std::min(l.lower.size(), l.upper.size()); ++i) {
       if (l.lower[i] > l.upper[i]) {
-        const std::string at = "[" + std::to_string(i) + "]";
-        out.push_back(
-            {ra + which + "_lower_bound" + at, "must not exceed " + ra + which + "_upper_bound" +
-                                                   at + ": " + detail::number_text(l.lower[i]) +
-                                                   " > " + detail::number_text(l.upper[i])});
+        std::string message = "must not exceed ";
+        message += detail::indexed(ra + which + "_upper_bound", i);
+        message += ": ";
+        message += detail::number_text(l.lower[i]);
+        message += " > ";
+        message += detail::number_text(l.upper[i]);
+        out.push_back({detail::indexed(ra + which + "_lower_bound", i), std::move(message)});
       }
     }
   };
