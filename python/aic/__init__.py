@@ -146,29 +146,30 @@ def _progress_bar(total, enabled):
 
 def _row(index, overrides, outcome):
     """One row of run_batch's table: the point, its overrides (one column a key), the run's
-    status and message, steps and final time, then every summary metric (a vector-valued one as
-    NAME[i] columns). A verdict column belongs right after status."""
+    status and message, then every summary metric (steps and final_time among them; a
+    vector-valued one as NAME[i] columns). A verdict column belongs right after status."""
     row = {"point": index}
     if isinstance(overrides, dict):
         row.update({key: _plain(value) for key, value in overrides.items()})
     row["status"] = outcome["status"]
     row["message"] = outcome["message"]
-    row["steps"] = outcome.get("steps")
-    row["final_time"] = outcome.get("final_time")
     for name, value in outcome["summary"].items():
         if isinstance(value, (list, tuple)):
             for i, v in enumerate(value):
                 row[f"{name}[{i}]"] = v
         else:
             row[name] = value
+    # The summary's own steps (a float64, as in the trace) when it has them.
+    row.setdefault("steps", outcome.get("steps"))
+    row.setdefault("final_time", outcome.get("final_time"))
     return row
 
 
 def run_batch(points, jobs=None, progress=True):
     """Runs many points on `jobs` threads of aic's batch engine (default: the cores this process
     may use), without the GIL and without traces, and returns one pandas.DataFrame, a row per
-    point in their order (see _row: point, the overrides, status, message, steps, final_time, the
-    summary metrics).
+    point in their order (see _row: point, the overrides, status, message, the summary
+    metrics).
 
     A point is what aic.load takes (a path or a dict) or a Scenario, or a pair (that, overrides)
     with overrides as aic.load takes them. A point that the loader or the run's validation
