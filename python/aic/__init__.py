@@ -147,11 +147,14 @@ def _progress_bar(total, enabled):
 def _row(index, overrides, outcome):
     """One row of run_batch's table: the point, its overrides (one column a key), the run's
     status and message, then every summary metric (steps and final_time among them; a
-    vector-valued one as NAME[i] columns). A verdict column belongs right after status."""
+    vector-valued one as NAME[i] columns). An outcome that holds a verdict has it in a column
+    right after status."""
     row = {"point": index}
     if isinstance(overrides, dict):
         row.update({key: _plain(value) for key, value in overrides.items()})
     row["status"] = outcome["status"]
+    if "verdict" in outcome:  # the run's verdict, when the engine judges one
+        row["verdict"] = outcome["verdict"]
     row["message"] = outcome["message"]
     for name, value in outcome["summary"].items():
         if isinstance(value, (list, tuple)):
