@@ -219,6 +219,7 @@ py::list run_batch(const std::vector<aic::io::Scenario>& scenarios, unsigned job
     if (o->started) {
       row["steps"] = o->result.steps;
       row["final_time"] = o->result.final_time;
+      row["verdict"] = aic::runner::to_string(o->verdict);
     }
     row["summary"] = metrics_dict(o->result.summary);
     rows.append(row);

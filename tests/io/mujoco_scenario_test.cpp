@@ -86,8 +86,16 @@ TEST(MujocoScenario, AModelFileMujocoRefusesIsALoadErrorAtPlantModelWithMujocosM
   const std::string p =
       problems_edited("test1_paper_arm.yaml", "  model: paper_2r.xml", "  model: no_such_arm.xml");
   EXPECT_TRUE(has(p, ":27:10: plant.model: ")) << p;  // the key's line and column in the file
-  EXPECT_TRUE(has(p, "no_such_arm.xml")) << p;
-  EXPECT_TRUE(has(p, "MuJoCo")) << p;
+  EXPECT_TRUE(has(p, "no_such_arm.xml: no such file")) << p;
+  // A file MuJoCo cannot read: its message, with the line.
+  const fs::path broken = fs::path(AIC_TEST_OUTPUT_DIR) / "mujoco_broken.xml";
+  std::ofstream(broken) << "<mujoco>\n<worldbody>\n<body>\n<geom type=\"sphere\" size=\"a\"/>\n"
+                           "</body>\n</worldbody>\n</mujoco>\n";
+  const std::string b =
+      problems(config("test1_paper_arm.yaml"), {"plant.model=" + broken.string()});
+  EXPECT_TRUE(has(b, "plant.model: ")) << b;
+  EXPECT_TRUE(has(b, "MuJoCo: XML Error: problem reading attribute 'size'")) << b;
+  EXPECT_TRUE(has(b, "Element 'geom', line 4")) << b;
   // A model of 2 joints for a chain of 3.
   const std::string q = problems(config("puma_table_contact.yaml"),
                                  {"plant.model=" + config("paper_2r.xml").string()});

@@ -525,6 +525,11 @@ class RunBatch(unittest.TestCase):
             alone = aic.run(aic.load(source, overrides))
             row = table.loc[i]
             self.assertEqual(row["status"], "completed")
+            # The scenario's verdict, as the trace's root attribute says it.
+            self.assertEqual(row["verdict"], alone.attributes["verdict"])
+            self.assertIn(row["verdict"], ("pass", "fail"))
+            self.assertEqual(list(table.columns).index("verdict"),
+                             list(table.columns).index("status") + 1)
             self.assertEqual(row["steps"], alone.steps)
             self.assertEqual(row["final_time"], alone.final_time)
             for name, value in alone.summary.items():

@@ -443,7 +443,9 @@ std::size_t run_scenarios(const std::vector<io::Scenario>& scenarios, unsigned t
         RunRequest request;
         request.keep_traces = false;
         request.stop = stop;
-        outcome.result = run(scenarios[i], request).result;
+        RunOutput out = run(scenarios[i], request);
+        outcome.result = std::move(out.result);
+        outcome.verdict = std::move(out.verdict);
         outcome.started = true;
         outcome.status = simulation::to_string(outcome.result.status);
         outcome.message = outcome.result.message;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "aic/io/scenario.hpp"
+#include "aic/runner/verdict.hpp"
 #include "aic/simulation/run.hpp"
 
 namespace aic::runner {
@@ -103,6 +104,7 @@ struct ScenarioOutcome {
   std::string status;  // simulation::to_string of the run's status, config_error or failed
   std::string message;
   simulation::RunResult result;  // the run's, when it started (summary empty otherwise)
+  VerdictResult verdict;         // the scenario's criteria judged on the run, when it started
   bool started = false;
 };
 
