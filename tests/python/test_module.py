@@ -37,7 +37,8 @@ def aic_sim(config, output, *sets):
     for s in sets:
         command += ["--set", s]
     done = subprocess.run(command, capture_output=True, text=True)
-    if done.returncode != 0:
+    # 1 with the trace written: a run that did not complete (the bilateral ring diverges).
+    if done.returncode != 0 and not (done.returncode == 1 and os.path.exists(output)):
         raise RuntimeError(f"aic-sim failed: {done.stderr}")
 
 
@@ -77,24 +78,42 @@ def root_attributes(path):
         return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
 
 
+def shipped_configs():
+    """Every shipped paper and digital scenario and the MuJoCo ones: (name, file, sampled)."""
+    import yaml
+    out = []
+    for folder in ("paper", "digital", "mujoco"):
+        for path in sorted(glob.glob(os.path.join(SOURCE, "configs", folder, "*.yaml"))):
+            with open(path) as f:
+                controller = yaml.safe_load(f)["controller"]
+            name = f"{folder}/{os.path.basename(path)[:-len('.yaml')]}"
+            out.append((name, path, "sample_period" in controller))
+    return out
+
+
 class RunEqualsAicSim(unittest.TestCase):
-    """aic.run of the paper's Test 1 and Test 2 and of a digital one against aic-sim's files."""
+    """aic.run of every shipped paper, digital and MuJoCo scenario against aic-sim's files."""
 
     @classmethod
     def setUpClass(cls):
         cls.folder = scratch("python-run")
         cls.cases = {}
-        for name, config in (("test1", TEST1), ("test2", TEST2), ("digital", DIGITAL)):
+        cls.sampled = {}
+        for name, config, sampled in shipped_configs():
             sets = ["simulation.duration=0.4", "output.decimation=3"]
-            trace = os.path.join(cls.folder, f"{name}_sim.h5")
+            trace = os.path.join(cls.folder, f"{name.replace('/', '_')}_sim.h5")
             aic_sim(config, trace, *sets)
             result = aic.run(aic.load(config, sets))
             cls.cases[name] = (trace, result)
+            cls.sampled[name] = sampled
 
     def test_every_channel_equals_the_trace_bit_for_bit_with_its_units(self):
         for name, (trace, result) in self.cases.items():
-            self.assertEqual(result.status, "completed", name)
-            self.assertEqual(result.message, "")
+            attributes = root_attributes(trace)
+            self.assertEqual(result.status, attributes["status"], name)
+            self.assertEqual(result.message, attributes["status_message"], name)
+            self.assertEqual(result.status == "completed",
+                             name != "paper/test2_bilateral_ring", name)
             stored = datasets(trace)
             channels = [c["path"] for c in result.channels]
             # The float datasets but the summary's and the per-group links of /time.
@@ -128,7 +147,7 @@ class RunEqualsAicSim(unittest.TestCase):
                 self.assertEqual(mine[key], attributes[key], f"{name} {key}")
 
     def test_traces_view_the_run_buffers_read_only_and_keep_the_result_alive(self):
-        _, result = self.cases["test1"]
+        _, result = self.cases["paper/test1_unconstrained"]
         a = result.traces["/error/impedance"]
         b = result.traces["/error/impedance"]
         self.assertTrue(numpy.shares_memory(a, b))  # one buffer, no copy per access
@@ -150,7 +169,7 @@ class RunEqualsAicSim(unittest.TestCase):
 
     def test_write_gives_the_file_aic_sim_writes(self):
         for name, (trace, result) in self.cases.items():
-            written = os.path.join(self.folder, f"{name}_written.h5")
+            written = os.path.join(self.folder, f"{name.replace('/', '_')}_written.h5")
             self.assertEqual(str(result.write(written)), written)
             a, b = datasets(trace), datasets(written)
             self.assertEqual(sorted(a), sorted(b), name)
@@ -169,7 +188,7 @@ class RunEqualsAicSim(unittest.TestCase):
         for name, (trace, result) in self.cases.items():
             groups = result.groups
             self.assertIn("error", groups)
-            self.assertEqual("sensor" in groups, name == "digital")
+            self.assertEqual("sensor" in groups, self.sampled.get(name, False), name)
             for group in [None] + groups:
                 with xarray.open_dataset(trace, engine="h5netcdf", group=group) as stored:
                     mine = result.to_xarray(group)
