@@ -77,9 +77,14 @@ class Plant {
                typename Arm::Jacobian& jac, TaskVector& x, TaskVector& xd, Contact& contact) const {
     model::configure(plant_.arm, q, k);
     set_state(q, qd);
-    mj_kinematics(model_->get(), data_.get());
-    mj_comPos(model_->get(), data_.get());
+    // MuJoCo's position and velocity stages, which do not depend on τ: joint_acceleration then
+    // runs the rest only.
+    mj_fwdPosition(model_->get(), data_.get());
+    mj_fwdVelocity(model_->get(), data_.get());
+    q_ = q;
+    qd_ = qd;
     valid_ = false;
+    staged_ = true;
     tip(jac, x, xd, qd);
     contact = {};
   }
@@ -101,7 +106,8 @@ class Plant {
                                  const typename Arm::Configuration& /*k*/,
                                  const typename Arm::Jacobian& /*jac*/, const Contact& /*contact*/,
                                  const JointVector& torque) const {
-    if (!(valid_ && same(q, q_) && same(qd, qd_) && same(torque, torque_))) forward(q, qd, torque);
+    const bool here = same(q, q_) && same(qd, qd_);
+    if (!(valid_ && here && same(torque, torque_))) forward(q, qd, torque, staged_ && here);
     JointVector qdd;
     for (int i = 0; i < n; ++i) qdd[i] = data_->qacc[i];
     return qdd;
@@ -133,6 +139,7 @@ class Plant {
     set_state(q, JointVector::Zero());
     mj_forward(model_->get(), data_.get());
     valid_ = false;
+    staged_ = false;
     Eigen::Matrix<double, n, n, Eigen::RowMajor> full;
     mj_fullM(model_->get(), full.data(), data_->qM);
     return full;
@@ -141,6 +148,7 @@ class Plant {
     set_state(q, qd);
     mj_forward(model_->get(), data_.get());
     valid_ = false;
+    staged_ = false;
     JointVector b;
     for (int i = 0; i < n; ++i) b[i] = data_->qfrc_bias[i];
     return b;
@@ -163,17 +171,24 @@ class Plant {
   }
 
   // mj_forward at (q, q̇) under τ; the contact force on the tip, and the warnings it raised.
-  void forward(const JointVector& q, const JointVector& qd, const JointVector& torque) const {
+  // `staged`: the data's position and velocity stages are those of (q, q̇) already (observe).
+  void forward(const JointVector& q, const JointVector& qd, const JointVector& torque,
+               bool staged = false) const {
     const mjModel* mm = model_->get();
     mjData* d = data_.get();
-    set_state(q, qd);
     const JointVector applied = torque - plant_.friction.torque(qd);
     for (int i = 0; i < n; ++i) d->qfrc_applied[i] = applied[i];
-    mj_forward(mm, d);
+    if (staged) {
+      mj_forwardSkip(mm, d, mjSTAGE_VEL, 0);
+    } else {
+      set_state(q, qd);
+      mj_forward(mm, d);
+    }
     q_ = q;
     qd_ = qd;
     torque_ = torque;
     valid_ = true;
+    staged_ = false;
     contact_ = {};
     Eigen::Vector3d on_tip = Eigen::Vector3d::Zero();
     for (int c = 0; c < d->ncon; ++c) {
@@ -247,7 +262,8 @@ class Plant {
   // The state, torque and contact of the data's last forward dynamics.
   mutable JointVector q_ = JointVector::Zero(), qd_ = JointVector::Zero(),
                       torque_ = JointVector::Zero();
-  mutable bool valid_ = false;
+  mutable bool valid_ = false;   // the data holds the forward dynamics of (q_, qd_, torque_)
+  mutable bool staged_ = false;  // it holds the position and velocity stages of (q_, qd_) only
   mutable Contact contact_{};
   mutable int seen_[mjNWARNING] = {};
   mutable std::string failure_;
