@@ -638,6 +638,11 @@ class RunBatch(unittest.TestCase):
             "except KeyboardInterrupt:\n"
             "    took = time.monotonic() - start\n"
             "    timer.join()\n"
+            # join() returns before the OS has reaped the timer's thread: wait for it (2 s).
+            "    for _ in range(200):\n"
+            "        if tasks() <= before:\n"
+            "            break\n"
+            "        time.sleep(0.01)\n"
             "    print(took, before, tasks())\n")
         done = self.run_code(code)
         took, before, after = done.stdout.split()
