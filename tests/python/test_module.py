@@ -629,6 +629,9 @@ class RunBatch(unittest.TestCase):
             "import aic, os, signal, threading, time\n"
             "tasks = lambda: len(os.listdir('/proc/self/task'))\n"
             f"points = [({TEST1!r}, {{'simulation.duration': 1000.0}})] * 6\n"
+            # A batch first, so that the threads libraries start once and keep (OpenBLAS's,
+            # pandas') are there before the count: the count is the engine's.
+            f"aic.run_batch([({TEST1!r}, {{'simulation.duration': 0.01}})] * 2, jobs=2, progress=False)\n"
             "before = tasks()\n"
             "timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))\n"
             "timer.start()\n"
