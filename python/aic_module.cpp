@@ -1,6 +1,8 @@
 // The extension module aic._aic: loading a scenario, running it in this process and the run's
 // result with its traces as numpy arrays over the run's own buffers. The package aic
 // (aic/__init__.py) is the public face: ConfigError with the keys, dicts as scenarios, xarray.
+#include <pthread.h>
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -165,6 +167,8 @@ py::list run_batch(const std::vector<aic::io::Scenario>& scenarios, unsigned job
   {
     const py::gil_scoped_release released;
     engine = std::thread([&] {
+      // The engine's threads are named so (lib/runner/src/batch.cpp): the host can tell them.
+      ::pthread_setname_np(::pthread_self(), "aic-batch");
       try {
         aic::runner::run_scenarios(scenarios, jobs, &stop,
                                    [&](std::size_t i, aic::runner::ScenarioOutcome&& o) {

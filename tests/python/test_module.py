@@ -625,15 +625,30 @@ class RunBatch(unittest.TestCase):
         self.assertGreater(count, 10000)
 
     def test_ctrl_c_stops_every_run_and_raises_keyboard_interrupt(self):
+        # The engine's threads are the ones named aic-batch (the host's libraries may start
+        # threads of their own, which this test does not count).
         code = (
             "import aic, os, signal, threading, time\n"
-            "tasks = lambda: len(os.listdir('/proc/self/task'))\n"
+            "def engine():\n"
+            "    names = []\n"
+            "    for t in os.listdir('/proc/self/task'):\n"
+            "        try:\n"
+            "            names.append(open(f'/proc/self/task/{t}/comm').read().strip())\n"
+            "        except OSError:\n"
+            "            pass\n"
+            "    return names.count('aic-batch')\n"
             f"points = [({TEST1!r}, {{'simulation.duration': 1000.0}})] * 6\n"
-            # A batch first, so that the threads libraries start once and keep (OpenBLAS's,
-            # pandas') are there before the count: the count is the engine's.
-            f"aic.run_batch([({TEST1!r}, {{'simulation.duration': 0.01}})] * 2, jobs=2, progress=False)\n"
-            "before = tasks()\n"
-            "timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))\n"
+            "before = engine()\n"
+            "during = []\n"
+            "def interrupt():\n"
+            # Once the engine runs (loading the points comes first): at most 5 s.
+            "    for _ in range(500):\n"
+            "        if engine() == 2:\n"
+            "            break\n"
+            "        time.sleep(0.01)\n"
+            "    during.append(engine())\n"
+            "    os.kill(os.getpid(), signal.SIGINT)\n"
+            "timer = threading.Timer(0.2, interrupt)\n"
             "timer.start()\n"
             "start = time.monotonic()\n"
             "try:\n"
@@ -641,14 +656,12 @@ class RunBatch(unittest.TestCase):
             "except KeyboardInterrupt:\n"
             "    took = time.monotonic() - start\n"
             "    timer.join()\n"
-            # join() returns before the OS has reaped the timer's thread: wait for it (2 s).
-            "    for _ in range(200):\n"
-            "        if tasks() <= before:\n"
-            "            break\n"
-            "        time.sleep(0.01)\n"
-            "    print(took, before, tasks())\n")
+            "    print(took, before, during[0], engine())\n")
         done = self.run_code(code)
-        took, before, after = done.stdout.split()
-        # Interrupted at 0.5 s of runs of about 100 s each; every thread of the engine ended.
-        self.assertLess(float(took), 5.0)
-        self.assertEqual(int(after), int(before))
+        took, before, during, after = done.stdout.split()
+        # Interrupted within a second of runs of about 100 s each; every thread of the engine
+        # ended.
+        self.assertLess(float(took), 8.0)
+        self.assertEqual(int(before), 0)
+        self.assertEqual(int(during), 2)  # jobs=2: the module's engine thread and one of the pool
+        self.assertEqual(int(after), 0)

@@ -1,6 +1,7 @@
 #include "aic/runner/batch.hpp"
 
 #include <malloc.h>
+#include <pthread.h>
 #include <sched.h>
 #include <unistd.h>
 
@@ -141,6 +142,7 @@ namespace {
 // by run_on once every thread has ended, from the calling thread: never std::terminate.
 class StopOnError {
  public:
+  static constexpr const char* kThreadName = "aic-batch";
   bool stopped() const { return stopped_.load(); }
   template <class Work>
   void run_on(unsigned threads, Work& work) {
@@ -155,7 +157,13 @@ class StopOnError {
     };
     std::vector<std::thread> pool;
     try {
-      for (unsigned t = 1; t < std::max(1u, threads); ++t) pool.emplace_back(guarded);
+      for (unsigned t = 1; t < std::max(1u, threads); ++t) {
+        pool.emplace_back([&guarded] {
+          // Named, so that a host (a Python process) can tell the engine's threads from its own.
+          ::pthread_setname_np(::pthread_self(), kThreadName);
+          guarded();
+        });
+      }
     } catch (const std::system_error&) {  // no more threads: the ones started do the work
     }
     guarded();
