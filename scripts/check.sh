@@ -17,12 +17,14 @@ ctest --test-dir build --output-on-failure -j"$jobs"
 echo "== ASan + UBSan build and tests"
 # Every C++ test (GoogleTest: core, io, compare, e2e) and the golden comparisons run again
 # instrumented. Left out: the Python tests of scripts/ (matplotlib, tables, Slurm: what they
-# drive is aic-sim, aic-batch and aic-compare on the scenarios the e2e tests run), the packaging
-# tests (install, .deb) and the format check, none of which runs new C++ paths.
+# drive is aic-sim, aic-batch and aic-compare on the scenarios the e2e tests run), the Python
+# module's tests (an instrumented module cannot load into the uninstrumented interpreter; what it
+# runs is runner::run, which the e2e in-memory tests run instrumented), the packaging tests
+# (install, .deb) and the format check, none of which runs new C++ paths.
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAIC_SANITIZE=ON -DAIC_BUILD_BENCHMARKS=OFF
 cmake --build build-sanitize -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -LE '^(scripts|slurm|install|format)$'
+  ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -LE '^(scripts|slurm|install|format|python)$'
 
 echo "== ThreadSanitizer build and the tests that run threads"
 # Only what runs threads: aic-batch's thread pool (every AicBatch test runs it at -j > 1 or
