@@ -54,7 +54,11 @@ add_custom_target(aic_source_revision
 add_library(aic_warnings INTERFACE)
 target_compile_options(aic_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual
-  -Wdouble-promotion -Wformat=2 -Werror)
+  -Wdouble-promotion -Wformat=2 -Werror
+  # GCC notes that a vector type passed by value has another ABI under another instruction set;
+  # the lanes of aic/model/scalar.hpp are inline templates whose instruction set is part of
+  # their type (AIC_LANES_TARGET), never passed between translation units of different ones.
+  -Wno-psabi)
 
 # Instrumented builds (the three options above) compile at -O1 with line tables only (-g1), as
 # the sanitizers advise: reports still give FILE:LINE of every frame, and the build takes about

@@ -38,10 +38,18 @@ foreach(component model environment path)
   target_compile_definitions(aic_${component} INTERFACE
     "$<BUILD_INTERFACE:${AIC_EIGEN_DEFINITIONS}>")
 endforeach()
+# No product and sum fused into one multiply-add (aic/model/scalar.hpp): a point in a lane of
+# lockstep and the point alone then round alike whatever instruction set either is compiled for,
+# and a build with -march=native gives the traces of a default one.
+set(AIC_FLOAT_OPTIONS -ffp-contract=off)
+foreach(component model environment path)
+  target_compile_options(aic_${component} INTERFACE "$<BUILD_INTERFACE:${AIC_FLOAT_OPTIONS}>")
+endforeach()
 # The opt-in of the installed package: the same definitions for the targets that link it.
 add_library(aic_eigen_as_built INTERFACE)
 add_library(aic::eigen_as_built ALIAS aic_eigen_as_built)
 target_compile_definitions(aic_eigen_as_built INTERFACE ${AIC_EIGEN_DEFINITIONS})
+target_compile_options(aic_eigen_as_built INTERFACE ${AIC_FLOAT_OPTIONS})
 target_link_libraries(aic_environment INTERFACE Eigen3::Eigen)
 target_link_libraries(aic_path INTERFACE Eigen3::Eigen)
 target_link_libraries(aic_control INTERFACE aic_model)

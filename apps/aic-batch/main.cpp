@@ -42,6 +42,10 @@ int run(int argc, char** argv) {
   visible.add_options()("jobs,j", po::value<unsigned>(),
                         "threads (default: the cores this process may use)")(
       "stop-with-parent", "stop as on SIGTERM when the parent process ends (aic-sweep)")(
+      "no-lockstep",
+      "run every point alone; by default the points of one family (the same scenario but for its "
+      "numbers) run in lockstep, several per core, each with the files it has alone "
+      "(docs/lockstep.md)")(
       "resolve",
       "run nothing: print what aic-sim BASE --set KEY=VALUE... --print-config would print for "
       "each point (FOLDER and HASH are not used), as INDEX<TAB>EXIT_CODE<TAB>BYTES<NEWLINE> "
@@ -125,7 +129,8 @@ int run(int argc, char** argv) {
   const std::size_t ran = aic::runner::run_batch(
       points.second,
       static_cast<unsigned>(std::min<std::size_t>(jobs, std::max<std::size_t>(1, points.first))),
-      &g_stop, [](std::size_t i, const aic::runner::BatchOutcome& o) {
+      &g_stop,
+      [](std::size_t i, const aic::runner::BatchOutcome& o) {
         std::string message = o.message;
         for (char& c : message)
           if (c == '\n' || c == '\t') c = ' ';
@@ -136,7 +141,8 @@ int run(int argc, char** argv) {
           g_output_closed.store(true);
           g_stop.store(true);
         }
-      });
+      },
+      vm.count("no-lockstep") == 0, points.first);
   const bool stopped = g_stop.load() || ran < points.first;
   if (stopped)
     std::cerr << "aic-batch: " << (g_output_closed.load() ? "standard output closed; " : "")

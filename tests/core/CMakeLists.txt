@@ -13,7 +13,8 @@ add_executable(core_tests
   physical_model_test.cpp
   singular_test.cpp
   robust_adaptation_test.cpp
-  dynamic_sized_test.cpp)
+  dynamic_sized_test.cpp
+  lockstep_test.cpp)
 target_link_libraries(core_tests PRIVATE aic::core GTest::gtest_main aic_warnings aic_sanitizers)
 gtest_discover_tests(core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 

@@ -473,10 +473,11 @@ TEST(AicSimErrors, SingularExactAccelerationLoopEndsTheRunSingularWithItsTime) {
     for (double v : f.read(name).values) EXPECT_TRUE(std::isfinite(v)) << name;
 }
 
-// With Γ_d1 = 2·10⁵ the arm swings through the stretched posture (det Ĵ from −1.4e-4 to +4.3e-6)
-// in the step from t = 0.3331 s, with Ĵ regular at both ends: the run ends there, singular.
-// Before the sign of det Ĵ was watched it stepped over the passage and went on until
-// M − M̂ + M̂0 became singular at t = 0.7522 s.
+// With Γ_d1 = 2·10⁵ the arm swings through the stretched posture (det Ĵ from −1.4e-4 to +1.1e-4)
+// in the step from t = 0.3608 s, with Ĵ regular at both ends: the run ends there, singular.
+// Before the sign of det Ĵ was watched it stepped over such a passage and went on until
+// M − M̂ + M̂0 became singular. The gain makes the run sensitive to round-off: with the C
+// library's sine and cosine (before model::sincos) the passage came at t = 0.3331 s.
 TEST(AicSimErrors, PassageThroughASingularJacobianWithinAStepEndsTheRunSingular) {
   const auto dir = temp_dir("singular-passage");
   const auto out = (dir / "out.h5").string();
@@ -486,14 +487,14 @@ TEST(AicSimErrors, PassageThroughASingularJacobianWithinAStepEndsTheRunSingular)
                      dir);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("aic-sim: run singular: the estimated Jacobian \u0134 = J(q; "
-                       "\u03b8\u0302k) passed through a singular matrix between t = 0.3331 s and "
-                       "t = 0.3332 s (step 3331)"),
+                       "\u03b8\u0302k) passed through a singular matrix between t = 0.3608 s and "
+                       "t = 0.3609 s (step 3608)"),
             std::string::npos)
       << r.err;
   const aic::io::TraceFile f(out);
   EXPECT_EQ(f.attribute("status"), "singular");
   const auto t = f.read("/time");
-  EXPECT_NEAR(t.values.back(), 0.3331, 1e-12);
+  EXPECT_NEAR(t.values.back(), 0.3608, 1e-12);
 }
 
 TEST(AicSimErrors, InterruptLeavesAReadableTraceSayingInterrupted) {

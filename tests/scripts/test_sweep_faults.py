@@ -267,9 +267,12 @@ class KilledSweep(unittest.TestCase):
     def setUpClass(cls):
         from test_sweep_local import interrupt_duration
         cls.folder = common.scratch("killed-sweep")
-        # Runs of about 1 s of wall time with this build.
-        cls.spec = sweep_file(cls.folder, "kd.yaml", "[1500.0, 2000.0, 2500.0, 3000.0]",
-                              round(max(0.5, interrupt_duration() / 3.0), 1))
+        # Runs of about 1 s of wall time with this build, each of another time step: points of
+        # one lockstep family would run together and end together (docs/lockstep.md), and the
+        # kill is meant to find runs under way after the first has ended.
+        cls.spec = sweep_file(cls.folder, "steps.yaml", "[1.0e-4, 1.02e-4, 1.04e-4, 1.06e-4]",
+                              round(max(0.5, interrupt_duration() / 3.0), 1),
+                              key="simulation.time_step", broadcast=False)
         cls.reference = os.path.join(cls.folder, "reference")
         sweep(cls.spec, cls.reference, "-j", "2", check=0)
 

@@ -277,54 +277,76 @@ void resolve_points(const std::vector<BatchPoint>& points, unsigned threads,
   }
 }
 
-BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
-  const auto started = std::chrono::steady_clock::now();
-  auto seconds_since_start = [&started] {
+namespace {
+
+// A point made ready to run: its folder made, its old result.json and trace.h5 removed, the
+// header of its log written; or the outcome that ended it before (a folder or a log that cannot
+// be made or written: there would be nowhere to keep what it gives).
+struct PreparedPoint {
+  const BatchPoint* point = nullptr;
+  std::chrono::steady_clock::time_point started;
+  std::string started_utc;
+  std::filesystem::path trace, log_file;
+  std::string log;
+  std::optional<BatchOutcome> ended;
+  double seconds_since_start() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  };
-  const std::string started_utc = utc_now();
-  // A point whose folder cannot be made or written fails before it integrates: there would be
-  // nowhere to keep what it gives.
+  }
+};
+
+PreparedPoint prepare_point(const BatchPoint& point) {
+  PreparedPoint p;
+  p.point = &point;
+  p.started = std::chrono::steady_clock::now();
+  p.started_utc = utc_now();
   std::error_code made;
   std::filesystem::create_directories(point.folder, made);
   if (made) {
-    BatchOutcome outcome =
-        files_failed("cannot create the folder " + point.folder.string(), made.value());
-    outcome.elapsed = seconds_since_start();
-    return outcome;
+    p.ended = files_failed("cannot create the folder " + point.folder.string(), made.value());
+    p.ended->elapsed = p.seconds_since_start();
+    return p;
   }
   for (const char* stale : {"result.json", "trace.h5"}) {
     std::error_code ec;
     std::filesystem::remove(point.folder / stale, ec);
   }
-  const std::filesystem::path trace = point.folder / "trace.h5";
+  p.trace = point.folder / "trace.h5";
   std::string command = "aic-sim " + quoted(point.base);
   for (const auto& o : point.overrides) command += " --set " + quoted(o);
   command += " -o trace.h5 --quiet";
   char host[256] = "localhost";
   ::gethostname(host, sizeof host - 1);
-  std::string log = "# " + command + "\n# run by aic-batch (" + source_revision() + "), started " +
-                    started_utc + " on " + host + "\n";
-
+  p.log = "# " + command + "\n# run by aic-batch (" + source_revision() + "), started " +
+          p.started_utc + " on " + host + "\n";
   // The header first (a point under way shows in its folder), the whole log when it ends.
-  const std::filesystem::path log_file = point.folder / "log.txt";
-  if (const int error = write_atomically(log_file, log)) {
-    BatchOutcome outcome = files_failed("cannot write " + log_file.string(), error);
-    outcome.elapsed = seconds_since_start();
-    return outcome;
+  p.log_file = point.folder / "log.txt";
+  if (const int error = write_atomically(p.log_file, p.log)) {
+    p.ended = files_failed("cannot write " + p.log_file.string(), error);
+    p.ended->elapsed = p.seconds_since_start();
   }
+  return p;
+}
+
+// The point's scenario and its run (`run`, given the loaded scenario), with what aic-sim would
+// have printed and exited with; then its log completed and its result.json written.
+BatchOutcome complete_point(const PreparedPoint& p,
+                            const std::function<RunReport(const io::Scenario&)>& run,
+                            const io::Scenario* loaded = nullptr) {
+  if (p.ended) return *p.ended;
+  const BatchPoint& point = *p.point;
   BatchOutcome outcome;
   std::optional<std::string> summary;  // of the trace written, when one was
   std::string verdict;                 // its verdict members, when a trace was written
   std::string errors;                  // what aic-sim would print on stderr
   try {
-    const io::Scenario scenario = io::load_scenario(point.base, point.overrides);
+    const io::Scenario scenario =
+        loaded != nullptr ? *loaded : io::load_scenario(point.base, point.overrides);
     RunReport report;
     try {
-      report = run_scenario(scenario, trace, stop, nullptr);
+      report = run(scenario);
     } catch (const io::ConfigError& e) {  // only the physics rejects it: name the file
       std::vector<std::string> problems;
-      for (const auto& p : e.problems()) problems.push_back(point.base + ": " + p);
+      for (const auto& problem : e.problems()) problems.push_back(point.base + ": " + problem);
       throw io::ConfigError(problems);
     }
     outcome.status = simulation::to_string(report.result.status);
@@ -351,16 +373,16 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
     outcome = {"failed", 1, program::describe(e), 0.0};
     errors = "aic-sim: " + outcome.message + "\n";
   }
-  errors = as_in_the_folder(errors, trace);
-  outcome.message = as_in_the_folder(outcome.message, trace);
+  errors = as_in_the_folder(errors, p.trace);
+  outcome.message = as_in_the_folder(outcome.message, p.trace);
   // A log that cannot be completed fails the point, recorded in its result.json if that can
   // be written (a resume runs it again).
-  if (const int error = write_atomically(log_file, log + errors)) {
+  if (const int error = write_atomically(p.log_file, p.log + errors)) {
     const bool disk_full = outcome.disk_full;
-    outcome = files_failed("cannot write " + log_file.string(), error);
+    outcome = files_failed("cannot write " + p.log_file.string(), error);
     outcome.disk_full = outcome.disk_full || disk_full;
   }
-  outcome.elapsed = seconds_since_start();
+  outcome.elapsed = p.seconds_since_start();
   char elapsed[32];
   std::snprintf(elapsed, sizeof elapsed, "%.6f", outcome.elapsed);
   const std::filesystem::path result = point.folder / "result.json";
@@ -368,7 +390,7 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
       result, "{\n \"status\": " + json_string(outcome.status) + ",\n \"exit_code\": " +
                   std::to_string(outcome.exit_code) + ",\n \"hash\": " + json_string(point.hash) +
                   ",\n \"status_message\": " + json_string(outcome.message) + verdict +
-                  ",\n \"started_utc\": " + json_string(started_utc) + ",\n \"elapsed\": " +
+                  ",\n \"started_utc\": " + json_string(p.started_utc) + ",\n \"elapsed\": " +
                   elapsed + ",\n \"source_revision\": " + json_string(source_revision()) +
                   (summary ? ",\n \"summary\": " + *summary : std::string()) + "\n}\n");
   // Without its result.json the point has no result (a resume runs it again): say why.
@@ -382,20 +404,91 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
   return outcome;
 }
 
+BatchOutcome run_alone(const PreparedPoint& p, const std::atomic<bool>* stop) {
+  return complete_point(p, [&](const io::Scenario& scenario) {
+    return run_scenario(scenario, p.trace, stop, nullptr);
+  });
+}
+
+// Points taken together: those of one lockstep family (same_lockstep_family) run in lockstep,
+// the others alone. A group whose run fails as a whole (a scenario that only the physics rejects,
+// an output that cannot be written) runs again point by point, so that each point's outcome is
+// its own. Returns the outcomes in the points' order.
+std::vector<BatchOutcome> run_together(const std::vector<BatchPoint>& points,
+                                       const std::atomic<bool>* stop) {
+  std::vector<PreparedPoint> prepared;
+  for (const BatchPoint& point : points) prepared.push_back(prepare_point(point));
+  std::vector<std::optional<io::Scenario>> scenarios(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (prepared[i].ended) continue;
+    try {
+      io::Scenario s = io::load_scenario(points[i].base, points[i].overrides);
+      validate_scenario(s);
+      if (lockstep_capable(s)) scenarios[i] = std::move(s);
+    } catch (const std::exception&) {  // run alone, which records what is wrong
+    }
+  }
+  std::vector<std::optional<BatchOutcome>> outcomes(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (outcomes[i] || !scenarios[i]) continue;
+    std::vector<std::size_t> group{i};
+    for (std::size_t j = i + 1; j < points.size(); ++j) {
+      if (!outcomes[j] && scenarios[j] && same_lockstep_family(*scenarios[i], *scenarios[j]))
+        group.push_back(j);
+    }
+    if (group.size() < 2) continue;
+    std::vector<io::Scenario> members;
+    std::vector<RunRequest> requests;
+    for (const std::size_t j : group) {
+      members.push_back(*scenarios[j]);
+      RunRequest request;
+      request.output = prepared[j].trace;
+      request.keep_traces = false;
+      request.stop = stop;
+      requests.push_back(std::move(request));
+    }
+    std::vector<RunOutput> outputs;
+    try {
+      outputs = run_lockstep(members, requests);
+    } catch (const std::exception&) {
+      continue;  // each point alone, below
+    }
+    for (std::size_t g = 0; g < group.size(); ++g) {
+      RunOutput& out = outputs[g];
+      RunReport report{std::move(out.result), std::move(out.output), std::move(out.verdict)};
+      outcomes[group[g]] = complete_point(
+          prepared[group[g]], [&](const io::Scenario&) { return report; }, &members[g]);
+    }
+  }
+  std::vector<BatchOutcome> out;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    out.push_back(outcomes[i] ? std::move(*outcomes[i]) : run_alone(prepared[i], stop));
+  }
+  return out;
+}
+
+}  // namespace
+
+BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop) {
+  return run_alone(prepare_point(point), stop);
+}
+
 std::size_t run_batch(const std::vector<BatchPoint>& points, unsigned threads,
                       const std::atomic<bool>* stop,
-                      const std::function<void(std::size_t, const BatchOutcome&)>& done) {
+                      const std::function<void(std::size_t, const BatchOutcome&)>& done,
+                      bool lockstep) {
   std::size_t next = 0;
   const PointSource source = [&points, &next]() -> std::optional<BatchPoint> {
     if (next >= points.size()) return std::nullopt;
     return points[next++];
   };
   return run_batch(source, std::min<std::size_t>(threads, std::max<std::size_t>(1, points.size())),
-                   stop, done);
+                   stop, done, lockstep, points.size());
 }
 
 std::size_t run_batch(const PointSource& points, unsigned threads, const std::atomic<bool>* stop,
-                      const std::function<void(std::size_t, const BatchOutcome&)>& done) {
+                      const std::function<void(std::size_t, const BatchOutcome&)>& done,
+                      bool lockstep, std::size_t expected_points) {
   std::atomic<std::size_t> ran{0};
   std::atomic<bool> disk_full{false};  // every later point would fail the same way: start none
   std::mutex take, report;
@@ -404,32 +497,55 @@ std::size_t run_batch(const PointSource& points, unsigned threads, const std::at
   // Anything else that escapes a worker (out of memory, a points file changed under it) stops
   // the batch: no point starts, the running ones finish, and the calling thread throws it.
   StopOnError error;
+  // Each thread takes up to `group` points at a time, which run in lockstep where they are of one
+  // family (run_together).
+  // With the number of points known, no more than an even share of them per thread, so that
+  // every thread has points: 4 points on 2 threads run as two pairs, not one group of 4.
+  std::size_t group = lockstep ? static_cast<std::size_t>(lockstep_lanes()) : 1;
+  if (expected_points > 0) {
+    const std::size_t share = (expected_points + threads - 1) / std::max(1u, threads);
+    group = std::clamp<std::size_t>(share, 1, group);
+  }
   auto work = [&] {
     for (;;) {
       if ((stop != nullptr && stop->load()) || disk_full.load() || error.stopped()) return;
-      std::optional<BatchPoint> point;
-      std::size_t i = 0;
+      std::vector<BatchPoint> taken_points;
+      std::size_t first = 0;
       {
         const std::lock_guard<std::mutex> lock(take);
         if (exhausted) return;
-        try {
-          point = points();
-        } catch (...) {  // a source that failed is not asked again
-          exhausted = true;
-          throw;
+        first = taken;
+        while (taken_points.size() < group && !exhausted) {
+          std::optional<BatchPoint> point;
+          try {
+            point = points();
+          } catch (...) {  // a source that failed is not asked again
+            exhausted = true;
+            if (taken_points.empty()) throw;
+            break;  // the points taken run; the next call finds the source exhausted
+          }
+          if (!point) {
+            exhausted = true;
+            break;
+          }
+          taken_points.push_back(std::move(*point));
+          ++taken;
         }
-        if (!point) {
-          exhausted = true;
-          return;
-        }
-        i = taken++;
       }
-      const BatchOutcome outcome = run_point(*point, stop);
-      if (outcome.disk_full) disk_full.store(true);
-      ran.fetch_add(1);
-      if (done) {
-        const std::lock_guard<std::mutex> lock(report);
-        done(i, outcome);
+      if (taken_points.empty()) return;
+      std::vector<BatchOutcome> outcomes;
+      if (taken_points.size() == 1) {
+        outcomes.push_back(run_point(taken_points.front(), stop));
+      } else {
+        outcomes = run_together(taken_points, stop);
+      }
+      for (std::size_t k = 0; k < outcomes.size(); ++k) {
+        if (outcomes[k].disk_full) disk_full.store(true);
+        ran.fetch_add(1);
+        if (done) {
+          const std::lock_guard<std::mutex> lock(report);
+          done(first + k, outcomes[k]);
+        }
       }
     }
   };

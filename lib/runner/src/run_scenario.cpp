@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -9,10 +10,14 @@
 #include "aic/io/text.hpp"
 #include "aic/io/trace.hpp"
 #include "aic/runner/runner.hpp"
+#include "aic/simulation/lockstep.hpp"
 #include "aic/simulation/trace.hpp"
 
 namespace aic::runner {
 namespace {
+
+// The lanes of one lockstep group (model/scalar.hpp).
+constexpr int kLockstepLanes = 4;
 
 // Where the logged samples go: a row of the trace file (when one is written), then each
 // channel's array in memory (when the traces are kept). Allocates nothing per sample: the arrays
@@ -186,6 +191,96 @@ auto build_loop(const Arm& arm, const io::Scenario& scenario) {
   }
 }
 
+// Everything of one run but its integration: its output (scenario, created_utc, channels), its
+// trace file and in-memory arrays when asked, and the observer that fills them. Not movable: the
+// sink and the observer point into it.
+template <model::ArmModel Arm, class Physics>
+class PointRun {
+ public:
+  using Loop = simulation::ClosedLoop<Arm, Physics>;
+  PointRun(const Arm& arm, const Loop& loop, const io::Scenario& scenario,
+           const RunRequest& request)
+      : arm_(arm),
+        out_(start_output(arm, scenario)),
+        writer_(open_writer(out_, scenario, request)),
+        sink_(writer_.get(), request.keep_traces ? &out_.traces : nullptr, row_size(out_.traces),
+              expected_rows(scenario)),
+        observer_(loop, sink_, request.progress, scenario.simulation.duration,
+                  scenario.output.content == io::OutputContent::traces,
+                  scenario.controller.sample_period.has_value()),
+        keep_traces_(request.keep_traces) {}
+  PointRun(const PointRun&) = delete;
+  PointRun& operator=(const PointRun&) = delete;
+
+  TraceObserver<Arm, Physics>& observer() { return observer_; }
+  // Whether the observer has anything to do: samples for traces, or progress to report.
+  bool observed(const RunRequest& request) const {
+    return !out_.traces.channels.empty() || static_cast<bool>(request.progress);
+  }
+  simulation::RunOptions options() const {
+    simulation::RunOptions run;
+    run.duration = out_.scenario.simulation.duration;
+    run.time_step = out_.scenario.simulation.time_step;
+    run.decimation = out_.scenario.output.decimation;
+    return run;
+  }
+
+  // The run's output, its trace file closed with the summary and the verdict.
+  RunOutput finish(simulation::RunResult result) {
+    out_.result = std::move(result);
+    sink_.finish();
+    if (!keep_traces_) {
+      out_.traces.channels.clear();
+      out_.traces.axes.clear();
+    }
+    // The verdict of the scenario's criteria, its metrics in the summary.
+    out_.verdict = judge(out_.scenario.verdict, out_.result);
+    for (auto& m : verdict_metrics(out_.verdict)) out_.result.summary.push_back(std::move(m));
+    out_.summary_axes = summary_axes(arm_, out_.result.summary);
+    if (writer_) {
+      finish_trace(*writer_, out_);
+      out_.output = writer_->final_path();
+    }
+    return std::move(out_);
+  }
+
+ private:
+  static RunOutput start_output(const Arm& arm, const io::Scenario& scenario) {
+    RunOutput out;
+    out.scenario = scenario;
+    out.created_utc = io::utc_now();
+    // Summary only: a file without channels, holding the root attributes and /summary.
+    if (scenario.output.content == io::OutputContent::traces) {
+      const bool sampled = scenario.controller.sample_period.has_value();
+      out.traces.channels = simulation::trace_channels(arm, sampled, !Physics::kClosedForm);
+      out.traces.axes = simulation::trace_column_axes(arm, sampled);
+    }
+    return out;
+  }
+  static std::unique_ptr<io::TraceWriter> open_writer(const RunOutput& out,
+                                                      const io::Scenario& scenario,
+                                                      const RunRequest& request) {
+    if (!request.output) return nullptr;
+    auto writer =
+        std::make_unique<io::TraceWriter>(*request.output, out.traces.channels,
+                                          writer_options(scenario, request.write_in_background));
+    start_trace(*writer, out.traces, scenario, out.created_utc);
+    return writer;
+  }
+  static std::size_t row_size(const TraceArrays& traces) {
+    std::size_t size = 0;
+    for (const auto& c : traces.channels) size += c.columns;
+    return size;
+  }
+
+  const Arm& arm_;
+  RunOutput out_;
+  std::unique_ptr<io::TraceWriter> writer_;
+  TraceSink sink_;
+  TraceObserver<Arm, Physics> observer_;
+  bool keep_traces_;
+};
+
 template <bool kMujoco, model::ArmModel Arm>
 RunOutput run_model(const Arm& arm, const io::Scenario& scenario, const RunRequest& request) {
   // Everything that can reject the scenario happens before the output file exists.
@@ -195,57 +290,58 @@ RunOutput run_model(const Arm& arm, const io::Scenario& scenario, const RunReque
   const typename Arm::JointVector qd0 =
       fixed_vector<Arm::kJoints>(scenario.arm.initial.joint_velocity, "arm.initial.joint_velocity");
 
-  RunOutput out;
-  out.scenario = scenario;
-  out.created_utc = io::utc_now();
-  // Summary only: a file without channels, holding the root attributes and /summary.
-  const bool time_series = scenario.output.content == io::OutputContent::traces;
-  const bool sampled = scenario.controller.sample_period.has_value();
-  if (time_series) {
-    out.traces.channels = simulation::trace_channels(arm, sampled, kMujoco);
-    out.traces.axes = simulation::trace_column_axes(arm, sampled);
-  }
-  std::optional<io::TraceWriter> writer;
-  if (request.output) {
-    writer.emplace(*request.output, out.traces.channels,
-                   writer_options(scenario, request.write_in_background));
-    start_trace(*writer, out.traces, scenario, out.created_utc);
-  }
-  std::size_t row_size = 0;
-  for (const auto& c : out.traces.channels) row_size += c.columns;
-  TraceSink sink(writer ? &*writer : nullptr, request.keep_traces ? &out.traces : nullptr, row_size,
-                 expected_rows(scenario));
-
-  simulation::RunOptions run;
-  run.duration = scenario.simulation.duration;
-  run.time_step = scenario.simulation.time_step;
-  run.decimation = scenario.output.decimation;
-  TraceObserver<Arm, Physics> observer(loop, sink, request.progress, run.duration, time_series,
-                                       sampled);
+  PointRun<Arm, Physics> point(arm, loop, scenario, request);
+  const simulation::RunOptions run = point.options();
   if (const auto& period = scenario.controller.sample_period) {
     simulation::SampledLoop<Arm, Physics> digital(
         loop, run.time_step, std::llround(*period / run.time_step),
         scenario.controller.sample_delay.value_or(0), sensor_parameters<Arm>(scenario.sensors),
         kinematic_discretization(scenario));
-    out.result = run_loop(digital, q0, qd0, run, observer, request.stop);
-  } else {
-    out.result = run_loop(loop, q0, qd0, run, observer, request.stop);
+    return point.finish(run_loop(digital, q0, qd0, run, point.observer(), request.stop));
   }
-  sink.finish();
-  if (!request.keep_traces) {
-    out.traces.channels.clear();
-    out.traces.axes.clear();
-  }
+  return point.finish(run_loop(loop, q0, qd0, run, point.observer(), request.stop));
+}
 
-  // The verdict of the scenario's criteria, its metrics in the summary.
-  out.verdict = judge(scenario.verdict, out.result);
-  for (auto& m : verdict_metrics(out.verdict)) out.result.summary.push_back(std::move(m));
-  out.summary_axes = summary_axes(arm, out.result.summary);
-  if (writer) {
-    finish_trace(*writer, out);
-    out.output = writer->final_path();
+// The scenarios of one lockstep family on the closed form of `arm`, W lanes at a time.
+template <int W, simulation::LockstepArm Arm>
+std::vector<RunOutput> run_lockstep_model(const Arm& arm, std::span<const io::Scenario> scenarios,
+                                          std::span<const RunRequest> requests) {
+  using Loop = simulation::ClosedLoop<Arm>;
+  using Run = PointRun<Arm, simulation::PhysicalPlant<Arm>>;
+  using Point = simulation::LockstepPoint<Arm, TraceObserver<Arm, simulation::PhysicalPlant<Arm>>>;
+  // Every scenario built (and so checked) before any file exists; the loops do not move.
+  std::vector<Loop> loops;
+  loops.reserve(scenarios.size());
+  std::vector<typename Loop::State> initial;
+  for (const io::Scenario& scenario : scenarios) {
+    validate_scenario(scenario);
+    loops.push_back(build_closed_loop(arm, scenario));
+    initial.push_back(
+        loops.back().initial_state(initial_joint_position(arm, scenario),
+                                   fixed_vector<Arm::kJoints>(scenario.arm.initial.joint_velocity,
+                                                              "arm.initial.joint_velocity")));
   }
-  return out;
+  for (const Loop& loop : loops) {
+    if (!simulation::same_family(loops.front(), loop))
+      throw std::invalid_argument("run_lockstep: the scenarios are not of one family");
+  }
+  std::vector<RunOutput> outputs;
+  for (std::size_t first = 0; first < loops.size(); first += W) {
+    const std::size_t last = std::min(loops.size(), first + W);
+    std::vector<std::unique_ptr<Run>> runs;
+    std::vector<Point> points;
+    for (std::size_t i = first; i < last; ++i) {
+      runs.push_back(std::make_unique<Run>(arm, loops[i], scenarios[i], requests[i]));
+      points.push_back({&loops[i], initial[i],
+                        runs.back()->observed(requests[i]) ? &runs.back()->observer() : nullptr});
+    }
+    auto results = simulation::simulate_lockstep<W, Arm>(
+        std::span<const Point>(points), runs.front()->options(), requests[first].stop);
+    for (std::size_t i = first; i < last; ++i) {
+      outputs.push_back(runs[i - first]->finish(std::move(results[i - first])));
+    }
+  }
+  return outputs;
 }
 
 }  // namespace
@@ -254,6 +350,91 @@ std::size_t TraceArrays::index(std::string_view path) const {
   for (std::size_t c = 0; c < channels.size(); ++c)
     if (channels[c].path == path) return c;
   throw std::out_of_range("no trace channel " + std::string(path));
+}
+
+int lockstep_lanes() {
+  return kLockstepLanes;
+}
+
+bool lockstep_capable(const io::Scenario& s) {
+  return s.arm.model != io::ArmModel::serial && s.plant.type == io::PlantType::closed_form &&
+         !s.controller.sample_period.has_value();
+}
+
+namespace {
+
+// The scenario with every number a lane holds (simulation/lockstep.hpp) set to one value, so
+// that two scenarios of one family compare equal: the arm's parameters, friction values, torque
+// limits and initial state; a surface's numbers; the controller's gains, impedance, adaptation,
+// filters, estimates and robust values (the bounds' presence stays: it switches the projection
+// on); what only a sampled controller reads (sensors); the output's compression and the verdict,
+// which are each point's own.
+io::Scenario family_of(io::Scenario s) {
+  s.arm.kinematic_parameters.clear();
+  s.arm.dynamic_parameters.clear();
+  s.arm.physical.reset();
+  s.arm.friction.viscous.clear();
+  s.arm.friction.coulomb_positive.clear();
+  s.arm.friction.coulomb_negative.clear();
+  s.arm.torque_limits.clear();
+  s.arm.initial = {};
+  std::visit(
+      [](auto& e) {
+        if constexpr (requires { e.stiffness; }) {
+          using E = std::decay_t<decltype(e)>;
+          E blank{};
+          blank.law = e.law;
+          if constexpr (requires { e.free_side; }) blank.free_side = e.free_side;
+          e = blank;
+        }
+      },
+      s.environment);
+  auto& c = s.controller;
+  c.proportional_gain.clear();
+  c.derivative_gain.clear();
+  c.impedance = {};
+  c.adaptation = {};
+  c.kinematic_filter_cutoff = 0.0;
+  c.acceleration_filter_time_constant.reset();
+  c.initial_estimates = {};
+  c.tanh_scale.reset();
+  auto& r = c.robust_adaptation;
+  for (auto* bound : {&r.dynamic_lower_bound, &r.dynamic_upper_bound, &r.kinematic_lower_bound,
+                      &r.kinematic_upper_bound}) {
+    if (*bound) (*bound)->clear();
+  }
+  r.dynamic_leakage.reset();
+  r.kinematic_leakage.reset();
+  r.dead_zone.reset();
+  s.sensors = {};
+  s.output.compression = 0;
+  s.verdict = {};
+  return s;
+}
+
+}  // namespace
+
+bool same_lockstep_family(const io::Scenario& a, const io::Scenario& b) {
+  return lockstep_capable(a) && lockstep_capable(b) && family_of(a) == family_of(b);
+}
+
+std::vector<RunOutput> run_lockstep(std::span<const io::Scenario> scenarios,
+                                    std::span<const RunRequest> requests) {
+  if (scenarios.size() != requests.size())
+    throw std::invalid_argument("run_lockstep: one request per scenario");
+  if (scenarios.empty()) return {};
+  for (const io::Scenario& s : scenarios) {
+    if (!same_lockstep_family(scenarios.front(), s))
+      throw std::invalid_argument("run_lockstep: the scenarios are not of one lockstep family");
+  }
+  return with_arm_model(scenarios.front(), [&](const auto& arm) -> std::vector<RunOutput> {
+    using Arm = std::decay_t<decltype(arm)>;
+    if constexpr (simulation::LockstepArm<Arm>) {
+      return run_lockstep_model<kLockstepLanes>(arm, scenarios, requests);
+    } else {
+      throw std::invalid_argument("run_lockstep: the arm model has no lockstep form");
+    }
+  });
 }
 
 RunOutput run(const io::Scenario& scenario, const RunRequest& request) {

@@ -51,13 +51,14 @@ enum class JacobianRate {
 // constructor; the parameter vectors start at zero with the arm's counts.
 template <model::ArmModel Arm>
 struct ControllerParameters {
+  using Scalar = model::scalar_t<Arm>;  // double, or the lanes of points in lockstep
   using TaskVector = typename Arm::TaskVector;
   using KinematicParameters = typename Arm::KinematicParameters;
   using DynamicParameters = typename Arm::DynamicParameters;
 
   Arm arm{};
   Potential potential = Potential::kPd;
-  double tanh_scale = 1.0;  // s (m) of the Tanh(P)D potential; 1 m is the form as printed
+  Scalar tanh_scale = 1.0;  // s (m) of the Tanh(P)D potential; 1 m is the form as printed
   TaskVector proportional_gain = TaskVector::Zero();    // K_P (diagonal)
   TaskVector derivative_gain = TaskVector::Zero();      // K_D (diagonal), condition (20)
   TaskVector impedance_inertia = TaskVector::Ones();    // M_d (diagonal)
@@ -68,9 +69,9 @@ struct ControllerParameters {
   KinematicParameters kinematic_adaptation_gain =
       model::zero_parameters<KinematicParameters>(arm.kinematic_parameter_count());  // Γ_k (diag.)
   TaskVector kinematic_filter_weight = TaskVector::Zero();  // Λ_k (diagonal)
-  double kinematic_filter_cutoff = 1.0;                     // λ (rad/s), eq. (5)
+  Scalar kinematic_filter_cutoff = 1.0;                     // λ (rad/s), eq. (5)
   AccelerationSource acceleration_source = AccelerationSource::kFiltered;
-  double acceleration_filter_time_constant = 1.0 / 60.0;  // λ_a (s)
+  Scalar acceleration_filter_time_constant = 1.0 / 60.0;  // λ_a (s)
   JacobianRate jacobian_rate = JacobianRate::kHeld;       // Ĵ̇ q̇ in (16)
   KinematicParameters initial_kinematic_estimate =
       model::zero_parameters<KinematicParameters>(arm.kinematic_parameter_count());  // θ̂k(0)
@@ -78,7 +79,7 @@ struct ControllerParameters {
       model::zero_parameters<DynamicParameters>(arm.dynamic_parameter_count());  // θ̂d(0)
   // Projection, σ-modification and dead zone of (17), (18) (robust_adaptation.hpp); all off.
   RobustAdaptation<Arm::kKinematicParameters, Arm::kDynamicParameters, Arm::kMaxKinematicParameters,
-                   Arm::kMaxDynamicParameters>
+                   Arm::kMaxDynamicParameters, Scalar>
       robust{};
 };
 
@@ -241,6 +242,8 @@ class AdaptiveImpedanceController {
   static constexpr int kMaxP = Arm::kMaxDynamicParameters;
   static_assert(n == m,
                 "the inverse-dynamics law (16) needs a square, invertible Ĵ (Assumption 1)");
+  using Scalar = model::scalar_t<Arm>;  // double, or the lanes of points in lockstep
+  using Mask = model::mask_t<Scalar>;
 
   using Layout = ControllerLayout<Arm>;
   using Parameters = ControllerParameters<Arm>;
@@ -250,8 +253,8 @@ class AdaptiveImpedanceController {
   using Jacobian = typename Arm::Jacobian;
   using KinematicParameters = typename Arm::KinematicParameters;
   using DynamicParameters = typename Arm::DynamicParameters;
-  using RegressorFilter = Eigen::Matrix<double, m, r, 0, m, kMaxR>;  // W_k
-  using StateBlock = Eigen::Matrix<double, Layout::kSize, 1>;
+  using RegressorFilter = Eigen::Matrix<Scalar, m, r, 0, m, kMaxR>;  // W_k
+  using StateBlock = Eigen::Matrix<Scalar, Layout::kSize, 1>;
   using StateView = Eigen::Map<const StateBlock>;  // the controller's block of a state vector
   using RateView = Eigen::Map<StateBlock>;         // the same block of its derivative
 
@@ -286,7 +289,7 @@ class AdaptiveImpedanceController {
     TaskVector jacobian_rate_times_velocity;   // Ĵ̇ q̇ as eq. (16) uses it (held or total)
     JointVector adaptation_direction;  // ω = (Ĵ M̂0⁻¹)ᵀ M_d [ξ̃ + ζ̂], shared by (17), (18)
     KinematicParameters kinematic_estimate_rate;  // θ̂̇k, eq. (18)
-    bool adapting = true;  // ‖ξ̃ + ζ̂‖ outside the dead zone (always, without one)
+    Mask adapting = Mask(true);  // ‖ξ̃ + ζ̂‖ outside the dead zone (always, without one)
     JointVector filtered_acceleration;  // α = (q̇ − low-pass q̇)/λ_a
   };
 
@@ -327,18 +330,18 @@ class AdaptiveImpedanceController {
   auto dynamic_estimate(Block&& block) const {
     return block.template segment<p>(Layout::kDynamicEstimate, dynamic_count());
   }
-  Eigen::Map<const RegressorFilter> regressor_filter(const double* block) const {
+  Eigen::Map<const RegressorFilter> regressor_filter(const Scalar* block) const {
     return {block + Layout::kRegressorFilter, m, kinematic_count()};
   }
-  Eigen::Map<RegressorFilter> regressor_filter(double* block) const {
+  Eigen::Map<RegressorFilter> regressor_filter(Scalar* block) const {
     return {block + Layout::kRegressorFilter, m, kinematic_count()};
   }
   // λ/(s + λ) of eq. (5), for the position filter of z and for W_k.
-  const CutoffLowPass& kinematic_filter() const { return kinematic_filter_; }
+  const BasicCutoffLowPass<Scalar>& kinematic_filter() const { return kinematic_filter_; }
   // 1/(λ_a s + 1), whose rate is α.
-  const TimeConstantLowPass& velocity_filter() const { return velocity_filter_; }
+  const BasicTimeConstantLowPass<Scalar>& velocity_filter() const { return velocity_filter_; }
   // F(s) of eq. (11).
-  const ImpedanceFilter<m>& impedance_filter() const { return impedance_filter_; }
+  const ImpedanceFilter<m, Scalar>& impedance_filter() const { return impedance_filter_; }
 
   // Initial controller state: θ̂(0) from the parameters, zero impedance filter and W_k, z(0) = 0
   // (the position low-pass starts at x(0)), α(0) = 0 (the velocity low-pass starts at q̇(0)).
@@ -452,9 +455,13 @@ class AdaptiveImpedanceController {
     // Eq. (17): θ̂d' = Γ_d Φ_dᵀ M_d [ξ̃ + ζ̂] = Γ_d Y_dᵀ ω, switched off inside a dead zone.
     const typename Arm::DynamicRegressor y_d = arm.dynamic_regressor(k, y.qd, qdd);
     auto rate = dynamic_estimate(ds);
-    if (law.adapting) {
+    if (model::any(law.adapting)) {
       rate =
           params_.dynamic_adaptation_gain.cwiseProduct(y_d.transpose() * law.adaptation_direction);
+      if (!model::all(law.adapting)) {
+        for (Eigen::Index i = 0; i < rate.size(); ++i)
+          rate[i] = model::select(law.adapting, Scalar(rate[i]), Scalar(0.0));
+      }
     } else {
       rate.setZero();
     }
@@ -557,9 +564,10 @@ class AdaptiveImpedanceController {
     // With the options of robust_adaptation.hpp, the dead zone on ε = ξ̃ + ζ̂ switches off the
     // ε-driven terms of (17) and (18); without them it is always outside.
     const bool robust = params_.robust.any();
-    law.adapting =
-        !robust || adapts_outside_dead_zone<m>(params_.robust.dead_zone,
-                                               law.impedance_error + law.impedance_error_rate);
+    law.adapting = robust
+                       ? adapts_outside_dead_zone<m>(params_.robust.dead_zone,
+                                                     law.impedance_error + law.impedance_error_rate)
+                       : Mask(true);
 
     // Eq. (18): θ̂k' = Γ_k [Φ_eᵀ M_d [ξ̃ + ζ̂] − W_kᵀ Λ_k (W_k θ̂k − z)], the ε-driven term added
     // to the negated prediction term (in IEEE arithmetic −b + a is a − b, bit for bit).
@@ -567,7 +575,13 @@ class AdaptiveImpedanceController {
     const TaskVector prediction_error = w_k * theta_k - z;
     KinematicParameters gradient =
         -(w_k.transpose() * params_.kinematic_filter_weight.cwiseProduct(prediction_error));
-    if (law.adapting) gradient += y_e.transpose() * law.adaptation_direction;
+    if (model::all(law.adapting)) {
+      gradient += y_e.transpose() * law.adaptation_direction;
+    } else if (model::any(law.adapting)) {
+      const KinematicParameters driven = gradient + y_e.transpose() * law.adaptation_direction;
+      for (Eigen::Index i = 0; i < gradient.size(); ++i)
+        gradient[i] = model::select(law.adapting, Scalar(driven[i]), Scalar(gradient[i]));
+    }
     law.kinematic_estimate_rate = params_.kinematic_adaptation_gain.cwiseProduct(gradient);
     if (robust) {
       // σ-modification and projection.
@@ -579,7 +593,8 @@ class AdaptiveImpedanceController {
   // The parameters, after a check that every parameter vector has the arm's count and that they
   // pass validate() (InvalidParameters otherwise).
   static const Parameters& checked(const Parameters& params) {
-    require_valid(params);
+    // Points in lockstep are packed from parameters each checked alone (simulation/lockstep.hpp).
+    if constexpr (!model::kIsLanes<Scalar>) require_valid(params);
     if constexpr (r == Eigen::Dynamic || p == Eigen::Dynamic) {
       const auto rc = static_cast<Eigen::Index>(params.arm.kinematic_parameter_count());
       const auto pc = static_cast<Eigen::Index>(params.arm.dynamic_parameter_count());
@@ -603,9 +618,9 @@ class AdaptiveImpedanceController {
   }
 
   Parameters params_;
-  CutoffLowPass kinematic_filter_;
-  TimeConstantLowPass velocity_filter_;
-  ImpedanceFilter<m> impedance_filter_;
+  BasicCutoffLowPass<Scalar> kinematic_filter_;
+  BasicTimeConstantLowPass<Scalar> velocity_filter_;
+  ImpedanceFilter<m, Scalar> impedance_filter_;
 };
 
 }  // namespace aic::control

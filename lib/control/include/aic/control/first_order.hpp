@@ -20,16 +20,14 @@ enum class FirstOrderConstant {
   kTimeConstant,  // τ (s): y' = (u − y)/τ
 };
 
-template <FirstOrderConstant Kind>
+template <FirstOrderConstant Kind, class S = double>
 class FirstOrderLowPass {
  public:
   FirstOrderLowPass() = default;
-  explicit FirstOrderLowPass(double constant) : constant_(constant) {}
+  explicit FirstOrderLowPass(S constant) : constant_(constant) {}
 
-  double constant() const { return constant_; }
-  double cutoff() const {
-    return Kind == FirstOrderConstant::kCutoff ? constant_ : 1.0 / constant_;
-  }
+  S constant() const { return constant_; }
+  S cutoff() const { return Kind == FirstOrderConstant::kCutoff ? constant_ : S(1.0) / constant_; }
 
   // y' for input u and state y (any matching Eigen shapes).
   template <class U, class Y>
@@ -51,10 +49,14 @@ class FirstOrderLowPass {
   }
 
  private:
-  double constant_ = 1.0;
+  S constant_ = 1.0;
 };
 
-using CutoffLowPass = FirstOrderLowPass<FirstOrderConstant::kCutoff>;
-using TimeConstantLowPass = FirstOrderLowPass<FirstOrderConstant::kTimeConstant>;
+template <class S = double>
+using BasicCutoffLowPass = FirstOrderLowPass<FirstOrderConstant::kCutoff, S>;
+template <class S = double>
+using BasicTimeConstantLowPass = FirstOrderLowPass<FirstOrderConstant::kTimeConstant, S>;
+using CutoffLowPass = BasicCutoffLowPass<>;
+using TimeConstantLowPass = BasicTimeConstantLowPass<>;
 
 }  // namespace aic::control

@@ -9,15 +9,15 @@
 
 namespace aic::control {
 
-template <int M>
+template <int M, class S = double>
 class ImpedanceFilter {
  public:
-  using TaskVector = Eigen::Matrix<double, M, 1>;
+  using TaskVector = Eigen::Matrix<S, M, 1>;
 
   // One axis in state-space form: d/dt [x_fe; ẋ_fe] = A [x_fe; ẋ_fe] + b f_e.
   struct Axis {
-    Eigen::Matrix2d a;  // A = [[0, 1], [−K_d/M_d, −B_d/M_d]]
-    Eigen::Vector2d b;  // b = [0; 1/M_d]
+    Eigen::Matrix<S, 2, 2> a;  // A = [[0, 1], [−K_d/M_d, −B_d/M_d]]
+    Eigen::Matrix<S, 2, 1> b;  // b = [0; 1/M_d]
   };
 
   ImpedanceFilter(const TaskVector& inertia, const TaskVector& damping, const TaskVector& stiffness)
@@ -39,8 +39,8 @@ class ImpedanceFilter {
   // Eq. (11) of axis i in state-space form.
   Axis axis(int i) const {
     Axis axis;
-    axis.a << 0.0, 1.0, -stiffness_[i] / inertia_[i], -damping_[i] / inertia_[i];
-    axis.b << 0.0, 1.0 / inertia_[i];
+    axis.a << S(0.0), S(1.0), -stiffness_[i] / inertia_[i], -damping_[i] / inertia_[i];
+    axis.b << S(0.0), S(1.0) / inertia_[i];
     return axis;
   }
 

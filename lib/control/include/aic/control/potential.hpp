@@ -12,6 +12,9 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
+
+#include "aic/model/scalar.hpp"
 
 namespace aic::control {
 
@@ -26,15 +29,15 @@ inline double log_cosh(double y) {
   return a + std::log1p(std::exp(-2.0 * a)) - std::numbers::ln2;
 }
 
-template <int M>
-Eigen::Matrix<double, M, 1> potential_gradient(Potential type,
-                                               const Eigen::Matrix<double, M, 1>& kp,
-                                               const Eigen::Matrix<double, M, 1>& xi,
-                                               double tanh_scale = 1.0) {
+template <int M, class S = double>
+Eigen::Matrix<S, M, 1> potential_gradient(Potential type,
+                                          const std::type_identity_t<Eigen::Matrix<S, M, 1>>& kp,
+                                          const std::type_identity_t<Eigen::Matrix<S, M, 1>>& xi,
+                                          S tanh_scale = 1.0) {
   if (type == Potential::kPd) return kp.cwiseProduct(xi);
-  const double s = tanh_scale;
-  Eigen::Matrix<double, M, 1> g;
-  for (int i = 0; i < M; ++i) g[i] = kp[i] * (s * std::tanh(xi[i] / s));
+  const S s = tanh_scale;
+  Eigen::Matrix<S, M, 1> g;
+  for (int i = 0; i < M; ++i) g[i] = kp[i] * (s * model::tanh(S(xi[i] / s)));
   return g;
 }
 

@@ -30,67 +30,77 @@
 // choices and tests: docs/robust-adaptation.md.
 
 #include <Eigen/Core>
+#include <type_traits>
+
+#include "aic/model/scalar.hpp"
 
 namespace aic::control {
 
 // The options for one estimate (θ̂d or θ̂k) of N parameters, N fixed or Eigen::Dynamic with at
 // most Max (inline storage). A dynamic-sized law's bounds start empty; with projection on they
 // have the estimate's size.
-template <int N, int Max = N>
+template <int N, int Max = N, class S = double>
 struct RobustLaw {
-  using Vector = Eigen::Matrix<double, N, 1, 0, Max, 1>;
+  using Scalar = S;
+  using Vector = Eigen::Matrix<S, N, 1, 0, Max, 1>;
   bool project = false;                                      // projection onto [lower, upper]
   Vector lower = Vector::Zero(N == Eigen::Dynamic ? 0 : N);  // l
   Vector upper = Vector::Zero(N == Eigen::Dynamic ? 0 : N);  // u
-  double leakage = 0.0;                                      // σ ≥ 0 (0: off)
+  S leakage = 0.0;                                           // σ ≥ 0 (0: off)
 };
 
 // The options of both laws; the dead zone is shared, since ε = ξ̃ + ζ̂ drives both.
-template <int R, int P, int MaxR = R, int MaxP = P>
+template <int R, int P, int MaxR = R, int MaxP = P, class S = double>
 struct RobustAdaptation {
-  RobustLaw<R, MaxR> kinematic;  // θ̂k, eq. (18)
-  RobustLaw<P, MaxP> dynamic;    // θ̂d, eq. (17)
-  double dead_zone = 0.0;        // d_0 ≥ 0 on ‖ξ̃ + ζ̂‖ (0: off)
+  RobustLaw<R, MaxR, S> kinematic;  // θ̂k, eq. (18)
+  RobustLaw<P, MaxP, S> dynamic;    // θ̂d, eq. (17)
+  S dead_zone = 0.0;                // d_0 ≥ 0 on ‖ξ̃ + ζ̂‖ (0: off)
 
+  // Whether any option is on (for points in lockstep: in any of them; the options off in a lane
+  // leave its rates as they are).
   bool any() const {
-    return kinematic.project || dynamic.project || kinematic.leakage > 0.0 ||
-           dynamic.leakage > 0.0 || dead_zone > 0.0;
+    return kinematic.project || dynamic.project || model::any(kinematic.leakage > S(0.0)) ||
+           model::any(dynamic.leakage > S(0.0)) || model::any(dead_zone > S(0.0));
   }
 };
 
 // Dead zone: whether the ε-driven terms adapt (‖ε‖ > d_0, or no dead zone).
-template <int M>
-bool adapts_outside_dead_zone(double dead_zone, const Eigen::Matrix<double, M, 1>& error) {
-  return !(dead_zone > 0.0) || error.norm() > dead_zone;
+template <int M, class S = double>
+model::mask_t<S> adapts_outside_dead_zone(
+    S dead_zone, const std::type_identity_t<Eigen::Matrix<S, M, 1>>& error) {
+  return !(dead_zone > S(0.0)) || error.norm() > dead_zone;
 }
 
 // σ-modification and projection of a rate `rate` = Γ g (the dead zone already applied):
 // rate − σ Γ (θ̂ − θ̂0), then projected onto the box at θ̂.
-template <int N, int Max, class Rate>
-void robust_rate(const RobustLaw<N, Max>& law, const typename RobustLaw<N, Max>::Vector& gain,
-                 const typename RobustLaw<N, Max>::Vector& estimate,
-                 const typename RobustLaw<N, Max>::Vector& initial_estimate, Rate&& rate) {
-  if (law.leakage > 0.0) rate -= law.leakage * gain.cwiseProduct(estimate - initial_estimate);
+template <int N, int Max, class S, class Rate>
+void robust_rate(const RobustLaw<N, Max, S>& law, const typename RobustLaw<N, Max, S>::Vector& gain,
+                 const typename RobustLaw<N, Max, S>::Vector& estimate,
+                 const typename RobustLaw<N, Max, S>::Vector& initial_estimate, Rate&& rate) {
+  const auto leaks = law.leakage > S(0.0);
+  if (model::any(leaks)) {
+    for (Eigen::Index i = 0; i < estimate.size(); ++i) {
+      rate[i] = model::select(
+          leaks, S(rate[i] - law.leakage * (gain[i] * (estimate[i] - initial_estimate[i]))),
+          S(rate[i]));
+    }
+  }
   if (!law.project) return;
   for (Eigen::Index i = 0; i < estimate.size(); ++i) {
-    if ((estimate[i] >= law.upper[i] && rate[i] > 0.0) ||
-        (estimate[i] <= law.lower[i] && rate[i] < 0.0)) {
-      rate[i] = 0.0;
-    }
+    const auto held = (estimate[i] >= law.upper[i] && rate[i] > S(0.0)) ||
+                      (estimate[i] <= law.lower[i] && rate[i] < S(0.0));
+    rate[i] = model::select(held, S(0.0), S(rate[i]));
   }
 }
 
-// θ̂ clamped to [l, u] after a step (the projection's discrete part); nothing when off. A NaN
-// stays NaN (the comparisons are false), so a divergence is never hidden by the clamp.
-template <int N, int Max, class Estimate>
-void clamp_estimate(const RobustLaw<N, Max>& law, Estimate&& estimate) {
+// The discrete part of the projection: the estimate clamped to [l, u] after each step.
+template <int N, int Max, class S, class Estimate>
+void clamp_estimate(const RobustLaw<N, Max, S>& law, Estimate&& estimate) {
   if (!law.project) return;
   for (Eigen::Index i = 0; i < estimate.size(); ++i) {
-    if (estimate[i] < law.lower[i]) {
-      estimate[i] = law.lower[i];
-    } else if (estimate[i] > law.upper[i]) {
-      estimate[i] = law.upper[i];
-    }
+    const S e = estimate[i];
+    estimate[i] = model::select(e < law.lower[i], S(law.lower[i]),
+                                model::select(e > law.upper[i], S(law.upper[i]), e));
   }
 }
 

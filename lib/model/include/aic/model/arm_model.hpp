@@ -24,8 +24,24 @@
 #include <type_traits>
 
 #include "aic/model/eigen_layout.hpp"
+#include "aic/model/scalar.hpp"
 
 namespace aic::model {
+
+// The scalar type of a model (scalar.hpp): its `Scalar`, or double for a model without one.
+template <class A>
+struct ScalarOf {
+  using type = double;
+};
+template <class A>
+requires requires {
+  typename A::Scalar;
+}
+struct ScalarOf<A> {
+  using type = typename A::Scalar;
+};
+template <class A>
+using scalar_t = typename ScalarOf<A>::type;
 
 // Which of the two inverse-kinematics solutions: the sign of the elbow joint angle.
 enum class Elbow { kPositive, kNegative };
@@ -54,7 +70,7 @@ concept ArmModel = requires(const A& a, const typename A::Configuration& k,
   { a.name() } -> std::convertible_to<std::string_view>;
   { a.configure(q) } -> std::same_as<typename A::Configuration>;
   { a.forward_kinematics(k, thk) } -> std::same_as<typename A::TaskVector>;
-  { a.joint_origins(k, thk) } -> std::same_as<Eigen::Matrix<double, A::kTask, A::kJoints>>;
+  { a.joint_origins(k, thk) } -> std::same_as<Eigen::Matrix<scalar_t<A>, A::kTask, A::kJoints>>;
   { a.jacobian(k, thk) } -> std::same_as<typename A::Jacobian>;
   { a.jacobian_derivative_times_velocity(k, q, thk) } -> std::same_as<typename A::TaskVector>;
   { a.inertia(k, thd) } -> std::same_as<typename A::JointMatrix>;
@@ -150,9 +166,9 @@ concept ExactInertiaCheck = requires(const A& a, const typename A::DynamicParame
 // Joint friction of Section 5: viscous plus asymmetric Coulomb,
 //   f_r,i = f_v,i q̇_i + f_c,i sign(q̇_i),  f_c,i = f_c+,i for q̇_i > 0 and f_c-,i for q̇_i < 0.
 // Unmodelled dynamics: it acts on the plant only, never inside the controller.
-template <int N>
+template <int N, class S = double>
 struct JointFriction {
-  using Vector = Eigen::Matrix<double, N, 1>;
+  using Vector = Eigen::Matrix<S, N, 1>;
   bool enabled = false;
   Vector viscous = Vector::Zero();           // f_v (N m s/rad)
   Vector coulomb_positive = Vector::Zero();  // f_c for q̇ > 0 (N m)
@@ -162,8 +178,9 @@ struct JointFriction {
     if (!enabled) return Vector::Zero();
     Vector f;
     for (int i = 0; i < N; ++i) {
-      const double coulomb =
-          qd[i] > 0.0 ? coulomb_positive[i] : (qd[i] < 0.0 ? -coulomb_negative[i] : 0.0);
+      // The sign of q̇_i as a select (scalar.hpp), per point in a lane.
+      const S coulomb = select(qd[i] > S(0.0), coulomb_positive[i],
+                               select(qd[i] < S(0.0), S(-coulomb_negative[i]), S(0.0)));
       f[i] = viscous[i] * qd[i] + coulomb;
     }
     return f;
@@ -180,28 +197,27 @@ struct Plant {
       zero_parameters<typename Arm::KinematicParameters>(arm.kinematic_parameter_count());  // θk
   typename Arm::DynamicParameters dynamic_parameters =
       zero_parameters<typename Arm::DynamicParameters>(arm.dynamic_parameter_count());  // θd
-  JointFriction<Arm::kJoints> friction{};
+  JointFriction<Arm::kJoints, scalar_t<Arm>> friction{};
   typename Arm::JointVector torque_limits = Arm::JointVector::Zero();  // T_i (N m): |τ_i| ≤ T_i
   bool saturate_torque = true;  // clip the commanded torque to the limits
 };
 
 // τ applied = the command clipped to the plant's torque limits (when saturation is on); true if
-// clipped. Every plant part applies it (simulation/physical_plant.hpp, mujoco/plant.hpp).
+// clipped (a mask, per point in a lane: scalar.hpp). Every plant part applies it
+// (simulation/physical_plant.hpp, mujoco/plant.hpp).
 template <class Arm>
-bool saturate(const Plant<Arm>& plant, const typename Arm::JointVector& command,
-              typename Arm::JointVector& torque) {
+mask_t<scalar_t<Arm>> saturate(const Plant<Arm>& plant, const typename Arm::JointVector& command,
+                               typename Arm::JointVector& torque) {
+  using S = scalar_t<Arm>;
   torque = command;
-  bool saturated = false;
-  if (!plant.saturate_torque) return false;
+  mask_t<S> saturated(false);
+  if (!plant.saturate_torque) return saturated;
   for (int i = 0; i < Arm::kJoints; ++i) {
-    const double limit = plant.torque_limits[i];
-    if (torque[i] > limit) {
-      torque[i] = limit;
-      saturated = true;
-    } else if (torque[i] < -limit) {
-      torque[i] = -limit;
-      saturated = true;
-    }
+    const S limit = plant.torque_limits[i];
+    const auto above = torque[i] > limit;
+    const auto below = torque[i] < -limit;
+    torque[i] = select(above, limit, select(below, S(-limit), S(torque[i])));
+    saturated = saturated || above || below;
   }
   return saturated;
 }

@@ -7,7 +7,9 @@
 // An arm model is an object with the dimensions and the const member functions below; this one
 // is an empty struct (nothing to hold: the closed forms are in the code). The controller and the
 // closed loop are templates over the model type and hold a copy of the object (see
-// aic/model/arm_model.hpp for the contract).
+// aic/model/arm_model.hpp for the contract). Its scalar type S is a template parameter
+// (scalar.hpp): Planar2R is BasicPlanar2R<double>; BasicPlanar2R<Lanes<W>> is the same arm for W
+// points in lockstep.
 
 #include <Eigen/Core>
 #include <cmath>
@@ -16,10 +18,16 @@
 
 #include "aic/model/arm_model.hpp"
 #include "aic/model/physical.hpp"
+#include "aic/model/scalar.hpp"
 
 namespace aic::model {
 
-struct Planar2R {
+template <class S = double>
+struct BasicPlanar2R {
+  using Scalar = S;
+  // The same arm for another scalar type.
+  template <class T>
+  using WithScalar = BasicPlanar2R<T>;
   static constexpr int kJoints = 2;               // n
   static constexpr int kTask = 2;                 // m
   static constexpr int kKinematicParameters = 2;  // r: θk = [l1, l2] (m)
@@ -29,23 +37,29 @@ struct Planar2R {
   static constexpr const char* kName = "planar2r";
   static constexpr const char* kDynamicParameterUnits = "N m s^2/rad (1-3), N m (4-5)";
 
-  using JointVector = Eigen::Matrix<double, kJoints, 1>;
-  using TaskVector = Eigen::Matrix<double, kTask, 1>;
-  using JointMatrix = Eigen::Matrix<double, kJoints, kJoints>;
-  using Jacobian = Eigen::Matrix<double, kTask, kJoints>;
-  using KinematicParameters = Eigen::Matrix<double, kKinematicParameters, 1>;
-  using DynamicParameters = Eigen::Matrix<double, kDynamicParameters, 1>;
-  using DynamicRegressor = Eigen::Matrix<double, kJoints, kDynamicParameters>;
-  using ContactRegressor = Eigen::Matrix<double, kJoints, kKinematicParameters>;
-  using KinematicRegressor = Eigen::Matrix<double, kTask, kKinematicParameters>;
+  using JointVector = Eigen::Matrix<S, kJoints, 1>;
+  using TaskVector = Eigen::Matrix<S, kTask, 1>;
+  using JointMatrix = Eigen::Matrix<S, kJoints, kJoints>;
+  using Jacobian = Eigen::Matrix<S, kTask, kJoints>;
+  using KinematicParameters = Eigen::Matrix<S, kKinematicParameters, 1>;
+  using DynamicParameters = Eigen::Matrix<S, kDynamicParameters, 1>;
+  using DynamicRegressor = Eigen::Matrix<S, kJoints, kDynamicParameters>;
+  using ContactRegressor = Eigen::Matrix<S, kJoints, kKinematicParameters>;
+  using KinematicRegressor = Eigen::Matrix<S, kTask, kKinematicParameters>;
 
   // The trigonometric terms of one joint configuration. Computed once per evaluation and shared
   // by every function below, since the plant and the controller use the same q many times.
   struct Configuration {
-    double s1, c1;    // sin q1, cos q1
-    double s2, c2;    // sin q2, cos q2
-    double s12, c12;  // sin(q1+q2), cos(q1+q2)
+    S s1, c1;    // sin q1, cos q1
+    S s2, c2;    // sin q2, cos q2
+    S s12, c12;  // sin(q1+q2), cos(q1+q2)
   };
+
+  // Lane j of a configuration of points in lockstep (simulation/lockstep.hpp): the point's own.
+  static auto configuration_lane(const Configuration& k, int j) {
+    return typename BasicPlanar2R<double>::Configuration{
+        lane(k.s1, j), lane(k.c1, j), lane(k.s2, j), lane(k.c2, j), lane(k.s12, j), lane(k.c12, j)};
+  }
 
   int kinematic_parameter_count() const { return kKinematicParameters; }
   int dynamic_parameter_count() const { return kDynamicParameters; }
@@ -53,10 +67,9 @@ struct Planar2R {
 
   Configuration configure(const JointVector& q) const {
     Configuration k{};
-    k.s1 = std::sin(q[0]);
-    k.c1 = std::cos(q[0]);
-    k.s2 = std::sin(q[1]);
-    k.c2 = std::cos(q[1]);
+    // The project's sine and cosine (scalar.hpp): the same bits for one point and in a lane.
+    model::sincos(q[0], k.s1, k.c1);
+    model::sincos(q[1], k.s2, k.c2);
     // Angle addition instead of two more trigonometric calls.
     k.s12 = k.s1 * k.c2 + k.c1 * k.s2;
     k.c12 = k.c1 * k.c2 - k.s1 * k.s2;
@@ -70,9 +83,9 @@ struct Planar2R {
 
   // The joints' origins in the task plane, column i joint i + 1's: the shoulder at the base, the
   // elbow at the end of link 1 (for drawing the arm; the tip is forward_kinematics).
-  Eigen::Matrix<double, 2, 2> joint_origins(const Configuration& k,
-                                            const KinematicParameters& th) const {
-    Eigen::Matrix<double, 2, 2> o;
+  Eigen::Matrix<S, 2, 2> joint_origins(const Configuration& k,
+                                       const KinematicParameters& th) const {
+    Eigen::Matrix<S, 2, 2> o;
     o << 0.0, th[0] * k.s1,  //
         0.0, -th[0] * k.c1;
     return o;
@@ -89,15 +102,15 @@ struct Planar2R {
   // J̇(q, q̇; θk) q̇: the time derivative of J along q̇ with θk held constant, eq. (3).
   TaskVector jacobian_derivative_times_velocity(const Configuration& k, const JointVector& qd,
                                                 const KinematicParameters& th) const {
-    const double w1 = qd[0] * qd[0];
-    const double w12 = (qd[0] + qd[1]) * (qd[0] + qd[1]);
+    const S w1 = qd[0] * qd[0];
+    const S w12 = (qd[0] + qd[1]) * (qd[0] + qd[1]);
     return {-th[0] * k.s1 * w1 - th[1] * k.s12 * w12, th[0] * k.c1 * w1 + th[1] * k.c12 * w12};
   }
 
   // M(q; θd), Section 5.
   JointMatrix inertia(const Configuration& k, const DynamicParameters& th) const {
     JointMatrix m;
-    const double off = th[2] + th[1] * k.c2;
+    const S off = th[2] + th[1] * k.c2;
     m << th[0] + 2.0 * th[1] * k.c2, off,  //
         off, th[2];
     return m;
@@ -136,8 +149,8 @@ struct Planar2R {
   DynamicRegressor dynamic_regressor(const Configuration& k, const JointVector& qd,
                                      const JointVector& qdd) const {
     DynamicRegressor y;
-    const double y12 = (2.0 * qdd[0] + qdd[1]) * k.c2 - (2.0 * qd[0] + qd[1]) * qd[1] * k.s2;
-    const double y22 = qdd[0] * k.c2 + qd[0] * qd[0] * k.s2;
+    const S y12 = (2.0 * qdd[0] + qdd[1]) * k.c2 - (2.0 * qd[0] + qd[1]) * qd[1] * k.s2;
+    const S y22 = qdd[0] * k.c2 + qd[0] * qd[0] * k.s2;
     y << qdd[0], y12, qdd[1], k.s1, k.s12,  //
         0.0, y22, qdd[0] + qdd[1], 0.0, k.s12;
     return y;
@@ -146,8 +159,8 @@ struct Planar2R {
   // Y_e(q, f) with Y_e θk = Jᵀ f, Property 4 / eq. (9).
   ContactRegressor contact_regressor(const Configuration& k, const TaskVector& f) const {
     ContactRegressor y;
-    const double e1 = f[0] * k.c1 + f[1] * k.s1;
-    const double e12 = f[0] * k.c12 + f[1] * k.s12;
+    const S e1 = f[0] * k.c1 + f[1] * k.s1;
+    const S e12 = f[0] * k.c12 + f[1] * k.s12;
     y << e1, e12,  //
         0.0, e12;
     return y;
@@ -156,7 +169,7 @@ struct Planar2R {
   // Y_k(q, q̇) with Y_k θk = J q̇ = ẋ, Property 1 / eq. (4).
   KinematicRegressor kinematic_regressor(const Configuration& k, const JointVector& qd) const {
     KinematicRegressor y;
-    const double w12 = qd[0] + qd[1];
+    const S w12 = qd[0] + qd[1];
     y << qd[0] * k.c1, w12 * k.c12,  //
         qd[0] * k.s1, w12 * k.s12;
     return y;
@@ -196,9 +209,11 @@ struct Planar2R {
   }
 
   // det J = l1 l2 sin q2: the arm is singular (Assumption 1 fails) at q2 = 0 or π.
-  double jacobian_determinant(const Configuration& k, const KinematicParameters& th) const {
+  S jacobian_determinant(const Configuration& k, const KinematicParameters& th) const {
     return th[0] * th[1] * k.s2;
   }
 };
+
+using Planar2R = BasicPlanar2R<double>;
 
 }  // namespace aic::model

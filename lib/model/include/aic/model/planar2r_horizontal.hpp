@@ -7,8 +7,13 @@
 
 namespace aic::model {
 
-// An empty struct, like Planar2R (its one member is the empty vertical arm).
-struct Planar2RHorizontal {
+// An empty struct, like Planar2R (its one member is the empty vertical arm), of the scalar type
+// S (scalar.hpp).
+template <class S = double>
+struct BasicPlanar2RHorizontal {
+  using Scalar = S;
+  template <class T>
+  using WithScalar = BasicPlanar2RHorizontal<T>;
   static constexpr int kJoints = 2;
   static constexpr int kTask = 2;
   static constexpr int kKinematicParameters = 2;  // θk = [l1, l2] (m)
@@ -18,17 +23,21 @@ struct Planar2RHorizontal {
   static constexpr const char* kName = "planar2r_horizontal";
   static constexpr const char* kDynamicParameterUnits = "N m s^2/rad";
 
-  using Vertical = Planar2R;
-  using JointVector = Vertical::JointVector;
-  using TaskVector = Vertical::TaskVector;
-  using JointMatrix = Vertical::JointMatrix;
-  using Jacobian = Vertical::Jacobian;
-  using KinematicParameters = Vertical::KinematicParameters;
-  using DynamicParameters = Eigen::Matrix<double, kDynamicParameters, 1>;
-  using DynamicRegressor = Eigen::Matrix<double, kJoints, kDynamicParameters>;
-  using ContactRegressor = Vertical::ContactRegressor;
-  using KinematicRegressor = Vertical::KinematicRegressor;
-  using Configuration = Vertical::Configuration;
+  using Vertical = BasicPlanar2R<S>;
+  using JointVector = typename Vertical::JointVector;
+  using TaskVector = typename Vertical::TaskVector;
+  using JointMatrix = typename Vertical::JointMatrix;
+  using Jacobian = typename Vertical::Jacobian;
+  using KinematicParameters = typename Vertical::KinematicParameters;
+  using DynamicParameters = Eigen::Matrix<S, kDynamicParameters, 1>;
+  using DynamicRegressor = Eigen::Matrix<S, kJoints, kDynamicParameters>;
+  using ContactRegressor = typename Vertical::ContactRegressor;
+  using KinematicRegressor = typename Vertical::KinematicRegressor;
+  using Configuration = typename Vertical::Configuration;
+
+  static auto configuration_lane(const Configuration& k, int j) {
+    return Vertical::configuration_lane(k, j);
+  }
 
   int kinematic_parameter_count() const { return kKinematicParameters; }
   int dynamic_parameter_count() const { return kDynamicParameters; }
@@ -38,8 +47,8 @@ struct Planar2RHorizontal {
   TaskVector forward_kinematics(const Configuration& k, const KinematicParameters& th) const {
     return vertical_.forward_kinematics(k, th);
   }
-  Eigen::Matrix<double, 2, 2> joint_origins(const Configuration& k,
-                                            const KinematicParameters& th) const {
+  Eigen::Matrix<S, 2, 2> joint_origins(const Configuration& k,
+                                       const KinematicParameters& th) const {
     return vertical_.joint_origins(k, th);
   }
   Jacobian jacobian(const Configuration& k, const KinematicParameters& th) const {
@@ -69,7 +78,7 @@ struct Planar2RHorizontal {
   // The inertial columns of the vertical arm's Y_d (eq. 8).
   DynamicRegressor dynamic_regressor(const Configuration& k, const JointVector& qd,
                                      const JointVector& qdd) const {
-    return vertical_.dynamic_regressor(k, qd, qdd).leftCols<kDynamicParameters>();
+    return vertical_.dynamic_regressor(k, qd, qdd).template leftCols<kDynamicParameters>();
   }
   ContactRegressor contact_regressor(const Configuration& k, const TaskVector& f) const {
     return vertical_.contact_regressor(k, f);
@@ -81,22 +90,24 @@ struct Planar2RHorizontal {
                                                 Elbow elbow) const {
     return vertical_.inverse_kinematics(x, th, elbow);
   }
-  using Reach = Vertical::Reach;
+  using Reach = typename Vertical::Reach;
   Reach reach(const KinematicParameters& th) const { return vertical_.reach(th); }
 
   // θd1..θd3 of the vertical arm's formulas (physical.hpp); the payload and the link masses enter
   // only through the inertia, gravity not at all.
   static DynamicParameters dynamic_parameters(const PhysicalParameters& a) {
-    return dynamic_parameters_of(a).head<kDynamicParameters>();
+    return dynamic_parameters_of(a).template head<kDynamicParameters>();
   }
 
  private:
   [[no_unique_address]] Vertical vertical_{};  // empty: the vertical arm's closed forms
-  static Vertical::DynamicParameters vertical(const DynamicParameters& th) {
-    Vertical::DynamicParameters v;
-    v << th, 0.0, 0.0;
+  static typename Vertical::DynamicParameters vertical(const DynamicParameters& th) {
+    typename Vertical::DynamicParameters v;
+    v << th, S(0.0), S(0.0);
     return v;
   }
 };
+
+using Planar2RHorizontal = BasicPlanar2RHorizontal<double>;
 
 }  // namespace aic::model

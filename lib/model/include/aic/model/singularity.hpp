@@ -8,6 +8,8 @@
 #include <limits>
 #include <optional>
 
+#include "aic/model/scalar.hpp"
+
 namespace aic::model {
 
 // A scale-free measure of how far a square matrix is from singular:
@@ -39,15 +41,17 @@ inline constexpr double kSingularRelativeDeterminant = 1e-6;
 // underflow, |det A| > k ‖A‖_F² says that the relative determinant 2|det A|/‖A‖_F² exceeds 2k,
 // and the rounding of those few products (a few ulps of ‖A‖_F²) cannot carry a matrix below k
 // across that margin. False says nothing: relative_determinant decides then.
-template <int N>
-bool clearly_regular(const Eigen::Matrix<double, N, N>& a) {
+// For points in lockstep, one answer per lane.
+template <int N, class S = double>
+mask_t<S> clearly_regular(const Eigen::Matrix<S, N, N>& a) {
   if constexpr (N == 2) {
-    const double frobenius2 = a.squaredNorm();
-    if (!(frobenius2 > 1e-280 && frobenius2 < 1e280)) return false;
-    const double det = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
-    return std::fabs(det) > kSingularRelativeDeterminant * frobenius2;
+    const S frobenius2 = a.squaredNorm();
+    const auto normal = frobenius2 > S(1e-280) && frobenius2 < S(1e280);
+    if (!any(normal)) return mask_t<S>(false);
+    const S det = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
+    return normal && fabs(det) > S(kSingularRelativeDeterminant) * frobenius2;
   } else {
-    return false;
+    return mask_t<S>(false);
   }
 }
 
@@ -65,8 +69,9 @@ std::optional<double> singular_relative_determinant(const Eigen::Matrix<double, 
 // Whether two determinants of a matrix that moves continuously lie on opposite sides of zero
 // (or the second on it while the first is not): between them the matrix passed through a singular
 // one, however regular both ends are. A NaN is not judged (the divergence check's).
-inline bool opposite_signs(double before, double after) {
-  return (before > 0.0 && after <= 0.0) || (before < 0.0 && after >= 0.0);
+template <class S>
+mask_t<S> opposite_signs(S before, S after) {
+  return (before > S(0.0) && after <= S(0.0)) || (before < S(0.0) && after >= S(0.0));
 }
 
 }  // namespace aic::model

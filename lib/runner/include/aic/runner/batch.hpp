@@ -88,12 +88,21 @@ BatchOutcome run_point(const BatchPoint& point, const std::atomic<bool>* stop);
 // unwritable). An exception in a worker (from `points`, `done`, or memory that ran out outside a
 // point) stops the batch likewise and is thrown again from the calling thread once every thread
 // has ended: never std::terminate. Returns the number of points run.
+//
+// With `lockstep`, a thread takes up to lockstep_lanes() points at a time and runs those of one
+// family (same_lockstep_family) in lockstep (docs/lockstep.md): each point's files are the ones
+// it has run alone, bit for bit, but for the times (its trace's wall_time, steps_per_second and
+// created_utc, its result.json's elapsed and started_utc), which are its group's. Without it,
+// one point at a time.
 std::size_t run_batch(const std::vector<BatchPoint>& points, unsigned threads,
                       const std::atomic<bool>* stop,
-                      const std::function<void(std::size_t index, const BatchOutcome&)>& done);
-// The same for the points of a source (stream_points), numbered from 0 in its order.
+                      const std::function<void(std::size_t index, const BatchOutcome&)>& done,
+                      bool lockstep = true);
+// The same for the points of a source (stream_points), numbered from 0 in its order;
+// `expected_points`, when known, keeps a lockstep group to an even share of them per thread.
 std::size_t run_batch(const PointSource& points, unsigned threads, const std::atomic<bool>* stop,
-                      const std::function<void(std::size_t index, const BatchOutcome&)>& done);
+                      const std::function<void(std::size_t index, const BatchOutcome&)>& done,
+                      bool lockstep = true, std::size_t expected_points = 0);
 
 // Scenarios held in memory run on the same pool of threads (the Python module's run_batch): each
 // through runner::run without traces, no file written. What became of one: `result` as the run

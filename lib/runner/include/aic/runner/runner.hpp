@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -168,6 +169,29 @@ struct RunOutput {
 // running (and before creating any file) when the scenario fails validate_scenario or cannot be
 // built, and io::IoError when the output cannot be written.
 RunOutput run(const io::Scenario& scenario, const RunRequest& request);
+
+// Points in lockstep (simulation/lockstep.hpp, docs/lockstep.md): scenarios of one family
+// stepped together, each operation on lockstep_lanes() of them at once.
+//
+// The points a group holds.
+int lockstep_lanes();
+// Whether a scenario can run in lockstep: the continuous controller on a closed-form arm
+// (planar2r, planar2r_horizontal) and the closed-form plant. A sampled controller, a serial arm
+// and a MuJoCo plant run alone.
+bool lockstep_capable(const io::Scenario& scenario);
+// Whether two scenarios can run in one group: both capable, and equal but for the numbers a lane
+// holds (the arm's parameters, friction values, torque limits, initial state, a surface's
+// numbers, the controller's gains and values; not the path, the time step, the duration, the
+// output's content and decimation, or any choice of a model or a law).
+bool same_lockstep_family(const io::Scenario& a, const io::Scenario& b);
+// Runs scenarios of one family (same_lockstep_family), lockstep_lanes() at a time, each with its
+// request: every output is what run(scenario, request) returns, bit for bit (traces, summary,
+// status, message, verdict), but for the wall time, which is the group's. The group stops when
+// the first request's `stop` is set. Throws io::ConfigError before running (and before creating
+// any file) when a scenario fails validate_scenario or cannot be built, std::invalid_argument
+// when the scenarios are not of one family, and io::IoError when an output cannot be written.
+std::vector<RunOutput> run_lockstep(std::span<const io::Scenario> scenarios,
+                                    std::span<const RunRequest> requests);
 
 // Writes the HDF5 trace of an in-memory run (RunRequest::keep_traces, or a run of
 // output.content summary) to `output`: the same file as the run would have written, the same

@@ -40,16 +40,17 @@ struct LoopSignals {
   using JointVector = typename Arm::JointVector;
   using TaskVector = typename Arm::TaskVector;
   using Controller = control::AdaptiveImpedanceController<Arm>;
-  double time = 0.0;
+  using Scalar = model::scalar_t<Arm>;
+  double time = 0.0;  // the same for every point in lockstep
   JointVector q, qd;
   JointVector acceleration_used;  // α (filtered source) or q̈ (exact source)
   JointVector acceleration;       // the plant's q̈
   TaskVector x, xd;               // true task position and velocity
   path::BasicPathSample<Arm::kTask> desired;
-  environment::BasicContactForce<Arm::kTask> contact;
+  environment::BasicContactForce<Arm::kTask, Scalar> contact;
   JointVector torque_command;  // τ of eq. (16)
   JointVector torque;          // τ applied to the plant
-  bool saturated = false;
+  model::mask_t<Scalar> saturated = model::mask_t<Scalar>(false);
   typename Controller::Law law;
   // What a sampled controller measured at its last sample (its sensors' output, held between
   // samples); the continuous loop, whose sensors are ideal, leaves it unset.
@@ -74,7 +75,8 @@ class ClosedLoop {
   static constexpr int kJointVelocity = n;
   static constexpr int kController = 2 * n;
   static constexpr int kStateSize = kController + ControllerLayout::kSize;
-  using State = Eigen::Matrix<double, kStateSize, 1>;
+  using Scalar = model::scalar_t<Arm>;  // double, or the lanes of points in lockstep
+  using State = Eigen::Matrix<Scalar, kStateSize, 1>;
 
   using JointVector = typename Arm::JointVector;
   using TaskVector = typename Arm::TaskVector;
@@ -91,7 +93,7 @@ class ClosedLoop {
   // std::invalid_argument when their parameter counts differ (a model whose r or p is known only
   // at run time) or a vector's length is not its arm's count.
   ClosedLoop(model::Plant<Arm> plant, control::ControllerParameters<Arm> controller,
-             environment::BasicEnvironment<Arm::kTask> environment,
+             environment::BasicEnvironment<Arm::kTask, Scalar> environment,
              path::BasicDesiredPath<Arm::kTask> desired_path) requires
       std::is_same_v<Physics, PhysicalPlant<Arm>>
       : ClosedLoop(PhysicalPlant<Arm>(checked(std::move(plant), controller),
@@ -124,14 +126,16 @@ class ClosedLoop {
   const Arm& arm() const { return controller_.arm(); }
   const Physics& physical_plant() const { return physical_; }
   const Controller& controller() const { return controller_; }
-  const environment::BasicEnvironment<Arm::kTask>& environment() const {
+  const environment::BasicEnvironment<Arm::kTask, Scalar>& environment() const {
     return physical_.environment();
   }
   const path::BasicDesiredPath<Arm::kTask>& desired_path() const { return path_; }
 
   // The reference part: the desired path at time t, as the controller takes it.
   static typename Controller::Reference reference(const path::BasicPathSample<Arm::kTask>& d) {
-    return {d.position, d.velocity, d.acceleration};
+    // The same path for every point in lockstep: each lane its copy.
+    return {d.position.template cast<Scalar>(), d.velocity.template cast<Scalar>(),
+            d.acceleration.template cast<Scalar>()};
   }
 
   State initial_state(const JointVector& q0, const JointVector& qd0) const {
@@ -195,7 +199,12 @@ class ClosedLoop {
           physical_.acceleration(inertia, law.acceleration_gain, law.torque_base, passive);
       sig.torque_command = Controller::command(law, sig.acceleration);
       sig.saturated = physical_.saturate(sig.torque_command, sig.torque);
-      if (sig.saturated) sig.acceleration = physical_.acceleration(inertia, sig.torque, passive);
+      if (model::any(sig.saturated)) {
+        const JointVector clipped = physical_.acceleration(inertia, sig.torque, passive);
+        for (int i = 0; i < n; ++i) {
+          sig.acceleration[i] = model::select(sig.saturated, clipped[i], sig.acceleration[i]);
+        }
+      }
       sig.acceleration_used = sig.acceleration;
     }
 
@@ -210,7 +219,7 @@ class ClosedLoop {
     evaluate(t, desired(t), s, ds, sig);
   }
   // The same, returning det Ĵ at (t, s): the run loop watches its sign over the RK4 stages.
-  AIC_FLATTEN double derivative(double t, const path::BasicPathSample<Arm::kTask>& desired,
+  AIC_FLATTEN Scalar derivative(double t, const path::BasicPathSample<Arm::kTask>& desired,
                                 const State& s, State& ds) const {
     Signals sig;
     evaluate(t, desired, s, ds, sig);

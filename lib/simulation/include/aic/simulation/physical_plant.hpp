@@ -17,6 +17,9 @@ template <model::ArmModel Arm>
 class PhysicalPlant {
  public:
   static constexpr int n = Arm::kJoints;
+  using Scalar = model::scalar_t<Arm>;  // double, or the lanes of points in lockstep
+  using Environment = environment::BasicEnvironment<Arm::kTask, Scalar>;
+  using Contact = environment::BasicContactForce<Arm::kTask, Scalar>;
   using JointVector = typename Arm::JointVector;
   using TaskVector = typename Arm::TaskVector;
   using JointMatrix = typename Arm::JointMatrix;
@@ -26,18 +29,17 @@ class PhysicalPlant {
   // contact force depends on the state alone.
   static constexpr bool kClosedForm = true;
 
-  PhysicalPlant(model::Plant<Arm> plant, environment::BasicEnvironment<Arm::kTask> environment)
+  PhysicalPlant(model::Plant<Arm> plant, Environment environment)
       : plant_(std::move(plant)), environment_(std::move(environment)) {}
 
   const model::Plant<Arm>& plant() const { return plant_; }
   // The plant's arm model (the Plant's copy).
   const Arm& arm() const { return plant_.arm; }
-  const environment::BasicEnvironment<Arm::kTask>& environment() const { return environment_; }
+  const Environment& environment() const { return environment_; }
 
   // The plant's outputs at (q, q̇): configuration, J(q; θk), x, ẋ and the contact force f_e.
   void observe(const JointVector& q, const JointVector& qd, typename Arm::Configuration& k,
-               typename Arm::Jacobian& jac, TaskVector& x, TaskVector& xd,
-               environment::BasicContactForce<Arm::kTask>& contact) const {
+               typename Arm::Jacobian& jac, TaskVector& x, TaskVector& xd, Contact& contact) const {
     model::configure(plant_.arm, q, k);
     jac = plant_.arm.jacobian(k, plant_.kinematic_parameters);
     x = plant_.arm.forward_kinematics(k, plant_.kinematic_parameters);
@@ -49,7 +51,7 @@ class PhysicalPlant {
   // not depend on the torque.
   void observe_under(const JointVector& q, const JointVector& qd, const JointVector& /*torque*/,
                      typename Arm::Configuration& k, typename Arm::Jacobian& jac, TaskVector& x,
-                     TaskVector& xd, environment::BasicContactForce<Arm::kTask>& contact) const {
+                     TaskVector& xd, Contact& contact) const {
     observe(q, qd, k, jac, x, xd, contact);
   }
 
@@ -59,8 +61,7 @@ class PhysicalPlant {
 
   // Eq. (7) with friction, M q̈ = τ − C q̇ − g − f_r − Jᵀ f_e: the torque C q̇ + g + f_r + Jᵀ f_e.
   JointVector passive_torque(const typename Arm::Configuration& k, const JointVector& qd,
-                             const typename Arm::Jacobian& jac,
-                             const environment::BasicContactForce<Arm::kTask>& contact) const {
+                             const typename Arm::Jacobian& jac, const Contact& contact) const {
     const auto& th_d = plant_.dynamic_parameters;
     return plant_.arm.coriolis_times_velocity(k, qd, th_d) + plant_.arm.gravity(k, th_d) +
            plant_.friction.torque(qd) + jac.transpose() * contact.force;
@@ -77,8 +78,7 @@ class PhysicalPlant {
   // passive_torque(k, q̇, J, f_e)).
   JointVector joint_acceleration(const JointVector& /*q*/, const JointVector& qd,
                                  const typename Arm::Configuration& k,
-                                 const typename Arm::Jacobian& jac,
-                                 const environment::BasicContactForce<Arm::kTask>& contact,
+                                 const typename Arm::Jacobian& jac, const Contact& contact,
                                  const JointVector& torque) const {
     return acceleration(inertia(k), torque, passive_torque(k, qd, jac, contact));
   }
@@ -95,13 +95,13 @@ class PhysicalPlant {
   static std::optional<std::string> take_failure() { return std::nullopt; }
 
   // τ applied = the command clipped to the torque limits (when saturation is on); true if clipped.
-  bool saturate(const JointVector& command, JointVector& torque) const {
+  model::mask_t<Scalar> saturate(const JointVector& command, JointVector& torque) const {
     return model::saturate(plant_, command, torque);
   }
 
  private:
   model::Plant<Arm> plant_;
-  environment::BasicEnvironment<Arm::kTask> environment_;
+  Environment environment_;
 };
 
 }  // namespace aic::simulation

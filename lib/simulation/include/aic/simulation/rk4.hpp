@@ -15,14 +15,18 @@ class Rk4 {
   // want the signals of that evaluation). f(t, y, dy) writes dy = f(t, y).
   template <class F>
   void step_from(F&& f, double t, State& y, double h, const State& k1) {
+    // The state's scalar: double, or the lanes of points in lockstep (model/scalar.hpp), each
+    // lane stepped as the point alone.
+    using Scalar = typename State::Scalar;
     const double half = 0.5 * h;
-    tmp_ = y + half * k1;
+    const Scalar half_s(half), h_s(h), two(2.0);
+    tmp_ = y + half_s * k1;
     f(t + half, tmp_, k2_);
-    tmp_ = y + half * k2_;
+    tmp_ = y + half_s * k2_;
     f(t + half, tmp_, k3_);
-    tmp_ = y + h * k3_;
+    tmp_ = y + h_s * k3_;
     f(t + h, tmp_, k4_);
-    y += (h / 6.0) * (k1 + 2.0 * k2_ + 2.0 * k3_ + k4_);
+    y += Scalar(h / 6.0) * (k1 + two * k2_ + two * k3_ + k4_);
   }
 
   template <class F>

@@ -7,6 +7,7 @@
 // a cooperative stop flag. The library never prints or exits: it returns a RunResult.
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -116,19 +117,31 @@ inline constexpr double kGrowthWindow = 0.1;
 // at t + h/2, and the stage k4 of a step is at t + h, which is the next step's t = (k + 1) h in
 // most steps (82 % of them at h = 1e-4 s; the other ones differ in the last bit). A sample is
 // reused only for the same time, so the result is the same, bit for bit.
+//
+// For points in lockstep (simulation/lockstep.hpp) the determinants are lanes and each lane
+// watches its own.
 template <class LoopRef>
 class StageDerivative {
   using Loop = std::remove_const_t<LoopRef>;
+  using Scalar = typename Loop::State::Scalar;
+  static constexpr int kLanes = model::kWidth<Scalar>;
 
  public:
   explicit StageDerivative(LoopRef& loop) : loop_(loop) {}
   void operator()(double t, const typename Loop::State& y, typename Loop::State& dy) {
     if constexpr (requires { loop_.desired(t); }) {
       // The continuous loop: det Ĵ of every stage, against the step's start.
-      const double determinant = loop_.derivative(t, desired(t), y, dy);
-      if (model::opposite_signs(start_determinant_, determinant)) [[unlikely]] {
-        if (reference_ != nullptr && resolved(*reference_, y)) {
-          passage({start_determinant_, start_time_, determinant, t});
+      const Scalar determinant = loop_.derivative(t, desired(t), y, dy);
+      const auto changed = model::opposite_signs(start_determinant_, determinant);
+      if (model::any(changed)) [[unlikely]] {
+        if (reference_ != nullptr) {
+          const auto seen = changed && resolved(*reference_, y);
+          for (int j = 0; j < kLanes; ++j) {
+            if (model::lane(seen, j)) {
+              passage(j, {model::lane(start_determinant_, j), start_time_,
+                          model::lane(determinant, j), t});
+            }
+          }
         }
       }
     } else {
@@ -146,17 +159,27 @@ class StageDerivative {
     double before, before_time, after, after_time;
   };
   // `s` the state at the step's start, `last` the one at the previous step's start.
-  void start(double determinant, double t, const typename Loop::State& s,
+  void start(Scalar determinant, double t, const typename Loop::State& s,
              const typename Loop::State& last) {
-    if (model::opposite_signs(start_determinant_, determinant)) [[unlikely]] {
-      if (resolved(last, s)) passage({start_determinant_, start_time_, determinant, t});
+    const auto changed = model::opposite_signs(start_determinant_, determinant);
+    if (model::any(changed)) [[unlikely]] {
+      const auto seen = changed && resolved(last, s);
+      for (int j = 0; j < kLanes; ++j) {
+        if (model::lane(seen, j)) {
+          passage(
+              j, {model::lane(start_determinant_, j), start_time_, model::lane(determinant, j), t});
+        }
+      }
     }
     start_determinant_ = determinant;
     start_time_ = t;
     reference_ = &s;
   }
-  std::int64_t passages() const { return passages_; }
-  const Passage& first_passage() const { return first_passage_; }
+  // The passages so far (of lane j, for points in lockstep) and the first one.
+  std::int64_t passages(int j = 0) const { return passages_[static_cast<std::size_t>(j)]; }
+  const Passage& first_passage(int j = 0) const {
+    return first_passage_[static_cast<std::size_t>(j)];
+  }
 
   static constexpr double kResolvedJointStep = 1.0;  // rad
 
@@ -179,22 +202,27 @@ class StageDerivative {
     return desired_;
   }
 
-  static bool resolved(const typename Loop::State& a, const typename Loop::State& b) {
+  static model::mask_t<Scalar> resolved(const typename Loop::State& a,
+                                        const typename Loop::State& b) {
     constexpr int n = Loop::ArmModel::kJoints;
-    return ((a.template head<n>() - b.template head<n>()).cwiseAbs().array() < kResolvedJointStep)
-        .all();
+    model::mask_t<Scalar> all(true);
+    for (int i = 0; i < n; ++i) {
+      all = all && model::fabs(Scalar(a[i] - b[i])) < Scalar(kResolvedJointStep);
+    }
+    return all;
   }
-  void passage(const Passage& p) {
-    if (passages_ == 0) first_passage_ = p;
-    ++passages_;
+  void passage(int j, const Passage& p) {
+    const auto lane = static_cast<std::size_t>(j);
+    if (passages_[lane] == 0) first_passage_[lane] = p;
+    ++passages_[lane];
   }
 
   LoopRef& loop_;
-  double start_determinant_ = std::numeric_limits<double>::quiet_NaN();
+  Scalar start_determinant_ = std::numeric_limits<double>::quiet_NaN();
   double start_time_ = 0.0;
   const typename Loop::State* reference_ = nullptr;  // the state at the step's start
-  std::int64_t passages_ = 0;
-  Passage first_passage_{};
+  std::array<std::int64_t, kLanes> passages_{};
+  std::array<Passage, kLanes> first_passage_{};
   double time_ = std::numeric_limits<double>::quiet_NaN();
   path::BasicPathSample<Loop::ArmModel::kTask> desired_;
 };
@@ -212,6 +240,58 @@ class StageDerivative {
       << " at t = " << t0 << " s, " << after << " at t = " << t1
       << " s; the law's torque is infinite in between (docs/model.md); the trace ends at t = "
       << end << " s";
+  return msg.str();
+}
+
+// The status message of a run stopped at the step `k` (at t) by a singular matrix of the law
+// (ClosedLoop::singular_matrix).
+template <class Singularity>
+[[gnu::cold, gnu::noinline]] std::string singular_message(const Singularity& singular, double t,
+                                                          std::int64_t k) {
+  const auto& a = singular.value;
+  std::ostringstream msg;
+  msg.precision(12);
+  msg << singular.matrix << " is singular at t = " << t << " s (step " << k << "): [";
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    msg << (i ? "; " : "");
+    for (Eigen::Index j = 0; j < a.cols(); ++j) msg << (j ? ", " : "") << a(i, j);
+  }
+  msg << "], det = " << a.determinant() << ", relative determinant "
+      << singular.relative_determinant << " < " << model::kSingularRelativeDeterminant
+      << " (docs/model.md); the trace ends at t = " << t << " s";
+  return msg.str();
+}
+
+// The status message of a run whose state became non-finite in the step from t (step k): the
+// first non-finite component, and the fastest growing one since the older snapshot (taken at the
+// step `older_snapshot_step`).
+template <class Loop, class State>
+[[gnu::cold, gnu::noinline]] std::string divergence_message(const State& state,
+                                                            const State& previous,
+                                                            const State& older_snapshot,
+                                                            std::int64_t older_snapshot_step,
+                                                            double t, double h, std::int64_t k) {
+  int bad = 0;
+  while (std::isfinite(state[bad])) ++bad;
+  const int fast = fastest_growing(older_snapshot, previous);
+  const double since = static_cast<double>(older_snapshot_step) * h;
+  std::ostringstream msg;
+  msg.precision(12);  // t and t + h differ in the printed digits
+  msg << "the state became non-finite in the step from t = " << t << " s to t = " << t + h
+      << " s (step " << k + 1 << "): " << Loop::state_name(bad)
+      << " = "
+      // A NaN as "nan": its sign bit is the choice of the instruction that made it (x86 gives the
+      // first operand's NaN, and a compiler may swap the operands of a sum).
+      << (std::isnan(state[bad]) ? std::numeric_limits<double>::quiet_NaN() : state[bad])
+      << " (it was " << previous[bad] << "); fastest growing before it: " << Loop::state_name(fast)
+      << ", from " << older_snapshot[fast] << " at t = " << since << " s to " << previous[fast]
+      << " at t = " << t << " s; the trace ends at t = " << t << " s";
+  return msg.str();
+}
+
+inline std::string interrupted_message(double t) {
+  std::ostringstream msg;
+  msg << "interrupted at t = " << t << " s";
   return msg.str();
 }
 
@@ -271,19 +351,8 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
     if (const auto singular = loop.continuous().singular_matrix(sig)) {
       // The instant is logged, whatever the decimation; no step is taken from it.
       observer.sample(state, sig);
-      const auto& a = singular->value;
-      std::ostringstream msg;
-      msg.precision(12);
-      msg << singular->matrix << " is singular at t = " << t << " s (step " << k << "): [";
-      for (Eigen::Index i = 0; i < a.rows(); ++i) {
-        msg << (i ? "; " : "");
-        for (Eigen::Index j = 0; j < a.cols(); ++j) msg << (j ? ", " : "") << a(i, j);
-      }
-      msg << "], det = " << a.determinant() << ", relative determinant "
-          << singular->relative_determinant << " < " << model::kSingularRelativeDeterminant
-          << " (docs/model.md); the trace ends at t = " << t << " s";
       result.status = RunStatus::kSingular;
-      result.message = msg.str();
+      result.message = singular_message(*singular, t, k);
       break;
     }
     f.start(sig.law.estimated_jacobian.determinant(), t, state, previous);
@@ -318,21 +387,10 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
       }
     }
     if (!all_finite(state)) {
-      int bad = 0;
-      while (std::isfinite(state[bad])) ++bad;
       if (last_sampled != k) observer.sample(previous, sig);
-      const int fast = fastest_growing(older_snapshot, previous);
-      const double since = static_cast<double>(older_snapshot_step) * h;
-      std::ostringstream msg;
-      msg.precision(12);  // t and t + h differ in the printed digits
-      msg << "the state became non-finite in the step from t = " << t << " s to t = " << t + h
-          << " s (step " << k + 1 << "): " << Loop::state_name(bad) << " = " << state[bad]
-          << " (it was " << previous[bad]
-          << "); fastest growing before it: " << Loop::state_name(fast) << ", from "
-          << older_snapshot[fast] << " at t = " << since << " s to " << previous[fast]
-          << " at t = " << t << " s; the trace ends at t = " << t << " s";
       result.status = RunStatus::kDiverged;
-      result.message = msg.str();
+      result.message =
+          divergence_message<Loop>(state, previous, older_snapshot, older_snapshot_step, t, h, k);
       state = previous;
       break;
     }
@@ -343,10 +401,8 @@ RunResult simulate(LoopRef& loop, typename std::remove_const_t<LoopRef>::State s
       observer.progress(static_cast<double>(k + 1) * h);
       if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
         ++k;
-        std::ostringstream msg;
-        msg << "interrupted at t = " << static_cast<double>(k) * h << " s";
         result.status = RunStatus::kInterrupted;
-        result.message = msg.str();
+        result.message = interrupted_message(static_cast<double>(k) * h);
         break;
       }
     }

@@ -31,34 +31,40 @@ class SummaryAccumulator {
 
   // Account for the step [t, t + h] with the state and signals at its start (left Riemann sum).
   // Contact means penetration (inside the surface), for the unilateral and the bilateral law.
+  // For points in lockstep every branch that differs per point is a select (model/scalar.hpp),
+  // so that each lane accumulates what the point alone would.
   void add_step(const typename Loop::State& s, const typename Loop::Signals& sig, double h) {
-    const double xi2 = sig.law.impedance_error.squaredNorm();
-    const double xt2 = (sig.desired.position - sig.x).squaredNorm();
+    using model::select;
+    const S hs(h);
+    const S xi2 = sig.law.impedance_error.squaredNorm();
+    const S xt2 = (sig.desired.position.template cast<S>() - sig.x).squaredNorm();
     time_ += h;
-    xi_sq_ += xi2 * h;
-    xt_sq_ += xt2 * h;
+    xi_sq_ += xi2 * hs;
+    xt_sq_ += xt2 * hs;
     if (sig.time >= last_quarter_start_) {
       quarter_time_ += h;
-      xi_sq_quarter_ += xi2 * h;
-      xt_sq_quarter_ += xt2 * h;
-      max_xi_quarter_ = std::fmax(max_xi_quarter_, std::sqrt(xi2));
+      xi_sq_quarter_ += xi2 * hs;
+      xt_sq_quarter_ += xt2 * hs;
+      max_xi_quarter_ = model::fmax(max_xi_quarter_, model::sqrt(xi2));
     }
-    if (sig.contact.inside) {
-      contact_time_ += h;
-      if (!inside_) interval_start_ = sig.time;
-      inside_ = true;
-      touched_ = true;
-      longest_contact_ = std::fmax(longest_contact_, sig.time + h - interval_start_);
-    } else if (inside_) {
-      inside_ = false;
-      last_lost_ = sig.time;
+    const Mask in = sig.contact.inside;
+    if (model::any(in) || model::any(inside_)) {
+      const S now(sig.time);
+      contact_time_ = select(in, S(contact_time_ + hs), contact_time_);
+      interval_start_ = select(in && !inside_, now, interval_start_);
+      longest_contact_ =
+          select(in, model::fmax(longest_contact_, S(S(sig.time + h) - interval_start_)),
+                 longest_contact_);
+      last_lost_ = select(!in && inside_, now, last_lost_);
+      touched_ = touched_ || in;
+      inside_ = in;
     }
-    if (touched_) {
-      const double f = sig.contact.force.norm();
-      max_force_ = std::fmax(max_force_, f);
-      min_force_ = std::fmin(min_force_, f);
+    if (model::any(touched_)) {
+      const S f = sig.contact.force.norm();
+      max_force_ = select(touched_, model::fmax(max_force_, f), max_force_);
+      min_force_ = select(touched_, model::fmin(min_force_, f), min_force_);
     }
-    if (sig.saturated) saturated_time_ += h;
+    saturated_time_ = select(sig.saturated, S(saturated_time_ + hs), saturated_time_);
     if (sig.contact.points > 0) {
       points_time_ += h * sig.contact.points;
       normal_integral_ += h * sig.contact.normal;
@@ -68,30 +74,79 @@ class SummaryAccumulator {
 
     using L = typename Loop::ControllerLayout;
     const auto c = Loop::kController;
-    // ‖θ̂k − θk‖ = √(its square), taken only when the square grew past the largest one so far:
-    // the square root is monotonic, so no larger norm is missed, and the norm kept is the same.
+    // ‖θ̂k − θk‖ = √(its square), kept when the square grew past the largest one so far: the
+    // square root is monotonic, so no larger norm is missed, and the norm kept is the same.
     const Eigen::Index rc = kinematic_parameters_.size();
-    const double ek2 =
-        (s.template segment<Arm::kKinematicParameters>(c + L::kKinematicEstimate, rc) -
-         kinematic_parameters_)
-            .squaredNorm();
-    if (ek2 > max_kinematic_error_squared_) {
-      max_kinematic_error_squared_ = ek2;
-      const double ek = std::sqrt(ek2);
-      if (ek > max_kinematic_error_) {
-        max_kinematic_error_ = ek;
-        max_kinematic_error_time_ = sig.time;
-      }
+    const S ek2 = (s.template segment<Arm::kKinematicParameters>(c + L::kKinematicEstimate, rc) -
+                   kinematic_parameters_)
+                      .squaredNorm();
+    const Mask grew = ek2 > max_kinematic_error_squared_;
+    if (model::any(grew)) {
+      max_kinematic_error_squared_ = select(grew, ek2, max_kinematic_error_squared_);
+      const S ek = model::sqrt(ek2);
+      const Mask larger = grew && ek > max_kinematic_error_;
+      max_kinematic_error_ = select(larger, ek, max_kinematic_error_);
+      max_kinematic_error_time_ = select(larger, S(sig.time), max_kinematic_error_time_);
     }
     for (Eigen::Index i = 0; i < max_dynamic_.size(); ++i) {
-      const double d = std::fabs(s[c + L::kDynamicEstimate + i]);
-      if (d > max_dynamic_[i]) {
-        max_dynamic_[i] = d;
-        max_dynamic_time_[i] = sig.time;
-      }
+      const S d = model::fabs(S(s[c + L::kDynamicEstimate + i]));
+      const Mask larger = d > max_dynamic_[i];
+      max_dynamic_[i] = select(larger, d, S(max_dynamic_[i]));
+      max_dynamic_time_[i] = select(larger, S(sig.time), S(max_dynamic_time_[i]));
     }
-    max_torque_command_ = max_torque_command_.cwiseMax(sig.torque_command.cwiseAbs());
-    max_torque_ = max_torque_.cwiseMax(sig.torque.cwiseAbs());
+    // Eigen's cwiseMax, (a < b) ? b : a, element by element.
+    for (int i = 0; i < Arm::kJoints; ++i) {
+      const S command = model::fabs(S(sig.torque_command[i]));
+      const S applied = model::fabs(S(sig.torque[i]));
+      max_torque_command_[i] =
+          select(max_torque_command_[i] < command, command, S(max_torque_command_[i]));
+      max_torque_[i] = select(max_torque_[i] < applied, applied, S(max_torque_[i]));
+    }
+  }
+
+  // The accumulator of lane j of points in lockstep, as the point alone would have it.
+  template <model::ArmModel One>
+  SummaryAccumulator<One> lane(int j) const {
+    using model::lane;
+    SummaryAccumulator<One> out(0.0, model::Plant<One>{});
+    out.last_quarter_start_ = last_quarter_start_;
+    out.time_ = time_;
+    out.xi_sq_ = lane(xi_sq_, j);
+    out.xt_sq_ = lane(xt_sq_, j);
+    out.quarter_time_ = quarter_time_;
+    out.xi_sq_quarter_ = lane(xi_sq_quarter_, j);
+    out.xt_sq_quarter_ = lane(xt_sq_quarter_, j);
+    out.max_xi_quarter_ = lane(max_xi_quarter_, j);
+    out.contact_time_ = lane(contact_time_, j);
+    out.saturated_time_ = lane(saturated_time_, j);
+    out.points_time_ = points_time_;
+    out.normal_integral_ = normal_integral_;
+    out.friction_integral_ = friction_integral_;
+    out.max_points_ = max_points_;
+    out.touched_ = lane(touched_, j);
+    out.max_force_ = lane(max_force_, j);
+    out.min_force_ = lane(min_force_, j);
+    out.inside_ = lane(inside_, j);
+    out.interval_start_ = lane(interval_start_, j);
+    out.longest_contact_ = lane(longest_contact_, j);
+    out.last_lost_ = lane(last_lost_, j);
+    out.kinematic_parameters_.resize(kinematic_parameters_.size());
+    for (Eigen::Index i = 0; i < kinematic_parameters_.size(); ++i)
+      out.kinematic_parameters_[i] = lane(kinematic_parameters_[i], j);
+    out.max_kinematic_error_ = lane(max_kinematic_error_, j);
+    out.max_kinematic_error_time_ = lane(max_kinematic_error_time_, j);
+    out.max_kinematic_error_squared_ = lane(max_kinematic_error_squared_, j);
+    out.max_dynamic_.resize(max_dynamic_.size());
+    out.max_dynamic_time_.resize(max_dynamic_time_.size());
+    for (Eigen::Index i = 0; i < max_dynamic_.size(); ++i) {
+      out.max_dynamic_[i] = lane(max_dynamic_[i], j);
+      out.max_dynamic_time_[i] = lane(max_dynamic_time_[i], j);
+    }
+    for (int i = 0; i < Arm::kJoints; ++i) {
+      out.max_torque_command_[i] = lane(max_torque_command_[i], j);
+      out.max_torque_[i] = lane(max_torque_[i], j);
+    }
+    return out;
   }
 
   // `loop`: the continuous loop of the run, of any plant part.
@@ -246,21 +301,27 @@ class SummaryAccumulator {
   }
 
  private:
+  template <model::ArmModel>
+  friend class SummaryAccumulator;
+  using S = model::scalar_t<Arm>;  // double, or the lanes of points in lockstep
+  using Mask = model::mask_t<S>;
+  // The time and its sums are the same for every point in lockstep (the same h, the same t).
   double last_quarter_start_;
-  double time_ = 0, xi_sq_ = 0, xt_sq_ = 0;
-  double quarter_time_ = 0, xi_sq_quarter_ = 0, xt_sq_quarter_ = 0, max_xi_quarter_ = 0;
-  double contact_time_ = 0, saturated_time_ = 0;
-  double points_time_ = 0, normal_integral_ = 0, friction_integral_ = 0;
+  double time_ = 0, quarter_time_ = 0;
+  S xi_sq_ = 0, xt_sq_ = 0;
+  S xi_sq_quarter_ = 0, xt_sq_quarter_ = 0, max_xi_quarter_ = 0;
+  S contact_time_ = 0, saturated_time_ = 0;
+  double points_time_ = 0, normal_integral_ = 0, friction_integral_ = 0;  // MuJoCo's contacts
   int max_points_ = 0;
-  bool touched_ = false;
-  double max_force_ = 0, min_force_ = std::numeric_limits<double>::infinity();
-  bool inside_ = false;
-  double interval_start_ = 0, longest_contact_ = 0, last_lost_ = -1;
+  Mask touched_ = Mask(false);
+  S max_force_ = 0, min_force_ = std::numeric_limits<double>::infinity();
+  Mask inside_ = Mask(false);
+  S interval_start_ = 0, longest_contact_ = 0, last_lost_ = -1;
   KinematicParameters kinematic_parameters_;
-  double max_kinematic_error_ = -1, max_kinematic_error_time_ = 0;
-  double max_kinematic_error_squared_ = -1;  // the square of the largest norm so far
-  DynamicParameters max_dynamic_;            // −1 until the first step
-  DynamicParameters max_dynamic_time_;       // 0 until the first step
+  S max_kinematic_error_ = -1, max_kinematic_error_time_ = 0;
+  S max_kinematic_error_squared_ = -1;  // the square of the largest norm so far
+  DynamicParameters max_dynamic_;       // −1 until the first step
+  DynamicParameters max_dynamic_time_;  // 0 until the first step
   using JointVector = typename Arm::JointVector;
   JointVector max_torque_command_ = JointVector::Zero(), max_torque_ = JointVector::Zero();
 };
