@@ -1,6 +1,15 @@
 # Builds the closed loop of a scenario and runs it into a trace file: the glue between the
 # physics core and io, so that the programs' mains only parse command lines.
-add_library(aic_runner src/build.cpp src/run_scenario.cpp src/batch.cpp src/verdict.cpp)
+# The lanes of points in lockstep, once per instruction set (src/lockstep_kernels.hpp), objects
+# of their own (tests/core/lockstep_isolation.cmake reads them); the runner calls the one the
+# processor has.
+add_library(aic_runner_lanes OBJECT src/lockstep_sse2.cpp src/lockstep_avx2.cpp
+    src/lockstep_avx512.cpp)
+set_source_files_properties(src/lockstep_avx2.cpp PROPERTIES COMPILE_OPTIONS -mavx2)
+set_source_files_properties(src/lockstep_avx512.cpp PROPERTIES COMPILE_OPTIONS -mavx512f)
+target_link_libraries(aic_runner_lanes PRIVATE aic::core aic_warnings aic_sanitizers)
+add_library(aic_runner src/build.cpp src/run_scenario.cpp src/batch.cpp src/verdict.cpp
+    $<TARGET_OBJECTS:aic_runner_lanes>)
 add_library(aic::runner ALIAS aic_runner)
 target_include_directories(aic_runner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -11,13 +13,49 @@
 #include "aic/io/trace.hpp"
 #include "aic/runner/runner.hpp"
 #include "aic/simulation/lockstep.hpp"
+#include "lockstep_kernels.hpp"
 #include "aic/simulation/trace.hpp"
 
 namespace aic::runner {
 namespace {
 
-// The lanes of one lockstep group (model/scalar.hpp).
-constexpr int kLockstepLanes = 4;
+// The instruction set of the lanes (lockstep_kernels.hpp): the widest the processor has, or the
+// one AIC_LOCKSTEP_ISA names (sse2, avx2, avx512), to compare them.
+enum class LaneIsa { kSse2, kAvx2, kAvx512 };
+LaneIsa lane_isa() {
+  static const LaneIsa isa = [] {
+    __builtin_cpu_init();
+    const bool avx2 = __builtin_cpu_supports("avx2");
+    const bool avx512 = __builtin_cpu_supports("avx512f");
+    const char* forced = std::getenv("AIC_LOCKSTEP_ISA");
+    if (forced != nullptr && *forced != '\0') {
+      const std::string name(forced);
+      if (name == "sse2") return LaneIsa::kSse2;
+      if (name == "avx2" && avx2) return LaneIsa::kAvx2;
+      if (name == "avx512" && avx512) return LaneIsa::kAvx512;
+      throw std::runtime_error(
+          "AIC_LOCKSTEP_ISA=" + name + ": " +
+          (name == "avx2" || name == "avx512" ? "this processor has no " + name
+                                              : std::string("not one of sse2, avx2, avx512")));
+    }
+    return avx512 ? LaneIsa::kAvx512 : (avx2 ? LaneIsa::kAvx2 : LaneIsa::kSse2);
+  }();
+  return isa;
+}
+
+template <class Arm>
+void run_lanes(detail::LockstepLoops<Arm> loops, detail::LockstepStates<Arm> initial,
+               const simulation::LockstepPlan& plan, simulation::LockstepHost<Arm>& host) {
+  switch (lane_isa()) {
+    case LaneIsa::kAvx512:
+      return detail::lockstep_avx512(loops, initial, plan, host);
+    case LaneIsa::kAvx2:
+      return detail::lockstep_avx2(loops, initial, plan, host);
+    case LaneIsa::kSse2:
+      break;
+  }
+  detail::lockstep_sse2(loops, initial, plan, host);
+}
 
 // Where the logged samples go: a row of the trace file (when one is written), then each
 // channel's array in memory (when the traces are kept). Allocates nothing per sample: the arrays
@@ -302,13 +340,14 @@ RunOutput run_model(const Arm& arm, const io::Scenario& scenario, const RunReque
   return point.finish(run_loop(loop, q0, qd0, run, point.observer(), request.stop));
 }
 
-// The scenarios of one lockstep family on the closed form of `arm`, W lanes at a time.
-template <int W, simulation::LockstepArm Arm>
+// The scenarios of one lockstep family on the closed form of `arm`, lockstep_lanes() at a time.
+template <simulation::LockstepArm Arm>
 std::vector<RunOutput> run_lockstep_model(const Arm& arm, std::span<const io::Scenario> scenarios,
                                           std::span<const RunRequest> requests) {
   using Loop = simulation::ClosedLoop<Arm>;
+  using Observer = TraceObserver<Arm, simulation::PhysicalPlant<Arm>>;
   using Run = PointRun<Arm, simulation::PhysicalPlant<Arm>>;
-  using Point = simulation::LockstepPoint<Arm, TraceObserver<Arm, simulation::PhysicalPlant<Arm>>>;
+  using Point = simulation::LockstepPoint<Arm, Observer>;
   // Every scenario built (and so checked) before any file exists; the loops do not move.
   std::vector<Loop> loops;
   loops.reserve(scenarios.size());
@@ -316,27 +355,32 @@ std::vector<RunOutput> run_lockstep_model(const Arm& arm, std::span<const io::Sc
   for (const io::Scenario& scenario : scenarios) {
     validate_scenario(scenario);
     loops.push_back(build_closed_loop(arm, scenario));
-    initial.push_back(
-        loops.back().initial_state(initial_joint_position(arm, scenario),
-                                   fixed_vector<Arm::kJoints>(scenario.arm.initial.joint_velocity,
-                                                              "arm.initial.joint_velocity")));
+    initial.push_back(loops.back().initial_state(
+        initial_joint_position(arm, scenario),
+        fixed_vector<Arm::kJoints>(scenario.arm.initial.joint_velocity,
+                                   "arm.initial.joint_velocity")));
   }
-  for (const Loop& loop : loops) {
-    if (!simulation::same_family(loops.front(), loop))
-      throw std::invalid_argument("run_lockstep: the scenarios are not of one family");
-  }
+  const auto lanes = static_cast<std::size_t>(lockstep_lanes());
   std::vector<RunOutput> outputs;
-  for (std::size_t first = 0; first < loops.size(); first += W) {
-    const std::size_t last = std::min(loops.size(), first + W);
+  for (std::size_t first = 0; first < loops.size(); first += lanes) {
+    const std::size_t last = std::min(loops.size(), first + lanes);
+    std::vector<const Loop*> group;
+    for (std::size_t i = first; i < last; ++i) group.push_back(&loops[i]);
+    simulation::check_family<Arm>(group, static_cast<int>(lanes));
+    const auto wall_start = std::chrono::steady_clock::now();
     std::vector<std::unique_ptr<Run>> runs;
     std::vector<Point> points;
     for (std::size_t i = first; i < last; ++i) {
       runs.push_back(std::make_unique<Run>(arm, loops[i], scenarios[i], requests[i]));
-      points.push_back({&loops[i], initial[i],
-                        runs.back()->observed(requests[i]) ? &runs.back()->observer() : nullptr});
+      Run& run = *runs.back();
+      points.push_back({&loops[i], initial[i], run.observed(requests[i]) ? &run.observer() : nullptr});
     }
-    auto results = simulation::simulate_lockstep<W, Arm>(
-        std::span<const Point>(points), runs.front()->options(), requests[first].stop);
+    const auto plan =
+        simulation::LockstepPlan::of(runs.front()->options(), requests[first].stop);
+    simulation::PointsHost<Arm, Observer> host(points, plan);
+    run_lanes<Arm>(group, std::span(initial).subspan(first, last - first), plan, host);
+    auto results = host.results(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
     for (std::size_t i = first; i < last; ++i) {
       outputs.push_back(runs[i - first]->finish(std::move(results[i - first])));
     }
@@ -353,7 +397,27 @@ std::size_t TraceArrays::index(std::string_view path) const {
 }
 
 int lockstep_lanes() {
-  return kLockstepLanes;
+  switch (lane_isa()) {
+    case LaneIsa::kAvx512:
+      return 8;
+    case LaneIsa::kAvx2:
+      return 4;
+    case LaneIsa::kSse2:
+      break;
+  }
+  return 2;
+}
+
+std::string lockstep_instruction_set() {
+  switch (lane_isa()) {
+    case LaneIsa::kAvx512:
+      return "avx512";
+    case LaneIsa::kAvx2:
+      return "avx2";
+    case LaneIsa::kSse2:
+      break;
+  }
+  return "sse2";
 }
 
 bool lockstep_capable(const io::Scenario& s) {
@@ -430,7 +494,7 @@ std::vector<RunOutput> run_lockstep(std::span<const io::Scenario> scenarios,
   return with_arm_model(scenarios.front(), [&](const auto& arm) -> std::vector<RunOutput> {
     using Arm = std::decay_t<decltype(arm)>;
     if constexpr (simulation::LockstepArm<Arm>) {
-      return run_lockstep_model<kLockstepLanes>(arm, scenarios, requests);
+      return run_lockstep_model(arm, scenarios, requests);
     } else {
       throw std::invalid_argument("run_lockstep: the arm model has no lockstep form");
     }

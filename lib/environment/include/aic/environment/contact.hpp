@@ -148,7 +148,13 @@ template <int M, class S = double>
 BasicContactForce<M, S> contact_force(const BasicEnvironment<M, S>& env,
                                       const std::type_identity_t<Vector<M, S>>& x,
                                       const std::type_identity_t<Vector<M, S>>& xd) {
-  return std::visit([&](const auto& e) { return e.force(x, xd); }, env);
+  // get_if rather than std::visit: no exception path (a variant of these types is never
+  // valueless), which keeps the lanes' objects free of std::bad_variant_access (lockstep).
+  if (const auto* sphere = std::get_if<Sphere<M, S>>(&env)) return sphere->force(x, xd);
+  if (const auto* half_space = std::get_if<HalfSpace<M, S>>(&env)) {
+    return half_space->force(x, xd);
+  }
+  return FreeSpace{}.force<M, S>(x, xd);
 }
 
 }  // namespace aic::environment

@@ -70,10 +70,21 @@ struct LaneMask {
   bool operator[](int j) const { return bits[j] != 0; }
   void set(int j, bool b) { bits[j] = b ? -1 : 0; }
 
-  friend LaneMask operator&&(LaneMask a, LaneMask b) { return LaneMask(a.bits & b.bits); }
-  friend LaneMask operator||(LaneMask a, LaneMask b) { return LaneMask(a.bits | b.bits); }
-  friend LaneMask operator!(LaneMask a) { return LaneMask(~a.bits); }
 };
+
+// Not short-circuiting: both sides are evaluated, lane by lane.
+template <int W, int T>
+LaneMask<W, T> operator&&(LaneMask<W, T> a, LaneMask<W, T> b) {
+  return LaneMask<W, T>(a.bits & b.bits);
+}
+template <int W, int T>
+LaneMask<W, T> operator||(LaneMask<W, T> a, LaneMask<W, T> b) {
+  return LaneMask<W, T>(a.bits | b.bits);
+}
+template <int W, int T>
+LaneMask<W, T> operator!(LaneMask<W, T> a) {
+  return LaneMask<W, T>(~a.bits);
+}
 
 template <int W, int Target = AIC_LANES_TARGET>
 struct Lanes {

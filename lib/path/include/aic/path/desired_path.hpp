@@ -159,9 +159,19 @@ using BasicDesiredPath = typename PathsOf<M>::type;
 using DesiredPath = BasicDesiredPath<2>;
 using DesiredPath3 = BasicDesiredPath<3>;
 
-template <class... Paths>
-auto sample(const std::variant<Paths...>& path, double t) {
-  return std::visit([t](const auto& p) { return p.sample(t); }, path);
+// The path's sample at t, by a chain of get_if rather than std::visit: no exception path (a
+// variant of these types is never valueless). Always inlined: the objects of the lanes of
+// points in lockstep (simulation/lockstep.hpp), compiled for wider instruction sets, sample it
+// and must not hold a copy of it that the rest of the program could share
+// (tests/core/lockstep_isolation.cmake).
+template <std::size_t I = 0, class... Paths>
+[[gnu::always_inline]] inline auto sample(const std::variant<Paths...>& path, double t) {
+  if constexpr (I + 1 < sizeof...(Paths)) {
+    if (const auto* p = std::get_if<I>(&path)) return p->sample(t);
+    return sample<I + 1>(path, t);
+  } else {
+    return std::get_if<I>(&path)->sample(t);
+  }
 }
 
 }  // namespace aic::path

@@ -173,8 +173,12 @@ RunOutput run(const io::Scenario& scenario, const RunRequest& request);
 // Points in lockstep (simulation/lockstep.hpp, docs/lockstep.md): scenarios of one family
 // stepped together, each operation on lockstep_lanes() of them at once.
 //
-// The points a group holds.
+// The points a group holds on one core: 8 with AVX-512, 4 with AVX2, 2 otherwise (SSE2), the
+// widest the processor has unless the environment variable AIC_LOCKSTEP_ISA names another
+// (sse2, avx2, avx512; one the processor lacks, or another name, throws std::runtime_error).
 int lockstep_lanes();
+// That instruction set's name: "avx512", "avx2" or "sse2".
+std::string lockstep_instruction_set();
 // Whether a scenario can run in lockstep: the continuous controller on a closed-form arm
 // (planar2r, planar2r_horizontal) and the closed-form plant. A sampled controller, a serial arm
 // and a MuJoCo plant run alone.

@@ -120,6 +120,9 @@ inline constexpr double kGrowthWindow = 0.1;
 //
 // For points in lockstep (simulation/lockstep.hpp) the determinants are lanes and each lane
 // watches its own.
+struct DeterminantPassage {
+  double before, before_time, after, after_time;
+};
 template <class LoopRef>
 class StageDerivative {
   using Loop = std::remove_const_t<LoopRef>;
@@ -155,9 +158,7 @@ class StageDerivative {
   // the two evaluations, where none fell. Only within a step that moved no joint by
   // kResolvedJointStep or more: a larger move is no path the step resolved (a diverging run, whose
   // stages jump by radians), and the divergence check reports it.
-  struct Passage {
-    double before, before_time, after, after_time;
-  };
+  using Passage = DeterminantPassage;
   // `s` the state at the step's start, `last` the one at the previous step's start.
   void start(Scalar determinant, double t, const typename Loop::State& s,
              const typename Loop::State& last) {

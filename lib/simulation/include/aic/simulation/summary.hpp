@@ -104,11 +104,11 @@ class SummaryAccumulator {
     }
   }
 
-  // The accumulator of lane j of points in lockstep, as the point alone would have it.
+  // The accumulator of lane j of points in lockstep, as the point alone would have it, into
+  // `out` (an accumulator of the point's arm, of its parameter counts).
   template <model::ArmModel One>
-  SummaryAccumulator<One> lane(int j) const {
+  void lane(int j, SummaryAccumulator<One>& out) const {
     using model::lane;
-    SummaryAccumulator<One> out(0.0, model::Plant<One>{});
     out.last_quarter_start_ = last_quarter_start_;
     out.time_ = time_;
     out.xi_sq_ = lane(xi_sq_, j);
@@ -130,14 +130,11 @@ class SummaryAccumulator {
     out.interval_start_ = lane(interval_start_, j);
     out.longest_contact_ = lane(longest_contact_, j);
     out.last_lost_ = lane(last_lost_, j);
-    out.kinematic_parameters_.resize(kinematic_parameters_.size());
     for (Eigen::Index i = 0; i < kinematic_parameters_.size(); ++i)
       out.kinematic_parameters_[i] = lane(kinematic_parameters_[i], j);
     out.max_kinematic_error_ = lane(max_kinematic_error_, j);
     out.max_kinematic_error_time_ = lane(max_kinematic_error_time_, j);
     out.max_kinematic_error_squared_ = lane(max_kinematic_error_squared_, j);
-    out.max_dynamic_.resize(max_dynamic_.size());
-    out.max_dynamic_time_.resize(max_dynamic_time_.size());
     for (Eigen::Index i = 0; i < max_dynamic_.size(); ++i) {
       out.max_dynamic_[i] = lane(max_dynamic_[i], j);
       out.max_dynamic_time_[i] = lane(max_dynamic_time_[i], j);
@@ -146,7 +143,6 @@ class SummaryAccumulator {
       out.max_torque_command_[i] = lane(max_torque_command_[i], j);
       out.max_torque_[i] = lane(max_torque_[i], j);
     }
-    return out;
   }
 
   // `loop`: the continuous loop of the run, of any plant part.
