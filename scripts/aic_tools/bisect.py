@@ -68,9 +68,11 @@ def step_folder(out_dir, key, value):
     return os.path.join(out_dir, "steps", f"{key}={value!r}")
 
 
-def evaluate(sweep_for, key, value, aic_sim, out_dir, jobs, stop, quiet, required):
+def evaluate(sweep_for, key, value, aic_sim, out_dir, jobs, stop, quiet, required,
+             lockstep=True):
     """Runs the step sweep of one value; returns its record: runs, judged, passed, fraction,
-    holds. A value aic-sim rejects, or a run without criteria, is a SweepError."""
+    holds. A value aic-sim rejects, or a run without criteria, is a SweepError. `lockstep`
+    False runs every point alone (engine.execute)."""
     sweep = sweep_for(value)
     folder_path = step_folder(out_dir, key, value)
     plan = planmod.make_plan(sweep, aic_sim, folder_path, jobs, stop)
@@ -79,7 +81,8 @@ def evaluate(sweep_for, key, value, aic_sim, out_dir, jobs, stop, quiet, require
         raise SweepError(f"{key}={value!r}: aic-sim rejects the scenario:\n"
                          f"{rejected[0]['config_error']}")
     # One line per value tried (run()), not the progress of each value's runs.
-    outcome = engine.execute(folder_path, plan, range(len(plan["runs"])), jobs, stop, True)
+    outcome = engine.execute(folder_path, plan, range(len(plan["runs"])), jobs, stop, True,
+                             lockstep=lockstep)
     if outcome.interrupted:
         raise Interrupted()
     if outcome.disk_full:
@@ -102,7 +105,8 @@ def evaluate(sweep_for, key, value, aic_sim, out_dir, jobs, stop, quiet, require
                                                                            out_dir)}
 
 
-def run(sweep_for, key, search, direction, required, aic_sim, out_dir, jobs, stop, quiet):
+def run(sweep_for, key, search, direction, required, aic_sim, out_dir, jobs, stop, quiet,
+        lockstep=True):
     """The bisection; returns the result written to OUT/boundary.json.
 
     direction "largest": the verdict holds at --low and fails at --high; the result is the
@@ -112,7 +116,8 @@ def run(sweep_for, key, search, direction, required, aic_sim, out_dir, jobs, sto
 
     def holds(index):
         value = search.value(index)
-        record = evaluate(sweep_for, key, value, aic_sim, out_dir, jobs, stop, quiet, required)
+        record = evaluate(sweep_for, key, value, aic_sim, out_dir, jobs, stop, quiet, required,
+                          lockstep)
         steps.append(record)
         if not quiet:
             sys.stderr.write(f"aic-sweep bisect: {key} = {value!r}: {record['passed']} of "

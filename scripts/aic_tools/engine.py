@@ -198,9 +198,11 @@ def record_rejected(out_dir, plan, jobs):
     return len(todo)
 
 
-def execute(out_dir, plan, indices, jobs, stop, quiet=False):
+def execute(out_dir, plan, indices, jobs, stop, quiet=False, lockstep=True):
     """Runs the given runs of the plan in one aic-batch, `jobs` at a time; skips runs already
     done by a build of the same source revision (a result of another build would mix two).
+    With `lockstep` False, aic-batch runs every point alone (--no-lockstep) instead of running
+    the points of one family together.
 
     When the disk is full (a run's trace, or the sweep's own files, cannot be written for lack
     of space) no further run starts; the runs under way finish. Returns an Outcome.
@@ -214,6 +216,8 @@ def execute(out_dir, plan, indices, jobs, stop, quiet=False):
 
     points = _points_file(out_dir, plan, todo)
     command = [engine, points, "-j", str(jobs), "--stop-with-parent"]
+    if not lockstep:
+        command.append("--no-lockstep")
     process = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True, bufsize=1,
                                start_new_session=True)

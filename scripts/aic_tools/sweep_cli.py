@@ -80,6 +80,15 @@ def _positive(text):
     return value
 
 
+def _add_no_lockstep(parser):
+    parser.add_argument("--no-lockstep", dest="lockstep", action="store_false",
+                        help="run every point alone, one per thread (aic-batch --no-lockstep); "
+                        "by default the points of one family (the same scenario but for its "
+                        "numbers) run together in lockstep, several per core, each with the "
+                        "files it has alone. For a wall time of each point's own, or to "
+                        "compare the two schedules")
+
+
 def build_parser():
     parser = argparse.ArgumentParser(
         prog="aic-sweep", description=DESCRIPTION,
@@ -93,6 +102,7 @@ def build_parser():
     _add_definition(run)
     run.add_argument("-j", "--jobs", type=_positive, default=_default_jobs(),
                      help="runs at a time (default: all cores, %(default)s here)")
+    _add_no_lockstep(run)
 
     submit = commands.add_parser("slurm", help="submit the sweep as a Slurm job array",
                                  description="Plan the sweep here, write the batch scripts into "
@@ -152,6 +162,7 @@ def build_parser():
                         "there (default %(default)s)")
     bisect.add_argument("-j", "--jobs", type=_positive, default=_default_jobs(),
                         help="runs at a time (default: all cores, %(default)s here)")
+    _add_no_lockstep(bisect)
 
     collect = commands.add_parser(
         "collect", help="write OUT/results.csv from the run folders, reading every trace")
@@ -242,7 +253,7 @@ def command_run(args, stop):
         return plan
     out_dir = args.output
     outcome = engine.execute(out_dir, plan, range(len(plan["runs"])), args.jobs, stop,
-                              args.quiet)
+                              args.quiet, lockstep=args.lockstep)
     counts = table.write_table(out_dir, plan)
     _report(out_dir, counts, args.quiet)
     if outcome.interrupted:
@@ -323,7 +334,8 @@ def command_bisect(args, stop):
     os.makedirs(args.output, exist_ok=True)
     try:
         result = bisectmod.run(sweep_for, args.key, search, args.find, args.pass_fraction,
-                               aic_sim, args.output, args.jobs, stop, args.quiet)
+                               aic_sim, args.output, args.jobs, stop, args.quiet,
+                               lockstep=args.lockstep)
     except bisectmod.Interrupted:
         sys.stderr.write("aic-sweep: interrupted; run the same command again to go on (the "
                          "runs done are kept)\n")

@@ -13,12 +13,15 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <numeric>
 #include <optional>
 #include <regex>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
 #include "aic/runner/batch.hpp"
+#include "aic/runner/runner.hpp"
 #include "e2e_support.hpp"
 
 namespace {
@@ -239,6 +242,8 @@ TEST(AicBatch, SingularPointIsRecordedAsAicSimEndsIt) {
   EXPECT_EQ(aic::io::TraceFile(dir / "singular" / "trace.h5").attribute("status"), "singular");
 }
 
+// The one-point-at-a-time schedule (--no-lockstep): each thread takes the next point when its own
+// ends. The grouped schedule's promise is SigtermWhileLockstepGroupsRun... below.
 TEST(AicBatch, SigtermKeepsFinishedPointsMarksRunningOnesInterruptedAndStartsNoMore) {
   const auto dir = temp_dir("batch-sigterm");
   const std::string longer = "simulation.duration=5000";  // minutes of work: stopped long before
@@ -247,8 +252,8 @@ TEST(AicBatch, SigtermKeepsFinishedPointsMarksRunningOnesInterruptedAndStartsNoM
                                     {"long1", {longer, "output.content=summary"}},
                                     {"long2", {longer, "output.content=summary"}},
                                     {"never", {"simulation.duration=0.05"}}});
-  const std::string cmd = quote(AIC_BATCH) + " " + quote(points.string()) + " -j 2 >" +
-                          quote((dir / "stdout.txt").string()) + " 2>" +
+  const std::string cmd = quote(AIC_BATCH) + " " + quote(points.string()) +
+                          " -j 2 --no-lockstep >" + quote((dir / "stdout.txt").string()) + " 2>" +
                           quote((dir / "stderr.txt").string()) + " </dev/null & echo $! >" +
                           quote((dir / "pid").string());
   ASSERT_EQ(std::system(cmd.c_str()), 0);
@@ -285,9 +290,101 @@ TEST(AicBatch, SigtermKeepsFinishedPointsMarksRunningOnesInterruptedAndStartsNoM
       << slurp(dir / "stderr.txt");
 }
 
+// Points of one family with different derivative gains, `duration` seconds of Test 1 each with a
+// summary-only trace: one lockstep family, its folders PREFIX0, PREFIX1, ...
+std::vector<Point> family(const std::string& prefix, int count, const std::string& duration) {
+  std::vector<Point> points;
+  for (int i = 0; i < count; ++i) {
+    const std::string gain = std::to_string(1500 + 100 * i);
+    points.push_back({prefix + std::to_string(i),
+                      {"simulation.duration=" + duration, "output.content=summary",
+                       "controller.derivative_gain=[" + gain + ", " + gain + "]"}});
+  }
+  return points;
+}
+
+// Families of `size` points each, one after another.
+std::vector<Point> families(const std::vector<std::pair<std::string, std::string>>& prefix_duration,
+                            int size) {
+  std::vector<Point> points;
+  for (const auto& [prefix, duration] : prefix_duration) {
+    const auto more = family(prefix, size, duration);
+    points.insert(points.end(), more.begin(), more.end());
+  }
+  return points;
+}
+
+// The grouped schedule: four families of lockstep_lanes() points each on two threads go in groups
+// of one family each: the short points finish, two groups of long ones run (one per thread), and
+// the last group comes after. SIGTERM while the long groups run: every point of both groups ends
+// interrupted at the same step as the others of its group, with its trace readable and
+// interrupted; the finished ones are kept; the last group never starts.
+TEST(AicBatch, SigtermWhileLockstepGroupsRunInterruptsEveryPointOfThemAndStartsNoMore) {
+  const auto dir = temp_dir("batch-sigterm-lockstep");
+  const int lanes = aic::runner::lockstep_lanes();
+  // The long ones: minutes of work, stopped long before.
+  const auto points =
+      families({{"short", "0.05"}, {"a", "5000"}, {"b", "5000"}, {"never", "0.05"}}, lanes);
+  const std::string cmd = quote(AIC_BATCH) + " " +
+                          quote(write_points(dir, config(kTest1), points).string()) + " -j 2 >" +
+                          quote((dir / "stdout.txt").string()) + " 2>" +
+                          quote((dir / "stderr.txt").string()) + " </dev/null & echo $! >" +
+                          quote((dir / "pid").string());
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  // The points of the group at `first` all have `file`.
+  auto group_has = [&](int first, const char* file) {
+    for (int i = first; i < first + lanes; ++i)
+      if (!fs::exists(dir / points[i].folder / file)) return false;
+    return true;
+  };
+  // A group's points get their log.txt as the group starts.
+  while (!group_has(0, "result.json") || !group_has(lanes, "log.txt") ||
+         !group_has(2 * lanes, "log.txt") || !fs::exists(dir / "pid")) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // inside their runs
+  const pid_t pid = std::stoi(slurp(dir / "pid"));
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  while (::kill(pid, 0) == 0) {  // a zombie of the shell's child is reaped by init
+    if (slurp("/proc/" + std::to_string(pid) + "/stat").find(") Z ") != std::string::npos) break;
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (int i = 0; i < lanes; ++i) {
+    EXPECT_EQ(json_field(slurp(dir / points[i].folder / "result.json"), "status"), "completed")
+        << points[i].folder;
+  }
+  for (const int first : {lanes, 2 * lanes}) {
+    std::set<std::string> stopped_at;  // "interrupted at t = ...": one step for the group
+    for (int i = first; i < first + lanes; ++i) {
+      const fs::path folder = dir / points[i].folder;
+      const std::string result = slurp(folder / "result.json");
+      EXPECT_EQ(json_field(result, "status"), "interrupted") << folder << ": " << result;
+      EXPECT_EQ(json_field(result, "exit_code"), "1");
+      const aic::io::TraceFile trace(folder / "trace.h5");
+      EXPECT_EQ(trace.attribute("status"), "interrupted");
+      EXPECT_EQ(trace.attribute("status_message"), json_field(result, "status_message"));
+      stopped_at.insert(json_field(result, "status_message"));
+    }
+    EXPECT_EQ(stopped_at.size(), 1u) << "the points of the group at " << first << " stopped apart";
+  }
+  for (int i = 3 * lanes; i < 4 * lanes; ++i)
+    EXPECT_FALSE(fs::exists(dir / points[i].folder)) << "a group started after SIGTERM";
+  const std::string out = slurp(dir / "stdout.txt");
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 3 * lanes) << out;
+  EXPECT_NE(slurp(dir / "stderr.txt")
+                .find("aic-batch: stopped after " + std::to_string(3 * lanes) + " of " +
+                      std::to_string(4 * lanes) + " points"),
+            std::string::npos)
+      << slurp(dir / "stderr.txt");
+}
+
 // The sweep that reads aic-batch's output is killed (or a pipe is closed): the first outcome
 // it cannot print stops the batch as SIGTERM does, instead of a SIGPIPE that would end the
-// process while another thread writes a point's result.json and leave its temporary file.
+// process while another thread writes a point's result.json and leave its temporary file. Run one
+// point at a time (--no-lockstep), so that which points start after the first outcome is known.
 TEST(AicBatch, AClosedStandardOutputStopsTheBatchAsSigtermDoesAndLeavesNoTemporaryFile) {
   const auto dir = temp_dir("batch-closed-output");
   const std::string longer = "simulation.duration=5000";  // minutes of work: stopped long before
@@ -297,9 +394,9 @@ TEST(AicBatch, AClosedStandardOutputStopsTheBatchAsSigtermDoesAndLeavesNoTempora
                                     {"never1", {"simulation.duration=0.05"}},
                                     {"never2", {"simulation.duration=0.05"}}});
   // `true` has closed the pipe long before the first point (0.2 s of simulated time) ends.
-  const std::string cmd = "{ " + quote(AIC_BATCH) + " " + quote(points.string()) + " -j 2 2>" +
-                          quote((dir / "stderr.txt").string()) + " </dev/null; echo $? >" +
-                          quote((dir / "code").string()) + "; } | true";
+  const std::string cmd = "{ " + quote(AIC_BATCH) + " " + quote(points.string()) +
+                          " -j 2 --no-lockstep 2>" + quote((dir / "stderr.txt").string()) +
+                          " </dev/null; echo $? >" + quote((dir / "code").string()) + "; } | true";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_EQ(slurp(dir / "code"), "1\n") << "141 is a death by SIGPIPE";
   EXPECT_EQ(json_field(slurp(dir / "short" / "result.json"), "status"), "completed");
@@ -407,13 +504,14 @@ std::vector<std::string> failing_writes(const std::string& needle, int error) {
 // A full disk met while writing result.json, in whichever of the two threads: each point that
 // met it is reported failed with the reason and keeps no result.json (a resume runs it again),
 // no further point starts, aic-batch says it stopped and exits 1; no temporary file is left.
-// Without the fault the same points file then runs every point.
+// Without the fault the same points file then runs every point. One point at a time
+// (--no-lockstep); FullDiskWhileALockstepGroupWritesItsResults... below is the grouped schedule.
 TEST(AicBatch, FullDiskWhileWritingAResultStopsTheBatchCleanlyOnTwoThreads) {
   const auto dir = temp_dir("batch-full-result");
   const std::vector<std::string> names = {"p0", "p1", "p2", "p3", "p4", "p5"};
   const auto points = write_points(dir, config(kTest1), short_points(names));
-  const auto r =
-      run_batch({points.string(), "-j", "2"}, dir, failing_writes("result.json.tmp-", ENOSPC));
+  const auto r = run_batch({points.string(), "-j", "2", "--no-lockstep"}, dir,
+                           failing_writes("result.json.tmp-", ENOSPC));
   EXPECT_EQ(r.exit_code, 1) << r.err;
   const auto lines = point_lines(r.out);
   // Each thread stops after the point it was running: one or two points ran.
@@ -437,6 +535,49 @@ TEST(AicBatch, FullDiskWhileWritingAResultStopsTheBatchCleanlyOnTwoThreads) {
   ASSERT_EQ(again.exit_code, 0) << again.err;
   for (const auto& n : names)
     EXPECT_EQ(json_field(slurp(dir / n / "result.json"), "status"), "completed") << n;
+}
+
+// The grouped schedule: three families of lockstep_lanes() points each on two threads run as
+// three lockstep groups. A full disk met while writing their result.json: every point of each
+// group under way (the first, or the first two) is reported failed with the reason and keeps no
+// result.json nor a temporary file; the third group never starts; aic-batch says it stopped and
+// exits 1. Without the fault the same points file then runs every point.
+TEST(AicBatch, FullDiskWhileALockstepGroupWritesItsResultsStopsTheBatchCleanlyOnTwoThreads) {
+  const auto dir = temp_dir("batch-full-result-lockstep");
+  const std::size_t lanes = static_cast<std::size_t>(aic::runner::lockstep_lanes());
+  const auto points =
+      families({{"a", "0.05"}, {"b", "0.05"}, {"c", "0.05"}}, static_cast<int>(lanes));
+  const auto file = write_points(dir, config(kTest1), points);
+  const auto r =
+      run_batch({file.string(), "-j", "2"}, dir, failing_writes("result.json.tmp-", ENOSPC));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const auto lines = point_lines(r.out);
+  // Each thread stops after the group it was running: the first group, or the first two.
+  std::vector<std::size_t> indices;
+  for (const auto& [i, line] : lines) indices.push_back(i);
+  std::vector<std::size_t> one(lanes), two(2 * lanes);
+  std::iota(one.begin(), one.end(), 0);
+  std::iota(two.begin(), two.end(), 0);
+  EXPECT_TRUE(indices == one || indices == two) << r.out;
+  for (const auto& [i, line] : lines) {
+    const fs::path folder = dir / points.at(i).folder;
+    EXPECT_EQ(line.first, "failed");
+    EXPECT_EQ(line.second,
+              "cannot write " + (folder / "result.json").string() + ": no space left on device");
+    EXPECT_FALSE(fs::exists(folder / "result.json"));
+    EXPECT_FALSE(has_temporary_file(folder));
+    EXPECT_EQ(aic::io::TraceFile(folder / "trace.h5").attribute("status"), "completed");
+  }
+  std::size_t started = 0;
+  for (const auto& p : points) started += fs::exists(dir / p.folder);
+  EXPECT_EQ(started, lines.size()) << "a group started after the disk was found full";
+  EXPECT_EQ(r.err, "aic-batch: stopped after " + std::to_string(lines.size()) + " of " +
+                       std::to_string(points.size()) + " points\n");
+
+  const auto again = run_batch({file.string(), "-j", "2"}, dir);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  for (const auto& p : points)
+    EXPECT_EQ(json_field(slurp(dir / p.folder / "result.json"), "status"), "completed") << p.folder;
 }
 
 // A regular file where a point's folder goes fails that point only, with the reason; the file is
@@ -557,7 +698,8 @@ TEST(AicBatch, APointOutOfMemoryFailsThatPointOnlyOnTwoThreads) {
 // An exception that is no point's own (here from the source of points, as a points file changed
 // under the batch would throw) stops the batch: the points already taken finish and are
 // reported, none starts after it, and run_batch throws it from the calling thread once both
-// threads have ended.
+// threads have ended. One point at a time (lockstep off): each thread asks the source for one
+// point; ...InLockstep below is the grouped schedule, where one thread asks for several.
 TEST(AicBatch, AnExceptionOutsideAPointStopsTheBatchAndIsThrownFromTheCallingThread) {
   const auto dir = temp_dir("batch-source-throws");
   std::mutex mutex;
@@ -572,12 +714,14 @@ TEST(AicBatch, AnExceptionOutsideAPointStopsTheBatchAndIsThrownFromTheCallingThr
   };
   std::vector<std::size_t> reported;
   try {
-    aic::runner::run_batch(source, 2, nullptr,
-                           [&](std::size_t i, const aic::runner::BatchOutcome& o) {
-                             const std::lock_guard<std::mutex> lock(mutex);
-                             EXPECT_EQ(o.status, "completed") << o.message;
-                             reported.push_back(i);
-                           });
+    aic::runner::run_batch(
+        source, 2, nullptr,
+        [&](std::size_t i, const aic::runner::BatchOutcome& o) {
+          const std::lock_guard<std::mutex> lock(mutex);
+          EXPECT_EQ(o.status, "completed") << o.message;
+          reported.push_back(i);
+        },
+        false);
     ADD_FAILURE() << "run_batch returned";
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "the points file changed");
