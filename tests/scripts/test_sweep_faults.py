@@ -133,7 +133,9 @@ class FullDisk(unittest.TestCase):
         sweep(spec, reference, "-j", "1", check=0)
 
         out = os.path.join(self.disk, "out")
-        full = sweep(spec, out, "-j", "1")
+        # One run at a time (--no-lockstep): the runs before the one that fills the disk
+        # complete, the ones after it do not start.
+        full = sweep(spec, out, "-j", "1", "--no-lockstep")
         self.assertEqual(full.returncode, 3, full.stderr)
         self.assertIn("aic-sweep: stopped: the disk is full", full.stderr)
         self.assertIn("free space and run the same command again", full.stderr)
@@ -168,7 +170,7 @@ class FullDisk(unittest.TestCase):
         if os.path.exists(filler):
             os.unlink(filler)
         subprocess.run(["mount", "-o", "remount,size=8m", self.disk], check=True)
-        resumed = sweep(spec, out, "-j", "1")
+        resumed = sweep(spec, out, "-j", "1", "--no-lockstep")
         self.assertEqual(resumed.returncode, 0, resumed.stderr)
         self.assertEqual(table_without_wall_time(out), table_without_wall_time(reference))
         self.assertEqual(leftovers(out), [])

@@ -391,6 +391,8 @@ class Interrupt(unittest.TestCase):
     finishes the sweep without repeating the finished run."""
 
     def test_sigint_then_resume(self):
+        # One run at a time (--no-lockstep): the first run finishes before the second starts.
+        # test_sigint_while_a_lockstep_group_runs_then_resume is the grouped schedule.
         folder = common.scratch("interrupt")
         out = os.path.join(folder, "out")
         duration = interrupt_duration()
@@ -403,7 +405,8 @@ parameters:
   {KD}: {{values: [1500.0, 2000.0, 2500.0], broadcast: 2}}
 """)
         env = dict(os.environ, AIC_SIM=common.aic_sim())
-        process = subprocess.Popen([common.AIC_SWEEP, "run", sweep_file, "-o", out, "-j", "1"],
+        process = subprocess.Popen([common.AIC_SWEEP, "run", sweep_file, "-o", out, "-j", "1",
+                                    "--no-lockstep"],
                                    env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                                    stderr=subprocess.PIPE, text=True)
         first_result = os.path.join(out, "runs", "0000-*", "result.json")
@@ -431,6 +434,57 @@ parameters:
         _, rows = common.read_table(os.path.join(out, "results.csv"))
         self.assertEqual([r["status"] for r in rows], ["completed"] * 3)
         self.assertEqual(mtimes(out)[finished], before[finished])
+
+    def test_sigint_while_a_lockstep_group_runs_then_resume(self):
+        """Five runs of one family on one thread: the first lockstep group (as many as the
+        engine's lanes, four) starts and ends together. Ctrl-C while it runs: every run of the
+        group is interrupted at the same step, the others are not_run, the table is complete;
+        the same command then finishes the sweep."""
+        folder = common.scratch("interrupt-lockstep")
+        out = os.path.join(folder, "out")
+        # About 0.6 s a run alone: the group takes that once or more for each of its runs.
+        duration = round(interrupt_duration() / 5, 1)
+        sweep_file = common.write(os.path.join(folder, "family.yaml"), f"""\
+base: {common.TEST1}
+set:
+  simulation.duration: {duration}
+  output.decimation: 1000
+parameters:
+  {KD}: {{values: [1500.0, 1700.0, 1900.0, 2100.0, 2300.0], broadcast: 2}}
+""")
+        command = [common.AIC_SWEEP, "run", sweep_file, "-o", out, "-j", "1"]
+        env = dict(os.environ, AIC_SIM=common.aic_sim())
+        process = subprocess.Popen(command, env=env, stdin=subprocess.DEVNULL,
+                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        logs = os.path.join(out, "runs", "*", "log.txt")  # a group's as it starts
+        deadline = time.monotonic() + 120
+        while not glob.glob(logs) and time.monotonic() < deadline:
+            time.sleep(0.02)
+        self.assertTrue(glob.glob(logs), "no run started in 120 s")
+        time.sleep(0.3)  # the group is under way
+        process.send_signal(signal.SIGINT)
+        _, stderr = process.communicate(timeout=60)
+        self.assertEqual(process.returncode, 130, stderr)
+        self.assertIn("interrupted; run the same command again", stderr)
+        _, rows = common.read_table(os.path.join(out, "results.csv"))
+        self.assertEqual(len(rows), 5)
+        started = [os.path.exists(os.path.join(out, r["run_dir"], "log.txt")) for r in rows]
+        group = started.count(True)
+        self.assertEqual(started, [True] * group + [False] * (5 - group))
+        self.assertGreaterEqual(group, 2, "the runs did not start as a group")
+        self.assertLess(group, 5, "no run was left for after the group")
+        statuses = [r["status"] for r in rows]
+        self.assertEqual(statuses, ["interrupted"] * group + ["not_run"] * (5 - group))
+        # Stepped together, stopped together: "interrupted at t = ..." is one time for all.
+        self.assertEqual(len({r["status_message"] for r in rows[:group]}), 1, rows[:group])
+        self.assertRegex(rows[0]["status_message"], r"^interrupted at t = ")
+        self.assertEqual(leftovers(out), [])
+
+        again = common.run(command, env={"AIC_SIM": common.aic_sim()})
+        self.assertEqual(again.returncode, 0, again.stderr)
+        _, rows = common.read_table(os.path.join(out, "results.csv"))
+        self.assertEqual([r["status"] for r in rows], ["completed"] * 5)
+        self.assertEqual(leftovers(out), [])
 
 
 def interrupt_duration():
