@@ -733,4 +733,38 @@ TEST(AicBatch, AnExceptionOutsideAPointStopsTheBatchAndIsThrownFromTheCallingThr
     EXPECT_EQ(json_field(slurp(dir / p / "result.json"), "status"), "completed") << p;
 }
 
+// The grouped schedule: one thread asks the source for a group of points and it throws on the
+// third. The two points it gave run (in lockstep) and are reported; the source is not asked
+// again; and the exception, no point's own, is still thrown from the calling thread once both
+// threads have ended, as with one point at a time.
+TEST(AicBatch,
+     AnExceptionOutsideAPointInLockstepRunsThePointsTakenAndIsThrownFromTheCallingThread) {
+  ASSERT_GE(aic::runner::lockstep_lanes(), 3) << "a group of three points is asked for";
+  const auto dir = temp_dir("batch-source-throws-lockstep");
+  std::mutex mutex;
+  int asked = 0;
+  const aic::runner::PointSource source = [&]() -> std::optional<aic::runner::BatchPoint> {
+    if (++asked > 2) throw std::runtime_error("the points file changed");
+    return aic::runner::BatchPoint{dir / ("p" + std::to_string(asked)), "hash", config(kTest1),
+                                   family("p", 2, "0.05").at(asked - 1).overrides};
+  };
+  std::vector<std::size_t> reported;
+  try {
+    aic::runner::run_batch(source, 2, nullptr,
+                           [&](std::size_t i, const aic::runner::BatchOutcome& o) {
+                             const std::lock_guard<std::mutex> lock(mutex);
+                             EXPECT_EQ(o.status, "completed") << o.message;
+                             reported.push_back(i);
+                           });
+    ADD_FAILURE() << "run_batch returned: the source's exception was lost";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "the points file changed");
+  }
+  std::sort(reported.begin(), reported.end());
+  EXPECT_EQ(reported, (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(asked, 3) << "the source was asked again after it threw";
+  for (const char* p : {"p1", "p2"})
+    EXPECT_EQ(json_field(slurp(dir / p / "result.json"), "status"), "completed") << p;
+}
+
 }  // namespace
