@@ -580,6 +580,60 @@ TEST(AicBatch, FullDiskWhileALockstepGroupWritesItsResultsStopsTheBatchCleanlyOn
     EXPECT_EQ(json_field(slurp(dir / p.folder / "result.json"), "status"), "completed") << p.folder;
 }
 
+// The grouped schedule, a full disk met while a lockstep group writes its traces (a tmpfs of
+// 850 kB; a full trace of 1 s takes about 390 kB): the first group of two on one thread fills it.
+// Each point of that group ends as a point alone would, its files agreeing: completed with its
+// whole trace, or failed with the reason and no trace (never a trace of one outcome beside a
+// result.json of another); the second group never starts; no temporary file is left; after
+// space is freed the same points file completes every point.
+TEST(AicBatch, FullDiskWhileALockstepGroupWritesItsTracesLeavesEachPointsFilesAgreeing) {
+  const auto dir = temp_dir("batch-full-trace-lockstep");
+  const auto disk = dir / "disk";
+  Tmpfs tmpfs(disk, "size=850k");
+  if (!tmpfs.mounted()) GTEST_SKIP() << tmpfs.why_not();
+  const int lanes = aic::runner::lockstep_lanes();
+  std::vector<Point> points;
+  for (const auto& p : families({{"disk/a", "1"}, {"disk/b", "1"}}, lanes))
+    points.push_back({p.folder, {p.overrides[0], p.overrides[2]}});  // full traces
+  const auto file = write_points(dir, config(kTest1), points);
+  const auto r = run_batch({file.string(), "-j", "1"}, dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const auto lines = point_lines(r.out);
+  ASSERT_EQ(lines.size(), static_cast<std::size_t>(lanes)) << r.out;
+  int failed = 0;
+  for (const auto& [i, line] : lines) {
+    ASSERT_LT(i, static_cast<std::size_t>(lanes)) << r.out;
+    const fs::path folder = dir / points.at(i).folder;
+    const std::string result = slurp(folder / "result.json");
+    EXPECT_EQ(json_field(result, "status"), line.first) << folder;
+    if (line.first == "completed") {
+      EXPECT_EQ(aic::io::TraceFile(folder / "trace.h5").attribute("status"), "completed");
+      continue;
+    }
+    ++failed;
+    EXPECT_EQ(line.first, "failed") << folder;
+    EXPECT_EQ(line.second.rfind("cannot write trace 'trace.h5': no space left on device", 0), 0u)
+        << line.second;
+    EXPECT_FALSE(fs::exists(folder / "trace.h5"))
+        << folder << ": a trace beside a failed result.json";
+  }
+  EXPECT_GE(failed, 1) << "the disk did not fill";
+  for (int i = lanes; i < 2 * lanes; ++i)
+    EXPECT_FALSE(fs::exists(dir / points[i].folder)) << "a group started after the disk was full";
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  EXPECT_EQ(r.err, "aic-batch: stopped after " + std::to_string(lanes) + " of " +
+                       std::to_string(2 * lanes) + " points\n");
+
+  tmpfs.remount("size=8m");
+  const auto again = run_batch({file.string(), "-j", "1"}, dir);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  for (const auto& p : points) {
+    EXPECT_EQ(json_field(slurp(dir / p.folder / "result.json"), "status"), "completed") << p.folder;
+    EXPECT_EQ(aic::io::TraceFile(dir / p.folder / "trace.h5").attribute("status"), "completed");
+  }
+}
+
 // A regular file where a point's folder goes fails that point only, with the reason; the file is
 // left as it was and the other points run.
 TEST(AicBatch, AFileWhereAPointsFolderGoesFailsThatPointOnlyOnTwoThreads) {
