@@ -240,6 +240,32 @@ class Bisection(unittest.TestCase):
         self.assertFalse(result["found"])
         self.assertIn("no boundary found: the verdict holds at --low 0.5 too", done.stdout)
 
+    def test_no_lockstep_runs_each_point_alone(self):
+        # Four runs of one family a value: by default they run as lockstep groups (two per
+        # thread on two threads) and each run of a group records the group's wall time; with
+        # --no-lockstep each runs alone and has its own.
+        for flag, alone in (([], False), (["--no-lockstep"], True)):
+            out = os.path.join(common.scratch("bisect-lockstep"), "out")
+            done = common.run([common.AIC_SWEEP, "bisect", "-o", out, "-j", "2", "--set",
+                               "simulation.duration=1", "--set", "output.content=summary",
+                               "--base", common.TEST1, "--key",
+                               "verdict.max_saturation_fraction", "--find", "smallest",
+                               "--low", "0.5", "--high", "1", "--tolerance", "0.01", "--param",
+                               "controller.derivative_gain={values: [1500.0, 2000.0, 2500.0, "
+                               "3000.0], broadcast: 2}", *flag],
+                              env={"AIC_SIM": common.aic_sim()})
+            self.assertEqual(done.returncode, 1, done.stderr)  # holds at both ends
+            with open(os.path.join(out, "boundary.json"), encoding="utf-8") as stream:
+                steps = json.load(stream)["steps"]
+            self.assertEqual([step["runs"] for step in steps], [4, 4])
+            for step in steps:
+                _, rows = common.read_table(os.path.join(out, step["folder"], "results.csv"))
+                walls = {row["wall_time"] for row in rows}
+                if alone:
+                    self.assertEqual(len(walls), 4, (flag, rows))
+                else:
+                    self.assertLess(len(walls), 4, (flag, rows))
+
     def test_a_search_needs_a_tolerance_or_integers_and_an_ordered_range(self):
         with self.assertRaisesRegex(Exception, "needs --tolerance"):
             bisect.Search(0.1, 0.2)
