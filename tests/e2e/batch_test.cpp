@@ -599,7 +599,16 @@ TEST(AicBatch, FullDiskWhileALockstepGroupWritesItsTracesLeavesEachPointsFilesAg
   const auto r = run_batch({file.string(), "-j", "1"}, dir);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   const auto lines = point_lines(r.out);
-  ASSERT_EQ(lines.size(), static_cast<std::size_t>(lanes)) << r.out;
+  // The group's run fails as a whole at the first trace that cannot be written; its points then
+  // run alone, each with its own outcome, until one finds the disk full: no point after it runs.
+  ASSERT_GE(lines.size(), 1u) << r.out;
+  ASSERT_LE(lines.size(), static_cast<std::size_t>(lanes)) << r.out;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(lanes); ++i) {
+    if (!lines.count(i)) {
+      EXPECT_FALSE(fs::exists(dir / points[i].folder / "result.json")) << points[i].folder;
+      EXPECT_FALSE(fs::exists(dir / points[i].folder / "trace.h5")) << points[i].folder;
+    }
+  }
   int failed = 0;
   for (const auto& [i, line] : lines) {
     ASSERT_LT(i, static_cast<std::size_t>(lanes)) << r.out;
@@ -622,7 +631,7 @@ TEST(AicBatch, FullDiskWhileALockstepGroupWritesItsTracesLeavesEachPointsFilesAg
     EXPECT_FALSE(fs::exists(dir / points[i].folder)) << "a group started after the disk was full";
   for (const auto& entry : fs::recursive_directory_iterator(dir))
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
-  EXPECT_EQ(r.err, "aic-batch: stopped after " + std::to_string(lanes) + " of " +
+  EXPECT_EQ(r.err, "aic-batch: stopped after " + std::to_string(lines.size()) + " of " +
                        std::to_string(2 * lanes) + " points\n");
 
   tmpfs.remount("size=8m");

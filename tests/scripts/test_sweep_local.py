@@ -436,8 +436,8 @@ parameters:
         self.assertEqual(mtimes(out)[finished], before[finished])
 
     def test_sigint_while_a_lockstep_group_runs_then_resume(self):
-        """Five runs of one family on one thread: the first lockstep group (as many as the
-        engine's lanes, four) starts and ends together. Ctrl-C while it runs: every run of the
+        """Nine runs of one family on one thread: the first lockstep group (as many as the
+        engine's lanes: 2, 4 or 8) starts and ends together. Ctrl-C while it runs: every run of the
         group is interrupted at the same step, the others are not_run, the table is complete;
         the same command then finishes the sweep."""
         folder = common.scratch("interrupt-lockstep")
@@ -450,7 +450,8 @@ set:
   simulation.duration: {duration}
   output.decimation: 1000
 parameters:
-  {KD}: {{values: [1500.0, 1700.0, 1900.0, 2100.0, 2300.0], broadcast: 2}}
+  {KD}: {{values: [1500.0, 1600.0, 1700.0, 1800.0, 1900.0, 2000.0, 2100.0, 2200.0, 2300.0],
+          broadcast: 2}}
 """)
         command = [common.AIC_SWEEP, "run", sweep_file, "-o", out, "-j", "1"]
         env = dict(os.environ, AIC_SIM=common.aic_sim())
@@ -467,14 +468,14 @@ parameters:
         self.assertEqual(process.returncode, 130, stderr)
         self.assertIn("interrupted; run the same command again", stderr)
         _, rows = common.read_table(os.path.join(out, "results.csv"))
-        self.assertEqual(len(rows), 5)
+        self.assertEqual(len(rows), 9)
         started = [os.path.exists(os.path.join(out, r["run_dir"], "log.txt")) for r in rows]
         group = started.count(True)
-        self.assertEqual(started, [True] * group + [False] * (5 - group))
+        self.assertEqual(started, [True] * group + [False] * (9 - group))
         self.assertGreaterEqual(group, 2, "the runs did not start as a group")
-        self.assertLess(group, 5, "no run was left for after the group")
+        self.assertLess(group, 9, "no run was left for after the group")
         statuses = [r["status"] for r in rows]
-        self.assertEqual(statuses, ["interrupted"] * group + ["not_run"] * (5 - group))
+        self.assertEqual(statuses, ["interrupted"] * group + ["not_run"] * (9 - group))
         # Stepped together, stopped together: "interrupted at t = ..." is one time for all.
         self.assertEqual(len({r["status_message"] for r in rows[:group]}), 1, rows[:group])
         self.assertRegex(rows[0]["status_message"], r"^interrupted at t = ")
@@ -483,7 +484,7 @@ parameters:
         again = common.run(command, env={"AIC_SIM": common.aic_sim()})
         self.assertEqual(again.returncode, 0, again.stderr)
         _, rows = common.read_table(os.path.join(out, "results.csv"))
-        self.assertEqual([r["status"] for r in rows], ["completed"] * 5)
+        self.assertEqual([r["status"] for r in rows], ["completed"] * 9)
         self.assertEqual(leftovers(out), [])
 
 

@@ -411,16 +411,19 @@ BatchOutcome run_alone(const PreparedPoint& p, const std::atomic<bool>* stop) {
 }
 
 // Points taken together: those of one lockstep family (same_lockstep_family) run in lockstep,
-// the others alone. A group whose run fails as a whole (a scenario that only the physics rejects,
-// an output that cannot be written) runs again point by point, so that each point's outcome is
-// its own. Returns the outcomes in the points' order.
-std::vector<BatchOutcome> run_together(const std::vector<BatchPoint>& points,
-                                       const std::atomic<bool>* stop) {
-  std::vector<PreparedPoint> prepared;
-  for (const BatchPoint& point : points) prepared.push_back(prepare_point(point));
-  std::vector<std::optional<io::Scenario>> scenarios(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (prepared[i].ended) continue;
+// the others alone, one after another. A point is made ready (its folder, its log) only when it
+// starts, and none starts once `stop` or `disk_full` is set: its outcome is then none (not run).
+// A group whose run fails as a whole (a scenario that only the physics rejects, an output that
+// cannot be written) loses the traces it wrote and runs again point by point, so that each
+// point's outcome and files are its own. Returns the outcomes in the points' order.
+std::vector<std::optional<BatchOutcome>> run_together(const std::vector<BatchPoint>& points,
+                                                      const std::atomic<bool>* stop,
+                                                      const std::atomic<bool>& disk_full) {
+  bool full = false;  // a point of these found the disk full
+  auto halted = [&] { return full || (stop != nullptr && stop->load()) || disk_full.load(); };
+  const std::size_t n = points.size();
+  std::vector<std::optional<io::Scenario>> scenarios(n);
+  for (std::size_t i = 0; i < n; ++i) {
     try {
       io::Scenario s = io::load_scenario(points[i].base, points[i].overrides);
       validate_scenario(s);
@@ -428,43 +431,66 @@ std::vector<BatchOutcome> run_together(const std::vector<BatchPoint>& points,
     } catch (const std::exception&) {  // run alone, which records what is wrong
     }
   }
-  std::vector<std::optional<BatchOutcome>> outcomes(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (outcomes[i] || !scenarios[i]) continue;
+  std::vector<std::optional<PreparedPoint>> prepared(n);
+  std::vector<std::optional<BatchOutcome>> outcomes(n);
+  std::vector<bool> alone(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (outcomes[i] || alone[i] || !scenarios[i]) continue;
     std::vector<std::size_t> group{i};
-    for (std::size_t j = i + 1; j < points.size(); ++j) {
-      if (!outcomes[j] && scenarios[j] && same_lockstep_family(*scenarios[i], *scenarios[j]))
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (!outcomes[j] && !alone[j] && scenarios[j] &&
+          same_lockstep_family(*scenarios[i], *scenarios[j]))
         group.push_back(j);
     }
     if (group.size() < 2) continue;
-    std::vector<io::Scenario> members;
-    std::vector<RunRequest> requests;
+    if (halted()) break;
+    std::vector<std::size_t> members;
     for (const std::size_t j : group) {
-      members.push_back(*scenarios[j]);
+      prepared[j] = prepare_point(points[j]);
+      if (prepared[j]->ended) {
+        outcomes[j] = *prepared[j]->ended;
+      } else {
+        members.push_back(j);
+      }
+    }
+    std::vector<io::Scenario> scenarios_of;
+    std::vector<RunRequest> requests;
+    for (const std::size_t j : members) {
+      scenarios_of.push_back(*scenarios[j]);
       RunRequest request;
-      request.output = prepared[j].trace;
+      request.output = prepared[j]->trace;
       request.keep_traces = false;
       request.stop = stop;
       requests.push_back(std::move(request));
     }
     std::vector<RunOutput> outputs;
     try {
-      outputs = run_lockstep(members, requests);
+      outputs = run_lockstep(scenarios_of, requests);
     } catch (const std::exception&) {
-      continue;  // each point alone, below
+      // Each point alone, below; none keeps a trace of the failed group.
+      for (const std::size_t j : members) {
+        std::error_code ec;
+        std::filesystem::remove(prepared[j]->trace, ec);
+        alone[j] = true;
+      }
+      continue;
     }
-    for (std::size_t g = 0; g < group.size(); ++g) {
+    for (std::size_t g = 0; g < members.size(); ++g) {
       RunOutput& out = outputs[g];
       RunReport report{std::move(out.result), std::move(out.output), std::move(out.verdict)};
-      outcomes[group[g]] = complete_point(
-          prepared[group[g]], [&](const io::Scenario&) { return report; }, &members[g]);
+      outcomes[members[g]] = complete_point(
+          *prepared[members[g]], [&](const io::Scenario&) { return report; }, &scenarios_of[g]);
+      full = full || outcomes[members[g]]->disk_full;
     }
   }
-  std::vector<BatchOutcome> out;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    out.push_back(outcomes[i] ? std::move(*outcomes[i]) : run_alone(prepared[i], stop));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (outcomes[i]) continue;
+    if (halted()) break;
+    if (!prepared[i]) prepared[i] = prepare_point(points[i]);
+    outcomes[i] = run_alone(*prepared[i], stop);
+    full = full || outcomes[i]->disk_full;
   }
-  return out;
+  return outcomes;
 }
 
 }  // namespace
@@ -511,6 +537,8 @@ std::size_t run_batch(const PointSource& points, unsigned threads, const std::at
       if ((stop != nullptr && stop->load()) || disk_full.load() || error.stopped()) return;
       std::vector<BatchPoint> taken_points;
       std::size_t first = 0;
+      // A source that throws after some points were taken: they run, then it is thrown.
+      std::exception_ptr source_failed;
       {
         const std::lock_guard<std::mutex> lock(take);
         if (exhausted) return;
@@ -522,7 +550,8 @@ std::size_t run_batch(const PointSource& points, unsigned threads, const std::at
           } catch (...) {  // a source that failed is not asked again
             exhausted = true;
             if (taken_points.empty()) throw;
-            break;  // the points taken run; the next call finds the source exhausted
+            source_failed = std::current_exception();
+            break;
           }
           if (!point) {
             exhausted = true;
@@ -533,20 +562,22 @@ std::size_t run_batch(const PointSource& points, unsigned threads, const std::at
         }
       }
       if (taken_points.empty()) return;
-      std::vector<BatchOutcome> outcomes;
+      std::vector<std::optional<BatchOutcome>> outcomes;
       if (taken_points.size() == 1) {
-        outcomes.push_back(run_point(taken_points.front(), stop));
+        outcomes.emplace_back(run_point(taken_points.front(), stop));
       } else {
-        outcomes = run_together(taken_points, stop);
+        outcomes = run_together(taken_points, stop, disk_full);
       }
       for (std::size_t k = 0; k < outcomes.size(); ++k) {
-        if (outcomes[k].disk_full) disk_full.store(true);
+        if (!outcomes[k]) continue;  // not started: stopped, or the disk was full
+        if (outcomes[k]->disk_full) disk_full.store(true);
         ran.fetch_add(1);
         if (done) {
           const std::lock_guard<std::mutex> lock(report);
-          done(first + k, outcomes[k]);
+          done(first + k, *outcomes[k]);
         }
       }
+      if (source_failed) std::rethrow_exception(source_failed);
     }
   };
   error.run_on(threads, work);
