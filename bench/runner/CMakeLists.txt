@@ -13,3 +13,8 @@ target_compile_definitions(bench_run_in_memory PRIVATE AIC_SOURCE_DIR="${PROJECT
 add_executable(bench_mujoco mujoco_bench.cpp)
 target_link_libraries(bench_mujoco PRIVATE aic::runner benchmark::benchmark_main aic_warnings)
 target_compile_definitions(bench_mujoco PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Monte Carlo points one at a time against a lockstep group (docs/lockstep.md).
+add_executable(bench_lockstep lockstep_bench.cpp)
+target_link_libraries(bench_lockstep PRIVATE aic::runner benchmark::benchmark_main aic_warnings)
+target_compile_definitions(bench_lockstep PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

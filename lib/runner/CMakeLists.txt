@@ -5,8 +5,14 @@
 # processor has.
 add_library(aic_runner_lanes OBJECT src/lockstep_sse2.cpp src/lockstep_avx2.cpp
     src/lockstep_avx512.cpp)
-set_source_files_properties(src/lockstep_avx2.cpp PROPERTIES COMPILE_OPTIONS -mavx2)
-set_source_files_properties(src/lockstep_avx512.cpp PROPERTIES COMPILE_OPTIONS -mavx512f)
+# Instrumented builds (sanitizers, fuzzers) compile all three for the baseline: at their -O1 many
+# inline functions stay out of line, and a copy compiled for a wider set would not be safe to
+# share (tests/core/lockstep_isolation.cmake, which they do not run). Their lanes then compute
+# what the release build's do, more slowly.
+if(NOT (AIC_SANITIZE OR AIC_SANITIZE_THREAD OR AIC_BUILD_FUZZERS))
+  set_source_files_properties(src/lockstep_avx2.cpp PROPERTIES COMPILE_OPTIONS -mavx2)
+  set_source_files_properties(src/lockstep_avx512.cpp PROPERTIES COMPILE_OPTIONS -mavx512f)
+endif()
 target_link_libraries(aic_runner_lanes PRIVATE aic::core aic_warnings aic_sanitizers)
 add_library(aic_runner src/build.cpp src/run_scenario.cpp src/batch.cpp src/verdict.cpp
     $<TARGET_OBJECTS:aic_runner_lanes>)

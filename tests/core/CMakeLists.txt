@@ -47,9 +47,13 @@ target_compile_options(core_spatial_tests PRIVATE -Wno-restrict)
 gtest_discover_tests(core_spatial_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
 # The lanes' objects compiled for AVX2 and AVX-512 share no function with the rest of the
-# program (lockstep_isolation.cmake).
-add_test(NAME core.lockstep_objects_define_only_their_own_symbols
-  COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
-          "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:aic_runner_lanes>,|>"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_isolation.cmake)
-set_tests_properties(core.lockstep_objects_define_only_their_own_symbols PROPERTIES LABELS core)
+# program (lockstep_isolation.cmake). Instrumented builds compile them for the baseline
+# (lib/runner/CMakeLists.txt) and have no such objects to check.
+if(NOT AIC_SANITIZE AND NOT AIC_SANITIZE_THREAD)
+  add_test(NAME core.lockstep_objects_define_only_their_own_symbols
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+            "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:aic_runner_lanes>,|>"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_isolation.cmake)
+  set_tests_properties(core.lockstep_objects_define_only_their_own_symbols PROPERTIES
+                       LABELS core)
+endif()

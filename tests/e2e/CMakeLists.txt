@@ -39,3 +39,15 @@ target_link_libraries(e2e_validation_tests PRIVATE aic::io aic::runner GTest::gt
 target_compile_definitions(e2e_validation_tests PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(e2e_validation_tests PRIVATE -Wno-restrict)
 gtest_discover_tests(e2e_validation_tests PROPERTIES LABELS e2e DISCOVERY_TIMEOUT 60)
+
+# runner::run_lockstep against runner::run, once per instruction set of the lanes (skipped where
+# the processor lacks it).
+add_executable(e2e_lockstep_tests lockstep_run_test.cpp)
+target_link_libraries(e2e_lockstep_tests PRIVATE aic::io aic::runner GTest::gtest_main
+                      aic_warnings aic_sanitizers)
+target_compile_definitions(e2e_lockstep_tests PRIVATE AIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(e2e_lockstep_tests PRIVATE -Wno-restrict)
+foreach(isa sse2 avx2 avx512)
+  gtest_discover_tests(e2e_lockstep_tests TEST_SUFFIX .${isa}
+    PROPERTIES LABELS e2e ENVIRONMENT AIC_LOCKSTEP_ISA=${isa} TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+endforeach()

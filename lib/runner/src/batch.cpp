@@ -590,36 +590,88 @@ std::size_t run_scenarios(const std::vector<io::Scenario>& scenarios, unsigned t
   std::atomic<std::size_t> next{0}, ran{0};
   std::mutex report;
   StopOnError error;
+  const std::size_t count = std::max<std::size_t>(1, scenarios.size());
+  const unsigned used = static_cast<unsigned>(std::min<std::size_t>(std::max(1u, threads), count));
+  // Runs of one lockstep family, consecutive in the list, run together (run_lockstep), at most an
+  // even share of the list per thread; a group that fails as a whole runs point by point.
+  const std::size_t group = std::clamp<std::size_t>((scenarios.size() + used - 1) / used, 1,
+                                                    static_cast<std::size_t>(lockstep_lanes()));
+  auto outcome_of = [](RunOutput&& out) {
+    ScenarioOutcome outcome;
+    outcome.result = std::move(out.result);
+    outcome.verdict = std::move(out.verdict);
+    outcome.started = true;
+    outcome.status = simulation::to_string(outcome.result.status);
+    outcome.message = outcome.result.message;
+    return outcome;
+  };
+  auto alone = [&](std::size_t i) {
+    ScenarioOutcome outcome;
+    try {
+      RunRequest request;
+      request.keep_traces = false;
+      request.stop = stop;
+      outcome = outcome_of(run(scenarios[i], request));
+    } catch (const io::ConfigError& e) {
+      outcome.status = "config_error";
+      outcome.message = e.what();
+    } catch (const std::exception& e) {  // out of memory: what aic-sim's main says of it
+      outcome.status = "failed";
+      outcome.message = program::describe(e);
+    }
+    return outcome;
+  };
+  auto report_one = [&](std::size_t i, ScenarioOutcome&& outcome) {
+    ran.fetch_add(1);
+    if (done) {
+      const std::lock_guard<std::mutex> lock(report);
+      done(i, std::move(outcome));
+    }
+  };
+  auto capable = [&](std::size_t i) {
+    try {
+      validate_scenario(scenarios[i]);
+      return lockstep_capable(scenarios[i]);
+    } catch (const std::exception&) {
+      return false;  // alone, which says what is wrong
+    }
+  };
   auto work = [&] {
     for (std::size_t i; !error.stopped() && !(stop != nullptr && stop->load()) &&
-                        (i = next.fetch_add(1)) < scenarios.size();) {
-      ScenarioOutcome outcome;
-      try {
-        RunRequest request;
-        request.keep_traces = false;
-        request.stop = stop;
-        RunOutput out = run(scenarios[i], request);
-        outcome.result = std::move(out.result);
-        outcome.verdict = std::move(out.verdict);
-        outcome.started = true;
-        outcome.status = simulation::to_string(outcome.result.status);
-        outcome.message = outcome.result.message;
-      } catch (const io::ConfigError& e) {
-        outcome.status = "config_error";
-        outcome.message = e.what();
-      } catch (const std::exception& e) {  // out of memory: what aic-sim's main says of it
-        outcome.status = "failed";
-        outcome.message = program::describe(e);
-      }
-      ran.fetch_add(1);
-      if (done) {
-        const std::lock_guard<std::mutex> lock(report);
-        done(i, std::move(outcome));
+                        (i = next.fetch_add(group)) < scenarios.size();) {
+      const std::size_t end = std::min(scenarios.size(), i + group);
+      std::size_t k = i;
+      while (k < end) {
+        if (stop != nullptr && stop->load()) return;
+        std::size_t last = k + 1;
+        if (capable(k)) {
+          while (last < end && capable(last) && same_lockstep_family(scenarios[k], scenarios[last]))
+            ++last;
+        }
+        if (last - k >= 2) {
+          const std::vector<RunRequest> requests(last - k, [&] {
+            RunRequest request;
+            request.keep_traces = false;
+            request.stop = stop;
+            return request;
+          }());
+          std::vector<RunOutput> outputs;
+          bool together = true;
+          try {
+            outputs = run_lockstep(std::span(scenarios).subspan(k, last - k), requests);
+          } catch (const std::exception&) {
+            together = false;
+          }
+          for (std::size_t m = k; m < last; ++m)
+            report_one(m, together ? outcome_of(std::move(outputs[m - k])) : alone(m));
+        } else {
+          report_one(k, alone(k));
+        }
+        k = last;
       }
     }
   };
-  const std::size_t count = std::max<std::size_t>(1, scenarios.size());
-  error.run_on(static_cast<unsigned>(std::min<std::size_t>(std::max(1u, threads), count)), work);
+  error.run_on(used, work);
   return ran.load();
 }
 

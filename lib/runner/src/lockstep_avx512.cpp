@@ -1,4 +1,5 @@
-// The lanes' run loop for AVX-512 (compiled with -mavx512f): 8 points a core (lockstep_kernels.hpp).
+// The lanes' run loop for AVX-512 (compiled with -mavx512f): 8 points a core
+// (lockstep_kernels.hpp).
 #define AIC_LANES_TARGET 3
 #include "lockstep_kernels.hpp"
 

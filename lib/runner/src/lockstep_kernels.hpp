@@ -21,11 +21,11 @@ using LockstepLoops = std::span<const simulation::ClosedLoop<Arm>* const>;
 template <class Arm>
 using LockstepStates = std::span<const typename simulation::ClosedLoop<Arm>::State>;
 
-#define AIC_DECLARE_LOCKSTEP_KERNEL(name)                                               \
-  void name(LockstepLoops<model::Planar2R>, LockstepStates<model::Planar2R>,              \
-            const simulation::LockstepPlan&, simulation::LockstepHost<model::Planar2R>&); \
-  void name(LockstepLoops<model::Planar2RHorizontal>,                                     \
-            LockstepStates<model::Planar2RHorizontal>, const simulation::LockstepPlan&,  \
+#define AIC_DECLARE_LOCKSTEP_KERNEL(name)                                                        \
+  void name(LockstepLoops<model::Planar2R>, LockstepStates<model::Planar2R>,                     \
+            const simulation::LockstepPlan&, simulation::LockstepHost<model::Planar2R>&);        \
+  void name(LockstepLoops<model::Planar2RHorizontal>, LockstepStates<model::Planar2RHorizontal>, \
+            const simulation::LockstepPlan&,                                                     \
             simulation::LockstepHost<model::Planar2RHorizontal>&);
 AIC_DECLARE_LOCKSTEP_KERNEL(lockstep_sse2)
 AIC_DECLARE_LOCKSTEP_KERNEL(lockstep_avx2)
@@ -33,18 +33,17 @@ AIC_DECLARE_LOCKSTEP_KERNEL(lockstep_avx512)
 #undef AIC_DECLARE_LOCKSTEP_KERNEL
 
 // The definitions of one instruction set's kernels, W lanes, target tag T.
-#define AIC_DEFINE_LOCKSTEP_KERNEL(name, W, T)                                              \
-  void name(LockstepLoops<model::Planar2R> loops, LockstepStates<model::Planar2R> initial, \
-            const simulation::LockstepPlan& plan,                                          \
-            simulation::LockstepHost<model::Planar2R>& host) {                             \
-    simulation::lockstep_kernel<W, T, model::Planar2R>(loops, initial, plan, host);        \
-  }                                                                                        \
-  void name(LockstepLoops<model::Planar2RHorizontal> loops,                                \
-            LockstepStates<model::Planar2RHorizontal> initial,                             \
-            const simulation::LockstepPlan& plan,                                          \
-            simulation::LockstepHost<model::Planar2RHorizontal>& host) {                   \
-    simulation::lockstep_kernel<W, T, model::Planar2RHorizontal>(loops, initial, plan,     \
-                                                                 host);                    \
+#define AIC_DEFINE_LOCKSTEP_KERNEL(name, W, T)                                                \
+  void name(LockstepLoops<model::Planar2R> loops, LockstepStates<model::Planar2R> initial,    \
+            const simulation::LockstepPlan& plan,                                             \
+            simulation::LockstepHost<model::Planar2R>& host) {                                \
+    simulation::lockstep_kernel<W, T, model::Planar2R>(loops, initial, plan, host);           \
+  }                                                                                           \
+  void name(LockstepLoops<model::Planar2RHorizontal> loops,                                   \
+            LockstepStates<model::Planar2RHorizontal> initial,                                \
+            const simulation::LockstepPlan& plan,                                             \
+            simulation::LockstepHost<model::Planar2RHorizontal>& host) {                      \
+    simulation::lockstep_kernel<W, T, model::Planar2RHorizontal>(loops, initial, plan, host); \
   }
 
 }  // namespace aic::runner::detail

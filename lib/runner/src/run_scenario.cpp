@@ -1,8 +1,8 @@
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <optional>
@@ -13,8 +13,8 @@
 #include "aic/io/trace.hpp"
 #include "aic/runner/runner.hpp"
 #include "aic/simulation/lockstep.hpp"
-#include "lockstep_kernels.hpp"
 #include "aic/simulation/trace.hpp"
+#include "lockstep_kernels.hpp"
 
 namespace aic::runner {
 namespace {
@@ -33,10 +33,10 @@ LaneIsa lane_isa() {
       if (name == "sse2") return LaneIsa::kSse2;
       if (name == "avx2" && avx2) return LaneIsa::kAvx2;
       if (name == "avx512" && avx512) return LaneIsa::kAvx512;
-      throw std::runtime_error(
-          "AIC_LOCKSTEP_ISA=" + name + ": " +
-          (name == "avx2" || name == "avx512" ? "this processor has no " + name
-                                              : std::string("not one of sse2, avx2, avx512")));
+      throw std::runtime_error("AIC_LOCKSTEP_ISA=" + name + ": " +
+                               (name == "avx2" || name == "avx512"
+                                    ? "this processor has no " + name
+                                    : std::string("not one of sse2, avx2, avx512")));
     }
     return avx512 ? LaneIsa::kAvx512 : (avx2 ? LaneIsa::kAvx2 : LaneIsa::kSse2);
   }();
@@ -355,10 +355,10 @@ std::vector<RunOutput> run_lockstep_model(const Arm& arm, std::span<const io::Sc
   for (const io::Scenario& scenario : scenarios) {
     validate_scenario(scenario);
     loops.push_back(build_closed_loop(arm, scenario));
-    initial.push_back(loops.back().initial_state(
-        initial_joint_position(arm, scenario),
-        fixed_vector<Arm::kJoints>(scenario.arm.initial.joint_velocity,
-                                   "arm.initial.joint_velocity")));
+    initial.push_back(
+        loops.back().initial_state(initial_joint_position(arm, scenario),
+                                   fixed_vector<Arm::kJoints>(scenario.arm.initial.joint_velocity,
+                                                              "arm.initial.joint_velocity")));
   }
   const auto lanes = static_cast<std::size_t>(lockstep_lanes());
   std::vector<RunOutput> outputs;
@@ -373,10 +373,10 @@ std::vector<RunOutput> run_lockstep_model(const Arm& arm, std::span<const io::Sc
     for (std::size_t i = first; i < last; ++i) {
       runs.push_back(std::make_unique<Run>(arm, loops[i], scenarios[i], requests[i]));
       Run& run = *runs.back();
-      points.push_back({&loops[i], initial[i], run.observed(requests[i]) ? &run.observer() : nullptr});
+      points.push_back(
+          {&loops[i], initial[i], run.observed(requests[i]) ? &run.observer() : nullptr});
     }
-    const auto plan =
-        simulation::LockstepPlan::of(runs.front()->options(), requests[first].stop);
+    const auto plan = simulation::LockstepPlan::of(runs.front()->options(), requests[first].stop);
     simulation::PointsHost<Arm, Observer> host(points, plan);
     run_lanes<Arm>(group, std::span(initial).subspan(first, last - first), plan, host);
     auto results = host.results(

@@ -69,7 +69,6 @@ struct LaneMask {
   }
   bool operator[](int j) const { return bits[j] != 0; }
   void set(int j, bool b) { bits[j] = b ? -1 : 0; }
-
 };
 
 // Not short-circuiting: both sides are evaluated, lane by lane.

@@ -117,7 +117,9 @@ struct ScenarioOutcome {
   bool started = false;
 };
 
-// Runs the scenarios on `threads` threads (each takes the next scenario not yet started). After
+// Runs the scenarios on `threads` threads (each takes the next scenarios not yet started: up to
+// lockstep_lanes() of them, no more than an even share; consecutive ones of one lockstep family
+// run in lockstep, each outcome the one it has alone but for the group's wall time). After
 // `stop` is set no scenario starts and the running ones end as interrupted (their summaries up
 // to where they stopped). `done` is called from the worker threads, one at a time, after each
 // run. An exception from `done` stops the batch likewise and is thrown again from the calling

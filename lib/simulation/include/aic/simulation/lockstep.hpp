@@ -18,8 +18,8 @@
 #include <array>
 #include <atomic>
 #include <chrono>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -409,9 +409,10 @@ void lockstep_kernel(std::span<const ClosedLoop<Arm>* const> loops,
     // where the cheap test of the lanes does not clear them.
     auto regular = model::clearly_regular<Arm::kJoints>(sig.law.estimated_jacobian);
     if (exact) {
-      regular = regular && model::clearly_regular<Arm::kJoints>(typename LA::JointMatrix(
-                               loop.physical_plant().inertia(sig.law.configuration) -
-                               sig.law.acceleration_gain));
+      regular =
+          regular &&
+          model::clearly_regular<Arm::kJoints>(typename LA::JointMatrix(
+              loop.physical_plant().inertia(sig.law.configuration) - sig.law.acceleration_gain));
     }
     if (!model::all(regular)) [[unlikely]] {
       bool ended = false;
@@ -529,8 +530,8 @@ class PointsHost final : public LockstepHost<Arm> {
   void diverged(int j, const State& now, const State& previous, const State& older,
                 std::int64_t older_step, double t, std::int64_t k) override {
     result(j).status = RunStatus::kDiverged;
-    result(j).message =
-        divergence_message<ClosedLoop<Arm>>(now, previous, older, older_step, t, plan_.time_step, k);
+    result(j).message = divergence_message<ClosedLoop<Arm>>(now, previous, older, older_step, t,
+                                                            plan_.time_step, k);
   }
   void interrupted(int j, std::int64_t k) override {
     result(j).status = RunStatus::kInterrupted;
