@@ -25,7 +25,8 @@ set(AIC_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
     "Where `cmake --install` puts the Python package aic, relative to the prefix")
 
 # The libraries the module holds are compiled as position-independent code.
-set_target_properties(aic_chain aic_mujoco aic_io aic_runner PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(aic_chain aic_mujoco aic_io aic_runner aic_runner_lanes PROPERTIES
+                      POSITION_INDEPENDENT_CODE ON)
 
 set(package_dir ${PROJECT_BINARY_DIR}/python/aic)
 pybind11_add_module(aic_python MODULE aic_module.cpp)
