@@ -14,9 +14,16 @@ if(NOT (AIC_SANITIZE OR AIC_SANITIZE_THREAD OR AIC_BUILD_FUZZERS))
   set_source_files_properties(src/lockstep_avx512.cpp PROPERTIES COMPILE_OPTIONS -mavx512f)
 endif()
 target_link_libraries(aic_runner_lanes PRIVATE aic::core aic_warnings aic_sanitizers)
+# The fuzz targets' build (clang): the baseline's lanes only (src/lockstep_kernels.hpp).
+if(AIC_BUILD_FUZZERS)
+  target_compile_definitions(aic_runner_lanes PRIVATE AIC_LANES_BASELINE_ONLY)
+endif()
 add_library(aic_runner src/build.cpp src/run_scenario.cpp src/batch.cpp src/verdict.cpp
     $<TARGET_OBJECTS:aic_runner_lanes>)
 add_library(aic::runner ALIAS aic_runner)
+if(AIC_BUILD_FUZZERS)
+  target_compile_definitions(aic_runner PRIVATE AIC_LANES_BASELINE_ONLY)
+endif()
 target_include_directories(aic_runner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Threads REQUIRED)

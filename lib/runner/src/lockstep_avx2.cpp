@@ -4,6 +4,6 @@
 
 namespace aic::runner::detail {
 
-AIC_DEFINE_LOCKSTEP_KERNEL(lockstep_avx2, 4, 2)
+AIC_DEFINE_LOCKSTEP_KERNEL(lockstep_avx2, AIC_WIDE_LANES(4), 2)
 
 }  // namespace aic::runner::detail

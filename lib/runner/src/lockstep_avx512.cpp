@@ -5,6 +5,6 @@
 
 namespace aic::runner::detail {
 
-AIC_DEFINE_LOCKSTEP_KERNEL(lockstep_avx512, 8, 3)
+AIC_DEFINE_LOCKSTEP_KERNEL(lockstep_avx512, AIC_WIDE_LANES(8), 3)
 
 }  // namespace aic::runner::detail

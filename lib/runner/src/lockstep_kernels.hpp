@@ -32,6 +32,15 @@ AIC_DECLARE_LOCKSTEP_KERNEL(lockstep_avx2)
 AIC_DECLARE_LOCKSTEP_KERNEL(lockstep_avx512)
 #undef AIC_DECLARE_LOCKSTEP_KERNEL
 
+// clang refuses Eigen's 16-byte alignment of fixed-size storage for the 32- and 64-byte lane
+// types; its only build here is the fuzz targets' (AIC_LANES_BASELINE_ONLY), where the wider
+// kernels are built with the baseline's 2 lanes and never called (runner: lane_isa).
+#ifdef AIC_LANES_BASELINE_ONLY
+#define AIC_WIDE_LANES(W) 2
+#else
+#define AIC_WIDE_LANES(W) W
+#endif
+
 // The definitions of one instruction set's kernels, W lanes, target tag T.
 #define AIC_DEFINE_LOCKSTEP_KERNEL(name, W, T)                                                \
   void name(LockstepLoops<model::Planar2R> loops, LockstepStates<model::Planar2R> initial,    \

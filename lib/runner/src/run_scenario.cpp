@@ -38,7 +38,12 @@ LaneIsa lane_isa() {
                                     ? "this processor has no " + name
                                     : std::string("not one of sse2, avx2, avx512")));
     }
+#ifdef AIC_LANES_BASELINE_ONLY
+    (void)avx512, (void)avx2;
+    return LaneIsa::kSse2;  // lockstep_kernels.hpp
+#else
     return avx512 ? LaneIsa::kAvx512 : (avx2 ? LaneIsa::kAvx2 : LaneIsa::kSse2);
+#endif
   }();
   return isa;
 }
